@@ -1,0 +1,129 @@
+"""Value types: the strokes of a painting, kept as geometry.
+
+A :class:`Layer` stores its strokes packed in arrays (all control points in one array, cut by
+``offsets``), which is what tracing produces and what rendering and SVG writing consume;
+``Layer.strokes`` gives them one by one as :class:`Stroke` values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import IO
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class Stroke:
+    """One brush stroke: control points (N x 2, x and y in pixels), colour, radius, opacity."""
+
+    points: np.ndarray
+    color: tuple[int, int, int]
+    radius: float
+    opacity: float = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class Layer:
+    """The strokes painted with one brush radius, in drawing order.
+
+    Stroke i has control points ``points[offsets[i]:offsets[i + 1]]``, colour ``colors[i]``
+    and identity ``ids[i]`` (its grid cell for planned strokes), which keys its random choices.
+    """
+
+    radius: float
+    opacity: float
+    points: np.ndarray
+    offsets: np.ndarray
+    colors: np.ndarray
+    ids: np.ndarray = field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        points = np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
+        offsets = np.asarray(self.offsets, dtype=np.int64)
+        colors = np.asarray(self.colors, dtype=np.uint8).reshape(-1, 3)
+        count = len(offsets) - 1
+        ids = np.arange(count, dtype=np.int64) if self.ids is None else np.asarray(self.ids)
+        if count < 0 or offsets[0] != 0 or offsets[-1] != len(points) or len(colors) != count:
+            raise ValueError("layer arrays disagree: offsets must cut points into one run a colour")
+        if count and np.any(np.diff(offsets) < 1):
+            raise ValueError("every stroke needs at least one control point")
+        for name, value in (("points", points), ("offsets", offsets), ("colors", colors),
+                            ("ids", ids.astype(np.int64))):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def from_strokes(cls, strokes: Sequence[Stroke], radius: float | None = None,
+                     opacity: float | None = None) -> Layer:
+        """A layer of strokes that share one radius and opacity (taken from the first stroke)."""
+        if radius is None or opacity is None:
+            if not strokes:
+                raise ValueError("an empty layer needs its radius and opacity")
+            radius = strokes[0].radius if radius is None else radius
+            opacity = strokes[0].opacity if opacity is None else opacity
+        lengths = [len(s.points) for s in strokes]
+        points = (np.concatenate([np.asarray(s.points, float).reshape(-1, 2) for s in strokes])
+                  if strokes else np.zeros((0, 2)))
+        return cls(radius=float(radius), opacity=float(opacity), points=points,
+                   offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                   colors=np.array([s.color for s in strokes], dtype=np.uint8).reshape(-1, 3))
+
+    def __len__(self) -> int:
+        return len(self.offsets) - 1
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """The number of control points of each stroke."""
+        return np.diff(self.offsets)
+
+    @cached_property
+    def strokes(self) -> tuple[Stroke, ...]:
+        return tuple(
+            Stroke(points=self.points[a:b], color=tuple(int(c) for c in color),
+                   radius=self.radius, opacity=self.opacity)
+            for a, b, color in zip(self.offsets[:-1], self.offsets[1:], self.colors, strict=True)
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Painting:
+    """A painting: its size in source pixels, the canvas colour and its layers, largest first."""
+
+    width: int
+    height: int
+    canvas: tuple[int, int, int]
+    layers: tuple[Layer, ...]
+
+    @property
+    def stroke_count(self) -> int:
+        return sum(len(layer) for layer in self.layers)
+
+    def render(self, scale: float = 1.0, *, background: tuple[int, int, int] | None = None,
+               layers: int | None = None) -> np.ndarray:
+        """The painting rasterized by cairo: an H x W x 3 uint8 RGB array.
+
+        ``background`` replaces the canvas colour; ``layers`` keeps only the first few layers.
+        """
+        from .raster import render_painting
+
+        return render_painting(self, scale=scale, background=background, layers=layers)
+
+    def to_svg(self, target: str | Path | IO[str] | None = None, **options) -> str:
+        """The painting as SVG text, also written to ``target`` (a path or text file) if given.
+
+        Options are those of :func:`painterly_vec.svg.painting_to_svg`.
+        """
+        from .svg import painting_to_svg
+
+        text = painting_to_svg(self, **options)
+        if isinstance(target, str | Path):
+            from .io import write_text_atomic
+
+            write_text_atomic(Path(target), text)
+        elif target is not None:
+            target.write(text)
+        return text

@@ -1,0 +1,301 @@
+"""Painting styles (the paper's section 3): a frozen, validated set of parameters.
+
+A style is loaded from a small TOML file. Brush sizes are given either as an explicit list
+(``radii = [8, 4, 2]``) or as the paper's three parameters (``smallest_radius``, ``brushes``,
+``size_ratio``). Every value is checked on construction; an error names the key, the value and
+the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, fields, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from .errors import StyleError
+
+STROKE_SHAPES = ("spline", "circle", "line")
+SMOOTHINGS = ("gaussian", "diffusion")
+DISTANCES = ("rgb", "luv")
+JITTERS = ("jitter_h", "jitter_s", "jitter_v", "jitter_r", "jitter_g", "jitter_b")
+
+# Numeric ranges as (low, high, low_inclusive); high is always inclusive.
+_RANGES: dict[str, tuple[float, float, bool]] = {
+    "threshold": (0.0, 1e6, True),
+    "curvature": (0.0, 2.0, False),
+    "blur": (0.0, 8.0, True),
+    "opacity": (0.0, 1.0, False),
+    "grid": (0.0, 8.0, False),
+    "min_length": (0, 10_000, True),
+    "max_length": (0, 10_000, True),
+    **{name: (0.0, 1.0, True) for name in JITTERS},
+}
+_CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES}
+_BRUSH_KEYS = ("smallest_radius", "brushes", "size_ratio")
+MAX_RADIUS = 1024.0
+
+
+@dataclass(frozen=True)
+class Style:
+    """The parameters of one painting style.
+
+    Attributes mirror the paper's symbols: ``threshold`` is T, ``radii`` are R_n..R_1 (largest
+    first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
+    """
+
+    name: str = "Custom"
+    description: str = ""
+    threshold: float = 100.0
+    radii: tuple[float, ...] = (8.0, 4.0, 2.0)
+    curvature: float = 1.0
+    blur: float = 0.5
+    opacity: float = 1.0
+    grid: float = 1.0
+    min_length: int = 4
+    max_length: int = 16
+    jitter_h: float = 0.0
+    jitter_s: float = 0.0
+    jitter_v: float = 0.0
+    jitter_r: float = 0.0
+    jitter_g: float = 0.0
+    jitter_b: float = 0.0
+    stroke: str = "spline"
+    smoothing: str = "gaussian"
+    distance: str = "rgb"
+    canvas: tuple[int, int, int] = (255, 255, 255)
+
+    def __post_init__(self) -> None:
+        for key, (low, high, low_inclusive) in _RANGES.items():
+            _check_range(key, getattr(self, key), low, high, low_inclusive)
+        for key in ("min_length", "max_length"):
+            if not isinstance(getattr(self, key), int):
+                raise StyleError(f"{key} = {getattr(self, key)!r} must be a whole number")
+        if self.min_length > self.max_length:
+            raise StyleError(
+                f"min_length = {self.min_length} is larger than max_length = {self.max_length}"
+            )
+        for key, choices in _CHOICES.items():
+            value = getattr(self, key)
+            if value not in choices:
+                raise StyleError(f"{key} = {value!r} is not one of {', '.join(choices)}")
+        object.__setattr__(self, "radii", _parse_radii(self.radii))
+        object.__setattr__(self, "canvas", parse_color(self.canvas, "canvas"))
+
+    @property
+    def has_jitter(self) -> bool:
+        return any(getattr(self, name) > 0 for name in JITTERS)
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Style:
+        """This style with some parameters replaced, validated like a style file."""
+        return _from_mapping({**_as_mapping(self), **overrides}, source="--set")
+
+    def to_toml(self) -> str:
+        """The style as a TOML document that :func:`load_style` reads back unchanged."""
+        lines = []
+        for key, value in _as_mapping(self).items():
+            if key == "canvas":
+                value = "#{:02x}{:02x}{:02x}".format(*value)
+            lines.append(f"{key} = {_toml_value(value)}")
+        return "\n".join(lines) + "\n"
+
+
+def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float) or math.isnan(value):
+        raise StyleError(f"{key} = {value!r} must be a number")
+    inside = (value >= low if low_inclusive else value > low) and value <= high
+    if not inside:
+        bracket = "[" if low_inclusive else "("
+        raise StyleError(f"{key} = {value!r} is out of range; allowed: {bracket}{low:g}, {high:g}]")
+
+
+def _parse_radii(radii: Any) -> tuple[float, ...]:
+    if isinstance(radii, int | float) and not isinstance(radii, bool):
+        radii = [radii]
+    if not isinstance(radii, list | tuple) or not radii:
+        raise StyleError(f"radii = {radii!r} must be a non-empty list of brush radii")
+    for radius in radii:
+        _check_range("radii", radius, 0.0, MAX_RADIUS, False)
+    return tuple(sorted({float(r) for r in radii}, reverse=True))
+
+
+def parse_color(value: Any, key: str) -> tuple[int, int, int]:
+    """A colour given as ``"#rrggbb"`` or as three numbers in 0..255."""
+    if isinstance(value, str):
+        text = value.removeprefix("#")
+        if len(text) == 6:
+            try:
+                return tuple(int(text[i : i + 2], 16) for i in (0, 2, 4))  # type: ignore[return-value]
+            except ValueError:
+                pass
+        raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb'")
+    if (
+        isinstance(value, list | tuple)
+        and len(value) == 3
+        and all(isinstance(c, int | float) and not isinstance(c, bool) and 0 <= c <= 255 for c in value)
+    ):
+        return tuple(int(round(c)) for c in value)  # type: ignore[return-value]
+    raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb' or [r, g, b] in 0..255")
+
+
+def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
+    """The paper's brush sizes from the smallest radius R1, their number n and R(i+1)/R(i)."""
+    _check_range("smallest_radius", smallest_radius, 0.0, MAX_RADIUS, False)
+    if isinstance(brushes, bool) or not isinstance(brushes, int) or not 1 <= brushes <= 16:
+        raise StyleError(f"brushes = {brushes!r} is out of range; allowed: whole number in [1, 16]")
+    _check_range("size_ratio", size_ratio, 1.0, 16.0, brushes == 1)
+    return tuple(smallest_radius * size_ratio**i for i in range(brushes))
+
+
+def _as_mapping(style: Style) -> dict[str, Any]:
+    return {f.name: getattr(style, f.name) for f in fields(style)}
+
+
+def _from_mapping(data: dict[str, Any], source: str) -> Style:
+    data = dict(data)
+    known = {f.name for f in fields(Style)}
+    unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
+    if unknown:
+        raise StyleError(
+            f"{source}: unknown key {unknown[0]!r}; known keys: {', '.join(sorted(known))}, "
+            f"{', '.join(_BRUSH_KEYS)}"
+        )
+    brush_keys = [k for k in _BRUSH_KEYS if k in data]
+    if brush_keys:
+        if "radii" in data and set(brush_keys) != set(_BRUSH_KEYS):
+            # An override of one brush key starts from the style's own radii.
+            data.update({k: v for k, v in brush_parameters(data["radii"]).items() if k not in data})
+        missing = [k for k in _BRUSH_KEYS if k not in data]
+        if missing:
+            raise StyleError(f"{source}: {', '.join(missing)} missing; give all of "
+                             f"{', '.join(_BRUSH_KEYS)} or a radii list")
+        try:
+            data["radii"] = brush_radii(*(data.pop(k) for k in _BRUSH_KEYS))
+        except StyleError as error:
+            raise StyleError(f"{source}: {error}") from None
+    for key in ("threshold", "curvature", "blur", "opacity", "grid", *JITTERS):
+        if isinstance(data.get(key), int) and not isinstance(data.get(key), bool):
+            data[key] = float(data[key])
+    try:
+        return Style(**data)
+    except StyleError as error:
+        raise StyleError(f"{source}: {error}") from None
+    except TypeError as error:
+        raise StyleError(f"{source}: {error}") from None
+
+
+def brush_parameters(radii: Any) -> dict[str, Any]:
+    """The (smallest_radius, brushes, size_ratio) that best describe a list of radii."""
+    radii = _parse_radii(radii)
+    count = len(radii)
+    ratio = (radii[0] / radii[-1]) ** (1 / (count - 1)) if count > 1 else 2.0
+    return {"smallest_radius": radii[-1], "brushes": count, "size_ratio": ratio}
+
+
+def builtin_style_names() -> list[str]:
+    """The names of the styles that ship with the package (file stems, e.g. 'impressionist')."""
+    folder = resources.files("painterly_vec.styles")
+    return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def builtin_style_text(name: str) -> str:
+    """The TOML text of a built-in style."""
+    key = name.lower().replace(" ", "-").replace("_", "-")
+    resource = resources.files("painterly_vec.styles") / f"{key}.toml"
+    if not resource.is_file():
+        raise StyleError(
+            f"unknown style {name!r}; built-in styles: {', '.join(builtin_style_names())}"
+        )
+    return resource.read_text(encoding="utf-8")
+
+
+def load_style(style: str | Path | Style) -> Style:
+    """A style from a built-in name, a TOML file path, or a :class:`Style` (returned as is).
+
+    Examples
+    --------
+    >>> load_style("impressionist").radii
+    (8.0, 4.0, 2.0)
+    """
+    if isinstance(style, Style):
+        return style
+    path = Path(style)
+    if path.suffix == ".toml" or path.is_file():
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise StyleError(f"style file {str(path)!r} does not exist") from None
+        except (OSError, UnicodeDecodeError) as error:
+            raise StyleError(f"cannot read style file {str(path)!r}: {error}") from None
+        return parse_style(text, source=str(path))
+    return parse_style(builtin_style_text(str(style)), source=str(style))
+
+
+def parse_style(text: str, source: str = "style") -> Style:
+    """A style from TOML text; ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise StyleError(f"{source}: not valid TOML: {error}") from None
+    return _from_mapping(data, source)
+
+
+def parse_override(assignment: str) -> tuple[str, Any]:
+    """``key=value`` from the command line; the value is read as TOML, else as a string."""
+    key, sep, text = assignment.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise StyleError(f"--set {assignment!r} is not of the form key=value")
+    text = text.strip()
+    for candidate in (text, f"[{text}]"):
+        try:
+            return key, tomllib.loads(f"v = {candidate}")["v"]
+        except tomllib.TOMLDecodeError:
+            continue
+    return key, text
+
+
+def interpolate(a: Style, b: Style, t: float) -> Style:
+    """A style between ``a`` (t = 0) and ``b`` (t = 1), as in the paper's Figure 7.
+
+    Numbers are interpolated linearly, brush sizes through (smallest radius, number of brushes,
+    size ratio) with the number of brushes rounded up, stroke lengths rounded to whole numbers,
+    and choices (stroke shape, smoothing, distance) taken from the nearer style.
+    """
+    _check_range("t", t, 0.0, 1.0, True)
+
+    def mix(x: float, y: float) -> float:
+        return (1 - t) * x + t * y
+
+    data: dict[str, Any] = {}
+    for f in fields(Style):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if f.name in ("name", "description", *_CHOICES):
+            data[f.name] = x if t < 0.5 else y
+        elif f.name == "radii":
+            pa, pb = brush_parameters(x), brush_parameters(y)
+            data["smallest_radius"] = mix(pa["smallest_radius"], pb["smallest_radius"])
+            data["brushes"] = math.ceil(mix(pa["brushes"], pb["brushes"]) - 1e-9)
+            data["size_ratio"] = mix(pa["size_ratio"], pb["size_ratio"])
+        elif f.name == "canvas":
+            data["canvas"] = tuple(round(mix(p, q)) for p, q in zip(x, y, strict=True))
+        elif f.name in ("min_length", "max_length"):
+            data[f.name] = round(mix(x, y))
+        else:
+            data[f.name] = round(mix(x, y), 6)
+    data["name"] = f"{a.name} to {b.name} at {t:g}"
+    data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
+    style = _from_mapping(data, source="interpolate")
+    return replace(style, radii=tuple(round(r, 6) for r in style.radii))
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, float):
+        return repr(int(value)) if value.is_integer() else repr(value)
+    return repr(value)

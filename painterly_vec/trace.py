@@ -1,0 +1,110 @@
+"""makeSplineStroke for all of a layer's start points at once.
+
+Every stroke of a layer advances together: positions, last directions and the set of strokes
+still growing are numpy arrays, and each step is a handful of vectorized operations. The stop
+rules are the paper's, checked at the current point before each step:
+
+* the stroke has ``max_length`` points after its start;
+* past ``min_length`` points, the canvas there is already closer to the reference than the
+  stroke's colour is (``|ref - canvas| < |ref - strokeColor|``);
+* the gradient vanishes there (R |grad L| < 1 on the 0..255 Sobel scale);
+* the next control point would leave the image.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .reference import Reference
+from .style import Style
+
+
+def _pixels(points: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column of the pixel under each point."""
+    height, width = shape
+    cols = np.clip(points[:, 0].astype(np.int64), 0, width - 1)
+    rows = np.clip(points[:, 1].astype(np.int64), 0, height - 1)
+    return rows, cols
+
+
+def _pack(points: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Padded per-stroke points (m x L x 2) and lengths to packed points and offsets."""
+    keep = np.arange(points.shape[1])[None, :] < lengths[:, None]
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    return points[keep], offsets
+
+
+def _unit_normals(gradient: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors normal to the gradient (-gy, gx) and the gradient magnitudes."""
+    magnitude = np.hypot(gradient[:, 0], gradient[:, 1])
+    safe = np.where(magnitude > 0, magnitude, 1.0)
+    normals = np.stack([-gradient[:, 1], gradient[:, 0]], axis=-1) / safe[:, None]
+    return normals, magnitude
+
+
+def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarray,
+                  radius: float, style: Style) -> tuple[np.ndarray, np.ndarray]:
+    """Control points (packed) and offsets of curved strokes from ``starts`` (N x 2).
+
+    ``difference`` is |reference - canvas| per pixel, with the canvas as it was before the layer.
+    """
+    shape = reference.shape
+    height, width = shape
+    count = len(starts)
+    points = np.empty((count, style.max_length + 1, 2))
+    points[:, 0] = starts
+    lengths = np.ones(count, dtype=np.int64)
+    rows, cols = _pixels(starts, shape)
+    stroke_colors = reference.features[rows, cols]
+
+    active = np.arange(count)
+    position = starts.astype(np.float64)
+    last = np.zeros((count, 2))
+    for step in range(1, style.max_length + 1):
+        if not len(active):
+            break
+        rows, cols = _pixels(position, shape)
+        normals, magnitude = _unit_normals(reference.gradient[rows, cols].astype(np.float64))
+        growing = radius * magnitude >= 1.0
+        if step > style.min_length:
+            here = reference.features[rows, cols]
+            colour_gap = np.linalg.norm(here - stroke_colors[active], axis=-1)
+            growing &= ~(difference[rows, cols] < colour_gap)
+        # Of the two normals, take the one within 90 degrees of the last direction.
+        flip = np.einsum("ij,ij->i", last, normals) < 0
+        normals[flip] *= -1
+        direction = style.curvature * normals + (1 - style.curvature) * last
+        norm = np.hypot(direction[:, 0], direction[:, 1])
+        growing &= norm > 1e-12
+        direction /= np.where(norm > 0, norm, 1.0)[:, None]
+        nxt = position + radius * direction
+        growing &= (nxt[:, 0] >= 0) & (nxt[:, 0] < width) & (nxt[:, 1] >= 0) & (nxt[:, 1] < height)
+
+        active, position, last = active[growing], nxt[growing], direction[growing]
+        points[active, step] = position
+        lengths[active] = step + 1
+    return _pack(points, lengths)
+
+
+def trace_lines(starts: np.ndarray, reference: Reference,
+                radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """Straight strokes 4 R long, centred on the start and normal to the gradient (Figure 3b).
+
+    Where the gradient vanishes the stroke is a single dab.
+    """
+    rows, cols = _pixels(starts, reference.shape)
+    normals, magnitude = _unit_normals(reference.gradient[rows, cols].astype(np.float64))
+    ends = np.stack([starts - 2 * radius * normals, starts + 2 * radius * normals], axis=1)
+    lengths = np.where(radius * magnitude >= 1.0, 2, 1)
+    ends[lengths == 1, 0] = starts[lengths == 1]
+    return _pack(ends, lengths)
+
+
+def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarray,
+                  radius: float, style: Style) -> tuple[np.ndarray, np.ndarray]:
+    """Control points and offsets of one layer's strokes in the style's stroke shape."""
+    if style.stroke == "circle":
+        return starts.astype(np.float64), np.arange(len(starts) + 1, dtype=np.int64)
+    if style.stroke == "line":
+        return trace_lines(starts, reference, radius)
+    return trace_splines(starts, reference, difference, radius, style)

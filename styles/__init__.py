@@ -1,0 +1,1 @@
+"""The built-in styles: one TOML file each, installed as the package painterly_vec.styles."""
