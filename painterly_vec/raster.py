@@ -96,7 +96,8 @@ class CairoCanvas:
         path.status = lib.CAIRO_STATUS_SUCCESS
         lib.cairo_set_line_width(cr, 2 * layer.radius)
         colors = (layer.colors / 255.0).tolist()
-        append, set_rgba, stroke = lib.cairo_append_path, lib.cairo_set_source_rgba, lib.cairo_stroke
+        append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
+        stroke = lib.cairo_stroke
         alpha = layer.opacity
         for first, rows, (r, g, b) in zip(starts[:-1].tolist(), np.diff(starts).tolist(), colors,
                                           strict=True):

@@ -102,6 +102,10 @@ class Style:
         return "\n".join(lines) + "\n"
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
     if isinstance(value, bool) or not isinstance(value, int | float) or math.isnan(value):
         raise StyleError(f"{key} = {value!r} must be a number")
@@ -134,7 +138,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
     if (
         isinstance(value, list | tuple)
         and len(value) == 3
-        and all(isinstance(c, int | float) and not isinstance(c, bool) and 0 <= c <= 255 for c in value)
+        and all(_is_number(c) and 0 <= c <= 255 for c in value)
     ):
         return tuple(int(round(c)) for c in value)  # type: ignore[return-value]
     raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb' or [r, g, b] in 0..255")
@@ -194,16 +198,24 @@ def brush_parameters(radii: Any) -> dict[str, Any]:
     return {"smallest_radius": radii[-1], "brushes": count, "size_ratio": ratio}
 
 
+def _styles_folder():
+    """Where the built-in styles are: installed as painterly_vec.styles, or in a source tree."""
+    try:
+        return resources.files("painterly_vec.styles")
+    except ModuleNotFoundError:  # imported from a checkout that is not installed
+        return resources.files("painterly_vec").joinpath("..", "styles")
+
+
 def builtin_style_names() -> list[str]:
     """The names of the styles that ship with the package (file stems, e.g. 'impressionist')."""
-    folder = resources.files("painterly_vec.styles")
+    folder = _styles_folder()
     return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
 def builtin_style_text(name: str) -> str:
     """The TOML text of a built-in style."""
     key = name.lower().replace(" ", "-").replace("_", "-")
-    resource = resources.files("painterly_vec.styles") / f"{key}.toml"
+    resource = _styles_folder() / f"{key}.toml"
     if not resource.is_file():
         raise StyleError(
             f"unknown style {name!r}; built-in styles: {', '.join(builtin_style_names())}"

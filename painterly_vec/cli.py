@@ -1,0 +1,252 @@
+"""The painterly-vec command: argument parsing and calls into the library, nothing more."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from .errors import InputError, PainterlyError, StyleError
+
+PROG = "painterly-vec"
+
+
+class UsageError(PainterlyError):
+    """A command line that cannot be carried out as given (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, as argparse does
+        raise UsageError(f"{message} (see {self.prog} --help)")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog=PROG, description="Paint photographs as layered, curved brush strokes "
+                     "in resolution-independent SVG.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                     parser_class=_Parser)
+
+    paint = commands.add_parser("paint", help="paint an image into an SVG")
+    paint.add_argument("input", nargs="?", type=Path, help="the photograph to paint")
+    paint.add_argument("--example", metavar="NAME",
+                       help="paint a photograph bundled with scikit-image instead "
+                            "(astronaut, chelsea, coffee, rocket, motorcycle_left)")
+    paint.add_argument("-o", "--output", required=True,
+                       help="the SVG file to write, or - for standard output")
+    _add_style_options(paint)
+    paint.add_argument("--png", type=Path, metavar="FILE", help="also write a PNG preview")
+    paint.add_argument("--pdf", type=Path, metavar="FILE", help="also write a PDF")
+    paint.add_argument("--layers-dir", type=Path, metavar="DIR",
+                       help="write a PNG of the painting after each layer into DIR")
+    paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+    commands.add_parser("styles", help="list the built-in styles")
+
+    style = commands.add_parser("style", help="show a style's parameters")
+    style_commands = style.add_subparsers(dest="style_command", required=True, metavar="ACTION",
+                                          parser_class=_Parser)
+    show = style_commands.add_parser("show", help="print a style as TOML")
+    show.add_argument("style", help="a built-in style name or a .toml file")
+    show.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                      help="override a parameter (repeatable)")
+
+    mix = commands.add_parser("interpolate", help="a style between two others (Figure 7)")
+    mix.add_argument("first", help="the style at t = 0")
+    mix.add_argument("second", help="the style at t = 1")
+    mix.add_argument("--t", type=float, default=0.5, help="where between them (default 0.5)")
+    mix.add_argument("-o", "--output", default="-", help="the TOML file to write (default: -)")
+    return parser
+
+
+def _add_style_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("-s", "--style", default="impressionist",
+                        help="a built-in style name or a .toml file (default: impressionist)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a style parameter, e.g. --set threshold=50 (repeatable)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="the random seed for stroke order and jitter (default 0)")
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def resolve_style(name: str, assignments: Sequence[str]):
+    """The style named on the command line with its ``--set`` overrides applied."""
+    from .style import load_style, parse_override
+
+    style = load_style(name)
+    if assignments:
+        style = style.with_overrides(dict(parse_override(a) for a in assignments))
+    return style
+
+
+def _check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) -> Path:
+    if path.suffix.lower() != suffix:
+        raise UsageError(f"{option} {str(path)!r} must end in {suffix}")
+    if not path.parent.is_dir():
+        raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    if path.is_dir():
+        raise UsageError(f"{option} {str(path)!r} is a folder")
+    for source in inputs:
+        if path.resolve() == source.resolve():
+            raise UsageError(f"{option} {str(path)!r} is the input; refusing to overwrite it")
+    return path
+
+
+def _progress(enabled: bool):
+    def report(number: int, total: int, layer) -> None:
+        if enabled:
+            sys.stderr.write(f"\rlayer {number}/{total}, brush {layer.radius:g}px: "
+                             f"{len(layer)} strokes   ")
+            sys.stderr.flush()
+    return report
+
+
+def _cmd_paint(args: argparse.Namespace) -> int:
+    from .images import as_rgb8, describe_conversion, example_image, read_image
+    from .io import write_bytes_atomic, write_text_atomic
+    from .painter import paint
+
+    if (args.input is None) == (args.example is None):
+        raise UsageError("give an INPUT image or --example NAME (one of them)")
+    style = resolve_style(args.style, args.set)
+    inputs = [args.input] if args.input is not None else []
+    svg_path = None if args.output == "-" else _check_output(Path(args.output), ".svg", "-o",
+                                                             inputs)
+    png_path = args.png and _check_output(args.png, ".png", "--png", inputs)
+    pdf_path = args.pdf and _check_output(args.pdf, ".pdf", "--pdf", inputs)
+    if args.layers_dir is not None:
+        if args.layers_dir.exists() and not args.layers_dir.is_dir():
+            raise UsageError(f"--layers-dir {str(args.layers_dir)!r} is a file, not a folder")
+        if not args.layers_dir.parent.is_dir():
+            raise UsageError(f"--layers-dir {str(args.layers_dir)!r}: folder "
+                             f"{str(args.layers_dir.parent)!r} does not exist")
+
+    if args.input is not None:
+        raw = read_image(args.input)
+        note = describe_conversion(raw)
+        if note and not args.quiet:
+            print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
+        image, name = as_rgb8(raw), args.input.name
+    else:
+        image, name = example_image(args.example), args.example
+
+    show = not args.quiet and sys.stderr.isatty()
+    report = _progress(show)
+    total = len(style.radii)
+    layers_done: list = []
+
+    def on_layer(number: int, layer, reference) -> None:
+        layers_done.append(layer)
+        report(number, total, layer)
+        if args.layers_dir is not None:
+            from .model import Painting
+
+            args.layers_dir.mkdir(exist_ok=True)
+            partial = Painting(width=image.shape[1], height=image.shape[0], canvas=style.canvas,
+                               layers=tuple(layers_done))
+            write_bytes_atomic(args.layers_dir / f"layer_{number}.png",
+                               encode_png(partial.render()))
+
+    started = time.perf_counter()
+    painting = paint(image, style, seed=args.seed, on_layer=on_layer)
+    elapsed = time.perf_counter() - started
+    if show:
+        sys.stderr.write("\r\033[K")
+
+    svg = painting.to_svg()
+    if svg_path is None:
+        sys.stdout.write(svg)
+        sys.stdout.flush()
+    else:
+        write_text_atomic(svg_path, svg)
+    if png_path:
+        write_bytes_atomic(png_path, encode_png(painting.render()))
+    if pdf_path:
+        import cairosvg
+
+        write_bytes_atomic(pdf_path, cairosvg.svg2pdf(bytestring=svg.encode("utf-8")))
+    if not args.quiet:
+        counts = " + ".join(str(len(layer)) for layer in painting.layers)
+        written = ", ".join(str(p) for p in (svg_path, png_path, pdf_path) if p) or "stdout"
+        print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
+              f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
+              file=sys.stderr)
+    return 0
+
+
+def encode_png(rgb) -> bytes:
+    """PNG bytes of an H x W x 3 RGB uint8 image."""
+    import cv2
+
+    ok, data = cv2.imencode(".png", rgb[..., ::-1])
+    if not ok:
+        raise InputError("could not encode the PNG")
+    return data.tobytes()
+
+
+def _cmd_styles(args: argparse.Namespace) -> int:
+    from .style import builtin_style_names, load_style
+
+    names = builtin_style_names()
+    width = max(len(n) for n in names)
+    for name in names:
+        style = load_style(name)
+        print(f"{name:<{width}}  {style.description}")
+    return 0
+
+
+def _cmd_style_show(args: argparse.Namespace) -> int:
+    sys.stdout.write(resolve_style(args.style, args.set).to_toml())
+    return 0
+
+
+def _cmd_interpolate(args: argparse.Namespace) -> int:
+    from .io import write_text_atomic
+    from .style import interpolate, load_style
+
+    text = interpolate(load_style(args.first), load_style(args.second), args.t).to_toml()
+    if args.output == "-":
+        sys.stdout.write(text)
+    else:
+        write_text_atomic(_check_output(Path(args.output), ".toml", "-o", []), text)
+    return 0
+
+
+_COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
+             "interpolate": _cmd_interpolate}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (0 done, 1 failed, 2 usage error)."""
+    try:
+        args = _build_parser().parse_args(argv)
+        return _COMMANDS[args.command](args)
+    except (UsageError, StyleError) as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    except PainterlyError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print(f"{PROG}: error: out of memory; try a smaller image", file=sys.stderr)
+        return 1
+    except OSError as error:
+        where = f" {error.filename!r}" if error.filename else ""
+        print(f"{PROG}: error:{where} {error.strerror or error}", file=sys.stderr)
+        return 1
+    except SystemExit as done:  # --help and --version
+        return done.code if isinstance(done.code, int) else 0
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; finished outputs were kept", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

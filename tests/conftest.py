@@ -1,0 +1,32 @@
+"""Shared fixtures: small crops of scikit-image's bundled photographs, painted once per session."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import skimage.data
+from skimage.transform import resize
+
+import painterly_vec as pv
+
+
+def small_photo(name: str, size: int = 128) -> np.ndarray:
+    """A bundled photograph scaled to ``size`` pixels wide (fast enough for the suite)."""
+    image = getattr(skimage.data, name)()
+    height = round(image.shape[0] * size / image.shape[1])
+    return (resize(image, (height, size), anti_aliasing=True) * 255).round().astype(np.uint8)
+
+
+@pytest.fixture(scope="session")
+def astronaut() -> np.ndarray:
+    return small_photo("astronaut")
+
+
+@pytest.fixture(scope="session")
+def chelsea() -> np.ndarray:
+    return small_photo("chelsea", 120)
+
+
+@pytest.fixture(scope="session")
+def impressionist(astronaut) -> pv.Painting:
+    return pv.paint(astronaut, "impressionist", seed=0)

@@ -1,0 +1,62 @@
+"""Properties of the whole algorithm on real photographs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import painterly_vec as pv
+from painterly_vec.metrics import coverage, error_to_source
+
+
+@pytest.mark.parametrize("style", ["impressionist", "expressionist", "colorist-wash",
+                                   "pointillist", "circles", "short-lines", "soft-edges"])
+def test_first_layer_covers_every_pixel(astronaut, style):
+    painting = pv.paint(astronaut, style, seed=3)
+    first = pv.Painting(painting.width, painting.height, painting.canvas, painting.layers[:1])
+    assert coverage(first) == 1.0
+
+
+def test_error_to_reference_falls_layer_by_layer(astronaut):
+    errors = []
+
+    def record(number, layer, reference):
+        errors.append(reference)
+
+    painting = pv.paint(astronaut, "impressionist", seed=0, on_layer=record)
+    values = [error_to_source(painting.render(layers=i + 1), ref.image)
+              for i, ref in enumerate(errors)]
+    # Each layer is judged against its own (sharper) reference; the finer brush must close
+    # part of the gap that the coarser one left against that same reference.
+    for i in range(1, len(errors)):
+        before = error_to_source(painting.render(layers=i), errors[i].image)
+        assert values[i] < before
+
+
+def test_huge_threshold_paints_only_the_first_layer(astronaut):
+    style = pv.load_style("impressionist").with_overrides({"threshold": 1e5})
+    painting = pv.paint(astronaut, style)
+    assert len(painting.layers[0]) > 0
+    assert all(len(layer) == 0 for layer in painting.layers[1:])
+
+
+def test_same_seed_same_bytes_other_seed_other_order(astronaut):
+    first = pv.paint(astronaut, "colorist-wash", seed=5).to_svg()
+    again = pv.paint(astronaut, "colorist-wash", seed=5).to_svg()
+    other = pv.paint(astronaut, "colorist-wash", seed=6).to_svg()
+    assert first == again
+    assert first != other
+
+
+def test_strokes_stay_inside_the_image_grown_by_the_radius(impressionist):
+    for layer in impressionist.layers:
+        x, y = layer.points[:, 0], layer.points[:, 1]
+        assert x.min() >= -layer.radius and x.max() <= impressionist.width + layer.radius
+        assert y.min() >= -layer.radius and y.max() <= impressionist.height + layer.radius
+
+
+def test_grey_and_rgba_inputs_are_accepted(astronaut):
+    grey = astronaut.mean(axis=2).astype(np.uint8)
+    rgba = np.dstack([astronaut, np.full(astronaut.shape[:2], 255, np.uint8)])
+    assert pv.paint(grey).stroke_count > 0
+    assert pv.paint(rgba).to_svg() == pv.paint(astronaut).to_svg()
