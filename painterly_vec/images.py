@@ -25,6 +25,8 @@ def as_rgb8(image: np.ndarray) -> np.ndarray:
     if array.shape[0] < 2 or array.shape[1] < 2:
         raise InputError(f"the image is {array.shape[1]} x {array.shape[0]} pixels; "
                          "it needs at least 2 x 2")
+    if array.dtype == np.uint8 and array.ndim == 3 and array.shape[2] == 3:
+        return np.array(array)
     if array.dtype == np.uint8:
         values = array.astype(np.float32)
     elif array.dtype == np.uint16:

@@ -3,7 +3,7 @@
 The image is cut into square cells of side f_g * R centred on the grid points. A cell whose mean
 difference between canvas and reference exceeds T gets one stroke, starting at its pixel of
 largest difference. Unpainted canvas has an infinite difference, so the first layer covers
-every cell; among equal (infinite) differences the pixel nearest the cell's centre wins.
+every cell; a cell that is wholly unpainted starts its stroke at its centre.
 """
 
 from __future__ import annotations
@@ -11,10 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-# Stands in for the unpainted canvas's infinite difference while ranking pixels.
-_UNPAINTED = 1e7
-_TIE_BREAK = 1e-6
 
 
 @dataclass(frozen=True)
@@ -34,27 +30,27 @@ class Grid:
         return cls(step=step, rows=-(-(height + offset) // step),
                    cols=-(-(width + offset) // step), offset=offset)
 
-    def cells(self, image: np.ndarray, fill: float) -> np.ndarray:
-        """Image values by cell: rows x cols x step^2, padded with ``fill`` outside the image."""
+    def cells(self, image: np.ndarray) -> np.ndarray:
+        """Image values by cell, rows x step x cols x step, zero outside the image."""
         height, width = image.shape
         s, o = self.step, self.offset
-        padded = np.full((self.rows * s, self.cols * s), fill, dtype=image.dtype)
+        padded = np.zeros((self.rows * s, self.cols * s), dtype=image.dtype)
         padded[o : o + height, o : o + width] = image
-        return padded.reshape(self.rows, s, self.cols, s).transpose(0, 2, 1, 3).reshape(
-            self.rows, self.cols, s * s)
+        return padded.reshape(self.rows, s, self.cols, s)
 
-    def centre_distance(self) -> np.ndarray:
-        """Distance of each pixel of a cell (flattened like :meth:`cells`) from its centre."""
-        s, o = self.step, self.offset
-        yy, xx = np.mgrid[0:s, 0:s]
-        return np.hypot(yy - o, xx - o).ravel()
+    def pixel_counts(self, shape: tuple[int, int]) -> np.ndarray:
+        """How many pixels of each cell lie inside an image of ``shape``: rows x cols."""
+
+        def extent(count: int, size: int) -> np.ndarray:
+            first = np.arange(count) * self.step - self.offset
+            return np.minimum(first + self.step, size) - np.maximum(first, 0)
+
+        return np.outer(extent(self.rows, shape[0]), extent(self.cols, shape[1]))
 
 
-def area_errors(difference: np.ndarray, grid: Grid) -> np.ndarray:
-    """The mean difference of each cell (over the cell's pixels inside the image)."""
-    total = grid.cells(difference.astype(np.float64), 0.0).sum(axis=-1)
-    count = grid.cells(np.ones(difference.shape, dtype=np.float64), 0.0).sum(axis=-1)
-    return total / count
+def area_errors(cells: np.ndarray, grid: Grid, shape: tuple[int, int]) -> np.ndarray:
+    """The mean difference of each cell, over the cell's pixels inside the image."""
+    return cells.sum(axis=(1, 3), dtype=np.float64) / grid.pixel_counts(shape)
 
 
 def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
@@ -64,13 +60,18 @@ def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
     ``difference`` is the H x W distance between canvas and reference, ``inf`` where the canvas
     is still unpainted.
     """
+    height, width = difference.shape
     grid = Grid.for_layer(difference.shape, radius, grid_factor)
-    errors = area_errors(difference, grid)
-    rows, cols = np.nonzero(errors > threshold)
-    ranked = np.where(np.isfinite(difference), difference.astype(np.float64), _UNPAINTED)
-    cells = grid.cells(ranked, -np.inf)[rows, cols] - _TIE_BREAK * grid.centre_distance()
-    best = np.argmax(cells, axis=-1)
+    cells = grid.cells(difference.astype(np.float32, copy=False))
+    rows, cols = np.nonzero(area_errors(cells, grid, difference.shape) > threshold)
+    # A chosen cell's mean exceeds T >= 0, so its largest value is a pixel inside the image.
+    chosen = cells[rows, :, cols, :].reshape(len(rows), grid.step * grid.step)
+    best = np.argmax(chosen, axis=-1)
     y = rows * grid.step - grid.offset + best // grid.step
     x = cols * grid.step - grid.offset + best % grid.step
+    # A wholly unpainted cell has nothing to choose between: start at its centre.
+    unpainted = np.isinf(chosen).sum(axis=-1) == grid.pixel_counts(difference.shape)[rows, cols]
+    y[unpainted] = np.minimum(rows[unpainted] * grid.step, height - 1)
+    x[unpainted] = np.minimum(cols[unpainted] * grid.step, width - 1)
     starts = np.stack([x + 0.5, y + 0.5], axis=-1).astype(np.float64)
     return starts, (rows * grid.cols + cols).astype(np.int64)

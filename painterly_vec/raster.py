@@ -17,59 +17,65 @@ from .model import Layer, Painting
 from .spline import segment_count, to_beziers
 
 
-def layer_beziers(layer: Layer) -> dict[int, tuple[np.ndarray, np.ndarray]]:
-    """The layer's strokes grouped by control-point count: {n: (stroke indices, Beziers)}.
+def layer_beziers(layer: Layer, start: int = 0,
+                  stop: int | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """Strokes ``start:stop`` of a layer by control-point count: {n: (indices, Beziers)}.
 
-    One-point strokes map to their single point (m x 1 x 2).
+    Indices count from ``start``; one-point strokes map to their single point (m x 1 x 2).
     """
-    lengths = layer.lengths
+    lengths = layer.lengths[start:stop]
+    offsets = layer.offsets[start:]
     groups = {}
     for n in np.unique(lengths):
         index = np.nonzero(lengths == n)[0]
-        rows = layer.offsets[index][:, None] + np.arange(n)[None, :]
+        rows = offsets[index][:, None] + np.arange(n)[None, :]
         points = layer.points[rows]
         groups[int(n)] = (index, points if n == 1 else to_beziers(points))
     return groups
 
 
-def _path_buffer(layer: Layer) -> tuple[np.ndarray, np.ndarray]:
-    """cairo path data for every stroke of a layer, and each stroke's first row (plus the end).
+def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
+    """cairo path data for strokes ``start:stop`` of a layer, and each one's first row.
 
     A stroke of k Bezier segments takes 2 + 4 k rows of 16 bytes (a MOVE_TO header and point,
     then a CURVE_TO header and three points per segment); a disc takes a MOVE_TO and a LINE_TO
     to the same point.
     """
-    lengths = layer.lengths
+    lengths = layer.lengths[start:stop]
     segments = np.array([segment_count(int(n)) for n in range(int(lengths.max(initial=1)) + 1)])
     rows_per_stroke = np.where(lengths == 1, 4, 2 + 4 * segments[lengths])
     starts = np.concatenate([[0], np.cumsum(rows_per_stroke)]).astype(np.int64)
     data = np.zeros((int(starts[-1]), 2), dtype=np.float64)
     headers = data.view(np.int32).reshape(-1, 4)
-    for n, (index, beziers) in layer_beziers(layer).items():
+    for n, (index, beziers) in layer_beziers(layer, start, stop).items():
         first = starts[index][:, None]
         if n == 1:
             point_rows = first + np.array([1, 3])
             header_rows = first + np.array([0, 2])
             kinds, sizes = [lib.CAIRO_PATH_MOVE_TO, lib.CAIRO_PATH_LINE_TO], [2, 2]
-            data[point_rows] = beziers
         else:
             k = segment_count(n)
-            pattern = [1] + [3 + 4 * j + q for j in range(k) for q in range(3)]
-            point_rows = first + np.array(pattern)
+            point_rows = first + np.array([1] + [3 + 4 * j + q for j in range(k) for q in range(3)])
             header_rows = first + np.array([0] + [2 + 4 * j for j in range(k)])
             kinds = [lib.CAIRO_PATH_MOVE_TO] + [lib.CAIRO_PATH_CURVE_TO] * k
             sizes = [2] + [4] * k
-            data[point_rows] = beziers
+        data[point_rows] = beziers
         headers[header_rows, 0] = kinds
         headers[header_rows, 1] = sizes
     return data, starts
+
+
+_CHUNK = 512
+_ANTIALIAS = {"default": lib.CAIRO_ANTIALIAS_DEFAULT, "fast": lib.CAIRO_ANTIALIAS_FAST,
+              "none": lib.CAIRO_ANTIALIAS_NONE}
 
 
 class CairoCanvas:
     """A cairo ARGB image that layers are painted onto, read back as numpy arrays."""
 
     def __init__(self, width: int, height: int, *, scale: float = 1.0,
-                 background: tuple[int, int, int] | None = None) -> None:
+                 background: tuple[int, int, int] | None = None,
+                 antialias: str = "default", tolerance: float = 0.1) -> None:
         self.width = max(1, round(width * scale))
         self.height = max(1, round(height * scale))
         surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
@@ -81,6 +87,8 @@ class CairoCanvas:
         lib.cairo_scale(cr, self.width / width, self.height / height)
         lib.cairo_set_line_cap(cr, lib.CAIRO_LINE_CAP_ROUND)
         lib.cairo_set_line_join(cr, lib.CAIRO_LINE_JOIN_ROUND)
+        lib.cairo_set_antialias(cr, _ANTIALIAS[antialias])
+        lib.cairo_set_tolerance(cr, tolerance)
         if background is not None:
             lib.cairo_set_source_rgb(cr, *(c / 255 for c in background))
             lib.cairo_paint(cr)
@@ -89,43 +97,59 @@ class CairoCanvas:
         """Paint a layer's strokes in their order."""
         if not len(layer):
             return
+        lib.cairo_set_line_width(self._context, 2 * layer.radius)
+        # In chunks, so that the path data in flight stays small whatever the layer's size.
+        for start in range(0, len(layer), _CHUNK):
+            self._draw_strokes(layer, start, min(start + _CHUNK, len(layer)))
+
+    def _draw_strokes(self, layer: Layer, start: int, stop: int) -> None:
         cr = self._context
-        data, starts = _path_buffer(layer)
-        base = ffi.cast("cairo_path_data_t *", ffi.from_buffer(data))
-        path = ffi.new("cairo_path_t *")
-        path.status = lib.CAIRO_STATUS_SUCCESS
-        lib.cairo_set_line_width(cr, 2 * layer.radius)
-        colors = (layer.colors / 255.0).tolist()
+        count = stop - start
+        data, starts = _path_buffer(layer, start, stop)
+        # One cairo_path_t per stroke, pointing into the shared buffer, filled by numpy.
+        paths = ffi.new("cairo_path_t[]", count)
+        fields = np.frombuffer(ffi.buffer(paths), dtype=np.int64).reshape(count, 3)
+        fields[:, 0] = lib.CAIRO_STATUS_SUCCESS
+        fields[:, 1] = int(ffi.cast("intptr_t", ffi.from_buffer(data))) + 16 * starts[:-1]
+        fields[:, 2] = np.diff(starts)
+        red, green, blue = (layer.colors[start:stop] / 255.0).T.tolist()
         append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
-        stroke = lib.cairo_stroke
-        alpha = layer.opacity
-        for first, rows, (r, g, b) in zip(starts[:-1].tolist(), np.diff(starts).tolist(), colors,
-                                          strict=True):
-            path.data = base + first
-            path.num_data = rows
-            append(cr, path)
-            set_rgba(cr, r, g, b, alpha)
+        stroke, alpha = lib.cairo_stroke, layer.opacity
+        for i in range(count):
+            append(cr, paths + i)
+            set_rgba(cr, red[i], green[i], blue[i], alpha)
             stroke(cr)
 
-    def rgba(self) -> np.ndarray:
-        """Premultiplied colour and alpha, H x W x 4 float32 in 0..1 (a view is not kept)."""
+    def bgra(self) -> np.ndarray:
+        """The surface's premultiplied pixels, H x W x 4 uint8 in B, G, R, A order.
+
+        A view of cairo's memory: valid until the next drawing call; copy it to keep it.
+        """
         lib.cairo_surface_flush(self._surface)
         stride = lib.cairo_image_surface_get_stride(self._surface)
         pointer = lib.cairo_image_surface_get_data(self._surface)
         raw = np.frombuffer(ffi.buffer(pointer, stride * self.height), dtype=np.uint8)
-        bgra = raw.reshape(self.height, stride // 4, 4)[:, : self.width]
-        return bgra[..., [2, 1, 0, 3]].astype(np.float32) / 255.0
+        return raw.reshape(self.height, stride // 4, 4)[:, : self.width]
 
     def composite(self, background: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
         """The canvas over ``background`` (H x W x 3 float32, 0..255) and where it is painted."""
-        rgba = self.rgba()
-        alpha = rgba[..., 3:]
-        rgb = rgba[..., :3] * 255.0 + (1.0 - alpha) * np.asarray(background, dtype=np.float32)
-        return rgb, alpha[..., 0] > 0
+        return composite(self.bgra(), background)
 
     def to_rgb(self) -> np.ndarray:
         """The canvas as H x W x 3 uint8 (unpainted pixels black unless a background was set)."""
-        return np.clip(np.rint(self.rgba()[..., :3] * 255.0), 0, 255).astype(np.uint8)
+        return np.ascontiguousarray(self.bgra()[..., 2::-1])
+
+
+def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.ndarray,
+                                                                          np.ndarray]:
+    """Premultiplied BGRA pixels over ``background``: RGB float32 (0..255) and painted mask."""
+    alpha = bgra[..., 3]
+    rgb = bgra[..., 2::-1].astype(np.float32)
+    seen_through = alpha < 255
+    if seen_through.any():
+        weight = (255 - alpha[seen_through]).astype(np.float32) / 255.0
+        rgb[seen_through] += weight[:, None] * np.asarray(background, dtype=np.float32)
+    return rgb, alpha > 0
 
 
 def render_painting(painting: Painting, *, scale: float = 1.0,

@@ -28,14 +28,22 @@ LUV_SCALE = 2.55
 class Reference:
     """One layer's reference: colours, gradient and the colour space distances are taken in."""
 
-    image: np.ndarray  # H x W x 3 float32, RGB 0..255
-    features: np.ndarray  # H x W x 3 float32, the image in the distance's colour space
-    gradient: np.ndarray  # H x W x 2 float32, (d/dx, d/dy) of luminance, Sobel scale
+    image: np.ndarray  # H x W x 3 uint8 RGB: the smoothed source, rounded
+    gradient: np.ndarray  # 2 x H x W float32: d/dx and d/dy of luminance, Sobel scale
+    features: np.ndarray  # H x W x 3: the image in the distance's colour space
     distance: str
 
     @property
     def shape(self) -> tuple[int, int]:
         return self.image.shape[:2]
+
+    def features_at(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Colours at some pixels in the distance's colour space, N x 3 float32."""
+        return self.features[rows, cols].astype(np.float32)
+
+    def gradient_at(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """The luminance gradient at some pixels, N x 2 float64."""
+        return self.gradient[:, rows, cols].T.astype(np.float64)
 
 
 def blur_sigma(radius: float, style: Style) -> float:
@@ -45,42 +53,53 @@ def blur_sigma(radius: float, style: Style) -> float:
 
 def smooth(source: np.ndarray, sigma: float, method: str = "gaussian") -> np.ndarray:
     """The source (H x W x 3 uint8) smoothed to about ``sigma`` pixels, as float32 0..255."""
-    if sigma <= 0:
-        return source.astype(np.float32)
-    if method == "diffusion":
+    if method == "diffusion" and sigma > 0:
         # Diffusion for time t spreads like a Gaussian of sigma^2 = 2 t.
         iterations = max(1, math.ceil(sigma * sigma / (2 * DIFFUSION_STEP)))
         smoothed = cv2.ximgproc.anisotropicDiffusion(
             np.ascontiguousarray(source), DIFFUSION_STEP, DIFFUSION_EDGE, iterations)
         return smoothed.astype(np.float32)
-    return cv2.GaussianBlur(source.astype(np.float32), (0, 0), sigmaX=sigma, sigmaY=sigma,
-                            borderType=cv2.BORDER_REFLECT)
+    image = source.astype(np.float32)
+    if sigma > 0:
+        cv2.GaussianBlur(image, (0, 0), sigmaX=sigma, sigmaY=sigma, dst=image,
+                         borderType=cv2.BORDER_REFLECT)
+    return image
 
 
 def to_features(rgb: np.ndarray, distance: str) -> np.ndarray:
-    """RGB (float32 0..255) in the colour space that ``distance`` measures in."""
+    """RGB (0..255) in the colour space that ``distance`` measures in (RGB comes back as is)."""
     if distance == "luv":
         return cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.float32) / 255.0,
                             cv2.COLOR_RGB2Luv) * LUV_SCALE
-    return np.asarray(rgb, dtype=np.float32)
+    return rgb
 
 
-def luminance_gradient(image: np.ndarray) -> np.ndarray:
-    """Sobel gradient (d/dx, d/dy) of the luminance of an RGB float image, H x W x 2."""
-    lum = image @ LUMINANCE
-    gx = cv2.Sobel(lum, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
-    gy = cv2.Sobel(lum, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
-    return np.stack([gx, gy], axis=-1)
+def luminance_gradient(luminance: np.ndarray) -> np.ndarray:
+    """Sobel gradient (d/dx, d/dy) of a float32 luminance image, 2 x H x W."""
+    gradient = np.empty((2, *luminance.shape), dtype=np.float32)
+    for axis, (dx, dy) in enumerate(((1, 0), (0, 1))):
+        cv2.Sobel(luminance, cv2.CV_32F, dx, dy, dst=gradient[axis], ksize=3,
+                  borderType=cv2.BORDER_REPLICATE)
+    return gradient
 
 
 def build_reference(source: np.ndarray, radius: float, style: Style) -> Reference:
     """The reference image for the layer of brush ``radius``."""
-    image = smooth(source, blur_sigma(radius, style), style.smoothing)
-    return Reference(image=image, features=to_features(image, style.distance),
-                     gradient=luminance_gradient(image), distance=style.distance)
+    smoothed = smooth(source, blur_sigma(radius, style), style.smoothing)
+    luminance = smoothed @ LUMINANCE
+    image = np.clip(np.rint(smoothed, out=smoothed), 0, 255, out=smoothed).astype(np.uint8)
+    del smoothed  # the float image is the largest array here: free it before the gradient
+    return Reference(image=image, gradient=luminance_gradient(luminance),
+                     features=to_features(image, style.distance), distance=style.distance)
 
 
-def distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Euclidean distance over the last axis (colours already in one feature space)."""
-    diff = np.asarray(a, dtype=np.float32) - np.asarray(b, dtype=np.float32)
+def distance(a: np.ndarray, b: np.ndarray, *, scratch: bool = False) -> np.ndarray:
+    """Euclidean distance over the last axis (colours already in one feature space).
+
+    With ``scratch``, ``a`` (float32) is overwritten to save a copy of a whole image.
+    """
+    if scratch:
+        diff = np.subtract(a, b, out=a, dtype=np.float32)
+    else:
+        diff = np.asarray(a, dtype=np.float32) - np.asarray(b, dtype=np.float32)
     return np.sqrt(np.einsum("...c,...c->...", diff, diff))

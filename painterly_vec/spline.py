@@ -76,7 +76,7 @@ def bezier_matrix(n_points: int) -> np.ndarray:
 def to_beziers(points: np.ndarray) -> np.ndarray:
     """Bezier points, shape (m, 3 k + 1, 2), for m strokes of n control points, shape (m, n, 2)."""
     points = np.asarray(points, dtype=float)
-    return np.einsum("bn,mnd->mbd", bezier_matrix(points.shape[1]), points)
+    return np.matmul(bezier_matrix(points.shape[1]), points)
 
 
 def evaluate_bezier(bezier: np.ndarray, samples_per_segment: int = 16) -> np.ndarray:

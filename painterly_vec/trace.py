@@ -18,6 +18,8 @@ import numpy as np
 from .reference import Reference
 from .style import Style
 
+_CHUNK = 4096
+
 
 def _pixels(points: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
     """Row and column of the pixel under each point."""
@@ -55,7 +57,7 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
     points[:, 0] = starts
     lengths = np.ones(count, dtype=np.int64)
     rows, cols = _pixels(starts, shape)
-    stroke_colors = reference.features[rows, cols]
+    stroke_colors = reference.features_at(rows, cols)
 
     active = np.arange(count)
     position = starts.astype(np.float64)
@@ -64,10 +66,10 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         if not len(active):
             break
         rows, cols = _pixels(position, shape)
-        normals, magnitude = _unit_normals(reference.gradient[rows, cols].astype(np.float64))
+        normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
         growing = radius * magnitude >= 1.0
         if step > style.min_length:
-            here = reference.features[rows, cols]
+            here = reference.features_at(rows, cols)
             colour_gap = np.linalg.norm(here - stroke_colors[active], axis=-1)
             growing &= ~(difference[rows, cols] < colour_gap)
         # Of the two normals, take the one within 90 degrees of the last direction.
@@ -93,7 +95,7 @@ def trace_lines(starts: np.ndarray, reference: Reference,
     Where the gradient vanishes the stroke is a single dab.
     """
     rows, cols = _pixels(starts, reference.shape)
-    normals, magnitude = _unit_normals(reference.gradient[rows, cols].astype(np.float64))
+    normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
     ends = np.stack([starts - 2 * radius * normals, starts + 2 * radius * normals], axis=1)
     lengths = np.where(radius * magnitude >= 1.0, 2, 1)
     ends[lengths == 1, 0] = starts[lengths == 1]
@@ -107,4 +109,12 @@ def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarr
         return starts.astype(np.float64), np.arange(len(starts) + 1, dtype=np.int64)
     if style.stroke == "line":
         return trace_lines(starts, reference, radius)
-    return trace_splines(starts, reference, difference, radius, style)
+    if len(starts) <= _CHUNK:
+        return trace_splines(starts, reference, difference, radius, style)
+    # In chunks of starts, so that the padded arrays of strokes in flight stay small.
+    pieces = [trace_splines(starts[i : i + _CHUNK], reference, difference, radius, style)
+              for i in range(0, len(starts), _CHUNK)]
+    ends = np.cumsum([0] + [offsets[-1] for _, offsets in pieces[:-1]])
+    offsets = np.concatenate([[0]] + [o[1:] + end for (_, o), end in zip(pieces, ends,
+                                                                          strict=True)])
+    return np.concatenate([points for points, _ in pieces]), offsets.astype(np.int64)
