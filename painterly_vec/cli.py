@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -233,6 +234,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except PainterlyError as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:  # the reader of -o - went away: not worth a message
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
     except MemoryError:
         print(f"{PROG}: error: out of memory; try a smaller image", file=sys.stderr)
