@@ -1,0 +1,86 @@
+"""The clamped uniform B-spline of a stroke and its exact Bezier form."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.interpolate import BSpline
+
+from painterly_vec.spline import (
+    bezier_matrix,
+    clamped_knots,
+    evaluate_bezier,
+    segment_count,
+    to_beziers,
+)
+
+SAMPLES = 16
+
+
+def scipy_samples(points: np.ndarray) -> np.ndarray:
+    """The clamped uniform B-spline over ``points``, sampled like :func:`evaluate_bezier`."""
+    knots, degree = clamped_knots(len(points))
+    spline = BSpline(knots, points, degree)
+    segments = segment_count(len(points))
+    end = knots[-1]
+    u = np.concatenate([np.linspace(i, i + 1, SAMPLES + 1) * end / segments
+                        for i in range(segments)])
+    return spline(u)
+
+
+@pytest.mark.parametrize("n", range(2, 18))
+def test_bezier_chain_equals_the_b_spline(n):
+    rng = np.random.default_rng(n)
+    points = rng.uniform(-100, 400, size=(n, 2))
+    bezier = to_beziers(points[None])[0]
+    assert len(bezier) == 3 * segment_count(n) + 1
+    np.testing.assert_allclose(evaluate_bezier(bezier, SAMPLES), scipy_samples(points),
+                               rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("n", range(2, 18))
+def test_knots_are_clamped_and_uniform(n):
+    knots, degree = clamped_knots(n)
+    assert degree == min(3, n - 1)
+    assert len(knots) == n + degree + 1
+    assert np.all(knots[: degree + 1] == knots[0])
+    assert np.all(knots[-degree - 1 :] == knots[-1])
+    steps = np.diff(knots[degree : len(knots) - degree])
+    np.testing.assert_allclose(steps, steps[0])
+
+
+@pytest.mark.parametrize("n", range(2, 18))
+def test_endpoints_are_interpolated(n):
+    points = np.random.default_rng(100 + n).uniform(0, 50, size=(3, n, 2))
+    beziers = to_beziers(points)
+    np.testing.assert_allclose(beziers[:, 0], points[:, 0], atol=1e-12)
+    np.testing.assert_allclose(beziers[:, -1], points[:, -1], atol=1e-12)
+
+
+def test_segments_join_continuously_with_matching_tangents():
+    points = np.random.default_rng(7).uniform(0, 50, size=(9, 2))
+    bezier = to_beziers(points[None])[0]
+    for joint in range(3, len(bezier) - 1, 3):
+        incoming = bezier[joint] - bezier[joint - 1]
+        outgoing = bezier[joint + 1] - bezier[joint]
+        np.testing.assert_allclose(incoming, outgoing, atol=1e-9)  # C1 for uniform knots
+
+
+def test_a_whole_layer_is_converted_at_once_like_one_by_one():
+    points = np.random.default_rng(3).uniform(0, 50, size=(5, 6, 2))
+    together = to_beziers(points)
+    for stroke, bezier in zip(points, together, strict=True):
+        np.testing.assert_allclose(to_beziers(stroke[None])[0], bezier, atol=1e-12)
+
+
+def test_collinear_evenly_spaced_points_give_a_straight_stroke():
+    points = np.stack([np.arange(8) * 4.0, np.full(8, 10.0)], axis=1)
+    samples = evaluate_bezier(to_beziers(points[None])[0])
+    np.testing.assert_allclose(samples[:, 1], 10.0, atol=1e-12)
+    assert np.all(np.diff(samples[:, 0]) >= -1e-12)
+
+
+def test_one_point_is_not_a_spline():
+    with pytest.raises(ValueError):
+        bezier_matrix(1)
+    assert segment_count(1) == 0
