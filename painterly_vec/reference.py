@@ -18,8 +18,9 @@ import numpy as np
 from .style import Style
 
 LUMINANCE = np.array([0.30, 0.59, 0.11], dtype=np.float32)
-# Perona-Malik: time step per iteration and edge sensitivity (grey levels).
-DIFFUSION_STEP = 0.2
+# Perona-Malik: time step per iteration and edge sensitivity (grey levels). OpenCV's scheme
+# moves each pixel towards its 8 neighbours, which is stable for steps up to 1/8.
+DIFFUSION_STEP = 0.1
 DIFFUSION_EDGE = 12.0
 LUV_SCALE = 2.55
 
@@ -54,11 +55,18 @@ def blur_sigma(radius: float, style: Style) -> float:
 def smooth(source: np.ndarray, sigma: float, method: str = "gaussian") -> np.ndarray:
     """The source (H x W x 3 uint8) smoothed to about ``sigma`` pixels, as float32 0..255."""
     if method == "diffusion" and sigma > 0:
-        # Diffusion for time t spreads like a Gaussian of sigma^2 = 2 t.
-        iterations = max(1, math.ceil(sigma * sigma / (2 * DIFFUSION_STEP)))
+        # With unit weights, an iteration over 8 neighbours spreads like a Gaussian of
+        # variance 6 * step along each axis.
+        iterations = max(1, math.ceil(sigma * sigma / (6 * DIFFUSION_STEP)))
+        # From its second iteration on, OpenCV reads black outside the image: pad by
+        # reflection farther than that can travel (a pixel per iteration), then crop.
+        pad = iterations
+        padded = cv2.copyMakeBorder(np.ascontiguousarray(source), pad, pad, pad, pad,
+                                    cv2.BORDER_REFLECT)
+        # OpenCV's edge sensitivity is on the 0..1 scale (per channel of a grey edge).
         smoothed = cv2.ximgproc.anisotropicDiffusion(
-            np.ascontiguousarray(source), DIFFUSION_STEP, DIFFUSION_EDGE, iterations)
-        return smoothed.astype(np.float32)
+            padded, DIFFUSION_STEP, DIFFUSION_EDGE / 255.0, iterations)
+        return smoothed[pad:-pad, pad:-pad].astype(np.float32)
     image = source.astype(np.float32)
     if sigma > 0:
         cv2.GaussianBlur(image, (0, 0), sigmaX=sigma, sigmaY=sigma, dst=image,
