@@ -72,7 +72,12 @@ class Style:
             _check_range(key, getattr(self, key), low, high, low_inclusive)
         for key in ("min_length", "max_length"):
             if not isinstance(getattr(self, key), int):
-                raise StyleError(f"{key} = {getattr(self, key)!r} must be a whole number")
+                low, high, _ = _RANGES[key]
+                raise StyleError(f"{key} = {getattr(self, key)!r} must be a whole number in "
+                                 f"[{low:g}, {high:g}]")
+        for key in ("name", "description"):
+            if not isinstance(getattr(self, key), str):
+                raise StyleError(f"{key} = {getattr(self, key)!r} must be a text string")
         if self.min_length > self.max_length:
             raise StyleError(
                 f"min_length = {self.min_length} is larger than max_length = {self.max_length}"
@@ -107,12 +112,12 @@ def _is_number(value: Any) -> bool:
 
 
 def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
+    allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
     if isinstance(value, bool) or not isinstance(value, int | float) or math.isnan(value):
-        raise StyleError(f"{key} = {value!r} must be a number")
+        raise StyleError(f"{key} = {value!r} must be a number in {allowed}")
     inside = (value >= low if low_inclusive else value > low) and value <= high
     if not inside:
-        bracket = "[" if low_inclusive else "("
-        raise StyleError(f"{key} = {value!r} is out of range; allowed: {bracket}{low:g}, {high:g}]")
+        raise StyleError(f"{key} = {value!r} is out of range; allowed: {allowed}")
 
 
 def _parse_radii(radii: Any) -> tuple[float, ...]:
