@@ -30,3 +30,16 @@ def chelsea() -> np.ndarray:
 @pytest.fixture(scope="session")
 def impressionist(astronaut) -> pv.Painting:
     return pv.paint(astronaut, "impressionist", seed=0)
+
+
+@pytest.fixture(scope="session")
+def painted(astronaut):
+    """``painted(style)``: the astronaut crop painted in ``style`` (seed 0), once per session."""
+    cache: dict[str, pv.Painting] = {}
+
+    def get(style: str) -> pv.Painting:
+        if style not in cache:
+            cache[style] = pv.paint(astronaut, style, seed=0)
+        return cache[style]
+
+    return get

@@ -1,0 +1,135 @@
+"""Comparison tests: cairo's canvas, the SVG as another renderer draws it, and the source."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import cairosvg
+import cv2
+import numpy as np
+import pytest
+
+import painterly_vec as pv
+from painterly_vec.metrics import error_to_source
+
+TOLERANCE = 1.0  # mean absolute difference, grey levels
+STYLES = ["impressionist", "expressionist", "colorist-wash", "pointillist", "circles",
+          "short-lines", "soft-edges"]
+
+# Recorded bounds (like earcut's expected.json): error_to_source of the 128 px astronaut
+# painted with seed 0, as measured when the bound was set, plus a margin of about 8%.
+# Measured: impressionist 46.7, expressionist 77.1, colorist-wash 76.7, pointillist 72.3,
+# circles 41.3, short-lines 49.6, soft-edges 52.1.
+ERROR_BOUNDS = {
+    "impressionist": 50.5,
+    "expressionist": 83.5,
+    "colorist-wash": 83.0,
+    "pointillist": 78.0,
+    "circles": 44.5,
+    "short-lines": 53.5,
+    "soft-edges": 56.5,
+}
+
+
+def svg_to_rgb(svg: str) -> np.ndarray:
+    """The SVG rendered by CairoSVG, as H x W x 3 uint8 RGB."""
+    png = cairosvg.svg2png(bytestring=svg.encode("utf-8"))
+    image = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_UNCHANGED)
+    if image.ndim == 3 and image.shape[2] == 4:
+        image = cv2.cvtColor(image, cv2.COLOR_BGRA2RGBA)
+        alpha = image[..., 3:] / 255.0
+        return np.rint(image[..., :3] * alpha + 255 * (1 - alpha)).astype(np.uint8)
+    return cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+
+
+def compare(actual: np.ndarray, expected: np.ndarray, tolerance: float = TOLERANCE,
+            save_to=None) -> tuple[bool, float]:
+    """Whether two RGB images agree to ``tolerance`` (mean absolute difference) and by how much.
+
+    On disagreement, a difference image (amplified 4 times) is written to ``save_to``.
+    """
+    if actual.shape != expected.shape:
+        return False, float("inf")
+    diff = np.abs(actual.astype(np.float64) - expected.astype(np.float64))
+    mad = float(diff.mean())
+    ok = mad < tolerance
+    if not ok and save_to is not None:
+        picture = np.clip(diff * 4, 0, 255).astype(np.uint8)
+        cv2.imwrite(str(save_to), np.hstack([actual, expected, picture])[..., ::-1])
+    return ok, mad
+
+
+@pytest.mark.parametrize("style", STYLES)
+def test_svg_rendered_by_cairosvg_matches_the_canvas(painted, style, tmp_path):
+    painting = painted(style)
+    diff_file = tmp_path / f"{style}-svg-vs-render.png"
+    ok, mad = compare(svg_to_rgb(painting.to_svg()), painting.render(), save_to=diff_file)
+    assert ok, f"mean absolute difference {mad:.3f}; see {diff_file}"
+
+
+@pytest.mark.parametrize("style", STYLES)
+def test_painting_approximates_its_source_within_the_recorded_bound(painted, astronaut, style):
+    error = error_to_source(painted(style).render(), astronaut)
+    assert error < ERROR_BOUNDS[style]
+
+
+def test_bound_holds_on_the_flipped_photo(astronaut):
+    flipped = astronaut[:, ::-1].copy()
+    error = error_to_source(pv.paint(flipped, "impressionist").render(), flipped)
+    assert error < ERROR_BOUNDS["impressionist"]
+
+
+def test_error_to_source_tells_a_painting_from_another_image(impressionist, astronaut):
+    own = error_to_source(impressionist.render(), astronaut)
+    other = error_to_source(impressionist.render(), astronaut[::-1])
+    assert other > 1.5 * own
+
+
+def shifted(painting: pv.Painting, dx: float, dy: float) -> pv.Painting:
+    layers = tuple(replace(layer, points=layer.points + [dx, dy]) for layer in painting.layers)
+    return replace(painting, layers=layers)
+
+
+def recoloured(painting: pv.Painting) -> pv.Painting:
+    layers = tuple(replace(layer, colors=layer.colors[:, ::-1]) for layer in painting.layers)
+    return replace(painting, layers=layers)
+
+
+@pytest.mark.parametrize("wrong", [lambda p: shifted(p, 3, 0), lambda p: shifted(p, 0, -2),
+                                   recoloured], ids=["shift-x", "shift-y", "bgr"])
+def test_comparison_catches_a_wrong_painting(impressionist, wrong, tmp_path):
+    diff_file = tmp_path / "wrong.png"
+    ok, mad = compare(svg_to_rgb(wrong(impressionist).to_svg()), impressionist.render(),
+                      save_to=diff_file)
+    assert not ok and mad > 2 * TOLERANCE
+    assert diff_file.exists()
+
+
+def test_comparison_catches_a_wrong_size(impressionist):
+    ok, _ = compare(impressionist.render(scale=0.5), impressionist.render())
+    assert not ok
+
+
+def test_render_at_double_scale_downsamples_to_the_same_picture(impressionist):
+    big = impressionist.render(scale=2.0)
+    assert big.shape == (2 * impressionist.height, 2 * impressionist.width, 3)
+    small = cv2.resize(big, (impressionist.width, impressionist.height),
+                       interpolation=cv2.INTER_AREA)
+    ok, mad = compare(small, impressionist.render(), tolerance=3.0)
+    assert ok, mad
+
+
+def test_render_of_the_first_layers_only(impressionist):
+    first = impressionist.render(layers=1)
+    assert not np.array_equal(first, impressionist.render())
+    only = replace(impressionist, layers=impressionist.layers[:1])
+    np.testing.assert_array_equal(first, only.render())
+
+
+def test_background_shows_only_where_strokes_are_translucent(painted):
+    wash = painted("colorist-wash")
+    on_black = wash.render(background=(0, 0, 0)).astype(int)
+    on_white = wash.render(background=(255, 255, 255)).astype(int)
+    # Opacity 0.5 and at least one stroke everywhere: the background shows by at most half.
+    assert np.all(on_white - on_black <= 128 + 1)
+    assert np.all(on_white >= on_black)

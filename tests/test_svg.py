@@ -1,0 +1,150 @@
+"""The SVG file: structure that Inkscape, plotters and printers rely on."""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import painterly_vec as pv
+from painterly_vec.spline import segment_count, to_beziers
+
+SVG = "{http://www.w3.org/2000/svg}"
+INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+NUMBER = r"-?\d+(?:\.\d+)?"
+PATH_D = re.compile(rf"M{NUMBER} {NUMBER}(?:C{NUMBER}(?: {NUMBER}){{5}})+")
+STYLES = ["impressionist", "colorist-wash", "pointillist", "short-lines", "circles"]
+
+
+def parse(painting: pv.Painting, **options) -> ET.Element:
+    return ET.fromstring(painting.to_svg(**options).encode("utf-8"))
+
+
+def layer_groups(root: ET.Element) -> list[ET.Element]:
+    return [g for g in root if g.tag == f"{SVG}g" and g.get("id") != "canvas"]
+
+
+def numbers(d: str) -> np.ndarray:
+    return np.array([float(v) for v in re.findall(NUMBER, d)])
+
+
+@pytest.fixture(scope="module", params=STYLES)
+def painting(request, painted) -> pv.Painting:
+    return painted(request.param)
+
+
+def test_root_has_size_and_viewbox_in_source_pixels(painting):
+    root = parse(painting)
+    assert root.tag == f"{SVG}svg"
+    assert (root.get("width"), root.get("height")) == (str(painting.width), str(painting.height))
+    assert root.get("viewBox") == f"0 0 {painting.width} {painting.height}"
+
+
+def test_physical_size_keeps_the_viewbox(impressionist):
+    root = parse(impressionist, width="200mm", height="200mm")
+    assert (root.get("width"), root.get("height")) == ("200mm", "200mm")
+    assert root.get("viewBox") == f"0 0 {impressionist.width} {impressionist.height}"
+
+
+def test_one_inkscape_layer_per_brush_directly_under_svg(painting):
+    root = parse(painting)
+    groups = layer_groups(root)
+    assert len(groups) == len(painting.layers)
+    assert all(child.tag == f"{SVG}g" for child in root)
+    ids = [g.get("id") for g in root.iter() if g.get("id") is not None]
+    assert len(ids) == len(set(ids))
+    for number, group in enumerate(groups, start=1):
+        assert group.get(f"{INKSCAPE}groupmode") == "layer"
+        assert re.match(r"\d+", group.get(f"{INKSCAPE}label")).group() == str(number)
+        assert not any(child.tag == f"{SVG}g" for child in group)
+
+
+def test_background_is_a_canvas_coloured_rect_in_its_own_first_group(painting):
+    first = parse(painting)[0]
+    (rect,) = list(first)
+    assert rect.tag == f"{SVG}rect"
+    assert rect.get("fill") == "#{:02x}{:02x}{:02x}".format(*painting.canvas)
+    assert (rect.get("width"), rect.get("height")) == (str(painting.width),
+                                                         str(painting.height))
+    assert len(parse(painting, background=False)) == len(painting.layers)
+
+
+def test_shared_attributes_are_on_the_group(painting):
+    for layer, group in zip(painting.layers, layer_groups(parse(painting)), strict=True):
+        assert float(group.get("stroke-width")) == pytest.approx(2 * layer.radius, abs=0.01)
+        assert group.get("stroke-linecap") == "round"
+        assert group.get("stroke-linejoin") == "round"
+        assert group.get("fill") == "none"
+        if layer.opacity < 1:
+            assert float(group.get("stroke-opacity")) == pytest.approx(layer.opacity)
+            assert float(group.get("fill-opacity")) == pytest.approx(layer.opacity)
+        else:
+            assert group.get("stroke-opacity") is None
+        for element in group:
+            assert element.get("stroke-width") is None and element.get("opacity") is None
+
+
+def test_one_element_per_stroke_paths_of_m_and_c_discs_as_circles(painting):
+    for layer, group in zip(painting.layers, layer_groups(parse(painting)), strict=True):
+        elements = list(group)
+        assert len(elements) == len(layer)
+        for stroke, element in zip(layer.strokes, elements, strict=True):
+            if len(stroke.points) == 1:
+                assert element.tag == f"{SVG}circle"
+                assert float(element.get("r")) == pytest.approx(layer.radius, abs=0.005)
+                assert element.get("fill") == "#{:02x}{:02x}{:02x}".format(*stroke.color)
+            else:
+                assert element.tag == f"{SVG}path"
+                assert PATH_D.fullmatch(element.get("d")), element.get("d")
+                assert element.get("d").count("C") == segment_count(len(stroke.points))
+                assert element.get("stroke") == "#{:02x}{:02x}{:02x}".format(*stroke.color)
+
+
+def test_path_data_is_the_exact_bezier_form_to_two_decimals(impressionist):
+    group = layer_groups(parse(impressionist))[1]
+    for stroke, element in zip(impressionist.layers[1].strokes, group, strict=True):
+        if len(stroke.points) > 1:
+            expected = to_beziers(stroke.points[None])[0].ravel()
+            np.testing.assert_allclose(numbers(element.get("d")), expected, atol=0.0051)
+
+
+def test_discs_sit_on_their_points():
+    painting = pv.paint(np.full((24, 24, 3), 90, np.uint8), "pointillist")
+    group = layer_groups(parse(painting))[0]
+    for stroke, circle in zip(painting.layers[0].strokes, group, strict=True):
+        centre = float(circle.get("cx")), float(circle.get("cy"))
+        np.testing.assert_allclose(centre, stroke.points[0], atol=0.0051)
+
+
+def test_strokes_are_written_in_drawing_order(impressionist):
+    layer = impressionist.layers[0]
+    group = layer_groups(parse(impressionist))[0]
+    starts = [numbers(element.get("d"))[:2] if element.tag == f"{SVG}path"
+              else [float(element.get("cx")), float(element.get("cy"))] for element in group]
+    np.testing.assert_allclose(starts, layer.points[layer.offsets[:-1]], atol=0.0051)
+
+
+def test_same_seed_gives_the_same_bytes(astronaut, tmp_path):
+    first, second = tmp_path / "a.svg", tmp_path / "b.svg"
+    pv.paint(astronaut, "expressionist", seed=11).to_svg(first)
+    pv.paint(astronaut, "expressionist", seed=11).to_svg(second)
+    assert first.read_bytes() == second.read_bytes()
+
+
+def test_numbers_are_compact(impressionist):
+    text = impressionist.to_svg()
+    assert "clipPath" not in text
+    for d in re.findall(r' d="([^"]*)"', text):
+        for number in re.findall(r"[-\d.]+", d):
+            assert not re.fullmatch(r"-?\d+\.\d*0|-0|-?\d+\.\d{3,}|-?\d+\.", number), number
+
+
+def test_to_svg_writes_a_file_or_a_text_stream(impressionist, tmp_path):
+    import io
+
+    stream = io.StringIO()
+    text = impressionist.to_svg(stream)
+    impressionist.to_svg(tmp_path / "out.svg")
+    assert stream.getvalue() == text == (tmp_path / "out.svg").read_text(encoding="utf-8")
