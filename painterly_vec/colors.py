@@ -19,7 +19,7 @@ def jitter_colors(colors: np.ndarray, style: Style, u: np.ndarray) -> np.ndarray
     offsets = (u.astype(np.float32) - 0.5) * np.array(
         [style.jitter_h, style.jitter_s, style.jitter_v,
          style.jitter_r, style.jitter_g, style.jitter_b], dtype=np.float32)
-    if style.jitter_h or style.jitter_s or style.jitter_v:
+    if (style.jitter_h or style.jitter_s or style.jitter_v) and len(rgb):
         hsv = cv2.cvtColor((rgb / 255.0)[None], cv2.COLOR_RGB2HSV)[0]
         hsv[:, 0] = np.mod(hsv[:, 0] + 360.0 * offsets[:, 0], 360.0)
         hsv[:, 1:] = np.clip(hsv[:, 1:] + offsets[:, 1:3], 0.0, 1.0)
