@@ -60,3 +60,44 @@ def test_grey_and_rgba_inputs_are_accepted(astronaut):
     rgba = np.dstack([astronaut, np.full(astronaut.shape[:2], 255, np.uint8)])
     assert pv.paint(grey).stroke_count > 0
     assert pv.paint(rgba).to_svg() == pv.paint(astronaut).to_svg()
+
+
+def stroke_set(layer: pv.Layer) -> set:
+    return {(tuple(np.round(s.points, 6).ravel()), s.color) for s in layer.strokes}
+
+
+def test_other_seed_changes_only_the_order_of_a_layers_strokes(astronaut):
+    # All strokes of a layer are planned against the canvas before it, so the order of
+    # drawing cannot change the first layer's strokes.
+    first = pv.paint(astronaut, "impressionist", seed=1).layers[0]
+    second = pv.paint(astronaut, "impressionist", seed=2).layers[0]
+    assert stroke_set(first) == stroke_set(second)
+    assert not np.array_equal(first.points, second.points)
+
+
+def test_stroke_colour_is_the_reference_colour_at_its_start(astronaut):
+    references = {}
+
+    def keep(number, layer, reference):
+        references[number] = reference
+
+    painting = pv.paint(astronaut, "impressionist", on_layer=keep)
+    for number, layer in enumerate(painting.layers, start=1):
+        image = references[number].image
+        starts = layer.points[layer.offsets[:-1]].astype(int)
+        expected = np.rint(image[starts[:, 1], starts[:, 0]])
+        np.testing.assert_array_equal(layer.colors, expected)
+
+
+def test_control_points_of_painted_strokes_are_r_apart(impressionist):
+    for layer in impressionist.layers:
+        for stroke in layer.strokes:
+            steps = np.hypot(*np.diff(stroke.points, axis=0).T)
+            np.testing.assert_allclose(steps, layer.radius, rtol=1e-9)
+
+
+def test_stroke_lengths_respect_max_length(painted):
+    for name in ("impressionist", "expressionist", "pointillist"):
+        style = pv.load_style(name)
+        for layer in painted(name).layers:
+            assert layer.lengths.max() <= style.max_length + 1
