@@ -144,3 +144,14 @@ def test_diffusion_stays_close_to_the_photo(astronaut):
         blurred = smooth(astronaut, sigma)
         assert np.abs(smoothed - astronaut).mean() < np.abs(blurred - astronaut).mean() + 5
         assert smoothed.min() >= astronaut.min() and smoothed.max() <= astronaut.max()
+
+
+def test_luv_distance_paints_and_plans_differently(astronaut):
+    import painterly_vec as pv
+    from painterly_vec.metrics import coverage
+
+    style = pv.load_style("impressionist")
+    luv = pv.paint(astronaut, style.with_overrides({"distance": "luv"}))
+    rgb = pv.paint(astronaut, style)
+    assert coverage(pv.Painting(luv.width, luv.height, luv.canvas, luv.layers[:1])) == 1.0
+    assert [len(layer) for layer in luv.layers] != [len(layer) for layer in rgb.layers]
