@@ -97,3 +97,10 @@ def test_painted_region_gets_strokes_only_where_the_error_is():
     starts, _ = plan_starts(difference, 4, 1.0, threshold=100.0)
     assert len(starts) > 0
     assert np.all(starts >= 20)
+
+
+def test_partly_unpainted_cell_starts_on_an_unpainted_pixel():
+    difference = np.full((16, 16), 5.0, dtype=np.float32)
+    difference[5, 6] = np.inf  # in the cell of grid point (8, 4)
+    starts, _ = plan_starts(difference, 4, 1.0, threshold=10.0)
+    np.testing.assert_array_equal(starts, [[6.5, 5.5]])

@@ -206,3 +206,14 @@ def test_circle_strokes_have_one_point_at_the_start():
     points, offsets = trace_strokes(starts, RADIAL, unpainted(), 4.0, style)
     np.testing.assert_array_equal(np.diff(offsets), 1)
     np.testing.assert_array_equal(points, starts)
+
+
+def test_a_large_layer_traced_in_chunks_equals_one_pass():
+    rng = np.random.default_rng(0)
+    starts = rng.uniform(0, SIZE, size=(9000, 2))
+    style = Style(min_length=2, max_length=10)
+    difference = rng.uniform(0, 40, (SIZE, SIZE)).astype(np.float32)
+    chunked = trace_strokes(starts, RADIAL, difference, 3.0, style)
+    whole = trace_splines(starts, RADIAL, difference, 3.0, style)
+    np.testing.assert_array_equal(chunked[0], whole[0])
+    np.testing.assert_array_equal(chunked[1], whole[1])
