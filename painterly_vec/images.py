@@ -69,7 +69,10 @@ def read_image(path: Path) -> np.ndarray:
         raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
     if data.size == 0:
         raise InputError(f"input {str(path)!r} is empty")
-    image = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
+    try:
+        image = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
+    except cv2.error as error:  # e.g. a header that claims more pixels than OpenCV allows
+        raise InputError(f"input {str(path)!r} cannot be decoded: {error.err}") from None
     if image is None:
         raise InputError(f"input {str(path)!r} is not an image OpenCV can read "
                          "(or the file is corrupt)")

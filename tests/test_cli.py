@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import os
+import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+import zlib
 from pathlib import Path
 
 import cv2
@@ -169,6 +171,8 @@ def make_bad_input(tmp_path: Path, kind: str, photo: np.ndarray) -> Path:
     elif kind == "truncated":
         ok, data = cv2.imencode(".png", photo)
         path.write_bytes(data.tobytes()[:80])
+    elif kind == "huge-header":
+        path.write_bytes(png_claiming(100_000, 100_000))
     elif kind == "one-pixel":
         cv2.imwrite(str(path), photo[:1, :1])
     elif kind == "one-row":
@@ -179,8 +183,20 @@ def make_bad_input(tmp_path: Path, kind: str, photo: np.ndarray) -> Path:
     return path
 
 
-BAD_INPUTS = ["missing", "folder", "empty", "text", "truncated", "one-pixel", "one-row",
-              "unreadable"]
+BAD_INPUTS = ["missing", "folder", "empty", "text", "truncated", "huge-header", "one-pixel",
+              "one-row", "unreadable"]
+
+
+def png_claiming(width: int, height: int) -> bytes:
+    """A small PNG file whose header claims ``width`` x ``height`` RGB pixels."""
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
+            + chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
 
 
 @pytest.mark.parametrize("kind", BAD_INPUTS)
