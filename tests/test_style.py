@@ -88,6 +88,19 @@ def test_to_toml_round_trips(name):
     assert parse_style(style.to_toml()) == style
 
 
+@pytest.mark.parametrize("text", ['Two\nlines', 'say "hi" \\ back', "tab\there\r\n",
+                                  "bell \x07 del \x7f", "é ü 😀"])
+def test_to_toml_round_trips_any_name_and_description(text):
+    style = Style(name=text, description=f"{text} -- described")
+    assert parse_style(style.to_toml()) == style
+
+
+def test_multi_line_description_from_a_file_round_trips():
+    style = parse_style('description = """First line.\nSecond line."""\n')
+    assert style.description == "First line.\nSecond line."
+    assert parse_style(style.to_toml()) == style
+
+
 def test_interpolated_style_round_trips_through_a_file(tmp_path):
     mid = interpolate(load_style("colorist-wash"), load_style("pointillist"), 0.5)
     path = tmp_path / "mid.toml"
