@@ -130,7 +130,7 @@ def test_written_files_get_ordinary_permissions(capsys, tmp_path, photo_file):
     assert (tmp_path / "out.svg").stat().st_mode & 0o777 == 0o666 & ~mask
 
 
-def write_grey(path: Path, image: np.ndarray) -> None:
+def write_image(path: Path, image: np.ndarray) -> None:
     cv2.imwrite(str(path), image)
 
 
@@ -142,7 +142,7 @@ def write_grey(path: Path, image: np.ndarray) -> None:
 ])
 def test_other_image_kinds_are_painted_with_a_note(capsys, tmp_path, photo, kind, make, note):
     source = tmp_path / "in.png"
-    write_grey(source, make(photo))
+    write_image(source, make(photo))
     code, _, err = run(capsys, "paint", source, "-o", tmp_path / "out.svg")
     assert code == 0
     notes = [line for line in err.splitlines() if "note:" in line]

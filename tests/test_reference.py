@@ -16,7 +16,7 @@ from painterly_vec.reference import (
     smooth,
     to_features,
 )
-from painterly_vec.style import Style
+from painterly_vec.style import Style, load_style
 
 
 def step_image(width: int = 160) -> np.ndarray:
@@ -43,18 +43,12 @@ def test_blur_sigma_is_blur_factor_times_radius(radius, blur):
 
 
 def test_blur_matches_scikit_image_gaussian(astronaut):
-    for radius in load_radii():
+    for radius in load_style("impressionist").radii:
         expected = gaussian(astronaut.astype(np.float64), sigma=0.5 * radius, mode="reflect",
                             truncate=4.0, channel_axis=-1, preserve_range=True)
         assert np.abs(smooth(astronaut, 0.5 * radius) - expected).max() < 0.01
         reference = build_reference(astronaut, radius, Style(blur=0.5))
         assert np.abs(reference.image - expected).max() <= 0.5 + 0.01  # rounded to uint8
-
-
-def load_radii() -> tuple[float, ...]:
-    from painterly_vec.style import load_style
-
-    return load_style("impressionist").radii
 
 
 def test_zero_blur_keeps_the_source():
