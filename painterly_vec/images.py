@@ -69,8 +69,10 @@ def read_image(path: Path) -> np.ndarray:
         raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
     if data.size == 0:
         raise InputError(f"input {str(path)!r} is empty")
+    # JPEG has no alpha and often an EXIF orientation, which only the colour mode applies.
+    is_jpeg = data[:3].tobytes() == b"\xff\xd8\xff"
     try:
-        image = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
+        image = cv2.imdecode(data, cv2.IMREAD_COLOR if is_jpeg else cv2.IMREAD_UNCHANGED)
     except cv2.error as error:  # e.g. a header that claims more pixels than OpenCV allows
         raise InputError(f"input {str(path)!r} cannot be decoded: {error.err}") from None
     if image is None:
