@@ -110,7 +110,7 @@ def _progress(enabled: bool):
 
 
 def _cmd_paint(args: argparse.Namespace) -> int:
-    from .images import as_rgb8, describe_conversion, example_image, read_image
+    from .images import convert_to_rgb8, example_image, read_image
     from .io import write_bytes_atomic, write_text_atomic
     from .painter import paint
 
@@ -130,11 +130,13 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                              f"{str(args.layers_dir.parent)!r} does not exist")
 
     if args.input is not None:
-        raw = read_image(args.input)
-        note = describe_conversion(raw)
+        try:
+            image, note = convert_to_rgb8(read_image(args.input))
+        except InputError as error:
+            raise InputError(f"input {str(args.input)!r}: {error}") from None
         if note and not args.quiet:
             print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
-        image, name = as_rgb8(raw), args.input.name
+        name = args.input.name
     else:
         image, name = example_image(args.example), args.example
 

@@ -13,9 +13,19 @@ EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
 
 
 def as_rgb8(image: np.ndarray) -> np.ndarray:
-    """An H x W x 3 uint8 RGB copy of a grey, RGB or RGBA image (8-bit, 16-bit or float 0..1).
+    """An H x W x 3 uint8 RGB image from a grey, RGB or RGBA array of any common type.
 
-    RGBA is composited over white; 16-bit values are scaled to 8 bits.
+    See :func:`convert_to_rgb8`; an 8-bit RGB array is returned as it is.
+    """
+    return convert_to_rgb8(image)[0]
+
+
+def convert_to_rgb8(image: np.ndarray) -> tuple[np.ndarray, str | None]:
+    """The image as H x W x 3 uint8 RGB, and a short note on what was done to it (or None).
+
+    Grey becomes RGB, RGBA is composited over white, 16-bit is scaled to 8 bits, booleans
+    become black and white, floats are read as 0..1 (or as 0..255 if any value exceeds 1) and
+    other integers are stretched to 0..255 when they leave that range.
     """
     array = np.asarray(image)
     if array.ndim == 3 and array.shape[2] == 1:
@@ -26,39 +36,45 @@ def as_rgb8(image: np.ndarray) -> np.ndarray:
         raise InputError(f"the image is {array.shape[1]} x {array.shape[0]} pixels; "
                          "it needs at least 2 x 2")
     if array.dtype == np.uint8 and array.ndim == 3 and array.shape[2] == 3:
-        return np.array(array)
-    if array.dtype == np.uint8:
-        values = array.astype(np.float32)
-    elif array.dtype == np.uint16:
-        values = array.astype(np.float32) / 257.0
-    elif np.issubdtype(array.dtype, np.floating):
-        values = np.clip(np.nan_to_num(array.astype(np.float32)), 0.0, 1.0) * 255.0
-    elif array.dtype == np.bool_ or np.issubdtype(array.dtype, np.integer):
-        values = np.clip(array, 0, 255).astype(np.float32)
-    else:
-        raise InputError(f"cannot paint an image of type {array.dtype}")
+        return np.ascontiguousarray(array), None
+    values, note = _to_0_255(array)
+    notes = [note] if note else []
     if values.ndim == 2:
         values = np.repeat(values[..., None], 3, axis=2)
+        notes.append("grey, painted as RGB")
     elif values.shape[2] == 4:
         alpha = values[..., 3:] / 255.0
         values = values[..., :3] * alpha + 255.0 * (1.0 - alpha)
-    return np.clip(np.rint(values), 0, 255).astype(np.uint8)
+        notes.append("transparent, composited over white")
+    rgb = np.clip(np.rint(values), 0, 255).astype(np.uint8)
+    return rgb, "; ".join(notes) or None
 
 
-def describe_conversion(image: np.ndarray) -> str | None:
-    """A short note on what :func:`as_rgb8` does to this image, or None if it is 8-bit RGB."""
-    notes = []
-    if image.dtype == np.uint16:
-        notes.append("16-bit, reduced to 8 bits")
-    if image.ndim == 2 or (image.ndim == 3 and image.shape[2] == 1):
-        notes.append("grey, painted as RGB")
-    elif image.ndim == 3 and image.shape[2] == 4:
-        notes.append("RGBA, composited over white")
-    return "; ".join(notes) or None
+def _to_0_255(array: np.ndarray) -> tuple[np.ndarray, str | None]:
+    """Values as float32 on the 0..255 scale, and a note when the scale had to be guessed."""
+    if array.dtype == np.uint8:
+        return array.astype(np.float32), None
+    if array.dtype == np.uint16:
+        return array.astype(np.float32) / 257.0, "16-bit, reduced to 8 bits"
+    if array.dtype == np.bool_:
+        return array.astype(np.float32) * 255.0, "black and white"
+    if np.issubdtype(array.dtype, np.floating):
+        values = np.nan_to_num(array.astype(np.float32), nan=0.0, posinf=1.0, neginf=0.0)
+        if values.max() <= 1.0:
+            return np.clip(values, 0.0, 1.0) * 255.0, None
+        return np.clip(values, 0.0, 255.0), "floating point above 1, read as 0..255"
+    if np.issubdtype(array.dtype, np.integer):
+        low, high = int(array.min()), int(array.max())
+        if low >= 0 and high <= 255:
+            return array.astype(np.float32), None
+        span = max(high - low, 1)
+        return ((array.astype(np.float64) - low) * (255.0 / span)).astype(np.float32), \
+            f"{array.dtype} values, stretched to 0..255"
+    raise InputError(f"cannot paint an image of type {array.dtype}")
 
 
 def read_image(path: Path) -> np.ndarray:
-    """The image at ``path`` as stored (grey, RGB or RGBA; 8 or 16 bits), channels in RGB order."""
+    """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order."""
     if not path.exists():
         raise InputError(f"input {str(path)!r} does not exist")
     if path.is_dir():
@@ -78,14 +94,12 @@ def read_image(path: Path) -> np.ndarray:
     if image is None:
         raise InputError(f"input {str(path)!r} is not an image OpenCV can read "
                          "(or the file is corrupt)")
+    # OpenCV's channel order is BGR(A); slicing works for every sample type it reads.
     if image.ndim == 3 and image.shape[2] == 3:
-        image = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+        image = image[..., ::-1]
     elif image.ndim == 3 and image.shape[2] == 4:
-        image = cv2.cvtColor(image, cv2.COLOR_BGRA2RGBA)
-    if image.shape[0] < 2 or image.shape[1] < 2:
-        raise InputError(f"input {str(path)!r} is {image.shape[1]} x {image.shape[0]} pixels; "
-                         "it needs at least 2 x 2")
-    return image
+        image = image[..., [2, 1, 0, 3]]
+    return np.ascontiguousarray(image)
 
 
 def example_image(name: str) -> np.ndarray:

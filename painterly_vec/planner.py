@@ -8,6 +8,7 @@ every cell; a cell that is wholly unpainted starts its stroke at its centre.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,7 +25,7 @@ class Grid:
 
     @classmethod
     def for_layer(cls, shape: tuple[int, int], radius: float, grid_factor: float) -> Grid:
-        step = max(1, round(grid_factor * radius))
+        step = max(1, math.floor(grid_factor * radius + 0.5))  # halves up, not to even
         offset = step // 2
         height, width = shape
         return cls(step=step, rows=-(-(height + offset) // step),

@@ -22,6 +22,8 @@ LUMINANCE = np.array([0.30, 0.59, 0.11], dtype=np.float32)
 # moves each pixel towards its 8 neighbours, which is stable for steps up to 1/8.
 DIFFUSION_STEP = 0.1
 DIFFUSION_EDGE = 12.0
+# Beyond this sigma, diffusion runs on a proportionally smaller image (at most 27 iterations).
+MAX_DIFFUSION_SIGMA = 4.0
 LUV_SCALE = 2.55
 
 
@@ -55,23 +57,36 @@ def blur_sigma(radius: float, style: Style) -> float:
 def smooth(source: np.ndarray, sigma: float, method: str = "gaussian") -> np.ndarray:
     """The source (H x W x 3 uint8) smoothed to about ``sigma`` pixels, as float32 0..255."""
     if method == "diffusion" and sigma > 0:
-        # With unit weights, an iteration over 8 neighbours spreads like a Gaussian of
-        # variance 6 * step along each axis.
-        iterations = max(1, math.ceil(sigma * sigma / (6 * DIFFUSION_STEP)))
-        # From its second iteration on, OpenCV reads black outside the image: pad by
-        # reflection farther than that can travel (a pixel per iteration), then crop.
-        pad = iterations
-        padded = cv2.copyMakeBorder(np.ascontiguousarray(source), pad, pad, pad, pad,
-                                    cv2.BORDER_REFLECT)
-        # OpenCV's edge sensitivity is on the 0..1 scale (per channel of a grey edge).
-        smoothed = cv2.ximgproc.anisotropicDiffusion(
-            padded, DIFFUSION_STEP, DIFFUSION_EDGE / 255.0, iterations)
-        return smoothed[pad:-pad, pad:-pad].astype(np.float32)
+        return _diffuse(source, sigma).astype(np.float32)
     image = source.astype(np.float32)
     if sigma > 0:
         cv2.GaussianBlur(image, (0, 0), sigmaX=sigma, sigmaY=sigma, dst=image,
                          borderType=cv2.BORDER_REFLECT)
     return image
+
+
+def _diffuse(source: np.ndarray, sigma: float) -> np.ndarray:
+    """Perona-Malik diffusion that spreads like a Gaussian of ``sigma`` (uint8 in and out)."""
+    if sigma > MAX_DIFFUSION_SIGMA:
+        # The iterations grow with sigma^2: diffuse a smaller image instead and scale it back.
+        height, width = source.shape[:2]
+        factor = sigma / MAX_DIFFUSION_SIGMA
+        size = (max(2, round(width / factor)), max(2, round(height / factor)))
+        small = cv2.resize(source, size, interpolation=cv2.INTER_AREA)
+        return cv2.resize(_diffuse(small, MAX_DIFFUSION_SIGMA), (width, height),
+                          interpolation=cv2.INTER_LINEAR)
+    # With unit weights, an iteration over 8 neighbours spreads like a Gaussian of
+    # variance 6 * step along each axis.
+    iterations = max(1, math.ceil(sigma * sigma / (6 * DIFFUSION_STEP)))
+    # From its second iteration on, OpenCV reads black outside the image: pad by
+    # reflection farther than that can travel (a pixel per iteration), then crop.
+    pad = iterations
+    padded = cv2.copyMakeBorder(np.ascontiguousarray(source), pad, pad, pad, pad,
+                                cv2.BORDER_REFLECT)
+    # OpenCV's edge sensitivity is on the 0..1 scale (per channel of a grey edge).
+    smoothed = cv2.ximgproc.anisotropicDiffusion(
+        padded, DIFFUSION_STEP, DIFFUSION_EDGE / 255.0, iterations)
+    return smoothed[pad:-pad, pad:-pad]
 
 
 def to_features(rgb: np.ndarray, distance: str) -> np.ndarray:

@@ -239,7 +239,8 @@ def load_style(style: str | Path | Style) -> Style:
     if isinstance(style, Style):
         return style
     path = Path(style)
-    if path.suffix == ".toml" or path.is_file():
+    # A bare word is a built-in style; a file must look like one (a .toml name or a folder).
+    if path.suffix == ".toml" or len(path.parts) > 1:
         try:
             text = path.read_text(encoding="utf-8")
         except FileNotFoundError:
@@ -277,9 +278,10 @@ def parse_override(assignment: str) -> tuple[str, Any]:
 def interpolate(a: Style, b: Style, t: float) -> Style:
     """A style between ``a`` (t = 0) and ``b`` (t = 1), as in the paper's Figure 7.
 
-    Numbers are interpolated linearly, brush sizes through (smallest radius, number of brushes,
-    size ratio) with the number of brushes rounded up, stroke lengths rounded to whole numbers,
-    and choices (stroke shape, smoothing, distance) taken from the nearer style.
+    Numbers are interpolated linearly; brush radii one by one when both styles have as many,
+    otherwise through (smallest radius, number of brushes, size ratio) with the number of
+    brushes rounded up; stroke lengths are rounded to whole numbers, and choices (stroke shape,
+    smoothing, distance) taken from the nearer style.
     """
     _check_range("t", t, 0.0, 1.0, True)
 
@@ -291,6 +293,8 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
         x, y = getattr(a, f.name), getattr(b, f.name)
         if f.name in ("name", "description", *_CHOICES):
             data[f.name] = x if t < 0.5 else y
+        elif f.name == "radii" and len(x) == len(y):
+            data["radii"] = [mix(p, q) for p, q in zip(x, y, strict=True)]
         elif f.name == "radii":
             pa, pb = brush_parameters(x), brush_parameters(y)
             data["smallest_radius"] = mix(pa["smallest_radius"], pb["smallest_radius"])

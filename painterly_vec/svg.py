@@ -5,7 +5,7 @@ directly under ``<svg>``: an Inkscape layer labelled with its number first ("1 b
 unique id, carrying what its strokes share (stroke width 2 R, round caps and joins, no fill, the
 layer's opacity as stroke-opacity and fill-opacity so that strokes blend one by one, as painted).
 Each stroke is a ``<path>`` of M and C commands (its B-spline's exact Bezier form) with its
-colour; a one-point stroke is a ``<circle>`` of radius R. Numbers have at most two decimals.
+colour; a one-point stroke is a ``<circle>`` of radius R. Coordinates have at most two decimals.
 
 The markup is built as text: a painting has up to hundreds of thousands of elements, and an
 element tree costs about twenty times as much time for the same bytes.
@@ -23,6 +23,11 @@ from .raster import layer_beziers
 SVG_NS = "http://www.w3.org/2000/svg"
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 SODIPODI_NS = "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"
+
+
+def fmt_size(value: float) -> str:
+    """A brush size: six significant digits, so that even tiny brushes keep their width."""
+    return f"{value:.6g}"
 
 
 def fmt(value: float) -> str:
@@ -53,7 +58,7 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
     """The elements of a layer's strokes, in drawing order, with ids ``s-<layer>-<n>``."""
     elements = [""] * len(layer)
     colors = [hex_color(c) for c in layer.colors.tolist()]
-    radius = fmt(layer.radius)
+    radius = fmt_size(layer.radius)
     for n, (index, beziers) in layer_beziers(layer).items():
         if n == 1:
             for i, (x, y) in zip(index.tolist(), _rounded(beziers[:, 0]), strict=True):
@@ -71,13 +76,13 @@ def _attributes(attributes: dict[str, str]) -> str:
 
 def layer_attributes(layer: Layer, number: int) -> dict[str, str]:
     """What a layer's strokes share, set once on its group."""
-    radius = fmt(layer.radius)
+    radius = fmt_size(layer.radius)
     attributes = {
         "id": f"layer-{number}-brush-{radius.replace('.', '_')}",
         "inkscape:groupmode": "layer",
         "inkscape:label": f"{number} brush {radius}px",
         "fill": "none",
-        "stroke-width": fmt(2 * layer.radius),
+        "stroke-width": fmt_size(2 * layer.radius),
         "stroke-linecap": "round",
         "stroke-linejoin": "round",
     }

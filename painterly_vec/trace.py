@@ -92,14 +92,29 @@ def trace_lines(starts: np.ndarray, reference: Reference,
                 radius: float) -> tuple[np.ndarray, np.ndarray]:
     """Straight strokes 4 R long, centred on the start and normal to the gradient (Figure 3b).
 
-    Where the gradient vanishes the stroke is a single dab.
+    Each half is cut short where it would leave the image; where the gradient vanishes the
+    stroke is a single dab.
     """
     rows, cols = _pixels(starts, reference.shape)
     normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
-    ends = np.stack([starts - 2 * radius * normals, starts + 2 * radius * normals], axis=1)
+    height, width = reference.shape
+    ends = np.stack([starts + _reach(starts, sign * normals, 2 * radius, (width, height))[:, None]
+                     * sign * normals for sign in (-1.0, 1.0)], axis=1)
     lengths = np.where(radius * magnitude >= 1.0, 2, 1)
     ends[lengths == 1, 0] = starts[lengths == 1]
     return _pack(ends, lengths)
+
+
+def _reach(starts: np.ndarray, directions: np.ndarray, limit: float,
+           size: tuple[int, int]) -> np.ndarray:
+    """How far each ray from ``starts`` along unit ``directions`` stays inside the image."""
+    reach = np.full(len(starts), float(limit))
+    for axis, extent in enumerate(size):
+        d = directions[:, axis]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            room = np.where(d > 0, (extent - starts[:, axis]) / d, -starts[:, axis] / d)
+        reach = np.where(d != 0, np.minimum(reach, room), reach)
+    return reach
 
 
 def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarray,
@@ -114,7 +129,6 @@ def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarr
     # In chunks of starts, so that the padded arrays of strokes in flight stay small.
     pieces = [trace_splines(starts[i : i + _CHUNK], reference, difference, radius, style)
               for i in range(0, len(starts), _CHUNK)]
-    ends = np.cumsum([0] + [offsets[-1] for _, offsets in pieces[:-1]])
-    offsets = np.concatenate([[0]] + [o[1:] + end for (_, o), end in zip(pieces, ends,
-                                                                          strict=True)])
-    return np.concatenate([points for points, _ in pieces]), offsets.astype(np.int64)
+    lengths = np.concatenate([np.diff(offsets) for _, offsets in pieces])
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    return np.concatenate([points for points, _ in pieces]), offsets

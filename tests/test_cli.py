@@ -136,7 +136,8 @@ def write_image(path: Path, image: np.ndarray) -> None:
 
 @pytest.mark.parametrize(("kind", "make", "note"), [
     ("grey", lambda p: p.mean(axis=2).astype(np.uint8), "grey"),
-    ("rgba", lambda p: np.dstack([p[..., ::-1], np.full(p.shape[:2], 200, np.uint8)]), "RGBA"),
+    ("rgba", lambda p: np.dstack([p[..., ::-1], np.full(p.shape[:2], 200, np.uint8)]),
+     "transparent"),
     ("16-bit", lambda p: p[..., ::-1].astype(np.uint16) * 257, "16-bit"),
     ("16-bit grey", lambda p: p[..., 0].astype(np.uint16) * 257, "16-bit"),
 ])

@@ -31,3 +31,29 @@ def test_jpeg_exif_orientation_is_applied(tmp_path):
     assert shown.shape[:2] == (40, 20)
     # Rotated clockwise, the white left half becomes the top half.
     assert shown[:20].mean() > 200 and shown[20:].mean() < 50
+
+
+def test_sample_types_are_brought_to_8_bit_rgb():
+    from painterly_vec.images import convert_to_rgb8
+
+    white = np.ones((4, 4), bool)
+    rgb, note = convert_to_rgb8(white)
+    assert rgb.min() == 255 and "black and white" in note
+    rgb, note = convert_to_rgb8(np.full((4, 4, 3), 0.5))
+    assert np.all(rgb == 128) and note is None
+    rgb, note = convert_to_rgb8(np.full((4, 4, 3), 200.0))
+    assert np.all(rgb == 200) and "0..255" in note
+    ramp = np.tile(np.arange(-100, 100, 50, dtype=np.int16), (4, 1))
+    rgb, note = convert_to_rgb8(ramp)
+    assert rgb[0, 0, 0] == 0 and rgb[0, -1, 0] == 255 and "stretched" in note
+
+
+def test_signed_16_bit_tiff_is_read_and_painted(tmp_path, capsys):
+    from painterly_vec.cli import main
+
+    path = tmp_path / "signed.tiff"
+    image = np.tile(np.linspace(-3000, 3000, 32).astype(np.int16), (24, 1))
+    assert cv2.imwrite(str(path), image)
+    assert read_image(path).dtype == np.int16
+    assert main(["paint", str(path), "-o", str(tmp_path / "out.svg"), "-q"]) == 0
+    assert (tmp_path / "out.svg").stat().st_size > 0

@@ -7,6 +7,7 @@ import pytest
 
 import painterly_vec as pv
 from painterly_vec.metrics import coverage, error_to_source
+from painterly_vec.style import builtin_style_names
 
 
 @pytest.mark.parametrize("style", ["impressionist", "expressionist", "colorist-wash",
@@ -48,11 +49,15 @@ def test_same_seed_same_bytes_other_seed_other_order(astronaut):
     assert first != other
 
 
-def test_strokes_stay_inside_the_image_grown_by_the_radius(impressionist):
-    for layer in impressionist.layers:
+@pytest.mark.parametrize("style", builtin_style_names())
+def test_strokes_stay_inside_the_image_grown_by_the_radius(astronaut, style):
+    # Control points stay in the image, so the B-spline (inside their convex hull) drawn with
+    # a brush of radius R stays inside the image grown by R.
+    painting = pv.paint(astronaut, style)
+    for layer in painting.layers:
         x, y = layer.points[:, 0], layer.points[:, 1]
-        assert x.min() >= -layer.radius and x.max() <= impressionist.width + layer.radius
-        assert y.min() >= -layer.radius and y.max() <= impressionist.height + layer.radius
+        assert x.min() >= 0 and x.max() <= painting.width
+        assert y.min() >= 0 and y.max() <= painting.height
 
 
 def test_grey_and_rgba_inputs_are_accepted(astronaut):
