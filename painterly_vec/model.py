@@ -46,15 +46,20 @@ class Layer:
         offsets = np.asarray(self.offsets, dtype=np.int64)
         colors = np.asarray(self.colors, dtype=np.uint8).reshape(-1, 3)
         count = len(offsets) - 1
-        ids = np.arange(count, dtype=np.int64) if self.ids is None else np.asarray(self.ids)
-        if count < 0 or offsets[0] != 0 or offsets[-1] != len(points) or len(colors) != count:
-            raise ValueError("layer arrays disagree: offsets must cut points into one run a colour")
+        ids = (np.arange(count, dtype=np.int64) if self.ids is None
+               else np.asarray(self.ids, dtype=np.int64))
+        if count < 0 or offsets[0] != 0 or offsets[-1] != len(points):
+            raise ValueError("offsets must start at 0 and end at the number of points")
+        if len(colors) != count or len(ids) != count:
+            raise ValueError(f"{count} strokes need {count} colours and ids, "
+                             f"not {len(colors)} and {len(ids)}")
         if count and np.any(np.diff(offsets) < 1):
             raise ValueError("every stroke needs at least one control point")
         for name, value in (("points", points), ("offsets", offsets), ("colors", colors),
-                            ("ids", ids.astype(np.int64))):
-            value.setflags(write=False)
-            object.__setattr__(self, name, value)
+                            ("ids", ids)):
+            view = value.view()  # read-only here, without locking the caller's array
+            view.setflags(write=False)
+            object.__setattr__(self, name, view)
 
     @classmethod
     def from_strokes(cls, strokes: Sequence[Stroke], radius: float | None = None,

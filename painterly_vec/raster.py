@@ -13,6 +13,7 @@ import numpy as np
 from cairocffi import cairo as lib
 from cairocffi import ffi
 
+from .errors import InputError
 from .model import Layer, Painting
 from .spline import segment_count, to_beziers
 
@@ -66,6 +67,9 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
 
 
 _CHUNK = 512
+MAX_SIDE = 32767
+# draw_layer fills cairo_path_t structs {int status; data pointer; int num_data} as int64s.
+assert ffi.sizeof("cairo_path_t") == 24 and ffi.offsetof("cairo_path_t", "num_data") == 16
 _ANTIALIAS = {"default": lib.CAIRO_ANTIALIAS_DEFAULT, "fast": lib.CAIRO_ANTIALIAS_FAST,
               "none": lib.CAIRO_ANTIALIAS_NONE}
 
@@ -78,6 +82,9 @@ class CairoCanvas:
                  antialias: str = "default", tolerance: float = 0.1) -> None:
         self.width = max(1, round(width * scale))
         self.height = max(1, round(height * scale))
+        if max(self.width, self.height) > MAX_SIDE:
+            raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
+                             f"{self.width} x {self.height}")
         surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
         self._surface = ffi.gc(surface, lib.cairo_surface_destroy)
         self._context = ffi.gc(lib.cairo_create(self._surface), lib.cairo_destroy)

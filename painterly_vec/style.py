@@ -33,6 +33,7 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "max_length": (0, 10_000, True),
     **{name: (0.0, 1.0, True) for name in JITTERS},
 }
+_FLOAT_KEYS = [key for key in _RANGES if not key.endswith("_length")]
 _CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES}
 _BRUSH_KEYS = ("smallest_radius", "brushes", "size_ratio")
 MAX_RADIUS = 1024.0
@@ -113,7 +114,7 @@ def _is_number(value: Any) -> bool:
 
 def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
     allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
-    if isinstance(value, bool) or not isinstance(value, int | float) or math.isnan(value):
+    if not _is_number(value) or math.isnan(value):
         raise StyleError(f"{key} = {value!r} must be a number in {allowed}")
     inside = (value >= low if low_inclusive else value > low) and value <= high
     if not inside:
@@ -121,7 +122,7 @@ def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: b
 
 
 def _parse_radii(radii: Any) -> tuple[float, ...]:
-    if isinstance(radii, int | float) and not isinstance(radii, bool):
+    if _is_number(radii):
         radii = [radii]
     if not isinstance(radii, list | tuple) or not radii:
         raise StyleError(f"radii = {radii!r} must be a non-empty list of brush radii")
@@ -184,8 +185,8 @@ def _from_mapping(data: dict[str, Any], source: str) -> Style:
             data["radii"] = brush_radii(*(data.pop(k) for k in _BRUSH_KEYS))
         except StyleError as error:
             raise StyleError(f"{source}: {error}") from None
-    for key in ("threshold", "curvature", "blur", "opacity", "grid", *JITTERS):
-        if isinstance(data.get(key), int) and not isinstance(data.get(key), bool):
+    for key in _FLOAT_KEYS:  # TOML's 100 means 100.0 here
+        if _is_number(data.get(key)):
             data[key] = float(data[key])
     try:
         return Style(**data)
