@@ -39,10 +39,29 @@ def _build_parser() -> argparse.ArgumentParser:
                        help="the SVG file to write, or - for standard output")
     _add_style_options(paint)
     paint.add_argument("--png", type=Path, metavar="FILE", help="also write a PNG preview")
-    paint.add_argument("--pdf", type=Path, metavar="FILE", help="also write a PDF")
+    paint.add_argument("--pdf", type=Path, metavar="FILE",
+                       help="also write a PDF of the SVG's printed size")
+    paint.add_argument("--json", type=Path, metavar="FILE",
+                       help="also write the strokes as data (render turns it into any output)")
     paint.add_argument("--layers-dir", type=Path, metavar="DIR",
                        help="write a PNG of the painting after each layer into DIR")
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    _add_print_options(paint)
+    plot = paint.add_argument_group("pen plotters")
+    plot.add_argument("--pens", metavar="N|FILE",
+                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
+                           "file of [[pen]] tables (name, color, width)")
+    plot.add_argument("--plot-order", action="store_true",
+                      help="order each layer's strokes to shorten pen-up travel")
+    plot.add_argument("--fill-pen", metavar="WIDTH",
+                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+
+    render = commands.add_parser("render", help="convert a painting's .svg or .json to "
+                                 ".png, .pdf or .svg")
+    render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
+    render.add_argument("-o", "--output", required=True, type=Path,
+                        help="the .png, .pdf or .svg file to write")
+    _add_print_options(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -69,6 +88,17 @@ def _add_style_options(parser: argparse.ArgumentParser) -> None:
                         help="override a style parameter, e.g. --set threshold=50 (repeatable)")
     parser.add_argument("--seed", type=int, default=0,
                         help="the random seed for stroke order and jitter (default 0)")
+
+
+def _add_print_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("printed size")
+    group.add_argument("--size", metavar="LENGTH",
+                       help="print the longer side this long, e.g. 200mm or 8in")
+    group.add_argument("--width", metavar="LENGTH", help="print this wide (keeps the aspect)")
+    group.add_argument("--height", metavar="LENGTH", help="print this high (keeps the aspect)")
+    group.add_argument("--dpi", type=float, metavar="N",
+                       help="dots per printed inch: the PNG's resolution; alone, it also sets "
+                            "the printed size (a source pixel per dot)")
 
 
 def _version() -> str:
@@ -110,8 +140,9 @@ def _progress(enabled: bool):
 
 
 def _cmd_paint(args: argparse.Namespace) -> int:
+    from .export import Export
     from .images import convert_to_rgb8, example_image, read_image
-    from .io import write_bytes_atomic, write_text_atomic
+    from .io import write_bytes_atomic
     from .painter import paint
 
     if (args.input is None) == (args.example is None):
@@ -122,6 +153,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                                                              inputs)
     png_path = args.png and _check_output(args.png, ".png", "--png", inputs)
     pdf_path = args.pdf and _check_output(args.pdf, ".pdf", "--pdf", inputs)
+    json_path = args.json and _check_output(args.json, ".json", "--json", inputs)
     if args.layers_dir is not None:
         if args.layers_dir.exists() and not args.layers_dir.is_dir():
             raise UsageError(f"--layers-dir {str(args.layers_dir)!r} is a file, not a folder")
@@ -139,6 +171,10 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         name = args.input.name
     else:
         image, name = example_image(args.example), args.example
+    export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
+                                 width=args.width, height=args.height, dpi=args.dpi,
+                                 pens=args.pens, plot_order=args.plot_order,
+                                 fill_pen=args.fill_pen, seed=args.seed)
 
     show = not args.quiet and sys.stderr.isatty()
     report = _progress(show)
@@ -163,35 +199,41 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     if show:
         sys.stderr.write("\r\033[K")
 
-    svg = painting.to_svg()
+    svg, travel = export.write(painting, svg=svg_path, png=png_path, pdf=pdf_path,
+                               json=json_path)
     if svg_path is None:
         sys.stdout.write(svg)
         sys.stdout.flush()
-    else:
-        write_text_atomic(svg_path, svg)
-    if png_path:
-        write_bytes_atomic(png_path, encode_png(painting.render()))
-    if pdf_path:
-        import cairosvg
-
-        write_bytes_atomic(pdf_path, cairosvg.svg2pdf(bytestring=svg.encode("utf-8")))
     if not args.quiet:
         counts = " + ".join(str(len(layer)) for layer in painting.layers)
-        written = ", ".join(str(p) for p in (svg_path, png_path, pdf_path) if p) or "stdout"
+        outputs = (svg_path, png_path, pdf_path, json_path)
+        written = ", ".join(str(p) for p in outputs if p) or "stdout"
         print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
               f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
               file=sys.stderr)
+        if travel is not None:
+            cut = travel.before / travel.after if travel.after else float("inf")
+            print(f"{PROG}: pen-up travel {travel.before:.0f} mm as painted -> "
+                  f"{travel.after:.0f} mm in plot order ({cut:.1f}x shorter)", file=sys.stderr)
     return 0
 
 
 def encode_png(rgb) -> bytes:
     """PNG bytes of an H x W x 3 RGB uint8 image."""
-    import cv2
+    from .images import encode_png as encode
 
-    ok, data = cv2.imencode(".png", rgb[..., ::-1])
-    if not ok:
-        raise InputError("could not encode the PNG")
-    return data.tobytes()
+    return encode(rgb)
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from .export import render_file
+
+    if args.output.suffix.lower() not in (".svg", ".png", ".pdf"):
+        raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
+    target = _check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
+    render_file(args.input, target, size=args.size, width=args.width, height=args.height,
+                dpi=args.dpi)
+    return 0
 
 
 def _cmd_styles(args: argparse.Namespace) -> int:
@@ -223,7 +265,7 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
-             "interpolate": _cmd_interpolate}
+             "interpolate": _cmd_interpolate, "render": _cmd_render}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -109,3 +109,11 @@ def example_image(name: str) -> np.ndarray:
     if name not in EXAMPLES:
         raise InputError(f"unknown example {name!r}; choose one of {', '.join(EXAMPLES)}")
     return as_rgb8(getattr(skimage.data, name)())
+
+
+def encode_png(rgb: np.ndarray) -> bytes:
+    """PNG bytes of an H x W x 3 RGB uint8 image."""
+    ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
+    if not ok:
+        raise InputError("could not encode the PNG")
+    return data.tobytes()

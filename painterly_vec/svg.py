@@ -92,6 +92,28 @@ def layer_attributes(layer: Layer, number: int) -> dict[str, str]:
     return attributes
 
 
+def document_head(width_px: int, height_px: int, *, width: str | None = None,
+                  height: str | None = None) -> list[str]:
+    """The XML declaration and the ``<svg>`` root, with Inkscape's document units if printed.
+
+    The viewBox is in source pixels; ``width`` and ``height`` (e.g. "200mm") set the printed
+    size, and then a ``sodipodi:namedview`` names their unit so that Inkscape opens the file
+    at that size and measures in that unit. A size in pixels needs none (Inkscape's default).
+    """
+    width, height = width or str(width_px), height or str(height_px)
+    root = {
+        "xmlns": SVG_NS, "xmlns:inkscape": INKSCAPE_NS, "xmlns:sodipodi": SODIPODI_NS,
+        "version": "1.1", "width": width, "height": height,
+        "viewBox": f"0 0 {width_px} {height_px}",
+    }
+    parts = ['<?xml version="1.0" encoding="UTF-8"?>', f"<svg {_attributes(root)}>"]
+    units = width.lstrip("0123456789.")
+    if units and units != "px":
+        view = {"id": "namedview", "inkscape:document-units": units, "units": units}
+        parts.append(f"<sodipodi:namedview {_attributes(view)}/>")
+    return parts
+
+
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
                     background: bool = True) -> str:
     """SVG text of a painting.
@@ -101,12 +123,7 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
     group of its own.
     """
     w, h = painting.width, painting.height
-    root = {
-        "xmlns": SVG_NS, "xmlns:inkscape": INKSCAPE_NS, "xmlns:sodipodi": SODIPODI_NS,
-        "version": "1.1", "width": width or str(w), "height": height or str(h),
-        "viewBox": f"0 0 {w} {h}",
-    }
-    parts = ['<?xml version="1.0" encoding="UTF-8"?>', f"<svg {_attributes(root)}>"]
+    parts = document_head(w, h, width=width, height=height)
     if background:
         parts += ['<g id="canvas" inkscape:groupmode="layer" inkscape:label="canvas">',
                   f'<rect width="{w}" height="{h}" fill="{hex_color(painting.canvas)}"/>', "</g>"]

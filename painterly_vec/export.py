@@ -1,0 +1,203 @@
+"""A painting's outputs: SVG (for print, for a plotter or as it is), PNG, PDF and stroke data.
+
+:meth:`Export.from_options` checks every output option before any work is done (a bad unit or
+pen file fails then, and nothing is written); :meth:`Export.write` then makes the outputs from
+one SVG text, so that the PDF, and the PNG of a plot, show exactly what the SVG shows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import InputError
+from .io import write_bytes_atomic, write_text_atomic
+from .model import Layer, Painting
+from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
+from .plot import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
+
+__all__ = ["Export", "render_file", "render_svg_file"]
+
+
+@dataclass(frozen=True)
+class Export:
+    """How a painting is written: printed size, PNG resolution, pens and plotting options.
+
+    ``pens`` is a pen count (colours found by k-means), a pen set, or None; ``fill_pen_mm`` the
+    width of the pen that fills each stroke with passes (None: strokes drawn as centre lines).
+    """
+
+    size: PrintSize | None = None
+    dpi: float | None = None
+    pens: int | tuple[Pen, ...] | None = None
+    plot_order: bool = False
+    fill_pen_mm: float | None = None
+    seed: int = 0
+
+    @classmethod
+    def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
+                     width: str | None = None, height: str | None = None,
+                     dpi: float | None = None, pens: str | None = None,
+                     plot_order: bool = False, fill_pen: str | None = None,
+                     seed: int = 0) -> Export:
+        """Output options as given on the command line, checked; :class:`InputError` if not.
+
+        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm".
+        """
+        page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
+        pen_set: int | tuple[Pen, ...] | None = None
+        if pens is not None:
+            pen_set = int(pens) if pens.strip().isdigit() else load_pens(Path(pens))
+            if pen_set == 0:
+                raise InputError("--pens 0: a plot needs at least one pen")
+        fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
+        return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
+                   seed=seed)
+
+    @property
+    def is_plot(self) -> bool:
+        return self.pens is not None or self.fill_pen_mm is not None
+
+    def units_per_mm(self, painting: Painting) -> float:
+        """Source pixels per printed millimetre (a source pixel is 1/96 inch by default)."""
+        if self.size is None:
+            return CSS_DPI / 25.4
+        return self.size.units_per_mm(painting.width)
+
+    def svg(self, painting: Painting):
+        """The SVG text and the pen-up travel (a :class:`~painterly_vec.plot_svg.Travel` in
+        millimetres, or None without ``plot_order``)."""
+        width, height = self.size.attributes() if self.size else (None, None)
+        if not self.is_plot and not self.plot_order:
+            return painting.to_svg(width=width, height=height), None
+        from .plot_svg import Travel, plot_groups, plot_to_svg
+
+        pens = self.pens
+        if isinstance(pens, int):
+            colors = [layer.colors for layer in painting.layers]
+            import numpy as np
+
+            found = quantize_colors(np.concatenate(colors) if colors else np.zeros((0, 3)),
+                                    pens, seed=self.seed)
+            pens = tuple(Pen(f"pen {i + 1}", tuple(int(c) for c in color))
+                         for i, color in enumerate(found.tolist()))
+        per_mm = self.units_per_mm(painting)
+        pen_width = (self.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
+        groups, travel = plot_groups(painting, pens=pens, pen_width=pen_width,
+                                     units_per_mm=per_mm, fill=self.fill_pen_mm is not None,
+                                     order=self.plot_order)
+        if travel is not None:
+            travel = Travel(travel.before / per_mm, travel.after / per_mm)
+        if not self.is_plot:
+            # Only reordered: keep the painting's own markup, canvas and brush widths.
+            ordered = iter(groups)
+            layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
+                           for layer in painting.layers)
+            ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
+            return ordered_painting.to_svg(width=width, height=height), travel
+        return plot_to_svg(painting, groups, width=width, height=height), travel
+
+    def png(self, painting: Painting, svg: str) -> bytes:
+        """PNG bytes at ``dpi`` of the printed size: cairo's rendering of the strokes, or of the
+        SVG itself for a plot (whose pens and passes the painting does not hold)."""
+        from .images import encode_png
+
+        scale = raster_scale(painting.width, self.size, self.dpi)
+        if not self.is_plot:
+            return encode_png(painting.render(scale=scale))
+        import cairosvg
+
+        return cairosvg.svg2png(bytestring=svg.encode("utf-8"),
+                                output_width=max(1, round(painting.width * scale)),
+                                output_height=max(1, round(painting.height * scale)),
+                                background_color="white")
+
+    def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
+              pdf: Path | None = None, json: Path | None = None):
+        """Write the outputs asked for; returns the SVG text and the pen-up travel."""
+        text, travel = self.svg(painting)
+        if svg is not None:
+            write_text_atomic(svg, text)
+        if json is not None:
+            from .strokes_json import painting_to_json
+
+            write_text_atomic(json, painting_to_json(painting))
+        if png is not None:
+            write_bytes_atomic(png, self.png(painting, text))
+        if pdf is not None:
+            write_bytes_atomic(pdf, svg_to_pdf(text))
+        return text, travel
+
+
+def _with_paths(layer: Layer, paths) -> Layer:
+    return Layer(radius=layer.radius, opacity=layer.opacity, points=paths.points,
+                 offsets=paths.offsets, colors=paths.colors)
+
+
+def render_file(source: Path, target: Path, *, size: str | None = None,
+                width: str | None = None, height: str | None = None,
+                dpi: float | None = None) -> None:
+    """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
+
+    The output's kind follows its suffix. Stroke data takes a new printed size; an SVG keeps
+    its own, and ``dpi`` sets the resolution of a PNG of it.
+    """
+    source, target = Path(source), Path(target)
+    kind = target.suffix.lower()
+    if kind not in (".svg", ".png", ".pdf"):
+        raise InputError(f"output {str(target)!r} must end in .svg, .png or .pdf")
+    if source.suffix.lower() == ".json":
+        from .strokes_json import read_painting
+
+        painting = read_painting(source)
+        export = Export.from_options(painting.width, painting.height, size=size, width=width,
+                                     height=height, dpi=dpi)
+        outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
+        export.write(painting, **{outputs[kind]: target})
+        return
+    if source.suffix.lower() != ".svg":
+        raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
+    if not source.is_file():
+        raise InputError(f"input {str(source)!r} does not exist")
+    if kind == ".svg":
+        raise InputError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
+    if size or width or height:
+        raise InputError("an SVG keeps its printed size; --size, --width and --height apply "
+                         "to stroke data (.json)")
+    render_svg_file(source, target, dpi=dpi)
+
+
+def svg_to_pdf(svg: str) -> bytes:
+    """A PDF of the SVG at its printed size, curves kept as curves (cairosvg)."""
+    import cairosvg
+
+    return cairosvg.svg2pdf(bytestring=svg.encode("utf-8"))
+
+
+def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:
+    """Convert an SVG to PNG (at ``dpi`` of its printed size; 96 by default) or PDF."""
+    import xml.etree.ElementTree as ElementTree
+
+    try:
+        text = Path(source).read_text(encoding="utf-8")
+        root = ElementTree.fromstring(text.encode("utf-8"))
+    except (UnicodeDecodeError, ElementTree.ParseError) as error:
+        raise InputError(f"{str(source)!r} is not an SVG file ({error})") from None
+    if root.tag != "{http://www.w3.org/2000/svg}svg":
+        raise InputError(f"{str(source)!r} is XML but not SVG (its root is {root.tag!r})")
+    suffix = Path(target).suffix.lower()
+    if suffix == ".pdf":
+        write_bytes_atomic(target, svg_to_pdf(text))
+        return
+    import cairosvg
+
+    sizes = []
+    for key in ("width", "height"):
+        value = root.get(key)
+        try:
+            length = parse_length(value or "", what=key, default_unit="px")
+        except InputError:
+            raise InputError(f"{str(source)!r} has no usable {key} ({value!r})") from None
+        sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
+    write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
+                                                output_width=sizes[0], output_height=sizes[1]))

@@ -1,0 +1,135 @@
+"""Printed size: physical lengths, the SVG's width/height, and resolutions in dots per inch.
+
+An SVG keeps its ``viewBox`` in source pixels whatever its printed size, so strokes never move;
+the printed size is only the root's ``width`` and ``height``. Without one, a source pixel is a
+CSS pixel (1/96 inch), which is how browsers, cairosvg, rsvg-convert and Inkscape read a
+unit-less size.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from .errors import InputError
+
+# Millimetres per unit, as CSS defines the absolute units.
+MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6,
+               "px": 25.4 / 96}
+CSS_DPI = 96.0
+_LENGTH = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*([a-zA-Z]*)\s*$")
+
+
+@dataclass(frozen=True)
+class Length:
+    """A physical length: a positive value in one of the CSS absolute units."""
+
+    value: float
+    unit: str
+
+    @property
+    def mm(self) -> float:
+        return self.value * MM_PER_UNIT[self.unit]
+
+    def __str__(self) -> str:
+        return f"{_number(self.value)}{self.unit}"
+
+
+def parse_length(text: str, *, what: str = "length", default_unit: str | None = None) -> Length:
+    """A length such as ``"200mm"``, ``"8in"`` or ``"21cm"`` (units: mm, cm, in, pt, pc, px).
+
+    A bare number takes ``default_unit`` if one is given. Raises :class:`InputError` with a
+    one-line message naming ``what`` otherwise.
+
+    Examples
+    --------
+    >>> parse_length("8in").mm
+    203.2
+    """
+    match = _LENGTH.match(str(text))
+    if match is None:
+        raise InputError(f"{what} {text!r} is not a length such as 200mm or 8in")
+    value, unit = float(match.group(1)), match.group(2).lower() or default_unit
+    if unit is None:
+        raise InputError(f"{what} {text!r} needs a unit: one of {', '.join(MM_PER_UNIT)}")
+    if unit not in MM_PER_UNIT:
+        raise InputError(f"{what} {text!r}: unknown unit {unit!r}; use one of "
+                         f"{', '.join(MM_PER_UNIT)}")
+    if not value > 0:
+        raise InputError(f"{what} {text!r} must be positive")
+    return Length(value, unit)
+
+
+@dataclass(frozen=True)
+class PrintSize:
+    """The printed width and height of a painting, in one unit."""
+
+    width: float
+    height: float
+    unit: str
+
+    @property
+    def width_mm(self) -> float:
+        return self.width * MM_PER_UNIT[self.unit]
+
+    def attributes(self) -> tuple[str, str]:
+        """The root's ``width`` and ``height``, e.g. ``("200mm", "150mm")``."""
+        return f"{_number(self.width)}{self.unit}", f"{_number(self.height)}{self.unit}"
+
+    def units_per_mm(self, source_width: int) -> float:
+        """Source pixels (SVG user units) per printed millimetre."""
+        return source_width / self.width_mm
+
+    def pixels(self, dpi: float) -> tuple[int, int]:
+        """The pixel size of a raster of this print at ``dpi`` dots per inch."""
+        inches = MM_PER_UNIT[self.unit] / 25.4
+        return (max(1, round(self.width * inches * dpi)), max(1, round(self.height * inches * dpi)))
+
+
+def print_size(width_px: int, height_px: int, *, size: str | None = None,
+               width: str | None = None, height: str | None = None,
+               dpi: float | None = None) -> PrintSize | None:
+    """The printed size asked for, keeping the source's aspect ratio unless both sides are given.
+
+    ``size`` sets the longer side; ``width`` or ``height`` alone set that side; both set the
+    page (the painting is centred in it, as SVG does by default); ``dpi`` alone prints source
+    pixels at that many per inch. None when nothing is asked (the size stays in pixels).
+    """
+    if size is not None and (width is not None or height is not None):
+        raise InputError("give --size or --width/--height, not both")
+    if dpi is not None and not dpi > 0:
+        raise InputError(f"--dpi {dpi:g} must be positive")
+    if size is not None:
+        side = parse_length(size, what="--size")
+        scale = side.value / max(width_px, height_px)
+        return PrintSize(width_px * scale, height_px * scale, side.unit)
+    if width is not None and height is not None:
+        w = parse_length(width, what="--width")
+        h = parse_length(height, what="--height")
+        return PrintSize(w.value, h.mm / MM_PER_UNIT[w.unit], w.unit)
+    if width is not None:
+        w = parse_length(width, what="--width")
+        return PrintSize(w.value, w.value * height_px / width_px, w.unit)
+    if height is not None:
+        h = parse_length(height, what="--height")
+        return PrintSize(h.value * width_px / height_px, h.value, h.unit)
+    if dpi is not None:
+        return PrintSize(width_px / dpi, height_px / dpi, "in")
+    return None
+
+
+def raster_scale(width_px: int, size: PrintSize | None, dpi: float | None) -> float:
+    """How many raster pixels per source pixel a PNG at ``dpi`` of the printed size has.
+
+    Without a printed size a source pixel is 1/96 inch; without ``dpi`` the scale is 1.
+    """
+    if dpi is None:
+        return 1.0
+    if size is None:
+        return dpi / CSS_DPI
+    return size.pixels(dpi)[0] / width_px
+
+
+def _number(value: float) -> str:
+    text = f"{value:.3f}".rstrip("0").rstrip(".")
+    return text or "0"

@@ -1,0 +1,136 @@
+"""A painting's strokes as JSON data, for scripts that edit them and render them again.
+
+The file holds what the SVG shows, before it becomes Bezier markup::
+
+    {"format": "painterly-vec-strokes", "version": 1,
+     "width": 512, "height": 512, "canvas": "#ffffff",
+     "layers": [{"radius": 8.0, "opacity": 1.0,
+                 "strokes": [{"points": [[x, y], ...], "color": "#rrggbb"}, ...]}, ...]}
+
+``points`` are a stroke's B-spline control points in source pixels (the SVG's path is the
+exact Bezier form of that spline), ``color`` its colour, and layers go from the first painted
+(largest brush) to the last, strokes in drawing order. Numbers are written at full precision,
+so a painting read back renders to the same bytes.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .model import Layer, Painting
+
+FORMAT = "painterly-vec-strokes"
+VERSION = 1
+_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
+
+
+def painting_to_dict(painting: Painting) -> dict:
+    """The painting as plain JSON-ready data (see the module docstring for the layout)."""
+    layers = []
+    for layer in painting.layers:
+        points = layer.points.tolist()
+        bounds = layer.offsets.tolist()
+        colors = ["#{:02x}{:02x}{:02x}".format(*c) for c in layer.colors.tolist()]
+        strokes = [{"points": points[a:b], "color": color}
+                   for a, b, color in zip(bounds[:-1], bounds[1:], colors, strict=True)]
+        layers.append({"radius": layer.radius, "opacity": layer.opacity, "strokes": strokes})
+    return {"format": FORMAT, "version": VERSION, "width": painting.width,
+            "height": painting.height, "canvas": "#{:02x}{:02x}{:02x}".format(*painting.canvas),
+            "layers": layers}
+
+
+def painting_to_json(painting: Painting) -> str:
+    """The painting as JSON text: one line per stroke, so that diffs and editors stay readable."""
+    data = painting_to_dict(painting)
+    layers = data.pop("layers")
+    head = json.dumps(data)[:-1]
+    parts = []
+    for layer in layers:
+        strokes = ",\n".join(json.dumps(s, separators=(",", ":")) for s in layer.pop("strokes"))
+        parts.append(f'{json.dumps(layer)[:-1]}, "strokes": [\n{strokes}\n]}}')
+    return f'{head}, "layers": [\n' + ",\n".join(parts) + "\n]}\n"
+
+
+def _color(value, where: str) -> tuple[int, int, int]:
+    if isinstance(value, str) and _HEX.match(value):
+        return tuple(int(value[i : i + 2], 16) for i in (1, 3, 5))
+    raise InputError(f"{where}: colour {value!r} is not #rrggbb")
+
+
+def _number(value, where: str, *, positive: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+        raise InputError(f"{where} must be a number, not {value!r}")
+    if positive and not value > 0:
+        raise InputError(f"{where} must be positive, not {value!r}")
+    return float(value)
+
+
+def painting_from_dict(data, source: str = "the stroke data") -> Painting:
+    """A painting from data laid out as :func:`painting_to_dict` writes it.
+
+    Raises :class:`InputError` naming the first problem found.
+    """
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise InputError(f"{source} is not a painterly-vec stroke file "
+                         f'(no "format": "{FORMAT}")')
+    if data.get("version") != VERSION:
+        raise InputError(f"{source} has version {data.get('version')!r}; this painterly-vec "
+                         f"reads version {VERSION}")
+    size = []
+    for key in ("width", "height"):
+        value = data.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise InputError(f"{source}: {key} must be a whole number of pixels, not {value!r}")
+        size.append(value)
+    canvas = _color(data.get("canvas"), f"{source}: canvas")
+    if not isinstance(data.get("layers"), list):
+        raise InputError(f"{source}: layers must be a list")
+    layers = []
+    for n, entry in enumerate(data["layers"], start=1):
+        where = f"{source}: layer {n}"
+        if not isinstance(entry, dict) or not isinstance(entry.get("strokes"), list):
+            raise InputError(f"{where} must have a list of strokes")
+        radius = _number(entry.get("radius"), f"{where} radius", positive=True)
+        opacity = _number(entry.get("opacity", 1.0), f"{where} opacity")
+        if not 0 < opacity <= 1:
+            raise InputError(f"{where} opacity must be in (0, 1], not {opacity!r}")
+        layers.append(_layer(entry["strokes"], radius, opacity, where))
+    return Painting(width=size[0], height=size[1], canvas=canvas, layers=tuple(layers))
+
+
+def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
+    points, lengths, colors = [], [], []
+    for i, stroke in enumerate(strokes):
+        at = f"{where} stroke {i}"
+        if not isinstance(stroke, dict):
+            raise InputError(f"{at} must be an object with points and color")
+        try:
+            array = np.asarray(stroke.get("points"), dtype=np.float64)
+        except (TypeError, ValueError):
+            array = np.zeros((0, 0))
+        if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or not np.isfinite(array).all():
+            raise InputError(f"{at}: points must be a list of one or more [x, y] numbers")
+        points.append(array)
+        lengths.append(len(array))
+        colors.append(_color(stroke.get("color"), at))
+    return Layer(radius=radius, opacity=opacity,
+                 points=np.concatenate(points) if points else np.zeros((0, 2)),
+                 offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                 colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
+
+
+def read_painting(path: Path) -> Painting:
+    """The painting in a stroke file written by :func:`painting_to_json`."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"input {str(path)!r} does not exist")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise InputError(f"{str(path)!r} is not JSON ({error})") from None
+    return painting_from_dict(data, repr(str(path)))

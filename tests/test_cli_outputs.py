@@ -1,0 +1,99 @@
+"""The command line's output options: what they write, and bad input refused before writing."""
+
+from __future__ import annotations
+
+import re
+
+import cv2
+import numpy as np
+import pytest
+
+from painterly_vec.cli import main
+
+
+@pytest.fixture(scope="module")
+def photo(tmp_path_factory, astronaut):
+    path = tmp_path_factory.mktemp("in") / "astronaut.png"
+    cv2.imwrite(str(path), astronaut[..., ::-1])
+    return path
+
+
+@pytest.fixture(scope="module")
+def flat(tmp_path_factory):
+    path = tmp_path_factory.mktemp("in") / "flat.png"
+    cv2.imwrite(str(path), np.full((48, 64, 3), 90, np.uint8))
+    return path
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    return code, capsys.readouterr().err
+
+
+def test_paint_writes_svg_json_pdf_png_and_render_converts_the_json(photo, tmp_path, capsys):
+    svg, data = tmp_path / "a.svg", tmp_path / "a.json"
+    code, _ = run(capsys, "paint", photo, "-o", svg, "--json", data, "--size", "100mm",
+                  "--pdf", tmp_path / "a.pdf", "-q")
+    assert code == 0 and (tmp_path / "a.pdf").stat().st_size > 0
+    again = tmp_path / "again.svg"
+    assert run(capsys, "render", data, "-o", again, "--size", "100mm")[0] == 0
+    assert again.read_bytes() == svg.read_bytes()
+    png = tmp_path / "big.png"
+    assert run(capsys, "render", svg, "-o", png, "--dpi", "254")[0] == 0
+    assert cv2.imread(str(png)).shape[1] == 1000  # 100 mm at 10 dots per mm
+
+
+def test_plot_order_prints_the_travel_cut(photo, tmp_path, capsys):
+    code, err = run(capsys, "paint", photo, "-o", tmp_path / "p.svg", "--pens", "4",
+                    "--plot-order")
+    assert code == 0
+    travel = re.search(r"pen-up travel (\d+) mm as painted -> (\d+) mm in plot order", err)
+    assert float(travel.group(1)) > 5 * float(travel.group(2))
+
+
+def bad_pen_file(tmp_path, text):
+    path = tmp_path / "pens.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    (["--size", "2ft"], "unknown unit 'ft'"),
+    (["--width", "10"], "needs a unit"),
+    (["--fill-pen", "0.5furlong"], "unknown unit"),
+    (["--pens", "{bad_colour}"], "colour '#12zz00' is not #rrggbb"),
+    (["--pens", "{no_pens}"], "defines no pens"),
+    (["--pens", "{missing}"], "does not exist"),
+])
+def test_bad_output_options_fail_on_one_line_and_write_nothing(photo, tmp_path, capsys,
+                                                              options, message):
+    files = {"bad_colour": bad_pen_file(tmp_path, '[[pen]]\nname = "ink"\ncolor = "#12zz00"\n'),
+             "missing": tmp_path / "nope.toml"}
+    files["no_pens"] = tmp_path / "empty.toml"
+    files["no_pens"].write_text('title = "no pens here"\n')
+    options = [o.format(**files) for o in options]
+    out = tmp_path / "out"
+    out.mkdir()
+    code, err = run(capsys, "paint", photo, "-o", out / "a.svg", "--png", out / "a.png",
+                    "--json", out / "a.json", *options)
+    assert code != 0
+    assert err.count("\n") == 1 and message in err
+    assert list(out.iterdir()) == []
+
+
+def test_more_pens_than_colours_fails_and_writes_nothing(flat, tmp_path, capsys):
+    code, err = run(capsys, "paint", flat, "-o", tmp_path / "a.svg", "--pens", "3")
+    assert code == 1 and err.count("\n") == 1 and "more pens than the 1 distinct" in err
+    assert not (tmp_path / "a.svg").exists()
+
+
+def test_render_refuses_a_file_that_is_not_ours(tmp_path, capsys):
+    other = tmp_path / "other.json"
+    other.write_text('{"type": "FeatureCollection", "features": []}')
+    code, err = run(capsys, "render", other, "-o", tmp_path / "x.png")
+    assert code == 1 and err.count("\n") == 1 and "not a painterly-vec stroke file" in err
+    text = tmp_path / "notes.svg"
+    text.write_text("just words")
+    code, err = run(capsys, "render", text, "-o", tmp_path / "x.png")
+    assert code == 1 and err.count("\n") == 1 and "not an SVG file" in err
+    assert not (tmp_path / "x.png").exists()

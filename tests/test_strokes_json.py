@@ -1,0 +1,72 @@
+"""Stroke data: the same strokes as the SVG, read back to the same bytes, and edits that show."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from painterly_vec.errors import InputError
+from painterly_vec.strokes_json import FORMAT, painting_from_dict, painting_to_json, read_painting
+
+
+def test_json_holds_the_strokes_the_svg_shows(impressionist):
+    data = json.loads(painting_to_json(impressionist))
+    assert data["format"] == FORMAT and data["version"] == 1
+    assert (data["width"], data["height"]) == (impressionist.width, impressionist.height)
+    assert [len(layer["strokes"]) for layer in data["layers"]] == [
+        len(layer) for layer in impressionist.layers]
+    first = impressionist.layers[0]
+    stroke = data["layers"][0]["strokes"][0]
+    assert np.array_equal(np.array(stroke["points"]), first.points[: first.offsets[1]])
+    assert stroke["color"] == "#{:02x}{:02x}{:02x}".format(*first.colors[0])
+    assert data["layers"][0]["radius"] == first.radius
+
+
+def test_read_back_renders_to_the_same_svg_bytes(impressionist, tmp_path):
+    path = tmp_path / "strokes.json"
+    path.write_text(painting_to_json(impressionist))
+    again = read_painting(path)
+    assert again.to_svg() == impressionist.to_svg()
+    assert np.array_equal(again.render(), impressionist.render())
+
+
+def test_an_edit_in_the_data_shows_in_the_render(impressionist):
+    data = json.loads(painting_to_json(impressionist))
+    for layer in data["layers"]:
+        for stroke in layer["strokes"]:
+            stroke["color"] = "#ff0000"
+    red = painting_from_dict(data).render()
+    assert (red.reshape(-1, 3) == [255, 0, 0]).all(axis=1).mean() > 0.99
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"format": "something-else"}, "not a painterly-vec stroke file"),
+    ({"version": 9}, "version 9"),
+    ({"width": 0}, "width"),
+    ({"canvas": "white"}, "canvas"),
+    ({"layers": {}}, "layers must be a list"),
+])
+def test_data_that_is_not_ours_is_refused(impressionist, change, message):
+    data = json.loads(painting_to_json(impressionist)) | change
+    with pytest.raises(InputError, match=message):
+        painting_from_dict(data)
+
+
+def test_bad_strokes_are_named(impressionist):
+    data = json.loads(painting_to_json(impressionist))
+    data["layers"][1]["strokes"][3]["points"] = [[1, 2, 3]]
+    with pytest.raises(InputError, match="layer 2 stroke 3: points"):
+        painting_from_dict(data)
+    data = json.loads(painting_to_json(impressionist))
+    data["layers"][0]["strokes"][0]["color"] = "#12345"
+    with pytest.raises(InputError, match="layer 1 stroke 0: colour"):
+        painting_from_dict(data)
+
+
+def test_a_file_that_is_not_json_is_refused(tmp_path):
+    path = tmp_path / "x.json"
+    path.write_text("<svg/>")
+    with pytest.raises(InputError, match="is not JSON"):
+        read_painting(path)
