@@ -93,28 +93,29 @@ def polyline_data(points: np.ndarray) -> list[str]:
 
 
 def group_markup(group: PlotGroup, number: int) -> list[str]:
-    """The group's paths in order: Beziers for splines, M/L for polylines, a dot for a point."""
+    """The group's paths in order: Beziers for splines, M/L for polylines.
+
+    A one-point path is a line 0.01 long, which round caps draw as a dot of the pen's width and
+    a plotter as the pen touching down once (plotting tools drop lines of zero length); as a
+    path it inherits the group's ink, which a filled circle would not.
+    """
     paths = group.paths
-    colors = [hex_color(c) for c in paths.colors.tolist()]
     lengths = np.diff(paths.offsets)
     elements = [""] * len(paths)
-    dot = fmt(group.width / 2)
-    if group.color is not None:
-        colors = [hex_color(group.color)] * len(paths)
+    stroke = ([""] * len(paths) if group.color is not None else
+              [f' stroke="{hex_color(c)}"' for c in paths.colors.tolist()])
     for n in np.unique(lengths).tolist():
         index = np.nonzero(lengths == n)[0]
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         points = paths.points[rows]
         if n == 1:
-            for i, (x, y) in zip(index.tolist(), _rounded(points[:, 0]), strict=True):
-                elements[i] = (f'<circle id="s-{number}-{i}" cx="{fmt(x)}" cy="{fmt(y)}" '
-                               f'r="{dot}" stroke="none" fill="{colors[i]}"/>')
-            continue
-        data = path_data(to_beziers(points)) if paths.splines else polyline_data(points)
-        own = group.color is None
+            data = [f"M{fmt(x)} {fmt(y)}h0.01" for x, y in _rounded(points[:, 0])]
+        elif paths.splines:
+            data = path_data(to_beziers(points))
+        else:
+            data = polyline_data(points)
         for i, d in zip(index.tolist(), data, strict=True):
-            stroke = f' stroke="{colors[i]}"' if own else ""
-            elements[i] = f'<path id="s-{number}-{i}"{stroke} d="{d}"/>'
+            elements[i] = f'<path id="s-{number}-{i}"{stroke[i]} d="{d}"/>'
     return elements
 
 

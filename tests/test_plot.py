@@ -1,0 +1,192 @@
+"""Pens, plotting order and pen passes: properties that hold for any painting."""
+
+from __future__ import annotations
+
+import io
+import xml.etree.ElementTree as ElementTree
+
+import cairosvg
+import cv2
+import numpy as np
+import pytest
+
+import painterly_vec as pv
+from painterly_vec.errors import InputError
+from painterly_vec.export import Export
+from painterly_vec.plot import (
+    Paths,
+    assign_pens,
+    fill_passes,
+    layer_paths,
+    load_pens,
+    pen_up_travel,
+    plot_order,
+    quantize_colors,
+    to_lab,
+)
+from painterly_vec.raster import CairoCanvas
+
+SVG = "{http://www.w3.org/2000/svg}"
+INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+
+
+def all_colors(painting):
+    return np.concatenate([layer.colors for layer in painting.layers])
+
+
+def test_kmeans_pens_are_seeded_and_near_the_strokes(impressionist):
+    colors = all_colors(impressionist)
+    pens = quantize_colors(colors, 5, seed=1)
+    assert pens.shape == (5, 3) and len(np.unique(pens, axis=0)) == 5
+    assert np.array_equal(pens, quantize_colors(colors, 5, seed=1))
+    # More pens never fit the colours worse (mean Lab distance to the nearest pen).
+    def spread(count):
+        inks = quantize_colors(colors, count, seed=1)
+        lab, ink_lab = to_lab(colors), to_lab(inks)
+        return np.sqrt(((lab[:, None] - ink_lab[None]) ** 2).sum(-1)).min(1).mean()
+    assert spread(8) < spread(3) < spread(1)
+
+
+def test_more_pens_than_colours_is_refused():
+    with pytest.raises(InputError, match="more pens than the 2 distinct"):
+        quantize_colors(np.array([[0, 0, 0], [255, 0, 0], [0, 0, 0]], np.uint8), 3)
+
+
+def test_pen_file_and_nearest_pen(tmp_path):
+    path = tmp_path / "pens.toml"
+    path.write_text('[[pen]]\nname = "black"\ncolor = "#000000"\nwidth = "0.3mm"\n'
+                    '[[pen]]\nname = "red"\ncolor = "#d02020"\nwidth = 0.8\n'
+                    '[[pen]]\nname = "sky"\ncolor = "#80c0ff"\n')
+    pens = load_pens(path)
+    assert [p.name for p in pens] == ["black", "red", "sky"]
+    assert [p.width_mm for p in pens] == [pytest.approx(0.3), pytest.approx(0.8), None]
+    choice = assign_pens(np.array([[20, 10, 10], [250, 30, 40], [150, 200, 250]]), pens)
+    assert choice.tolist() == [0, 1, 2]
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("", "defines no pens"),
+    ("pen = []", "defines no pens"),
+    ('[[pen]]\nname = "x"\ncolor = "red"', "colour 'red' is not #rrggbb"),
+    ('[[pen]]\ncolor = "#000000"\nwidth = "2ft"', "unknown unit"),
+    ('[[pen]]\ncolor = "#000000"\nink = 3', "unknown key 'ink'"),
+    ("[[pen]\n", "is not TOML"),
+])
+def test_bad_pen_files_name_the_problem(tmp_path, text, message):
+    path = tmp_path / "pens.toml"
+    path.write_text(text)
+    with pytest.raises(InputError, match=message):
+        load_pens(path)
+
+
+def test_reversed_strokes_draw_the_same_picture(impressionist):
+    layer = impressionist.layers[1]
+    paths = layer_paths(layer)
+    back = paths.select(np.arange(len(paths)), np.ones(len(paths), bool))
+    assert np.array_equal(back.starts, paths.ends)
+    canvas_a, canvas_b = (CairoCanvas(impressionist.width, impressionist.height, scale=2)
+                          for _ in range(2))
+    canvas_a.draw_layer(layer)
+    canvas_b.draw_layer(pv.Layer(layer.radius, 1.0, back.points, back.offsets, back.colors))
+    difference = np.abs(canvas_a.to_rgb().astype(int) - canvas_b.to_rgb()).mean()
+    assert difference < 0.05
+
+
+def test_plot_order_keeps_every_stroke_and_cuts_travel(impressionist):
+    for layer in impressionist.layers:
+        paths = layer_paths(layer)
+        ordered = plot_order(paths)
+        greedy_only = plot_order(paths, budget=0)
+        assert len(ordered) == len(paths)
+        # The same strokes, each forwards or backwards.
+        key = {tuple(np.round(paths.points[a:b], 6).ravel()): None
+               for a, b in zip(paths.offsets[:-1], paths.offsets[1:], strict=True)}
+        for a, b in zip(ordered.offsets[:-1], ordered.offsets[1:], strict=True):
+            run = ordered.points[a:b]
+            assert (tuple(np.round(run, 6).ravel()) in key
+                    or tuple(np.round(run[::-1], 6).ravel()) in key)
+        assert pen_up_travel(ordered) <= pen_up_travel(greedy_only)
+        assert pen_up_travel(ordered) * 5 < pen_up_travel(paths)
+
+
+def test_two_opt_reaches_the_straight_route():
+    # Unit strokes along a line, shuffled and flipped: the best route has no pen-up travel
+    # beyond the gaps, which nearest neighbour plus 2-opt must find.
+    rng = np.random.default_rng(4)
+    x = rng.permutation(40).astype(float) * 3
+    flip = rng.random(40) < 0.5
+    starts = np.stack([np.where(flip, x + 1, x), np.zeros(40)], 1)
+    ends = np.stack([np.where(flip, x, x + 1), np.zeros(40)], 1)
+    paths = Paths(np.stack([starts, ends], 1).reshape(-1, 2), np.arange(0, 81, 2),
+                  np.zeros((40, 3), np.uint8), np.ones(40), splines=True)
+    assert pen_up_travel(plot_order(paths)) == pytest.approx(39 * 2)
+
+
+def coverage_mask(svg: str, width: int, height: int) -> np.ndarray:
+    png = cairosvg.svg2png(bytestring=svg.encode(), output_width=width, output_height=height)
+    image = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_UNCHANGED)
+    if image.ndim == 3 and image.shape[2] == 4:
+        return image[..., 3] > 127
+    return np.ones(image.shape[:2], bool)  # written without alpha: every pixel opaque
+
+
+@pytest.mark.parametrize("layer_index", [1, 2])
+def test_fill_passes_cover_what_the_brush_covered(impressionist, layer_index):
+    layer = impressionist.layers[layer_index]
+    single = pv.Painting(impressionist.width, impressionist.height, (255, 255, 255), (layer,))
+    scale = 4
+    canvas = CairoCanvas(single.width, single.height, scale=scale)
+    canvas.draw_layer(pv.Layer(layer.radius, 1.0, layer.points, layer.offsets, layer.colors))
+    brush = canvas.bgra()[..., 3] > 127
+    export = Export.from_options(single.width, single.height, fill_pen="0.3mm")
+    pen = coverage_mask(export.svg(single)[0], single.width * scale, single.height * scale)
+    assert (pen & brush).sum() / brush.sum() > 0.99
+    assert (pen & ~brush).sum() / brush.sum() < 0.01
+
+
+def test_fill_passes_are_one_pen_down_run_per_stroke(impressionist):
+    paths = layer_paths(impressionist.layers[0])
+    width = 1.5
+    filled = fill_passes(paths, width)
+    assert len(filled) == len(paths) and not filled.splines
+    steps = np.linalg.norm(np.diff(filled.points, axis=0), axis=1)
+    inside = np.ones(len(steps), bool)
+    inside[filled.offsets[1:-1] - 1] = False  # the jumps between strokes
+    # Consecutive points of a run are close: no pen-down jump across the stroke.
+    assert steps[inside].max() < 2 * impressionist.layers[0].radius + width
+
+
+def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
+    export = Export.from_options(impressionist.width, impressionist.height, pens="4",
+                                 size="100mm", fill_pen="0.4mm", plot_order=True)
+    text, travel = export.svg(impressionist)
+    root = ElementTree.fromstring(text.encode())
+    groups = root.findall(f"{SVG}g")
+    assert [g.get(f"{INKSCAPE}label").split()[0] for g in groups] == ["1", "2", "3", "4"]
+    per_mm = impressionist.width / 100
+    for group in groups:
+        assert group.get("stroke").startswith("#")
+        assert float(group.get("stroke-width")) == pytest.approx(0.4 * per_mm, abs=0.01)
+        assert all(p.get("stroke") is None for p in group)
+    assert sum(len(g) for g in groups) == impressionist.stroke_count
+    assert travel.after * 5 < travel.before
+    assert text == export.svg(impressionist)[0]  # same input, same bytes
+
+
+def test_vpype_reads_pen_layers_paths_page_and_travel(impressionist):
+    import vpype  # a test dependency: a missing one must fail, not skip
+    export = Export.from_options(impressionist.width, impressionist.height, pens="5",
+                                 size="150mm", plot_order=True)
+    text, travel = export.svg(impressionist)
+    root = ElementTree.fromstring(text.encode())
+    counts = {int(g.get(f"{INKSCAPE}label").split()[0]): len(g) for g in root.findall(f"{SVG}g")}
+    # Strokes may reach a brush radius past the page's edge: read them uncut.
+    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=0.5, crop=False)
+    assert {k: len(layer) for k, layer in document.layers.items()} == counts
+    mm = 96 / 25.4
+    w, h = document.page_size
+    assert (w / mm, h / mm) == (pytest.approx(150, abs=0.01),
+                                pytest.approx(150 * impressionist.height / impressionist.width,
+                                              abs=0.01))
+    vpype_travel = sum(layer.pen_up_length()[0] for layer in document.layers.values()) / mm
+    assert vpype_travel == pytest.approx(travel.after, rel=0.01)

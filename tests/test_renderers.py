@@ -1,0 +1,70 @@
+"""Our SVG as other renderers see it: rsvg-convert and Inkscape must agree with cairosvg.
+
+.ci/run installs both; elsewhere a missing tool skips its test, but under CI it fails, so that
+a broken install cannot pass for a green run.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+
+import cairosvg
+import cv2
+import numpy as np
+import pytest
+
+from painterly_vec.export import Export
+
+
+def tool(name: str) -> str:
+    path = shutil.which(name)
+    if path is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{name} is missing; .ci/run should have installed it")
+        pytest.skip(f"{name} is not installed")
+    return path
+
+
+def decode(png: bytes) -> np.ndarray:
+    return cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR).astype(np.float32)
+
+
+RENDERERS = {
+    "rsvg-convert": lambda exe, svg, out, w, h: [exe, "-w", str(w), "-h", str(h),
+                                                  "-b", "white", "-o", str(out), str(svg)],
+    "inkscape": lambda exe, svg, out, w, h: [exe, str(svg), "--export-type=png",
+                                             f"--export-filename={out}",
+                                             f"--export-width={w}", f"--export-height={h}",
+                                             "--export-background=white",
+                                             "--export-background-opacity=1"],
+}
+
+
+@pytest.fixture(scope="module")
+def svgs(impressionist):
+    made = {}
+    for name, options in {"painting": {"size": "60mm"},
+                          "pens": {"pens": "4", "plot_order": True, "fill_pen": "0.3mm"}}.items():
+        export = Export.from_options(impressionist.width, impressionist.height, **options)
+        made[name] = export.svg(impressionist)[0]
+    return made
+
+
+@pytest.mark.parametrize("kind", ["painting", "pens"])
+@pytest.mark.parametrize("renderer", sorted(RENDERERS))
+def test_other_renderers_draw_the_same_picture(svgs, impressionist, tmp_path, renderer, kind):
+    exe = tool(renderer)
+    w, h = 2 * impressionist.width, 2 * impressionist.height
+    source, out = tmp_path / "in.svg", tmp_path / "out.png"
+    source.write_text(svgs[kind])
+    env = dict(os.environ, HOME=str(tmp_path))  # Inkscape writes its settings under HOME
+    subprocess.run(RENDERERS[renderer](exe, source, out, w, h), check=True, env=env,
+                   capture_output=True, timeout=120)
+    theirs = decode(out.read_bytes())
+    ours = decode(cairosvg.svg2png(bytestring=svgs[kind].encode(), output_width=w,
+                                   output_height=h, background_color="white"))
+    assert theirs.shape == ours.shape
+    assert np.abs(ours - 255).mean() > 20  # a picture, not a blank page
+    assert np.abs(theirs - ours).mean() < 2.0
