@@ -10,11 +10,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from .errors import InputError
 from .io import write_bytes_atomic, write_text_atomic
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
+from .plot_svg import Travel
 
 __all__ = ["Export", "render_file", "render_svg_file"]
 
@@ -64,19 +67,16 @@ class Export:
             return CSS_DPI / 25.4
         return self.size.units_per_mm(painting.width)
 
-    def svg(self, painting: Painting):
-        """The SVG text and the pen-up travel (a :class:`~painterly_vec.plot_svg.Travel` in
-        millimetres, or None without ``plot_order``)."""
+    def svg(self, painting: Painting) -> tuple[str, Travel | None]:
+        """The SVG text, and the pen-up travel in millimetres (None without ``plot_order``)."""
         width, height = self.size.attributes() if self.size else (None, None)
         if not self.is_plot and not self.plot_order:
             return painting.to_svg(width=width, height=height), None
-        from .plot_svg import Travel, plot_groups, plot_to_svg
+        from .plot_svg import plot_groups, plot_to_svg
 
         pens = self.pens
         if isinstance(pens, int):
             colors = [layer.colors for layer in painting.layers]
-            import numpy as np
-
             found = quantize_colors(np.concatenate(colors) if colors else np.zeros((0, 3)),
                                     pens, seed=self.seed)
             pens = tuple(Pen(f"pen {i + 1}", tuple(int(c) for c in color))
@@ -113,7 +113,8 @@ class Export:
                                 background_color="white")
 
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
-              pdf: Path | None = None, json: Path | None = None):
+              pdf: Path | None = None,
+              json: Path | None = None) -> tuple[str, Travel | None]:
         """Write the outputs asked for; returns the SVG text and the pen-up travel."""
         text, travel = self.svg(painting)
         if svg is not None:

@@ -41,6 +41,9 @@ def test_paint_writes_svg_json_pdf_png_and_render_converts_the_json(photo, tmp_p
     png = tmp_path / "big.png"
     assert run(capsys, "render", svg, "-o", png, "--dpi", "254")[0] == 0
     assert cv2.imread(str(png)).shape[1] == 1000  # 100 mm at 10 dots per mm
+    pdf = tmp_path / "from-svg.pdf"
+    assert run(capsys, "render", svg, "-o", pdf)[0] == 0
+    assert pdf.read_bytes()[:5] == b"%PDF-"
 
 
 def test_plot_order_prints_the_travel_cut(photo, tmp_path, capsys):

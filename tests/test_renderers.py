@@ -68,3 +68,21 @@ def test_other_renderers_draw_the_same_picture(svgs, impressionist, tmp_path, re
     assert theirs.shape == ours.shape
     assert np.abs(ours - 255).mean() > 20  # a picture, not a blank page
     assert np.abs(theirs - ours).mean() < 2.0
+
+
+TRUE_SIZE = {
+    "rsvg-convert": lambda exe, svg, out: [exe, "-o", str(out), str(svg)],
+    "inkscape": lambda exe, svg, out: [exe, str(svg), "--export-type=png",
+                                       f"--export-filename={out}"],
+}
+
+
+@pytest.mark.parametrize("renderer", sorted(TRUE_SIZE))
+def test_other_renderers_open_it_at_true_size(svgs, tmp_path, renderer):
+    # Both render at 96 dots per inch by default: 60 mm is 227 pixels.
+    exe = tool(renderer)
+    source, out = tmp_path / "in.svg", tmp_path / "out.png"
+    source.write_text(svgs["painting"])
+    subprocess.run(TRUE_SIZE[renderer](exe, source, out), check=True, capture_output=True,
+                   env=dict(os.environ, HOME=str(tmp_path)), timeout=120)
+    assert decode(out.read_bytes()).shape[1] == round(60 / 25.4 * 96)
