@@ -69,9 +69,14 @@ class Export:
 
     def svg(self, painting: Painting) -> tuple[str, Travel | None]:
         """The SVG text, and the pen-up travel in millimetres (None without ``plot_order``)."""
+        text, travel, _ = self._build(painting)
+        return text, travel
+
+    def _build(self, painting: Painting) -> tuple[str, Travel | None, Painting | list]:
+        """The SVG text, the travel, and what the SVG draws: a painting, or a plot's groups."""
         width, height = self.size.attributes() if self.size else (None, None)
         if not self.is_plot and not self.plot_order:
-            return painting.to_svg(width=width, height=height), None
+            return painting.to_svg(width=width, height=height), None, painting
         from .plot_svg import plot_groups, plot_to_svg
 
         pens = self.pens
@@ -94,29 +99,31 @@ class Export:
             layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
                            for layer in painting.layers)
             ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
-            return ordered_painting.to_svg(width=width, height=height), travel
-        return plot_to_svg(painting, groups, width=width, height=height), travel
+            return ordered_painting.to_svg(width=width, height=height), travel, ordered_painting
+        return plot_to_svg(painting, groups, width=width, height=height), travel, groups
 
-    def png(self, painting: Painting, svg: str) -> bytes:
-        """PNG bytes at ``dpi`` of the printed size: cairo's rendering of the strokes, or of the
-        SVG itself for a plot (whose pens and passes the painting does not hold)."""
+    def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
+        """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
+        strokes (in plot order if asked), or a plot's pens and passes on white paper.
+
+        ``drawing`` is what :meth:`_build` found, if it is at hand.
+        """
         from .images import encode_png
 
         scale = raster_scale(painting.width, self.size, self.dpi)
-        if not self.is_plot:
-            return encode_png(painting.render(scale=scale))
-        import cairosvg
+        if drawing is None:
+            drawing = self._build(painting)[2]
+        if isinstance(drawing, Painting):
+            return encode_png(drawing.render(scale=scale))
+        from .plot_render import render_plot
 
-        return cairosvg.svg2png(bytestring=svg.encode("utf-8"),
-                                output_width=max(1, round(painting.width * scale)),
-                                output_height=max(1, round(painting.height * scale)),
-                                background_color="white")
+        return encode_png(render_plot(painting, drawing, scale=scale))
 
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
               pdf: Path | None = None,
               json: Path | None = None) -> tuple[str, Travel | None]:
         """Write the outputs asked for; returns the SVG text and the pen-up travel."""
-        text, travel = self.svg(painting)
+        text, travel, drawing = self._build(painting)
         if svg is not None:
             write_text_atomic(svg, text)
         if json is not None:
@@ -124,7 +131,7 @@ class Export:
 
             write_text_atomic(json, painting_to_json(painting))
         if png is not None:
-            write_bytes_atomic(png, self.png(painting, text))
+            write_bytes_atomic(png, self.png(painting, drawing))
         if pdf is not None:
             write_bytes_atomic(pdf, svg_to_pdf(text))
         return text, travel

@@ -190,3 +190,18 @@ def test_vpype_reads_pen_layers_paths_page_and_travel(impressionist):
                                               abs=0.01))
     vpype_travel = sum(layer.pen_up_length()[0] for layer in document.layers.values()) / mm
     assert vpype_travel == pytest.approx(travel.after, rel=0.01)
+
+
+@pytest.mark.parametrize("options", [{"pens": "3"}, {"pens": "4", "fill_pen": "0.3mm"},
+                                     {"fill_pen": "0.5mm", "plot_order": True}])
+def test_plot_png_shows_what_its_svg_shows(impressionist, options):
+    export = Export.from_options(impressionist.width, impressionist.height, size="1in",
+                                 dpi=2 * impressionist.width, **options)
+    text, _ = export.svg(impressionist)
+    ours = cv2.imdecode(np.frombuffer(export.png(impressionist), np.uint8), cv2.IMREAD_COLOR)
+    png = cairosvg.svg2png(bytestring=text.encode(), output_width=ours.shape[1],
+                           output_height=ours.shape[0], background_color="white")
+    theirs = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
+    assert ours.shape[1] == 2 * impressionist.width
+    assert np.abs(ours.astype(np.float32) - 255).mean() > 20
+    assert np.abs(ours.astype(np.float32) - theirs).mean() < 1.5

@@ -1,0 +1,60 @@
+"""Rasterizing a plot with cairo directly: what its SVG shows, without parsing the SVG.
+
+A plot with pen passes holds millions of points; cairosvg takes about twenty seconds to read
+such an SVG back, cairo draws the same paths from numpy buffers in about one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from cairocffi import cairo as lib
+from cairocffi import ffi
+
+from .model import Layer, Painting
+from .plot_svg import PlotGroup
+from .raster import CairoCanvas
+
+
+def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -> None:
+    """Stroke each polyline: a cairo path of MOVE_TO then LINE_TO rows (two 16-byte rows a
+    point), all in one buffer, each path handed to cairo as a slice of it."""
+    paths = group.paths
+    # A one-point path is drawn twice, a zero-length line: a dot, as in the SVG.
+    lengths = np.diff(paths.offsets)
+    points = np.repeat(paths.points, np.repeat(np.where(lengths == 1, 2, 1), lengths), axis=0)
+    lengths = np.maximum(lengths, 2)
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    data = np.zeros((2 * len(points), 2), dtype=np.float64)
+    headers = data.view(np.int32).reshape(-1, 4)
+    headers[0::2, 0] = lib.CAIRO_PATH_LINE_TO
+    headers[2 * offsets[:-1], 0] = lib.CAIRO_PATH_MOVE_TO
+    headers[0::2, 1] = 2
+    data[1::2] = points
+    cr = canvas._context
+    lib.cairo_set_line_width(cr, group.width)
+    path = ffi.new("cairo_path_t *")
+    path.status = lib.CAIRO_STATUS_SUCCESS
+    base = ffi.cast("cairo_path_data_t *", ffi.from_buffer(data))
+    rgb = (colors / 255.0).tolist()
+    for first, count, (r, g, b) in zip((2 * offsets[:-1]).tolist(),
+                                       (2 * lengths).tolist(), rgb, strict=True):
+        path.data, path.num_data = base + first, count
+        lib.cairo_append_path(cr, path)
+        lib.cairo_set_source_rgb(cr, r, g, b)
+        lib.cairo_stroke(cr)
+
+
+def render_plot(painting: Painting, groups: list[PlotGroup], *, scale: float = 1.0,
+                background: tuple[int, int, int] = (255, 255, 255)) -> np.ndarray:
+    """The plot's groups drawn in order over ``background``: H x W x 3 uint8 RGB."""
+    canvas = CairoCanvas(painting.width, painting.height, scale=scale, background=background)
+    for group in groups:
+        paths = group.paths
+        colors = (paths.colors if group.color is None
+                  else np.tile(np.array(group.color, np.uint8), (len(paths), 1)))
+        if paths.splines:
+            canvas.draw_layer(Layer(radius=group.width / 2, opacity=1.0, points=paths.points,
+                                    offsets=paths.offsets, colors=colors))
+        else:
+            _draw_polylines(canvas, group, colors)
+    return canvas.to_rgb()
