@@ -94,8 +94,10 @@ def _add_print_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("printed size")
     group.add_argument("--size", metavar="LENGTH",
                        help="print the longer side this long, e.g. 200mm or 8in")
-    group.add_argument("--width", metavar="LENGTH", help="print this wide (keeps the aspect)")
-    group.add_argument("--height", metavar="LENGTH", help="print this high (keeps the aspect)")
+    group.add_argument("--width", metavar="LENGTH",
+                       help="print this wide (alone, keeps the aspect; with --height, the page)")
+    group.add_argument("--height", metavar="LENGTH",
+                       help="print this high (alone, keeps the aspect)")
     group.add_argument("--dpi", type=float, metavar="N",
                        help="dots per printed inch: the PNG's resolution; alone, it also sets "
                             "the printed size (a source pixel per dot)")
