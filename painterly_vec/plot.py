@@ -303,6 +303,10 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     cap reaches at its offset, and passes alternate direction so the pen goes down once per
     stroke. A one-point stroke (a disc) becomes concentric circles joined inwards.
     """
+    if not paths.splines:
+        raise ValueError("fill_passes takes brush strokes (spline paths), not polylines")
+    if not pen_width > 0:
+        raise ValueError(f"pen_width = {pen_width!r} must be positive")
     parts, where = [], []
     lengths = np.diff(paths.offsets)
     for radius in np.unique(paths.radii):
