@@ -205,3 +205,15 @@ def test_plot_png_shows_what_its_svg_shows(impressionist, options):
     assert ours.shape[1] == 2 * impressionist.width
     assert np.abs(ours.astype(np.float32) - 255).mean() > 20
     assert np.abs(ours.astype(np.float32) - theirs).mean() < 1.5
+
+
+def test_plot_order_alone_keeps_the_painting_markup(impressionist):
+    export = Export.from_options(impressionist.width, impressionist.height, plot_order=True)
+    text, travel = export.svg(impressionist)
+    root = ElementTree.fromstring(text.encode())
+    plain = ElementTree.fromstring(impressionist.to_svg().encode())
+    assert [(g.get("id"), len(g), g.get("stroke-width")) for g in root] == [
+        (g.get("id"), len(g), g.get("stroke-width")) for g in plain]
+    colors = [sorted(e.get("stroke") or e.get("fill") for e in g) for g in root]
+    assert colors == [sorted(e.get("stroke") or e.get("fill") for e in g) for g in plain]
+    assert travel.after * 5 < travel.before
