@@ -16,7 +16,7 @@ from .errors import InputError
 from .io import write_bytes_atomic, write_text_atomic
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
-from .plot import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
+from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
 from .plot_svg import Travel
 
 __all__ = ["Export", "render_file", "render_svg_file"]
@@ -137,7 +137,7 @@ class Export:
         return text, travel
 
 
-def _with_paths(layer: Layer, paths) -> Layer:
+def _with_paths(layer: Layer, paths: Paths) -> Layer:
     return Layer(radius=layer.radius, opacity=layer.opacity, points=paths.points,
                  offsets=paths.offsets, colors=paths.colors)
 
@@ -183,7 +183,8 @@ def svg_to_pdf(svg: str) -> bytes:
 
 
 def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:
-    """Convert an SVG to PNG (at ``dpi`` of its printed size; 96 by default) or PDF."""
+    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper)
+    or PDF."""
     import xml.etree.ElementTree as ElementTree
 
     try:
@@ -208,4 +209,5 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> 
             raise InputError(f"{str(source)!r} has no usable {key} ({value!r})") from None
         sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
-                                                output_width=sizes[0], output_height=sizes[1]))
+                                                output_width=sizes[0], output_height=sizes[1],
+                                                background_color="white"))

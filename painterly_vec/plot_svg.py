@@ -32,7 +32,8 @@ class PlotGroup:
 
 @dataclass(frozen=True)
 class Travel:
-    """Pen-up travel in source pixels, in the order as painted and as plotted."""
+    """Pen-up travel in the order as painted and as plotted (in source pixels from
+    :func:`plot_groups`, in millimetres from :class:`~painterly_vec.export.Export`)."""
 
     before: float
     after: float
