@@ -129,7 +129,8 @@ class Export:
         if json is not None:
             from .strokes_json import painting_to_json
 
-            write_text_atomic(json, painting_to_json(painting))
+            size = self.size.attributes() if self.size else None
+            write_text_atomic(json, painting_to_json(painting, size=size))
         if png is not None:
             write_bytes_atomic(png, self.png(painting, drawing))
         if pdf is not None:
@@ -147,17 +148,19 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                 dpi: float | None = None) -> None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
-    The output's kind follows its suffix. Stroke data takes a new printed size; an SVG keeps
-    its own, and ``dpi`` sets the resolution of a PNG of it.
+    The output's kind follows its suffix. Stroke data keeps the printed size it records unless
+    given a new one; an SVG keeps its own. ``dpi`` sets the resolution of a PNG.
     """
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
         raise InputError(f"output {str(target)!r} must end in .svg, .png or .pdf")
     if source.suffix.lower() == ".json":
-        from .strokes_json import read_painting
+        from .strokes_json import read_strokes
 
-        painting = read_painting(source)
+        painting, recorded = read_strokes(source)
+        if recorded and not (size or width or height):
+            width, height = recorded
         export = Export.from_options(painting.width, painting.height, size=size, width=width,
                                      height=height, dpi=dpi)
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}

@@ -4,13 +4,15 @@ The file holds what the SVG shows, before it becomes Bezier markup::
 
     {"format": "painterly-vec-strokes", "version": 1,
      "width": 512, "height": 512, "canvas": "#ffffff",
+     "print": {"width": "200mm", "height": "200mm"},
      "layers": [{"radius": 8.0, "opacity": 1.0,
                  "strokes": [{"points": [[x, y], ...], "color": "#rrggbb"}, ...]}, ...]}
 
 ``points`` are a stroke's B-spline control points in source pixels (the SVG's path is the
 exact Bezier form of that spline), ``color`` its colour, and layers go from the first painted
-(largest brush) to the last, strokes in drawing order. Numbers are written at full precision,
-so a painting read back renders to the same bytes.
+(largest brush) to the last, strokes in drawing order. ``print``, the printed size the SVG was
+given, is there only if one was. Numbers are written at full precision, so a painting read
+back renders to the same bytes.
 """
 
 from __future__ import annotations
@@ -23,14 +25,18 @@ import numpy as np
 
 from .errors import InputError
 from .model import Layer, Painting
+from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1
 _HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
-def painting_to_dict(painting: Painting) -> dict:
-    """The painting as plain JSON-ready data (see the module docstring for the layout)."""
+def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None) -> dict:
+    """The painting as plain JSON-ready data (see the module docstring for the layout).
+
+    ``size`` is the printed width and height, e.g. ``("200mm", "150mm")``, if there is one.
+    """
     layers = []
     for layer in painting.layers:
         points = layer.points.tolist()
@@ -39,14 +45,16 @@ def painting_to_dict(painting: Painting) -> dict:
         strokes = [{"points": points[a:b], "color": color}
                    for a, b, color in zip(bounds[:-1], bounds[1:], colors, strict=True)]
         layers.append({"radius": layer.radius, "opacity": layer.opacity, "strokes": strokes})
-    return {"format": FORMAT, "version": VERSION, "width": painting.width,
-            "height": painting.height, "canvas": "#{:02x}{:02x}{:02x}".format(*painting.canvas),
-            "layers": layers}
+    data = {"format": FORMAT, "version": VERSION, "width": painting.width,
+            "height": painting.height, "canvas": "#{:02x}{:02x}{:02x}".format(*painting.canvas)}
+    if size is not None:
+        data["print"] = {"width": size[0], "height": size[1]}
+    return data | {"layers": layers}
 
 
-def painting_to_json(painting: Painting) -> str:
+def painting_to_json(painting: Painting, *, size: tuple[str, str] | None = None) -> str:
     """The painting as JSON text: one line per stroke, so that diffs and editors stay readable."""
-    data = painting_to_dict(painting)
+    data = painting_to_dict(painting, size=size)
     layers = data.pop("layers")
     head = json.dumps(data)[:-1]
     parts = []
@@ -124,8 +132,25 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
                  colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
 
 
-def read_painting(path: Path) -> Painting:
-    """The painting in a stroke file written by :func:`painting_to_json`."""
+def print_size_from_dict(data: dict, source: str = "the stroke data") -> tuple[str, str] | None:
+    """The printed width and height the data records (checked), or None."""
+    if "print" not in data:
+        return None
+    entry = data["print"]
+    if not isinstance(entry, dict):
+        raise InputError(f"{source}: print must be an object with width and height")
+    sizes = []
+    for key in ("width", "height"):
+        value = entry.get(key)
+        parse_length(value if isinstance(value, str) else repr(value),
+                     what=f"{source}: print {key}")
+        sizes.append(value)
+    return sizes[0], sizes[1]
+
+
+def read_strokes(path: Path) -> tuple[Painting, tuple[str, str] | None]:
+    """The painting in a stroke file written by :func:`painting_to_json`, and its printed size
+    (None if it has none)."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"input {str(path)!r} does not exist")
@@ -133,4 +158,10 @@ def read_painting(path: Path) -> Painting:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise InputError(f"{str(path)!r} is not JSON ({error})") from None
-    return painting_from_dict(data, repr(str(path)))
+    painting = painting_from_dict(data, repr(str(path)))
+    return painting, print_size_from_dict(data, repr(str(path)))
+
+
+def read_painting(path: Path) -> Painting:
+    """The painting in a stroke file written by :func:`painting_to_json`."""
+    return read_strokes(path)[0]

@@ -36,8 +36,10 @@ def test_paint_writes_svg_json_pdf_png_and_render_converts_the_json(photo, tmp_p
                   "--pdf", tmp_path / "a.pdf", "-q")
     assert code == 0 and (tmp_path / "a.pdf").stat().st_size > 0
     again = tmp_path / "again.svg"
-    assert run(capsys, "render", data, "-o", again, "--size", "100mm")[0] == 0
+    assert run(capsys, "render", data, "-o", again)[0] == 0  # the data keeps the print size
     assert again.read_bytes() == svg.read_bytes()
+    assert run(capsys, "render", data, "-o", again, "--width", "50mm")[0] == 0
+    assert 'width="50mm"' in again.read_text()
     png = tmp_path / "big.png"
     assert run(capsys, "render", svg, "-o", png, "--dpi", "254")[0] == 0
     assert cv2.imread(str(png)).shape[1] == 1000  # 100 mm at 10 dots per mm

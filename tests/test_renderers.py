@@ -86,3 +86,15 @@ def test_other_renderers_open_it_at_true_size(svgs, tmp_path, renderer):
     subprocess.run(TRUE_SIZE[renderer](exe, source, out), check=True, capture_output=True,
                    env=dict(os.environ, HOME=str(tmp_path)), timeout=120)
     assert decode(out.read_bytes()).shape[1] == round(60 / 25.4 * 96)
+
+
+def test_the_comparison_sees_a_one_pixel_shift(svgs, impressionist):
+    # The bound above must catch a real fault: the same SVG drawn one source pixel off.
+    w, h = 2 * impressionist.width, 2 * impressionist.height
+    text = svgs["painting"]
+    box = f'viewBox="0 0 {impressionist.width}'
+    shifted = text.replace(box, box.replace("0 0", "1 0"))
+    assert shifted != text
+    images = [decode(cairosvg.svg2png(bytestring=t.encode(), output_width=w, output_height=h,
+                                      background_color="white")) for t in (text, shifted)]
+    assert np.abs(images[0] - images[1]).mean() > 2.0

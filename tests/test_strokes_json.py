@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import InputError
-from painterly_vec.strokes_json import FORMAT, painting_from_dict, painting_to_json, read_painting
+from painterly_vec.strokes_json import (
+    FORMAT,
+    painting_from_dict,
+    painting_to_json,
+    print_size_from_dict,
+    read_painting,
+    read_strokes,
+)
 
 
 def test_json_holds_the_strokes_the_svg_shows(impressionist):
@@ -32,6 +39,15 @@ def test_read_back_renders_to_the_same_svg_bytes(impressionist, tmp_path):
     assert np.array_equal(again.render(), impressionist.render())
 
 
+def test_the_printed_size_is_kept_with_the_strokes(impressionist, tmp_path):
+    path = tmp_path / "strokes.json"
+    path.write_text(painting_to_json(impressionist, size=("200mm", "150mm")))
+    assert json.loads(path.read_text())["print"] == {"width": "200mm", "height": "150mm"}
+    assert read_strokes(path)[1] == ("200mm", "150mm")
+    path.write_text(painting_to_json(impressionist))
+    assert read_strokes(path)[1] is None
+
+
 def test_an_edit_in_the_data_shows_in_the_render(impressionist):
     data = json.loads(painting_to_json(impressionist))
     for layer in data["layers"]:
@@ -47,11 +63,14 @@ def test_an_edit_in_the_data_shows_in_the_render(impressionist):
     ({"width": 0}, "width"),
     ({"canvas": "white"}, "canvas"),
     ({"layers": {}}, "layers must be a list"),
+    ({"print": {"width": "10 furlongs", "height": "2mm"}}, "print width"),
+    ({"print": "A4"}, "print must be an object"),
 ])
 def test_data_that_is_not_ours_is_refused(impressionist, change, message):
     data = json.loads(painting_to_json(impressionist)) | change
     with pytest.raises(InputError, match=message):
         painting_from_dict(data)
+        print_size_from_dict(data)
 
 
 def test_bad_strokes_are_named(impressionist):
