@@ -179,10 +179,18 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
 
 
 def svg_to_pdf(svg: str) -> bytes:
-    """A PDF of the SVG at its printed size, curves kept as curves (cairosvg)."""
+    """A PDF of the SVG at its printed size, curves kept as curves (cairosvg).
+
+    cairo stamps the time of writing into the file; it is replaced by a fixed date of the same
+    length (so the cross-reference offsets stay right), and the same SVG gives the same bytes.
+    """
+    import re
+
     import cairosvg
 
-    return cairosvg.svg2pdf(bytestring=svg.encode("utf-8"))
+    pdf = cairosvg.svg2pdf(bytestring=svg.encode("utf-8"))
+    return re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", pdf,
+                  count=1)
 
 
 def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:

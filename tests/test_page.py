@@ -71,6 +71,10 @@ def test_pdf_has_the_printed_page_size_and_true_curves(impressionist, tmp_path):
     content = b"".join(zlib.decompress(s) for s in streams if s[:1] == b"x")
     curves = re.findall(rb"(?:-?[\d.]+ ){6}c\b", content)
     assert len(curves) > impressionist.stroke_count
+    # No time stamp: the same SVG gives the same bytes.
+    assert b"/CreationDate (D:19700101000000Z)" in data
+    export.write(impressionist, pdf=tmp_path / "again.pdf")
+    assert (tmp_path / "again.pdf").read_bytes() == data
 
 
 def test_png_at_300_dpi_has_the_print_pixels(impressionist, tmp_path):
