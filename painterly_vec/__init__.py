@@ -4,21 +4,36 @@ An implementation of Hertzmann, "Painterly Rendering with Curved Brush Strokes o
 Sizes" (SIGGRAPH 1998), keeping every stroke as geometry and writing it as SVG.
 """
 
-from .errors import InputError, PainterlyError, StyleError
-from .model import Layer, Painting, Stroke
-from .painter import paint
-from .style import Style, interpolate, load_style
+from importlib import import_module
+from typing import TYPE_CHECKING
 
+# Names are imported on first use, so that commands which never paint skip OpenCV and cairo.
+_EXPORTS = {
+    "InputError": "errors", "PainterlyError": "errors", "StyleError": "errors",
+    "Layer": "model", "Painting": "model", "Stroke": "model",
+    "paint": "painter",
+    "Style": "style", "interpolate": "style", "load_style": "style",
+}
 __all__ = [
-    "InputError",
-    "Layer",
-    "Painting",
-    "PainterlyError",
-    "Stroke",
-    "Style",
-    "StyleError",
-    "interpolate",
-    "load_style",
-    "paint",
+    "InputError", "Layer", "Painting", "PainterlyError", "Stroke", "Style", "StyleError",
+    "interpolate", "load_style", "paint",
 ]
 __version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from .errors import InputError, PainterlyError, StyleError
+    from .model import Layer, Painting, Stroke
+    from .painter import paint
+    from .style import Style, interpolate, load_style
+
+
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'painterly_vec' has no attribute {name!r}")
+    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *__all__])

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import InputError, PainterlyError, StyleError
+from .images import EXAMPLES
 
 PROG = "painterly-vec"
 
@@ -32,9 +33,9 @@ def _build_parser() -> argparse.ArgumentParser:
 
     paint = commands.add_parser("paint", help="paint an image into an SVG")
     paint.add_argument("input", nargs="?", type=Path, help="the photograph to paint")
-    paint.add_argument("--example", metavar="NAME",
+    paint.add_argument("--example", metavar="NAME", choices=EXAMPLES,
                        help="paint a photograph bundled with scikit-image instead "
-                            "(astronaut, chelsea, coffee, rocket, motorcycle_left)")
+                            f"({', '.join(EXAMPLES)})")
     paint.add_argument("-o", "--output", required=True,
                        help="the SVG file to write, or - for standard output")
     _add_style_options(paint)
@@ -126,6 +127,8 @@ def _check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) 
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
     if path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a folder")
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} is not writable")
     for source in inputs:
         if path.resolve() == source.resolve():
             raise UsageError(f"{option} {str(path)!r} is the input; refusing to overwrite it")
@@ -262,7 +265,8 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
     if args.output == "-":
         sys.stdout.write(text)
     else:
-        write_text_atomic(_check_output(Path(args.output), ".toml", "-o", []), text)
+        styles = [Path(name) for name in (args.first, args.second) if Path(name).is_file()]
+        write_text_atomic(_check_output(Path(args.output), ".toml", "-o", styles), text)
     return 0
 
 

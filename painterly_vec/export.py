@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
-from .io import write_bytes_atomic, write_text_atomic
+from .io import write_bytes_atomic
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
@@ -122,19 +122,25 @@ class Export:
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
               pdf: Path | None = None,
               json: Path | None = None) -> tuple[str, Travel | None]:
-        """Write the outputs asked for; returns the SVG text and the pen-up travel."""
+        """Write the outputs asked for; returns the SVG text and the pen-up travel.
+
+        Every output is made before any is written, so a failure leaves none half done.
+        """
         text, travel, drawing = self._build(painting)
+        outputs: list[tuple[Path, bytes]] = []
         if svg is not None:
-            write_text_atomic(svg, text)
+            outputs.append((svg, text.encode("utf-8")))
         if json is not None:
             from .strokes_json import painting_to_json
 
             size = self.size.attributes() if self.size else None
-            write_text_atomic(json, painting_to_json(painting, size=size))
+            outputs.append((json, painting_to_json(painting, size=size).encode("utf-8")))
         if png is not None:
-            write_bytes_atomic(png, self.png(painting, drawing))
+            outputs.append((png, self.png(painting, drawing)))
         if pdf is not None:
-            write_bytes_atomic(pdf, svg_to_pdf(text))
+            outputs.append((pdf, svg_to_pdf(text)))
+        for path, data in outputs:
+            write_bytes_atomic(path, data)
         return text, travel
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from .errors import InputError
@@ -86,6 +85,8 @@ def read_image(path: Path) -> np.ndarray:
     if data.size == 0:
         raise InputError(f"input {str(path)!r} is empty")
     # JPEG has no alpha and often an EXIF orientation, which only the colour mode applies.
+    import cv2
+
     is_jpeg = data[:3].tobytes() == b"\xff\xd8\xff"
     try:
         image = cv2.imdecode(data, cv2.IMREAD_COLOR if is_jpeg else cv2.IMREAD_UNCHANGED)
@@ -113,6 +114,8 @@ def example_image(name: str) -> np.ndarray:
 
 def encode_png(rgb: np.ndarray) -> bytes:
     """PNG bytes of an H x W x 3 RGB uint8 image."""
+    import cv2
+
     ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
     if not ok:
         raise InputError("could not encode the PNG")
