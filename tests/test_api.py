@@ -1,0 +1,22 @@
+"""The public API: every name in __all__ resolves, and importing the package stays light."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import painterly_vec
+
+
+def test_every_public_name_resolves():
+    for name in painterly_vec.__all__:
+        assert getattr(painterly_vec, name) is not None
+    assert callable(painterly_vec.paint)
+
+
+def test_listing_styles_does_not_import_opencv_or_cairo():
+    code = ("import sys; from painterly_vec.cli import main; main(['styles']); "
+            "print('cv2' in sys.modules, 'cairocffi' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip().splitlines()[-1] == "False False"
