@@ -135,92 +135,108 @@ def _check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) 
     return path
 
 
-def _progress(enabled: bool):
-    def report(number: int, total: int, layer) -> None:
-        if enabled:
-            sys.stderr.write(f"\rlayer {number}/{total}, brush {layer.radius:g}px: "
+def _check_folder(path: Path, option: str) -> Path:
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{option} {str(path)!r} is a file, not a folder")
+    if not path.parent.is_dir():
+        raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    return path
+
+
+def _read_input(args: argparse.Namespace):
+    """The image to paint (8-bit RGB) and the name the summary gives it."""
+    from .images import convert_to_rgb8, example_image, read_image
+
+    if args.input is None:
+        return example_image(args.example), args.example
+    try:
+        image, note = convert_to_rgb8(read_image(args.input))
+    except InputError as error:
+        raise InputError(f"input {str(args.input)!r}: {error}") from None
+    if note and not args.quiet:
+        print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
+    return image, args.input.name
+
+
+class _LayerReport:
+    """After each layer: progress on a terminal, and the painting so far as a PNG if asked."""
+
+    def __init__(self, image_shape, style, total: int, show: bool, folder: Path | None):
+        self.total, self.show, self.folder = total, show, folder
+        self.canvas = None
+        if folder is not None:
+            from .raster import CairoCanvas
+
+            # One anti-aliased canvas, drawn on as the layers come, like the final render.
+            self.canvas = CairoCanvas(image_shape[1], image_shape[0], background=style.canvas)
+
+    def __call__(self, number: int, layer, reference) -> None:
+        if self.show:
+            sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
-    return report
+        if self.canvas is not None:
+            from .io import write_bytes_atomic
+
+            self.canvas.draw_layer(layer)
+            self.folder.mkdir(exist_ok=True)
+            write_bytes_atomic(self.folder / f"layer_{number}.png",
+                               encode_png(self.canvas.to_rgb()))
+
+    def done(self) -> None:
+        if self.show:
+            sys.stderr.write("\r\033[K")
 
 
 def _cmd_paint(args: argparse.Namespace) -> int:
     from .export import Export
-    from .images import convert_to_rgb8, example_image, read_image
-    from .io import write_bytes_atomic
     from .painter import paint
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
     style = resolve_style(args.style, args.set)
     inputs = [args.input] if args.input is not None else []
-    svg_path = None if args.output == "-" else _check_output(Path(args.output), ".svg", "-o",
-                                                             inputs)
-    png_path = args.png and _check_output(args.png, ".png", "--png", inputs)
-    pdf_path = args.pdf and _check_output(args.pdf, ".pdf", "--pdf", inputs)
-    json_path = args.json and _check_output(args.json, ".json", "--json", inputs)
+    outputs = {
+        "svg": None if args.output == "-" else _check_output(Path(args.output), ".svg", "-o",
+                                                             inputs),
+        "png": args.png and _check_output(args.png, ".png", "--png", inputs),
+        "pdf": args.pdf and _check_output(args.pdf, ".pdf", "--pdf", inputs),
+        "json": args.json and _check_output(args.json, ".json", "--json", inputs),
+    }
     if args.layers_dir is not None:
-        if args.layers_dir.exists() and not args.layers_dir.is_dir():
-            raise UsageError(f"--layers-dir {str(args.layers_dir)!r} is a file, not a folder")
-        if not args.layers_dir.parent.is_dir():
-            raise UsageError(f"--layers-dir {str(args.layers_dir)!r}: folder "
-                             f"{str(args.layers_dir.parent)!r} does not exist")
+        _check_folder(args.layers_dir, "--layers-dir")
 
-    if args.input is not None:
-        try:
-            image, note = convert_to_rgb8(read_image(args.input))
-        except InputError as error:
-            raise InputError(f"input {str(args.input)!r}: {error}") from None
-        if note and not args.quiet:
-            print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
-        name = args.input.name
-    else:
-        image, name = example_image(args.example), args.example
+    image, name = _read_input(args)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  pens=args.pens, plot_order=args.plot_order,
                                  fill_pen=args.fill_pen, seed=args.seed)
-
-    show = not args.quiet and sys.stderr.isatty()
-    report = _progress(show)
-    total = len(style.radii)
-    layers_done: list = []
-
-    def on_layer(number: int, layer, reference) -> None:
-        layers_done.append(layer)
-        report(number, total, layer)
-        if args.layers_dir is not None:
-            from .model import Painting
-
-            args.layers_dir.mkdir(exist_ok=True)
-            partial = Painting(width=image.shape[1], height=image.shape[0], canvas=style.canvas,
-                               layers=tuple(layers_done))
-            write_bytes_atomic(args.layers_dir / f"layer_{number}.png",
-                               encode_png(partial.render()))
-
+    report = _LayerReport(image.shape, style, len(style.radii),
+                          show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     started = time.perf_counter()
-    painting = paint(image, style, seed=args.seed, on_layer=on_layer)
+    painting = paint(image, style, seed=args.seed, on_layer=report)
     elapsed = time.perf_counter() - started
-    if show:
-        sys.stderr.write("\r\033[K")
+    report.done()
 
-    svg, travel = export.write(painting, svg=svg_path, png=png_path, pdf=pdf_path,
-                               json=json_path)
-    if svg_path is None:
+    svg, travel = export.write(painting, **outputs)
+    if outputs["svg"] is None:
         sys.stdout.write(svg)
         sys.stdout.flush()
     if not args.quiet:
-        counts = " + ".join(str(len(layer)) for layer in painting.layers)
-        outputs = (svg_path, png_path, pdf_path, json_path)
-        written = ", ".join(str(p) for p in outputs if p) or "stdout"
-        print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
-              f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
-              file=sys.stderr)
-        if travel is not None:
-            cut = travel.before / travel.after if travel.after else float("inf")
-            print(f"{PROG}: pen-up travel {travel.before:.0f} mm as painted -> "
-                  f"{travel.after:.0f} mm in plot order ({cut:.1f}x shorter)", file=sys.stderr)
+        _print_summary(name, style, painting, elapsed, outputs, travel)
     return 0
+
+
+def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
+    counts = " + ".join(str(len(layer)) for layer in painting.layers)
+    written = ", ".join(str(p) for p in outputs.values() if p) or "stdout"
+    print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
+          f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
+          file=sys.stderr)
+    if travel is not None:
+        cut = travel.before / travel.after if travel.after else float("inf")
+        print(f"{PROG}: pen-up travel {travel.before:.0f} mm as painted -> "
+              f"{travel.after:.0f} mm in plot order ({cut:.1f}x shorter)", file=sys.stderr)
 
 
 def encode_png(rgb) -> bytes:
