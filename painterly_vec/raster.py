@@ -15,24 +15,7 @@ from cairocffi import ffi
 
 from .errors import InputError
 from .model import Layer, Painting
-from .spline import segment_count, to_beziers
-
-
-def layer_beziers(layer: Layer, start: int = 0,
-                  stop: int | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
-    """Strokes ``start:stop`` of a layer by control-point count: {n: (indices, Beziers)}.
-
-    Indices count from ``start``; one-point strokes map to their single point (m x 1 x 2).
-    """
-    lengths = layer.lengths[start:stop]
-    offsets = layer.offsets[start:]
-    groups = {}
-    for n in np.unique(lengths):
-        index = np.nonzero(lengths == n)[0]
-        rows = offsets[index][:, None] + np.arange(n)[None, :]
-        points = layer.points[rows]
-        groups[int(n)] = (index, points if n == 1 else to_beziers(points))
-    return groups
+from .spline import layer_beziers, segment_count
 
 
 def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:

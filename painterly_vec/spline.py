@@ -9,8 +9,12 @@ control points, so each point count has one matrix, applied to a whole layer at 
 from __future__ import annotations
 
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from .model import Layer
 
 
 def segment_count(n_points: int) -> int:
@@ -88,3 +92,20 @@ def evaluate_bezier(bezier: np.ndarray, samples_per_segment: int = 16) -> np.nda
         out.append((1 - s) ** 3 * p0 + 3 * s * (1 - s) ** 2 * p1 + 3 * s**2 * (1 - s) * p2
                    + s**3 * p3)
     return np.concatenate(out)
+
+
+def layer_beziers(layer: Layer, start: int = 0,
+                  stop: int | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """Strokes ``start:stop`` of a layer by control-point count: {n: (indices, Beziers)}.
+
+    Indices count from ``start``; one-point strokes map to their single point (m x 1 x 2).
+    """
+    lengths = layer.lengths[start:stop]
+    offsets = layer.offsets[start:]
+    groups = {}
+    for n in np.unique(lengths):
+        index = np.nonzero(lengths == n)[0]
+        rows = offsets[index][:, None] + np.arange(n)[None, :]
+        points = layer.points[rows]
+        groups[int(n)] = (index, points if n == 1 else to_beziers(points))
+    return groups
