@@ -121,10 +121,6 @@ class CairoCanvas:
         raw = np.frombuffer(ffi.buffer(pointer, stride * self.height), dtype=np.uint8)
         return raw.reshape(self.height, stride // 4, 4)[:, : self.width]
 
-    def composite(self, background: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
-        """The canvas over ``background`` (H x W x 3 float32, 0..255) and where it is painted."""
-        return composite(self.bgra(), background)
-
     def to_rgb(self) -> np.ndarray:
         """The canvas as H x W x 3 uint8 (unpainted pixels black unless a background was set)."""
         return np.ascontiguousarray(self.bgra()[..., 2::-1])
