@@ -9,13 +9,13 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import InputError, PainterlyError, StyleError
+from .errors import InputError, OptionError, PainterlyError
 from .images import EXAMPLES
 
 PROG = "painterly-vec"
 
 
-class UsageError(PainterlyError):
+class UsageError(OptionError):
     """A command line that cannot be carried out as given (exit code 2)."""
 
 
@@ -149,8 +149,9 @@ def _read_input(args: argparse.Namespace):
 
     if args.input is None:
         return example_image(args.example), args.example
+    stored = read_image(args.input)
     try:
-        image, note = convert_to_rgb8(read_image(args.input))
+        image, note = convert_to_rgb8(stored)
     except InputError as error:
         raise InputError(f"input {str(args.input)!r}: {error}") from None
     if note and not args.quiet:
@@ -295,7 +296,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = _build_parser().parse_args(argv)
         return _COMMANDS[args.command](args)
-    except (UsageError, StyleError) as error:
+    except OptionError as error:  # usage, style and other option errors
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
     except PainterlyError as error:

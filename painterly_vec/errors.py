@@ -5,7 +5,11 @@ class PainterlyError(Exception):
     """An error caused by the user's input, reported without a traceback."""
 
 
-class StyleError(PainterlyError, ValueError):
+class OptionError(PainterlyError, ValueError):
+    """An option or settings file (print size, pens) that cannot be used as given (exit 2)."""
+
+
+class StyleError(OptionError):
     """A style file or override with an unknown key, a wrong type or a value out of range."""
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, OptionError
 from .io import write_bytes_atomic
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
@@ -52,7 +52,7 @@ class Export:
         if pens is not None:
             pen_set = int(pens) if pens.strip().isdigit() else load_pens(Path(pens))
             if pen_set == 0:
-                raise InputError("--pens 0: a plot needs at least one pen")
+                raise OptionError("--pens 0: a plot needs at least one pen")
         fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed)
@@ -160,7 +160,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
-        raise InputError(f"output {str(target)!r} must end in .svg, .png or .pdf")
+        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf")
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -177,9 +177,9 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     if not source.is_file():
         raise InputError(f"input {str(source)!r} does not exist")
     if kind == ".svg":
-        raise InputError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
+        raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if size or width or height:
-        raise InputError("an SVG keeps its printed size; --size, --width and --height apply "
+        raise OptionError("an SVG keeps its printed size; --size, --width and --height apply "
                          "to stroke data (.json)")
     render_svg_file(source, target, dpi=dpi)
 

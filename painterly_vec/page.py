@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .errors import InputError
+from .errors import OptionError
 
 # Millimetres per unit, as CSS defines the absolute units.
 MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6,
@@ -48,15 +48,15 @@ def parse_length(text: str, *, what: str = "length", default_unit: str | None = 
     """
     match = _LENGTH.match(str(text))
     if match is None:
-        raise InputError(f"{what} {text!r} is not a length such as 200mm or 8in")
+        raise OptionError(f"{what} {text!r} is not a length such as 200mm or 8in")
     value, unit = float(match.group(1)), match.group(2).lower() or default_unit
     if unit is None:
-        raise InputError(f"{what} {text!r} needs a unit: one of {', '.join(MM_PER_UNIT)}")
+        raise OptionError(f"{what} {text!r} needs a unit: one of {', '.join(MM_PER_UNIT)}")
     if unit not in MM_PER_UNIT:
-        raise InputError(f"{what} {text!r}: unknown unit {unit!r}; use one of "
+        raise OptionError(f"{what} {text!r}: unknown unit {unit!r}; use one of "
                          f"{', '.join(MM_PER_UNIT)}")
     if not value > 0:
-        raise InputError(f"{what} {text!r} must be positive")
+        raise OptionError(f"{what} {text!r} must be positive")
     return Length(value, unit)
 
 
@@ -96,9 +96,9 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
     pixels at that many per inch. None when nothing is asked (the size stays in pixels).
     """
     if size is not None and (width is not None or height is not None):
-        raise InputError("give --size or --width/--height, not both")
+        raise OptionError("give --size or --width/--height, not both")
     if dpi is not None and not dpi > 0:
-        raise InputError(f"--dpi {dpi:g} must be positive")
+        raise OptionError(f"--dpi {dpi:g} must be positive")
     if size is not None:
         side = parse_length(size, what="--size")
         scale = side.value / max(width_px, height_px)

@@ -16,7 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .errors import InputError
+from .errors import OptionError
 from .model import Layer
 from .page import parse_length
 from .spline import to_beziers
@@ -38,9 +38,9 @@ class Pen:
 
 
 def parse_color(text, where: str) -> tuple[int, int, int]:
-    """An ``#rrggbb`` colour as an RGB tuple; :class:`InputError` naming ``where`` otherwise."""
+    """An ``#rrggbb`` colour as an RGB tuple; :class:`OptionError` naming ``where`` otherwise."""
     if not isinstance(text, str) or not _HEX.match(text):
-        raise InputError(f"{where}: colour {text!r} is not #rrggbb")
+        raise OptionError(f"{where}: colour {text!r} is not #rrggbb")
     return tuple(int(text[i : i + 2], 16) for i in (1, 3, 5))
 
 
@@ -64,29 +64,29 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
     """
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"pen file {str(path)!r} does not exist")
+        raise OptionError(f"pen file {str(path)!r} does not exist")
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise InputError(f"pen file {str(path)!r} is not TOML ({error})") from None
+        raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
     tables = data.get("pen")
     if not isinstance(tables, list) or not tables:
-        raise InputError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")
+        raise OptionError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")
     pens = []
     for number, table in enumerate(tables, start=1):
         where = f"pen file {str(path)!r}, pen {number}"
         unknown = set(table) - {"name", "color", "width"}
         if unknown:
-            raise InputError(f"{where}: unknown key {sorted(unknown)[0]!r} "
+            raise OptionError(f"{where}: unknown key {sorted(unknown)[0]!r} "
                              "(a pen has name, color, width)")
         name = table.get("name", f"pen {number}")
         if not isinstance(name, str) or not name.strip():
-            raise InputError(f"{where}: name must be a non-empty string")
+            raise OptionError(f"{where}: name must be a non-empty string")
         color = parse_color(table.get("color"), f"{where} ({name})")
         width = table.get("width")
         if width is not None:
             if isinstance(width, bool) or not isinstance(width, int | float | str):
-                raise InputError(f"{where} ({name}): width {width!r} is not a length")
+                raise OptionError(f"{where} ({name}): width {width!r} is not a length")
             width = parse_length(str(width), what=f"{where} ({name}) width",
                                  default_unit="mm").mm
         pens.append(Pen(name=name.strip(), color=color, width_mm=width))
@@ -109,15 +109,15 @@ def quantize_colors(colors: np.ndarray, count: int, *, seed: int = 0,
     """``count`` pen colours (count x 3 uint8) for stroke colours, by k-means in CIE Lab.
 
     Each distinct colour weighs as many strokes as have it; centres start by k-means++ from
-    ``np.random.default_rng(seed)``. Raises :class:`InputError` when there are fewer distinct
+    ``np.random.default_rng(seed)``. Raises :class:`OptionError` when there are fewer distinct
     colours than pens.
     """
     unique, weights = np.unique(np.asarray(colors, np.uint8).reshape(-1, 3), axis=0,
                                 return_counts=True)
     if count < 1:
-        raise InputError(f"--pens {count}: a plot needs at least one pen")
+        raise OptionError(f"--pens {count}: a plot needs at least one pen")
     if count > len(unique):
-        raise InputError(f"--pens {count}: more pens than the {len(unique)} distinct stroke "
+        raise OptionError(f"--pens {count}: more pens than the {len(unique)} distinct stroke "
                          "colours of the painting")
     lab, weights = to_lab(unique), weights.astype(np.float64)
     rng = np.random.default_rng(seed)

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, OptionError
 from .model import Layer, Painting
 from .page import parse_length
 
@@ -142,8 +142,11 @@ def print_size_from_dict(data: dict, source: str = "the stroke data") -> tuple[s
     sizes = []
     for key in ("width", "height"):
         value = entry.get(key)
-        parse_length(value if isinstance(value, str) else repr(value),
-                     what=f"{source}: print {key}")
+        try:
+            parse_length(value if isinstance(value, str) else repr(value),
+                         what=f"{source}: print {key}")
+        except OptionError as error:  # here the length is the file's, not an option's
+            raise InputError(str(error)) from None
         sizes.append(value)
     return sizes[0], sizes[1]
 

@@ -88,7 +88,7 @@ def test_bad_output_options_fail_on_one_line_and_write_nothing(photo, tmp_path, 
 
 def test_more_pens_than_colours_fails_and_writes_nothing(flat, tmp_path, capsys):
     code, err = run(capsys, "paint", flat, "-o", tmp_path / "a.svg", "--pens", "3")
-    assert code == 1 and err.count("\n") == 1 and "more pens than the 1 distinct" in err
+    assert code == 2 and err.count("\n") == 1 and "more pens than the 1 distinct" in err
     assert not (tmp_path / "a.svg").exists()
 
 

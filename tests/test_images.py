@@ -6,8 +6,9 @@ import struct
 
 import cv2
 import numpy as np
+import pytest
 
-from painterly_vec.images import read_image
+from painterly_vec.images import EXAMPLES, example_image, read_image
 
 
 def _jpeg_with_orientation(image: np.ndarray, orientation: int) -> bytes:
@@ -57,3 +58,23 @@ def test_signed_16_bit_tiff_is_read_and_painted(tmp_path, capsys):
     assert read_image(path).dtype == np.int16
     assert main(["paint", str(path), "-o", str(tmp_path / "out.svg"), "-q"]) == 0
     assert (tmp_path / "out.svg").stat().st_size > 0
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_every_bundled_example_loads_as_rgb(name):
+    image = example_image(name)
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+    assert min(image.shape[:2]) >= 256
+
+
+@pytest.mark.parametrize("option", [["--size", "200"], ["--dpi", "0"], ["--pens", "0"],
+                                    ["--size", "200mm", "--width", "100mm"]])
+def test_bad_option_values_are_usage_errors(tmp_path, capsys, option):
+    from painterly_vec.cli import main
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    code = main(["paint", str(source), "-o", str(tmp_path / "out.svg"), *option])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "out.svg").exists()

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import pytest
 
-from painterly_vec.errors import InputError
+from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
 from painterly_vec.page import parse_length, print_size
 
@@ -27,7 +27,7 @@ def test_lengths_in_millimetres(text, mm):
 
 @pytest.mark.parametrize("text", ["200", "2ft", "-3mm", "0mm", "mm", "ten mm"])
 def test_bad_lengths_name_the_problem(text):
-    with pytest.raises(InputError, match="--size") as caught:
+    with pytest.raises(OptionError, match="--size") as caught:
         parse_length(text, what="--size")
     assert "\n" not in str(caught.value)
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.errors import InputError
+from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
 from painterly_vec.plot import (
     Paths,
@@ -48,7 +48,7 @@ def test_kmeans_pens_are_seeded_and_near_the_strokes(impressionist):
 
 
 def test_more_pens_than_colours_is_refused():
-    with pytest.raises(InputError, match="more pens than the 2 distinct"):
+    with pytest.raises(OptionError, match="more pens than the 2 distinct"):
         quantize_colors(np.array([[0, 0, 0], [255, 0, 0], [0, 0, 0]], np.uint8), 3)
 
 
@@ -75,7 +75,7 @@ def test_pen_file_and_nearest_pen(tmp_path):
 def test_bad_pen_files_name_the_problem(tmp_path, text, message):
     path = tmp_path / "pens.toml"
     path.write_text(text)
-    with pytest.raises(InputError, match=message):
+    with pytest.raises(OptionError, match=message):
         load_pens(path)
 
 
