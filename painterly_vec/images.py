@@ -112,3 +112,13 @@ def example_image(name: str) -> np.ndarray:
     if name == "motorcycle_left":  # the left view of scikit-image's stereo pair
         return as_rgb8(skimage.data.stereo_motorcycle()[0])
     return as_rgb8(getattr(skimage.data, name)())
+
+
+def encode_png(rgb: np.ndarray) -> bytes:
+    """PNG bytes of an H x W x 3 RGB uint8 image."""
+    import cv2
+
+    ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
+    if not ok:
+        raise InputError("could not encode the PNG")
+    return data.tobytes()
