@@ -13,10 +13,11 @@ _EXPORTS = {
     "Layer": "model", "Painting": "model", "Stroke": "model",
     "paint": "painter",
     "Style": "style", "interpolate": "style", "load_style": "style",
+    "paint_video": "video",
 }
 __all__ = [
     "InputError", "Layer", "Painting", "PainterlyError", "Stroke", "Style", "StyleError",
-    "interpolate", "load_style", "paint",
+    "interpolate", "load_style", "paint", "paint_video",
 ]
 __version__ = "0.1.0"
 
@@ -25,6 +26,7 @@ if TYPE_CHECKING:
     from .model import Layer, Painting, Stroke
     from .painter import paint
     from .style import Style, interpolate, load_style
+    from .video import paint_video
 
 
 def __getattr__(name: str):

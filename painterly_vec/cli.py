@@ -79,6 +79,7 @@ def _build_parser() -> argparse.ArgumentParser:
     mix.add_argument("second", help="the style at t = 1")
     mix.add_argument("--t", type=float, default=0.5, help="where between them (default 0.5)")
     mix.add_argument("-o", "--output", default="-", help="the TOML file to write (default: -)")
+    _add_video_parser(commands)
     return parser
 
 
@@ -287,8 +288,100 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_video_parser(commands) -> None:
+    video = commands.add_parser("video", help="paint every frame of a video, coherent in time")
+    video.add_argument("input", help="a video file, a folder of numbered images or a glob of them")
+    video.add_argument("-o", "--output", required=True, type=Path,
+                       help="the video to write: .mp4 (mp4v), .avi (MJPG), .mkv (FFV1, "
+                            "lossless) or .webm (VP8)")
+    _add_style_options(video)
+    video.add_argument("--svg-dir", type=Path, metavar="DIR",
+                       help="write frame_000001.svg ... (and the state --resume needs) into DIR")
+    video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")
+    video.add_argument("--coherence", choices=("flow", "paint-over", "independent"),
+                       default="flow", help="how a frame follows the last (default: flow)")
+    video.add_argument("--start", type=int, default=0, metavar="N",
+                       help="skip the first N frames of the input")
+    video.add_argument("--frames", type=int, metavar="N", help="paint at most N frames")
+    video.add_argument("--resume", action="store_true",
+                       help="continue after the last finished frame in --svg-dir")
+    video.add_argument("--keyframe-every", type=int, metavar="N",
+                       help="start a fresh painting every N frames")
+    video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
+def _cmd_video(args: argparse.Namespace) -> int:
+    from .videoio import FOURCC, FrameSource
+    from .videojob import VideoJob, VideoSettings
+
+    for option, value, low in (("--start", args.start, 0), ("--frames", args.frames, 1),
+                               ("--keyframe-every", args.keyframe_every, 1)):
+        if value is not None and value < low:
+            raise UsageError(f"{option} {value} must be at least {low}")
+    suffix = args.output.suffix.lower()
+    if suffix not in FOURCC:
+        raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
+    inputs = [Path(args.input)] if Path(args.input).exists() else []
+    _check_output(args.output, suffix, "-o", inputs)
+    for option, folder in (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)):
+        if folder is None:
+            continue
+        if folder.exists() and not folder.is_dir():
+            raise UsageError(f"{option} {str(folder)!r} is a file, not a folder")
+        if not folder.parent.is_dir():
+            raise UsageError(f"{option} {str(folder)!r}: folder {str(folder.parent)!r} "
+                             "does not exist")
+        folder.mkdir(exist_ok=True)
+    settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
+                             coherence=args.coherence, keyframe_every=args.keyframe_every,
+                             start=args.start)
+    source = FrameSource(args.input)
+    job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
+                   frames=args.frames, resume=args.resume)
+    show = not args.quiet and sys.stderr.isatty()
+    limits = [n for n in (source.frame_count and max(0, source.frame_count - args.start),
+                          args.frames) if n]
+    total = min(limits) if limits else None
+    started = time.perf_counter()
+    first_done: list[int] = []
+
+    def on_frame(number: int, result) -> None:
+        first_done.append(number)
+        if show:
+            rate = len(first_done) / (time.perf_counter() - started)
+            left = f", {_duration((total - number) / rate)} left" if total else ""
+            sys.stderr.write(f"\rframe {number}/{total or '?'}: {rate:.2f} frames/s{left}\033[K")
+            sys.stderr.flush()
+
+    def on_skip(position: int, reason: str) -> None:
+        if not args.quiet:
+            print(f"\n{PROG}: warning: skipped frame {position}: {reason}" if show else
+                  f"{PROG}: warning: skipped frame {position}: {reason}", file=sys.stderr)
+
+    job.run(on_frame, on_skip)
+    elapsed = time.perf_counter() - started
+    if show:
+        sys.stderr.write("\r\033[K")
+    if not args.quiet:
+        painted = len(first_done)
+        rate = painted / elapsed if elapsed > 0 else 0.0
+        extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
+        notes = f", {job.cuts} scene cuts" if job.cuts else ""
+        notes += f", {source.skipped} unreadable frames skipped" if source.skipped else ""
+        mean = job.strokes / painted if painted else 0
+        print(f"{PROG}: painted {painted} frames ({settings.style.name}, {args.coherence}): "
+              f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> "
+              f"{args.output}{extras}", file=sys.stderr)
+    return 0
+
+
+def _duration(seconds: float) -> str:
+    seconds = round(seconds)
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
 _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
-             "interpolate": _cmd_interpolate, "render": _cmd_render}
+             "interpolate": _cmd_interpolate, "render": _cmd_render, "video": _cmd_video}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -16,6 +16,8 @@ from .style import Style
 def jitter_colors(colors: np.ndarray, style: Style, u: np.ndarray) -> np.ndarray:
     """Jittered colours (m x 3 uint8) from colours (m x 3, 0..255) and uniforms u (m x 6)."""
     rgb = np.asarray(colors, dtype=np.float32).reshape(-1, 3)
+    if not len(rgb):  # cvtColor refuses empty images
+        return np.zeros((0, 3), dtype=np.uint8)
     offsets = (u.astype(np.float32) - 0.5) * np.array(
         [style.jitter_h, style.jitter_s, style.jitter_v,
          style.jitter_r, style.jitter_g, style.jitter_b], dtype=np.float32)

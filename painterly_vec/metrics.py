@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -32,3 +33,44 @@ def psnr(rendered: np.ndarray, source: np.ndarray) -> float:
     diff = np.asarray(rendered, dtype=np.float64) - np.asarray(source, dtype=np.float64)
     mse = float(np.mean(diff * diff))
     return float("inf") if mse == 0 else 10 * np.log10(255.0**2 / mse)
+
+
+def warping_error(frames: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> float:
+    """Temporal warping error of a painted video (DESIGN.md), the mean over t of E_t.
+
+    With F and B the DIS flows from input frame t-1 to t and back, E_t is the mean squared
+    difference (colours in 0..1) between output t-1 and output t warped back by F, over the
+    pixels of t-1 that are neither occluded (forward-backward test) nor on a motion boundary.
+    """
+    errors = frame_warping_errors(frames, outputs)
+    return float(np.mean(errors)) if len(errors) else 0.0
+
+
+def frame_warping_errors(frames: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> list:
+    """E_t for t = 1 .. n-1 (see :func:`warping_error`)."""
+    from .flow import occluded, optical_flow, warp
+
+    if len(frames) != len(outputs):
+        raise ValueError(f"{len(frames)} input frames but {len(outputs)} outputs")
+    errors = []
+    for t in range(1, len(frames)):
+        forward = optical_flow(frames[t - 1], frames[t])
+        backward = optical_flow(frames[t], frames[t - 1])
+        valid = ~occluded(forward, backward)
+        if not valid.any():
+            continue
+        earlier = np.asarray(outputs[t - 1], dtype=np.float32) / 255.0
+        later = warp(np.asarray(outputs[t], dtype=np.float32) / 255.0, forward)
+        squared = ((later - earlier) ** 2).mean(axis=-1)
+        errors.append(float(squared[valid].mean()))
+    return errors
+
+
+def errors_to_source(frames: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> list:
+    """:func:`error_to_source` of every frame."""
+    return [error_to_source(o, f) for f, o in zip(frames, outputs, strict=True)]
+
+
+def strokes_per_frame(paintings: Sequence[Painting]) -> list:
+    """The stroke count of every frame."""
+    return [p.stroke_count for p in paintings]

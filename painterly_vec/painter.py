@@ -48,9 +48,7 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     source = as_rgb8(image)
     style = load_style(style)
     height, width = source.shape[:2]
-    # This canvas only guides later layers: a pixel counts as painted when a stroke covers its
-    # centre, which halves cairo's work. Outputs are rendered anti-aliased.
-    canvas = CairoCanvas(width, height, antialias="none", tolerance=0.25)
+    canvas = guide_canvas(width, height)
     layers: list[Layer] = []
     for number, radius in enumerate(style.radii, start=1):
         with _timed(timings, "reference"):
@@ -68,6 +66,15 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
             on_layer(number, layer, reference)
         del reference, difference  # free this layer's images before the next are made
     return Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
+
+
+def guide_canvas(width: int, height: int) -> CairoCanvas:
+    """The canvas that layers are planned against.
+
+    It only guides later layers: a pixel counts as painted when a stroke covers its centre,
+    which halves cairo's work. Outputs are rendered anti-aliased.
+    """
+    return CairoCanvas(width, height, antialias="none", tolerance=0.25)
 
 
 def canvas_difference(canvas: CairoCanvas, reference: Reference, style: Style) -> np.ndarray:

@@ -1,0 +1,138 @@
+"""Whole-layer operations that carry strokes from one video frame to the next.
+
+Each works on a :class:`~painterly_vec.model.Layer`'s packed arrays in a few numpy steps: moving
+control points with the optical flow, measuring how far a stroke's colour is from the reference
+along it, finding the strokes that left the frame, and finding the strokes that no pixel shows
+any more (from an id buffer: every stroke drawn opaque, without antialiasing, in a colour that
+encodes its number).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .flow import sample
+from .model import Layer
+from .raster import CairoCanvas
+from .reference import Reference, to_features
+
+# Flows shorter than this (pixels) are noise of the flow estimate: static regions stay still.
+MIN_FLOW = 0.3
+
+
+def empty_layer(radius: float, opacity: float) -> Layer:
+    return Layer(radius=radius, opacity=opacity, points=np.zeros((0, 2)),
+                 offsets=np.zeros(1, dtype=np.int64), colors=np.zeros((0, 3), np.uint8),
+                 ids=np.zeros(0, dtype=np.int64))
+
+
+def select(layer: Layer, keep: np.ndarray) -> Layer:
+    """The strokes where ``keep`` (bool per stroke) is true, in their order."""
+    index = np.nonzero(keep)[0]
+    lengths = layer.lengths[index]
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - layer.offsets[index], lengths)
+    return Layer(radius=layer.radius, opacity=layer.opacity, points=layer.points[rows],
+                 offsets=offsets, colors=layer.colors[index], ids=layer.ids[index])
+
+
+def concat(first: Layer, second: Layer) -> Layer:
+    """``first``'s strokes, then ``second``'s (drawn over them); radius and opacity of first."""
+    return Layer(radius=first.radius, opacity=first.opacity,
+                 points=np.concatenate([first.points, second.points]),
+                 offsets=np.concatenate([first.offsets, second.offsets[1:] + first.offsets[-1]]),
+                 colors=np.concatenate([first.colors, second.colors]),
+                 ids=np.concatenate([first.ids, second.ids]))
+
+
+def advect(layer: Layer, flow: np.ndarray) -> Layer:
+    """The layer with every control point moved by the flow under it (H x W x 2).
+
+    Moves shorter than :data:`MIN_FLOW` are dropped so that still parts of the video keep their
+    strokes exactly where they were.
+    """
+    if not len(layer):
+        return layer
+    motion = sample(flow, layer.points).astype(np.float64)
+    motion[np.hypot(motion[:, 0], motion[:, 1]) < MIN_FLOW] = 0.0
+    return Layer(radius=layer.radius, opacity=layer.opacity, points=layer.points + motion,
+                 offsets=layer.offsets, colors=layer.colors, ids=layer.ids)
+
+
+def _inside(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    height, width = shape
+    x, y = points[:, 0], points[:, 1]
+    return (x >= 0) & (x < width) & (y >= 0) & (y < height)
+
+
+def in_frame(layer: Layer, shape: tuple[int, int]) -> np.ndarray:
+    """Per stroke: does any of its control points lie inside the frame?"""
+    if not len(layer):
+        return np.zeros(0, dtype=bool)
+    inside = _inside(layer.points, shape).astype(np.int64)
+    return np.add.reduceat(inside, layer.offsets[:-1]) > 0
+
+
+def longest_segment(layer: Layer) -> np.ndarray:
+    """Per stroke, the longest distance between consecutive control points (0 for one point)."""
+    if not len(layer):
+        return np.zeros(0, dtype=np.float64)
+    steps = np.zeros(len(layer.points))
+    steps[:-1] = np.hypot(*np.diff(layer.points, axis=0).T)
+    steps[layer.offsets[1:] - 1] = 0.0  # from a stroke's last point to the next stroke's first
+    return np.maximum.reduceat(steps, layer.offsets[:-1])
+
+
+def mismatch(layer: Layer, reference: Reference) -> np.ndarray:
+    """Per stroke, the mean distance between its colour and the reference at its control points
+    inside the frame (``inf`` for a stroke with none inside)."""
+    if not len(layer):
+        return np.zeros(0, dtype=np.float64)
+    height, width = reference.shape
+    points = layer.points
+    inside = _inside(points, (height, width))
+    cols = np.clip(points[:, 0].astype(np.int64), 0, width - 1)
+    rows = np.clip(points[:, 1].astype(np.int64), 0, height - 1)
+    colors = to_features(layer.colors.astype(np.float32)[None], reference.distance)[0]
+    gap = reference.features_at(rows, cols) - np.repeat(colors, layer.lengths, axis=0)
+    distances = np.sqrt(np.einsum("ij,ij->i", gap, gap)) * inside
+    starts = layer.offsets[:-1]
+    counts = np.add.reduceat(inside.astype(np.int64), starts)
+    totals = np.add.reduceat(distances.astype(np.float64), starts)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(counts > 0, totals / np.maximum(counts, 1), np.inf)
+
+
+def _labels(canvas: CairoCanvas) -> np.ndarray:
+    """The 24-bit colour of every pixel of a canvas (0 where nothing was drawn), H x W int64."""
+    bgra = canvas.bgra()
+    return ((bgra[..., 2].astype(np.int64) << 16) | (bgra[..., 1].astype(np.int64) << 8)
+            | bgra[..., 0])
+
+
+def visible(layer: Layer, width: int, height: int) -> np.ndarray:
+    """Per stroke: does it show in at least one pixel of its own layer?
+
+    Only the layer's own later strokes can cover a stroke there. Dropping the strokes that do not
+    show leaves the layer covering exactly the same pixels, so the canvas that later frames plan
+    against gets no holes from it (strokes of smaller brushes above may change where they lie).
+    """
+    if len(layer) >= 1 << 24:
+        raise OverflowError("an id buffer holds at most 16,777,215 strokes")
+    canvas = CairoCanvas(width, height, antialias="none")
+    labels = np.arange(1, len(layer) + 1, dtype=np.int64)  # label 0 is the bare canvas
+    colors = np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF
+    canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
+                            offsets=layer.offsets, colors=colors.astype(np.uint8)))
+    counts = np.bincount(_labels(canvas).ravel(), minlength=len(layer) + 1)
+    return counts[1:] > 0
+
+
+def footprint(layers: list[Layer], width: int, height: int) -> np.ndarray:
+    """The pixels (bool H x W) that the strokes of ``layers`` cover."""
+    canvas = CairoCanvas(width, height, antialias="none")
+    for layer in layers:
+        white = np.full((len(layer), 3), 255, dtype=np.uint8)
+        canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
+                                offsets=layer.offsets, colors=white))
+    return canvas.bgra()[..., 3] > 0

@@ -1,0 +1,263 @@
+"""Painting a video frame by frame, coherent in time (Hertzmann and Perlin 2000, Litwinowicz 1997).
+
+Three ways to go from one frame to the next (``coherence``):
+
+* ``independent``: every frame is painted from scratch. Its random choices are still keyed by
+  stroke identity (layer and grid cell), so only the frame's content changes them.
+* ``paint-over``: a frame starts from the previous frame's strokes. New strokes go on top only
+  where the canvas differs from the new reference by more than T *and* the video changed there.
+* ``flow`` (the default): as paint-over, but the kept strokes' control points first move with the
+  dense optical flow between the input frames, and the change test compares the new frame with
+  the previous one warped by that flow, plus the pixels the motion uncovered.
+
+In paint-over and flow, the pixels that strokes leaving the painting covered count as changed.
+
+Kept strokes leave when they leave the frame, when the flow stretched them apart, when their
+colour no longer matches the reference along them, or when later strokes of their own layer
+covered every pixel of them in the last frame (found with an id buffer). A stroke's mismatch is
+the mean distance between its colour and the reference at its control points; it leaves once
+that exceeds its mismatch at birth by 0.15 T. The test is relative because a long stroke of
+the first layer may cross colours and start out more than T off: an absolute test would drop
+it and paint it again every frame. Relative to a birth near 0 it is stricter than T, which
+keeps moved strokes from drifting away from the video over hundreds of frames.
+
+A scene cut (a frame-to-frame change far above the recent median) or ``keyframe_every`` frames
+start a fresh painting.
+
+A stroke carries the id ``(frame of birth << 32) | grid cell``; its jitter and its place among
+the strokes born with it are keyed by its cell, as in :func:`painterly_vec.paint`, so a fresh
+frame has exactly the strokes that ``paint`` gives it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .coherence import (
+    advect,
+    concat,
+    empty_layer,
+    footprint,
+    in_frame,
+    longest_segment,
+    mismatch,
+    select,
+    visible,
+)
+from .errors import InputError
+from .flow import grey, occluded, optical_flow, warp
+from .images import as_rgb8
+from .model import Layer, Painting
+from .painter import canvas_difference, guide_canvas, paint_layer
+from .reference import Reference, build_reference, distance
+from .style import Style, load_style
+
+COHERENCE_MODES = ("independent", "paint-over", "flow")
+# A pixel of a layer's reference "changed" when it moved by more than this share of T.
+CHANGE_SHARE = 0.25
+# A kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
+PRUNE_MARGIN = 0.15
+# A kept stroke leaves once the flow stretched a gap between its control points past this many
+# times the gap it was traced with (R, or 4 R for straight lines).
+STRETCH_LIMIT = 2.0
+# Scene cuts: mean grey-level change above CUT_FACTOR times the median of the last CUT_HISTORY
+# changes, and above CUT_FLOOR.
+CUT_FACTOR = 4.0
+CUT_FLOOR = 30.0
+CUT_HISTORY = 30
+
+
+@dataclass(frozen=True, eq=False)
+class VideoState:
+    """What carries from one frame to the next (and what ``--resume`` saves)."""
+
+    frame: int = 0  # frames painted so far
+    layers: tuple[Layer, ...] = ()
+    births: tuple[np.ndarray, ...] = ()  # per stroke: its mismatch when it was painted
+    hidden: tuple[np.ndarray, ...] = ()  # per stroke: no pixel of it showed in the last frame
+    previous: np.ndarray | None = None  # the last input frame, RGB uint8
+    changes: tuple[float, ...] = ()  # recent frame-to-frame changes, for scene cuts
+    since_fresh: int = 0  # frames since the last fresh painting
+
+
+@dataclass(frozen=True, eq=False)
+class PaintedFrame:
+    """One finished frame: its strokes, its rendering (H x W x 3 uint8) and how it began."""
+
+    painting: Painting
+    image: np.ndarray
+    fresh: bool
+    cut: bool = False
+    counts: dict = field(default_factory=dict)  # strokes kept, added and pruned
+
+
+class VideoPainter:
+    """Paints frames one after another, carrying strokes between them.
+
+    Parameters
+    ----------
+    style : str, Path or Style
+        The painting style.
+    seed : int
+        Keys every random choice, together with each stroke's identity.
+    coherence : {"flow", "paint-over", "independent"}
+        How a frame follows the previous one (see the module's description).
+    keyframe_every : int, optional
+        Start a fresh painting every this many frames.
+    state : VideoState, optional
+        Continue from a saved state instead of the start.
+    """
+
+    def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
+                 coherence: str = "flow", keyframe_every: int | None = None,
+                 state: VideoState | None = None) -> None:
+        if coherence not in COHERENCE_MODES:
+            raise ValueError(f"coherence {coherence!r} must be one of {', '.join(COHERENCE_MODES)}")
+        if keyframe_every is not None and keyframe_every < 1:
+            raise ValueError(f"keyframe_every = {keyframe_every} must be at least 1")
+        self.style = load_style(style)
+        self.seed = seed
+        self.coherence = coherence
+        self.keyframe_every = keyframe_every
+        self.state = state or VideoState()
+        self._previous_references: list[Reference] | None = None
+
+    def step(self, frame: np.ndarray) -> PaintedFrame:
+        """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted)."""
+        source = as_rgb8(frame)
+        state, style = self.state, self.style
+        previous = state.previous
+        if previous is not None and previous.shape != source.shape:
+            raise InputError(f"frame {state.frame + 1} is {source.shape[1]} x {source.shape[0]} "
+                             f"pixels, the previous one {previous.shape[1]} x {previous.shape[0]}")
+        references = [build_reference(source, radius, style) for radius in style.radii]
+        change, cut = self._scene_change(source)
+        fresh = (previous is None or cut or self.coherence == "independent"
+                 or (self.keyframe_every is not None
+                     and state.since_fresh >= self.keyframe_every))
+        if fresh:
+            kept = [empty_layer(r, style.opacity) for r in style.radii]
+            births = [np.zeros(0) for _ in style.radii]
+            changed = [None] * len(style.radii)
+            pruned = 0
+        else:
+            kept, births, changed, pruned = self._carry(source, references)
+        layers, new_births = self._paint_layers(references, kept, changed)
+        births = [np.concatenate([b, n]) for b, n in zip(births, new_births, strict=True)]
+        height, width = source.shape[:2]
+        painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
+        image = painting.render()
+        hidden = tuple(~visible(layer, width, height) for layer in painting.layers)
+        kept_count = sum(len(layer) for layer in kept)
+        self.state = VideoState(
+            frame=state.frame + 1, layers=painting.layers, births=tuple(births), hidden=hidden,
+            previous=source, changes=(state.changes + (change,))[-CUT_HISTORY:] if change
+            is not None else state.changes, since_fresh=1 if fresh else state.since_fresh + 1)
+        self._previous_references = references
+        counts = {"kept": kept_count, "added": painting.stroke_count - kept_count,
+                  "pruned": pruned}
+        return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut, counts=counts)
+
+    def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
+        """The mean grey-level change from the previous frame, and whether it is a scene cut."""
+        if self.state.previous is None:
+            return None, False
+        change = float(np.mean(np.abs(grey(source).astype(np.int16)
+                                      - grey(self.state.previous).astype(np.int16))))
+        recent = self.state.changes
+        typical = float(np.median(recent)) if recent else 0.0
+        return change, change > max(CUT_FLOOR, CUT_FACTOR * typical)
+
+    def _carry(self, source: np.ndarray, references: list[Reference]):
+        """The previous frame's strokes brought into this frame, and where the video changed."""
+        state, style = self.state, self.style
+        previous = state.previous
+        if self._previous_references is None:
+            self._previous_references = [build_reference(previous, r, style) for r in style.radii]
+        still = np.array_equal(previous, source)
+        backward = uncovered = None
+        if self.coherence == "flow" and not still:
+            forward = optical_flow(previous, source)
+            backward = optical_flow(source, previous)
+            uncovered = occluded(backward, forward)
+        kept, births, changed, removed = [], [], [], []
+        pruned = 0
+        for layer, born, hidden, reference, before in zip(
+                state.layers, state.births, state.hidden, references,
+                self._previous_references, strict=True):
+            layer, born = select(layer, ~hidden), born[~hidden]
+            if backward is not None:
+                layer = advect(layer, forward)
+                before_features = warp(before.features, backward)
+            else:
+                before_features = before.features
+            error = mismatch(layer, reference)
+            spacing = layer.radius * (4 if style.stroke == "line" else 1)
+            keep = (in_frame(layer, source.shape[:2])
+                    & (error <= born + PRUNE_MARGIN * style.threshold)
+                    & (longest_segment(layer) <= STRETCH_LIMIT * spacing))
+            pruned += int(hidden.sum()) + int((~keep).sum())
+            kept.append(select(layer, keep))
+            births.append(born[keep])
+            removed.append(select(layer, ~keep))
+            moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
+            changed.append(moved if uncovered is None else moved | uncovered)
+        # Where strokes left, what shows now is whatever lay under them: that changed too.
+        height, width = source.shape[:2]
+        left = footprint(removed, width, height)
+        return kept, births, [mask | left for mask in changed], pruned
+
+    def _paint_layers(self, references: list[Reference], kept: list[Layer],
+                      changed: list[np.ndarray | None]):
+        """Each layer: its kept strokes, then new ones where the canvas needs them.
+
+        As in :func:`painterly_vec.paint`, a layer's new strokes are planned against the canvas
+        as it is before them; ``changed`` (None: everywhere) limits them to where the video
+        changed, except on bare canvas, which is always painted.
+        """
+        style = self.style
+        height, width = references[0].shape
+        canvas = guide_canvas(width, height)
+        layers, births = [], []
+        birth_key = np.int64(self.state.frame) << np.int64(32)
+        for number, (radius, reference, old, mask) in enumerate(
+                zip(style.radii, references, kept, changed, strict=True), start=1):
+            canvas.draw_layer(old)
+            if number > 1 or len(old):
+                difference = canvas_difference(canvas, reference, style)
+                if mask is not None:
+                    difference[~mask & np.isfinite(difference)] = 0.0
+            else:
+                difference = np.full((height, width), np.inf, dtype=np.float32)
+            new = paint_layer(reference, difference, radius, style, seed=self.seed,
+                              number=number)
+            new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
+                        offsets=new.offsets, colors=new.colors, ids=new.ids | birth_key)
+            canvas.draw_layer(new)
+            layers.append(concat(old, new))
+            births.append(mismatch(new, reference))
+        return layers, births
+
+
+def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
+                seed: int = 0, coherence: str = "flow",
+                keyframe_every: int | None = None) -> Iterator[Painting]:
+    """Paint a sequence of frames (each H x W x 3 uint8 RGB), yielding one Painting per frame.
+
+    See :class:`VideoPainter` for the parameters.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> frames = [np.full((24, 32, 3), 120, dtype=np.uint8)] * 3
+    >>> svgs = [p.to_svg() for p in paint_video(frames, "impressionist", seed=1)]
+    >>> svgs[1] == svgs[2]
+    True
+    """
+    painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every)
+    for frame in frames:
+        yield painter.step(frame).painting

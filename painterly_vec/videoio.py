@@ -1,0 +1,161 @@
+"""Reading frames from videos or numbered images, and writing painted frames to a video file."""
+
+from __future__ import annotations
+
+import glob
+import re
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from .errors import InputError, PainterlyError
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
+# Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.
+FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
+FOLDER_FPS = 25.0
+# Failed reads in a row after which a video file is taken to have ended.
+MAX_FAILED_READS = 25
+
+SkipCallback = Callable[[int, str], None]
+
+
+class VideoError(PainterlyError):
+    """A video that cannot be read as frames or cannot be written."""
+
+
+def _number_key(path: str) -> tuple:
+    """Sort key that orders frame_2 before frame_10."""
+    return tuple(int(part) if part.isdigit() else part
+                 for part in re.split(r"(\d+)", Path(path).name))
+
+
+class FrameSource:
+    """The frames of a video file, a folder of numbered images or a glob of them, as RGB uint8.
+
+    ``skipped`` counts frames that could not be decoded and were left out.
+    """
+
+    def __init__(self, location: str | Path) -> None:
+        text = str(location)
+        path = Path(text)
+        self.skipped = 0
+        self._images: list[str] | None = None
+        self.fps = FOLDER_FPS
+        self.frame_count: int | None = None
+        if path.is_dir():
+            self._images = sorted((str(p) for p in path.iterdir()
+                                   if p.suffix.lower() in IMAGE_SUFFIXES), key=_number_key)
+            if not self._images:
+                raise VideoError(f"folder {text!r} holds no images")
+        elif any(c in text for c in "*?[") and not path.exists():
+            self._images = sorted(glob.glob(text), key=_number_key)
+            if not self._images:
+                raise VideoError(f"no files match {text!r}")
+        elif not path.exists():
+            raise InputError(f"input {text!r} does not exist")
+        else:
+            capture = cv2.VideoCapture(text)
+            try:
+                if not capture.isOpened():
+                    raise VideoError(f"input {text!r} is not a video OpenCV can read")
+                fps = capture.get(cv2.CAP_PROP_FPS)
+                count = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+            finally:
+                capture.release()
+            self.fps = fps if np.isfinite(fps) and 0 < fps < 1000 else FOLDER_FPS
+            self.frame_count = count if count > 0 else None
+        if self._images is not None:
+            self.frame_count = len(self._images)
+        self.location = text
+
+    def frames(self, start: int = 0, on_skip: SkipCallback | None = None) -> Iterator[np.ndarray]:
+        """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.
+
+        Frames that cannot be decoded are skipped; ``on_skip(position, reason)`` hears of each.
+        """
+        reader = self._read_images() if self._images is not None else self._read_video()
+        size = None
+        position = 0
+        for item in reader:
+            if isinstance(item, str):
+                self.skipped += 1
+                if on_skip is not None:
+                    on_skip(position, item)
+                continue
+            if size is None:
+                size = item.shape
+            elif item.shape != size:
+                raise VideoError(f"frame {position} is {item.shape[1]} x {item.shape[0]} pixels "
+                                 f"but the first is {size[1]} x {size[0]}; frames must keep "
+                                 "one size")
+            if position >= start:
+                yield item
+            position += 1
+        if size is None:
+            raise VideoError(f"input {self.location!r} has no readable frames")
+
+    def _read_images(self) -> Iterator[np.ndarray | str]:
+        for name in self._images or []:
+            image = cv2.imread(name, cv2.IMREAD_COLOR)
+            if image is None:
+                yield f"{name!r} is not a readable image"
+            else:
+                yield cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+
+    def _read_video(self) -> Iterator[np.ndarray | str]:
+        capture = cv2.VideoCapture(self.location)
+        failed = 0
+        try:
+            while failed < MAX_FAILED_READS:
+                ok, image = capture.read()
+                if not ok or image is None:
+                    failed += 1
+                    continue
+                # Failures count as skipped frames only when a good frame follows them.
+                for _ in range(failed):
+                    yield "a frame could not be decoded"
+                failed = 0
+                yield cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+        finally:
+            capture.release()
+
+
+class VideoOutput:
+    """A video file that RGB frames are appended to, at a fixed frame rate and size."""
+
+    def __init__(self, path: Path, fps: float, size: tuple[int, int]) -> None:
+        suffix = path.suffix.lower()
+        if suffix not in FOURCC:
+            raise VideoError(f"cannot write {str(path)!r}: the output must end in "
+                             f"{', '.join(FOURCC)}")
+        self.path = path
+        self.size = size
+        try:
+            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*FOURCC[suffix]),
+                                           float(fps), size)
+            opened = self._writer.isOpened()
+        except cv2.error:
+            opened = False
+        if not opened:
+            raise VideoError(f"cannot encode {str(path)!r} ({FOURCC[suffix]} at "
+                             f"{size[0]} x {size[1]})")
+        self.written = 0
+
+    def write(self, rgb: np.ndarray) -> None:
+        if (rgb.shape[1], rgb.shape[0]) != self.size:
+            raise VideoError(f"frame of {rgb.shape[1]} x {rgb.shape[0]} pixels does not fit "
+                             f"the {self.size[0]} x {self.size[1]} video")
+        self._writer.write(np.ascontiguousarray(rgb[..., ::-1]))
+        self.written += 1
+
+    def close(self) -> None:
+        self._writer.release()
+
+    def __enter__(self) -> VideoOutput:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,236 @@
+"""The video mode: identity seeding, flow advection, pruning, coherence, the command line."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+import skimage.data
+
+import painterly_vec as pv
+from painterly_vec.cli import main
+from painterly_vec.coherence import MIN_FLOW, advect, in_frame, mismatch, visible
+from painterly_vec.metrics import error_to_source, warping_error
+from painterly_vec.model import Layer
+from painterly_vec.reference import build_reference
+from painterly_vec.video import PRUNE_MARGIN, VideoPainter, paint_video
+
+SPEED = 2  # pixels per frame of the synthetic pan
+
+
+@pytest.fixture(scope="module")
+def wide() -> np.ndarray:
+    """The astronaut photo, 200 x 200 pixels: room for small pans."""
+    return cv2.resize(skimage.data.astronaut(), (200, 200), interpolation=cv2.INTER_AREA)
+
+
+def pan(wide: np.ndarray, count: int, speed: int = SPEED, size=(96, 72)) -> list[np.ndarray]:
+    """A camera moving right: the content moves ``speed`` pixels left every frame."""
+    width, height = size
+    return [wide[40 : 40 + height, 40 + speed * t : 40 + speed * t + width].copy()
+            for t in range(count)]
+
+
+def by_id(layer: Layer) -> dict[int, np.ndarray]:
+    return {int(i): layer.points[a:b] for i, a, b in
+            zip(layer.ids, layer.offsets[:-1], layer.offsets[1:], strict=True)}
+
+
+def test_a_fresh_frame_has_exactly_the_strokes_of_paint(astronaut):
+    result = VideoPainter("colorist-wash", seed=4, coherence="independent").step(astronaut)
+    assert result.fresh
+    assert result.painting.to_svg() == pv.paint(astronaut, "colorist-wash", seed=4).to_svg()
+
+
+def test_independent_frames_key_their_choices_by_stroke_identity(astronaut):
+    # Change only the bottom right corner: far from it, the same cells get the same strokes,
+    # jitter and relative drawing order.
+    changed = astronaut.copy()
+    changed[-30:, -30:] = (20, 200, 40)
+    first, second = (pv.paint(image, "colorist-wash", seed=2) for image in (astronaut, changed))
+    layer_a, layer_b = first.layers[0], second.layers[0]
+    ids_b = set(layer_b.ids.tolist())
+    common = [i for i in layer_a.ids.tolist() if i in ids_b]
+    assert len(common) > 0.8 * len(layer_a)
+    rank_a = {int(i): n for n, i in enumerate(layer_a.ids) if i in common}
+    rank_b = {int(i): n for n, i in enumerate(layer_b.ids) if i in common}
+    assert sorted(common, key=rank_a.get) == sorted(common, key=rank_b.get)
+    color_a = dict(zip(layer_a.ids.tolist(), layer_a.colors.tolist(), strict=True))
+    color_b = dict(zip(layer_b.ids.tolist(), layer_b.colors.tolist(), strict=True))
+    points_a = by_id(layer_a)
+    top = [i for i in common if points_a[i][:, 1].max() < 60]
+    assert top and all(color_a[i] == color_b[i] for i in top)
+
+
+def test_advection_moves_points_with_the_flow_and_ignores_tiny_flows():
+    layer = Layer(radius=2.0, opacity=1.0, points=[[10.5, 10.5], [20.25, 30.75], [5.5, 6.5]],
+                  offsets=[0, 2, 3], colors=[[1, 2, 3], [4, 5, 6]])
+    flow = np.zeros((40, 40, 2), np.float32)
+    flow[..., 0], flow[..., 1] = 1.5, -0.5
+    assert np.allclose(advect(layer, flow).points, layer.points + [1.5, -0.5])
+    flow[...] = MIN_FLOW / 2
+    assert np.array_equal(advect(layer, flow).points, layer.points)
+
+
+def test_a_pan_of_known_speed_moves_the_kept_strokes_by_that_speed(wide):
+    frames = pan(wide, 3)
+    painter = VideoPainter("impressionist", coherence="flow")
+    before = painter.step(frames[0]).painting
+    painter.step(frames[1])
+    after = painter.step(frames[2]).painting
+    shifts = []
+    for old, new in zip(before.layers, after.layers, strict=True):
+        old_points, new_points = by_id(old), by_id(new)
+        for i in set(old_points) & set(new_points):
+            inner = (old_points[i][:, 0] > 12) & (old_points[i][:, 0] < 84)
+            shifts.append((new_points[i] - old_points[i])[inner])
+    shifts = np.concatenate(shifts)
+    assert len(shifts) > 200
+    assert np.allclose(np.median(shifts, axis=0), [-2 * SPEED, 0], atol=0.25)
+    assert np.mean(np.abs(shifts[:, 0] + 2 * SPEED) < 0.5) > 0.8
+
+
+def test_strokes_that_leave_the_frame_are_recognised():
+    layer = Layer(radius=2.0, opacity=1.0, points=[[-5, 3], [-1, 3], [5, 5], [50, 5]],
+                  offsets=[0, 2, 4], colors=[[0, 0, 0], [0, 0, 0]])
+    assert in_frame(layer, (10, 10)).tolist() == [False, True]
+
+
+def test_a_stroke_covered_by_later_ones_of_its_layer_is_not_visible():
+    layer = Layer(radius=3.0, opacity=1.0, points=[[10, 10], [10, 10], [30, 10]],
+                  offsets=[0, 1, 2, 3], colors=[[9, 9, 9], [200, 0, 0], [0, 0, 200]])
+    assert visible(layer, 40, 20).tolist() == [False, True, True]
+
+
+def test_strokes_whose_colour_no_longer_matches_are_pruned(astronaut):
+    painter = VideoPainter("impressionist", coherence="paint-over")
+    painter.step(astronaut)
+    repainted = astronaut.copy()
+    repainted[20:100, 20:100] = (255, 0, 255)
+    result = painter.step(repainted)
+    style = painter.style
+    assert result.counts["pruned"] > 0 and result.counts["added"] > 0
+    for layer, births in zip(result.painting.layers, painter.state.births, strict=True):
+        old = layer.ids < (1 << 32)  # born in the first frame
+        error = mismatch(layer, build_reference(repainted, layer.radius, style))
+        limit = births + PRUNE_MARGIN * style.threshold
+        assert np.all(error[old] <= limit[old])
+        deep = [o and np.all((p > 30) & (p < 90))
+                for p, o in zip(by_id(layer).values(), old, strict=True)]
+        assert not any(deep)  # every old stroke inside the repainted square has left
+
+
+@pytest.mark.parametrize("coherence", ["flow", "paint-over", "independent"])
+def test_a_static_video_gives_byte_identical_svgs(astronaut, coherence):
+    svgs = [p.to_svg() for p in paint_video([astronaut] * 4, "expressionist", seed=3,
+                                            coherence=coherence)]
+    assert svgs[1] == svgs[2] == svgs[3]
+
+
+def test_flow_halves_the_warping_error_of_independent_painting(wide):
+    frames = pan(wide, 5)
+    outputs = {}
+    for mode in ("independent", "flow"):
+        painter = VideoPainter("impressionist", coherence=mode)
+        outputs[mode] = [painter.step(f).image for f in frames]
+    independent = warping_error(frames, outputs["independent"])
+    flow = warping_error(frames, outputs["flow"])
+    assert flow <= 0.5 * independent
+    source = [np.mean([error_to_source(o, f) for o, f in zip(outputs[m], frames, strict=True)])
+              for m in ("independent", "flow")]
+    assert source[1] <= 1.1 * source[0]
+
+
+def test_warping_error_is_zero_for_a_still_output_and_counts_flicker(wide):
+    frames = pan(wide, 3)
+    assert warping_error(frames, frames) < 1e-3
+    rng = np.random.default_rng(0)
+    noisy = [np.clip(f + rng.normal(0, 20, f.shape), 0, 255).astype(np.uint8) for f in frames]
+    assert warping_error(frames, noisy) > 10 * warping_error(frames, frames)
+
+
+def test_a_scene_cut_and_keyframes_start_fresh_paintings(astronaut, chelsea):
+    cat = cv2.resize(chelsea, astronaut.shape[1::-1])
+    painter = VideoPainter("impressionist")
+    fresh = [painter.step(f).fresh for f in [astronaut] * 3 + [cat] * 2]
+    assert fresh == [True, False, False, True, False]
+    painter = VideoPainter("impressionist", keyframe_every=2)
+    assert [painter.step(astronaut).fresh for _ in range(5)] == [True, False, True, False, True]
+
+
+# The command line, in-process.
+
+def write_frames(folder, frames) -> None:
+    folder.mkdir()
+    for n, frame in enumerate(frames, start=1):
+        cv2.imwrite(str(folder / f"f_{n}.png"), frame[..., ::-1])
+
+
+def count_frames(path) -> int:
+    capture = cv2.VideoCapture(str(path))
+    count = 0
+    while capture.read()[0]:
+        count += 1
+    return count
+
+
+def test_cli_paints_a_folder_and_resumes_where_it_stopped(tmp_path, wide, capsys):
+    write_frames(tmp_path / "in", pan(wide, 4, size=(48, 32)))
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "a.mkv"), "--svg-dir",
+                 str(whole), "--png-dir", str(tmp_path / "png")]) == 0
+    assert count_frames(tmp_path / "a.mkv") == 4
+    assert len(list((tmp_path / "png").glob("frame_*.png"))) == 4
+    assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
+                 str(part), "--frames", "2"]) == 0
+    assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
+                 str(part), "--resume"]) == 0
+    assert count_frames(tmp_path / "b.mkv") == 4
+    for n in range(1, 5):
+        name = f"frame_{n:06d}.svg"
+        assert (whole / name).read_text() == (part / name).read_text()
+    assert "painted 2 frames" in capsys.readouterr().err
+
+
+def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
+    write_frames(tmp_path / "in", pan(wide, 3, size=(48, 32)))
+    (tmp_path / "in" / "f_2.png").write_bytes(b"not a png")
+    assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "o.avi")]) == 0
+    err = capsys.readouterr().err
+    assert "warning: skipped frame" in err and "1 unreadable frames skipped" in err
+    assert count_frames(tmp_path / "o.avi") == 2
+
+
+@pytest.mark.parametrize("case, code, message", [
+    ("text", 1, "not a video"),
+    ("empty", 1, "holds no images"),
+    ("sizes", 1, "must keep one size"),
+    ("wide", 1, "cannot encode"),
+    ("suffix", 2, "must end in"),
+    ("resume", 1, "nothing to resume"),
+    ("missing", 1, "does not exist"),
+])
+def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code, message):
+    output = tmp_path / ("o.gif" if case == "suffix" else "o.mp4")
+    source = tmp_path / "in"
+    extra = []
+    if case == "text":
+        source = tmp_path / "notes.mp4"
+        source.write_text("hello")
+    elif case == "empty":
+        source.mkdir()
+    elif case == "sizes":
+        write_frames(source, [wide[:32, :48], wide[:40, :48]])
+    elif case == "wide":
+        write_frames(source, [np.zeros((4, 70000, 3), np.uint8)])
+    elif case == "resume":
+        write_frames(source, [wide[:32, :48]])
+        extra = ["--resume", "--svg-dir", str(tmp_path / "svg")]
+    elif case == "suffix":
+        write_frames(source, [wide[:32, :48]])
+    elif case == "missing":
+        source = tmp_path / "nothing.mp4"
+    assert main(["video", str(source), "-o", str(output), *extra]) == code
+    err = capsys.readouterr().err.strip()
+    assert message in err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
