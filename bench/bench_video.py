@@ -102,6 +102,8 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=24)
     parser.add_argument("--style", default="impressionist")
     args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):  # one core, as bench_paint.py does
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     cv2.setNumThreads(1)
     size = tuple(int(v) for v in args.size.split("x"))
     print(f"{args.style}, {size[0]} x {size[1]}, {args.frames} frames, one thread. Seconds per "

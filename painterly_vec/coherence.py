@@ -3,8 +3,8 @@
 Each works on a :class:`~painterly_vec.model.Layer`'s packed arrays in a few numpy steps: moving
 control points with the optical flow, measuring how far a stroke's colour is from the reference
 along it, finding the strokes that left the frame, and finding the strokes that no pixel shows
-any more (from an id buffer: every stroke drawn opaque, without antialiasing, in a colour that
-encodes its number).
+any more (from an id buffer: every stroke drawn opaque on the planner's guide canvas, which has
+no antialiasing, in a colour that encodes its number).
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ import numpy as np
 
 from .flow import sample
 from .model import Layer
+from .painter import guide_canvas
 from .raster import CairoCanvas
 from .reference import Reference, to_features
 
@@ -119,7 +120,7 @@ def visible(layer: Layer, width: int, height: int) -> np.ndarray:
     """
     if len(layer) >= 1 << 24:
         raise OverflowError("an id buffer holds at most 16,777,215 strokes")
-    canvas = CairoCanvas(width, height, antialias="none")
+    canvas = guide_canvas(width, height)
     labels = np.arange(1, len(layer) + 1, dtype=np.int64)  # label 0 is the bare canvas
     colors = np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF
     canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
@@ -130,7 +131,7 @@ def visible(layer: Layer, width: int, height: int) -> np.ndarray:
 
 def footprint(layers: list[Layer], width: int, height: int) -> np.ndarray:
     """The pixels (bool H x W) that the strokes of ``layers`` cover."""
-    canvas = CairoCanvas(width, height, antialias="none")
+    canvas = guide_canvas(width, height)
     for layer in layers:
         white = np.full((len(layer), 3), 255, dtype=np.uint8)
         canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,

@@ -14,7 +14,8 @@ In paint-over and flow, the pixels that strokes leaving the painting covered cou
 
 Kept strokes leave when they leave the frame, when the flow stretched them apart, when their
 colour no longer matches the reference along them, or when later strokes of their own layer
-covered every pixel of them in the last frame (found with an id buffer). A stroke's mismatch is
+cover every pixel of them (found with an id buffer; such strokes leave in the frame that covers
+them, so a static video gives the same SVG from its first frame on). A stroke's mismatch is
 the mean distance between its colour and the reference at its control points; it leaves once
 that exceeds its mismatch at birth by 0.15 T. The test is relative because a long stroke of
 the first layer may cross colours and start out more than T off: an absolute test would drop
@@ -78,7 +79,6 @@ class VideoState:
     frame: int = 0  # frames painted so far
     layers: tuple[Layer, ...] = ()
     births: tuple[np.ndarray, ...] = ()  # per stroke: its mismatch when it was painted
-    hidden: tuple[np.ndarray, ...] = ()  # per stroke: no pixel of it showed in the last frame
     previous: np.ndarray | None = None  # the last input frame, RGB uint8
     changes: tuple[float, ...] = ()  # recent frame-to-frame changes, for scene cuts
     since_fresh: int = 0  # frames since the last fresh painting
@@ -143,24 +143,29 @@ class VideoPainter:
             kept = [empty_layer(r, style.opacity) for r in style.radii]
             births = [np.zeros(0) for _ in style.radii]
             changed = [None] * len(style.radii)
-            pruned = 0
         else:
-            kept, births, changed, pruned = self._carry(source, references)
+            kept, births, changed = self._carry(source, references)
         layers, new_births = self._paint_layers(references, kept, changed)
         births = [np.concatenate([b, n]) for b, n in zip(births, new_births, strict=True)]
         height, width = source.shape[:2]
+        if self.coherence != "independent":
+            # Strokes that later strokes of their layer cover wholly leave now: the layer still
+            # covers the same pixels of the guide canvas, and the output barely changes.
+            shown = [visible(layer, width, height) for layer in layers]
+            layers = [select(layer, keep) for layer, keep in zip(layers, shown, strict=True)]
+            births = [born[keep] for born, keep in zip(births, shown, strict=True)]
         painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
-        image = painting.render()
-        hidden = tuple(~visible(layer, width, height) for layer in painting.layers)
-        kept_count = sum(len(layer) for layer in kept)
+        carried = sum(int(np.sum(layer.ids >> 32 < state.frame)) for layer in layers)
+        before = sum(len(layer) for layer in state.layers)
         self.state = VideoState(
-            frame=state.frame + 1, layers=painting.layers, births=tuple(births), hidden=hidden,
+            frame=state.frame + 1, layers=painting.layers, births=tuple(births),
             previous=source, changes=(state.changes + (change,))[-CUT_HISTORY:] if change
             is not None else state.changes, since_fresh=1 if fresh else state.since_fresh + 1)
         self._previous_references = references
-        counts = {"kept": kept_count, "added": painting.stroke_count - kept_count,
-                  "pruned": pruned}
-        return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut, counts=counts)
+        counts = {"kept": carried, "added": painting.stroke_count - carried,
+                  "pruned": before - carried}
+        return PaintedFrame(painting=painting, image=painting.render(), fresh=fresh, cut=cut,
+                            counts=counts)
 
     def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
         """The mean grey-level change from the previous frame, and whether it is a scene cut."""
@@ -185,11 +190,9 @@ class VideoPainter:
             backward = optical_flow(source, previous)
             uncovered = occluded(backward, forward)
         kept, births, changed, removed = [], [], [], []
-        pruned = 0
-        for layer, born, hidden, reference, before in zip(
-                state.layers, state.births, state.hidden, references,
+        for layer, born, reference, before in zip(
+                state.layers, state.births, references,
                 self._previous_references, strict=True):
-            layer, born = select(layer, ~hidden), born[~hidden]
             if backward is not None:
                 layer = advect(layer, forward)
                 before_features = warp(before.features, backward)
@@ -200,7 +203,6 @@ class VideoPainter:
             keep = (in_frame(layer, source.shape[:2])
                     & (error <= born + PRUNE_MARGIN * style.threshold)
                     & (longest_segment(layer) <= STRETCH_LIMIT * spacing))
-            pruned += int(hidden.sum()) + int((~keep).sum())
             kept.append(select(layer, keep))
             births.append(born[keep])
             removed.append(select(layer, ~keep))
@@ -209,7 +211,7 @@ class VideoPainter:
         # Where strokes left, what shows now is whatever lay under them: that changed too.
         height, width = source.shape[:2]
         left = footprint(removed, width, height)
-        return kept, births, [mask | left for mask in changed], pruned
+        return kept, births, [mask | left for mask in changed]
 
     def _paint_layers(self, references: list[Reference], kept: list[Layer],
                       changed: list[np.ndarray | None]):

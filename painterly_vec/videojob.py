@@ -55,11 +55,9 @@ def save_state(path: Path, state: VideoState, settings: VideoSettings) -> None:
         "changes": np.array(state.changes, dtype=np.float64),
         "previous": state.previous if state.previous is not None else np.zeros((0, 0, 3)),
     }
-    for i, (layer, born, hidden) in enumerate(zip(state.layers, state.births, state.hidden,
-                                                   strict=True)):
+    for i, (layer, born) in enumerate(zip(state.layers, state.births, strict=True)):
         arrays |= {f"points_{i}": layer.points, f"offsets_{i}": layer.offsets,
-                   f"colors_{i}": layer.colors, f"ids_{i}": layer.ids, f"births_{i}": born,
-                   f"hidden_{i}": hidden}
+                   f"colors_{i}": layer.colors, f"ids_{i}": layer.ids, f"births_{i}": born}
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
     write_bytes_atomic(path, buffer.getvalue())
@@ -75,16 +73,15 @@ def load_state(path: Path, settings: VideoSettings) -> VideoState:
                 raise VideoError(f"{str(path)!r} was painted with other settings (style, seed, "
                                  "coherence, --keyframe-every or --start); resume with those")
             style = settings.style
-            layers, births, hidden = [], [], []
+            layers, births = [], []
             for i, radius in enumerate(style.radii):
                 layers.append(Layer(radius=radius, opacity=style.opacity,
                                     points=data[f"points_{i}"], offsets=data[f"offsets_{i}"],
                                     colors=data[f"colors_{i}"], ids=data[f"ids_{i}"]))
                 births.append(data[f"births_{i}"])
-                hidden.append(data[f"hidden_{i}"])
             previous = data["previous"]
             return VideoState(frame=int(data["frame"]), layers=tuple(layers),
-                              births=tuple(births), hidden=tuple(hidden),
+                              births=tuple(births),
                               previous=previous if previous.size else None,
                               changes=tuple(data["changes"].tolist()),
                               since_fresh=int(data["since_fresh"]))

@@ -10,7 +10,7 @@ import skimage.data
 import painterly_vec as pv
 from painterly_vec.cli import main
 from painterly_vec.coherence import MIN_FLOW, advect, in_frame, mismatch, visible
-from painterly_vec.metrics import error_to_source, warping_error
+from painterly_vec.metrics import coverage, error_to_source, warping_error
 from painterly_vec.model import Layer
 from painterly_vec.reference import build_reference
 from painterly_vec.video import PRUNE_MARGIN, VideoPainter, paint_video
@@ -40,6 +40,20 @@ def test_a_fresh_frame_has_exactly_the_strokes_of_paint(astronaut):
     result = VideoPainter("colorist-wash", seed=4, coherence="independent").step(astronaut)
     assert result.fresh
     assert result.painting.to_svg() == pv.paint(astronaut, "colorist-wash", seed=4).to_svg()
+
+
+def test_a_fresh_coherent_frame_drops_only_the_strokes_its_layer_covers(astronaut):
+    painted = pv.paint(astronaut, "impressionist", seed=1)
+    result = VideoPainter("impressionist", seed=1).step(astronaut)
+    for full, kept in zip(painted.layers, result.painting.layers, strict=True):
+        shown = visible(full, painted.width, painted.height)
+        assert 0 < len(kept) == shown.sum() < len(full)
+        assert np.array_equal(kept.ids, full.ids[shown])
+        assert np.array_equal(kept.points, np.concatenate(
+            [p for p, s in zip(np.split(full.points, full.offsets[1:-1]), shown, strict=True)
+             if s]))
+    # Only antialiased edges of the dropped strokes could have shown: a few pixels in part.
+    assert coverage(result.painting) > 0.999
 
 
 def test_independent_frames_key_their_choices_by_stroke_identity(astronaut):
@@ -124,7 +138,7 @@ def test_strokes_whose_colour_no_longer_matches_are_pruned(astronaut):
 def test_a_static_video_gives_byte_identical_svgs(astronaut, coherence):
     svgs = [p.to_svg() for p in paint_video([astronaut] * 4, "expressionist", seed=3,
                                             coherence=coherence)]
-    assert svgs[1] == svgs[2] == svgs[3]
+    assert svgs[0] == svgs[1] == svgs[2] == svgs[3]
 
 
 def test_flow_halves_the_warping_error_of_independent_painting(wide):
@@ -174,15 +188,30 @@ def count_frames(path) -> int:
     return count
 
 
-def test_cli_paints_a_folder_and_resumes_where_it_stopped(tmp_path, wide, capsys):
+def test_cli_ctrl_c_keeps_finished_frames_and_resume_finishes_the_same(tmp_path, wide, capsys,
+                                                                      monkeypatch):
     write_frames(tmp_path / "in", pan(wide, 4, size=(48, 32)))
     whole, part = tmp_path / "whole", tmp_path / "part"
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "a.mkv"), "--svg-dir",
                  str(whole), "--png-dir", str(tmp_path / "png")]) == 0
     assert count_frames(tmp_path / "a.mkv") == 4
     assert len(list((tmp_path / "png").glob("frame_*.png"))) == 4
+
+    step = VideoPainter.step
+    calls = []
+
+    def interrupted(self, frame):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return step(self, frame)
+
+    monkeypatch.setattr(VideoPainter, "step", interrupted)
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
-                 str(part), "--frames", "2"]) == 0
+                 str(part)]) == 130
+    assert count_frames(tmp_path / "b.mkv") == 2  # playable, with the finished frames
+    assert sorted(p.name for p in part.glob("*.svg")) == ["frame_000001.svg", "frame_000002.svg"]
+    monkeypatch.setattr(VideoPainter, "step", step)
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
                  str(part), "--resume"]) == 0
     assert count_frames(tmp_path / "b.mkv") == 4
@@ -190,6 +219,17 @@ def test_cli_paints_a_folder_and_resumes_where_it_stopped(tmp_path, wide, capsys
         name = f"frame_{n:06d}.svg"
         assert (whole / name).read_text() == (part / name).read_text()
     assert "painted 2 frames" in capsys.readouterr().err
+
+
+def test_cli_start_and_frames_pick_the_frames(tmp_path, wide):
+    frames = pan(wide, 4, size=(48, 32))
+    write_frames(tmp_path / "in", frames)
+    assert main(["video", str(tmp_path / "in") + "/f_*.png", "-o", str(tmp_path / "o.mp4"),
+                 "--svg-dir", str(tmp_path / "svg"), "--start", "2", "--frames", "1",
+                 "--seed", "5", "--coherence", "independent", "-q"]) == 0
+    assert [p.name for p in (tmp_path / "svg").glob("*.svg")] == ["frame_000001.svg"]
+    assert (tmp_path / "svg" / "frame_000001.svg").read_text() == pv.paint(frames[2],
+                                                                          seed=5).to_svg()
 
 
 def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
