@@ -9,6 +9,8 @@ no antialiasing, in a colour that encodes its number).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .flow import sample
@@ -17,6 +19,12 @@ from .painter import guide_canvas
 from .raster import CairoCanvas
 from .reference import Reference, to_features
 
+# A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
+# (under half a grey level) would keep translucent strokes 5 to 8 deep and double their count
+# over a few frames; 7% lets Expressionist (alpha 0.7) strokes show through 1 stroke and
+# Colorist Wash (alpha 0.5) ones through 2.
+HIDDEN_WEIGHT = 0.07
+MAX_COVER_DEPTH = 12
 # Flows shorter than this (pixels) are noise of the flow estimate: static regions stay still.
 MIN_FLOW = 0.3
 
@@ -111,13 +119,19 @@ def _labels(canvas: CairoCanvas) -> np.ndarray:
             | bgra[..., 0])
 
 
-def visible(layer: Layer, width: int, height: int) -> np.ndarray:
-    """Per stroke: does it show in at least one pixel of its own layer?
+def cover_depth(opacity: float) -> int:
+    """How many strokes of this opacity on top hide the one below (see HIDDEN_WEIGHT).
 
-    Only the layer's own later strokes can cover a stroke there. Dropping the strokes that do not
-    show leaves the layer covering exactly the same pixels, so the canvas that later frames plan
-    against gets no holes from it (strokes of smaller brushes above may change where they lie).
+    A stroke under k others shows with weight alpha (1 - alpha)^k.
     """
+    if opacity >= 1.0:
+        return 1
+    depth = math.log(HIDDEN_WEIGHT / opacity) / math.log(1.0 - opacity)
+    return min(MAX_COVER_DEPTH, max(1, math.ceil(depth)))
+
+
+def _top_strokes(layer: Layer, width: int, height: int) -> np.ndarray:
+    """Per stroke: is it the last one drawn over at least one pixel of the guide canvas?"""
     if len(layer) >= 1 << 24:
         raise OverflowError("an id buffer holds at most 16,777,215 strokes")
     canvas = guide_canvas(width, height)
@@ -129,11 +143,36 @@ def visible(layer: Layer, width: int, height: int) -> np.ndarray:
     return counts[1:] > 0
 
 
-def footprint(layers: list[Layer], width: int, height: int) -> np.ndarray:
-    """The pixels (bool H x W) that the strokes of ``layers`` cover."""
+def visible(layer: Layer, width: int, height: int) -> np.ndarray:
+    """Per stroke: does it show in at least one pixel of its own layer?
+
+    Only the layer's own later strokes can cover a stroke there. An opaque stroke shows where it
+    is on top; a translucent one also through up to :func:`cover_depth` strokes above it, found
+    by peeling: the strokes on top are taken away and the rest drawn again, that many times
+    (a stroke k deep at some pixel is on top by the k-th peel). Dropping the strokes that do not
+    show leaves the layer covering exactly the same pixels, so the canvas that later frames plan
+    against gets no holes from it.
+    """
+    shown = np.zeros(len(layer), dtype=bool)
+    remaining = np.arange(len(layer))
+    for _ in range(cover_depth(layer.opacity)):
+        if not len(remaining):
+            break
+        keep = np.zeros(len(layer), dtype=bool)
+        keep[remaining] = True
+        top = _top_strokes(select(layer, keep), width, height)
+        shown[remaining[top]] = True
+        remaining = remaining[~top]
+    return shown
+
+
+def footprints(layers: list[Layer], width: int, height: int) -> list[np.ndarray]:
+    """Per layer, the pixels (bool H x W) that the strokes of it and the layers before it cover."""
     canvas = guide_canvas(width, height)
+    masks = []
     for layer in layers:
         white = np.full((len(layer), 3), 255, dtype=np.uint8)
         canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
                                 offsets=layer.offsets, colors=white))
-    return canvas.bgra()[..., 3] > 0
+        masks.append(canvas.bgra()[..., 3] > 0)
+    return masks

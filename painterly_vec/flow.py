@@ -19,6 +19,7 @@ CONSISTENCY_SLACK = 0.5
 # forward-backward test comes from).
 BOUNDARY_RATIO = 0.01
 BOUNDARY_SLACK = 0.002
+_SAMPLE_ROW = 4096
 
 
 def grey(frame: np.ndarray) -> np.ndarray:
@@ -44,13 +45,17 @@ def warp(image: np.ndarray, flow: np.ndarray) -> np.ndarray:
 
 def sample(field: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Bilinear samples (N x C) of an H x W x C field at points (N x 2, x and y in pixels)."""
-    if not len(points):
+    count = len(points)
+    if not count:
         return np.zeros((0, field.shape[2]), dtype=np.float32)
-    xs = (points[:, 0] - 0.5).astype(np.float32)[None, :]
-    ys = (points[:, 1] - 0.5).astype(np.float32)[None, :]
-    values = cv2.remap(np.ascontiguousarray(field), xs, ys, interpolation=cv2.INTER_LINEAR,
+    # remap wants maps under 32767 on a side: lay the points out in rows of _SAMPLE_ROW.
+    rows = -(-count // _SAMPLE_ROW)
+    maps = np.zeros((2, rows * _SAMPLE_ROW), dtype=np.float32)
+    maps[:, :count] = (points - 0.5).T
+    values = cv2.remap(np.ascontiguousarray(field), maps[0].reshape(rows, -1),
+                       maps[1].reshape(rows, -1), interpolation=cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_REPLICATE)
-    return values.reshape(len(points), -1)
+    return values.reshape(rows * _SAMPLE_ROW, -1)[:count]
 
 
 def occluded(forward: np.ndarray, backward: np.ndarray) -> np.ndarray:

@@ -10,7 +10,8 @@ Three ways to go from one frame to the next (``coherence``):
   dense optical flow between the input frames, and the change test compares the new frame with
   the previous one warped by that flow, plus the pixels the motion uncovered.
 
-In paint-over and flow, the pixels that strokes leaving the painting covered count as changed.
+In paint-over and flow, the pixels that strokes leaving the painting covered count as changed
+for their layer and the finer ones.
 
 Kept strokes leave when they leave the frame, when the flow stretched them apart, when their
 colour no longer matches the reference along them, or when later strokes of their own layer
@@ -42,7 +43,7 @@ from .coherence import (
     advect,
     concat,
     empty_layer,
-    footprint,
+    footprints,
     in_frame,
     longest_segment,
     mismatch,
@@ -208,10 +209,11 @@ class VideoPainter:
             removed.append(select(layer, ~keep))
             moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
             changed.append(moved if uncovered is None else moved | uncovered)
-        # Where strokes left, what shows now is whatever lay under them: that changed too.
+        # Where strokes left, a layer's canvas now shows what lay under them: that changed too,
+        # for that layer and the finer ones painted over it.
         height, width = source.shape[:2]
-        left = footprint(removed, width, height)
-        return kept, births, [mask | left for mask in changed]
+        left = footprints(removed, width, height)
+        return kept, births, [mask | gone for mask, gone in zip(changed, left, strict=True)]
 
     def _paint_layers(self, references: list[Reference], kept: list[Layer],
                       changed: list[np.ndarray | None]):

@@ -9,7 +9,8 @@ import skimage.data
 
 import painterly_vec as pv
 from painterly_vec.cli import main
-from painterly_vec.coherence import MIN_FLOW, advect, in_frame, mismatch, visible
+from painterly_vec.coherence import MIN_FLOW, advect, cover_depth, in_frame, mismatch, visible
+from painterly_vec.flow import sample
 from painterly_vec.metrics import coverage, error_to_source, warping_error
 from painterly_vec.model import Layer
 from painterly_vec.reference import build_reference
@@ -86,6 +87,15 @@ def test_advection_moves_points_with_the_flow_and_ignores_tiny_flows():
     assert np.array_equal(advect(layer, flow).points, layer.points)
 
 
+def test_flow_samples_many_points_bilinearly():
+    field = np.zeros((30, 40, 2), np.float32)
+    field[..., 0] = np.arange(40)[None, :]  # value = column
+    field[..., 1] = np.arange(30)[:, None]  # value = row
+    rng = np.random.default_rng(1)
+    points = rng.uniform([0.5, 0.5], [39.5, 29.5], size=(40_000, 2))
+    assert np.allclose(sample(field, points), points - 0.5, atol=1 / 32 + 1e-6)  # 5-bit remap
+
+
 def test_a_pan_of_known_speed_moves_the_kept_strokes_by_that_speed(wide):
     frames = pan(wide, 3)
     painter = VideoPainter("impressionist", coherence="flow")
@@ -114,6 +124,17 @@ def test_a_stroke_covered_by_later_ones_of_its_layer_is_not_visible():
     layer = Layer(radius=3.0, opacity=1.0, points=[[10, 10], [10, 10], [30, 10]],
                   offsets=[0, 1, 2, 3], colors=[[9, 9, 9], [200, 0, 0], [0, 0, 200]])
     assert visible(layer, 40, 20).tolist() == [False, True, True]
+
+
+def test_a_translucent_stroke_shows_through_a_few_strokes_above_it():
+    def stack(count: int, opacity: float) -> Layer:
+        return Layer(radius=3.0, opacity=opacity, points=[[10, 10]] * count,
+                     offsets=np.arange(count + 1), colors=[[9, 9, 9]] * count)
+
+    # A stroke under k others shows with weight alpha (1 - alpha)^k; under 7% it is hidden.
+    assert cover_depth(1.0) == 1 and cover_depth(0.7) == 2 and cover_depth(0.5) == 3
+    assert visible(stack(4, 0.5), 20, 20).tolist() == [False, True, True, True]
+    assert visible(stack(3, 0.5), 20, 20).all()
 
 
 def test_strokes_whose_colour_no_longer_matches_are_pruned(astronaut):
