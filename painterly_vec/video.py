@@ -93,7 +93,7 @@ class PaintedFrame:
     image: np.ndarray
     fresh: bool
     cut: bool = False
-    counts: dict = field(default_factory=dict)  # strokes kept, added and pruned
+    counts: dict[str, int] = field(default_factory=dict)  # strokes kept, added, pruned
 
 
 class VideoPainter:

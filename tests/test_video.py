@@ -114,6 +114,25 @@ def test_a_pan_of_known_speed_moves_the_kept_strokes_by_that_speed(wide):
     assert np.mean(np.abs(shifts[:, 0] + 2 * SPEED) < 0.5) > 0.8
 
 
+def test_a_still_background_keeps_its_strokes_exactly_where_they_were(wide):
+    background = cv2.resize(skimage.data.chelsea(), (120, 80), interpolation=cv2.INTER_AREA)
+    frames = []
+    for t in range(3):
+        frame = background.copy()
+        frame[20:44, 10 + 3 * t : 34 + 3 * t] = wide[60:84, 60:84]  # a patch moving right
+        frames.append(frame)
+    painter = VideoPainter("impressionist", coherence="flow")
+    before, _, after = (painter.step(f).painting for f in frames)
+    still = 0
+    for old, new in zip(before.layers, after.layers, strict=True):
+        old_points, new_points = by_id(old), by_id(new)
+        for i in set(old_points) & set(new_points):
+            if old_points[i][:, 0].min() > 75:  # far right of the moving patch
+                assert np.array_equal(old_points[i], new_points[i])
+                still += 1
+    assert still > 20
+
+
 def test_strokes_that_leave_the_frame_are_recognised():
     layer = Layer(radius=2.0, opacity=1.0, points=[[-5, 3], [-1, 3], [5, 5], [50, 5]],
                   offsets=[0, 2, 4], colors=[[0, 0, 0], [0, 0, 0]])
