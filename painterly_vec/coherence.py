@@ -20,10 +20,10 @@ from .raster import CairoCanvas
 from .reference import Reference, to_features
 
 # A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
-# (under half a grey level) would keep translucent strokes 5 to 8 deep and double their count
-# over a few frames; 7% lets Expressionist (alpha 0.7) strokes show through 1 stroke and
-# Colorist Wash (alpha 0.5) ones through 2.
-HIDDEN_WEIGHT = 0.07
+# (under half a grey level) would keep translucent strokes 5 to 8 deep: their count doubled in
+# a few frames of a pan and new strokes flickered. At 22% an Expressionist stroke (alpha 0.7)
+# is hidden under one stroke (21%), a Colorist Wash one (alpha 0.5) under two (12.5%).
+HIDDEN_WEIGHT = 0.22
 MAX_COVER_DEPTH = 12
 # Flows shorter than this (pixels) are noise of the flow estimate: static regions stay still.
 MIN_FLOW = 0.3

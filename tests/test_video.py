@@ -150,10 +150,10 @@ def test_a_translucent_stroke_shows_through_a_few_strokes_above_it():
         return Layer(radius=3.0, opacity=opacity, points=[[10, 10]] * count,
                      offsets=np.arange(count + 1), colors=[[9, 9, 9]] * count)
 
-    # A stroke under k others shows with weight alpha (1 - alpha)^k; under 7% it is hidden.
-    assert cover_depth(1.0) == 1 and cover_depth(0.7) == 2 and cover_depth(0.5) == 3
-    assert visible(stack(4, 0.5), 20, 20).tolist() == [False, True, True, True]
-    assert visible(stack(3, 0.5), 20, 20).all()
+    # A stroke under k others shows with weight alpha (1 - alpha)^k; under 22% it is hidden.
+    assert cover_depth(1.0) == 1 and cover_depth(0.7) == 1 and cover_depth(0.5) == 2
+    assert visible(stack(3, 0.5), 20, 20).tolist() == [False, True, True]
+    assert visible(stack(2, 0.5), 20, 20).all()
 
 
 def test_strokes_whose_colour_no_longer_matches_are_pruned(astronaut):
