@@ -318,6 +318,8 @@ def _cmd_video(args: argparse.Namespace) -> int:
                                ("--keyframe-every", args.keyframe_every, 1)):
         if value is not None and value < low:
             raise UsageError(f"{option} {value} must be at least {low}")
+    if args.resume and args.svg_dir is None:
+        raise UsageError("--resume needs the --svg-dir of the run it continues")
     suffix = args.output.suffix.lower()
     if suffix not in FOURCC:
         raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")

@@ -158,10 +158,11 @@ class VideoPainter:
         painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
         carried = sum(int(np.sum(layer.ids >> 32 < state.frame)) for layer in layers)
         before = sum(len(layer) for layer in state.layers)
+        changes = state.changes if change is None else (*state.changes, change)[-CUT_HISTORY:]
         self.state = VideoState(
             frame=state.frame + 1, layers=painting.layers, births=tuple(births),
-            previous=source, changes=(state.changes + (change,))[-CUT_HISTORY:] if change
-            is not None else state.changes, since_fresh=1 if fresh else state.since_fresh + 1)
+            previous=source, changes=changes,
+            since_fresh=1 if fresh else state.since_fresh + 1)
         self._previous_references = references
         counts = {"kept": carried, "added": painting.stroke_count - carried,
                   "pruned": before - carried}
@@ -178,8 +179,10 @@ class VideoPainter:
         typical = float(np.median(recent)) if recent else 0.0
         return change, change > max(CUT_FLOOR, CUT_FACTOR * typical)
 
-    def _carry(self, source: np.ndarray, references: list[Reference]):
-        """The previous frame's strokes brought into this frame, and where the video changed."""
+    def _carry(self, source: np.ndarray, references: list[Reference]
+               ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray]]:
+        """The previous frame's strokes brought into this frame (kept strokes and their birth
+        mismatches per layer), and per layer where the video changed."""
         state, style = self.state, self.style
         previous = state.previous
         if self._previous_references is None:
@@ -216,8 +219,10 @@ class VideoPainter:
         return kept, births, [mask | gone for mask, gone in zip(changed, left, strict=True)]
 
     def _paint_layers(self, references: list[Reference], kept: list[Layer],
-                      changed: list[np.ndarray | None]):
-        """Each layer: its kept strokes, then new ones where the canvas needs them.
+                      changed: list[np.ndarray | None]
+                      ) -> tuple[list[Layer], list[np.ndarray]]:
+        """Each layer: its kept strokes, then new ones where the canvas needs them (and the new
+        strokes' birth mismatches).
 
         As in :func:`painterly_vec.paint`, a layer's new strokes are planned against the canvas
         as it is before them; ``changed`` (None: everywhere) limits them to where the video

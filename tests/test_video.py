@@ -289,6 +289,7 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
     ("suffix", 2, "must end in"),
     ("resume", 1, "nothing to resume"),
     ("missing", 1, "does not exist"),
+    ("resume-without-svg-dir", 2, "--resume needs the --svg-dir"),
 ])
 def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code, message):
     output = tmp_path / ("o.gif" if case == "suffix" else "o.mp4")
@@ -310,6 +311,9 @@ def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code,
         write_frames(source, [wide[:32, :48]])
     elif case == "missing":
         source = tmp_path / "nothing.mp4"
+    elif case == "resume-without-svg-dir":
+        write_frames(source, [wide[:32, :48]])
+        extra = ["--resume"]
     assert main(["video", str(source), "-o", str(output), *extra]) == code
     err = capsys.readouterr().err.strip()
     assert message in err
