@@ -130,8 +130,9 @@ def cover_depth(opacity: float) -> int:
     return min(MAX_COVER_DEPTH, max(1, math.ceil(depth)))
 
 
-def _top_strokes(layer: Layer, width: int, height: int) -> np.ndarray:
-    """Per stroke: is it the last one drawn over at least one pixel of the guide canvas?"""
+def _top_labels(layer: Layer, width: int, height: int) -> np.ndarray:
+    """Per pixel of the guide canvas, 1 + the number of the layer's last stroke over it (0:
+    none), from the layer drawn opaque in colours that encode the numbers."""
     if len(layer) >= 1 << 24:
         raise OverflowError("an id buffer holds at most 16,777,215 strokes")
     canvas = guide_canvas(width, height)
@@ -139,7 +140,12 @@ def _top_strokes(layer: Layer, width: int, height: int) -> np.ndarray:
     colors = np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF
     canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
                             offsets=layer.offsets, colors=colors.astype(np.uint8)))
-    counts = np.bincount(_labels(canvas).ravel(), minlength=len(layer) + 1)
+    return _labels(canvas)
+
+
+def _top_strokes(layer: Layer, width: int, height: int) -> np.ndarray:
+    """Per stroke: is it the last one drawn over at least one pixel of the guide canvas?"""
+    counts = np.bincount(_top_labels(layer, width, height).ravel(), minlength=len(layer) + 1)
     return counts[1:] > 0
 
 
@@ -166,13 +172,17 @@ def visible(layer: Layer, width: int, height: int) -> np.ndarray:
     return shown
 
 
-def footprints(layers: list[Layer], width: int, height: int) -> list[np.ndarray]:
-    """Per layer, the pixels (bool H x W) that the strokes of it and the layers before it cover."""
-    canvas = guide_canvas(width, height)
-    masks = []
-    for layer in layers:
-        white = np.full((len(layer), 3), 255, dtype=np.uint8)
-        canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
-                                offsets=layer.offsets, colors=white))
-        masks.append(canvas.bgra()[..., 3] > 0)
+def revealed(layers: list[Layer], leaving: list[np.ndarray], width: int,
+             height: int) -> list[np.ndarray]:
+    """Per layer, the pixels (bool H x W) where a leaving stroke of it or of a layer before it
+    was on top of its layer: there the layer's canvas shows something else once it has left.
+
+    ``leaving`` holds a bool per stroke of each layer.
+    """
+    masks, total = [], np.zeros((height, width), dtype=bool)
+    for layer, gone in zip(layers, leaving, strict=True):
+        if gone.any():
+            top = _top_labels(layer, width, height)
+            total = total | np.concatenate([[False], gone])[top]
+        masks.append(total)
     return masks

@@ -10,8 +10,8 @@ Three ways to go from one frame to the next (``coherence``):
   dense optical flow between the input frames, and the change test compares the new frame with
   the previous one warped by that flow, plus the pixels the motion uncovered.
 
-In paint-over and flow, the pixels that strokes leaving the painting covered count as changed
-for their layer and the finer ones.
+In paint-over and flow, the pixels where a leaving stroke was on top of its layer count as
+changed for that layer and the finer ones.
 
 Kept strokes leave when they leave the frame, when the flow stretched them apart, when their
 colour no longer matches the reference along them, or when later strokes of their own layer
@@ -43,10 +43,10 @@ from .coherence import (
     advect,
     concat,
     empty_layer,
-    footprints,
     in_frame,
     longest_segment,
     mismatch,
+    revealed,
     select,
     visible,
 )
@@ -193,7 +193,7 @@ class VideoPainter:
             forward = optical_flow(previous, source)
             backward = optical_flow(source, previous)
             uncovered = occluded(backward, forward)
-        kept, births, changed, removed = [], [], [], []
+        kept, births, changed, carried, leaving = [], [], [], [], []
         for layer, born, reference, before in zip(
                 state.layers, state.births, references,
                 self._previous_references, strict=True):
@@ -209,13 +209,14 @@ class VideoPainter:
                     & (longest_segment(layer) <= STRETCH_LIMIT * spacing))
             kept.append(select(layer, keep))
             births.append(born[keep])
-            removed.append(select(layer, ~keep))
+            carried.append(layer)
+            leaving.append(~keep)
             moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
             changed.append(moved if uncovered is None else moved | uncovered)
-        # Where strokes left, a layer's canvas now shows what lay under them: that changed too,
-        # for that layer and the finer ones painted over it.
+        # Where a leaving stroke was on top of its layer, the layer's canvas now shows what lay
+        # under it: that changed too, for that layer and the finer ones painted over it.
         height, width = source.shape[:2]
-        left = footprints(removed, width, height)
+        left = revealed(carried, leaving, width, height)
         return kept, births, [mask | gone for mask, gone in zip(changed, left, strict=True)]
 
     def _paint_layers(self, references: list[Reference], kept: list[Layer],

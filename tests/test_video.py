@@ -9,7 +9,15 @@ import skimage.data
 
 import painterly_vec as pv
 from painterly_vec.cli import main
-from painterly_vec.coherence import MIN_FLOW, advect, cover_depth, in_frame, mismatch, visible
+from painterly_vec.coherence import (
+    MIN_FLOW,
+    advect,
+    cover_depth,
+    in_frame,
+    mismatch,
+    revealed,
+    visible,
+)
 from painterly_vec.flow import sample
 from painterly_vec.metrics import coverage, error_to_source, warping_error
 from painterly_vec.model import Layer
@@ -143,6 +151,17 @@ def test_a_stroke_covered_by_later_ones_of_its_layer_is_not_visible():
     layer = Layer(radius=3.0, opacity=1.0, points=[[10, 10], [10, 10], [30, 10]],
                   offsets=[0, 1, 2, 3], colors=[[9, 9, 9], [200, 0, 0], [0, 0, 200]])
     assert visible(layer, 40, 20).tolist() == [False, True, True]
+
+
+def test_only_pixels_where_a_leaving_stroke_was_on_top_count_as_revealed():
+    coarse = Layer(radius=3.0, opacity=1.0, points=[[10, 10], [30, 10]], offsets=[0, 1, 2],
+                   colors=[[1, 1, 1], [2, 2, 2]])
+    fine = Layer(radius=3.0, opacity=1.0, points=[[10, 10], [10, 10]], offsets=[0, 1, 2],
+                 colors=[[3, 3, 3], [4, 4, 4]])
+    # The first fine stroke lies wholly under the second: its leaving reveals nothing.
+    first, second = revealed([coarse, fine], [np.array([False, True]),
+                                              np.array([True, False])], 40, 20)
+    assert first[10, 30] and not first[10, 10] and first.sum() == second.sum()
 
 
 def test_a_translucent_stroke_shows_through_a_few_strokes_above_it():
