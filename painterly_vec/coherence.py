@@ -29,31 +29,6 @@ MAX_COVER_DEPTH = 12
 MIN_FLOW = 0.3
 
 
-def empty_layer(radius: float, opacity: float) -> Layer:
-    return Layer(radius=radius, opacity=opacity, points=np.zeros((0, 2)),
-                 offsets=np.zeros(1, dtype=np.int64), colors=np.zeros((0, 3), np.uint8),
-                 ids=np.zeros(0, dtype=np.int64))
-
-
-def select(layer: Layer, keep: np.ndarray) -> Layer:
-    """The strokes where ``keep`` (bool per stroke) is true, in their order."""
-    index = np.nonzero(keep)[0]
-    lengths = layer.lengths[index]
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - layer.offsets[index], lengths)
-    return Layer(radius=layer.radius, opacity=layer.opacity, points=layer.points[rows],
-                 offsets=offsets, colors=layer.colors[index], ids=layer.ids[index])
-
-
-def concat(first: Layer, second: Layer) -> Layer:
-    """``first``'s strokes, then ``second``'s (drawn over them); radius and opacity of first."""
-    return Layer(radius=first.radius, opacity=first.opacity,
-                 points=np.concatenate([first.points, second.points]),
-                 offsets=np.concatenate([first.offsets, second.offsets[1:] + first.offsets[-1]]),
-                 colors=np.concatenate([first.colors, second.colors]),
-                 ids=np.concatenate([first.ids, second.ids]))
-
-
 def advect(layer: Layer, flow: np.ndarray) -> Layer:
     """The layer with every control point moved by the flow under it (H x W x 2).
 
@@ -166,7 +141,7 @@ def visible(layer: Layer, width: int, height: int) -> np.ndarray:
             break
         keep = np.zeros(len(layer), dtype=bool)
         keep[remaining] = True
-        top = _top_strokes(select(layer, keep), width, height)
+        top = _top_strokes(layer.take(keep), width, height)
         shown[remaining[top]] = True
         remaining = remaining[~top]
     return shown

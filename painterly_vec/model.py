@@ -77,6 +77,36 @@ class Layer:
                    offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
                    colors=np.array([s.color for s in strokes], dtype=np.uint8).reshape(-1, 3))
 
+    @classmethod
+    def empty(cls, radius: float, opacity: float) -> Layer:
+        """A layer with no strokes."""
+        return cls(radius=radius, opacity=opacity, points=np.zeros((0, 2)),
+                   offsets=np.zeros(1, dtype=np.int64), colors=np.zeros((0, 3), np.uint8),
+                   ids=np.zeros(0, dtype=np.int64))
+
+    @classmethod
+    def concatenate(cls, layers: Sequence[Layer]) -> Layer:
+        """The strokes of ``layers`` one after the other (later ones drawn over earlier ones),
+        with the first layer's radius and opacity."""
+        first = layers[0]
+        lengths = np.concatenate([layer.lengths for layer in layers])
+        return cls(radius=first.radius, opacity=first.opacity,
+                   points=np.concatenate([layer.points for layer in layers]),
+                   offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+                   colors=np.concatenate([layer.colors for layer in layers]),
+                   ids=np.concatenate([layer.ids for layer in layers]))
+
+    def take(self, index: np.ndarray) -> Layer:
+        """The strokes at ``index`` (positions, or a mask of strokes to keep), in that order."""
+        index = np.asarray(index)
+        if index.dtype == np.bool_:
+            index = np.nonzero(index)[0]
+        lengths = self.lengths[index]
+        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+        rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - self.offsets[index], lengths)
+        return Layer(radius=self.radius, opacity=self.opacity, points=self.points[rows],
+                     offsets=offsets, colors=self.colors[index], ids=self.ids[index])
+
     def __len__(self) -> int:
         return len(self.offsets) - 1
 

@@ -24,6 +24,7 @@ from .style import Style, load_style
 from .trace import trace_strokes
 
 _BAND_ROWS = 64
+_CHUNK = 4096
 
 LayerCallback = Callable[[int, Layer, Reference], None]
 
@@ -112,6 +113,16 @@ def paint_layer(reference: Reference, difference: np.ndarray, radius: float, sty
     # Put the starts in drawing order first, so the traced strokes need no reordering.
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]
+    # In chunks, so that the working arrays of strokes in flight stay small.
+    return Layer.concatenate([
+        _strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK], reference, difference, radius,
+                 style, seed=seed, number=number)
+        for i in range(0, max(len(starts), 1), _CHUNK)])
+
+
+def _strokes(starts: np.ndarray, ids: np.ndarray, reference: Reference, difference: np.ndarray,
+             radius: float, style: Style, *, seed: int, number: int) -> Layer:
+    """The strokes from some start points: traced, then coloured (and jittered)."""
     points, offsets = trace_strokes(starts, reference, difference, radius, style)
     colors = reference.image[starts[:, 1].astype(np.int64), starts[:, 0].astype(np.int64)]
     if style.has_jitter:

@@ -18,8 +18,6 @@ import numpy as np
 from .reference import Reference
 from .style import Style
 
-_CHUNK = 4096
-
 
 def _pixels(points: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
     """Row and column of the pixel under each point."""
@@ -124,11 +122,4 @@ def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarr
         return starts.astype(np.float64), np.arange(len(starts) + 1, dtype=np.int64)
     if style.stroke == "line":
         return trace_lines(starts, reference, radius)
-    if len(starts) <= _CHUNK:
-        return trace_splines(starts, reference, difference, radius, style)
-    # In chunks of starts, so that the padded arrays of strokes in flight stay small.
-    pieces = [trace_splines(starts[i : i + _CHUNK], reference, difference, radius, style)
-              for i in range(0, len(starts), _CHUNK)]
-    lengths = np.concatenate([np.diff(offsets) for _, offsets in pieces])
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    return np.concatenate([points for points, _ in pieces]), offsets
+    return trace_splines(starts, reference, difference, radius, style)

@@ -41,13 +41,10 @@ import numpy as np
 
 from .coherence import (
     advect,
-    concat,
-    empty_layer,
     in_frame,
     longest_segment,
     mismatch,
     revealed,
-    select,
     visible,
 )
 from .errors import InputError
@@ -141,7 +138,7 @@ class VideoPainter:
                  or (self.keyframe_every is not None
                      and state.since_fresh >= self.keyframe_every))
         if fresh:
-            kept = [empty_layer(r, style.opacity) for r in style.radii]
+            kept = [Layer.empty(r, style.opacity) for r in style.radii]
             births = [np.zeros(0) for _ in style.radii]
             changed = [None] * len(style.radii)
         else:
@@ -153,7 +150,7 @@ class VideoPainter:
             # Strokes that later strokes of their layer cover wholly leave now: the layer still
             # covers the same pixels of the guide canvas, and the output barely changes.
             shown = [visible(layer, width, height) for layer in layers]
-            layers = [select(layer, keep) for layer, keep in zip(layers, shown, strict=True)]
+            layers = [layer.take(keep) for layer, keep in zip(layers, shown, strict=True)]
             births = [born[keep] for born, keep in zip(births, shown, strict=True)]
         painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
         carried = sum(int(np.sum(layer.ids >> 32 < state.frame)) for layer in layers)
@@ -207,7 +204,7 @@ class VideoPainter:
             keep = (in_frame(layer, source.shape[:2])
                     & (error <= born + PRUNE_MARGIN * style.threshold)
                     & (longest_segment(layer) <= STRETCH_LIMIT * spacing))
-            kept.append(select(layer, keep))
+            kept.append(layer.take(keep))
             births.append(born[keep])
             carried.append(layer)
             leaving.append(~keep)
@@ -248,7 +245,7 @@ class VideoPainter:
             new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
                         offsets=new.offsets, colors=new.colors, ids=new.ids | birth_key)
             canvas.draw_layer(new)
-            layers.append(concat(old, new))
+            layers.append(Layer.concatenate([old, new]))
             births.append(mismatch(new, reference))
         return layers, births
 

@@ -208,12 +208,15 @@ def test_circle_strokes_have_one_point_at_the_start():
     np.testing.assert_array_equal(points, starts)
 
 
-def test_a_large_layer_traced_in_chunks_equals_one_pass():
+def test_a_large_layer_painted_in_chunks_equals_one_pass(monkeypatch):
+    import painterly_vec.painter as painter
+
     rng = np.random.default_rng(0)
-    starts = rng.uniform(0, SIZE, size=(9000, 2))
-    style = Style(min_length=2, max_length=10)
-    difference = rng.uniform(0, 40, (SIZE, SIZE)).astype(np.float32)
-    chunked = trace_strokes(starts, RADIAL, difference, 3.0, style)
-    whole = trace_splines(starts, RADIAL, difference, 3.0, style)
-    np.testing.assert_array_equal(chunked[0], whole[0])
-    np.testing.assert_array_equal(chunked[1], whole[1])
+    style = Style(min_length=2, max_length=10, grid=0.5, jitter_v=0.4)
+    difference = rng.uniform(200, 400, (SIZE, SIZE)).astype(np.float32)
+    whole = painter.paint_layer(RADIAL, difference, 2.0, style, seed=3, number=1)
+    monkeypatch.setattr(painter, "_CHUNK", 500)
+    chunked = painter.paint_layer(RADIAL, difference, 2.0, style, seed=3, number=1)
+    assert len(whole) > 4 * 500
+    for name in ("points", "offsets", "colors", "ids"):
+        np.testing.assert_array_equal(getattr(chunked, name), getattr(whole, name))
