@@ -12,11 +12,11 @@ import numpy as np
 
 # DIS "medium": about 10 ms for a 640 x 360 pair on one core, and far steadier than "fast".
 DIS_PRESET = cv2.DISOPTICAL_FLOW_PRESET_MEDIUM
-# Forward-backward consistency, as DESIGN.md defines the occlusion test.
+# Forward-backward consistency: |F + B(x+F)|^2 > 0.01 (|F|^2 + |B(x+F)|^2) + 0.5 is occluded.
 CONSISTENCY_RATIO = 0.01
 CONSISTENCY_SLACK = 0.5
-# Motion boundaries: |grad B|^2 > 0.01 |B|^2 + 0.002 (Ruder et al.'s rule, the one DESIGN.md's
-# forward-backward test comes from).
+# Motion boundaries: |grad B|^2 > 0.01 |B|^2 + 0.002 (Ruder et al.'s rule, where the
+# forward-backward test above comes from).
 BOUNDARY_RATIO = 0.01
 BOUNDARY_SLACK = 0.002
 _SAMPLE_ROW = 4096

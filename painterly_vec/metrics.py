@@ -36,7 +36,7 @@ def psnr(rendered: np.ndarray, source: np.ndarray) -> float:
 
 
 def warping_error(frames: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> float:
-    """Temporal warping error of a painted video (DESIGN.md), the mean over t of E_t.
+    """Temporal warping error of a painted video, the mean over t of E_t.
 
     With F and B the DIS flows from input frame t-1 to t and back, E_t is the mean squared
     difference (colours in 0..1) between output t-1 and output t warped back by F, over the

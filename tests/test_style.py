@@ -15,7 +15,7 @@ from painterly_vec.style import (
     parse_style,
 )
 
-# PAPER-NOTES.md, section 3.2 with the OCR's letters restored.
+# The paper's section 3.2, with the symbols its text lost restored.
 PAPER = {
     "impressionist": dict(threshold=100, radii=(8, 4, 2), curvature=1, blur=0.5, opacity=1,
                           grid=1, min_length=4, max_length=16),
