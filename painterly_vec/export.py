@@ -65,7 +65,7 @@ class Export:
         """Source pixels per printed millimetre (a source pixel is 1/96 inch by default)."""
         if self.size is None:
             return CSS_DPI / 25.4
-        return self.size.units_per_mm(painting.width)
+        return self.size.units_per_mm(painting.width, painting.height)
 
     def svg(self, painting: Painting) -> tuple[str, Travel | None]:
         """The SVG text, and the pen-up travel in millimetres (None without ``plot_order``)."""
@@ -110,7 +110,7 @@ class Export:
         """
         from .images import encode_png
 
-        scale = raster_scale(painting.width, self.size, self.dpi)
+        scale = raster_scale(painting.width, painting.height, self.size, self.dpi)
         if drawing is None:
             drawing = self._build(painting)[2]
         if isinstance(drawing, Painting):

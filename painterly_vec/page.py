@@ -76,9 +76,17 @@ class PrintSize:
         """The root's ``width`` and ``height``, e.g. ``("200mm", "150mm")``."""
         return f"{_number(self.width)}{self.unit}", f"{_number(self.height)}{self.unit}"
 
-    def units_per_mm(self, source_width: int) -> float:
-        """Source pixels (SVG user units) per printed millimetre."""
-        return source_width / self.width_mm
+    @property
+    def height_mm(self) -> float:
+        return self.height * MM_PER_UNIT[self.unit]
+
+    def units_per_mm(self, source_width: int, source_height: int) -> float:
+        """Source pixels (SVG user units) per printed millimetre.
+
+        On a page of another shape the painting is fitted inside it (SVG's default "meet"),
+        so the tighter side sets the scale.
+        """
+        return max(source_width / self.width_mm, source_height / self.height_mm)
 
     def pixels(self, dpi: float) -> tuple[int, int]:
         """The pixel size of a raster of this print at ``dpi`` dots per inch."""
@@ -118,8 +126,9 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
     return None
 
 
-def raster_scale(width_px: int, size: PrintSize | None, dpi: float | None) -> float:
-    """How many raster pixels per source pixel a PNG at ``dpi`` of the printed size has.
+def raster_scale(width_px: int, height_px: int, size: PrintSize | None,
+                 dpi: float | None) -> float:
+    """How many raster pixels per source pixel a PNG of the painting at ``dpi`` has.
 
     Without a printed size a source pixel is 1/96 inch; without ``dpi`` the scale is 1.
     """
@@ -127,7 +136,7 @@ def raster_scale(width_px: int, size: PrintSize | None, dpi: float | None) -> fl
         return 1.0
     if size is None:
         return dpi / CSS_DPI
-    return size.pixels(dpi)[0] / width_px
+    return dpi / MM_PER_UNIT["in"] / size.units_per_mm(width_px, height_px)
 
 
 def _number(value: float) -> str:

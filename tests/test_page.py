@@ -12,7 +12,7 @@ import pytest
 
 from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
-from painterly_vec.page import parse_length, print_size
+from painterly_vec.page import parse_length, print_size, raster_scale
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -92,3 +92,11 @@ def test_a_4x_render_downsampled_matches_the_1x_render(impressionist):
     assert large.shape[:2] == (4 * impressionist.height, 4 * impressionist.width)
     down = cv2.resize(large, small.shape[1::-1], interpolation=cv2.INTER_AREA)
     assert np.abs(down - small).mean() < 2.0
+
+
+def test_a_page_of_another_shape_is_scaled_by_its_tighter_side():
+    # 160 x 120 pixels on a 200 x 50 mm page: the height fits, 120 px in 50 mm.
+    page = print_size(160, 120, width="200mm", height="50mm")
+    assert page.units_per_mm(160, 120) == pytest.approx(120 / 50)
+    # A PNG at 254 dpi (10 dots per mm) shows the painting 50 mm high: 500 dots.
+    assert raster_scale(160, 120, page, 254) * 120 == pytest.approx(500)
