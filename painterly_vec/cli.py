@@ -136,11 +136,19 @@ def _check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) 
     return path
 
 
-def _check_folder(path: Path, option: str) -> Path:
+def _check_folder(path: Path, option: str, inputs: Sequence[Path] = ()) -> Path:
+    """An output folder that can be made or written, and holds none of the inputs."""
     if path.exists() and not path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a file, not a folder")
     if not path.parent.is_dir():
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    writable = path if path.is_dir() else path.parent
+    if not os.access(writable, os.W_OK | os.X_OK):
+        raise UsageError(f"{option} {str(path)!r}: folder {str(writable)!r} is not writable")
+    for source in inputs:
+        if path.resolve() == source.resolve():
+            raise UsageError(f"{option} {str(path)!r} holds the input frames; "
+                             "refusing to write into it")
     return path
 
 
@@ -206,7 +214,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         "json": args.json and _check_output(args.json, ".json", "--json", inputs),
     }
     if args.layers_dir is not None:
-        _check_folder(args.layers_dir, "--layers-dir")
+        _check_folder(args.layers_dir, "--layers-dir", inputs)
 
     image, name = _read_input(args)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
@@ -323,21 +331,21 @@ def _cmd_video(args: argparse.Namespace) -> int:
     suffix = args.output.suffix.lower()
     if suffix not in FOURCC:
         raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
-    inputs = [Path(args.input)] if Path(args.input).exists() else []
+    given = Path(args.input)
+    inputs = [given] if given.exists() else []
     _check_output(args.output, suffix, "-o", inputs)
-    for option, folder in (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)):
-        if folder is None:
-            continue
-        if folder.exists() and not folder.is_dir():
-            raise UsageError(f"{option} {str(folder)!r} is a file, not a folder")
-        if not folder.parent.is_dir():
-            raise UsageError(f"{option} {str(folder)!r}: folder {str(folder.parent)!r} "
-                             "does not exist")
-        folder.mkdir(exist_ok=True)
+    # Frames from a folder or a glob are image files: never write into their folder.
+    frame_folders = [] if given.is_file() else [given if given.is_dir() else given.parent]
+    folders = [(option, folder) for option, folder in
+               (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
+    for option, folder in folders:
+        _check_folder(folder, option, frame_folders)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start)
     source = FrameSource(args.input)
+    for _, folder in folders:
+        folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
                    frames=args.frames, resume=args.resume)
     show = not args.quiet and sys.stderr.isatty()

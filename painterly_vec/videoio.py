@@ -3,14 +3,22 @@
 from __future__ import annotations
 
 import glob
+import os
 import re
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-import cv2
+# FFmpeg's own log lines ("moov atom not found") would add to our one-line errors.
+os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
+
+import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
 from .errors import InputError, PainterlyError
+
+# FFmpeg's own log lines ("moov atom not found") would add to our one-line errors; OpenCV
+# reads this when it first opens a video.
+os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
 # Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.

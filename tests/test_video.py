@@ -309,6 +309,7 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
     ("resume", 1, "nothing to resume"),
     ("missing", 1, "does not exist"),
     ("resume-without-svg-dir", 2, "--resume needs the --svg-dir"),
+    ("png-dir-is-input", 2, "holds the input frames"),
 ])
 def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code, message):
     output = tmp_path / ("o.gif" if case == "suffix" else "o.mp4")
@@ -333,6 +334,9 @@ def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code,
     elif case == "resume-without-svg-dir":
         write_frames(source, [wide[:32, :48]])
         extra = ["--resume"]
+    elif case == "png-dir-is-input":
+        write_frames(source, [wide[:32, :48]])
+        extra = ["--png-dir", str(source)]
     assert main(["video", str(source), "-o", str(output), *extra]) == code
     err = capsys.readouterr().err.strip()
     assert message in err
