@@ -18,6 +18,7 @@ from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
 from .plot_svg import Travel
+from .raster import MAX_SIDE
 
 __all__ = ["Export", "render_file", "render_svg_file"]
 
@@ -43,16 +44,15 @@ class Export:
                      dpi: float | None = None, pens: str | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
                      seed: int = 0) -> Export:
-        """Output options as given on the command line, checked; :class:`InputError` if not.
+        """Output options as given on the command line, checked; :class:`OptionError` if not.
 
         ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm".
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set: int | tuple[Pen, ...] | None = None
         if pens is not None:
-            pen_set = int(pens) if pens.strip().isdigit() else load_pens(Path(pens))
-            if pen_set == 0:
-                raise OptionError("--pens 0: a plot needs at least one pen")
+            pen_set = _pen_count(pens) if not pens.lower().endswith(".toml") else \
+                load_pens(Path(pens))
         fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed)
@@ -144,6 +144,18 @@ class Export:
         return text, travel
 
 
+def _pen_count(text: str) -> int:
+    """``--pens N``: a whole number of pens, at least one."""
+    try:
+        count = int(text.strip()) if text.strip().isascii() else -1
+    except ValueError:
+        count = -1
+    if count < 1:
+        raise OptionError(f"--pens {text!r} must be a number of pens (1 or more) "
+                          "or a .toml pen file")
+    return count
+
+
 def _with_paths(layer: Layer, paths: Paths) -> Layer:
     return Layer(radius=layer.radius, opacity=layer.opacity, points=paths.points,
                  offsets=paths.offsets, colors=paths.colors)
@@ -222,9 +234,12 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> 
         value = root.get(key)
         try:
             length = parse_length(value or "", what=key, default_unit="px")
-        except InputError:
+        except OptionError:
             raise InputError(f"{str(source)!r} has no usable {key} ({value!r})") from None
         sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
+    if max(sizes) > MAX_SIDE:
+        raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
+                          f"{MAX_SIDE} pixels a side (lower --dpi)")
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],
                                                 background_color="white"))

@@ -75,6 +75,8 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
     pens = []
     for number, table in enumerate(tables, start=1):
         where = f"pen file {str(path)!r}, pen {number}"
+        if not isinstance(table, dict):
+            raise OptionError(f"{where} is {table!r}, not a table of name, color and width")
         unknown = set(table) - {"name", "color", "width"}
         if unknown:
             raise OptionError(f"{where}: unknown key {sorted(unknown)[0]!r} "

@@ -78,3 +78,26 @@ def test_bad_option_values_are_usage_errors(tmp_path, capsys, option):
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
     assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("option", [["--pens", "²"], ["--pens", "3.0"], ["--pens", "-2"]])
+def test_bad_pen_counts_are_usage_errors(tmp_path, capsys, option):
+    from painterly_vec.cli import main
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    assert main(["paint", str(source), "-o", str(tmp_path / "out.svg"), *option]) == 2
+    assert "number of pens" in capsys.readouterr().err
+
+
+def test_render_refuses_a_png_larger_than_cairo_draws(tmp_path, capsys):
+    from painterly_vec.cli import main
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    svg = tmp_path / "p.svg"
+    assert main(["paint", str(source), "-o", str(svg), "--size", "100mm", "-q"]) == 0
+    assert main(["render", str(svg), "-o", str(tmp_path / "big.png"), "--dpi", "200000"]) == 2
+    err = capsys.readouterr().err
+    assert "too large" in err and err.count("\n") == 1
+    assert not (tmp_path / "big.png").exists()
