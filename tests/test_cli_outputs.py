@@ -102,3 +102,39 @@ def test_render_refuses_a_file_that_is_not_ours(tmp_path, capsys):
     code, err = run(capsys, "render", text, "-o", tmp_path / "x.png")
     assert code == 1 and err.count("\n") == 1 and "not an SVG file" in err
     assert not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.parametrize("option", [["--size", "200"], ["--dpi", "0"], ["--pens", "0"],
+                                    ["--size", "200mm", "--width", "100mm"]])
+def test_bad_option_values_are_usage_errors(tmp_path, capsys, option):
+
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    code = main(["paint", str(source), "-o", str(tmp_path / "out.svg"), *option])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("option", [["--pens", "²"], ["--pens", "3.0"], ["--pens", "-2"]])
+def test_bad_pen_counts_are_usage_errors(tmp_path, capsys, option):
+
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    assert main(["paint", str(source), "-o", str(tmp_path / "out.svg"), *option]) == 2
+    assert "number of pens" in capsys.readouterr().err
+
+
+def test_render_refuses_a_png_larger_than_cairo_draws(tmp_path, capsys):
+
+
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    svg = tmp_path / "p.svg"
+    assert main(["paint", str(source), "-o", str(svg), "--size", "100mm", "-q"]) == 0
+    assert main(["render", str(svg), "-o", str(tmp_path / "big.png"), "--dpi", "200000"]) == 2
+    err = capsys.readouterr().err
+    assert "too large" in err and err.count("\n") == 1
+    assert not (tmp_path / "big.png").exists()
