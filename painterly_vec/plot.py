@@ -8,7 +8,6 @@ of the pen that cover what the brush covered (:func:`fill_passes`).
 
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,12 +16,12 @@ import cv2
 import numpy as np
 
 from .errors import OptionError
+from .hexcolors import parse_hex
 from .model import Layer
 from .page import parse_length
 from .spline import to_beziers
 
 DEFAULT_PEN_MM = 0.5
-_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
 @dataclass(frozen=True)
@@ -39,9 +38,10 @@ class Pen:
 
 def parse_color(text, where: str) -> tuple[int, int, int]:
     """An ``#rrggbb`` colour as an RGB tuple; :class:`OptionError` naming ``where`` otherwise."""
-    if not isinstance(text, str) or not _HEX.match(text):
+    color = parse_hex(text)
+    if color is None:
         raise OptionError(f"{where}: colour {text!r} is not #rrggbb")
-    return tuple(int(text[i : i + 2], 16) for i in (1, 3, 5))
+    return color
 
 
 def load_pens(path: Path) -> tuple[Pen, ...]:

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 from cairocffi import cairo as lib
-from cairocffi import ffi
 
 from .model import Layer, Painting
 from .plot_svg import PlotGroup
@@ -30,18 +29,7 @@ def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -
     headers[2 * offsets[:-1], 0] = lib.CAIRO_PATH_MOVE_TO
     headers[0::2, 1] = 2
     data[1::2] = points
-    cr = canvas._context
-    lib.cairo_set_line_width(cr, group.width)
-    path = ffi.new("cairo_path_t *")
-    path.status = lib.CAIRO_STATUS_SUCCESS
-    base = ffi.cast("cairo_path_data_t *", ffi.from_buffer(data))
-    rgb = (colors / 255.0).tolist()
-    for first, count, (r, g, b) in zip((2 * offsets[:-1]).tolist(),
-                                       (2 * lengths).tolist(), rgb, strict=True):
-        path.data, path.num_data = base + first, count
-        lib.cairo_append_path(cr, path)
-        lib.cairo_set_source_rgb(cr, r, g, b)
-        lib.cairo_stroke(cr)
+    canvas.stroke_paths(data, 2 * offsets, colors, width=group.width)
 
 
 def render_plot(painting: Painting, groups: list[PlotGroup], *, scale: float = 1.0,

@@ -13,10 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .hexcolors import hex_color
 from .model import Painting
 from .plot import Paths, Pen, assign_pens, fill_passes, layer_paths, pen_up_travel, plot_order
 from .spline import to_beziers
-from .svg import _attributes, _rounded, document_head, fmt, hex_color, path_data
+from .svg import attributes_text, document_head, fmt, path_data, rounded
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,7 +91,7 @@ def polyline_data(points: np.ndarray) -> list[str]:
     template = "M{} {}L" + "{} {} " * (points.shape[1] - 1)
     # Every number is followed by a space or "L", so whole numbers drop ".0" in one pass.
     return [template.format(*numbers).replace(".0 ", " ").replace(".0L", "L").rstrip()
-            for numbers in _rounded(points.reshape(len(points), -1))]
+            for numbers in rounded(points.reshape(len(points), -1))]
 
 
 def group_markup(group: PlotGroup, number: int) -> list[str]:
@@ -110,7 +111,7 @@ def group_markup(group: PlotGroup, number: int) -> list[str]:
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         points = paths.points[rows]
         if n == 1:
-            data = [f"M{fmt(x)} {fmt(y)}h0.01" for x, y in _rounded(points[:, 0])]
+            data = [f"M{fmt(x)} {fmt(y)}h0.01" for x, y in rounded(points[:, 0])]
         elif paths.splines:
             data = path_data(to_beziers(points))
         else:
@@ -125,7 +126,7 @@ def plot_to_svg(painting: Painting, groups: list[PlotGroup], *, width: str | Non
     """SVG text of plotter layers over the painting's page."""
     parts = document_head(painting.width, painting.height, width=width, height=height)
     for group in groups:
-        parts.append(f"<g {_attributes(_group_attributes(group, group.number))}>")
+        parts.append(f"<g {attributes_text(_group_attributes(group, group.number))}>")
         parts += group_markup(group, group.number)
         parts.append("</g>")
     parts.append("</svg>")

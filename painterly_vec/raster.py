@@ -93,21 +93,32 @@ class CairoCanvas:
             self._draw_strokes(layer, start, min(start + _CHUNK, len(layer)))
 
     def _draw_strokes(self, layer: Layer, start: int, stop: int) -> None:
-        cr = self._context
-        count = stop - start
         data, starts = _path_buffer(layer, start, stop)
-        # One cairo_path_t per stroke, pointing into the shared buffer, filled by numpy.
+        self.stroke_paths(data, starts, layer.colors[start:stop], layer.opacity)
+
+    def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,
+                     opacity: float = 1.0, width: float | None = None) -> None:
+        """Stroke paths given as cairo path data, one after the other, each in its colour.
+
+        ``data`` is a (rows x 2) float64 array laid out as ``cairo_path_data_t``; path i is
+        rows ``starts[i]:starts[i + 1]``. ``width`` (source pixels) replaces the line width.
+        """
+        cr = self._context
+        count = len(starts) - 1
+        if width is not None:
+            lib.cairo_set_line_width(cr, width)
+        # One cairo_path_t per path, pointing into the shared buffer, filled by numpy.
         paths = ffi.new("cairo_path_t[]", count)
         fields = np.frombuffer(ffi.buffer(paths), dtype=np.int64).reshape(count, 3)
         fields[:, 0] = lib.CAIRO_STATUS_SUCCESS
         fields[:, 1] = int(ffi.cast("intptr_t", ffi.from_buffer(data))) + 16 * starts[:-1]
         fields[:, 2] = np.diff(starts)
-        red, green, blue = (layer.colors[start:stop] / 255.0).T.tolist()
+        red, green, blue = (np.asarray(colors) / 255.0).T.tolist()
         append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
-        stroke, alpha = lib.cairo_stroke, layer.opacity
+        stroke = lib.cairo_stroke
         for i in range(count):
             append(cr, paths + i)
-            set_rgba(cr, red[i], green[i], blue[i], alpha)
+            set_rgba(cr, red[i], green[i], blue[i], opacity)
             stroke(cr)
 
     def bgra(self) -> np.ndarray:

@@ -18,18 +18,17 @@ back renders to the same bytes.
 from __future__ import annotations
 
 import json
-import re
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError, OptionError
+from .hexcolors import hex_color, parse_hex
 from .model import Layer, Painting
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1
-_HEX = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
 def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None) -> dict:
@@ -41,12 +40,12 @@ def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None)
     for layer in painting.layers:
         points = layer.points.tolist()
         bounds = layer.offsets.tolist()
-        colors = ["#{:02x}{:02x}{:02x}".format(*c) for c in layer.colors.tolist()]
+        colors = [hex_color(c) for c in layer.colors.tolist()]
         strokes = [{"points": points[a:b], "color": color}
                    for a, b, color in zip(bounds[:-1], bounds[1:], colors, strict=True)]
         layers.append({"radius": layer.radius, "opacity": layer.opacity, "strokes": strokes})
     data = {"format": FORMAT, "version": VERSION, "width": painting.width,
-            "height": painting.height, "canvas": "#{:02x}{:02x}{:02x}".format(*painting.canvas)}
+            "height": painting.height, "canvas": hex_color(painting.canvas)}
     if size is not None:
         data["print"] = {"width": size[0], "height": size[1]}
     return data | {"layers": layers}
@@ -65,8 +64,9 @@ def painting_to_json(painting: Painting, *, size: tuple[str, str] | None = None)
 
 
 def _color(value, where: str) -> tuple[int, int, int]:
-    if isinstance(value, str) and _HEX.match(value):
-        return tuple(int(value[i : i + 2], 16) for i in (1, 3, 5))
+    color = parse_hex(value)
+    if color is not None:
+        return color
     raise InputError(f"{where}: colour {value!r} is not #rrggbb")
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import StyleError
+from .hexcolors import hex_color, parse_hex
 
 STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
@@ -103,7 +104,7 @@ class Style:
         lines = []
         for key, value in _as_mapping(self).items():
             if key == "canvas":
-                value = "#{:02x}{:02x}{:02x}".format(*value)
+                value = hex_color(value)
             lines.append(f"{key} = {_toml_value(value)}")
         return "\n".join(lines) + "\n"
 
@@ -134,13 +135,10 @@ def _parse_radii(radii: Any) -> tuple[float, ...]:
 def parse_color(value: Any, key: str) -> tuple[int, int, int]:
     """A colour given as ``"#rrggbb"`` or as three numbers in 0..255."""
     if isinstance(value, str):
-        text = value.removeprefix("#")
-        if len(text) == 6:
-            try:
-                return tuple(int(text[i : i + 2], 16) for i in (0, 2, 4))  # type: ignore[return-value]
-            except ValueError:
-                pass
-        raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb'")
+        color = parse_hex(value)
+        if color is None:
+            raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb'")
+        return color
     if (
         isinstance(value, list | tuple)
         and len(value) == 3

@@ -17,6 +17,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from .hexcolors import hex_color
 from .model import Layer, Painting
 from .spline import layer_beziers
 
@@ -36,11 +37,7 @@ def fmt(value: float) -> str:
     return "0" if text == "-0" else text
 
 
-def hex_color(color) -> str:
-    return "#{:02x}{:02x}{:02x}".format(*(int(c) for c in color))
-
-
-def _rounded(values: np.ndarray) -> list:
+def rounded(values: np.ndarray) -> list:
     # Adding 0.0 turns -0.0 into 0.0; tolist gives the shortest repr of each rounded float.
     return (np.round(values, 2) + 0.0).tolist()
 
@@ -51,7 +48,7 @@ def path_data(beziers: np.ndarray) -> list[str]:
     # Every number is followed by a space or "C", so whole numbers drop their ".0" in one pass.
     template = ("M{} {} " + "C{} {} {} {} {} {} " * segments).replace(" C", "C")
     return [template.format(*numbers).replace(".0 ", " ").replace(".0C", "C").rstrip()
-            for numbers in _rounded(beziers.reshape(len(beziers), -1))]
+            for numbers in rounded(beziers.reshape(len(beziers), -1))]
 
 
 def layer_markup(layer: Layer, number: int) -> list[str]:
@@ -61,7 +58,7 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
     radius = fmt_size(layer.radius)
     for n, (index, beziers) in layer_beziers(layer).items():
         if n == 1:
-            for i, (x, y) in zip(index.tolist(), _rounded(beziers[:, 0]), strict=True):
+            for i, (x, y) in zip(index.tolist(), rounded(beziers[:, 0]), strict=True):
                 elements[i] = (f'<circle id="s-{number}-{i}" cx="{fmt(x)}" cy="{fmt(y)}" '
                                f'r="{radius}" fill="{colors[i]}"/>')
         else:
@@ -70,7 +67,7 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
     return elements
 
 
-def _attributes(attributes: dict[str, str]) -> str:
+def attributes_text(attributes: dict[str, str]) -> str:
     return " ".join(f"{key}={quoteattr(str(value))}" for key, value in attributes.items())
 
 
@@ -106,11 +103,11 @@ def document_head(width_px: int, height_px: int, *, width: str | None = None,
         "version": "1.1", "width": width, "height": height,
         "viewBox": f"0 0 {width_px} {height_px}",
     }
-    parts = ['<?xml version="1.0" encoding="UTF-8"?>', f"<svg {_attributes(root)}>"]
+    parts = ['<?xml version="1.0" encoding="UTF-8"?>', f"<svg {attributes_text(root)}>"]
     units = width.lstrip("0123456789.")
     if units and units != "px":
         view = {"id": "namedview", "inkscape:document-units": units, "units": units}
-        parts.append(f"<sodipodi:namedview {_attributes(view)}/>")
+        parts.append(f"<sodipodi:namedview {attributes_text(view)}/>")
     return parts
 
 
@@ -128,7 +125,7 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
         parts += ['<g id="canvas" inkscape:groupmode="layer" inkscape:label="canvas">',
                   f'<rect width="{w}" height="{h}" fill="{hex_color(painting.canvas)}"/>', "</g>"]
     for number, layer in enumerate(painting.layers, start=1):
-        parts.append(f"<g {_attributes(layer_attributes(layer, number))}>")
+        parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
         parts += layer_markup(layer, number)
         parts.append("</g>")
     parts.append("</svg>")
