@@ -18,6 +18,7 @@ back renders to the same bytes.
 from __future__ import annotations
 
 import json
+from itertools import chain
 from pathlib import Path
 
 import numpy as np
@@ -58,7 +59,9 @@ def painting_to_json(painting: Painting, *, size: tuple[str, str] | None = None)
     head = json.dumps(data)[:-1]
     parts = []
     for layer in layers:
-        strokes = ",\n".join(json.dumps(s, separators=(",", ":")) for s in layer.pop("strokes"))
+        # One encoder call per layer, then a line per stroke.
+        strokes = json.dumps(layer.pop("strokes"), separators=(",", ":"))[1:-1]
+        strokes = strokes.replace('},{"points"', '},\n{"points"')
         parts.append(f'{json.dumps(layer)[:-1]}, "strokes": [\n{strokes}\n]}}')
     return f'{head}, "layers": [\n' + ",\n".join(parts) + "\n]}\n"
 
@@ -112,6 +115,24 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
 
 
 def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
+    """The layer of some strokes' data: all checked at once, one by one only to name an error."""
+    try:
+        lengths = [len(stroke["points"]) for stroke in strokes]
+        points = np.array(list(chain.from_iterable(s["points"] for s in strokes)),
+                          dtype=np.float64).reshape(-1, 2)
+        colors = [parse_hex(stroke["color"]) for stroke in strokes]
+        valid = (min(lengths, default=1) >= 1 and len(points) == sum(lengths)
+                 and np.isfinite(points).all() and None not in colors)
+    except (TypeError, ValueError, KeyError):
+        valid = False
+    if valid:
+        return Layer(radius=radius, opacity=opacity, points=points,
+                     offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                     colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
+    return _layer_one_by_one(strokes, radius, opacity, where)
+
+
+def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     points, lengths, colors = [], [], []
     for i, stroke in enumerate(strokes):
         at = f"{where} stroke {i}"
