@@ -245,8 +245,12 @@ def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
           file=sys.stderr)
     if travel is not None:
         cut = travel.before / travel.after if travel.after else float("inf")
-        print(f"{PROG}: pen-up travel {travel.before:.0f} mm as painted -> "
-              f"{travel.after:.0f} mm in plot order ({cut:.1f}x shorter)", file=sys.stderr)
+        print(f"{PROG}: pen-up travel {_distance(travel.before)} as painted -> "
+              f"{_distance(travel.after)} in plot order ({cut:.1f}x shorter)", file=sys.stderr)
+
+
+def _distance(mm: float) -> str:
+    return f"{mm / 1000:.1f} m" if mm >= 1000 else f"{mm:.0f} mm"
 
 
 def encode_png(rgb) -> bytes:

@@ -52,8 +52,10 @@ def test_plot_order_prints_the_travel_cut(photo, tmp_path, capsys):
     code, err = run(capsys, "paint", photo, "-o", tmp_path / "p.svg", "--pens", "4",
                     "--plot-order")
     assert code == 0
-    travel = re.search(r"pen-up travel (\d+) mm as painted -> (\d+) mm in plot order", err)
-    assert float(travel.group(1)) > 5 * float(travel.group(2))
+    travel = re.search(r"pen-up travel ([\d.]+) (m|mm) as painted -> ([\d.]+) (m|mm) in plot", err)
+    metres = [float(travel.group(i)) / (1000 if travel.group(i + 1) == "mm" else 1)
+              for i in (1, 3)]
+    assert metres[0] > 5 * metres[1]
 
 
 def bad_pen_file(tmp_path, text):
