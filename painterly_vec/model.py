@@ -89,6 +89,8 @@ class Layer:
         """The strokes of ``layers`` one after the other (later ones drawn over earlier ones),
         with the first layer's radius and opacity."""
         first = layers[0]
+        if len(layers) == 1:
+            return first  # layers are immutable: nothing to copy
         lengths = np.concatenate([layer.lengths for layer in layers])
         return cls(radius=first.radius, opacity=first.opacity,
                    points=np.concatenate([layer.points for layer in layers]),
