@@ -9,20 +9,22 @@ from typing import TYPE_CHECKING
 
 # Names are imported on first use, so that commands which never paint skip OpenCV and cairo.
 _EXPORTS = {
-    "InputError": "errors", "PainterlyError": "errors", "StyleError": "errors",
+    "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
+    "StyleError": "errors",
     "Layer": "model", "Painting": "model", "Stroke": "model",
     "paint": "painter",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video",
 }
 __all__ = [
-    "InputError", "Layer", "Painting", "PainterlyError", "Stroke", "Style", "StyleError",
+    "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
+    "StyleError",
     "interpolate", "load_style", "paint", "paint_video",
 ]
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from .errors import InputError, PainterlyError, StyleError
+    from .errors import InputError, OptionError, PainterlyError, StyleError
     from .model import Layer, Painting, Stroke
     from .painter import paint
     from .style import Style, interpolate, load_style

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import glob
 import os
 import sys
 import time
@@ -214,13 +215,19 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         "json": args.json and _check_output(args.json, ".json", "--json", inputs),
     }
     if args.layers_dir is not None:
-        _check_folder(args.layers_dir, "--layers-dir", inputs)
+        _check_folder(args.layers_dir, "--layers-dir")
+        for n in range(1, len(style.radii) + 1):
+            preview = args.layers_dir / f"layer_{n}.png"
+            if any(preview.resolve() == source.resolve() for source in inputs):
+                raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
 
     image, name = _read_input(args)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  pens=args.pens, plot_order=args.plot_order,
                                  fill_pen=args.fill_pen, seed=args.seed)
+    if outputs["png"]:
+        export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     started = time.perf_counter()
@@ -250,7 +257,7 @@ def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
 
 
 def _distance(mm: float) -> str:
-    return f"{mm / 1000:.1f} m" if mm >= 1000 else f"{mm:.0f} mm"
+    return f"{mm / 1000:.1f} m" if mm >= 999.5 else f"{mm:.0f} mm"
 
 
 def encode_png(rgb) -> bytes:
@@ -336,10 +343,16 @@ def _cmd_video(args: argparse.Namespace) -> int:
     if suffix not in FOURCC:
         raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
     given = Path(args.input)
+    is_glob = not given.exists() and any(c in args.input for c in "*?[")
+    if not given.exists() and not is_glob:
+        raise InputError(f"input {args.input!r} does not exist")
     inputs = [given] if given.exists() else []
     _check_output(args.output, suffix, "-o", inputs)
-    # Frames from a folder or a glob are image files: never write into their folder.
-    frame_folders = [] if given.is_file() else [given if given.is_dir() else given.parent]
+    # Frames from a folder or a glob are image files: never write into their folders.
+    if is_glob:
+        frame_folders = sorted({Path(match).parent for match in glob.glob(args.input)})
+    else:
+        frame_folders = [] if given.is_file() else [given]
     folders = [(option, folder) for option, folder in
                (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
     for option, folder in folders:

@@ -15,7 +15,7 @@ import numpy as np
 from .errors import InputError, OptionError
 from .io import write_bytes_atomic
 from .model import Layer, Painting
-from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
+from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
 from .plot_svg import Travel
 from .raster import MAX_SIDE
@@ -102,6 +102,15 @@ class Export:
             return ordered_painting.to_svg(width=width, height=height), travel, ordered_painting
         return plot_to_svg(painting, groups, width=width, height=height), travel, groups
 
+    def png_scale(self, width_px: int, height_px: int) -> float:
+        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big."""
+        scale = raster_scale(width_px, height_px, self.size, self.dpi)
+        side = round(max(width_px, height_px) * scale)
+        if side > MAX_SIDE:
+            raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
+                              f"{MAX_SIDE} pixels a side (lower --dpi)")
+        return scale
+
     def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
         strokes (in plot order if asked), or a plot's pens and passes on white paper.
@@ -110,7 +119,7 @@ class Export:
         """
         from .images import encode_png
 
-        scale = raster_scale(painting.width, painting.height, self.size, self.dpi)
+        scale = self.png_scale(painting.width, painting.height)
         if drawing is None:
             drawing = self._build(painting)[2]
         if isinstance(drawing, Painting):
@@ -214,6 +223,7 @@ def svg_to_pdf(svg: str) -> bytes:
 def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:
     """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper)
     or PDF."""
+    check_dpi(dpi)
     import xml.etree.ElementTree as ElementTree
 
     try:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 
-_HEX = re.compile(r"#?([0-9a-fA-F]{6})")
+_HEX = re.compile(r"#([0-9a-fA-F]{6})")
 
 
 def hex_color(color: Iterable[int]) -> str:
@@ -14,7 +14,7 @@ def hex_color(color: Iterable[int]) -> str:
 
 
 def parse_hex(text: object) -> tuple[int, int, int] | None:
-    """The RGB colour of ``#rrggbb`` (the ``#`` may be left out), or None if it is not one."""
+    """The RGB colour of ``#rrggbb``, or None if it is not one."""
     match = _HEX.fullmatch(text) if isinstance(text, str) else None
     if match is None:
         return None

@@ -100,9 +100,7 @@ class Layer:
 
     def take(self, index: np.ndarray) -> Layer:
         """The strokes at ``index`` (positions, or a mask of strokes to keep), in that order."""
-        index = np.asarray(index)
-        if index.dtype == np.bool_:
-            index = np.nonzero(index)[0]
+        index = np.arange(len(self))[np.asarray(index, dtype=None if len(index) else np.int64)]
         lengths = self.lengths[index]
         offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
         rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - self.offsets[index], lengths)

@@ -38,7 +38,7 @@ class Length:
 def parse_length(text: str, *, what: str = "length", default_unit: str | None = None) -> Length:
     """A length such as ``"200mm"``, ``"8in"`` or ``"21cm"`` (units: mm, cm, in, pt, pc, px).
 
-    A bare number takes ``default_unit`` if one is given. Raises :class:`InputError` with a
+    A bare number takes ``default_unit`` if one is given. Raises :class:`OptionError` with a
     one-line message naming ``what`` otherwise.
 
     Examples
@@ -55,8 +55,9 @@ def parse_length(text: str, *, what: str = "length", default_unit: str | None = 
     if unit not in MM_PER_UNIT:
         raise OptionError(f"{what} {text!r}: unknown unit {unit!r}; use one of "
                          f"{', '.join(MM_PER_UNIT)}")
-    if not value > 0:
-        raise OptionError(f"{what} {text!r} must be positive")
+    # Sizes are written with three decimals: smaller ones would be printed as 0.
+    if not (0.001 <= value < 1e9):
+        raise OptionError(f"{what} {text!r} must be from 0.001 to 1e9 {unit}")
     return Length(value, unit)
 
 
@@ -105,8 +106,7 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
     """
     if size is not None and (width is not None or height is not None):
         raise OptionError("give --size or --width/--height, not both")
-    if dpi is not None and not dpi > 0:
-        raise OptionError(f"--dpi {dpi:g} must be positive")
+    check_dpi(dpi)
     if size is not None:
         side = parse_length(size, what="--size")
         scale = side.value / max(width_px, height_px)
@@ -124,6 +124,12 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
     if dpi is not None:
         return PrintSize(width_px / dpi, height_px / dpi, "in")
     return None
+
+
+def check_dpi(dpi: float | None) -> None:
+    """Refuse a ``--dpi`` that is not a positive, finite number."""
+    if dpi is not None and not (0 < dpi < 1e9):
+        raise OptionError(f"--dpi {dpi:g} must be a positive number")
 
 
 def raster_scale(width_px: int, height_px: int, size: PrintSize | None,

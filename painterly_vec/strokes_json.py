@@ -119,11 +119,14 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     try:
         lengths = [len(stroke["points"]) for stroke in strokes]
         points = np.array(list(chain.from_iterable(s["points"] for s in strokes)),
-                          dtype=np.float64).reshape(-1, 2)
+                          dtype=np.float64)
+        if not strokes:
+            points = np.zeros((0, 2))
         colors = [parse_hex(stroke["color"]) for stroke in strokes]
-        valid = (min(lengths, default=1) >= 1 and len(points) == sum(lengths)
-                 and np.isfinite(points).all() and None not in colors)
-    except (TypeError, ValueError, KeyError):
+        valid = (points.ndim == 2 and points.shape[1] == 2 and min(lengths, default=1) >= 1
+                 and len(points) == sum(lengths) and np.isfinite(points).all()
+                 and None not in colors)
+    except (TypeError, ValueError, KeyError, OverflowError):
         valid = False
     if valid:
         return Layer(radius=radius, opacity=opacity, points=points,
@@ -140,7 +143,7 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
             raise InputError(f"{at} must be an object with points and color")
         try:
             array = np.asarray(stroke.get("points"), dtype=np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             array = np.zeros((0, 0))
         if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or not np.isfinite(array).all():
             raise InputError(f"{at}: points must be a list of one or more [x, y] numbers")

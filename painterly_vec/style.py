@@ -135,7 +135,7 @@ def _parse_radii(radii: Any) -> tuple[float, ...]:
 def parse_color(value: Any, key: str) -> tuple[int, int, int]:
     """A colour given as ``"#rrggbb"`` or as three numbers in 0..255."""
     if isinstance(value, str):
-        color = parse_hex(value)
+        color = parse_hex(value if value.startswith("#") else f"#{value}")
         if color is None:
             raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb'")
         return color

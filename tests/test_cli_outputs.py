@@ -140,3 +140,26 @@ def test_render_refuses_a_png_larger_than_cairo_draws(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "too large" in err and err.count("\n") == 1
     assert not (tmp_path / "big.png").exists()
+
+
+@pytest.mark.parametrize("option", [["--dpi", "inf"], ["--dpi", "-5"], ["--size", "1e-5mm"],
+                                    ["--size", "1e400mm"]])
+def test_sizes_and_resolutions_out_of_range_are_refused(tmp_path, capsys, option):
+    source = tmp_path / "in.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    code = main(["paint", str(source), "-o", str(tmp_path / "o.svg"), "--png",
+                 str(tmp_path / "o.png"), *option])
+    assert code == 2 and capsys.readouterr().err.count("\n") == 1
+    assert not (tmp_path / "o.svg").exists()
+
+
+def test_layer_previews_never_overwrite_the_input(tmp_path, capsys):
+    folder = tmp_path / "layers"
+    folder.mkdir()
+    source = folder / "layer_1.png"
+    cv2.imwrite(str(source), np.full((16, 16, 3), 128, np.uint8))
+    before = source.read_bytes()
+    code = main(["paint", str(source), "-o", str(tmp_path / "o.svg"), "--layers-dir",
+                 str(folder)])
+    assert code == 2 and "the input" in capsys.readouterr().err
+    assert source.read_bytes() == before

@@ -70,3 +70,13 @@ def test_images_are_brought_to_8_bit_rgb(image, expected):
 def test_unusable_image_shapes_are_input_errors(shape):
     with pytest.raises(pv.InputError):
         pv.paint(np.zeros(shape, np.uint8))
+
+
+def test_take_picks_strokes_by_position_or_mask():
+    layer = pv.Layer(radius=1.0, opacity=1.0, points=np.arange(12.0).reshape(6, 2),
+                     offsets=[0, 1, 3, 6], colors=np.zeros((3, 3)))
+    assert len(layer.take([])) == 0
+    assert layer.take([-1]).lengths.tolist() == [3]
+    assert layer.take([2, 0]).points.tolist() == [[6, 7], [8, 9], [10, 11], [0, 1]]
+    assert layer.take(np.array([True, False, True])).lengths.tolist() == [1, 3]
+    assert pv.Layer.concatenate([layer, layer.take([1])]).lengths.tolist() == [1, 2, 3, 2]

@@ -84,6 +84,20 @@ def test_bad_strokes_are_named(impressionist):
         painting_from_dict(data)
 
 
+@pytest.mark.parametrize("points, colour", [
+    (lambda points: [[p] for p in points], "#102030"),  # every point wrapped once more
+    (lambda points: [[10**400, 1]], "#102030"),
+    (lambda points: points, "102030"),  # a colour without its #
+])
+def test_every_stroke_of_a_layer_is_checked(impressionist, points, colour):
+    data = json.loads(painting_to_json(impressionist))
+    for stroke in data["layers"][0]["strokes"]:
+        stroke["points"] = points(stroke["points"])
+        stroke["color"] = colour
+    with pytest.raises(InputError, match="layer 1 stroke 0"):
+        painting_from_dict(data)
+
+
 def test_a_file_that_is_not_json_is_refused(tmp_path):
     path = tmp_path / "x.json"
     path.write_text("<svg/>")

@@ -310,6 +310,8 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
     ("missing", 1, "does not exist"),
     ("resume-without-svg-dir", 2, "--resume needs the --svg-dir"),
     ("png-dir-is-input", 2, "holds the input frames"),
+    ("glob-folder", 2, "holds the input frames"),
+    ("missing-with-svg-dir", 1, "does not exist"),
 ])
 def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code, message):
     output = tmp_path / ("o.gif" if case == "suffix" else "o.mp4")
@@ -337,6 +339,13 @@ def test_cli_bad_inputs_give_one_line_errors(tmp_path, wide, capsys, case, code,
     elif case == "png-dir-is-input":
         write_frames(source, [wide[:32, :48]])
         extra = ["--png-dir", str(source)]
+    elif case == "glob-folder":
+        write_frames(source, [wide[:32, :48]])
+        source = tmp_path / "i*" / "*.png"
+        extra = ["--png-dir", str(tmp_path / "in")]
+    elif case == "missing-with-svg-dir":
+        source = tmp_path / "nothing.mp4"
+        extra = ["--svg-dir", str(tmp_path)]
     assert main(["video", str(source), "-o", str(output), *extra]) == code
     err = capsys.readouterr().err.strip()
     assert message in err
