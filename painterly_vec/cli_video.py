@@ -73,8 +73,9 @@ def cmd_video(args: argparse.Namespace) -> int:
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start)
     source = FrameSource(args.input)
-    for _, folder in folders:
-        folder.mkdir(exist_ok=True)
+    for option, folder in folders:
+        if not (args.resume and option == "--svg-dir"):  # a resumed run's folder has its state
+            folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
                    frames=args.frames, resume=args.resume)
     show = not args.quiet and sys.stderr.isatty()
