@@ -218,29 +218,41 @@ def pen_up_travel(paths: Paths) -> float:
 
 
 def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Greedy order from the origin: always the nearest free path end, drawn from that end."""
+    """Greedy order from the origin: always the nearest free path end, drawn from that end.
+
+    Path ends are looked up in a k-d tree, rebuilt without the taken paths once they are half
+    of it, so a step costs about log n rather than n.
+    """
+    from scipy.spatial import cKDTree
+
     count = len(starts)
-    # Columns: start x, start y, end x, end y; a path taken moves to infinity.
-    free = np.concatenate([starts, ends], axis=1).T.copy()
-    alive = np.arange(count)
     order = np.empty(count, np.int64)
-    flipped = np.empty(count, bool)
-    hx = hy = 0.0
-    taken = 0
+    flipped = np.zeros(count, bool)
+    # End j of the tree is path j % count's start (j < count) or its end.
+    points = np.concatenate([starts, ends])
+    free = np.ones(count, bool)
+    alive = np.arange(2 * count)
+    tree = cKDTree(points) if count else None
+    taken_since = 0
+    here = np.zeros(2)
     for step in range(count):
-        sx, sy, ex, ey = free
-        ds = (sx - hx) ** 2 + (sy - hy) ** 2
-        de = (ex - hx) ** 2 + (ey - hy) ** 2
-        k = int(np.argmin(np.minimum(ds, de)))
-        flip = bool(de[k] < ds[k])
-        order[step], flipped[step] = alive[k], flip
-        hx, hy = (sx[k], sy[k]) if flip else (ex[k], ey[k])
-        free[:, k] = np.inf
-        taken += 1
-        # Drop taken paths once they are half the arrays, so later steps get cheaper.
-        if taken * 2 > len(alive) and len(alive) > 64:
-            keep = np.isfinite(free[0])
-            alive, free, taken = alive[keep], free[:, keep].copy(), 0
+        k = 8
+        while True:
+            _, found = tree.query(here, k=min(k, len(alive)))
+            candidates = alive[np.atleast_1d(found)]
+            open_ = free[candidates % count]
+            if open_.any():
+                end = int(candidates[np.argmax(open_)])
+                break
+            k *= 4
+        path, flip = end % count, end >= count
+        order[step], flipped[step] = path, flip
+        here = starts[path] if flip else ends[path]
+        free[path] = False
+        taken_since += 2
+        if taken_since * 2 > len(alive) and free.any():
+            alive = alive[free[alive % count]]
+            tree, taken_since = cKDTree(points[alive]), 0
     return order, flipped
 
 
