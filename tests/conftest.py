@@ -43,3 +43,8 @@ def painted(astronaut):
         return cache[style]
 
     return get
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-golden", action="store_true",
+                     help="rewrite tests/data/golden/ from the current outputs")
