@@ -14,7 +14,7 @@ _EXPORTS = {
     "Layer": "model", "Painting": "model", "Stroke": "model",
     "paint": "painter",
     "Style": "style", "interpolate": "style", "load_style": "style",
-    "paint_video": "video",
+    "paint_video": "video.painter",
 }
 __all__ = [
     "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from .model import Layer, Painting, Stroke
     from .painter import paint
     from .style import Style, interpolate, load_style
-    from .video import paint_video
+    from .video.painter import paint_video
 
 
 def __getattr__(name: str):

@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError, OptionError
-from .io import write_bytes_atomic
+from .files import write_bytes_atomic
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
-from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
-from .plot_svg import Travel
+from .plot.paths import Paths, Travel
+from .plot.pens import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
 from .raster import MAX_SIDE
 
 __all__ = ["Export", "render_file", "render_svg_file"]
@@ -77,7 +77,8 @@ class Export:
         width, height = self.size.attributes() if self.size else (None, None)
         if not self.is_plot and not self.plot_order:
             return painting.to_svg(width=width, height=height), None, painting
-        from .plot_svg import plot_groups, plot_to_svg
+        from .plot.groups import plot_groups
+        from .plot.svg import plot_to_svg
 
         pens = self.pens
         if isinstance(pens, int):
@@ -124,7 +125,7 @@ class Export:
             drawing = self._build(painting)[2]
         if isinstance(drawing, Painting):
             return encode_png(drawing.render(scale=scale))
-        from .plot_render import render_plot
+        from .plot.render import render_plot
 
         return encode_png(render_plot(painting, drawing, scale=scale))
 

@@ -156,7 +156,7 @@ class Painting:
 
         text = painting_to_svg(self, **options)
         if isinstance(target, str | Path):
-            from .io import write_text_atomic
+            from .files import write_text_atomic
 
             write_text_atomic(Path(target), text)
         elif target is not None:

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .colors import jitter_colors
 from .images import as_rgb8
+from .jitter import jitter_colors
 from .model import Layer, Painting
 from .planner import plan_starts
 from .raster import CairoCanvas, composite

@@ -13,17 +13,10 @@ import pytest
 import painterly_vec as pv
 from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
-from painterly_vec.plot import (
-    Paths,
-    assign_pens,
-    fill_passes,
-    layer_paths,
-    load_pens,
-    pen_up_travel,
-    plot_order,
-    quantize_colors,
-    to_lab,
-)
+from painterly_vec.plot.passes import fill_passes
+from painterly_vec.plot.paths import Paths, layer_paths, pen_up_travel
+from painterly_vec.plot.pens import assign_pens, load_pens, quantize_colors, to_lab
+from painterly_vec.plot.route import plot_order
 from painterly_vec.raster import CairoCanvas
 
 SVG = "{http://www.w3.org/2000/svg}"

@@ -9,7 +9,11 @@ import skimage.data
 
 import painterly_vec as pv
 from painterly_vec.cli import main
-from painterly_vec.coherence import (
+from painterly_vec.flow import sample
+from painterly_vec.metrics import coverage, error_to_source, warping_error
+from painterly_vec.model import Layer
+from painterly_vec.reference import build_reference
+from painterly_vec.video.coherence import (
     MIN_FLOW,
     advect,
     cover_depth,
@@ -18,11 +22,7 @@ from painterly_vec.coherence import (
     revealed,
     visible,
 )
-from painterly_vec.flow import sample
-from painterly_vec.metrics import coverage, error_to_source, warping_error
-from painterly_vec.model import Layer
-from painterly_vec.reference import build_reference
-from painterly_vec.video import PRUNE_MARGIN, VideoPainter, paint_video
+from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video
 
 SPEED = 2  # pixels per frame of the synthetic pan
 

@@ -7,7 +7,7 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import OptionError
+from ..errors import OptionError
 
 PROG = "painterly-vec"
 
@@ -32,7 +32,7 @@ def add_style_options(parser: argparse.ArgumentParser) -> None:
 
 def resolve_style(name: str, assignments: Sequence[str]):
     """The style named on the command line with its ``--set`` overrides applied."""
-    from .style import load_style, parse_override
+    from ..style import load_style, parse_override
 
     style = load_style(name)
     if assignments:

@@ -13,11 +13,11 @@ import math
 
 import numpy as np
 
-from .flow import sample
-from .model import Layer
-from .painter import guide_canvas
-from .raster import CairoCanvas
-from .reference import Reference, to_features
+from ..flow import sample
+from ..model import Layer
+from ..painter import guide_canvas
+from ..raster import CairoCanvas
+from ..reference import Reference, to_features
 
 # A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
 # (under half a grey level) would keep translucent strokes 5 to 8 deep: their count doubled in

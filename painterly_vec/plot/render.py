@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 from cairocffi import cairo as lib
 
-from .model import Layer, Painting
-from .plot_svg import PlotGroup
-from .raster import CairoCanvas
+from ..model import Layer, Painting
+from ..raster import CairoCanvas
+from .groups import PlotGroup
 
 
 def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -> None:

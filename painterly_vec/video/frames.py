@@ -14,7 +14,7 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
-from .errors import InputError, PainterlyError
+from ..errors import InputError, PainterlyError
 
 # FFmpeg's own log lines ("moov atom not found") would add to our one-line errors; OpenCV
 # reads this when it first opens a video.

@@ -9,7 +9,9 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .cli_common import (
+from ..errors import InputError, OptionError, PainterlyError
+from ..images import EXAMPLES
+from .common import (
     PROG,
     Parser,
     UsageError,
@@ -18,9 +20,7 @@ from .cli_common import (
     check_output,
     resolve_style,
 )
-from .cli_video import add_video_parser, cmd_video
-from .errors import InputError, OptionError, PainterlyError
-from .images import EXAMPLES
+from .video import add_video_parser, cmd_video
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -96,14 +96,14 @@ def _add_print_options(parser: argparse.ArgumentParser) -> None:
 
 
 def _version() -> str:
-    from . import __version__
+    from .. import __version__
 
     return __version__
 
 
 def _read_input(args: argparse.Namespace):
     """The image to paint (8-bit RGB) and the name the summary gives it."""
-    from .images import convert_to_rgb8, example_image, read_image
+    from ..images import convert_to_rgb8, example_image, read_image
 
     if args.input is None:
         return example_image(args.example), args.example
@@ -124,7 +124,7 @@ class _LayerReport:
         self.total, self.show, self.folder = total, show, folder
         self.canvas = None
         if folder is not None:
-            from .raster import CairoCanvas
+            from ..raster import CairoCanvas
 
             # One anti-aliased canvas, drawn on as the layers come, like the final render.
             self.canvas = CairoCanvas(image_shape[1], image_shape[0], background=style.canvas)
@@ -135,7 +135,7 @@ class _LayerReport:
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
         if self.canvas is not None:
-            from .io import write_bytes_atomic
+            from ..files import write_bytes_atomic
 
             self.canvas.draw_layer(layer)
             self.folder.mkdir(exist_ok=True)
@@ -148,8 +148,8 @@ class _LayerReport:
 
 
 def _cmd_paint(args: argparse.Namespace) -> int:
-    from .export import Export
-    from .painter import paint
+    from ..export import Export
+    from ..painter import paint
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
@@ -210,13 +210,13 @@ def _distance(mm: float) -> str:
 
 def encode_png(rgb) -> bytes:
     """PNG bytes of an H x W x 3 RGB uint8 image."""
-    from .images import encode_png as encode
+    from ..images import encode_png as encode
 
     return encode(rgb)
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from .export import render_file
+    from ..export import render_file
 
     if args.output.suffix.lower() not in (".svg", ".png", ".pdf"):
         raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
@@ -227,7 +227,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 
 def _cmd_styles(args: argparse.Namespace) -> int:
-    from .style import builtin_style_names, load_style
+    from ..style import builtin_style_names, load_style
 
     names = builtin_style_names()
     width = max(len(n) for n in names)
@@ -243,8 +243,8 @@ def _cmd_style_show(args: argparse.Namespace) -> int:
 
 
 def _cmd_interpolate(args: argparse.Namespace) -> int:
-    from .io import write_text_atomic
-    from .style import interpolate, load_style
+    from ..files import write_text_atomic
+    from ..style import interpolate, load_style
 
     text = interpolate(load_style(args.first), load_style(args.second), args.t).to_toml()
     if args.output == "-":

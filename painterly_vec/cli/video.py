@@ -1,4 +1,4 @@
-"""The video subcommand: its options, checks and progress around :mod:`painterly_vec.videojob`."""
+"""The video subcommand: its options, checks and progress around :mod:`painterly_vec.video.job`."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import sys
 import time
 from pathlib import Path
 
-from .cli_common import (
+from ..errors import InputError
+from .common import (
     PROG,
     UsageError,
     add_style_options,
@@ -16,7 +17,6 @@ from .cli_common import (
     check_output,
     resolve_style,
 )
-from .errors import InputError
 
 
 def add_video_parser(commands) -> None:
@@ -42,8 +42,8 @@ def add_video_parser(commands) -> None:
 
 
 def cmd_video(args: argparse.Namespace) -> int:
-    from .videoio import FOURCC, FrameSource
-    from .videojob import VideoJob, VideoSettings
+    from ..video.frames import FOURCC, FrameSource
+    from ..video.job import VideoJob, VideoSettings
 
     for option, value, low in (("--start", args.start, 0), ("--frames", args.frames, 1),
                                ("--keyframe-every", args.keyframe_every, 1)):

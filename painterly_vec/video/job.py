@@ -17,11 +17,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .io import write_bytes_atomic
-from .model import Layer
-from .style import Style
-from .video import PaintedFrame, VideoPainter, VideoState
-from .videoio import FrameSource, VideoError, VideoOutput
+from ..files import write_bytes_atomic
+from ..model import Layer
+from ..style import Style
+from .frames import FrameSource, VideoError, VideoOutput
+from .painter import PaintedFrame, VideoPainter, VideoState
 
 STATE_NAME = "state.npz"
 FrameCallback = Callable[[int, PaintedFrame], None]

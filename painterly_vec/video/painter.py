@@ -39,6 +39,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
+from ..flow import grey, occluded, optical_flow, warp
+from ..images import as_rgb8
+from ..model import Layer, Painting
+from ..painter import canvas_difference, guide_canvas, paint_layer
+from ..reference import Reference, build_reference, distance
+from ..style import Style, load_style
 from .coherence import (
     advect,
     in_frame,
@@ -47,13 +54,6 @@ from .coherence import (
     revealed,
     visible,
 )
-from .errors import InputError
-from .flow import grey, occluded, optical_flow, warp
-from .images import as_rgb8
-from .model import Layer, Painting
-from .painter import canvas_difference, guide_canvas, paint_layer
-from .reference import Reference, build_reference, distance
-from .style import Style, load_style
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
 # A pixel of a layer's reference "changed" when it moved by more than this share of T.

@@ -1,0 +1,86 @@
+"""Pen paths packed like a brush layer, and the pen-up travel between them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import Layer
+
+
+@dataclass(frozen=True)
+class Travel:
+    """Pen-up travel in the order as painted and as plotted (in source pixels from
+    :func:`plot_groups`, in millimetres from :class:`~painterly_vec.export.Export`)."""
+
+    before: float
+    after: float
+
+
+@dataclass(frozen=True, eq=False)
+class Paths:
+    """Pen paths packed like a layer: path i is ``points[offsets[i]:offsets[i + 1]]``.
+
+    ``splines`` tells whether the points are B-spline control points (written as Beziers) or
+    a polyline; ``radii`` is each path's brush radius, ``colors`` its colour.
+    """
+
+    points: np.ndarray
+    offsets: np.ndarray
+    colors: np.ndarray
+    radii: np.ndarray
+    splines: bool
+
+    def __len__(self) -> int:
+        return len(self.offsets) - 1
+
+    @property
+    def starts(self) -> np.ndarray:
+        return self.points[self.offsets[:-1]]
+
+    @property
+    def ends(self) -> np.ndarray:
+        return self.points[self.offsets[1:] - 1]
+
+    @classmethod
+    def concatenate(cls, parts: list[Paths], splines: bool) -> Paths:
+        if not parts:
+            return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros((0, 3), np.uint8),
+                       np.zeros(0), splines)
+        lengths = np.concatenate([np.diff(p.offsets) for p in parts])
+        return cls(points=np.concatenate([p.points for p in parts]),
+                   offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+                   colors=np.concatenate([p.colors for p in parts]),
+                   radii=np.concatenate([p.radii for p in parts]), splines=splines)
+
+    def select(self, order: np.ndarray, flipped: np.ndarray | None = None) -> Paths:
+        """The paths ``order`` names, in that order, those with ``flipped`` set reversed.
+
+        Reversing the control points of a clamped uniform B-spline gives the same curve run
+        backwards, so splines and polylines reverse alike.
+        """
+        order = np.asarray(order, dtype=np.int64)
+        flipped = np.zeros(len(order), bool) if flipped is None else np.asarray(flipped, bool)
+        lengths = np.diff(self.offsets)[order]
+        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+        step = np.repeat(np.where(flipped, -1, 1), lengths)
+        first = np.repeat(np.where(flipped, self.offsets[order + 1] - 1, self.offsets[order]),
+                          lengths)
+        within = np.arange(offsets[-1]) - np.repeat(offsets[:-1], lengths)
+        return Paths(self.points[first + step * within], offsets, self.colors[order],
+                     self.radii[order], self.splines)
+
+
+def layer_paths(layer: Layer, index: np.ndarray | None = None) -> Paths:
+    """A layer's strokes (or those at ``index``) as spline paths."""
+    full = Paths(layer.points, layer.offsets, layer.colors,
+                 np.full(len(layer), layer.radius), splines=True)
+    return full if index is None else full.select(index)
+
+
+def pen_up_travel(paths: Paths) -> float:
+    """The pen-up distance of drawing the paths in order: end of one to start of the next."""
+    if len(paths) < 2:
+        return 0.0
+    return float(np.linalg.norm(paths.starts[1:] - paths.ends[:-1], axis=1).sum())
