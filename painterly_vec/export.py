@@ -49,10 +49,7 @@ class Export:
         ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm".
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
-        pen_set: int | tuple[Pen, ...] | None = None
-        if pens is not None:
-            pen_set = _pen_count(pens) if not pens.lower().endswith(".toml") else \
-                load_pens(Path(pens))
+        pen_set = None if pens is None else read_pens_option(pens)
         fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed)
@@ -129,6 +126,23 @@ class Export:
 
         return encode_png(render_plot(painting, drawing, scale=scale))
 
+    def encode(self, painting: Painting, *, png: bool = False, pdf: bool = False,
+               json: bool = False) -> tuple[dict[str, bytes], Travel | None]:
+        """The bytes of the SVG and of each other output asked for, by suffix ("svg", "png",
+        "pdf", "json"), and the pen-up travel."""
+        text, travel, drawing = self._build(painting)
+        outputs = {"svg": text.encode("utf-8")}
+        if json:
+            from .strokes_json import painting_to_json
+
+            size = self.size.attributes() if self.size else None
+            outputs["json"] = painting_to_json(painting, size=size).encode("utf-8")
+        if png:
+            outputs["png"] = self.png(painting, drawing)
+        if pdf:
+            outputs["pdf"] = svg_to_pdf(text)
+        return outputs, travel
+
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
               pdf: Path | None = None,
               json: Path | None = None) -> tuple[str, Travel | None]:
@@ -136,22 +150,18 @@ class Export:
 
         Every output is made before any is written, so a failure leaves none half done.
         """
-        text, travel, drawing = self._build(painting)
-        outputs: list[tuple[Path, bytes]] = []
-        if svg is not None:
-            outputs.append((svg, text.encode("utf-8")))
-        if json is not None:
-            from .strokes_json import painting_to_json
+        targets = {"svg": svg, "json": json, "png": png, "pdf": pdf}
+        outputs, travel = self.encode(painting, png=png is not None, pdf=pdf is not None,
+                                      json=json is not None)
+        for kind, path in targets.items():
+            if path is not None:
+                write_bytes_atomic(path, outputs[kind])
+        return outputs["svg"].decode("utf-8"), travel
 
-            size = self.size.attributes() if self.size else None
-            outputs.append((json, painting_to_json(painting, size=size).encode("utf-8")))
-        if png is not None:
-            outputs.append((png, self.png(painting, drawing)))
-        if pdf is not None:
-            outputs.append((pdf, svg_to_pdf(text)))
-        for path, data in outputs:
-            write_bytes_atomic(path, data)
-        return text, travel
+
+def read_pens_option(text: str) -> int | tuple[Pen, ...]:
+    """``--pens``: a pen count ("6"), or the pens of a TOML pen file."""
+    return load_pens(Path(text)) if text.lower().endswith(".toml") else _pen_count(text)
 
 
 def _pen_count(text: str) -> int:

@@ -9,6 +9,8 @@ import numpy as np
 from .errors import InputError
 
 EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
+# The file types taken from folders and globs of images.
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
 
 
 def as_rgb8(image: np.ndarray) -> np.ndarray:
@@ -82,8 +84,15 @@ def read_image(path: Path) -> np.ndarray:
         data = np.fromfile(path, dtype=np.uint8)
     except OSError as error:
         raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
+    return decode_image(data, str(path))
+
+
+def decode_image(data: bytes | np.ndarray, name: str) -> np.ndarray:
+    """The image encoded in ``data`` (the bytes of a file called ``name``), as in
+    :func:`read_image`."""
+    data = np.frombuffer(data, dtype=np.uint8) if isinstance(data, bytes) else data
     if data.size == 0:
-        raise InputError(f"input {str(path)!r} is empty")
+        raise InputError(f"input {name!r} is empty")
     # JPEG has no alpha and often an EXIF orientation, which only the colour mode applies.
     import cv2
 
@@ -91,9 +100,9 @@ def read_image(path: Path) -> np.ndarray:
     try:
         image = cv2.imdecode(data, cv2.IMREAD_COLOR if is_jpeg else cv2.IMREAD_UNCHANGED)
     except cv2.error as error:  # e.g. a header that claims more pixels than OpenCV allows
-        raise InputError(f"input {str(path)!r} cannot be decoded: {error.err}") from None
+        raise InputError(f"input {name!r} cannot be decoded: {error.err}") from None
     if image is None:
-        raise InputError(f"input {str(path)!r} is not an image OpenCV can read "
+        raise InputError(f"input {name!r} is not an image OpenCV can read "
                          "(or the file is corrupt)")
     # OpenCV's channel order is BGR(A); slicing works for every sample type it reads.
     if image.ndim == 3 and image.shape[2] == 3:

@@ -30,6 +30,46 @@ def add_style_options(parser: argparse.ArgumentParser) -> None:
                         help="the random seed for stroke order and jitter (default 0)")
 
 
+def add_print_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("printed size")
+    group.add_argument("--size", metavar="LENGTH",
+                       help="print the longer side this long, e.g. 200mm or 8in")
+    group.add_argument("--width", metavar="LENGTH",
+                       help="print this wide (alone, keeps the aspect; with --height, the page)")
+    group.add_argument("--height", metavar="LENGTH",
+                       help="print this high (alone, keeps the aspect)")
+    group.add_argument("--dpi", type=float, metavar="N",
+                       help="dots per printed inch: the PNG's resolution; alone, it also sets "
+                            "the printed size (a source pixel per dot)")
+
+
+def add_plot_options(parser: argparse.ArgumentParser) -> None:
+    plot = parser.add_argument_group("pen plotters")
+    plot.add_argument("--pens", metavar="N|FILE",
+                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
+                           "file of [[pen]] tables (name, color, width)")
+    plot.add_argument("--plot-order", action="store_true",
+                      help="order each layer's strokes to shorten pen-up travel")
+    plot.add_argument("--fill-pen", metavar="WIDTH",
+                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+
+
+def add_engine_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("where the work runs")
+    engine = group.add_mutually_exclusive_group()
+    engine.add_argument("--workers", type=int, metavar="N",
+                        help="local worker processes (default: every core; 1: this process)")
+    engine.add_argument("--scheduler", metavar="ADDRESS",
+                        help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 "
+                             '(needs pip install "painterly-vec[dask]")')
+
+
+def duration(seconds: float) -> str:
+    """h:mm:ss of a number of seconds."""
+    seconds = round(seconds)
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
 def resolve_style(name: str, assignments: Sequence[str]):
     """The style named on the command line with its ``--set`` overrides applied."""
     from ..style import load_style, parse_override

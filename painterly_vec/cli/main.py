@@ -11,10 +11,13 @@ from pathlib import Path
 
 from ..errors import InputError, OptionError, PainterlyError
 from ..images import EXAMPLES
+from .batch import add_batch_parser, cmd_batch
 from .common import (
     PROG,
     Parser,
     UsageError,
+    add_plot_options,
+    add_print_options,
     add_style_options,
     check_folder,
     check_output,
@@ -46,22 +49,15 @@ def _build_parser() -> argparse.ArgumentParser:
     paint.add_argument("--layers-dir", type=Path, metavar="DIR",
                        help="write a PNG of the painting after each layer into DIR")
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
-    _add_print_options(paint)
-    plot = paint.add_argument_group("pen plotters")
-    plot.add_argument("--pens", metavar="N|FILE",
-                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
-                           "file of [[pen]] tables (name, color, width)")
-    plot.add_argument("--plot-order", action="store_true",
-                      help="order each layer's strokes to shorten pen-up travel")
-    plot.add_argument("--fill-pen", metavar="WIDTH",
-                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+    add_print_options(paint)
+    add_plot_options(paint)
 
     render = commands.add_parser("render", help="convert a painting's .svg or .json to "
                                  ".png, .pdf or .svg")
     render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
-    _add_print_options(render)
+    add_print_options(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -78,21 +74,9 @@ def _build_parser() -> argparse.ArgumentParser:
     mix.add_argument("second", help="the style at t = 1")
     mix.add_argument("--t", type=float, default=0.5, help="where between them (default 0.5)")
     mix.add_argument("-o", "--output", default="-", help="the TOML file to write (default: -)")
+    add_batch_parser(commands)
     add_video_parser(commands)
     return parser
-
-
-def _add_print_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("printed size")
-    group.add_argument("--size", metavar="LENGTH",
-                       help="print the longer side this long, e.g. 200mm or 8in")
-    group.add_argument("--width", metavar="LENGTH",
-                       help="print this wide (alone, keeps the aspect; with --height, the page)")
-    group.add_argument("--height", metavar="LENGTH",
-                       help="print this high (alone, keeps the aspect)")
-    group.add_argument("--dpi", type=float, metavar="N",
-                       help="dots per printed inch: the PNG's resolution; alone, it also sets "
-                            "the printed size (a source pixel per dot)")
 
 
 def _version() -> str:
@@ -256,7 +240,8 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
-             "interpolate": _cmd_interpolate, "render": _cmd_render, "video": cmd_video}
+             "interpolate": _cmd_interpolate, "render": _cmd_render, "batch": cmd_batch,
+             "video": cmd_video}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

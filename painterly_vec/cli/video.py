@@ -15,6 +15,7 @@ from .common import (
     add_style_options,
     check_folder,
     check_output,
+    duration,
     resolve_style,
 )
 
@@ -89,7 +90,7 @@ def cmd_video(args: argparse.Namespace) -> int:
         first_done.append(number)
         if show:
             rate = len(first_done) / (time.perf_counter() - started)
-            left = f", {_duration((total - number) / rate)} left" if total else ""
+            left = f", {duration((total - number) / rate)} left" if total else ""
             sys.stderr.write(f"\rframe {number}/{total or '?'}: {rate:.2f} frames/s{left}\033[K")
             sys.stderr.flush()
 
@@ -113,8 +114,3 @@ def cmd_video(args: argparse.Namespace) -> int:
               f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> "
               f"{args.output}{extras}", file=sys.stderr)
     return 0
-
-
-def _duration(seconds: float) -> str:
-    seconds = round(seconds)
-    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"

@@ -15,12 +15,8 @@ import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads F
 import numpy as np
 
 from ..errors import InputError, PainterlyError
+from ..images import IMAGE_SUFFIXES
 
-# FFmpeg's own log lines ("moov atom not found") would add to our one-line errors; OpenCV
-# reads this when it first opens a video.
-os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
-
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
 # Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.
 FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
 FOLDER_FPS = 25.0

@@ -1,0 +1,275 @@
+"""Painting many photographs: one task per image, on any engine, the same bytes on all.
+
+A task gets the image's bytes and returns its outputs' bytes; only the caller reads and writes
+files. So workers need no shared folder (a Dask worker on another machine sees neither the
+inputs nor the output folder), every output is written whole by one process (temporary file,
+then rename), and a batch stopped at any point keeps every image it finished. A still and its
+outputs are a few megabytes: shipping them costs far less than painting them.
+"""
+
+from __future__ import annotations
+
+import glob
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from .engine import Engine, Outcome, WorkerDied
+from .errors import InputError, OptionError, PainterlyError
+from .export import Export
+from .files import write_bytes_atomic
+from .images import IMAGE_SUFFIXES
+from .style import Style, load_style
+
+OUTPUT_KINDS = ("svg", "png", "pdf", "json")
+
+
+@dataclass(frozen=True)
+class BatchSettings:
+    """How every image of a batch is painted and written.
+
+    The print and plot options are those of ``painterly-vec paint`` (see
+    :meth:`painterly_vec.export.Export.from_options`); ``pens`` is a count or pens already read
+    from a pen file, so that workers need not see the file.
+    """
+
+    style: Style
+    seed: int = 0
+    outputs: tuple[str, ...] = ("svg",)
+    size: str | None = None
+    width: str | None = None
+    height: str | None = None
+    dpi: float | None = None
+    pens: Any = None
+    plot_order: bool = False
+    fill_pen: str | None = None
+
+    def export(self, width_px: int, height_px: int) -> Export:
+        """The image's :class:`Export`: its printed size depends on its own shape."""
+        export = Export.from_options(width_px, height_px, size=self.size, width=self.width,
+                                     height=self.height, dpi=self.dpi, plot_order=self.plot_order,
+                                     fill_pen=self.fill_pen, seed=self.seed)
+        return replace(export, pens=self.pens)
+
+
+@dataclass(frozen=True)
+class ImageResult:
+    """One image of a batch: ``status`` is "painted", "skipped" or "failed"."""
+
+    source: Path
+    status: str
+    outputs: tuple[Path, ...] = ()
+    strokes: int = 0
+    note: str | None = None
+    error: str | None = None
+
+
+@dataclass
+class BatchReport:
+    """What a batch did, image by image, and how long it took."""
+
+    results: list[ImageResult] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def count(self, status: str) -> int:
+        return sum(result.status == status for result in self.results)
+
+    @property
+    def failed(self) -> int:
+        return self.count("failed")
+
+
+def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
+    """The images that files, folders (their images, not sub-folders) and globs name, in the
+    order given, each once. An :class:`InputError` for a name that matches nothing, and for
+    two images of one stem (they would write the same outputs)."""
+    found: list[Path] = []
+    for given in inputs:
+        path = Path(given)
+        if path.is_dir():
+            matches = sorted(p for p in path.iterdir()
+                             if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+            if not matches:
+                raise InputError(f"folder {str(path)!r} holds no images")
+        elif path.exists():
+            matches = [path]
+        elif any(c in str(given) for c in "*?["):
+            matches = sorted(Path(p) for p in glob.glob(str(given))
+                             if Path(p).suffix.lower() in IMAGE_SUFFIXES and Path(p).is_file())
+            if not matches:
+                raise InputError(f"no images match {str(given)!r}")
+        else:
+            raise InputError(f"input {str(given)!r} does not exist")
+        found += matches
+    unique = list(dict.fromkeys(p.resolve() for p in found))
+    stems: dict[str, Path] = {}
+    for path in unique:
+        other = stems.setdefault(path.stem, path)
+        if other != path:
+            raise InputError(f"{str(other)!r} and {str(path)!r} have the same name; their "
+                             "outputs would be the same files (rename one, or paint them apart)")
+    return unique
+
+
+def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str, Path]:
+    return {kind: out_dir / f"{source.stem}.{kind}" for kind in kinds}
+
+
+def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, Any]:
+    """The task: an image's bytes in, its outputs' bytes out (and its stroke count and note).
+
+    The output is the same, byte for byte, in any process on any machine.
+    """
+    from .images import convert_to_rgb8, decode_image
+    from .painter import paint
+
+    image, note = convert_to_rgb8(decode_image(data, name))
+    export = settings.export(image.shape[1], image.shape[0])
+    if "png" in settings.outputs:
+        export.png_scale(image.shape[1], image.shape[0])  # too large: fail before painting
+    painting = paint(image, settings.style, seed=settings.seed)
+    files, _ = export.encode(painting, png="png" in settings.outputs,
+                             pdf="pdf" in settings.outputs, json="json" in settings.outputs)
+    return {"files": {kind: files[kind] for kind in settings.outputs},
+            "strokes": painting.stroke_count, "note": note}
+
+
+def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
+               out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
+               json: bool = False, settings: BatchSettings | None = None,
+               workers: int | None = None, scheduler: str | None = None,
+               executor: Any = None, force: bool = False,
+               on_image: Callable[[ImageResult], None] | None = None) -> BatchReport:
+    """Paint every image that ``inputs`` names into ``out_dir/<stem>.svg`` (and .png, .pdf,
+    .json when asked).
+
+    Parameters
+    ----------
+    inputs : sequence of str or Path
+        Image files, folders of images and glob patterns.
+    style : str, Path or Style
+        The style of every image (ignored when ``settings`` is given).
+    out_dir : str or Path
+        Where the outputs go; made if it does not exist (its parent must).
+    seed : int
+        The random seed of every image.
+    png, pdf, json : bool
+        Also write these outputs.
+    settings : BatchSettings, optional
+        Every option at once, print and plot options included.
+    workers : int, optional
+        Local worker processes (default: every core; 1 paints in this process).
+    scheduler : str, optional
+        The address of a running Dask scheduler, e.g. ``"tcp://10.0.0.5:8786"``.
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Run the tasks there instead; the caller keeps it open and shuts it down.
+    force : bool
+        Paint images whose outputs all exist too (by default they are skipped, so a batch that
+        was stopped goes on where it was).
+    on_image : callable, optional
+        Called with each :class:`ImageResult` as it is known.
+
+    Returns
+    -------
+    BatchReport
+        Every image's result; ``report.failed`` counts the images that could not be painted.
+
+    Examples
+    --------
+    >>> import tempfile, numpy as np, skimage.io
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> skimage.io.imsave(folder / "grey.png", np.full((24, 32, 3), 90, np.uint8),
+    ...                   check_contrast=False)
+    >>> report = paint_many([folder / "grey.png"], out_dir=folder / "out", workers=1)
+    >>> [r.status for r in report.results], sorted(p.name for p in (folder / "out").iterdir())
+    (['painted'], ['grey.svg'])
+    """
+    started = time.perf_counter()
+    Engine.check(workers=workers, scheduler=scheduler, executor=executor)
+    if settings is None:
+        kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json))
+                                 if on)
+        settings = BatchSettings(style=load_style(style), seed=seed, outputs=kinds)
+    elif set(settings.outputs) - set(OUTPUT_KINDS) or "svg" not in settings.outputs:
+        raise OptionError(f"outputs {settings.outputs} must hold 'svg' and only "
+                          f"{', '.join(OUTPUT_KINDS)}")
+    sources = collect_images(inputs)
+    out_dir = Path(out_dir)
+    _check_out_dir(out_dir, sources, settings.outputs)
+    report = BatchReport()
+
+    def record(result: ImageResult) -> None:
+        report.results.append(result)
+        if on_image is not None:
+            on_image(result)
+
+    todo = []
+    for source in sources:
+        targets = output_paths(source, out_dir, settings.outputs)
+        if not force and all(p.is_file() for p in targets.values()):
+            record(ImageResult(source, "skipped", tuple(targets.values())))
+        else:
+            todo.append(source)
+    out_dir.mkdir(exist_ok=True)
+    with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
+        for outcome in engine.run(paint_image, _tasks(todo, settings, record)):
+            record(_finish(outcome, out_dir, settings))
+    report.seconds = time.perf_counter() - started
+    return report
+
+
+def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str]) -> None:
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OptionError(f"output folder {str(out_dir)!r} is a file")
+    if not out_dir.parent.is_dir():
+        raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} does "
+                          "not exist")
+    inputs = set(sources)
+    for source in sources:
+        for path in output_paths(source, out_dir, kinds).values():
+            if path.resolve() in inputs:
+                raise OptionError(f"{str(path)!r} would be written over an input; choose "
+                                  "another output folder")
+
+
+def _tasks(sources: Sequence[Path], settings: BatchSettings,
+           record: Callable[[ImageResult], None]
+           ) -> Iterator[tuple[Path, tuple[str, bytes, BatchSettings]]]:
+    """Each image's task, its file read only when a worker is free for it."""
+    for source in sources:
+        try:
+            data = source.read_bytes()
+        except OSError as error:  # one image's problem does not stop the batch
+            record(ImageResult(source, "failed", error=f"cannot read {str(source)!r}: "
+                               f"{error.strerror or error}"))
+            continue
+        yield source, (str(source), data, settings)
+
+
+def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageResult:
+    """Write a finished image's outputs, or say why it failed."""
+    source: Path = outcome.key
+    if outcome.error is not None:
+        reason = _reason(outcome.error)
+        if str(source) not in reason:
+            reason = f"{source}: {reason}"
+        return ImageResult(source, "failed", error=reason)
+    targets = output_paths(source, out_dir, settings.outputs)
+    try:
+        for kind, path in targets.items():
+            write_bytes_atomic(path, outcome.result["files"][kind])
+    except OSError as error:
+        return ImageResult(source, "failed", error=f"{source}: cannot write "
+                           f"{error.filename!r}: {error.strerror or error}")
+    return ImageResult(source, "painted", tuple(targets.values()),
+                       strokes=outcome.result["strokes"], note=outcome.result["note"])
+
+
+def _reason(error: BaseException) -> str:
+    if isinstance(error, PainterlyError | WorkerDied):
+        return str(error)
+    if isinstance(error, MemoryError):
+        return "out of memory"
+    return f"{type(error).__name__}: {error}"

@@ -1,0 +1,94 @@
+"""The batch subcommand: many photographs, every core or a Dask cluster, one line per problem."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .common import (
+    PROG,
+    add_engine_options,
+    add_plot_options,
+    add_print_options,
+    add_style_options,
+    duration,
+    resolve_style,
+)
+
+
+def add_batch_parser(commands) -> None:
+    batch = commands.add_parser("batch", help="paint many images, on every core or a cluster")
+    batch.add_argument("inputs", nargs="+", metavar="INPUT",
+                       help="image files, folders of images, or globs of them")
+    batch.add_argument("-o", "--output", required=True, type=Path, metavar="OUT_DIR",
+                       help="the folder for OUT_DIR/<name>.svg (and .png, .pdf, .json)")
+    add_style_options(batch)
+    for kind, what in (("png", "a PNG preview"), ("pdf", "a PDF of the printed size"),
+                       ("json", "the strokes as data")):
+        batch.add_argument(f"--{kind}", action="store_true", help=f"also write {what}")
+    batch.add_argument("--force", action="store_true",
+                       help="paint images whose outputs exist too (default: skip them)")
+    batch.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_print_options(batch)
+    add_plot_options(batch)
+    add_engine_options(batch)
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from ..batch import BatchSettings, collect_images, paint_many
+    from ..engine import Engine
+    from ..export import Export, read_pens_option
+
+    style = resolve_style(args.style, args.set)
+    Engine.check(workers=args.workers, scheduler=args.scheduler)
+    # Check the print and plot options once, before any image is read.
+    Export.from_options(100, 100, size=args.size, width=args.width, height=args.height,
+                        dpi=args.dpi, fill_pen=args.fill_pen)
+    pens = None if args.pens is None else read_pens_option(args.pens)
+    kinds = ("svg",) + tuple(k for k in ("png", "pdf", "json") if getattr(args, k))
+    settings = BatchSettings(style=style, seed=args.seed, outputs=kinds, size=args.size,
+                             width=args.width, height=args.height, dpi=args.dpi, pens=pens,
+                             plot_order=args.plot_order, fill_pen=args.fill_pen)
+    sources = collect_images(args.inputs)
+    progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())
+    report = paint_many(sources, out_dir=args.output, settings=settings,
+                        workers=args.workers, scheduler=args.scheduler, force=args.force,
+                        on_image=progress)
+    progress.done()
+    if not args.quiet:
+        rate = report.count("painted") / report.seconds if report.seconds > 0 else 0.0
+        print(f"{PROG}: batch: {report.count('painted')} painted, {report.count('skipped')} "
+              f"skipped (outputs exist), {report.failed} failed in {report.seconds:.1f} s "
+              f"({rate:.2f} images/s) -> {args.output}", file=sys.stderr)
+    return 1 if report.failed else 0
+
+
+class _Progress:
+    """A line per failed image; on a terminal, images done, images per second, time left."""
+
+    def __init__(self, total: int, show: bool) -> None:
+        self.total, self.show = total, show
+        self.started, self.seen, self.painted = time.perf_counter(), 0, 0
+
+    def __call__(self, result) -> None:
+        self.seen += 1
+        self.painted += result.status == "painted"
+        if result.status == "failed":
+            self._clear()
+            print(f"{PROG}: error: {result.error}", file=sys.stderr)
+        if self.show and result.status == "painted":
+            rate = self.painted / (time.perf_counter() - self.started)
+            left = duration((self.total - self.seen) / rate)
+            sys.stderr.write(f"\r{self.seen}/{self.total} images, {rate:.2f} images/s, "
+                             f"{left} left\033[K")
+            sys.stderr.flush()
+
+    def _clear(self) -> None:
+        if self.show:
+            sys.stderr.write("\r\033[K")
+
+    def done(self) -> None:
+        self._clear()
+

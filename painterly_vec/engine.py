@@ -1,0 +1,228 @@
+"""Where tasks run: in this process, on local worker processes, or on a Dask cluster.
+
+Every engine is used as a :class:`concurrent.futures.Executor`; a ``distributed.Client`` is
+reached through its own executor. Results never depend on the engine: each task is a pure
+function of its arguments (random choices are keyed by seed and stroke identity), so one
+process, two local workers and a cluster give the same bytes.
+
+:func:`run_tasks` keeps a bounded number of tasks in flight, so that the caller holds only a
+few inputs and results at once, and yields each outcome as it finishes. On a local pool it
+owns, a task whose worker process died is tried again on a new pool, a few times.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+from collections.abc import Callable, Hashable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import OptionError
+
+# Tries of a task whose worker process died before it is reported as failed.
+ATTEMPTS = 3
+DASK_INSTALL = 'pip install "painterly-vec[dask]"'
+# What every painting task imports, loaded once by the local fork server.
+PRELOAD = ("numpy", "cv2", "painterly_vec.painter", "painterly_vec.export", "painterly_vec.svg")
+
+
+def default_workers() -> int:
+    """The cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return os.cpu_count() or 1
+
+
+class WorkerDied(RuntimeError):
+    """A task's worker process ended before the task did, on every try."""
+
+
+@dataclass
+class Outcome:
+    """What became of one task: its result, or the exception it raised."""
+
+    key: Hashable
+    result: Any = None
+    error: BaseException | None = None
+
+
+def _quiet_worker() -> None:
+    """Local workers leave Ctrl-C to the parent, which stops them, and use one thread each:
+    the pool already puts every core to work."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    import cv2
+
+    cv2.setNumThreads(1)
+
+
+def _start_method() -> multiprocessing.context.BaseContext:
+    """Workers forked from a server process that has loaded the painting modules once: they
+    start at once, and no lock held by a thread of the caller is copied into them (as "fork"
+    would). Where there is no fork server (Windows), each worker is a fresh interpreter."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(PRELOAD))
+    return context
+
+
+class Engine:
+    """An executor for :func:`run_tasks`, made from a worker count or a Dask scheduler address,
+    or one the caller brings (a ``concurrent.futures.Executor`` or a ``distributed.Client``).
+
+    ``workers=1`` runs every task in this process. Use as a context manager: pools and clients
+    the engine made are shut down at its end (at once, with their workers, after Ctrl-C).
+    """
+
+    def __init__(self, *, workers: int | None = None, scheduler: str | None = None,
+                 executor: Any = None) -> None:
+        self.check(workers=workers, scheduler=scheduler, executor=executor)
+        self.scheduler = scheduler
+        self._client = None
+        self._own = executor is None
+        if executor is not None and hasattr(executor, "get_executor"):  # a distributed.Client
+            executor = executor.get_executor(pure=False)
+        self.executor: Executor | None = executor
+        self.workers = workers or (1 if executor is not None else default_workers())
+        if scheduler is not None:
+            self._connect(scheduler)
+        elif self.executor is None and self.workers > 1:
+            self.executor = self._local_pool()
+
+    @staticmethod
+    def check(*, workers: int | None = None, scheduler: str | None = None,
+              executor: Any = None) -> None:
+        """:class:`OptionError` unless the arguments name one engine; checks no connection."""
+        if workers is not None and workers < 1:
+            raise OptionError(f"workers = {workers} must be at least 1")
+        if sum(x is not None for x in (workers, scheduler, executor)) > 1:
+            raise OptionError("give one of a number of workers, a scheduler address or an "
+                              "executor")
+
+    def _connect(self, address: str) -> None:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise OptionError(f"a scheduler needs Dask's distributed: {DASK_INSTALL}") from None
+        try:
+            self._client = Client(address, timeout=10, set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as error:
+            raise OptionError(f"cannot reach the Dask scheduler {address!r}: {error}") from None
+        self.workers = max(1, sum(w.get("nthreads", 1) for w in
+                                  self._client.scheduler_info()["workers"].values()))
+        self.executor = self._client.get_executor(pure=False)
+
+    def _local_pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(self.workers, mp_context=_start_method(),
+                                   initializer=_quiet_worker)
+
+    @property
+    def owns_pool(self) -> bool:
+        return self._own and self._client is None and self.executor is not None
+
+    def renew(self) -> None:
+        """A new local pool in place of one whose worker died."""
+        if not self.owns_pool:
+            raise RuntimeError("only a pool the engine made can be renewed")
+        self.executor.shutdown(wait=False, cancel_futures=True)
+        self.executor = self._local_pool()
+
+    def stop(self) -> None:
+        """End the work now: pending tasks are dropped, local workers ended."""
+        if self.executor is not None and self._own:
+            # A local pool's processes (a private attribute: there is no public way to end
+            # them before Python 3.14), taken before shutdown forgets them.
+            processes = list((getattr(self.executor, "_processes", None) or {}).values())
+            self.executor.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                process.terminate()
+        self.close()
+
+    def close(self) -> None:
+        if self._own and self.executor is not None:
+            self.executor.shutdown(wait=True)
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+        self.executor = None
+
+    def __enter__(self) -> Engine:
+        return self
+
+    def __exit__(self, kind, value, traceback) -> None:
+        if kind is not None and issubclass(kind, BaseException) and not issubclass(kind,
+                                                                                   Exception):
+            self.stop()  # Ctrl-C, SIGTERM: do not wait for tasks in flight
+        else:
+            self.close()
+
+    def run(self, function: Callable[..., Any], tasks: Iterable[tuple[Hashable, tuple]], *,
+            window: int | None = None) -> Iterator[Outcome]:
+        """:func:`run_tasks` on this engine."""
+        return run_tasks(self, function, tasks, window=window)
+
+
+def run_tasks(engine: Engine, function: Callable[..., Any],
+              tasks: Iterable[tuple[Hashable, tuple]], *,
+              window: int | None = None) -> Iterator[Outcome]:
+    """``function(*args)`` for each ``(key, args)`` of ``tasks``, outcomes as they finish.
+
+    At most ``window`` tasks (default: twice the workers) are in flight, and ``tasks`` is read
+    only as fast as they finish. A task's exception is its outcome's ``error``; when its worker
+    process died :data:`ATTEMPTS` times, that error is :class:`WorkerDied`.
+    """
+    if engine.executor is None:
+        for key, args in tasks:
+            try:
+                yield Outcome(key, function(*args))
+            except Exception as error:  # the caller reports it and goes on
+                yield Outcome(key, error=error)
+        return
+    window = window or 2 * engine.workers
+    pending = iter(tasks)
+    running: dict[Future, tuple[Hashable, tuple, int]] = {}
+    retry: list[tuple[Hashable, tuple, int]] = []
+
+    def submit(key: Hashable, args: tuple, attempt: int) -> None:
+        running[engine.executor.submit(function, *args)] = (key, args, attempt)
+
+    exhausted = False
+    while True:
+        while len(running) < window and (retry or not exhausted):
+            if retry:
+                submit(*retry.pop(0))
+                continue
+            item = next(pending, None)
+            if item is None:
+                exhausted = True
+                break
+            submit(item[0], item[1], 1)
+        if not running:
+            return
+        done, _ = wait(running, return_when=FIRST_COMPLETED)
+        broken = False
+        for future in done:
+            key, args, attempt = running.pop(future)
+            error = future.exception()
+            if isinstance(error, BrokenProcessPool) and engine.owns_pool:
+                broken = True
+                if attempt < ATTEMPTS:
+                    retry.append((key, args, attempt + 1))
+                    continue
+                error = WorkerDied(f"its worker process died {ATTEMPTS} times")
+            if error is None:
+                yield Outcome(key, future.result())
+            else:
+                yield Outcome(key, error=error)
+        if broken:
+            # Every task of a broken pool fails; those still in flight are tried again.
+            for future, (key, args, attempt) in list(running.items()):
+                future.cancel()
+                retry.append((key, args, attempt))
+            running.clear()
+            engine.renew()

@@ -1,0 +1,181 @@
+"""Batches of photographs on one process, local workers and a Dask cluster: the same bytes."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import skimage.io
+
+from painterly_vec.batch import collect_images, paint_many
+from painterly_vec.cli import main
+from painterly_vec.engine import Engine, WorkerDied
+from painterly_vec.errors import InputError
+
+from .conftest import small_photo
+
+NAMES = ("astronaut", "chelsea", "coffee", "rocket")
+
+
+@pytest.fixture(scope="module")
+def photos(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("photos")
+    for name in NAMES:
+        skimage.io.imsave(folder / f"{name}.png", small_photo(name, 64), check_contrast=False)
+    return folder
+
+
+def outputs(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def run(*argv: str) -> int:
+    return main(["batch", *argv, "-q"])
+
+
+@pytest.fixture(scope="module")
+def one_process(photos, tmp_path_factory) -> dict[str, bytes]:
+    out = tmp_path_factory.mktemp("one") / "out"
+    assert run(str(photos), "-o", str(out), "--png", "--json", "--workers", "1",
+               "--style", "expressionist", "--seed", "5") == 0
+    return outputs(out)
+
+
+def test_one_process_writes_every_output(one_process):
+    assert sorted(one_process) == sorted(f"{n}.{k}" for n in NAMES for k in ("svg", "png",
+                                                                              "json"))
+    assert all(one_process[f"{n}.svg"].startswith(b"<?xml") for n in NAMES)
+
+
+def test_two_local_workers_give_the_same_bytes(photos, one_process, tmp_path):
+    out = tmp_path / "out"
+    assert run(str(photos / "*.png"), "-o", str(out), "--png", "--json", "--workers", "2",
+               "--style", "expressionist", "--seed", "5") == 0
+    assert outputs(out) == one_process
+
+
+def test_a_dask_cluster_gives_the_same_bytes(photos, one_process, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        out = tmp_path / "out"
+        assert run(str(photos), "-o", str(out), "--png", "--json", "--scheduler",
+                   cluster.scheduler_address, "--style", "expressionist", "--seed", "5") == 0
+        assert outputs(out) == one_process
+        # A client the caller brings, as a notebook would.
+        with distributed.Client(cluster, set_as_default=False) as client:
+            report = paint_many([photos / "chelsea.png"], "expressionist", seed=5, png=True,
+                                json=True, out_dir=tmp_path / "client", executor=client)
+        assert report.count("painted") == 1
+        assert outputs(tmp_path / "client") == {k: v for k, v in one_process.items()
+                                                if k.startswith("chelsea.")}
+
+
+def test_a_failing_image_is_one_line_and_the_batch_goes_on(photos, tmp_path, capsys):
+    bad = tmp_path / "in"
+    bad.mkdir()
+    (bad / "broken.png").write_bytes(b"\x89PNG\r\n\x1a\n but nothing more")
+    skimage.io.imsave(bad / "good.png", small_photo("coffee", 48), check_contrast=False)
+    code = main(["batch", str(bad), "-o", str(tmp_path / "out"), "--workers", "2"])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["good.svg"]
+    lines = err.strip().splitlines()
+    assert len(lines) == 2 and "Traceback" not in err
+    assert "broken.png" in lines[0] and "error" in lines[0]
+    assert "1 painted, 0 skipped (outputs exist), 1 failed" in lines[1]
+
+
+def test_a_stopped_batch_goes_on_where_it_was(photos, one_process, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("astronaut", "coffee"):  # finished before the stop
+        for kind in ("svg", "png", "json"):
+            (out / f"{name}.{kind}").write_bytes(one_process[f"{name}.{kind}"])
+    (out / "rocket.svg").write_bytes(b"from a run that did not write rocket.png")
+    report = paint_many([photos], "expressionist", seed=5, png=True, json=True, out_dir=out,
+                        workers=1)
+    status = {r.source.stem: r.status for r in report.results}
+    assert status == {"astronaut": "skipped", "coffee": "skipped", "chelsea": "painted",
+                      "rocket": "painted"}
+    assert outputs(out) == one_process
+    forced = paint_many([photos / "coffee.png"], "expressionist", seed=5, out_dir=out,
+                        workers=1, force=True)
+    assert forced.count("painted") == 1
+
+
+def test_inputs_of_one_name_are_refused_up_front(photos, tmp_path, capsys):
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "coffee.jpg").write_bytes((photos / "coffee.png").read_bytes())
+    with pytest.raises(InputError, match="same name"):
+        collect_images([photos, other / "coffee.jpg"])
+    assert run(str(photos), str(other), "-o", str(tmp_path / "out")) == 1
+    assert "same name" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_outputs_never_overwrite_an_input(tmp_path, capsys):
+    skimage.io.imsave(tmp_path / "photo.png", small_photo("coffee", 32), check_contrast=False)
+    before = (tmp_path / "photo.png").read_bytes()
+    assert main(["batch", str(tmp_path / "photo.png"), "-o", str(tmp_path), "--png"]) == 2
+    assert "over an input" in capsys.readouterr().err
+    assert (tmp_path / "photo.png").read_bytes() == before
+
+
+def test_missing_inputs_and_bad_engine_options_are_one_line(tmp_path, capsys):
+    assert run(str(tmp_path / "nothing*.png"), "-o", str(tmp_path / "o")) == 1
+    assert "no images match" in capsys.readouterr().err
+    assert run(str(tmp_path), "-o", str(tmp_path / "o"), "--workers", "0") == 2
+    assert "at least 1" in capsys.readouterr().err
+    assert run(str(tmp_path), "-o", str(tmp_path / "o"), "--workers", "2", "--scheduler",
+               "tcp://127.0.0.1:1") == 2
+
+
+def die_once(marker: str, value: int) -> int:
+    """A task whose first try kills its worker process, as a lost machine would."""
+    if not os.path.exists(marker):
+        Path(marker).touch()
+        os._exit(9)
+    return value * value
+
+
+def always_die(value: int) -> int:
+    os._exit(9)
+
+
+def test_a_task_whose_worker_died_is_tried_again(tmp_path):
+    marker = str(tmp_path / "died")
+    with Engine(workers=2) as engine:
+        outcomes = {o.key: o for o in engine.run(die_once, [(n, (marker, n)) for n in range(5)])}
+        assert os.path.exists(marker)
+        assert {k: o.result for k, o in outcomes.items()} == {n: n * n for n in range(5)}
+        lost = list(engine.run(always_die, [("x", (1,))]))
+    assert isinstance(lost[0].error, WorkerDied)
+
+
+def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(photos, tmp_path):
+    out = tmp_path / "out"
+    script = (f"import sys; from painterly_vec.cli import main; sys.exit(main(['batch', "
+              f"{str(photos)!r}, '-o', {str(out)!r}, '--workers', '2', '-q']))")
+    child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE,
+                             start_new_session=True)
+    # Stop it once the first image is written, like a user pressing Ctrl-C.
+    for _ in range(600):
+        if out.is_dir() and any(p.suffix == ".svg" for p in out.iterdir()):
+            break
+        if child.poll() is not None:
+            break
+        time.sleep(0.02)
+    os.killpg(child.pid, signal.SIGINT)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode in (0, 130)  # 0: it had finished
+    assert b"Traceback" not in err
+    for path in out.iterdir():
+        assert not path.name.endswith(".tmp")
+        assert path.read_bytes().rstrip().endswith(b"</svg>")
