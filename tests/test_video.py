@@ -247,37 +247,42 @@ def count_frames(path) -> int:
     return count
 
 
-def test_cli_ctrl_c_keeps_finished_frames_and_resume_finishes_the_same(tmp_path, wide, capsys,
-                                                                      monkeypatch):
-    write_frames(tmp_path / "in", pan(wide, 4, size=(48, 32)))
+def test_cli_ctrl_c_keeps_finished_segments_and_resume_finishes_the_same(
+        tmp_path, wide, capsys, monkeypatch):
+    write_frames(tmp_path / "in", pan(wide, 6, size=(48, 32)))
     whole, part = tmp_path / "whole", tmp_path / "part"
+    common = ["--segment", "3", "--workers", "1"]
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "a.mkv"), "--svg-dir",
-                 str(whole), "--png-dir", str(tmp_path / "png")]) == 0
-    assert count_frames(tmp_path / "a.mkv") == 4
-    assert len(list((tmp_path / "png").glob("frame_*.png"))) == 4
+                 str(whole), "--png-dir", str(tmp_path / "png"), *common]) == 0
+    assert count_frames(tmp_path / "a.mkv") == 6
+    assert len(list((tmp_path / "png").glob("frame_*.png"))) == 6
+    (tmp_path / "b.mkv").write_bytes(b"an older video")
 
     step = VideoPainter.step
     calls = []
 
     def interrupted(self, frame):
         calls.append(1)
-        if len(calls) == 3:
+        if len(calls) == 8:  # in the second segment: the first (6 frames with its fade) is done
             raise KeyboardInterrupt
         return step(self, frame)
 
     monkeypatch.setattr(VideoPainter, "step", interrupted)
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
-                 str(part)]) == 130
-    assert count_frames(tmp_path / "b.mkv") == 2  # playable, with the finished frames
-    assert sorted(p.name for p in part.glob("*.svg")) == ["frame_000001.svg", "frame_000002.svg"]
+                 str(part), *common]) == 130
+    assert "--resume goes on" in capsys.readouterr().err
+    assert (tmp_path / "b.mkv").read_bytes() == b"an older video"  # replaced only when whole
+    assert sorted(p.name for p in part.glob("*.svg")) == ["frame_000001.svg", "frame_000002.svg",
+                                                          "frame_000003.svg"]
     monkeypatch.setattr(VideoPainter, "step", step)
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",
-                 str(part), "--resume"]) == 0
-    assert count_frames(tmp_path / "b.mkv") == 4
-    for n in range(1, 5):
+                 str(part), "--resume", *common]) == 0
+    assert count_frames(tmp_path / "b.mkv") == 6
+    for n in range(1, 7):
         name = f"frame_{n:06d}.svg"
         assert (whole / name).read_text() == (part / name).read_text()
-    assert "painted 2 frames" in capsys.readouterr().err
+    assert "painted 3 frames" in capsys.readouterr().err
+    assert not (tmp_path / ".b.mkv.parts").exists()
 
 
 def test_cli_start_and_frames_pick_the_frames(tmp_path, wide):
@@ -308,7 +313,7 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
     ("suffix", 2, "must end in"),
     ("resume", 1, "nothing to resume"),
     ("missing", 1, "does not exist"),
-    ("resume-without-svg-dir", 2, "--resume needs the --svg-dir"),
+    ("resume-without-svg-dir", 1, "nothing to resume"),
     ("png-dir-is-input", 2, "holds the input frames"),
     ("glob-folder", 2, "holds the input frames"),
     ("missing-with-svg-dir", 1, "does not exist"),

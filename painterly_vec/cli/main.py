@@ -267,8 +267,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except SystemExit as done:  # --help and --version
         return done.code if isinstance(done.code, int) else 0
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted; finished outputs were kept", file=sys.stderr)
+    except KeyboardInterrupt as stop:
+        print(f"{PROG}: {stop or 'interrupted; finished outputs were kept'}", file=sys.stderr)
         return 130
 
 

@@ -12,6 +12,7 @@ from ..errors import InputError
 from .common import (
     PROG,
     UsageError,
+    add_engine_options,
     add_style_options,
     check_folder,
     check_output,
@@ -28,7 +29,7 @@ def add_video_parser(commands) -> None:
                             "lossless) or .webm (VP8)")
     add_style_options(video)
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
-                       help="write frame_000001.svg ... (and the state --resume needs) into DIR")
+                       help="write frame_000001.svg ... into DIR")
     video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")
     video.add_argument("--coherence", choices=("flow", "paint-over", "independent"),
                        default="flow", help="how a frame follows the last (default: flow)")
@@ -36,10 +37,15 @@ def add_video_parser(commands) -> None:
                        help="skip the first N frames of the input")
     video.add_argument("--frames", type=int, metavar="N", help="paint at most N frames")
     video.add_argument("--resume", action="store_true",
-                       help="continue after the last finished frame in --svg-dir")
+                       help="go on with the unfinished job for this output, from its finished "
+                            "segments")
     video.add_argument("--keyframe-every", type=int, metavar="N",
                        help="start a fresh painting every N frames")
+    video.add_argument("--segment", type=int, metavar="N",
+                       help="paint a long shot in segments of N frames, in parallel, joined by "
+                            "cross-fades (default: about 10 seconds of video)")
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_engine_options(video)
 
 
 def cmd_video(args: argparse.Namespace) -> int:
@@ -47,11 +53,10 @@ def cmd_video(args: argparse.Namespace) -> int:
     from ..video.job import VideoJob, VideoSettings
 
     for option, value, low in (("--start", args.start, 0), ("--frames", args.frames, 1),
-                               ("--keyframe-every", args.keyframe_every, 1)):
+                               ("--keyframe-every", args.keyframe_every, 1),
+                               ("--segment", args.segment, 1)):
         if value is not None and value < low:
             raise UsageError(f"{option} {value} must be at least {low}")
-    if args.resume and args.svg_dir is None:
-        raise UsageError("--resume needs the --svg-dir of the run it continues")
     suffix = args.output.suffix.lower()
     if suffix not in FOURCC:
         raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
@@ -72,26 +77,22 @@ def cmd_video(args: argparse.Namespace) -> int:
         check_folder(folder, option, frame_folders)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
-                             start=args.start)
+                             start=args.start, segment=args.segment)
     source = FrameSource(args.input)
-    for option, folder in folders:
-        if not (args.resume and option == "--svg-dir"):  # a resumed run's folder has its state
-            folder.mkdir(exist_ok=True)
+    for _, folder in folders:
+        folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
-                   frames=args.frames, resume=args.resume)
+                   frames=args.frames, resume=args.resume, workers=args.workers,
+                   scheduler=args.scheduler)
     show = not args.quiet and sys.stderr.isatty()
-    limits = [n for n in (source.frame_count and max(0, source.frame_count - args.start),
-                          args.frames) if n]
-    total = min(limits) if limits else None
     started = time.perf_counter()
-    first_done: list[int] = []
 
-    def on_frame(number: int, result) -> None:
-        first_done.append(number)
+    def on_segment(finished: int, total: int, frames: int) -> None:
         if show:
-            rate = len(first_done) / (time.perf_counter() - started)
-            left = f", {duration((total - number) / rate)} left" if total else ""
-            sys.stderr.write(f"\rframe {number}/{total or '?'}: {rate:.2f} frames/s{left}\033[K")
+            rate = job.painted / (time.perf_counter() - started)
+            left = duration((job.frame_count - frames) / rate) if rate else "?"
+            sys.stderr.write(f"\rsegment {finished}/{total}, frame {frames}/{job.frame_count}:"
+                             f" {rate:.2f} frames/s, {left} left\033[K")
             sys.stderr.flush()
 
     def on_skip(position: int, reason: str) -> None:
@@ -99,18 +100,23 @@ def cmd_video(args: argparse.Namespace) -> int:
             print(f"\n{PROG}: warning: skipped frame {position}: {reason}" if show else
                   f"{PROG}: warning: skipped frame {position}: {reason}", file=sys.stderr)
 
-    job.run(on_frame, on_skip)
+    try:
+        job.run(on_segment, on_skip)
+    except KeyboardInterrupt:
+        if show:
+            sys.stderr.write("\r\033[K")
+        raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
+                                "finished; --resume goes on from there") from None
     elapsed = time.perf_counter() - started
     if show:
         sys.stderr.write("\r\033[K")
     if not args.quiet:
-        painted = len(first_done)
-        rate = painted / elapsed if elapsed > 0 else 0.0
+        rate = job.painted / elapsed if elapsed > 0 else 0.0
         extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
         notes = f", {job.cuts} scene cuts" if job.cuts else ""
         notes += f", {source.skipped} unreadable frames skipped" if source.skipped else ""
-        mean = job.strokes / painted if painted else 0
-        print(f"{PROG}: painted {painted} frames ({settings.style.name}, {args.coherence}): "
-              f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> "
-              f"{args.output}{extras}", file=sys.stderr)
+        mean = job.strokes / job.painted if job.painted else 0
+        print(f"{PROG}: painted {job.painted} frames in {len(job.segments)} segments "
+              f"({settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "
+              f"{rate:.2f} frames/s{notes} -> {args.output}{extras}", file=sys.stderr)
     return 0

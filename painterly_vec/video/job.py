@@ -1,45 +1,76 @@
 """A whole video job: frames in, painted frames out to a video, SVGs and PNGs, resumable.
 
-Every frame is written as soon as it is finished: the video frame, then its SVG and PNG, then
-the painter's state (``state.npz`` in the SVG folder, replaced atomically). Closing the job, also
-on Ctrl-C, leaves a playable video of the finished frames. ``resume`` reads the state back and
-goes on from the frame after the last finished one.
+The job is cut into segments (:mod:`.segments`) that paint on any engine, one process or a
+cluster. Its work folder, ``.<output name>.parts`` beside the output, holds the plan (the
+settings, the input it was made for and the segments) and, per finished segment, its frames
+as a lossless FFV1 chunk and the paintings of its fade frames. A segment's chunk appears only
+once the segment is whole, so a job stopped in any way, ``kill -9`` included, goes on with
+``resume`` from its finished segments. The video is then encoded from the chunks into a
+temporary file that replaces the output only when whole: an old video survives a failed run.
+
+Workers read the input and write the SVG and PNG frames themselves, so every worker must see
+the input, the output's folder and the SVG and PNG folders at the same paths (on one machine
+they do; on a cluster, a shared folder). Decoded frames are far too large to ship.
 """
 
 from __future__ import annotations
 
-import io
+import json
 import os
+import secrets
+import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import islice
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
 
-from ..files import write_bytes_atomic
-from ..model import Layer
+from ..engine import Engine
+from ..files import write_bytes_atomic, write_text_atomic
 from ..style import Style
 from .frames import FrameSource, VideoError, VideoOutput
-from .painter import PaintedFrame, VideoPainter, VideoState
+from .painter import VideoPainter
+from .segments import (
+    Segment,
+    blend,
+    fade_weight,
+    faded_svg,
+    load_painting,
+    plan_segments,
+    save_painting,
+    scan_cuts,
+)
 
-STATE_NAME = "state.npz"
-FrameCallback = Callable[[int, PaintedFrame], None]
+PLAN_NAME = "plan.json"
+# Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
+SEGMENT_SECONDS = 10
+FADE_FRAMES = 8
+SegmentCallback = Callable[[int, int, int], None]
 
 
 @dataclass(frozen=True)
 class VideoSettings:
-    """What a job paints with; a resumed job must use the same."""
+    """What a job paints with; a resumed job must use the same.
+
+    ``segment`` is the longest run of frames one painting carries within a shot (None: about
+    :data:`SEGMENT_SECONDS` of the video); ``fade`` the frames of each cross-fade between two.
+    """
 
     style: Style
     seed: int = 0
     coherence: str = "flow"
     keyframe_every: int | None = None
     start: int = 0
+    segment: int | None = None
+    fade: int = FADE_FRAMES
 
-    def fingerprint(self) -> str:
+    def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
-                f"{self.keyframe_every}\nstart={self.start}\n{self.style.to_toml()}")
+                f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
+                f"fade={self.fade}\n{self.style.to_toml()}")
 
 
 def frame_name(number: int, suffix: str) -> str:
@@ -47,136 +78,246 @@ def frame_name(number: int, suffix: str) -> str:
     return f"frame_{number:06d}{suffix}"
 
 
-def save_state(path: Path, state: VideoState, settings: VideoSettings) -> None:
-    """Write the painter's state with the settings it was painted with."""
-    arrays: dict[str, np.ndarray] = {
-        "fingerprint": np.array(settings.fingerprint()), "frame": np.array(state.frame),
-        "since_fresh": np.array(state.since_fresh),
-        "changes": np.array(state.changes, dtype=np.float64),
-        "previous": state.previous if state.previous is not None else np.zeros((0, 0, 3)),
-    }
-    for i, (layer, born) in enumerate(zip(state.layers, state.births, strict=True)):
-        arrays |= {f"points_{i}": layer.points, f"offsets_{i}": layer.offsets,
-                   f"colors_{i}": layer.colors, f"ids_{i}": layer.ids, f"births_{i}": born}
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
-    write_bytes_atomic(path, buffer.getvalue())
+def input_identity(location: str) -> str:
+    """What names the input: its full path, size and time of change (a folder: its images')."""
+    path = Path(location)
+    if path.is_file():
+        status = path.stat()
+        return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
+    return f"{Path(location).absolute()}"
 
 
-def load_state(path: Path, settings: VideoSettings) -> VideoState:
-    """The state saved at ``path``; a VideoError if it is missing or was painted otherwise."""
-    if not path.is_file():
-        raise VideoError(f"nothing to resume: {str(path)!r} does not exist")
+def encode_png(rgb: np.ndarray, what: str) -> bytes:
+    ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
+    if not ok:
+        raise VideoError(f"cannot encode the PNG of {what}")
+    return data.tobytes()
+
+
+@dataclass(frozen=True)
+class SegmentTask:
+    """What a worker needs to paint one segment: all paths, nothing decoded."""
+
+    location: str
+    settings: VideoSettings
+    segment: Segment
+    parts: str
+    svg_dir: str | None
+    png_dir: str | None
+    fps: float
+
+
+def chunk_path(parts: Path, segment: Segment) -> Path:
+    return parts / f"segment_{segment.index:05d}.mkv"
+
+
+def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
+    return parts / f"segment_{segment.index:05d}_frame_{frame:06d}.npz"
+
+
+def paint_segment(task: SegmentTask) -> dict[str, int]:
+    """Paint one segment (in a worker): its frames into a chunk, its SVG and PNG frames, and
+    the paintings of the frames that fade. Returns its frame and stroke counts."""
+    settings, segment, parts = task.settings, task.segment, Path(task.parts)
+    painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
+                           keyframe_every=settings.keyframe_every, detect_cuts=False)
+    frames = islice(FrameSource(task.location).frames(settings.start + segment.start),
+                    segment.stop - segment.start)
+    chunk = chunk_path(parts, segment)
+    partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}.mkv")
+    strokes = painted = 0
+    video = None
     try:
-        with np.load(path, allow_pickle=False) as data:
-            if str(data["fingerprint"]) != settings.fingerprint():
-                raise VideoError(f"{str(path)!r} was painted with other settings (style, seed, "
-                                 "coherence, --keyframe-every or --start); resume with those")
-            style = settings.style
-            layers, births = [], []
-            for i, radius in enumerate(style.radii):
-                layers.append(Layer(radius=radius, opacity=style.opacity,
-                                    points=data[f"points_{i}"], offsets=data[f"offsets_{i}"],
-                                    colors=data[f"colors_{i}"], ids=data[f"ids_{i}"]))
-                births.append(data[f"births_{i}"])
-            previous = data["previous"]
-            return VideoState(frame=int(data["frame"]), layers=tuple(layers),
-                              births=tuple(births),
-                              previous=previous if previous.size else None,
-                              changes=tuple(data["changes"].tolist()),
-                              since_fresh=int(data["since_fresh"]))
-    except (OSError, KeyError, ValueError) as error:
-        raise VideoError(f"cannot read the saved state {str(path)!r}: {error}") from None
+        for frame_number, frame in enumerate(frames, start=segment.start):
+            result = painter.step(frame)
+            if video is None:
+                video = VideoOutput(partial, task.fps, (frame.shape[1], frame.shape[0]))
+            video.write(result.image)
+            painted += 1
+            strokes += result.painting.stroke_count
+            fades = (frame_number < segment.start + segment.fade_in
+                     or frame_number >= segment.end)
+            if fades:
+                save_painting(fade_path(parts, segment, frame_number), result.painting)
+                continue
+            _write_frame(task.svg_dir, task.png_dir, frame_number, result.painting.to_svg(),
+                         result.image)
+        if video is None or painted != segment.stop - segment.start:
+            raise VideoError(f"input {task.location!r} ended at frame {segment.start + painted}"
+                             f" of {segment.stop}; it changed since the job began")
+        video.close()
+        os.replace(partial, chunk)
+    finally:
+        if video is not None:
+            video.close()
+        partial.unlink(missing_ok=True)
+    return {"frames": segment.end - segment.start, "strokes": strokes}
+
+
+def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
+                 image: np.ndarray) -> None:
+    if svg_dir is not None:
+        write_text_atomic(Path(svg_dir) / frame_name(frame + 1, ".svg"), svg)
+    if png_dir is not None:
+        write_bytes_atomic(Path(png_dir) / frame_name(frame + 1, ".png"),
+                           encode_png(image, f"frame {frame + 1}"))
 
 
 class VideoJob:
-    """Paints ``source`` into ``output`` (and optional SVG and PNG folders)."""
+    """Paints ``source`` into ``output`` (and optional SVG and PNG folders).
+
+    ``workers``, ``scheduler`` and ``executor`` choose the engine as for
+    :class:`painterly_vec.engine.Engine`; every engine gives the same bytes.
+    """
 
     def __init__(self, source: FrameSource, output: Path, settings: VideoSettings, *,
                  svg_dir: Path | None = None, png_dir: Path | None = None,
-                 frames: int | None = None, resume: bool = False) -> None:
-        if resume and svg_dir is None:
-            raise VideoError("--resume needs the --svg-dir of the run it continues")
+                 frames: int | None = None, resume: bool = False, workers: int | None = 1,
+                 scheduler: str | None = None, executor: Any = None) -> None:
+        Engine.check(workers=workers if scheduler is None and executor is None else None,
+                     scheduler=scheduler, executor=executor)
         self.source, self.output, self.settings = source, output, settings
         self.svg_dir, self.png_dir, self.limit, self.resume = svg_dir, png_dir, frames, resume
+        self.engine_options = {"workers": workers, "scheduler": scheduler, "executor": executor}
+        if scheduler is not None or executor is not None:
+            self.engine_options["workers"] = None
+        self.parts = output.with_name(f".{output.name}.parts")
+        self.segments: list[Segment] = []
         self.done = 0  # frames finished, counting those of a resumed run
+        self.painted = 0  # frames painted by this run
         self.cuts = 0
         self.strokes = 0  # strokes over the frames painted by this run
 
-    def run(self, on_frame: FrameCallback | None = None,
+    @property
+    def frame_count(self) -> int:
+        return self.segments[-1].end if self.segments else 0
+
+    def run(self, on_segment: SegmentCallback | None = None,
             on_skip: Callable[[int, str], None] | None = None) -> None:
-        """Paint every frame, calling ``on_frame(number, frame)`` after each is written."""
+        """Paint every segment not yet finished, then write the video.
+
+        ``on_segment(finished, total, frames)`` is called as segments finish; ``on_skip(frame,
+        reason)`` for each unreadable input frame (found by the scan before painting).
+        """
+        self._plan(on_skip)
+        todo = [s for s in self.segments if not chunk_path(self.parts, s).is_file()]
+        finished = len(self.segments) - len(todo)
+        self.done = sum(s.end - s.start for s in self.segments
+                        if chunk_path(self.parts, s).is_file())
+        tasks = [(s.index, (self._task(s),)) for s in todo]
+        with Engine(**self.engine_options) as engine:
+            for outcome in engine.run(paint_segment, tasks):
+                if outcome.error is not None:
+                    raise outcome.error
+                finished += 1
+                self.done += outcome.result["frames"]
+                self.painted += outcome.result["frames"]
+                self.strokes += outcome.result["strokes"]
+                if on_segment is not None:
+                    on_segment(finished, len(self.segments), self.done)
+        self._assemble()
+        shutil.rmtree(self.parts, ignore_errors=True)
+
+    def _task(self, segment: Segment) -> SegmentTask:
+        return SegmentTask(self.source.location, self.settings, segment, str(self.parts),
+                           None if self.svg_dir is None else str(self.svg_dir),
+                           None if self.png_dir is None else str(self.png_dir), self.source.fps)
+
+    def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
+        """The segments: read back when resuming, else from a scan of the frames."""
         settings = self.settings
-        state = None
+        length = settings.segment or max(1, round(SEGMENT_SECONDS * self.source.fps))
+        fingerprint = settings.fingerprint(length)
+        identity = input_identity(self.source.location)
+        plan_file = self.parts / PLAN_NAME
         if self.resume:
-            state = load_state(self.svg_dir / STATE_NAME, settings)
-            self.done = state.frame
-        painter = VideoPainter(settings.style, seed=settings.seed,
-                               coherence=settings.coherence,
-                               keyframe_every=settings.keyframe_every, state=state)
-        remaining = None if self.limit is None else self.limit - self.done
-        if remaining is not None and remaining <= 0:
+            self._read_plan(plan_file, fingerprint, identity)
             return
-        frames = self.source.frames(settings.start + self.done, on_skip)
-        first = next(frames, None)
-        if first is None:
+        frames = self.source.frames(settings.start, on_skip)
+        if self.limit is not None:
+            frames = islice(frames, self.limit)
+        count, cuts, size = scan_cuts(frames)
+        if count == 0:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
-                             f"{settings.start + self.done}")
-        size = (first.shape[1], first.shape[0])
-        target = self.output.with_name(f".{self.output.stem}.resumed{self.output.suffix}") \
-            if self.resume else self.output
-        video = VideoOutput(target, self.source.fps, size)
-        copied = False
+                             f"{settings.start}")
+        # Fail now, not after painting, if the video or its chunks cannot be encoded.
+        for suffix in {self.output.suffix, ".mkv"}:
+            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
+            try:
+                VideoOutput(probe, self.source.fps, size).close()
+            finally:
+                probe.unlink(missing_ok=True)
+        self.segments = plan_segments(count, cuts, length, settings.fade)
+        self.cuts = len(cuts)
+        shutil.rmtree(self.parts, ignore_errors=True)  # an earlier job's leftovers
+        self.parts.mkdir()
+        plan = {"fingerprint": fingerprint, "input": identity, "cuts": cuts,
+                "segments": [s.as_dict() for s in self.segments]}
+        write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
+
+    def _read_plan(self, plan_file: Path, fingerprint: str, identity: str) -> None:
+        if not plan_file.is_file():
+            raise VideoError(f"nothing to resume: no unfinished job for {str(self.output)!r}")
         try:
-            if self.resume:
-                self._copy_finished(video)
-            copied = True
-            for frame in _chain(first, frames):
-                result = painter.step(frame)
-                self.done += 1
-                self._write(video, result, painter.state)
-                self.cuts += result.cut
-                self.strokes += result.painting.stroke_count
-                if on_frame is not None:
-                    on_frame(self.done, result)
-                if remaining is not None:
-                    remaining -= 1
-                    if remaining == 0:
-                        break
-        finally:
+            plan = json.loads(plan_file.read_text(encoding="utf-8"))
+            segments = [Segment(**s) for s in plan["segments"]]
+            cuts = list(plan["cuts"])
+            same = (plan["fingerprint"] == fingerprint, plan["input"] == identity)
+        except (OSError, ValueError, KeyError, TypeError) as error:
+            raise VideoError(f"cannot read the job's plan {str(plan_file)!r}: {error}") from None
+        if not same[1]:
+            raise VideoError(f"the unfinished job for {str(self.output)!r} painted another "
+                             f"input ({plan['input'].split(' ')[0]}); resume with that one")
+        if not same[0]:
+            raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
+                             "other settings (style, seed, coherence, --keyframe-every, "
+                             "--start or --segment); resume with those")
+        self.segments, self.cuts = segments, len(cuts)
+
+    def _assemble(self) -> None:
+        """Encode the video from the chunks, writing the fade frames' outputs on the way."""
+        target = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}"
+                                       f"{self.output.suffix}")
+        video = None
+        held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
+        try:
+            for segment in self.segments:
+                capture = cv2.VideoCapture(str(chunk_path(self.parts, segment)))
+                try:
+                    for frame in range(segment.start, segment.stop):
+                        ok, bgr = capture.read()
+                        if not ok:
+                            raise VideoError(f"segment {segment.index + 1} of the job is "
+                                             "damaged; paint it again without --resume")
+                        image = bgr[..., ::-1]
+                        if frame >= segment.end:
+                            held[frame] = image
+                            continue
+                        if frame < segment.start + segment.fade_in:
+                            image = self._fade(segment, frame, held.pop(frame), image)
+                        if video is None:
+                            video = VideoOutput(target, self.source.fps,
+                                                (image.shape[1], image.shape[0]))
+                        video.write(image)
+                finally:
+                    capture.release()
             video.close()
-            if self.resume and copied:
-                os.replace(target, self.output)
-            elif self.resume:
-                target.unlink(missing_ok=True)
-
-    def _write(self, video: VideoOutput, result: PaintedFrame, state: VideoState) -> None:
-        video.write(result.image)
-        if self.svg_dir is not None:
-            result.painting.to_svg(self.svg_dir / frame_name(self.done, ".svg"))
-        if self.png_dir is not None:
-            ok, data = cv2.imencode(".png", np.ascontiguousarray(result.image[..., ::-1]))
-            if not ok:
-                raise VideoError(f"cannot encode the PNG of frame {self.done}")
-            write_bytes_atomic(self.png_dir / frame_name(self.done, ".png"), data.tobytes())
-        if self.svg_dir is not None:
-            save_state(self.svg_dir / STATE_NAME, state, self.settings)
-
-    def _copy_finished(self, video: VideoOutput) -> None:
-        """The frames of the interrupted run, from its video, into the new one."""
-        capture = cv2.VideoCapture(str(self.output))
-        try:
-            for number in range(1, self.done + 1):
-                ok, image = capture.read()
-                if not ok:
-                    raise VideoError(f"cannot resume: {str(self.output)!r} holds only "
-                                     f"{number - 1} of the {self.done} finished frames")
-                video.write(image[..., ::-1])
+            os.replace(target, self.output)
         finally:
-            capture.release()
+            if video is not None:
+                video.close()
+            target.unlink(missing_ok=True)
 
-
-def _chain(first, rest):
-    yield first
-    yield from rest
-
+    def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
+              later_image: np.ndarray) -> np.ndarray:
+        weight = fade_weight(segment, frame)
+        image = blend(earlier_image, later_image, weight)
+        if self.svg_dir is not None:
+            before = self.segments[segment.index - 1]
+            svg = faded_svg(load_painting(fade_path(self.parts, before, frame)),
+                            load_painting(fade_path(self.parts, segment, frame)), weight)
+        else:
+            svg = ""
+        _write_frame(self.svg_dir and str(self.svg_dir), self.png_dir and str(self.png_dir),
+                     frame, svg, image)
+        return image

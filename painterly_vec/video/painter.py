@@ -70,6 +70,16 @@ CUT_FLOOR = 30.0
 CUT_HISTORY = 30
 
 
+def scene_change(previous: np.ndarray, source: np.ndarray,
+                 recent: tuple[float, ...]) -> tuple[float, bool]:
+    """The mean grey-level change between two frames, and whether it is a scene cut after
+    the ``recent`` changes (the last :data:`CUT_HISTORY` of them)."""
+    change = float(np.mean(np.abs(grey(source).astype(np.int16)
+                                  - grey(previous).astype(np.int16))))
+    typical = float(np.median(recent)) if recent else 0.0
+    return change, change > max(CUT_FLOOR, CUT_FACTOR * typical)
+
+
 @dataclass(frozen=True, eq=False)
 class VideoState:
     """What carries from one frame to the next (and what ``--resume`` saves)."""
@@ -108,11 +118,14 @@ class VideoPainter:
         Start a fresh painting every this many frames.
     state : VideoState, optional
         Continue from a saved state instead of the start.
+    detect_cuts : bool
+        Start a fresh painting at a scene cut; off where the cuts are known beforehand (a
+        segmented job starts a segment at each).
     """
 
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
-                 state: VideoState | None = None) -> None:
+                 state: VideoState | None = None, detect_cuts: bool = True) -> None:
         if coherence not in COHERENCE_MODES:
             raise ValueError(f"coherence {coherence!r} must be one of {', '.join(COHERENCE_MODES)}")
         if keyframe_every is not None and keyframe_every < 1:
@@ -121,6 +134,7 @@ class VideoPainter:
         self.seed = seed
         self.coherence = coherence
         self.keyframe_every = keyframe_every
+        self.detect_cuts = detect_cuts
         self.state = state or VideoState()
         self._previous_references: list[Reference] | None = None
 
@@ -167,14 +181,10 @@ class VideoPainter:
                             counts=counts)
 
     def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
-        """The mean grey-level change from the previous frame, and whether it is a scene cut."""
         if self.state.previous is None:
             return None, False
-        change = float(np.mean(np.abs(grey(source).astype(np.int16)
-                                      - grey(self.state.previous).astype(np.int16))))
-        recent = self.state.changes
-        typical = float(np.median(recent)) if recent else 0.0
-        return change, change > max(CUT_FLOOR, CUT_FACTOR * typical)
+        change, cut = scene_change(self.state.previous, source, self.state.changes)
+        return change, cut and self.detect_cuts
 
     def _carry(self, source: np.ndarray, references: list[Reference]
                ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray]]:

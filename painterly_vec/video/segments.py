@@ -1,0 +1,128 @@
+"""A video job cut into segments that paint in parallel, and the cross-fades that join them.
+
+A segment starts at every scene cut (where a painting starts afresh anyway) and, within a long
+shot, every ``length`` frames. Where a segment ends inside a shot it paints ``fade`` frames past
+its end; over those frames the output fades from its painting to that of the next segment,
+which starts fresh there. The plan depends only on the frames and the job's settings, so one
+process and a hundred workers paint the same segments and give the same bytes.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..files import write_bytes_atomic
+from ..model import Layer, Painting
+from .painter import CUT_HISTORY, scene_change
+
+
+@dataclass(frozen=True)
+class Segment:
+    """Frames ``start`` to ``end`` (job frames from 0, end excluded) are this segment's own;
+    it paints on to ``stop``, and its first ``fade_in`` frames fade in from the segment before."""
+
+    index: int
+    start: int
+    end: int
+    stop: int
+    fade_in: int
+
+    def as_dict(self) -> dict[str, int]:
+        return asdict(self)
+
+
+def scan_cuts(frames: Iterable[np.ndarray]) -> tuple[int, list[int], tuple[int, int]]:
+    """The number of frames, the scene cuts among them (the frames that start a new shot, by
+    the rule :class:`~painterly_vec.video.painter.VideoPainter` applies frame by frame) and
+    the frames' size (width, height)."""
+    cuts: list[int] = []
+    recent: tuple[float, ...] = ()
+    previous = None
+    count = 0
+    for count, frame in enumerate(frames, start=1):
+        if previous is not None:
+            change, cut = scene_change(previous, frame, recent)
+            recent = (*recent, change)[-CUT_HISTORY:]
+            if cut:
+                cuts.append(count - 1)
+        previous = frame
+    size = (0, 0) if previous is None else (previous.shape[1], previous.shape[0])
+    return count, cuts, size
+
+
+def plan_segments(count: int, cuts: Iterable[int], length: int, fade: int) -> list[Segment]:
+    """Segments of at most ``length`` frames, one starting at each cut, covering ``count``
+    frames; those that end inside a shot paint ``fade`` frames further (as far as there are)."""
+    if count < 1:
+        return []
+    cut_set = {c for c in cuts if 0 < c < count}
+    starts = [0]
+    for frame in range(1, count):
+        if frame in cut_set or frame - starts[-1] >= length:
+            starts.append(frame)
+    ends = [*starts[1:], count]
+    segments = []
+    for index, (start, end) in enumerate(zip(starts, ends, strict=True)):
+        continues = end < count and end not in cut_set
+        stop = min(end + fade, count) if continues else end
+        fade_in = 0 if index == 0 or start in cut_set else segments[-1].stop - start
+        segments.append(Segment(index, start, end, stop, fade_in))
+    return segments
+
+
+def fade_weight(segment: Segment, frame: int) -> float:
+    """The weight of ``segment``'s own painting in one of its fade-in frames (0 < w < 1)."""
+    return (frame - segment.start + 1) / (segment.fade_in + 1)
+
+
+def blend(earlier: np.ndarray, later: np.ndarray, weight: float) -> np.ndarray:
+    """``later`` over ``earlier`` at ``weight``, as the faded SVG renders (RGB uint8)."""
+    mixed = earlier.astype(np.float32) * (1.0 - weight) + later.astype(np.float32) * weight
+    return np.clip(np.rint(mixed), 0, 255).astype(np.uint8)
+
+
+def faded_svg(earlier: Painting, later: Painting, weight: float) -> str:
+    """The SVG of a fade frame: the later painting, and over it the earlier one in a group of
+    opacity 1 - ``weight``. Both paint every pixel (their canvas rectangles), so this renders
+    as the blend of the two renderings. The earlier painting's ids get a ``fade-`` prefix."""
+    later_text = later.to_svg()
+    lines = earlier.to_svg().splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("<g"))
+    body = "\n".join(lines[first:-1]).replace(' id="', ' id="fade-')
+    opacity = f"{1.0 - weight:.4g}"
+    group = f'<g id="fade" opacity="{opacity}">\n{body}\n</g>\n'
+    at = later_text.rindex("</svg>")
+    return later_text[:at] + group + later_text[at:]
+
+
+def save_painting(path: Path, painting: Painting) -> None:
+    """A painting's exact strokes, for the frame that fades it into the next segment."""
+    arrays: dict[str, np.ndarray] = {
+        "size": np.array([painting.width, painting.height]),
+        "canvas": np.array(painting.canvas, dtype=np.int64),
+        "radii": np.array([layer.radius for layer in painting.layers], dtype=np.float64),
+        "opacity": np.array([layer.opacity for layer in painting.layers], dtype=np.float64),
+    }
+    for i, layer in enumerate(painting.layers):
+        arrays |= {f"points_{i}": layer.points, f"offsets_{i}": layer.offsets,
+                   f"colors_{i}": layer.colors, f"ids_{i}": layer.ids}
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    write_bytes_atomic(path, buffer.getvalue())
+
+
+def load_painting(path: Path) -> Painting:
+    with np.load(path, allow_pickle=False) as data:
+        layers = tuple(
+            Layer(radius=float(radius), opacity=float(opacity), points=data[f"points_{i}"],
+                  offsets=data[f"offsets_{i}"], colors=data[f"colors_{i}"], ids=data[f"ids_{i}"])
+            for i, (radius, opacity) in enumerate(zip(data["radii"], data["opacity"],
+                                                      strict=True)))
+        width, height = (int(v) for v in data["size"])
+        canvas = tuple(int(v) for v in data["canvas"])
+    return Painting(width=width, height=height, canvas=canvas, layers=layers)
