@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -244,8 +246,18 @@ _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_sho
              "video": cmd_video}
 
 
+def _stop_on_sigterm() -> None:
+    """SIGTERM stops a run as Ctrl-C does: finished outputs kept, temporary files removed."""
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, stop)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 done, 1 failed, 2 usage error)."""
+    _stop_on_sigterm()
     try:
         args = _build_parser().parse_args(argv)
         return _COMMANDS[args.command](args)
@@ -268,7 +280,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as done:  # --help and --version
         return done.code if isinstance(done.code, int) else 0
     except KeyboardInterrupt as stop:
-        print(f"{PROG}: {stop or 'interrupted; finished outputs were kept'}", file=sys.stderr)
+        print(f"{PROG}: {str(stop) or 'interrupted; finished outputs were kept'}", file=sys.stderr)
         return 130
 
 

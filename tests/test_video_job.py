@@ -1,0 +1,152 @@
+"""Segmented video jobs: the same bytes on every engine, cross-fades, hard stops and resumes."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import cairosvg
+import cv2
+import numpy as np
+import pytest
+import skimage.data
+
+from painterly_vec.cli import main
+from painterly_vec.video.segments import Segment, blend, plan_segments, scan_cuts
+
+SIZE = (48, 32)
+
+
+@pytest.fixture(scope="module")
+def clip(tmp_path_factory) -> Path:
+    """A 20-frame pan over the astronaut, then a cut to the cat's negative for 6 frames."""
+    folder = tmp_path_factory.mktemp("clip")
+    astronaut = cv2.resize(skimage.data.astronaut(), (160, 160), interpolation=cv2.INTER_AREA)
+    cat = cv2.resize(skimage.data.chelsea(), SIZE, interpolation=cv2.INTER_AREA)
+    width, height = SIZE
+    frames = [astronaut[30 : 30 + height, 20 + t : 20 + t + width] for t in range(20)]
+    frames += [255 - np.roll(cat, t, axis=1) for t in range(6)]
+    for n, frame in enumerate(frames, start=1):
+        cv2.imwrite(str(folder / f"f_{n:03d}.png"), frame[..., ::-1])
+    return folder
+
+
+def video_frames(path: Path) -> list[np.ndarray]:
+    capture = cv2.VideoCapture(str(path))
+    frames = []
+    while True:
+        ok, frame = capture.read()
+        if not ok:
+            return frames
+        frames.append(frame)
+
+
+def paint_job(clip: Path, out: Path, *extra: str) -> dict[str, bytes]:
+    """Run the video command; the bytes of its SVG and PNG frames and its decoded video."""
+    out.mkdir(exist_ok=True)
+    code = main(["video", str(clip), "-o", str(out / "v.mkv"), "--svg-dir", str(out / "svg"),
+                 "--png-dir", str(out / "png"), "--segment", "8", "-q", *extra])
+    assert code == 0
+    return paint_job_files(out)
+
+
+@pytest.fixture(scope="module")
+def one_process(clip, tmp_path_factory) -> dict[str, bytes]:
+    return paint_job(clip, tmp_path_factory.mktemp("one"), "--workers", "1")
+
+
+def test_segments_start_at_cuts_and_fade_only_inside_shots():
+    segments = plan_segments(26, [20], length=8, fade=3)
+    assert [(s.start, s.end, s.stop, s.fade_in) for s in segments] == [
+        (0, 8, 11, 0), (8, 16, 19, 3), (16, 20, 20, 3), (20, 26, 26, 0)]
+    assert plan_segments(5, [], length=8, fade=3) == [Segment(0, 0, 5, 5, 0)]
+
+
+def test_the_scan_finds_the_cut(clip):
+    frames = [cv2.imread(str(p))[..., ::-1] for p in sorted(clip.iterdir())]
+    count, cuts, size = scan_cuts(frames)
+    assert (count, cuts, size) == (26, [20], SIZE)
+
+
+def test_every_frame_is_written_once_with_a_fade_inside_the_shot(one_process):
+    assert sum(k.startswith("svg/") for k in one_process) == 26
+    assert sum(k.startswith("video/") for k in one_process) == 26
+    fades = [k for k in one_process if k.startswith("svg/") and b'id="fade"' in one_process[k]]
+    # Segments start at frames 9 and 17 (fading in over 8 and 4 frames) and at the cut, 21.
+    assert fades == [f"svg/frame_{n:06d}.svg" for n in [*range(9, 17), *range(17, 21)]]
+
+
+def test_two_workers_and_a_dask_cluster_give_the_same_bytes(clip, one_process, tmp_path):
+    assert paint_job(clip, tmp_path / "two", "--workers", "2") == one_process
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        assert paint_job(clip, tmp_path / "dask", "--scheduler",
+                         cluster.scheduler_address) == one_process
+
+
+def test_a_fade_frame_svg_renders_as_its_blended_png(one_process):
+    svg = one_process["svg/frame_000012.svg"]
+    drawn = cv2.imdecode(np.frombuffer(cairosvg.svg2png(bytestring=svg), np.uint8),
+                         cv2.IMREAD_COLOR).astype(np.int16)
+    png = cv2.imdecode(np.frombuffer(one_process["png/frame_000012.png"], np.uint8),
+                       cv2.IMREAD_COLOR).astype(np.int16)
+    assert np.abs(drawn - png).mean() < 0.5
+    assert np.array_equal(blend(np.zeros((1, 1, 3), np.uint8), np.full((1, 1, 3), 200, np.uint8),
+                                0.25), np.full((1, 1, 3), 50, np.uint8))
+
+
+def test_kill_9_then_resume_gives_the_same_bytes(clip, one_process, tmp_path):
+    out = tmp_path / "out"
+    (out / "svg").mkdir(parents=True)
+    (out / "v.mkv").write_bytes(b"an older video")
+    args = [str(clip), "-o", str(out / "v.mkv"), "--svg-dir", str(out / "svg"), "--png-dir",
+            str(out / "png"), "--segment", "8", "-q", "--workers", "1"]
+    script = f"import sys; from painterly_vec.cli import main; sys.exit(main(['video', *{args}]))"
+    child = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
+    parts = out / ".v.mkv.parts"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and child.poll() is None:
+        if parts.is_dir() and any(p.name.startswith("segment_") and p.suffix == ".mkv"
+                                  for p in parts.iterdir()):
+            break
+        time.sleep(0.01)
+    os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    # Stopped after its first segment: the old video is whole, the finished segment kept.
+    assert (out / "v.mkv").read_bytes() == b"an older video"
+    assert (parts / "segment_00000.mkv").is_file()
+    assert main(["video", *args, "--resume"]) == 0
+    assert paint_job_files(out) == one_process
+
+
+def paint_job_files(out: Path) -> dict[str, bytes]:
+    files = {f"{p.parent.name}/{p.name}": p.read_bytes()
+             for p in sorted((out / "svg").iterdir()) + sorted((out / "png").iterdir())
+             if not p.name.startswith(".")}
+    return files | {f"video/{n}": f.tobytes() for n, f in enumerate(video_frames(out / "v.mkv"))}
+
+
+def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys, monkeypatch):
+    from painterly_vec.video.painter import VideoPainter
+
+    def stop(self, frame):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(VideoPainter, "step", stop)
+    out = tmp_path / "v.mkv"
+    assert main(["video", str(clip), "-o", str(out), "--workers", "1", "-q"]) == 130
+    monkeypatch.undo()
+    other = tmp_path / "other"
+    other.mkdir()
+    for p in sorted(clip.iterdir())[:4]:
+        (other / p.name).write_bytes(p.read_bytes())
+    capsys.readouterr()
+    assert main(["video", str(other), "-o", str(out), "--resume", "--workers", "1"]) == 1
+    assert "painted another input" in capsys.readouterr().err
+    assert main(["video", str(clip), "-o", str(out), "--resume", "--seed", "3"]) == 1
+    assert "other settings" in capsys.readouterr().err
