@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from .engine import Engine, Outcome, WorkerDied
+from .engine import Engine, Outcome, WorkerDied, peak_memory_mb
 from .errors import InputError, OptionError, PainterlyError
 from .export import Export
 from .files import write_bytes_atomic
@@ -64,6 +64,7 @@ class ImageResult:
     strokes: int = 0
     note: str | None = None
     error: str | None = None
+    peak_mb: float = 0.0  # the peak memory of the process that painted it
 
 
 @dataclass
@@ -72,6 +73,11 @@ class BatchReport:
 
     results: list[ImageResult] = field(default_factory=list)
     seconds: float = 0.0
+
+    @property
+    def peak_worker_mb(self) -> float:
+        """The most memory any process that painted held, in megabytes."""
+        return max((result.peak_mb for result in self.results), default=0.0)
 
     def count(self, status: str) -> int:
         return sum(result.status == status for result in self.results)
@@ -133,7 +139,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
     files, _ = export.encode(painting, png="png" in settings.outputs,
                              pdf="pdf" in settings.outputs, json="json" in settings.outputs)
     return {"files": {kind: files[kind] for kind in settings.outputs},
-            "strokes": painting.stroke_count, "note": note}
+            "strokes": painting.stroke_count, "note": note, "peak_mb": peak_memory_mb()}
 
 
 def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
@@ -264,7 +270,8 @@ def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageRe
         return ImageResult(source, "failed", error=f"{source}: cannot write "
                            f"{error.filename!r}: {error.strerror or error}")
     return ImageResult(source, "painted", tuple(targets.values()),
-                       strokes=outcome.result["strokes"], note=outcome.result["note"])
+                       strokes=outcome.result["strokes"], note=outcome.result["note"],
+                       peak_mb=outcome.result["peak_mb"])
 
 
 def _reason(error: BaseException) -> str:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
 from collections.abc import Callable, Hashable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -28,6 +29,14 @@ ATTEMPTS = 3
 DASK_INSTALL = 'pip install "painterly-vec[dask]"'
 # What every painting task imports, loaded once by the local fork server.
 PRELOAD = ("numpy", "cv2", "painterly_vec.painter", "painterly_vec.export", "painterly_vec.svg")
+
+
+def peak_memory_mb() -> float:
+    """The most memory this process has held (its peak resident set), in megabytes."""
+    import resource
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / (1024 * 1024) if sys.platform == "darwin" else peak / 1024
 
 
 def default_workers() -> int:

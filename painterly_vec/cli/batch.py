@@ -61,7 +61,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
         rate = report.count("painted") / report.seconds if report.seconds > 0 else 0.0
         print(f"{PROG}: batch: {report.count('painted')} painted, {report.count('skipped')} "
               f"skipped (outputs exist), {report.failed} failed in {report.seconds:.1f} s "
-              f"({rate:.2f} images/s) -> {args.output}", file=sys.stderr)
+              f"({rate:.2f} images/s, at most {report.peak_worker_mb:.0f} MB a worker) -> "
+              f"{args.output}", file=sys.stderr)
     return 1 if report.failed else 0
 
 

@@ -115,6 +115,7 @@ def cmd_video(args: argparse.Namespace) -> int:
         extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
         notes = f", {job.cuts} scene cuts" if job.cuts else ""
         notes += f", {source.skipped} unreadable frames skipped" if source.skipped else ""
+        notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
         mean = job.strokes / job.painted if job.painted else 0
         print(f"{PROG}: painted {job.painted} frames in {len(job.segments)} segments "
               f"({settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "

@@ -28,7 +28,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from ..engine import Engine
+from ..engine import Engine, peak_memory_mb
 from ..files import write_bytes_atomic, write_text_atomic
 from ..style import Style
 from .frames import FrameSource, VideoError, VideoOutput
@@ -151,7 +151,8 @@ def paint_segment(task: SegmentTask) -> dict[str, int]:
         if video is not None:
             video.close()
         partial.unlink(missing_ok=True)
-    return {"frames": segment.end - segment.start, "strokes": strokes}
+    return {"frames": segment.end - segment.start, "strokes": strokes,
+            "peak_mb": peak_memory_mb()}
 
 
 def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
@@ -187,6 +188,7 @@ class VideoJob:
         self.painted = 0  # frames painted by this run
         self.cuts = 0
         self.strokes = 0  # strokes over the frames painted by this run
+        self.peak_worker_mb = 0.0  # the most memory a process that painted segments held
 
     @property
     def frame_count(self) -> int:
@@ -213,6 +215,7 @@ class VideoJob:
                 self.done += outcome.result["frames"]
                 self.painted += outcome.result["frames"]
                 self.strokes += outcome.result["strokes"]
+                self.peak_worker_mb = max(self.peak_worker_mb, outcome.result["peak_mb"])
                 if on_segment is not None:
                     on_segment(finished, len(self.segments), self.done)
         self._assemble()
