@@ -12,18 +12,19 @@ _EXPORTS = {
     "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
     "StyleError": "errors",
     "Layer": "model", "Painting": "model", "Stroke": "model",
-    "paint": "painter",
+    "paint": "painter", "paint_many": "batch",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
 }
 __all__ = [
     "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
     "StyleError",
-    "interpolate", "load_style", "paint", "paint_video",
+    "interpolate", "load_style", "paint", "paint_many", "paint_video",
 ]
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
+    from .batch import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
     from .model import Layer, Painting, Stroke
     from .painter import paint
