@@ -69,8 +69,3 @@ def frame_warping_errors(frames: Sequence[np.ndarray], outputs: Sequence[np.ndar
 def errors_to_source(frames: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> list:
     """:func:`error_to_source` of every frame."""
     return [error_to_source(o, f) for f, o in zip(frames, outputs, strict=True)]
-
-
-def strokes_per_frame(paintings: Sequence[Painting]) -> list:
-    """The stroke count of every frame."""
-    return [p.stroke_count for p in paintings]

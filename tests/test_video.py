@@ -261,11 +261,11 @@ def test_cli_ctrl_c_keeps_finished_segments_and_resume_finishes_the_same(
     step = VideoPainter.step
     calls = []
 
-    def interrupted(self, frame):
+    def interrupted(self, frame, **options):
         calls.append(1)
         if len(calls) == 8:  # in the second segment: the first (6 frames with its fade) is done
             raise KeyboardInterrupt
-        return step(self, frame)
+        return step(self, frame, **options)
 
     monkeypatch.setattr(VideoPainter, "step", interrupted)
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "b.mkv"), "--svg-dir",

@@ -134,7 +134,7 @@ def paint_job_files(out: Path) -> dict[str, bytes]:
 def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys, monkeypatch):
     from painterly_vec.video.painter import VideoPainter
 
-    def stop(self, frame):
+    def stop(self, frame, **options):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(VideoPainter, "step", stop)

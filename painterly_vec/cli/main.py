@@ -122,6 +122,7 @@ class _LayerReport:
             sys.stderr.flush()
         if self.canvas is not None:
             from ..files import write_bytes_atomic
+            from ..images import encode_png
 
             self.canvas.draw_layer(layer)
             self.folder.mkdir(exist_ok=True)
@@ -192,13 +193,6 @@ def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
 
 def _distance(mm: float) -> str:
     return f"{mm / 1000:.1f} m" if mm >= 999.5 else f"{mm:.0f} mm"
-
-
-def encode_png(rgb) -> bytes:
-    """PNG bytes of an H x W x 3 RGB uint8 image."""
-    from ..images import encode_png as encode
-
-    return encode(rgb)
 
 
 def _cmd_render(args: argparse.Namespace) -> int:

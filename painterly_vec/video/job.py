@@ -30,6 +30,7 @@ import numpy as np
 
 from ..engine import Engine, peak_memory_mb
 from ..files import write_bytes_atomic, write_text_atomic
+from ..images import encode_png
 from ..style import Style
 from .frames import FrameSource, VideoError, VideoOutput
 from .painter import VideoPainter
@@ -85,13 +86,6 @@ def input_identity(location: str) -> str:
         status = path.stat()
         return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
     return f"{Path(location).absolute()}"
-
-
-def encode_png(rgb: np.ndarray, what: str) -> bytes:
-    ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
-    if not ok:
-        raise VideoError(f"cannot encode the PNG of {what}")
-    return data.tobytes()
 
 
 @dataclass(frozen=True)
@@ -161,7 +155,7 @@ def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
         write_text_atomic(Path(svg_dir) / frame_name(frame + 1, ".svg"), svg)
     if png_dir is not None:
         write_bytes_atomic(Path(png_dir) / frame_name(frame + 1, ".png"),
-                           encode_png(image, f"frame {frame + 1}"))
+                           encode_png(image))
 
 
 class VideoJob:

@@ -94,10 +94,11 @@ class VideoState:
 
 @dataclass(frozen=True, eq=False)
 class PaintedFrame:
-    """One finished frame: its strokes, its rendering (H x W x 3 uint8) and how it began."""
+    """One finished frame: its strokes, its rendering (H x W x 3 uint8, or None when not asked
+    for) and how it began."""
 
     painting: Painting
-    image: np.ndarray
+    image: np.ndarray | None
     fresh: bool
     cut: bool = False
     counts: dict[str, int] = field(default_factory=dict)  # strokes kept, added, pruned
@@ -138,8 +139,11 @@ class VideoPainter:
         self.state = state or VideoState()
         self._previous_references: list[Reference] | None = None
 
-    def step(self, frame: np.ndarray) -> PaintedFrame:
-        """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted)."""
+    def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
+        """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
+
+        ``render=False`` leaves the frame's ``image`` None, for callers that want strokes only.
+        """
         source = as_rgb8(frame)
         state, style = self.state, self.style
         previous = state.previous
@@ -177,7 +181,8 @@ class VideoPainter:
         self._previous_references = references
         counts = {"kept": carried, "added": painting.stroke_count - carried,
                   "pruned": before - carried}
-        return PaintedFrame(painting=painting, image=painting.render(), fresh=fresh, cut=cut,
+        image = painting.render() if render else None
+        return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut,
                             counts=counts)
 
     def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
@@ -277,4 +282,4 @@ def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impre
     """
     painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every)
     for frame in frames:
-        yield painter.step(frame).painting
+        yield painter.step(frame, render=False).painting
