@@ -7,7 +7,7 @@ against the canvas as it was before the layer, then drawn in a seeded random ord
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -49,24 +49,62 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     source = as_rgb8(image)
     style = load_style(style)
     height, width = source.shape[:2]
-    canvas = guide_canvas(width, height)
     layers: list[Layer] = []
-    for number, radius in enumerate(style.radii, start=1):
-        with _timed(timings, "reference"):
-            reference = build_reference(source, radius, style)
-        with _timed(timings, "planning"):
-            if layers:
-                difference = canvas_difference(canvas, reference, style)
-            else:
-                difference = np.full((height, width), np.inf, dtype=np.float32)
-            layer = paint_layer(reference, difference, radius, style, seed=seed, number=number)
-        with _timed(timings, "rendering"):
-            canvas.draw_layer(layer)
+    for number, (_, layer, reference) in enumerate(
+            paint_layers(_references(source, style, timings), style, width, height, seed=seed,
+                         timings=timings), start=1):
         layers.append(layer)
         if on_layer is not None:
             on_layer(number, layer, reference)
-        del reference, difference  # free this layer's images before the next are made
+        del reference  # free this layer's images before the next are made
     return Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
+
+
+def paint_layers(references: Iterable[Reference], style: Style, width: int, height: int, *,
+                 seed: int, kept: Sequence[Layer] | None = None,
+                 changed: Sequence[np.ndarray | None] | None = None, birth: int = 0,
+                 timings: dict[str, float] | None = None
+                 ) -> Iterator[tuple[Layer | None, Layer, Reference]]:
+    """The paper's layer loop, largest brush first: per layer, ``(kept, new, reference)``.
+
+    Each layer's new strokes are planned against the canvas as it is before them: the layers
+    above, then that layer's ``kept`` strokes (a video frame's carried ones), drawn first.
+    ``changed`` (per layer; None: everywhere) limits new strokes to where the video changed,
+    except on bare canvas, which is always painted. ``birth`` is or-ed into the new strokes' ids.
+    """
+    canvas = guide_canvas(width, height)
+    for number, reference in enumerate(references, start=1):
+        old = kept[number - 1] if kept is not None else None
+        mask = changed[number - 1] if changed is not None else None
+        if old is not None:
+            canvas.draw_layer(old)
+        with _timed(timings, "planning"):
+            if number > 1 or (old is not None and len(old)):
+                difference = canvas_difference(canvas, reference, style)
+                if mask is not None:
+                    difference[~mask & np.isfinite(difference)] = 0.0
+            else:  # the first layer covers the bare canvas whole
+                difference = np.full((height, width), np.inf, dtype=np.float32)
+            new = paint_layer(reference, difference, style.radii[number - 1], style, seed=seed,
+                              number=number)
+        del difference
+        if birth:
+            new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
+                        offsets=new.offsets, colors=new.colors, ids=new.ids | np.int64(birth))
+        with _timed(timings, "rendering"):
+            canvas.draw_layer(new)
+        yield old, new, reference
+        del reference
+
+
+def _references(source: np.ndarray, style: Style,
+                timings: dict[str, float] | None) -> Iterator[Reference]:
+    """Each layer's reference, made only when that layer is painted."""
+    for radius in style.radii:
+        with _timed(timings, "reference"):
+            reference = build_reference(source, radius, style)
+        yield reference
+        del reference
 
 
 def guide_canvas(width: int, height: int) -> CairoCanvas:

@@ -43,7 +43,7 @@ from ..errors import InputError
 from ..flow import grey, occluded, optical_flow, warp
 from ..images import as_rgb8
 from ..model import Layer, Painting
-from ..painter import canvas_difference, guide_canvas, paint_layer
+from ..painter import paint_layers
 from ..reference import Reference, build_reference, distance
 from ..style import Style, load_style
 from .coherence import (
@@ -235,31 +235,12 @@ class VideoPainter:
                       changed: list[np.ndarray | None]
                       ) -> tuple[list[Layer], list[np.ndarray]]:
         """Each layer: its kept strokes, then new ones where the canvas needs them (and the new
-        strokes' birth mismatches).
-
-        As in :func:`painterly_vec.paint`, a layer's new strokes are planned against the canvas
-        as it is before them; ``changed`` (None: everywhere) limits them to where the video
-        changed, except on bare canvas, which is always painted.
-        """
-        style = self.style
+        strokes' birth mismatches), by the layer loop of :func:`painterly_vec.paint`."""
         height, width = references[0].shape
-        canvas = guide_canvas(width, height)
         layers, births = [], []
-        birth_key = np.int64(self.state.frame) << np.int64(32)
-        for number, (radius, reference, old, mask) in enumerate(
-                zip(style.radii, references, kept, changed, strict=True), start=1):
-            canvas.draw_layer(old)
-            if number > 1 or len(old):
-                difference = canvas_difference(canvas, reference, style)
-                if mask is not None:
-                    difference[~mask & np.isfinite(difference)] = 0.0
-            else:
-                difference = np.full((height, width), np.inf, dtype=np.float32)
-            new = paint_layer(reference, difference, radius, style, seed=self.seed,
-                              number=number)
-            new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
-                        offsets=new.offsets, colors=new.colors, ids=new.ids | birth_key)
-            canvas.draw_layer(new)
+        for old, new, reference in paint_layers(
+                references, self.style, width, height, seed=self.seed, kept=kept,
+                changed=changed, birth=self.state.frame << 32):
             layers.append(Layer.concatenate([old, new]))
             births.append(mismatch(new, reference))
         return layers, births
