@@ -301,7 +301,8 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
     (tmp_path / "in" / "f_2.png").write_bytes(b"not a png")
     assert main(["video", str(tmp_path / "in"), "-o", str(tmp_path / "o.avi")]) == 0
     err = capsys.readouterr().err
-    assert "warning: skipped frame" in err and "1 unreadable frames skipped" in err
+    assert "warning: skipped an unreadable frame after input frame 1" in err
+    assert "1 unreadable frames skipped" in err
     assert count_frames(tmp_path / "o.avi") == 2
 
 

@@ -95,10 +95,13 @@ def cmd_video(args: argparse.Namespace) -> int:
                              f" {rate:.2f} frames/s, {left} left\033[K")
             sys.stderr.flush()
 
-    def on_skip(position: int, reason: str) -> None:
+    def on_skip(readable_before: int, reason: str) -> None:
+        # Counted from 1 as the frame files are: the unreadable frame follows frame N.
+        where = (f"after input frame {readable_before}" if readable_before
+                 else "before the first input frame")
         if not args.quiet:
-            print(f"\n{PROG}: warning: skipped frame {position}: {reason}" if show else
-                  f"{PROG}: warning: skipped frame {position}: {reason}", file=sys.stderr)
+            print(f"{PROG}: warning: skipped an unreadable frame {where}: {reason}",
+                  file=sys.stderr)
 
     try:
         job.run(on_segment, on_skip)

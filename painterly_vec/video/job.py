@@ -238,10 +238,13 @@ class VideoJob:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
                              f"{settings.start}")
         # Fail now, not after painting, if the video or its chunks cannot be encoded.
-        for suffix in {self.output.suffix, ".mkv"}:
+        for suffix, what in ((self.output.suffix, ""), (".mkv", " (its lossless segments)")):
             probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
             try:
                 VideoOutput(probe, self.source.fps, size).close()
+            except VideoError:
+                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
+                                 f"{size[1]} in {str(self.output.parent)!r}") from None
             finally:
                 probe.unlink(missing_ok=True)
         self.segments = plan_segments(count, cuts, length, settings.fade)
