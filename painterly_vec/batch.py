@@ -256,7 +256,7 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
 
 def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageResult:
     """Write a finished image's outputs, or say why it failed."""
-    source: Path = outcome.key
+    source = Path(str(outcome.key))
     if outcome.error is not None:
         reason = _reason(outcome.error)
         if str(source) not in reason:

@@ -92,7 +92,7 @@ class Engine:
                  executor: Any = None) -> None:
         self.check(workers=workers, scheduler=scheduler, executor=executor)
         self.scheduler = scheduler
-        self._client = None
+        self._client: Any = None
         self._own = executor is None
         if executor is not None and hasattr(executor, "get_executor"):  # a distributed.Client
             executor = executor.get_executor(pure=False)
@@ -134,9 +134,14 @@ class Engine:
     def owns_pool(self) -> bool:
         return self._own and self._client is None and self.executor is not None
 
+    def submit(self, function: Callable[..., Any], *args: Any) -> Future:
+        if self.executor is None:
+            raise RuntimeError("the engine runs tasks in this process or was closed")
+        return self.executor.submit(function, *args)
+
     def renew(self) -> None:
         """A new local pool in place of one whose worker died."""
-        if not self.owns_pool:
+        if not self.owns_pool or self.executor is None:
             raise RuntimeError("only a pool the engine made can be renewed")
         self.executor.shutdown(wait=False, cancel_futures=True)
         self.executor = self._local_pool()
@@ -198,7 +203,7 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
     retry: list[tuple[Hashable, tuple, int]] = []
 
     def submit(key: Hashable, args: tuple, attempt: int) -> None:
-        running[engine.executor.submit(function, *args)] = (key, args, attempt)
+        running[engine.submit(function, *args)] = (key, args, attempt)
 
     exhausted = False
     while True:
@@ -217,17 +222,17 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
         broken = False
         for future in done:
             key, args, attempt = running.pop(future)
-            error = future.exception()
-            if isinstance(error, BrokenProcessPool) and engine.owns_pool:
+            failure = future.exception()
+            if isinstance(failure, BrokenProcessPool) and engine.owns_pool:
                 broken = True
                 if attempt < ATTEMPTS:
                     retry.append((key, args, attempt + 1))
                     continue
-                error = WorkerDied(f"its worker process died {ATTEMPTS} times")
-            if error is None:
+                failure = WorkerDied(f"its worker process died {ATTEMPTS} times")
+            if failure is None:
                 yield Outcome(key, future.result())
             else:
-                yield Outcome(key, error=error)
+                yield Outcome(key, error=failure)
         if broken:
             # Every task of a broken pool fails; those still in flight are tried again.
             for future, (key, args, attempt) in list(running.items()):

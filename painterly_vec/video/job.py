@@ -109,7 +109,7 @@ def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
     return parts / f"segment_{segment.index:05d}_frame_{frame:06d}.npz"
 
 
-def paint_segment(task: SegmentTask) -> dict[str, int]:
+def paint_segment(task: SegmentTask) -> dict[str, float]:
     """Paint one segment (in a worker): its frames into a chunk, its SVG and PNG frames, and
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
@@ -123,10 +123,11 @@ def paint_segment(task: SegmentTask) -> dict[str, int]:
     video = None
     try:
         for frame_number, frame in enumerate(frames, start=segment.start):
-            result = painter.step(frame)
+            result = painter.step(frame, render=False)
+            image = result.painting.render()
             if video is None:
                 video = VideoOutput(partial, task.fps, (frame.shape[1], frame.shape[0]))
-            video.write(result.image)
+            video.write(image)
             painted += 1
             strokes += result.painting.stroke_count
             fades = (frame_number < segment.start + segment.fade_in
@@ -135,7 +136,7 @@ def paint_segment(task: SegmentTask) -> dict[str, int]:
                 save_painting(fade_path(parts, segment, frame_number), result.painting)
                 continue
             _write_frame(task.svg_dir, task.png_dir, frame_number, result.painting.to_svg(),
-                         result.image)
+                         image)
         if video is None or painted != segment.stop - segment.start:
             raise VideoError(f"input {task.location!r} ended at frame {segment.start + painted}"
                              f" of {segment.stop}; it changed since the job began")
@@ -301,6 +302,8 @@ class VideoJob:
                         video.write(image)
                 finally:
                     capture.release()
+            if video is None:
+                raise VideoError("the job has no frames")
             video.close()
             os.replace(target, self.output)
         finally:
@@ -318,6 +321,6 @@ class VideoJob:
                             load_painting(fade_path(self.parts, segment, frame)), weight)
         else:
             svg = ""
-        _write_frame(self.svg_dir and str(self.svg_dir), self.png_dir and str(self.png_dir),
-                     frame, svg, image)
+        _write_frame(None if self.svg_dir is None else str(self.svg_dir),
+                     None if self.png_dir is None else str(self.png_dir), frame, svg, image)
         return image

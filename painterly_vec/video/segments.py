@@ -66,7 +66,7 @@ def plan_segments(count: int, cuts: Iterable[int], length: int, fade: int) -> li
         if frame in cut_set or frame - starts[-1] >= length:
             starts.append(frame)
     ends = [*starts[1:], count]
-    segments = []
+    segments: list[Segment] = []
     for index, (start, end) in enumerate(zip(starts, ends, strict=True)):
         continues = end < count and end not in cut_set
         stop = min(end + fade, count) if continues else end
@@ -112,7 +112,7 @@ def save_painting(path: Path, painting: Painting) -> None:
         arrays |= {f"points_{i}": layer.points, f"offsets_{i}": layer.offsets,
                    f"colors_{i}": layer.colors, f"ids_{i}": layer.ids}
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    np.savez(buffer, **arrays)  # type: ignore[arg-type]  # numpy's stub types its kwargs badly
     write_bytes_atomic(path, buffer.getvalue())
 
 
@@ -124,5 +124,5 @@ def load_painting(path: Path) -> Painting:
             for i, (radius, opacity) in enumerate(zip(data["radii"], data["opacity"],
                                                       strict=True)))
         width, height = (int(v) for v in data["size"])
-        canvas = tuple(int(v) for v in data["canvas"])
-    return Painting(width=width, height=height, canvas=canvas, layers=layers)
+        red, green, blue = (int(v) for v in data["canvas"])
+    return Painting(width=width, height=height, canvas=(red, green, blue), layers=layers)
