@@ -13,6 +13,7 @@ element tree costs about twenty times as much time for the same bytes.
 
 from __future__ import annotations
 
+import base64
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -111,6 +112,27 @@ def document_head(width_px: int, height_px: int, *, width: str | None = None,
     return parts
 
 
+XLINK_NS = "http://www.w3.org/1999/xlink"
+
+
+def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[str]:
+    """The canvas: a locked Inkscape layer showing a rectangle of the canvas colour.
+
+    The rectangle is an SVG image (a data URI) rather than a ``<rect>``: plotter tools read
+    every shape of a layer as lines to draw (vpype took it into layer 1, merging away that
+    layer's pen width and name), and they ignore images, while renderers and editors draw it
+    as the vector rectangle it is. Inkscape reads the image only through ``xlink:href``.
+    """
+    inner = (f'<svg xmlns="{SVG_NS}" width="{width}" height="{height}" '
+             f'viewBox="0 0 {width} {height}"><rect width="{width}" height="{height}" '
+             f'fill="{hex_color(color)}"/></svg>')
+    uri = "data:image/svg+xml;base64," + base64.b64encode(inner.encode("ascii")).decode("ascii")
+    return ['<g id="canvas" inkscape:groupmode="layer" inkscape:label="canvas" '
+            'sodipodi:insensitive="true">',
+            f'<image xmlns:xlink="{XLINK_NS}" width="{width}" height="{height}" '
+            f'preserveAspectRatio="none" xlink:href="{uri}"/>', "</g>"]
+
+
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
                     background: bool = True) -> str:
     """SVG text of a painting.
@@ -122,8 +144,7 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
     w, h = painting.width, painting.height
     parts = document_head(w, h, width=width, height=height)
     if background:
-        parts += ['<g id="canvas" inkscape:groupmode="layer" inkscape:label="canvas">',
-                  f'<rect width="{w}" height="{h}" fill="{hex_color(painting.canvas)}"/>', "</g>"]
+        parts += canvas_markup(w, h, painting.canvas)
     for number, layer in enumerate(painting.layers, start=1):
         parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
         parts += layer_markup(layer, number)

@@ -15,6 +15,7 @@ import cv2
 import numpy as np
 import pytest
 
+import painterly_vec as pv
 from painterly_vec.export import Export
 
 
@@ -49,10 +50,24 @@ def svgs(impressionist):
                           "pens": {"pens": "4", "plot_order": True, "fill_pen": "0.3mm"}}.items():
         export = Export.from_options(impressionist.width, impressionist.height, **options)
         made[name] = export.svg(impressionist)[0]
+    # A coloured canvas showing between the finest strokes: the canvas layer must be drawn.
+    made["canvas"] = canvas_painting(impressionist).to_svg()
     return made
 
 
-@pytest.mark.parametrize("kind", ["painting", "pens"])
+def canvas_painting(painting: pv.Painting) -> pv.Painting:
+    return pv.Painting(painting.width, painting.height, (40, 90, 160), painting.layers[-1:])
+
+
+def test_the_canvas_is_drawn_as_our_own_renderer_draws_it(svgs, impressionist):
+    painting = canvas_painting(impressionist)
+    ours = painting.render(scale=2.0).astype(np.float32)[..., ::-1]
+    theirs = decode(cairosvg.svg2png(bytestring=svgs["canvas"].encode(),
+                                     output_width=ours.shape[1], output_height=ours.shape[0]))
+    assert np.abs(ours - theirs).mean() < 2.0
+
+
+@pytest.mark.parametrize("kind", ["painting", "pens", "canvas"])
 @pytest.mark.parametrize("renderer", sorted(RENDERERS))
 def test_other_renderers_draw_the_same_picture(svgs, impressionist, tmp_path, renderer, kind):
     exe = tool(renderer)

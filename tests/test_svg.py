@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import base64
+import io
 import re
 import xml.etree.ElementTree as ET
 
@@ -13,6 +15,8 @@ from painterly_vec.spline import segment_count, to_beziers
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+SODIPODI = "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}"
+XLINK = "{http://www.w3.org/1999/xlink}"
 NUMBER = r"-?\d+(?:\.\d+)?"
 PATH_D = re.compile(rf"M{NUMBER} {NUMBER}(?:C{NUMBER}(?: {NUMBER}){{5}})+")
 STYLES = ["impressionist", "colorist-wash", "pointillist", "short-lines", "circles"]
@@ -61,14 +65,39 @@ def test_one_inkscape_layer_per_brush_directly_under_svg(painting):
         assert not any(child.tag == f"{SVG}g" for child in group)
 
 
-def test_background_is_a_canvas_coloured_rect_in_its_own_first_group(painting):
+def test_background_is_a_locked_canvas_coloured_image_in_its_own_first_group(painting):
     first = parse(painting)[0]
-    (rect,) = list(first)
-    assert rect.tag == f"{SVG}rect"
+    assert first.get("id") == "canvas"
+    assert first.get(f"{SODIPODI}insensitive") == "true"  # Inkscape shows the layer locked
+    (image,) = list(first)
+    assert image.tag == f"{SVG}image"
+    assert (image.get("width"), image.get("height")) == (str(painting.width),
+                                                         str(painting.height))
+    uri = image.get(f"{XLINK}href")
+    inner = ET.fromstring(base64.b64decode(uri.split(",", 1)[1]))
+    (rect,) = list(inner)
     assert rect.get("fill") == "#{:02x}{:02x}{:02x}".format(*painting.canvas)
     assert (rect.get("width"), rect.get("height")) == (str(painting.width),
                                                          str(painting.height))
     assert len(parse(painting, background=False)) == len(painting.layers)
+
+
+@pytest.mark.parametrize("style", ["impressionist", "circles"])
+def test_vpype_reads_exactly_the_brush_layers(painted, style):
+    import vpype
+
+    painting = painted(style)
+    text = painting.to_svg(width="100mm", height="100mm")
+    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=1.0, crop=False)
+    assert sorted(document.layers) == list(range(1, len(painting.layers) + 1))
+    px_per_unit = 100 / 25.4 * 96 / painting.width
+    for number, layer in enumerate(painting.layers, start=1):
+        lines = document.layers[number]
+        assert len(lines) == len(layer)  # every stroke, and no canvas outline
+        assert lines.property("vp_name") == f"{number} brush {layer.radius:g}px"
+        if style == "impressionist":  # circles are filled discs: they have no stroke width
+            assert lines.property("vp_pen_width") == pytest.approx(
+                2 * layer.radius * px_per_unit, rel=1e-3)
 
 
 def test_shared_attributes_are_on_the_group(painting):
