@@ -13,9 +13,10 @@ import pytest
 import painterly_vec as pv
 from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
+from painterly_vec.plot.groups import plot_groups
 from painterly_vec.plot.passes import fill_passes
 from painterly_vec.plot.paths import Paths, layer_paths, pen_up_travel
-from painterly_vec.plot.pens import assign_pens, load_pens, quantize_colors, to_lab
+from painterly_vec.plot.pens import Pen, assign_pens, load_pens, quantize_colors, to_lab
 from painterly_vec.plot.route import plot_order
 from painterly_vec.raster import CairoCanvas
 
@@ -161,7 +162,9 @@ def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
         assert group.get("stroke").startswith("#")
         assert float(group.get("stroke-width")) == pytest.approx(0.4 * per_mm, abs=0.01)
         assert all(p.get("stroke") is None for p in group)
-    assert sum(len(g) for g in groups) == impressionist.stroke_count
+    # One run per stroke, but for a few strokes that the page's edge cuts in two.
+    runs = sum(len(g) for g in groups)
+    assert impressionist.stroke_count <= runs < 1.1 * impressionist.stroke_count
     assert travel.after * 5 < travel.before
     assert text == export.svg(impressionist)[0]  # same input, same bytes
 
@@ -210,3 +213,38 @@ def test_plot_order_alone_keeps_the_painting_markup(impressionist):
     colors = [sorted(e.get("stroke") or e.get("fill") for e in g) for g in root]
     assert colors == [sorted(e.get("stroke") or e.get("fill") for e in g) for g in plain]
     assert travel.after * 5 < travel.before
+
+
+def test_fill_passes_stay_on_the_page_and_join_along_its_edge(impressionist):
+    pens = (Pen("black", (0, 0, 0)), Pen("white", (255, 255, 255)))
+    groups, _ = plot_groups(impressionist, pens=pens, pen_width=0.6, units_per_mm=1.0,
+                            fill=True, order=False)
+    points = np.concatenate([g.paths.points for g in groups])
+    assert points.min() >= 0 and points.max() <= impressionist.width
+    ids = np.concatenate([g.paths.ids for g in groups])
+    assert np.array_equal(np.unique(ids), np.arange(impressionist.stroke_count))
+    inside = np.ones(impressionist.stroke_count, bool)  # strokes wholly on the page
+    for number, layer in enumerate(impressionist.layers):
+        first = sum(len(x) for x in impressionist.layers[:number])
+        owner = np.repeat(np.arange(len(layer)), layer.lengths)
+        off = ((layer.points < layer.radius) | (layer.points > impressionist.width
+                                                - layer.radius)).any(axis=1)
+        inside[first + np.unique(owner[off])] = False
+    counts = np.bincount(ids, minlength=impressionist.stroke_count)
+    assert (counts[inside] == 1).all()  # still one pen-down run each
+    assert counts.sum() < 1.1 * impressionist.stroke_count
+
+
+def test_pen_file_order_is_kept_and_counted_pens_go_lightest_first(impressionist, tmp_path):
+    path = tmp_path / "pens.toml"
+    path.write_text('[[pen]]\nname = "dark"\ncolor = "#202020"\n'
+                    '[[pen]]\nname = "light"\ncolor = "#f0e0d0"\n')
+    export = Export.from_options(impressionist.width, impressionist.height, pens=str(path))
+    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    assert [g.get(f"{INKSCAPE}label") for g in root.findall(f"{SVG}g")] == ["1 dark", "2 light"]
+    export = Export.from_options(impressionist.width, impressionist.height, pens="5")
+    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    inks = np.array([[int(g.get("stroke")[i:i + 2], 16) for i in (1, 3, 5)]
+                     for g in root.findall(f"{SVG}g")], np.uint8)
+    lightness = to_lab(inks)[:, 0]
+    assert np.all(np.diff(lightness) <= 0)

@@ -9,10 +9,13 @@ import numpy as np
 
 from ..model import Painting
 from ..svg import fmt
+from .cut import cut_polylines, inside_page, join_along_edge
+from .flatten import to_polylines
 from .passes import fill_passes
 from .paths import Paths, Travel, layer_paths, pen_up_travel
 from .pens import Pen, assign_pens
 from .route import plot_order
+from .visible import id_buffer, id_scale, visible_test
 
 
 @dataclass(frozen=True, eq=False)
@@ -27,32 +30,54 @@ class PlotGroup:
 
 
 def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: float,
-                units_per_mm: float, fill: bool,
-                order: bool) -> tuple[list[PlotGroup], Travel | None]:
+                units_per_mm: float, fill: bool, order: bool,
+                visible_only: bool = False) -> tuple[list[PlotGroup], Travel | None]:
     """The painting's strokes cut into plotter layers; travel is reported when ``order`` is set.
 
     ``pens`` None keeps one group per brush layer in the strokes' own colours. ``pen_width``
     (source pixels) is the width of pens that do not give their own; ``units_per_mm`` converts
-    theirs. A pen that no stroke chose gets no group, the others keep their numbers.
+    theirs. A pen that no stroke chose gets no group, the others keep their numbers. Fill
+    passes are cut to the page; ``visible_only`` cuts every path to where its stroke is on top
+    in the painting (see :mod:`.visible`), which also keeps it on the page.
     """
-    layers = [layer for layer in painting.layers if len(layer)]
+    first_ids = np.cumsum([0] + [len(layer) for layer in painting.layers])
+    layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
+                                                           strict=False) if len(layer)]
     if pens is None:
         raw = [(f"brush {fmt(layer.radius)}px", None,
-                pen_width if fill else 2 * layer.radius, layer_paths(layer)) for layer in layers]
+                pen_width if fill else 2 * layer.radius, layer_paths(layer, first_id=first))
+               for layer, first in layers]
     else:
-        choice = [assign_pens(layer.colors, pens) for layer in layers]
+        choice = [assign_pens(layer.colors, pens) for layer, _ in layers]
         raw = []
         for number, pen in enumerate(pens):
-            parts = [layer_paths(layer, np.nonzero(c == number)[0])
-                     for layer, c in zip(layers, choice, strict=True)]
+            parts = [layer_paths(layer, np.nonzero(c == number)[0], first_id=first)
+                     for (layer, first), c in zip(layers, choice, strict=True)]
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
+    keep_visible = None
+    if visible_only and raw:
+        labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
+        labels = id_buffer(painting, labels_scale)
     groups, before, after = [], 0.0, 0.0
     for number, (name, color, width, paths) in enumerate(raw, start=1):
         if not len(paths):
             continue
         if fill:
             paths = fill_passes(paths, width)
+        if visible_only:
+            keep_visible = visible_test(labels, labels_scale, paths.ids)
+            paths = cut_polylines(to_polylines(paths), keep_visible, step=1 / labels_scale)
+        elif fill:
+            # A pass reaches up to a brush radius past the page; vpype would crop it there
+            # into many pieces, and a plotter would draw off the paper.
+            w, h = painting.width, painting.height
+            paths = cut_polylines(paths, inside_page(w, h), step=np.inf)
+            # Within a stroke's diameter of each other, two cut ends on the edge are joined
+            # by a run along the edge that stays inside the stroke.
+            paths = join_along_edge(paths, w, h, gap=2 * paths.radii + width)
+        if not len(paths):
+            continue
         if order:
             before += pen_up_travel(paths)
             paths = plot_order(paths)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..spline import to_beziers
+from .flatten import bezier_points
 from .paths import Paths
 
 
@@ -41,21 +42,11 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     for idx, block in zip(where, parts, strict=True):
         rows = offsets[idx][:, None] + np.arange(block.shape[1])[None, :]
         points[rows] = block
-    return Paths(points, offsets, paths.colors, paths.radii, splines=False)
-
-
-def _sample(beziers: np.ndarray, samples: int) -> np.ndarray:
-    """Points along each Bezier chain (m x (3 k + 1) x 2) -> m x (k samples + 1) x 2."""
-    t = np.linspace(0.0, 1.0, samples, endpoint=False)
-    basis = np.stack([(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3], axis=1)
-    k = (beziers.shape[1] - 1) // 3
-    segments = np.stack([beziers[:, 3 * i : 3 * i + 4] for i in range(k)], axis=1)
-    along = np.einsum("tc,mkcd->mktd", basis, segments).reshape(len(beziers), -1, 2)
-    return np.concatenate([along, beziers[:, -1:]], axis=1)
+    return Paths(points, offsets, paths.colors, paths.radii, splines=False, ids=paths.ids)
 
 
 def _curve_passes(beziers: np.ndarray, radius: float, width: float, samples: int) -> np.ndarray:
-    line = _sample(beziers, samples)
+    line = bezier_points(beziers, samples)
     tangent = np.gradient(line, axis=1)
     tangent /= np.maximum(np.linalg.norm(tangent, axis=2, keepdims=True), 1e-9)
     normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=2)

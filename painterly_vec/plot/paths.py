@@ -23,7 +23,9 @@ class Paths:
     """Pen paths packed like a layer: path i is ``points[offsets[i]:offsets[i + 1]]``.
 
     ``splines`` tells whether the points are B-spline control points (written as Beziers) or
-    a polyline; ``radii`` is each path's brush radius, ``colors`` its colour.
+    a polyline; ``radii`` is each path's brush radius, ``colors`` its colour and ``ids`` the
+    number of the painting's stroke it draws (strokes counted in painting order), which stays
+    with every piece a stroke is cut into.
     """
 
     points: np.ndarray
@@ -31,6 +33,7 @@ class Paths:
     colors: np.ndarray
     radii: np.ndarray
     splines: bool
+    ids: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.offsets) - 1
@@ -47,12 +50,14 @@ class Paths:
     def concatenate(cls, parts: list[Paths], splines: bool) -> Paths:
         if not parts:
             return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros((0, 3), np.uint8),
-                       np.zeros(0), splines)
+                       np.zeros(0), splines, np.zeros(0, np.int64))
         lengths = np.concatenate([np.diff(p.offsets) for p in parts])
+        ids = (None if any(p.ids is None for p in parts)
+               else np.concatenate([p.ids for p in parts]))
         return cls(points=np.concatenate([p.points for p in parts]),
                    offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
                    colors=np.concatenate([p.colors for p in parts]),
-                   radii=np.concatenate([p.radii for p in parts]), splines=splines)
+                   radii=np.concatenate([p.radii for p in parts]), splines=splines, ids=ids)
 
     def select(self, order: np.ndarray, flipped: np.ndarray | None = None) -> Paths:
         """The paths ``order`` names, in that order, those with ``flipped`` set reversed.
@@ -69,13 +74,16 @@ class Paths:
                           lengths)
         within = np.arange(offsets[-1]) - np.repeat(offsets[:-1], lengths)
         return Paths(self.points[first + step * within], offsets, self.colors[order],
-                     self.radii[order], self.splines)
+                     self.radii[order], self.splines,
+                     None if self.ids is None else self.ids[order])
 
 
-def layer_paths(layer: Layer, index: np.ndarray | None = None) -> Paths:
-    """A layer's strokes (or those at ``index``) as spline paths."""
+def layer_paths(layer: Layer, index: np.ndarray | None = None, *, first_id: int = 0) -> Paths:
+    """A layer's strokes (or those at ``index``) as spline paths; stroke i gets id
+    ``first_id + i``."""
     full = Paths(layer.points, layer.offsets, layer.colors,
-                 np.full(len(layer), layer.radius), splines=True)
+                 np.full(len(layer), layer.radius), splines=True,
+                 ids=first_id + np.arange(len(layer), dtype=np.int64))
     return full if index is None else full.select(index)
 
 
@@ -84,3 +92,18 @@ def pen_up_travel(paths: Paths) -> float:
     if len(paths) < 2:
         return 0.0
     return float(np.linalg.norm(paths.starts[1:] - paths.ends[:-1], axis=1).sum())
+
+
+def pen_down_lengths(paths: Paths, *, samples: int = 8) -> np.ndarray:
+    """The length of each path as the pen draws it (splines measured along their curves)."""
+    from .flatten import to_polylines
+
+    lines = to_polylines(paths, samples=samples) if paths.splines else paths
+    steps = np.linalg.norm(np.diff(lines.points, axis=0), axis=1)
+    # Steps from one path's end to the next path's start are pen-up moves, not ink.
+    steps[lines.offsets[1:-1] - 1] = 0.0
+    totals = np.zeros(len(lines))
+    if len(steps):
+        owner = np.repeat(np.arange(len(lines)), np.diff(lines.offsets))[:-1]
+        np.add.at(totals, owner, steps)
+    return totals

@@ -1,0 +1,59 @@
+"""What later strokes leave visible: an id buffer of the painting's strokes, in painting order.
+
+Every stroke is drawn opaque at its brush's width (what it covers in the painting, and what its
+fill passes cover) without anti-aliasing, in a colour that encodes its number, so each pixel
+holds the last stroke painted over it. Visibility follows the painting's order rather than the
+plot's: the plot then shows what the painting shows whatever order its pens go in.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model import Layer, Painting
+from ..raster import CairoCanvas
+from .cut import Test
+
+# The id buffer's cells are at most half the pen's width, and at most a source pixel, across.
+CELLS_PER_PEN = 2.0
+MAX_ID_SIDE = 16384
+MAX_IDS = (1 << 24) - 1
+
+
+def id_scale(painting: Painting, pen_width: float) -> float:
+    """Id buffer pixels per source pixel for a pen ``pen_width`` source pixels wide."""
+    scale = max(1.0, CELLS_PER_PEN / pen_width)
+    return min(scale, MAX_ID_SIDE / max(painting.width, painting.height))
+
+
+def id_buffer(painting: Painting, scale: float) -> np.ndarray:
+    """Per pixel, 1 + the number of the last stroke painted over it (0: bare canvas)."""
+    total = painting.stroke_count
+    if total > MAX_IDS:
+        raise OverflowError(f"an id buffer holds at most {MAX_IDS:,} strokes, not {total:,}")
+    canvas = CairoCanvas(painting.width, painting.height, scale=scale, antialias="none")
+    first = 1
+    for layer in painting.layers:
+        labels = np.arange(first, first + len(layer), dtype=np.int64)
+        colors = (np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF).astype(np.uint8)
+        canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
+                                offsets=layer.offsets, colors=colors))
+        first += len(layer)
+    bgra = canvas.bgra()
+    return ((bgra[..., 2].astype(np.int64) << 16) | (bgra[..., 1].astype(np.int64) << 8)
+            | bgra[..., 0])
+
+
+def visible_test(labels: np.ndarray, scale: float, ids: np.ndarray) -> Test:
+    """The test of a point of path ``owner`` lying where its stroke (``ids[owner]``) is on
+    top; points off the page fail it."""
+    height, width = labels.shape
+
+    def keep(points: np.ndarray, owner: np.ndarray) -> np.ndarray:
+        column = np.floor(points[:, 0] * scale).astype(np.int64)
+        row = np.floor(points[:, 1] * scale).astype(np.int64)
+        on_page = (column >= 0) & (column < width) & (row >= 0) & (row < height)
+        top = np.zeros(len(points), np.int64)
+        top[on_page] = labels[row[on_page], column[on_page]]
+        return on_page & (top == ids[owner] + 1)
+    return keep
