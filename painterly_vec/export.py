@@ -18,9 +18,25 @@ from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
 from .plot.paths import Paths, Travel
 from .plot.pens import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
+from .plot.stats import DEFAULT_SPEED, MAX_SPEED, PlotStats
 from .raster import MAX_SIDE
 
-__all__ = ["Export", "render_file", "render_svg_file"]
+__all__ = ["Built", "Export", "render_file", "render_svg_file"]
+
+PREVIEW_PIXELS_PER_PEN = 4.0
+PREVIEW_SIDE = 4096
+
+
+@dataclass(frozen=True, eq=False)
+class Built:
+    """A painting's SVG text as an export makes it, with what it found on the way: the pen-up
+    travel (mm, None without plot order), the plot's statistics (None unless a plot) and what
+    the SVG draws (a painting, or a plot's groups)."""
+
+    text: str
+    travel: Travel | None
+    stats: PlotStats | None
+    drawing: Painting | list
 
 
 @dataclass(frozen=True)
@@ -28,7 +44,10 @@ class Export:
     """How a painting is written: printed size, PNG resolution, pens and plotting options.
 
     ``pens`` is a pen count (colours found by k-means), a pen set, or None; ``fill_pen_mm`` the
-    width of the pen that fills each stroke with passes (None: strokes drawn as centre lines).
+    width of the pen that fills each stroke with passes (None: strokes drawn as centre lines);
+    ``speed`` the pen-down speed (mm/s) a plot's time is estimated at; ``visible_only`` cuts
+    a plot's paths to what later strokes leave visible (None: on for fill passes only, see
+    :attr:`cuts_hidden`).
     """
 
     size: PrintSize | None = None
@@ -37,16 +56,20 @@ class Export:
     plot_order: bool = False
     fill_pen_mm: float | None = None
     seed: int = 0
+    speed: float = DEFAULT_SPEED
+    visible_only: bool | None = None
 
     @classmethod
     def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
                      width: str | None = None, height: str | None = None,
                      dpi: float | None = None, pens: str | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
-                     seed: int = 0) -> Export:
+                     seed: int = 0, speed: float | None = None,
+                     visible_only: bool | None = None) -> Export:
         """Output options as given on the command line, checked; :class:`OptionError` if not.
 
-        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm".
+        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm";
+        ``speed`` in mm/s, in (0, 10000].
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set: int | tuple[Pen, ...] | None = None
@@ -54,12 +77,25 @@ class Export:
             pen_set = _pen_count(pens) if not pens.lower().endswith(".toml") else \
                 load_pens(Path(pens))
         fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
+        if speed is not None and not 0 < speed <= MAX_SPEED:  # also refuses nan
+            raise OptionError(f"--speed {speed:g} must be in (0, {MAX_SPEED:g}] mm/s")
+        if visible_only and pen_set is None and fill is None:
+            raise OptionError("--visible-only applies to plots: give --pens or --fill-pen")
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
-                   seed=seed)
+                   seed=seed, speed=DEFAULT_SPEED if speed is None else float(speed),
+                   visible_only=visible_only)
 
     @property
     def is_plot(self) -> bool:
         return self.pens is not None or self.fill_pen_mm is not None
+
+    @property
+    def cuts_hidden(self) -> bool:
+        """Whether the plot keeps only what later strokes leave visible: as asked, or by
+        default for fill passes (which otherwise ink a place once per layer that covers it)."""
+        if not self.is_plot:
+            return False
+        return self.fill_pen_mm is not None if self.visible_only is None else self.visible_only
 
     def units_per_mm(self, painting: Painting) -> float:
         """Source pixels per printed millimetre (a source pixel is 1/96 inch by default)."""
@@ -69,15 +105,16 @@ class Export:
 
     def svg(self, painting: Painting) -> tuple[str, Travel | None]:
         """The SVG text, and the pen-up travel in millimetres (None without ``plot_order``)."""
-        text, travel, _ = self._build(painting)
-        return text, travel
+        built = self.build(painting)
+        return built.text, built.travel
 
-    def _build(self, painting: Painting) -> tuple[str, Travel | None, Painting | list]:
-        """The SVG text, the travel, and what the SVG draws: a painting, or a plot's groups."""
+    def build(self, painting: Painting) -> Built:
+        """The SVG text with the travel, statistics and drawing found making it."""
         width, height = self.size.attributes() if self.size else (None, None)
         if not self.is_plot and not self.plot_order:
-            return painting.to_svg(width=width, height=height), None, painting
+            return Built(painting.to_svg(width=width, height=height), None, None, painting)
         from .plot.groups import plot_groups
+        from .plot.stats import plot_stats
         from .plot.svg import plot_to_svg
 
         pens = self.pens
@@ -91,7 +128,7 @@ class Export:
         pen_width = (self.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
         groups, travel = plot_groups(painting, pens=pens, pen_width=pen_width,
                                      units_per_mm=per_mm, fill=self.fill_pen_mm is not None,
-                                     order=self.plot_order)
+                                     order=self.plot_order, visible_only=self.cuts_hidden)
         if travel is not None:
             travel = Travel(travel.before / per_mm, travel.after / per_mm)
         if not self.is_plot:
@@ -100,8 +137,12 @@ class Export:
             layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
                            for layer in painting.layers)
             ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
-            return ordered_painting.to_svg(width=width, height=height), travel, ordered_painting
-        return plot_to_svg(painting, groups, width=width, height=height), travel, groups
+            return Built(ordered_painting.to_svg(width=width, height=height), travel, None,
+                         ordered_painting)
+        stats = plot_stats(groups, per_mm, self.speed)
+        text = plot_to_svg(painting, groups, width=width, height=height,
+                           metadata=stats.metadata())
+        return Built(text, travel, stats, groups)
 
     def png_scale(self, width_px: int, height_px: int) -> float:
         """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big."""
@@ -116,13 +157,13 @@ class Export:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
         strokes (in plot order if asked), or a plot's pens and passes on white paper.
 
-        ``drawing`` is what :meth:`_build` found, if it is at hand.
+        ``drawing`` is what :meth:`build` found, if it is at hand.
         """
         from .images import encode_png
 
         scale = self.png_scale(painting.width, painting.height)
         if drawing is None:
-            drawing = self._build(painting)[2]
+            drawing = self.build(painting).drawing
         if isinstance(drawing, Painting):
             return encode_png(drawing.render(scale=scale))
         from .plot.render import render_plot
@@ -130,13 +171,17 @@ class Export:
         return encode_png(render_plot(painting, drawing, scale=scale))
 
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
-              pdf: Path | None = None,
-              json: Path | None = None) -> tuple[str, Travel | None]:
+              pdf: Path | None = None, json: Path | None = None,
+              pen_previews: Path | None = None,
+              built: Built | None = None) -> tuple[str, Travel | None]:
         """Write the outputs asked for; returns the SVG text and the pen-up travel.
 
-        Every output is made before any is written, so a failure leaves none half done.
+        ``pen_previews`` is a folder for one PNG per pen of a plot (made if missing);
+        ``built`` what :meth:`build` made of this painting, if it is at hand. Every output is
+        made before any is written, so a failure leaves none half done.
         """
-        text, travel, drawing = self._build(painting)
+        built = built or self.build(painting)
+        text, travel, drawing = built.text, built.travel, built.drawing
         outputs: list[tuple[Path, bytes]] = []
         if svg is not None:
             outputs.append((svg, text.encode("utf-8")))
@@ -149,9 +194,31 @@ class Export:
             outputs.append((png, self.png(painting, drawing)))
         if pdf is not None:
             outputs.append((pdf, svg_to_pdf(text)))
+        if pen_previews is not None:
+            if not self.is_plot:
+                raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
+            outputs += self._pen_previews(painting, drawing, Path(pen_previews))
+            Path(pen_previews).mkdir(exist_ok=True)
         for path, data in outputs:
             write_bytes_atomic(path, data)
         return text, travel
+
+    def _pen_previews(self, painting: Painting, groups: list,
+                      folder: Path) -> list[tuple[Path, bytes]]:
+        """``pen_<n>_<name>.png`` per pen: what that pen draws, in its ink, at its width, on
+        white paper, at ``dpi``; without it, at least 4 pixels to a pen's width (up to 4096
+        pixels a side), so that lines show as drawn rather than as a tint."""
+        from .images import encode_png
+        from .plot.render import render_plot
+        from .plot.svg import slug
+
+        scale = self.png_scale(painting.width, painting.height)
+        if self.dpi is None and groups:
+            finest = min(group.width for group in groups)
+            side = max(painting.width, painting.height)
+            scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side))
+        return [(folder / f"pen_{group.number}_{slug(group.name)}.png",
+                 encode_png(render_plot(painting, [group], scale=scale))) for group in groups]
 
 
 def _pen_count(text: str) -> int:
@@ -173,16 +240,24 @@ def _with_paths(layer: Layer, paths: Paths) -> Layer:
 
 def render_file(source: Path, target: Path, *, size: str | None = None,
                 width: str | None = None, height: str | None = None,
-                dpi: float | None = None) -> None:
+                dpi: float | None = None, pens: str | None = None, plot_order: bool = False,
+                fill_pen: str | None = None, speed: float | None = None,
+                visible_only: bool | None = None, seed: int = 0,
+                pen_previews: Path | None = None) -> Built | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
-    given a new one; an SVG keeps its own. ``dpi`` sets the resolution of a PNG.
+    given a new one, and takes every plot option ``paint`` takes (the same options and seed
+    give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be drawn
+    as it is. ``dpi`` sets the resolution of a PNG. Returns what was built from stroke data.
     """
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
         raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf")
+    plotting = {"--pens": pens, "--plot-order": plot_order or None, "--fill-pen": fill_pen,
+                "--speed": speed, "--visible-only": visible_only,
+                "--pen-previews": pen_previews}
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -190,20 +265,31 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         if recorded and not (size or width or height):
             width, height = recorded
         export = Export.from_options(painting.width, painting.height, size=size, width=width,
-                                     height=height, dpi=dpi)
+                                     height=height, dpi=dpi, pens=pens, plot_order=plot_order,
+                                     fill_pen=fill_pen, seed=seed, speed=speed,
+                                     visible_only=visible_only)
+        if pen_previews is not None and not export.is_plot:
+            raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
-        export.write(painting, **{outputs[kind]: target})
-        return
+        built = export.build(painting)
+        export.write(painting, built=built, pen_previews=pen_previews,
+                     **{outputs[kind]: target})
+        return built
     if source.suffix.lower() != ".svg":
         raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
     if not source.is_file():
         raise InputError(f"input {str(source)!r} does not exist")
+    given = [option for option, value in plotting.items() if value is not None]
+    if given:
+        raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "
+                         "(paint --json) rather than its SVG")
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if size or width or height:
         raise OptionError("an SVG keeps its printed size; --size, --width and --height apply "
                          "to stroke data (.json)")
     render_svg_file(source, target, dpi=dpi)
+    return None
 
 
 def svg_to_pdf(svg: str) -> bytes:

@@ -13,11 +13,13 @@ import pytest
 import painterly_vec as pv
 from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
+from painterly_vec.plot.cut import cut_polylines, inside_page
 from painterly_vec.plot.groups import plot_groups
 from painterly_vec.plot.passes import fill_passes
-from painterly_vec.plot.paths import Paths, layer_paths, pen_up_travel
+from painterly_vec.plot.paths import Paths, layer_paths, pen_down_lengths, pen_up_travel
 from painterly_vec.plot.pens import Pen, assign_pens, load_pens, quantize_colors, to_lab
 from painterly_vec.plot.route import plot_order
+from painterly_vec.plot.visible import id_buffer, id_scale, visible_test
 from painterly_vec.raster import CairoCanvas
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -132,10 +134,14 @@ def test_fill_passes_cover_what_the_brush_covered(impressionist, layer_index):
     canvas = CairoCanvas(single.width, single.height, scale=scale)
     canvas.draw_layer(pv.Layer(layer.radius, 1.0, layer.points, layer.offsets, layer.colors))
     brush = canvas.bgra()[..., 3] > 127
-    export = Export.from_options(single.width, single.height, fill_pen="0.3mm")
-    pen = coverage_mask(export.svg(single)[0], single.width * scale, single.height * scale)
-    assert (pen & brush).sum() / brush.sum() > 0.99
-    assert (pen & ~brush).sum() / brush.sum() < 0.01
+    # Whole passes cover the layer; cut to what is visible they still cover all but the
+    # slivers where one stroke's visible part meets another's.
+    for visible_only, bound in ((False, 0.99), (True, 0.96)):
+        export = Export.from_options(single.width, single.height, fill_pen="0.3mm",
+                                     visible_only=visible_only)
+        pen = coverage_mask(export.svg(single)[0], single.width * scale, single.height * scale)
+        assert (pen & brush).sum() / brush.sum() > bound
+        assert (pen & ~brush).sum() / brush.sum() < 0.01
 
 
 def test_fill_passes_are_one_pen_down_run_per_stroke(impressionist):
@@ -152,7 +158,8 @@ def test_fill_passes_are_one_pen_down_run_per_stroke(impressionist):
 
 def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
     export = Export.from_options(impressionist.width, impressionist.height, pens="4",
-                                 size="100mm", fill_pen="0.4mm", plot_order=True)
+                                 size="100mm", fill_pen="0.4mm", plot_order=True,
+                                 visible_only=False)
     text, travel = export.svg(impressionist)
     root = ElementTree.fromstring(text.encode())
     groups = root.findall(f"{SVG}g")
@@ -248,3 +255,35 @@ def test_pen_file_order_is_kept_and_counted_pens_go_lightest_first(impressionist
                      for g in root.findall(f"{SVG}g")], np.uint8)
     lightness = to_lab(inks)[:, 0]
     assert np.all(np.diff(lightness) <= 0)
+
+
+def test_visible_only_keeps_what_later_strokes_leave_visible(impressionist):
+    pens = (Pen("black", (0, 0, 0)), Pen("red", (220, 40, 40)), Pen("white", (255, 255, 255)))
+    options = {"pens": pens, "pen_width": 0.8, "units_per_mm": 1.0, "order": False}
+    scale = id_scale(impressionist, 0.8)
+    labels = id_buffer(impressionist, scale)
+    on_top = np.bincount(labels.ravel(), minlength=impressionist.stroke_count + 1)[1:] > 0
+    for fill in (False, True):
+        whole, _ = plot_groups(impressionist, fill=fill, visible_only=False, **options)
+        cut, _ = plot_groups(impressionist, fill=fill, visible_only=True, **options)
+        ids = np.concatenate([g.paths.ids for g in cut])
+        # Strokes wholly hidden are dropped; every point lies where its stroke is on top.
+        assert not np.isin(np.nonzero(~on_top)[0], ids).any()
+        for group in cut:
+            owner = np.repeat(np.arange(len(group.paths)), np.diff(group.paths.offsets))
+            inside = visible_test(labels, scale, group.paths.ids)(group.paths.points, owner)
+            assert inside.mean() > 0.999  # cut ends are bisected onto the boundary
+        length = sum(pen_down_lengths(g.paths).sum() for g in whole)
+        kept = sum(pen_down_lengths(g.paths).sum() for g in cut)
+        assert kept < 0.6 * length
+
+
+def test_cut_polylines_places_cuts_on_the_boundary():
+    line = Paths(np.array([[5.0, 1.0], [15.0, 1.0], [5.0, 30.0]]), np.array([0, 2, 3]),
+                 np.zeros((2, 3), np.uint8), np.ones(2), splines=False, ids=np.array([0, 1]))
+    cut = cut_polylines(line, inside_page(10, 20), step=np.inf)
+    assert len(cut) == 1  # the dot off the page is gone
+    assert np.allclose(cut.points, [[5, 1], [10, 1]], atol=1e-5)
+    fine = cut_polylines(line, inside_page(10, 20), step=0.5)
+    assert len(fine) == 1 and np.allclose(fine.points[[0, -1]], [[5, 1], [10, 1]], atol=1e-5)
+    assert np.allclose(np.diff(fine.points[:, 0]).max(), 0.5)

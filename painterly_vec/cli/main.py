@@ -47,21 +47,18 @@ def _build_parser() -> argparse.ArgumentParser:
                        help="write a PNG of the painting after each layer into DIR")
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     _add_print_options(paint)
-    plot = paint.add_argument_group("pen plotters")
-    plot.add_argument("--pens", metavar="N|FILE",
-                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
-                           "file of [[pen]] tables (name, color, width)")
-    plot.add_argument("--plot-order", action="store_true",
-                      help="order each layer's strokes to shorten pen-up travel")
-    plot.add_argument("--fill-pen", metavar="WIDTH",
-                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+    _add_plot_options(paint)
 
     render = commands.add_parser("render", help="convert a painting's .svg or .json to "
                                  ".png, .pdf or .svg")
     render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
+    render.add_argument("--seed", type=int, default=0,
+                        help="the seed of --pens N's colours, as given to paint (default 0)")
+    render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     _add_print_options(render)
+    _add_plot_options(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -93,6 +90,30 @@ def _add_print_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--dpi", type=float, metavar="N",
                        help="dots per printed inch: the PNG's resolution; alone, it also sets "
                             "the printed size (a source pixel per dot)")
+
+
+def _add_plot_options(parser: argparse.ArgumentParser) -> None:
+    plot = parser.add_argument_group("pen plotters")
+    plot.add_argument("--pens", metavar="N|FILE",
+                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
+                           "file of [[pen]] tables (name, color, width)")
+    plot.add_argument("--plot-order", action="store_true",
+                      help="order each layer's strokes to shorten pen-up travel")
+    plot.add_argument("--fill-pen", metavar="WIDTH",
+                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+    plot.add_argument("--visible-only", action=argparse.BooleanOptionalAction, default=None,
+                      help="plot only what later strokes leave visible (default: on with "
+                           "--fill-pen, off for centre lines)")
+    plot.add_argument("--speed", type=float, metavar="MM_PER_S",
+                      help="pen-down speed the plot time is estimated at (default 50, "
+                           "AxiDraw's default)")
+    plot.add_argument("--pen-previews", type=Path, metavar="DIR",
+                      help="write one PNG per pen into DIR: what that pen draws")
+
+
+def _plot_options(args: argparse.Namespace) -> dict:
+    return {"pens": args.pens, "plot_order": args.plot_order, "fill_pen": args.fill_pen,
+            "speed": args.speed, "visible_only": args.visible_only, "seed": args.seed}
 
 
 def _version() -> str:
@@ -169,12 +190,15 @@ def _cmd_paint(args: argparse.Namespace) -> int:
             if any(preview.resolve() == source.resolve() for source in inputs):
                 raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
 
+    if args.pen_previews is not None:
+        check_folder(args.pen_previews, "--pen-previews", inputs)
     image, name = _read_input(args)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
-                                 pens=args.pens, plot_order=args.plot_order,
-                                 fill_pen=args.fill_pen, seed=args.seed)
-    if outputs["png"]:
+                                 **_plot_options(args))
+    if args.pen_previews is not None and not export.is_plot:
+        raise UsageError("--pen-previews applies to plots: give --pens or --fill-pen")
+    if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
@@ -183,13 +207,21 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - started
     report.done()
 
-    svg, travel = export.write(painting, **outputs)
+    built = export.build(painting)
+    export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
     if outputs["svg"] is None:
-        sys.stdout.write(svg)
+        sys.stdout.write(built.text)
         sys.stdout.flush()
     if not args.quiet:
-        _print_summary(name, style, painting, elapsed, outputs, travel)
+        _print_summary(name, style, painting, elapsed, outputs, built.travel)
+        _print_plot(built)
     return 0
+
+
+def _print_plot(built) -> None:
+    if built.stats is not None:
+        for line in built.stats.lines():
+            print(f"{PROG}: {line}", file=sys.stderr)
 
 
 def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
@@ -198,6 +230,10 @@ def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
     print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
           f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
           file=sys.stderr)
+    _print_travel(travel)
+
+
+def _print_travel(travel) -> None:
     if travel is not None:
         cut = travel.before / travel.after if travel.after else float("inf")
         print(f"{PROG}: pen-up travel {_distance(travel.before)} as painted -> "
@@ -221,8 +257,14 @@ def _cmd_render(args: argparse.Namespace) -> int:
     if args.output.suffix.lower() not in (".svg", ".png", ".pdf"):
         raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
-    render_file(args.input, target, size=args.size, width=args.width, height=args.height,
-                dpi=args.dpi)
+    if args.pen_previews is not None:
+        check_folder(args.pen_previews, "--pen-previews", [args.input])
+    built = render_file(args.input, target, size=args.size, width=args.width,
+                        height=args.height, dpi=args.dpi, pen_previews=args.pen_previews,
+                        **_plot_options(args))
+    if built is not None and not args.quiet:
+        _print_travel(built.travel)
+        _print_plot(built)
     return 0
 
 

@@ -19,9 +19,13 @@ from ..svg import attributes_text, document_head, fmt, path_data, rounded
 from .groups import PlotGroup
 
 
+def slug(name: str) -> str:
+    """A pen's name as an id or file name part: lower case letters, digits and dashes."""
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "pen"
+
+
 def _group_attributes(group: PlotGroup, number: int) -> dict[str, str]:
-    slug = re.sub(r"[^a-z0-9]+", "-", group.name.lower()).strip("-") or "pen"
-    attributes = {"id": f"layer-{number}-{slug}", "inkscape:groupmode": "layer",
+    attributes = {"id": f"layer-{number}-{slug(group.name)}", "inkscape:groupmode": "layer",
                   "inkscape:label": f"{number} {group.name}", "fill": "none"}
     if group.color is not None:
         attributes["stroke"] = hex_color(group.color)
@@ -66,9 +70,12 @@ def group_markup(group: PlotGroup, number: int) -> list[str]:
 
 
 def plot_to_svg(painting: Painting, groups: list[PlotGroup], *, width: str | None = None,
-                height: str | None = None) -> str:
-    """SVG text of plotter layers over the painting's page."""
+                height: str | None = None, metadata: str | None = None) -> str:
+    """SVG text of plotter layers over the painting's page; ``metadata`` (an SVG
+    ``<metadata>`` element) goes before them."""
     parts = document_head(painting.width, painting.height, width=width, height=height)
+    if metadata:
+        parts.append(metadata)
     for group in groups:
         parts.append(f"<g {attributes_text(_group_attributes(group, group.number))}>")
         parts += group_markup(group, group.number)
