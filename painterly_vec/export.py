@@ -113,9 +113,28 @@ class Export:
         width, height = self.size.attributes() if self.size else (None, None)
         if not self.is_plot and not self.plot_order:
             return Built(painting.to_svg(width=width, height=height), None, None, painting)
-        from .plot.groups import plot_groups
         from .plot.stats import plot_stats
         from .plot.svg import plot_to_svg
+
+        groups, travel = self.plot_groups(painting)
+        per_mm = self.units_per_mm(painting)
+        if not self.is_plot:
+            # Only reordered: keep the painting's own markup, canvas and brush widths.
+            ordered = iter(groups)
+            layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
+                           for layer in painting.layers)
+            ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
+            return Built(ordered_painting.to_svg(width=width, height=height), travel, None,
+                         ordered_painting)
+        stats = plot_stats(groups, per_mm, self.speed)
+        text = plot_to_svg(painting, groups, width=width, height=height,
+                           metadata=stats.metadata())
+        return Built(text, travel, stats, groups)
+
+    def plot_groups(self, painting: Painting) -> tuple[list, Travel | None]:
+        """The plotter layers (:class:`~painterly_vec.plot.groups.PlotGroup`, in source
+        pixels) these options make of the painting, and the pen-up travel in millimetres."""
+        from .plot.groups import plot_groups
 
         pens = self.pens
         if isinstance(pens, int):
@@ -131,18 +150,7 @@ class Export:
                                      order=self.plot_order, visible_only=self.cuts_hidden)
         if travel is not None:
             travel = Travel(travel.before / per_mm, travel.after / per_mm)
-        if not self.is_plot:
-            # Only reordered: keep the painting's own markup, canvas and brush widths.
-            ordered = iter(groups)
-            layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
-                           for layer in painting.layers)
-            ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
-            return Built(ordered_painting.to_svg(width=width, height=height), travel, None,
-                         ordered_painting)
-        stats = plot_stats(groups, per_mm, self.speed)
-        text = plot_to_svg(painting, groups, width=width, height=height,
-                           metadata=stats.metadata())
-        return Built(text, travel, stats, groups)
+        return groups, travel
 
     def png_scale(self, width_px: int, height_px: int) -> float:
         """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big."""

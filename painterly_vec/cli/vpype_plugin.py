@@ -1,0 +1,143 @@
+"""``vpype painterly``: paint a photograph and hand vpype its plotter layers, no SVG between.
+
+Registered through the ``vpype.plugins`` entry point (``pip install "painterly-vec[vpype]"``)::
+
+    vpype painterly photo.jpg --size 200mm --pens 4 linemerge linesort write out.svg
+
+One vpype layer per pen (or per brush without ``--pens``), numbered as in our plot SVG, with
+the pen's colour, width and name as the layer's ``vp_color``, ``vp_pen_width`` and
+``vp_name``; the page is the painting's printed size. Brush layers, whose strokes keep their
+own colours, get their strokes' mean colour.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+import numpy as np
+import vpype as vp
+import vpype_cli
+
+from ..errors import InputError, OptionError
+
+CSS_PX_PER_MM = 96 / 25.4
+
+
+def _lines(paths, scale: float) -> vp.LineCollection:
+    """Pen paths (source pixels) as vpype lines (CSS pixels); a dot as a line 0.01 long,
+    which plotter tools keep (they drop lines of no length), as the SVG has it."""
+    from ..plot.flatten import to_polylines
+
+    lines = to_polylines(paths)
+    points = (lines.points[:, 0] + 1j * lines.points[:, 1]) * scale
+    bounds = lines.offsets.tolist()
+    collection = vp.LineCollection()
+    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+        line = points[start:stop]
+        collection.append(line if len(line) > 1 else np.array([line[0], line[0] + 0.01]))
+    return collection
+
+
+def painterly_document(image: Path, *, style: str = "impressionist",
+                       assignments: tuple[str, ...] = (), seed: int = 0,
+                       size: str | None = None, pens: str | None = None,
+                       fill_pen: str | None = None,
+                       visible_only: bool | None = None) -> vp.Document:
+    """The painting of ``image`` as a vpype Document of plotter layers.
+
+    Raises :class:`OptionError` for bad options and :class:`InputError` for an unusable image.
+    """
+    from ..export import Export
+    from ..images import convert_to_rgb8, read_image
+    from ..painter import paint
+    from .common import resolve_style
+
+    resolved = resolve_style(style, assignments)
+    rgb, _ = convert_to_rgb8(read_image(Path(image)))
+    height, width = rgb.shape[:2]
+    export = Export.from_options(width, height, size=size, pens=pens, fill_pen=fill_pen,
+                                 seed=seed, visible_only=visible_only)
+    painting = paint(rgb, resolved, seed=seed)
+    groups, _ = export.plot_groups(painting)
+    scale = CSS_PX_PER_MM / export.units_per_mm(painting)
+    document = vp.Document()
+    document.page_size = (width * scale, height * scale)
+    for group in groups:
+        document.add(_lines(group.paths, scale), group.number, with_metadata=False)
+        layer = document.layers[group.number]
+        color = (group.color if group.color is not None
+                 else tuple(np.rint(group.paths.colors.mean(axis=0)).astype(int).tolist()))
+        layer.set_property(vp.METADATA_FIELD_COLOR, vp.Color(*color))
+        layer.set_property(vp.METADATA_FIELD_PEN_WIDTH, group.width * scale)
+        layer.set_property(vp.METADATA_FIELD_NAME, f"{group.number} {group.name}")
+    return document
+
+
+class _OptionsAfterImage(click.Command):
+    """A command whose options may follow its IMAGE, up to the next command of the pipeline.
+
+    vpype parses a command's options only before its arguments (the rest of the line belongs
+    to the next commands), so ``painterly photo.jpg --pens 4`` would hand ``--pens`` to vpype.
+    Our own options after IMAGE are moved in front of it; the first other word ends them.
+    """
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        flags, valued = set(), set()
+        for param in self.get_params(ctx):
+            if isinstance(param, click.Option):
+                names = param.opts + param.secondary_opts
+                (flags if param.is_flag else valued).update(names)
+        front, image, i = [], [], 0
+        while i < len(args):
+            token = args[i]
+            if token in valued and i + 1 < len(args):
+                front += args[i : i + 2]
+                i += 2
+            elif token in flags or token in valued or token.split("=", 1)[0] in valued:
+                front.append(token)
+                i += 1
+            elif not image and not token.startswith("-"):
+                image.append(token)
+                i += 1
+            else:
+                break
+        return super().parse_args(ctx, front + image + args[i:])
+
+
+@click.command(cls=_OptionsAfterImage)
+@click.argument("image", type=click.Path(path_type=Path))
+@click.option("-s", "--style", default="impressionist", show_default=True,
+              help="A built-in style name or a .toml file.")
+@click.option("--set", "assignments", multiple=True, metavar="KEY=VALUE",
+              help="Override a style parameter (repeatable).")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="The random seed of stroke order, jitter and pen colours.")
+@click.option("--size", metavar="LENGTH",
+              help="Print the longer side this long, e.g. 200mm (default: a pixel a px).")
+@click.option("--pens", metavar="N|FILE",
+              help="One layer per pen: N colours found in the strokes, or a TOML pen file.")
+@click.option("--fill-pen", metavar="WIDTH",
+              help="Draw each stroke as parallel passes of a pen this wide, e.g. 0.5mm.")
+@click.option("--visible-only/--no-visible-only", default=None,
+              help="Keep only what later strokes leave visible (default: with --fill-pen).")
+@vpype_cli.global_processor
+def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
+              seed: int, size: str | None, pens: str | None, fill_pen: str | None,
+              visible_only: bool | None) -> vp.Document:
+    """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
+    try:
+        painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
+                                     size=size, pens=pens, fill_pen=fill_pen,
+                                     visible_only=visible_only)
+    except OptionError as error:
+        raise click.UsageError(str(error)) from None
+    except InputError as error:
+        raise click.ClickException(str(error)) from None
+    except OSError as error:
+        raise click.ClickException(f"{image}: {error.strerror or error}") from None
+    document.extend(painted)
+    return document
+
+
+painterly.help_group = "Plugins"

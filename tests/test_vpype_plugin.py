@@ -1,0 +1,94 @@
+"""``vpype painterly``: the plugin run by vpype itself, in-process through its command line."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ElementTree
+
+import cv2
+import numpy as np
+import pytest
+import vpype
+import vpype_cli
+from click.testing import CliRunner
+
+import painterly_vec as pv
+from painterly_vec.export import Export
+
+SVG = "{http://www.w3.org/2000/svg}"
+INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+PX_PER_MM = 96 / 25.4
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory, astronaut):
+    crop = np.ascontiguousarray(astronaut[20:84, 30:94])
+    path = tmp_path_factory.mktemp("in") / "small.png"
+    cv2.imwrite(str(path), crop[..., ::-1])
+    return path, crop
+
+
+def test_one_layer_per_pen_with_its_colour_width_and_name_on_the_page(small):
+    path, crop = small
+    document = vpype_cli.execute(f"painterly {path} --size 64mm --pens 3 --seed 2")
+    # The same plot as our own SVG writes it.
+    painting = pv.paint(crop, "impressionist", seed=2)
+    export = Export.from_options(64, 64, size="64mm", pens="3", seed=2)
+    root = ElementTree.fromstring(export.svg(painting)[0].encode())
+    groups = root.findall(f"{SVG}g")
+    assert sorted(document.layers) == [1, 2, 3]
+    for number, group in zip(sorted(document.layers), groups, strict=True):
+        layer = document.layers[number]
+        assert len(layer) == len(group)
+        assert layer.property("vp_name") == group.get(f"{INKSCAPE}label")
+        assert layer.property("vp_color") == vpype.Color(group.get("stroke"))
+        assert layer.property("vp_pen_width") == pytest.approx(0.5 * PX_PER_MM)
+    assert document.page_size == pytest.approx((64 * PX_PER_MM, 64 * PX_PER_MM))
+    lo_x, lo_y, hi_x, hi_y = document.bounds()
+    assert lo_x >= 0 and lo_y >= 0 and hi_x <= 64 * PX_PER_MM and hi_y <= 64 * PX_PER_MM
+
+
+def test_without_pens_a_layer_per_brush(small):
+    path, _ = small
+    document = vpype_cli.execute(f"painterly {path} --style short-lines --set radii=4,2")
+    assert [document.layers[n].property("vp_name") for n in sorted(document.layers)] == [
+        "1 brush 4px", "2 brush 2px"]
+    assert document.layers[2].property("vp_pen_width") == pytest.approx(4.0)  # 2R, 1 px a px
+
+
+def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
+    path, _ = small
+    svg, hpgl = tmp_path / "out.svg", tmp_path / "out.hpgl"
+    runner = CliRunner()
+    result = runner.invoke(vpype_cli.cli, [
+        "painterly", str(path), "--size", "64mm", "--pens", "2", "--fill-pen", "0.8mm",
+        "linemerge", "linesort", "write", str(svg)], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    document = vpype.read_multilayer_svg(str(svg), quantization=0.5)
+    assert sorted(document.layers) == [1, 2]
+    assert document.layers[1].property("vp_pen_width") == pytest.approx(0.8 * PX_PER_MM, rel=1e-4)
+    result = runner.invoke(vpype_cli.cli, [
+        "painterly", str(path), "--size", "64mm", "--pens", "2", "linesort",
+        "write", "--device", "hp7475a", "--page-size", "a4", "--center", str(hpgl)],
+        catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert hpgl.read_text().startswith("IN;") and "SP2;" in hpgl.read_text()
+
+
+@pytest.mark.parametrize(("options", "code", "message"), [
+    (["--pens", "0"], 2, "--pens '0' must be a number of pens"),
+    (["--size", "20ft"], 2, "unknown unit"),
+    (["--set", "threshold=-3"], 2, "threshold"),
+    (["--visible-only"], 2, "--visible-only applies to plots"),
+])
+def test_bad_options_are_usage_errors(small, options, code, message):
+    path, _ = small
+    result = CliRunner().invoke(vpype_cli.cli, ["painterly", str(path), *options, "stat"])
+    assert result.exit_code == code and message in result.output
+    assert "Traceback" not in result.output
+
+
+def test_an_unreadable_image_fails_with_exit_1(tmp_path):
+    broken = tmp_path / "broken.png"
+    broken.write_bytes(b"not a png")
+    result = CliRunner().invoke(vpype_cli.cli, ["painterly", str(broken), "stat"])
+    assert result.exit_code == 1 and "is not an image" in result.output
