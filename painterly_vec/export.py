@@ -218,15 +218,21 @@ class Export:
         pixels a side), so that lines show as drawn rather than as a tint."""
         from .images import encode_png
         from .plot.render import render_plot
-        from .plot.svg import slug
 
         scale = self.png_scale(painting.width, painting.height)
         if self.dpi is None and groups:
             finest = min(group.width for group in groups)
             side = max(painting.width, painting.height)
             scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side))
-        return [(folder / f"pen_{group.number}_{slug(group.name)}.png",
-                 encode_png(render_plot(painting, [group], scale=scale))) for group in groups]
+        return [(path, encode_png(render_plot(painting, [group], scale=scale)))
+                for path, group in zip(pen_preview_paths(folder, groups), groups, strict=True)]
+
+
+def pen_preview_paths(folder: Path, groups: list) -> list[Path]:
+    """Where ``--pen-previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
+    from .plot.svg import slug
+
+    return [Path(folder) / f"pen_{group.number}_{slug(group.name)}.png" for group in groups]
 
 
 def _pen_count(text: str) -> int:

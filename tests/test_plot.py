@@ -287,3 +287,15 @@ def test_cut_polylines_places_cuts_on_the_boundary():
     fine = cut_polylines(line, inside_page(10, 20), step=0.5)
     assert len(fine) == 1 and np.allclose(fine.points[[0, -1]], [[5, 1], [10, 1]], atol=1e-5)
     assert np.allclose(np.diff(fine.points[:, 0]).max(), 0.5)
+
+
+def test_vpype_crop_leaves_fill_passes_whole(impressionist):
+    import vpype
+    export = Export.from_options(impressionist.width, impressionist.height, pens="3",
+                                 size="100mm", fill_pen="0.5mm", visible_only=False)
+    text = export.svg(impressionist)[0]
+    root = ElementTree.fromstring(text.encode())
+    counts = {int(g.get(f"{INKSCAPE}label").split()[0]): len(g) for g in root.findall(f"{SVG}g")}
+    # vpype's defaults: cropped to the page. Nothing of ours lies past it, or on its edge.
+    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=0.1 * 96 / 25.4)
+    assert {k: len(layer) for k, layer in document.layers.items()} == counts

@@ -104,3 +104,12 @@ def test_render_of_an_svg_refuses_plot_options(small, tmp_path, capsys):
     assert run(capsys, "paint", small, "-o", svg, "-q")[0] == 0
     code, err = run(capsys, "render", svg, "-o", tmp_path / "a.png", "--pens", "3")
     assert code == 2 and err.count("\n") == 1 and "needs the strokes" in err
+
+
+def test_pen_previews_never_overwrite_the_input(small, tmp_path, capsys):
+    source = tmp_path / "pen_1_pen-1.png"
+    source.write_bytes(small.read_bytes())
+    code, err = run(capsys, "paint", source, "-o", tmp_path / "p.svg", "--pens", "2",
+                    "--pen-previews", tmp_path)
+    assert code == 2 and "the input" in err and err.count("\n") == 1
+    assert source.read_bytes() == small.read_bytes() and not (tmp_path / "p.svg").exists()

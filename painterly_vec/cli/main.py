@@ -208,6 +208,12 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     report.done()
 
     built = export.build(painting)
+    if args.pen_previews is not None:
+        from ..export import pen_preview_paths
+
+        for preview in pen_preview_paths(args.pen_previews, built.drawing):
+            if any(preview.resolve() == source.resolve() for source in inputs):
+                raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
     if outputs["svg"] is None:
         sys.stdout.write(built.text)

@@ -89,16 +89,18 @@ def cut_polylines(paths: Paths, keep: Test, step: float) -> Paths:
                  None if paths.ids is None else paths.ids[run_owner])
 
 
-def inside_page(width: float, height: float) -> Test:
-    """The test of lying on the page, 0..width x 0..height (source pixels)."""
+def inside_page(width: float, height: float, margin: float = 0.0) -> Test:
+    """The test of lying on the page, 0..width x 0..height (source pixels), at least
+    ``margin`` inside its edges."""
     def keep(points: np.ndarray, owner: np.ndarray) -> np.ndarray:
         x, y = points[:, 0], points[:, 1]
-        return (x >= 0) & (x <= width) & (y >= 0) & (y <= height)
+        return ((x >= margin) & (x <= width - margin) & (y >= margin)
+                & (y <= height - margin))
     return keep
 
 
-def join_along_edge(paths: Paths, width: float, height: float,
-                    gap: float | np.ndarray) -> Paths:
+def join_along_edge(paths: Paths, width: float, height: float, gap: float | np.ndarray, *,
+                    margin: float = 0.0) -> Paths:
     """Consecutive pieces of one stroke joined where both ends of the gap between them lie on
     the page's edge, less than ``gap`` (a number, or one per piece) apart: the pen then runs
     along the edge, inside the stroke, rather than lifting between every pass the edge cut."""
@@ -109,8 +111,8 @@ def join_along_edge(paths: Paths, width: float, height: float,
     def on_edge(points: np.ndarray) -> np.ndarray:
         x, y = points[:, 0], points[:, 1]
         near = 1e-3  # source pixels; cut ends lie within 2^-24 of a segment of the edge
-        return ((np.abs(x) < near) | (np.abs(x - width) < near) | (np.abs(y) < near)
-                | (np.abs(y - height) < near))
+        return ((np.abs(x - margin) < near) | (np.abs(x - width + margin) < near)
+                | (np.abs(y - margin) < near) | (np.abs(y - height + margin) < near))
 
     join = ((paths.ids[1:] == paths.ids[:-1]) & on_edge(ends) & on_edge(starts)
             & (np.linalg.norm(starts - ends, axis=1) < np.broadcast_to(gap, len(paths))[:-1]))

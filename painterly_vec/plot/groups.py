@@ -17,6 +17,10 @@ from .pens import Pen, assign_pens
 from .route import plot_order
 from .visible import id_buffer, id_scale, visible_test
 
+# Fill passes stay this far (source pixels) inside the page: a run along the edge itself
+# would be cut into pieces by vpype's crop to the page. It survives the SVG's two decimals.
+EDGE_MARGIN = 0.01
+
 
 @dataclass(frozen=True, eq=False)
 class PlotGroup:
@@ -72,10 +76,11 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
             # A pass reaches up to a brush radius past the page; vpype would crop it there
             # into many pieces, and a plotter would draw off the paper.
             w, h = painting.width, painting.height
-            paths = cut_polylines(paths, inside_page(w, h), step=np.inf)
+            paths = cut_polylines(paths, inside_page(w, h, EDGE_MARGIN), step=np.inf)
             # Within a stroke's diameter of each other, two cut ends on the edge are joined
             # by a run along the edge that stays inside the stroke.
-            paths = join_along_edge(paths, w, h, gap=2 * paths.radii + width)
+            paths = join_along_edge(paths, w, h, gap=2 * paths.radii + width,
+                                    margin=EDGE_MARGIN)
         if not len(paths):
             continue
         if order:
