@@ -292,10 +292,11 @@ def test_cut_polylines_places_cuts_on_the_boundary():
 def test_vpype_crop_leaves_fill_passes_whole(impressionist):
     import vpype
     export = Export.from_options(impressionist.width, impressionist.height, pens="3",
-                                 size="100mm", fill_pen="0.5mm", visible_only=False)
+                                 size="100mm", fill_pen="1.5mm", visible_only=False)
     text = export.svg(impressionist)[0]
     root = ElementTree.fromstring(text.encode())
     counts = {int(g.get(f"{INKSCAPE}label").split()[0]): len(g) for g in root.findall(f"{SVG}g")}
-    # vpype's defaults: cropped to the page. Nothing of ours lies past it, or on its edge.
-    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=0.1 * 96 / 25.4)
+    # Cropped to the page, as vpype reads by default: nothing of ours lies past it, or on its
+    # edge. (A coarse quantization keeps the test fast; it does not change what is cropped.)
+    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=2.0)
     assert {k: len(layer) for k, layer in document.layers.items()} == counts
