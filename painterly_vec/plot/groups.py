@@ -59,7 +59,6 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
                      for (layer, first), c in zip(layers, choice, strict=True)]
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
-    keep_visible = None
     if visible_only and raw:
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
         labels = id_buffer(painting, labels_scale)
@@ -70,8 +69,8 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
         if fill:
             paths = fill_passes(paths, width)
         if visible_only:
-            keep_visible = visible_test(labels, labels_scale, paths.ids)
-            paths = cut_polylines(to_polylines(paths), keep_visible, step=1 / labels_scale)
+            on_top = visible_test(labels, labels_scale, paths.ids)
+            paths = cut_polylines(to_polylines(paths), on_top, step=1 / labels_scale)
         elif fill:
             # A pass reaches up to a brush radius past the page; vpype would crop it there
             # into many pieces, and a plotter would draw off the paper.
