@@ -45,12 +45,15 @@ class BatchSettings:
     pens: Any = None
     plot_order: bool = False
     fill_pen: str | None = None
+    speed: float | None = None
+    visible_only: bool | None = None
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
         export = Export.from_options(width_px, height_px, size=self.size, width=self.width,
                                      height=self.height, dpi=self.dpi, plot_order=self.plot_order,
-                                     fill_pen=self.fill_pen, seed=self.seed)
+                                     fill_pen=self.fill_pen, seed=self.seed, speed=self.speed,
+                                     visible_only=self.visible_only)
         return replace(export, pens=self.pens)
 
 

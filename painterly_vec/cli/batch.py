@@ -39,18 +39,18 @@ def add_batch_parser(commands) -> None:
 def cmd_batch(args: argparse.Namespace) -> int:
     from ..batch import BatchSettings, collect_images, paint_many
     from ..engine import Engine
-    from ..export import Export, read_pens_option
+    from ..export import read_pens_option
 
     style = resolve_style(args.style, args.set)
     Engine.check(workers=args.workers, scheduler=args.scheduler)
     # Check the print and plot options once, before any image is read.
-    Export.from_options(100, 100, size=args.size, width=args.width, height=args.height,
-                        dpi=args.dpi, fill_pen=args.fill_pen)
     pens = None if args.pens is None else read_pens_option(args.pens)
     kinds = ("svg",) + tuple(k for k in ("png", "pdf", "json") if getattr(args, k))
     settings = BatchSettings(style=style, seed=args.seed, outputs=kinds, size=args.size,
                              width=args.width, height=args.height, dpi=args.dpi, pens=pens,
-                             plot_order=args.plot_order, fill_pen=args.fill_pen)
+                             plot_order=args.plot_order, fill_pen=args.fill_pen,
+                             speed=args.speed, visible_only=args.visible_only)
+    settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())
     report = paint_many(sources, out_dir=args.output, settings=settings,

@@ -43,7 +43,7 @@ def add_print_options(parser: argparse.ArgumentParser) -> None:
                             "the printed size (a source pixel per dot)")
 
 
-def add_plot_options(parser: argparse.ArgumentParser) -> None:
+def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False) -> None:
     plot = parser.add_argument_group("pen plotters")
     plot.add_argument("--pens", metavar="N|FILE",
                       help="one layer per pen: N pen colours found in the strokes, or a TOML "
@@ -52,6 +52,15 @@ def add_plot_options(parser: argparse.ArgumentParser) -> None:
                       help="order each layer's strokes to shorten pen-up travel")
     plot.add_argument("--fill-pen", metavar="WIDTH",
                       help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
+    plot.add_argument("--visible-only", action=argparse.BooleanOptionalAction, default=None,
+                      help="plot only what later strokes leave visible (default: on with "
+                           "--fill-pen, off for centre lines)")
+    plot.add_argument("--speed", type=float, metavar="MM_PER_S",
+                      help="pen-down speed the plot time is estimated at (default 50, "
+                           "AxiDraw's default)")
+    if previews:
+        plot.add_argument("--pen-previews", type=Path, metavar="DIR",
+                          help="write one PNG per pen into DIR: what that pen draws")
 
 
 def add_engine_options(parser: argparse.ArgumentParser) -> None:
