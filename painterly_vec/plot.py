@@ -350,7 +350,7 @@ def _sample(beziers: np.ndarray, samples: int) -> np.ndarray:
     t = np.linspace(0.0, 1.0, samples, endpoint=False)
     basis = np.stack([(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3], axis=1)
     k = (beziers.shape[1] - 1) // 3
-    segments = np.stack([beziers[:, 3 * i : 3 * i + 4] for i in range(k)], axis=1)
+    segments = beziers[:, 3 * np.arange(k)[:, None] + np.arange(4)]  # m x k x 4 x 2
     along = np.einsum("tc,mkcd->mktd", basis, segments).reshape(len(beziers), -1, 2)
     return np.concatenate([along, beziers[:, -1:]], axis=1)
 

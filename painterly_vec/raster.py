@@ -15,7 +15,7 @@ from cairocffi import ffi
 
 from .errors import InputError
 from .model import Layer, Painting
-from .spline import layer_beziers, segment_count
+from .spline import packed_beziers, segment_counts
 
 
 def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
@@ -23,29 +23,34 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
 
     A stroke of k Bezier segments takes 2 + 4 k rows of 16 bytes (a MOVE_TO header and point,
     then a CURVE_TO header and three points per segment); a disc takes a MOVE_TO and a LINE_TO
-    to the same point.
+    to the same point. Built from the packed Bezier points in a few array operations, so the
+    cost is linear in the number of points whatever the strokes' lengths.
     """
-    lengths = layer.lengths[start:stop]
-    segments = np.array([segment_count(int(n)) for n in range(int(lengths.max(initial=1)) + 1)])
-    rows_per_stroke = np.where(lengths == 1, 4, 2 + 4 * segments[lengths])
+    offsets = layer.offsets[start : stop + 1]
+    beziers, bezier_starts = packed_beziers(layer.points[offsets[0] : offsets[-1]],
+                                            offsets - offsets[0])
+    lengths = np.diff(offsets)
+    k = segment_counts(lengths)
+    rows_per_stroke = np.where(lengths == 1, 4, 2 + 4 * k)
     starts = np.concatenate([[0], np.cumsum(rows_per_stroke)]).astype(np.int64)
     data = np.zeros((int(starts[-1]), 2), dtype=np.float64)
     headers = data.view(np.int32).reshape(-1, 4)
-    for n, (index, beziers) in layer_beziers(layer, start, stop).items():
-        first = starts[index][:, None]
-        if n == 1:
-            point_rows = first + np.array([1, 3])
-            header_rows = first + np.array([0, 2])
-            kinds, sizes = [lib.CAIRO_PATH_MOVE_TO, lib.CAIRO_PATH_LINE_TO], [2, 2]
-        else:
-            k = segment_count(n)
-            point_rows = first + np.array([1] + [3 + 4 * j + q for j in range(k) for q in range(3)])
-            header_rows = first + np.array([0] + [2 + 4 * j for j in range(k)])
-            kinds = [lib.CAIRO_PATH_MOVE_TO] + [lib.CAIRO_PATH_CURVE_TO] * k
-            sizes = [2] + [4] * k
-        data[point_rows] = beziers
-        headers[header_rows, 0] = kinds
-        headers[header_rows, 1] = sizes
+    # Bezier row l of a stroke (0 its start, 3 j + 1 .. 3 j + 3 segment j's) goes to data row
+    # 1 + l, moved down by the headers before it: the MOVE_TO's point and j + 1 CURVE_TOs.
+    stroke = np.repeat(np.arange(len(lengths)), np.diff(bezier_starts))
+    local = np.arange(len(beziers)) - bezier_starts[stroke]
+    segment = np.maximum(local - 1, 0) // 3
+    data[starts[stroke] + 1 + local + segment + (local > 0)] = beziers
+    headers[starts[:-1], 0] = lib.CAIRO_PATH_MOVE_TO
+    headers[starts[:-1], 1] = 2
+    discs = starts[:-1][lengths == 1]
+    headers[discs + 2, 0] = lib.CAIRO_PATH_LINE_TO
+    headers[discs + 2, 1] = 2
+    data[discs + 3] = data[discs + 1]
+    curve = np.repeat(np.arange(len(lengths)), k)
+    j = np.arange(int(k.sum())) - (np.cumsum(k) - k)[curve]
+    headers[starts[curve] + 2 + 4 * j, 0] = lib.CAIRO_PATH_CURVE_TO
+    headers[starts[curve] + 2 + 4 * j, 1] = 4
     return data, starts
 
 

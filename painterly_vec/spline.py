@@ -2,12 +2,19 @@
 
 A stroke with n control points is the clamped uniform B-spline of degree min(3, n - 1) over
 them: it starts at the first control point, ends at the last, and has n - 3 cubic pieces (one
-quadratic or linear piece for n = 3 or 2, raised to a cubic). The conversion is linear in the
-control points, so each point count has one matrix, applied to a whole layer at once.
+quadratic or linear piece for n = 3 or 2, raised to a cubic).
+
+Segment s of a cubic stroke depends on control points s .. s + 3 only, and its three Bezier
+points (two handles and its end) are fixed combinations of them that depend only on how near
+the segment is to the clamped ends: at most two segments from the start and three from the
+end differ from the uniform middle. So there are eleven 3 x 4 blocks in all (nine cubic ones,
+one each for n = 2 and 3), computed once in exact rational arithmetic, and a whole layer is
+converted with a few vectorized operations: time and memory linear in its control points.
 """
 
 from __future__ import annotations
 
+from fractions import Fraction
 from functools import cache
 from typing import TYPE_CHECKING
 
@@ -16,31 +23,19 @@ import numpy as np
 if TYPE_CHECKING:
     from .model import Layer
 
+# Block ids: cubic segments 3 * min(s, 2) + min(k - s, 3) - 1 (k segments), then n = 2 and 3.
+_LINEAR, _QUADRATIC = 9, 10
+
 
 def segment_count(n_points: int) -> int:
     """How many cubic Bezier segments a stroke of ``n_points`` control points becomes."""
     return max(n_points - 3, 1) if n_points > 1 else 0
 
 
-def _basis(knots: np.ndarray, degree: int, n: int, u: np.ndarray) -> np.ndarray:
-    """Cox-de Boor: the n B-spline basis functions at parameters u (u inside the knot range)."""
-    last = len(knots) - 2
-    span = np.clip(np.searchsorted(knots, u, side="right") - 1, 0, last)
-    # Degree 0, then raise; the final knot interval is closed on the right.
-    span = np.where(u >= knots[-1], np.searchsorted(knots, knots[-1]) - 1, span)
-    values = np.zeros((len(u), len(knots) - 1))
-    values[np.arange(len(u)), span] = 1.0
-    for d in range(1, degree + 1):
-        nxt = np.zeros((len(u), len(knots) - 1 - d))
-        for i in range(len(knots) - 1 - d):
-            left_den = knots[i + d] - knots[i]
-            right_den = knots[i + d + 1] - knots[i + 1]
-            if left_den > 0:
-                nxt[:, i] += (u - knots[i]) / left_den * values[:, i]
-            if right_den > 0:
-                nxt[:, i] += (knots[i + d + 1] - u) / right_den * values[:, i + 1]
-        values = nxt
-    return values[:, :n]
+def segment_counts(lengths: np.ndarray) -> np.ndarray:
+    """:func:`segment_count` of each control-point count in an integer array."""
+    lengths = np.asarray(lengths, dtype=np.int64)
+    return np.where(lengths > 1, np.maximum(lengths - 3, 1), 0)
 
 
 def clamped_knots(n_points: int) -> tuple[np.ndarray, int]:
@@ -52,35 +47,95 @@ def clamped_knots(n_points: int) -> tuple[np.ndarray, int]:
     return knots, degree
 
 
+def _blossom(u: list[Fraction], xs: tuple[Fraction, Fraction, Fraction]) -> list[Fraction]:
+    """Weights of control points 0..3 in the blossom f(xs) of a cubic on [u[3], u[4]].
+
+    ``u`` holds the seven local knots u[0..6] (u[0] unused) around the segment; de Boor's
+    triangle with a different parameter at each level gives the blossom.
+    """
+    rows = [[Fraction(int(i == j)) for j in range(4)] for i in range(4)]
+    for r, x in enumerate(xs, start=1):
+        for j in range(3, r - 1, -1):
+            alpha = (x - u[j]) / (u[j + 4 - r] - u[j])
+            rows[j] = [(1 - alpha) * a + alpha * b for a, b in zip(rows[j - 1], rows[j],
+                                                                    strict=True)]
+    return rows[3]
+
+
 @cache
+def _blocks() -> np.ndarray:
+    """The (11, 3, 4) weights of each block's handles and end on its four control points."""
+    blocks = np.zeros((11, 3, 4))
+    for before in range(3):  # min(s, 2)
+        for after in range(1, 4):  # min(k - s, 3)
+            # Knots t[s + m] - s for m = 0..6, clamped at the start and the end.
+            u = [Fraction(min(max(m - 3, -before), after)) for m in range(7)]
+            a, b = u[3], u[4]
+            points = [_blossom(u, xs) for xs in ((a, a, b), (a, b, b), (b, b, b))]
+            blocks[3 * before + after - 1] = np.array(points, dtype=float)
+    third = 1 / 3
+    blocks[_LINEAR, :, :2] = [[1 - third, third], [third, 1 - third], [0.0, 1.0]]
+    blocks[_QUADRATIC, :, :3] = [[third, 1 - third, 0.0], [0.0, 1 - third, third],
+                                 [0.0, 0.0, 1.0]]
+    blocks.setflags(write=False)
+    return blocks
+
+
+def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bezier points of packed strokes: stroke i's control points ``points[offsets[i]:
+    offsets[i + 1]]`` become rows ``out[starts[i]:starts[i + 1]]`` of ``(out, starts)``.
+
+    A stroke of k segments has 3 k + 1 rows (its start, then each segment's two handles and
+    end); a one-point stroke keeps its one point.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    offsets = np.asarray(offsets, dtype=np.int64)
+    lengths = np.diff(offsets)
+    k = segment_counts(lengths)
+    starts = np.concatenate([[0], np.cumsum(3 * k + 1)]).astype(np.int64)
+    out = np.empty((int(starts[-1]), 2))
+    out[starts[:-1]] = points[offsets[:-1]]
+    total = int(k.sum())
+    if not total:
+        return out, starts
+    stroke = np.repeat(np.arange(len(lengths)), k)
+    first_segment = np.cumsum(k) - k
+    s = np.arange(total) - first_segment[stroke]
+    n, ks = lengths[stroke], k[stroke]
+    block = np.where(n == 2, _LINEAR, np.where(n == 3, _QUADRATIC,
+                                               3 * np.minimum(s, 2) + np.minimum(ks - s, 3) - 1))
+    weights = _blocks()[block]  # (segments, 3, 4)
+    base = offsets[stroke] + s
+    last = offsets[stroke] + n - 1
+    # Short strokes weigh the columns past their end by zero; clip so they stay in the stroke.
+    segment = weights[:, :, 0, None] * points[base][:, None]
+    for q in range(1, 4):
+        segment = segment + weights[:, :, q, None] * points[np.minimum(base + q, last)][:, None]
+    rows = starts[stroke] + 1 + 3 * s
+    out[(rows[:, None] + np.arange(3)).ravel()] = segment.reshape(-1, 2)
+    return out, starts
+
+
 def bezier_matrix(n_points: int) -> np.ndarray:
     """The (3 k + 1) x n matrix mapping n control points to the points of k cubic Beziers.
 
     Row 0 is the start point; rows 3 i + 1 .. 3 i + 3 are segment i's two handles and its end.
+    Dense, so for small n (documentation and checks); conversions use :func:`packed_beziers`.
     """
     if n_points < 2:
         raise ValueError("a spline needs at least two control points")
-    knots, degree = clamped_knots(n_points)
-    count = segment_count(n_points)
-    # Bezier points of a cubic on [a, b] from its values at four parameters: B = W^-1 P.
-    s = np.array([0.0, 1 / 3, 2 / 3, 1.0])
-    bernstein = np.stack([(1 - s) ** 3, 3 * s * (1 - s) ** 2, 3 * s**2 * (1 - s), s**3], axis=1)
-    to_bezier = np.linalg.inv(bernstein)
-    rows = [np.eye(n_points)[:1]]
-    for seg in range(count):
-        u = seg + s * 1.0
-        values = _basis(knots, degree, n_points, u)
-        rows.append((to_bezier @ values)[1:])
-    matrix = np.concatenate(rows)
-    matrix[np.abs(matrix) < 1e-14] = 0.0
-    matrix.setflags(write=False)
-    return matrix
+    eye = np.eye(n_points)
+    columns = [packed_beziers(eye[:, j].repeat(2), [0, n_points])[0][:, 0]
+               for j in range(n_points)]
+    return np.stack(columns, axis=1)
 
 
 def to_beziers(points: np.ndarray) -> np.ndarray:
     """Bezier points, shape (m, 3 k + 1, 2), for m strokes of n control points, shape (m, n, 2)."""
     points = np.asarray(points, dtype=float)
-    return np.matmul(bezier_matrix(points.shape[1]), points)
+    m, n = points.shape[:2]
+    out, _ = packed_beziers(points.reshape(-1, 2), np.arange(m + 1, dtype=np.int64) * n)
+    return out.reshape(m, -1, 2)
 
 
 def evaluate_bezier(bezier: np.ndarray, samples_per_segment: int = 16) -> np.ndarray:
@@ -100,12 +155,14 @@ def layer_beziers(layer: Layer, start: int = 0,
 
     Indices count from ``start``; one-point strokes map to their single point (m x 1 x 2).
     """
-    lengths = layer.lengths[start:stop]
-    offsets = layer.offsets[start:]
+    stop = len(layer) if stop is None else min(stop, len(layer))
+    offsets = layer.offsets[start : stop + 1]
+    out, starts = packed_beziers(layer.points[offsets[0] : offsets[-1]], offsets - offsets[0])
+    lengths = np.diff(offsets)
     groups = {}
     for n in np.unique(lengths):
         index = np.nonzero(lengths == n)[0]
-        rows = offsets[index][:, None] + np.arange(n)[None, :]
-        points = layer.points[rows]
-        groups[int(n)] = (index, points if n == 1 else to_beziers(points))
+        width = int(starts[index[0] + 1] - starts[index[0]])
+        rows = starts[index][:, None] + np.arange(width)[None, :]
+        groups[int(n)] = (index, out[rows])
     return groups

@@ -51,8 +51,9 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
     shape = reference.shape
     height, width = shape
     count = len(starts)
-    points = np.empty((count, style.max_length + 1, 2))
-    points[:, 0] = starts
+    # Each step's new points, kept per step: memory follows the points traced, not
+    # strokes x max_length (which a long max_length would make gigabytes).
+    steps = [(np.arange(count), starts.astype(np.float64))]
     lengths = np.ones(count, dtype=np.int64)
     rows, cols = _pixels(starts, shape)
     stroke_colors = reference.features_at(rows, cols)
@@ -81,9 +82,13 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         growing &= (nxt[:, 0] >= 0) & (nxt[:, 0] < width) & (nxt[:, 1] >= 0) & (nxt[:, 1] < height)
 
         active, position, last = active[growing], nxt[growing], direction[growing]
-        points[active, step] = position
+        steps.append((active, position))
         lengths[active] = step + 1
-    return _pack(points, lengths)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    points = np.empty((int(offsets[-1]), 2))
+    for step, (which, where) in enumerate(steps):
+        points[offsets[which] + step] = where
+    return points, offsets
 
 
 def trace_lines(starts: np.ndarray, reference: Reference,

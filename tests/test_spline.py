@@ -6,10 +6,13 @@ import numpy as np
 import pytest
 from scipy.interpolate import BSpline
 
+from painterly_vec.model import Layer
 from painterly_vec.spline import (
     bezier_matrix,
     clamped_knots,
     evaluate_bezier,
+    layer_beziers,
+    packed_beziers,
     segment_count,
     to_beziers,
 )
@@ -84,3 +87,37 @@ def test_one_point_is_not_a_spline():
     with pytest.raises(ValueError):
         bezier_matrix(1)
     assert segment_count(1) == 0
+
+
+def cox_de_boor_matrix(n: int) -> np.ndarray:
+    """The conversion matrix the slow way: basis functions at four parameters per segment."""
+    knots, degree = clamped_knots(n)
+    s = np.array([0.0, 1 / 3, 2 / 3, 1.0])
+    bernstein = np.stack([(1 - s) ** 3, 3 * s * (1 - s) ** 2, 3 * s**2 * (1 - s), s**3], axis=1)
+    rows = [np.eye(n)[:1]]
+    for seg in range(segment_count(n)):
+        values = BSpline(knots, np.eye(n), degree)(seg + s)
+        rows.append((np.linalg.inv(bernstein) @ values)[1:])
+    return np.concatenate(rows)
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5, 6, 7, 8, 9, 13, 40])
+def test_the_banded_conversion_equals_the_dense_one(n):
+    np.testing.assert_allclose(bezier_matrix(n), cox_de_boor_matrix(n), rtol=0, atol=1e-12)
+
+
+def test_packed_strokes_of_mixed_lengths_convert_like_one_by_one():
+    rng = np.random.default_rng(5)
+    lengths = rng.integers(1, 12, size=40)
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    points = rng.uniform(0, 99, size=(offsets[-1], 2))
+    out, starts = packed_beziers(points, offsets)
+    for i, n in enumerate(lengths):
+        control = points[offsets[i] : offsets[i + 1]]
+        expected = control if n == 1 else to_beziers(control[None])[0]
+        np.testing.assert_allclose(out[starts[i] : starts[i + 1]], expected, atol=1e-12)
+    layer = Layer(radius=1.0, opacity=1.0, points=points, offsets=offsets,
+                  colors=np.zeros((40, 3)))
+    for n, (index, beziers) in layer_beziers(layer, 5, 30).items():
+        assert np.all(lengths[5:30][index] == n)
+        np.testing.assert_allclose(beziers[0], out[starts[5 + index[0]] : starts[6 + index[0]]])

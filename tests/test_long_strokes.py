@@ -1,0 +1,49 @@
+"""Work per stroke is linear in its length: a 10,000-point stroke converts and renders fast.
+
+Run in a child process under an address-space and CPU-time limit, so that a regression to a
+dense (3 k + 1) x n conversion fails here instead of taking the machine's memory.
+"""
+
+from __future__ import annotations
+
+import json
+import resource
+import subprocess
+import sys
+
+CHILD = """
+import json, time
+import numpy as np
+from painterly_vec.export import Export
+from painterly_vec.model import Layer, Painting
+
+n = 10_000
+t = np.linspace(0, 20 * np.pi, n)
+spiral = 100 + 80 * t[:, None] / t[-1] * np.stack([np.cos(t), np.sin(t)], axis=1)
+layer = Layer(radius=2.0, opacity=1.0, points=spiral, offsets=[0, n], colors=[[10, 20, 30]])
+painting = Painting(width=200, height=200, canvas=(255, 255, 255), layers=(layer,))
+started = time.perf_counter()
+svg = painting.to_svg()
+image = painting.render()
+plot = Export.from_options(200, 200, size="100mm", pens="1", plot_order=True,
+                           fill_pen="0.5mm", seed=0).svg(painting)[0]
+print(json.dumps({"seconds": time.perf_counter() - started, "curves": svg.count("C"),
+                  "inked": int((image.min(axis=2) < 128).sum()), "plot": len(plot)}))
+"""
+
+
+def _limits() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (1536 << 20, 1536 << 20))
+    resource.setrlimit(resource.RLIMIT_CPU, (30, 30))
+
+
+def test_a_10000_point_stroke_converts_renders_and_plots_within_limits():
+    done = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True,
+                          preexec_fn=_limits, timeout=60, check=False,
+                          env={"OPENBLAS_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr[-2000:]
+    result = json.loads(done.stdout)
+    assert result["curves"] == 10_000 - 3  # one cubic segment per control point past three
+    assert result["inked"] > 2000  # the spiral was drawn
+    assert result["plot"] > 100_000
+    assert result["seconds"] < 5.0
