@@ -47,6 +47,7 @@ def _build_parser() -> argparse.ArgumentParser:
                        help="write a PNG of the painting after each layer into DIR")
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     _add_print_options(paint)
+    _add_max_pixels(paint)
     plot = paint.add_argument_group("pen plotters")
     plot.add_argument("--pens", metavar="N|FILE",
                       help="one layer per pen: N pen colours found in the strokes, or a TOML "
@@ -62,6 +63,7 @@ def _build_parser() -> argparse.ArgumentParser:
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
     _add_print_options(render)
+    _add_max_pixels(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -95,6 +97,20 @@ def _add_print_options(parser: argparse.ArgumentParser) -> None:
                             "the printed size (a source pixel per dot)")
 
 
+def _add_max_pixels(parser: argparse.ArgumentParser) -> None:
+    from .limits import DEFAULT_MAX_PIXELS, parse_max_pixels
+
+    def max_pixels(text: str) -> int:
+        try:
+            return parse_max_pixels(text)
+        except OptionError as error:  # argparse names the option and exits with 2
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    parser.add_argument("--max-pixels", type=max_pixels, default=DEFAULT_MAX_PIXELS,
+                        metavar="N", help="refuse to decode or draw images of more pixels "
+                        f"than N (default {DEFAULT_MAX_PIXELS:,})")
+
+
 def _version() -> str:
     from . import __version__
 
@@ -107,7 +123,7 @@ def _read_input(args: argparse.Namespace):
 
     if args.input is None:
         return example_image(args.example), args.example
-    stored = read_image(args.input)
+    stored = read_image(args.input, args.max_pixels)
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
@@ -153,6 +169,8 @@ def _cmd_paint(args: argparse.Namespace) -> int:
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
+    if args.output == "-":
+        _stdout()  # before the work, not after it
     style = resolve_style(args.style, args.set)
     inputs = [args.input] if args.input is not None else []
     outputs = {
@@ -173,9 +191,11 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  pens=args.pens, plot_order=args.plot_order,
-                                 fill_pen=args.fill_pen, seed=args.seed)
+                                 fill_pen=args.fill_pen, seed=args.seed,
+                                 max_pixels=args.max_pixels)
     if outputs["png"]:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
+    export.check_fill(image.shape[1], image.shape[0], style.radii)
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     started = time.perf_counter()
@@ -185,7 +205,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
 
     svg, travel = export.write(painting, **outputs)
     if outputs["svg"] is None:
-        sys.stdout.write(svg)
+        _stdout().write(svg)
         sys.stdout.flush()
     if not args.quiet:
         _print_summary(name, style, painting, elapsed, outputs, travel)
@@ -215,6 +235,13 @@ def encode_png(rgb) -> bytes:
     return encode(rgb)
 
 
+def _stdout():
+    """Standard output, or a usage error when it is closed (Python then sets it to None)."""
+    if sys.stdout is None:
+        raise UsageError("standard output is closed, so the output cannot be written there")
+    return sys.stdout
+
+
 def _cmd_render(args: argparse.Namespace) -> int:
     from .export import render_file
 
@@ -222,7 +249,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     render_file(args.input, target, size=args.size, width=args.width, height=args.height,
-                dpi=args.dpi)
+                dpi=args.dpi, max_pixels=args.max_pixels)
     return 0
 
 
@@ -238,7 +265,7 @@ def _cmd_styles(args: argparse.Namespace) -> int:
 
 
 def _cmd_style_show(args: argparse.Namespace) -> int:
-    sys.stdout.write(resolve_style(args.style, args.set).to_toml())
+    _stdout().write(resolve_style(args.style, args.set).to_toml())
     return 0
 
 
@@ -248,7 +275,7 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
     text = interpolate(load_style(args.first), load_style(args.second), args.t).to_toml()
     if args.output == "-":
-        sys.stdout.write(text)
+        _stdout().write(text)
     else:
         styles = [Path(name) for name in (args.first, args.second) if Path(name).is_file()]
         write_text_atomic(check_output(Path(args.output), ".toml", "-o", styles), text)
@@ -272,6 +299,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except BrokenPipeError:  # the reader of -o - went away: not worth a message
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except RecursionError:  # a reader that recursed into a file nested too deeply
+        print(f"{PROG}: error: an input is nested too deeply to read", file=sys.stderr)
         return 1
     except MemoryError:
         print(f"{PROG}: error: out of memory; try a smaller image", file=sys.stderr)

@@ -26,8 +26,17 @@ def add_style_options(parser: argparse.ArgumentParser) -> None:
                         help="a built-in style name or a .toml file (default: impressionist)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a style parameter, e.g. --set threshold=50 (repeatable)")
-    parser.add_argument("--seed", type=int, default=0,
+    parser.add_argument("--seed", type=_seed, default=0,
                         help="the random seed for stroke order and jitter (default 0)")
+
+
+def _seed(text: str) -> int:
+    from .seeding import parse_seed
+
+    try:
+        return parse_seed(text)
+    except OptionError as error:  # argparse names the option and exits with 2
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def resolve_style(name: str, assignments: Sequence[str]):

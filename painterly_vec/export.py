@@ -7,6 +7,7 @@ one SVG text, so that the PDF, and the PNG of a plot, show exactly what the SVG 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,6 +15,7 @@ import numpy as np
 
 from .errors import InputError, OptionError
 from .io import write_bytes_atomic
+from .limits import DEFAULT_MAX_PIXELS, check_max_pixels, check_output_pixels, fill_point_count
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
@@ -37,16 +39,18 @@ class Export:
     plot_order: bool = False
     fill_pen_mm: float | None = None
     seed: int = 0
+    max_pixels: int = DEFAULT_MAX_PIXELS
 
     @classmethod
     def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
                      width: str | None = None, height: str | None = None,
                      dpi: float | None = None, pens: str | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
-                     seed: int = 0) -> Export:
+                     seed: int = 0, max_pixels: int = DEFAULT_MAX_PIXELS) -> Export:
         """Output options as given on the command line, checked; :class:`OptionError` if not.
 
-        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm".
+        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm";
+        ``max_pixels`` bounds the PNG's pixels.
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set: int | tuple[Pen, ...] | None = None
@@ -55,7 +59,7 @@ class Export:
                 load_pens(Path(pens))
         fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
-                   seed=seed)
+                   seed=seed, max_pixels=check_max_pixels(max_pixels))
 
     @property
     def is_plot(self) -> bool:
@@ -103,13 +107,29 @@ class Export:
         return plot_to_svg(painting, groups, width=width, height=height), travel, groups
 
     def png_scale(self, width_px: int, height_px: int) -> float:
-        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big."""
+        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big or
+        the PNG would have more than ``max_pixels`` pixels."""
         scale = raster_scale(width_px, height_px, self.size, self.dpi)
         side = round(max(width_px, height_px) * scale)
         if side > MAX_SIDE:
             raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
                               f"{MAX_SIDE} pixels a side (lower --dpi)")
+        # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
+        check_output_pixels(max(1, round(width_px * scale)), max(1, round(height_px * scale)),
+                            "the PNG", self.max_pixels)
         return scale
+
+    def check_fill(self, width_px: int, height_px: int, radii: Sequence[float]) -> None:
+        """Before painting: :class:`OptionError` if the fill pen is too thin for the brushes
+        (more than ``limits.MAX_FILL_PASSES`` passes a stroke). Pens of a pen file that give
+        their own width are checked when the plot is made."""
+        if self.fill_pen_mm is None or not radii:
+            return
+        if self.size is None:
+            per_mm = CSS_DPI / 25.4
+        else:
+            per_mm = self.size.units_per_mm(width_px, height_px)
+        fill_point_count(np.array([max(radii)]), np.array([2]), self.fill_pen_mm * per_mm)
 
     def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
@@ -172,11 +192,12 @@ def _with_paths(layer: Layer, paths: Paths) -> Layer:
 
 def render_file(source: Path, target: Path, *, size: str | None = None,
                 width: str | None = None, height: str | None = None,
-                dpi: float | None = None) -> None:
+                dpi: float | None = None, max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
-    given a new one; an SVG keeps its own. ``dpi`` sets the resolution of a PNG.
+    given a new one; an SVG keeps its own. ``dpi`` sets the resolution of a PNG, which may have
+    at most ``max_pixels`` pixels.
     """
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
@@ -189,7 +210,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         if recorded and not (size or width or height):
             width, height = recorded
         export = Export.from_options(painting.width, painting.height, size=size, width=width,
-                                     height=height, dpi=dpi)
+                                     height=height, dpi=dpi, max_pixels=max_pixels)
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
         export.write(painting, **{outputs[kind]: target})
         return
@@ -202,7 +223,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     if size or width or height:
         raise OptionError("an SVG keeps its printed size; --size, --width and --height apply "
                          "to stroke data (.json)")
-    render_svg_file(source, target, dpi=dpi)
+    render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
 
 
 def svg_to_pdf(svg: str) -> bytes:
@@ -220,19 +241,15 @@ def svg_to_pdf(svg: str) -> bytes:
                   count=1)
 
 
-def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:
-    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper)
-    or PDF."""
+def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
+                    max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
+    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper,
+    at most ``max_pixels`` pixels) or PDF."""
     check_dpi(dpi)
-    import xml.etree.ElementTree as ElementTree
+    check_max_pixels(max_pixels)
+    from .svg_read import read_our_svg
 
-    try:
-        text = Path(source).read_text(encoding="utf-8")
-        root = ElementTree.fromstring(text.encode("utf-8"))
-    except (UnicodeDecodeError, ElementTree.ParseError) as error:
-        raise InputError(f"{str(source)!r} is not an SVG file ({error})") from None
-    if root.tag != "{http://www.w3.org/2000/svg}svg":
-        raise InputError(f"{str(source)!r} is XML but not SVG (its root is {root.tag!r})")
+    text, root = read_our_svg(Path(source))
     suffix = Path(target).suffix.lower()
     if suffix == ".pdf":
         write_bytes_atomic(target, svg_to_pdf(text))
@@ -250,6 +267,7 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> 
     if max(sizes) > MAX_SIDE:
         raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
                           f"{MAX_SIDE} pixels a side (lower --dpi)")
+    check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],
                                                 background_color="white"))

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
+from .limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
 EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
 
@@ -72,12 +73,19 @@ def _to_0_255(array: np.ndarray) -> tuple[np.ndarray, str | None]:
     raise InputError(f"cannot paint an image of type {array.dtype}")
 
 
-def read_image(path: Path) -> np.ndarray:
-    """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order."""
+def read_image(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order.
+
+    Its size is read from the header first: :class:`InputError`, before any decoding, if it
+    has more than ``max_pixels`` pixels.
+    """
     if not path.exists():
         raise InputError(f"input {str(path)!r} does not exist")
     if path.is_dir():
         raise InputError(f"input {str(path)!r} is a folder, not an image")
+    size = image_header_size(path)
+    if size is not None:
+        check_input_pixels(*size, f"input {str(path)!r}", max_pixels)
     try:
         data = np.fromfile(path, dtype=np.uint8)
     except OSError as error:
@@ -95,6 +103,7 @@ def read_image(path: Path) -> np.ndarray:
     if image is None:
         raise InputError(f"input {str(path)!r} is not an image OpenCV can read "
                          "(or the file is corrupt)")
+    check_input_pixels(image.shape[1], image.shape[0], f"input {str(path)!r}", max_pixels)
     # OpenCV's channel order is BGR(A); slicing works for every sample type it reads.
     if image.ndim == 3 and image.shape[2] == 3:
         image = image[..., ::-1]

@@ -69,6 +69,8 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise OptionError(f"pen file {str(path)!r} is nested too deeply to read") from None
     tables = data.get("pen")
     if not isinstance(tables, list) or not tables:
         raise OptionError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")

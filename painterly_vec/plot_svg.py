@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .hexcolors import hex_color
+from .limits import check_plot_points, fill_point_count
 from .model import Painting
 from .plot import Paths, Pen, assign_pens, fill_passes, layer_paths, pen_up_travel, plot_order
 from .spline import to_beziers
@@ -61,6 +62,9 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
                      for layer, c in zip(layers, choice, strict=True)]
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
+    if fill:  # counted before any pass is made: a very thin pen would need gigabytes
+        check_plot_points(sum(fill_point_count(p.radii, np.diff(p.offsets), w)
+                              for _, _, w, p in raw))
     groups, before, after = [], 0.0, 0.0
     for number, (name, color, width, paths) in enumerate(raw, start=1):
         if not len(paths):

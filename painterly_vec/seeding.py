@@ -14,6 +14,8 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)
 
+SEED_RANGE = (0, 2**64 - 1)
+
 # Purposes: one independent stream each.
 ORDER = 1
 JITTER = 2
@@ -42,3 +44,21 @@ def keyed_order(seed: int, layer: int, ids: np.ndarray) -> np.ndarray:
     """A random drawing order of a layer's strokes: indices sorted by each stroke's key."""
     keys = keyed_uniform(seed, layer, ids, ORDER)[:, 0]
     return np.lexsort((np.asarray(ids), keys))
+
+
+def parse_seed(text: str) -> int:
+    """A seed from the command line: a whole number in 0 .. 2^64 - 1.
+
+    Keys use the seed's 64 bits, so seeds outside that range would repeat ones inside it
+    (-1 would be 2^64 - 1); they are refused instead.
+    """
+    from .errors import OptionError
+
+    try:
+        seed = int(text.strip().replace("_", ""))
+    except ValueError:
+        raise OptionError(f"{text!r} is not a whole number") from None
+    low, high = SEED_RANGE
+    if not low <= seed <= high:
+        raise OptionError(f"{text!r} is outside 0 .. 2^64 - 1 = {high}")
+    return seed

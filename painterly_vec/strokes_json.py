@@ -25,11 +25,15 @@ import numpy as np
 
 from .errors import InputError, OptionError
 from .hexcolors import hex_color, parse_hex
+from .limits import nested_too_deeply
 from .model import Layer, Painting
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1
+# Coordinates beyond this are refused: their Bezier points would overflow to infinity (1e308
+# gives "Minf" in the SVG), and no canvas is a billion pixels across.
+MAX_COORDINATE = 1e9
 
 
 def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None) -> dict:
@@ -118,14 +122,15 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     """The layer of some strokes' data: all checked at once, one by one only to name an error."""
     try:
         lengths = [len(stroke["points"]) for stroke in strokes]
-        points = np.array(list(chain.from_iterable(s["points"] for s in strokes)),
-                          dtype=np.float64)
+        # No dtype: numbers only give an integer or float array ("1" would be read as 1).
+        points = np.array(list(chain.from_iterable(s["points"] for s in strokes)))
         if not strokes:
             points = np.zeros((0, 2))
         colors = [parse_hex(stroke["color"]) for stroke in strokes]
         valid = (points.ndim == 2 and points.shape[1] == 2 and min(lengths, default=1) >= 1
-                 and len(points) == sum(lengths) and np.isfinite(points).all()
-                 and None not in colors)
+                 and points.dtype.kind in "iuf" and len(points) == sum(lengths)
+                 and bool(np.all(np.abs(points) <= MAX_COORDINATE)) and None not in colors)
+        points = points.astype(np.float64)
     except (TypeError, ValueError, KeyError, OverflowError):
         valid = False
     if valid:
@@ -142,11 +147,15 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         if not isinstance(stroke, dict):
             raise InputError(f"{at} must be an object with points and color")
         try:
-            array = np.asarray(stroke.get("points"), dtype=np.float64)
+            array = np.asarray(stroke.get("points"))
         except (TypeError, ValueError, OverflowError):
             array = np.zeros((0, 0))
-        if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or not np.isfinite(array).all():
+        if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or \
+                array.dtype.kind not in "iuf":
             raise InputError(f"{at}: points must be a list of one or more [x, y] numbers")
+        if not np.all(np.abs(array) <= MAX_COORDINATE):
+            raise InputError(f"{at}: points must be finite and within {MAX_COORDINATE:g} "
+                             "pixels of the origin")
         points.append(array)
         lengths.append(len(array))
         colors.append(_color(stroke.get("color"), at))
@@ -185,6 +194,8 @@ def read_strokes(path: Path) -> tuple[Painting, tuple[str, str] | None]:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise InputError(f"{str(path)!r} is not JSON ({error})") from None
+    except RecursionError:  # the decoder recurses into nested lists and objects
+        raise nested_too_deeply(repr(str(path))) from None
     painting = painting_from_dict(data, repr(str(path)))
     return painting, print_size_from_dict(data, repr(str(path)))
 

@@ -96,8 +96,14 @@ class Style:
         return any(getattr(self, name) > 0 for name in JITTERS)
 
     def with_overrides(self, overrides: dict[str, Any]) -> Style:
-        """This style with some parameters replaced, validated like a style file."""
-        return _from_mapping({**_as_mapping(self), **overrides}, source="--set")
+        """This style with some parameters replaced, validated like a style file.
+
+        One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
+        this style's radii; ``radii`` with any of them is refused (two answers to one question).
+        """
+        _check_one_brush_form(overrides, "--set")
+        return _from_mapping({**_as_mapping(self), **overrides}, source="--set",
+                             radii_given=False)
 
     def to_toml(self) -> str:
         """The style as a TOML document that :func:`load_style` reads back unchanged."""
@@ -161,7 +167,18 @@ def _as_mapping(style: Style) -> dict[str, Any]:
     return {f.name: getattr(style, f.name) for f in fields(style)}
 
 
-def _from_mapping(data: dict[str, Any], source: str) -> Style:
+def _check_one_brush_form(data: dict[str, Any], source: str) -> None:
+    given = [k for k in _BRUSH_KEYS if k in data]
+    if "radii" in data and given:
+        raise StyleError(f"{source}: radii and {', '.join(given)} both set the brushes; give "
+                         f"either radii or {', '.join(_BRUSH_KEYS)}")
+
+
+def _from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -> Style:
+    """A style from keys and values; ``radii_given`` False when ``radii`` is the base style's
+    (under ``--set`` overrides) rather than the file's own."""
+    if radii_given:
+        _check_one_brush_form(data, source)
     data = dict(data)
     known = {f.name for f in fields(Style)}
     unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
@@ -256,6 +273,8 @@ def parse_style(text: str, source: str = "style") -> Style:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise StyleError(f"{source}: not valid TOML: {error}") from None
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise StyleError(f"{source}: nested too deeply to read") from None
     return _from_mapping(data, source)
 
 
@@ -271,6 +290,8 @@ def parse_override(assignment: str) -> tuple[str, Any]:
             return key, tomllib.loads(f"v = {candidate}")["v"]
         except tomllib.TOMLDecodeError:
             continue
+        except RecursionError:
+            raise StyleError(f"--set {key}: the value is nested too deeply to read") from None
     return key, text
 
 

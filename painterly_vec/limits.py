@@ -1,0 +1,127 @@
+"""Stated budgets, checked before the work that would exceed them starts.
+
+* Decoded pixels: an image is not decoded, and no PNG is drawn, with more than ``max_pixels``
+  pixels (100 megapixels by default; ``--max-pixels`` changes it). An image's size is read
+  from its header first, so a small file that claims a huge size costs nothing.
+* Plot points: a plot (``--fill-pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
+  points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
+* Nesting: files are read without recursion deeper than Python's limit; a deeper file is
+  refused as nested too deeply (see :func:`nested_too_deeply`).
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError, OptionError
+from .spline import segment_counts
+
+DEFAULT_MAX_PIXELS = 100_000_000
+MAX_FILL_PASSES = 1000
+MAX_PLOT_POINTS = 20_000_000
+
+
+def _megapixels(count: int) -> str:
+    return f"{count / 1e6:.3g} megapixels" if count >= 1e6 else f"{count:,} pixels"
+
+
+def check_max_pixels(value: int) -> int:
+    """``--max-pixels``: a whole number of pixels, at least 4 (a 2 x 2 image)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 4:
+        raise OptionError(f"max_pixels = {value!r} must be a whole number of pixels, 4 or more")
+    return value
+
+
+def parse_max_pixels(text: str) -> int:
+    """``--max-pixels N`` from the command line (digits, optionally grouped with _ or ,)."""
+    cleaned = text.strip().replace("_", "").replace(",", "")
+    if not (cleaned.isascii() and cleaned.isdigit() and int(cleaned) >= 4):
+        raise OptionError(f"{text!r} is not a whole number of pixels, 4 or more")
+    return int(cleaned)
+
+
+def check_input_pixels(width: int, height: int, what: str, max_pixels: int) -> None:
+    """:class:`InputError` if an input of ``width`` x ``height`` pixels is over the budget."""
+    count = int(width) * int(height)
+    if count > max_pixels:
+        raise InputError(f"{what} is {width} x {height} pixels ({_megapixels(count)}), more "
+                         f"than the limit of {_megapixels(max_pixels)}; --max-pixels {count} "
+                         "allows it")
+
+
+def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> None:
+    """:class:`OptionError` if an output of ``width`` x ``height`` pixels is over the budget."""
+    count = int(width) * int(height)
+    if count > max_pixels:
+        raise OptionError(f"{what} would be {width} x {height} pixels ({_megapixels(count)}), "
+                          f"more than the limit of {_megapixels(max_pixels)}; lower --dpi, or "
+                          f"--max-pixels {count} allows it")
+
+
+def image_header_size(path: Path) -> tuple[int, int] | None:
+    """An image file's width and height from its header, without decoding its pixels.
+
+    None when Pillow does not know the format (OpenCV may still read it; it is then decoded
+    under OpenCV's own limit of 2^30 pixels).
+    """
+    try:
+        from PIL import Image
+    except ImportError:  # Pillow comes with scikit-image; without it, no header check
+        return None
+    saved = Image.MAX_IMAGE_PIXELS
+    try:
+        # Pillow's own bomb check raises before telling the size; ours names the size.
+        Image.MAX_IMAGE_PIXELS = None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with Image.open(path) as image:
+                width, height = image.size
+    except Exception:  # any header Pillow cannot make sense of: let the decoder judge it
+        return None
+    finally:
+        Image.MAX_IMAGE_PIXELS = saved
+    return int(width), int(height)
+
+
+def check_fill_passes(passes: int, radius: float) -> None:
+    """:class:`OptionError` if a brush of ``radius`` would need more than the allowed passes."""
+    if passes > MAX_FILL_PASSES:
+        raise OptionError(f"filling brushes of radius {radius:g} px would take {passes:,} pen "
+                          f"passes a stroke, more than the limit of {MAX_FILL_PASSES:,}; use a "
+                          "wider --fill-pen or a smaller --size")
+
+
+def fill_point_count(radii: np.ndarray, lengths: np.ndarray, pen_width: float,
+                     samples: int = 4) -> int:
+    """How many points ``plot.fill_passes`` makes for paths of these radii and control-point
+    counts, with :func:`check_fill_passes` applied to each radius; counted, not made."""
+    radii = np.asarray(radii, dtype=np.float64)
+    lengths = np.asarray(lengths, dtype=np.int64)
+    if not pen_width > 0 or not len(radii):
+        return 0
+    passes = np.maximum(1, np.ceil(2 * radii / pen_width - 1e-9))
+    widest = int(np.argmax(passes))
+    check_fill_passes(int(min(passes[widest], 2**62)), float(radii[widest]))
+    # A curve: each pass runs along samples points per segment plus the end, and two caps.
+    curves = passes * (samples * segment_counts(lengths) + 3)
+    # A disc: rings of 25 points each, joined inwards to its centre.
+    reach = np.maximum(radii - pen_width / 2, 0.0)
+    rings = np.where(reach > 0, np.ceil(reach / pen_width - 1e-9), 0)
+    discs = 25 * rings + 1
+    return int(np.where(lengths == 1, discs, curves).sum())
+
+
+def check_plot_points(count: int) -> None:
+    """:class:`OptionError` if a plot would have more than :data:`MAX_PLOT_POINTS` points."""
+    if count > MAX_PLOT_POINTS:
+        raise OptionError(f"the plot's pen passes would have {count:,} points, more than the "
+                          f"limit of {MAX_PLOT_POINTS:,}; use a wider --fill-pen or a smaller "
+                          "--size")
+
+
+def nested_too_deeply(what: str) -> InputError:
+    """The error for a file whose nesting reached Python's recursion limit."""
+    return InputError(f"{what} is nested too deeply to read")

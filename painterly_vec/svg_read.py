@@ -1,0 +1,124 @@
+"""Reading back an SVG that painterly-vec wrote, and refusing any other.
+
+``render`` hands an SVG to cairosvg, which follows ``<use>`` references, nested groups,
+entities, styles and images wherever a file leads it. Our SVGs (paintings and plots, see
+:mod:`painterly_vec.svg` and :mod:`painterly_vec.plot_svg`) use none of that: a root with a
+size and a viewBox, an optional ``sodipodi:namedview``, then layer groups of paths, circles and
+one canvas rectangle. Checking that shape first, in one pass over at most three levels, bounds
+the work of any file to its size and turns every other SVG into a one-line refusal.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+from .errors import InputError
+from .limits import nested_too_deeply
+
+_SVG = "{http://www.w3.org/2000/svg}"
+_INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+_SODIPODI = "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}"
+
+_ROOT = {"version", "width", "height", "viewBox"}
+_GROUP = {"id", f"{_INKSCAPE}groupmode", f"{_INKSCAPE}label", "fill", "stroke", "stroke-width",
+          "stroke-linecap", "stroke-linejoin", "stroke-opacity", "fill-opacity"}
+_SHAPES = {"path": {"id", "stroke", "d"}, "circle": {"id", "cx", "cy", "r", "fill"},
+           "rect": {"width", "height", "fill"}}
+_NAMEDVIEW = {"id", f"{_INKSCAPE}document-units", "units"}
+_LENGTH = re.compile(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(mm|cm|in|pt|pc|px)?\s*")
+# Our d attributes hold M, C, L and h commands and numbers, nothing else.
+_PATH_DATA = re.compile(r"[MCLh0-9.eE+\- ]*")
+
+
+def _local(tag: str) -> str:
+    return tag[len(_SVG):] if tag.startswith(_SVG) else tag
+
+
+def _not_ours(source: str, what: str) -> InputError:
+    return InputError(f"{source} is not an SVG painterly-vec wrote ({what})")
+
+
+def _check_size(root: ElementTree.Element, source: str) -> None:
+    for key in ("width", "height"):
+        value = root.get(key)
+        match = _LENGTH.fullmatch(value or "")
+        if not match or not 0 < float(match.group(1)) < math.inf:
+            raise _not_ours(source, f"its {key} is {value!r}, not a positive length")
+    box = (root.get("viewBox") or "").split()
+    try:
+        numbers = [float(v) for v in box]
+    except ValueError:
+        numbers = []
+    if len(numbers) != 4 or not all(math.isfinite(v) for v in numbers) or \
+            not (numbers[2] > 0 and numbers[3] > 0):
+        raise _not_ours(source, f"its viewBox is {root.get('viewBox')!r}")
+
+
+def _check_attributes(element: ElementTree.Element, allowed: set[str], source: str) -> None:
+    for key in element.attrib:
+        if key not in allowed:
+            raise _not_ours(source, f"<{_local(element.tag)}> has an attribute {key!r}")
+
+
+def _parse(text: str) -> ElementTree.Element:
+    """Parse with no document type at all: ours have none, and a document type can declare
+    entities (billion laughs) and external files."""
+    data = text.encode("utf-8")
+    try:
+        from defusedxml.ElementTree import fromstring
+    except ImportError:  # cairosvg brings defusedxml; without it, refuse by the text
+        if "<!DOCTYPE" in text or "<!ENTITY" in text:
+            raise ValueError("a document type") from None
+        return ElementTree.fromstring(data)
+    return fromstring(data, forbid_dtd=True)
+
+
+def check_our_svg(text: str, source: str) -> ElementTree.Element:
+    """The root of SVG text laid out as painterly-vec writes it; :class:`InputError` if not.
+
+    ``source`` names the file in messages.
+    """
+    try:
+        root = _parse(text)
+    except ElementTree.ParseError as error:
+        raise InputError(f"{source} is not an SVG file ({error})") from None
+    except RecursionError:
+        raise nested_too_deeply(source) from None
+    except ValueError:  # defusedxml: a document type, entities, external references
+        raise _not_ours(source, "it has a document type or entity declarations") from None
+    if root.tag != f"{_SVG}svg":
+        raise InputError(f"{source} is XML but not SVG (its root is {root.tag!r})")
+    _check_attributes(root, _ROOT, source)
+    _check_size(root, source)
+    for child in root:
+        if child.tag == f"{_SODIPODI}namedview":
+            _check_attributes(child, _NAMEDVIEW, source)
+            if len(child):
+                raise _not_ours(source, "its namedview has children")
+            continue
+        if child.tag != f"{_SVG}g":
+            raise _not_ours(source, f"it has <{_local(child.tag)}> outside a layer")
+        _check_attributes(child, _GROUP, source)
+        for shape in child:
+            name = _local(shape.tag)
+            if name not in _SHAPES or not shape.tag.startswith(_SVG):
+                raise _not_ours(source, f"a layer holds <{name}>")
+            _check_attributes(shape, _SHAPES[name], source)
+            if len(shape):
+                raise _not_ours(source, f"a <{name}> has children")
+            if name == "path" and not _PATH_DATA.fullmatch(shape.get("d", "")):
+                raise _not_ours(source, "a path has commands it never writes")
+    return root
+
+
+def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
+    """The text and root of an SVG file painterly-vec wrote; :class:`InputError` if not."""
+    source = repr(str(path))
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"{source} is not an SVG file ({error})") from None
+    return text, check_our_svg(text, source)

@@ -1,0 +1,62 @@
+"""Running the command in a child process under memory and CPU limits.
+
+A regression in a budget check must fail a test, not take the machine's memory: each batch of
+command lines runs in one child with ``RLIMIT_AS`` and ``RLIMIT_CPU`` set, calling ``main()``
+in-process for each and reporting its exit code, its stderr and its time.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import subprocess
+import sys
+from pathlib import Path
+
+MEMORY = 2 << 30  # address space: numpy, OpenCV and cairo need about 0.7 GB of it mapped
+CPU_SECONDS = 60
+
+_CHILD = """
+import contextlib, io, json, sys, time
+from painterly_vec.cli import main
+
+results = []
+for argv in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    started = time.perf_counter()
+    with contextlib.redirect_stderr(err):
+        try:
+            code = main(argv)
+        except BaseException as error:  # what main() let through
+            code = f"raised {type(error).__name__}: {error}"
+    results.append({"code": code, "stderr": err.getvalue(),
+                    "seconds": time.perf_counter() - started})
+with open(sys.argv[2], "w") as out:
+    json.dump(results, out)
+"""
+
+
+def _limits() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY, MEMORY))
+    resource.setrlimit(resource.RLIMIT_CPU, (CPU_SECONDS, CPU_SECONDS))
+
+
+def run_limited(commands: list[list[str]], tmp_path: Path) -> list[dict]:
+    """Each command line's {"code", "stderr", "seconds"}, run in one limited child process."""
+    report = tmp_path / "report.json"
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    done = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(commands), str(report)],
+                          capture_output=True, text=True, preexec_fn=_limits, timeout=120,
+                          env=env, check=False, stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, f"the child died ({done.returncode}): {done.stderr[-2000:]}"
+    return json.loads(report.read_text())
+
+
+def assert_one_line_error(result: dict, code: int, *words: str) -> None:
+    """An exit ``code`` with one line on stderr that holds every one of ``words``."""
+    err = result["stderr"]
+    assert result["code"] == code, result
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    for word in words:
+        assert word in err, (word, err)

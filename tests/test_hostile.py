@@ -1,0 +1,232 @@
+"""Hostile inputs: stated budgets, checked before the work, and one line for each refusal."""
+
+from __future__ import annotations
+
+import json
+import struct
+import sys
+import zlib
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from limited import assert_one_line_error, run_limited
+from PIL import Image
+
+import painterly_vec.limits
+from painterly_vec.cli import main
+from painterly_vec.limits import image_header_size
+
+SVG_NS = "http://www.w3.org/2000/svg"
+
+
+def png_claiming(width: int, height: int) -> bytes:
+    """A PNG of a few bytes whose header claims ``width`` x ``height`` grey pixels."""
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(
+            ">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
+            + chunk(b"IDAT", zlib.compress(b"\0" * 64)) + chunk(b"IEND", b""))
+
+
+def jpeg_claiming(width: int, height: int) -> bytes:
+    """A small JPEG whose frame header is rewritten to claim ``width`` x ``height``."""
+    data = bytearray(cv2.imencode(".jpg", np.full((8, 8, 3), 99, np.uint8))[1].tobytes())
+    at = data.index(b"\xff\xc0")
+    data[at + 5 : at + 9] = struct.pack(">HH", height, width)
+    return bytes(data)
+
+
+def one_line(capsys, code: int, expected: int, *words: str) -> str:
+    err = capsys.readouterr().err
+    assert code == expected and err.count("\n") == 1 and "Traceback" not in err, err
+    for word in words:
+        assert word in err, err
+    return err
+
+
+@pytest.fixture
+def small_png(tmp_path) -> Path:
+    path = tmp_path / "small.png"
+    y, x = np.mgrid[0:16, 0:16]
+    cv2.imwrite(str(path), np.stack([x * 15, y * 15, x * y], axis=-1).astype(np.uint8))
+    return path
+
+
+def test_huge_declared_images_are_refused_from_their_header(tmp_path):
+    png, jpg = tmp_path / "huge.png", tmp_path / "huge.jpg"
+    png.write_bytes(png_claiming(30000, 30000))
+    jpg.write_bytes(jpeg_claiming(20000, 10000))
+    assert len(png.read_bytes()) < 200
+    results = run_limited([["paint", str(png), "-o", str(tmp_path / "a.svg")],
+                           ["paint", str(jpg), "-o", str(tmp_path / "b.svg")]], tmp_path)
+    assert_one_line_error(results[0], 1, "30000 x 30000", "900 megapixels",
+                          "limit of 100 megapixels", "--max-pixels 900000000")
+    assert_one_line_error(results[1], 1, "20000 x 10000", "--max-pixels 200000000")
+    assert all(r["seconds"] < 2 for r in results)
+    assert not list(tmp_path.glob("*.svg"))
+
+
+@pytest.mark.parametrize("suffix", [".png", ".jpg", ".tif", ".webp", ".bmp", ".gif"])
+def test_every_common_format_is_measured_before_decoding(tmp_path, suffix, monkeypatch,
+                                                         capsys):
+    path = tmp_path / f"in{suffix}"
+    Image.new("RGB", (40, 30), (200, 90, 10)).save(path)
+    assert image_header_size(path) == (40, 30)
+
+    def no_decoding(*args, **kwargs):
+        raise AssertionError("decoded although over the budget")
+
+    monkeypatch.setattr(cv2, "imdecode", no_decoding)
+    code = main(["paint", str(path), "-o", str(tmp_path / "a.svg"), "--max-pixels", "1199"])
+    one_line(capsys, code, 1, "40 x 30 pixels (1,200 pixels)", "limit of 1,199 pixels",
+             "--max-pixels 1200")
+
+
+def test_max_pixels_raises_the_budget(small_png, tmp_path, capsys):
+    out = tmp_path / "a.svg"
+    assert main(["paint", str(small_png), "-o", str(out), "--max-pixels", "256", "-q"]) == 0
+    assert out.exists()
+    code = main(["paint", str(small_png), "-o", str(out), "--max-pixels", "255"])
+    one_line(capsys, code, 1, "16 x 16")
+    for bad in ("3", "1e9", "many", "-5"):
+        code = main(["paint", str(small_png), "-o", str(out), "--max-pixels", bad])
+        one_line(capsys, code, 2, "--max-pixels")
+
+
+def test_declared_sizes_of_svg_json_and_png_output_are_budgeted(small_png, tmp_path):
+    svg = tmp_path / "big.svg"
+    svg.write_text(f'<svg xmlns="{SVG_NS}" width="30000" height="30000" '
+                   'viewBox="0 0 30000 30000"></svg>')
+    data = tmp_path / "big.json"
+    data.write_text(json.dumps({"format": "painterly-vec-strokes", "version": 1,
+                                "width": 30000, "height": 30000, "canvas": "#ffffff",
+                                "layers": [{"radius": 2, "opacity": 1, "strokes": [
+                                    {"points": [[1, 1], [5, 5]], "color": "#000000"}]}]}))
+    results = run_limited([
+        ["render", str(svg), "-o", str(tmp_path / "a.png")],
+        ["render", str(data), "-o", str(tmp_path / "b.png")],
+        ["paint", str(small_png), "-o", str(tmp_path / "c.svg"), "--png",
+         str(tmp_path / "c.png"), "--size", "250mm", "--dpi", "2540"],
+    ], tmp_path)
+    for result in results[:2]:
+        assert_one_line_error(result, 2, "the PNG would be 30000 x 30000", "lower --dpi",
+                              "--max-pixels 900000000")
+    assert_one_line_error(results[2], 2, "the PNG would be 25000 x 25000")
+    assert all(r["seconds"] < 2 for r in results)
+    assert not any((tmp_path / name).exists() for name in ("a.png", "b.png", "c.png", "c.svg"))
+
+
+def test_fill_passes_and_plot_points_are_bounded_before_the_work(small_png, tmp_path, capsys,
+                                                                 monkeypatch):
+    out = tmp_path / "a.svg"
+    code = main(["paint", str(small_png), "-o", str(out), "--fill-pen", "0.001mm"])
+    one_line(capsys, code, 2, "pen passes a stroke", "limit of 1,000", "wider --fill-pen")
+    monkeypatch.setattr(painterly_vec.limits, "MAX_PLOT_POINTS", 1000)
+    code = main(["paint", str(small_png), "-o", str(out), "--fill-pen", "0.5mm"])
+    one_line(capsys, code, 2, "points, more than the limit of 1,000")
+    assert not out.exists()
+
+
+def _svg(body: str, size: str = 'width="10" height="10" viewBox="0 0 10 10"') -> str:
+    return f'<svg xmlns="{SVG_NS}" {size}>{body}</svg>'
+
+
+USE_BOMB = ('<defs><rect id="a0" width="1" height="1"/>'
+            + "".join(f'<g id="a{i + 1}">' + f'<use href="#a{i}"/>' * 10 + "</g>"
+                      for i in range(8)) + '</defs><use href="#a8"/>')
+HOSTILE_SVGS = {
+    "entity": ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY c "red">]>'
+               + _svg('<g><rect width="5" height="5" fill="&c;"/></g>'), "document type"),
+    "no-size": (_svg("<g/>", size=""), "width is None"),
+    "negative": (_svg("<g/>", size='width="-10" height="10" viewBox="0 0 10 10"'),
+                 "width is '-10'"),
+    "nested": (_svg("<g>" * 200_000 + "</g>" * 200_000), "a layer holds <g>"),
+    "use-bomb": (_svg(USE_BOMB), "<defs> outside a layer"),
+    "foreign": (_svg('<g><path d="M0 0L5 5" onclick="x()"/></g>'), "attribute 'onclick'"),
+    "not-svg": ("<html/>", "not SVG"),
+}
+
+
+@pytest.mark.parametrize("name", HOSTILE_SVGS)
+@pytest.mark.parametrize("suffix", [".pdf", ".png"])
+def test_render_refuses_svgs_we_did_not_write(tmp_path, capsys, name, suffix):
+    text, words = HOSTILE_SVGS[name]
+    source = tmp_path / f"{name}.svg"
+    source.write_text(text)
+    target = tmp_path / f"out{suffix}"
+    one_line(capsys, main(["render", str(source), "-o", str(target)]), 1, words)
+    assert not target.exists()
+
+
+def test_render_takes_our_own_svgs(small_png, tmp_path):
+    for options in ([], ["--pens", "2", "--fill-pen", "0.8mm", "--size", "30mm"]):
+        svg = tmp_path / "ours.svg"
+        assert main(["paint", str(small_png), "-o", str(svg), "-q", *options]) == 0
+        assert main(["render", str(svg), "-o", str(tmp_path / "ours.pdf")]) == 0
+        assert main(["render", str(svg), "-o", str(tmp_path / "ours.png")]) == 0
+        assert (tmp_path / "ours.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+STROKE = {"points": [[1, 1], [5, 5]], "color": "#000000"}
+
+
+@pytest.mark.parametrize(("points", "words"), [
+    ([[1e308, 1], [5, 5]], "finite and within 1e+09"),
+    ([["1", 1], [5, 5]], "[x, y] numbers"),
+    ([[10**400, 1], [5, 5]], "[x, y] numbers"),
+    ([[float("nan"), 1], [5, 5]], "finite"),
+])
+def test_stroke_data_with_unusable_coordinates_is_refused(tmp_path, capsys, points, words):
+    data = {"format": "painterly-vec-strokes", "version": 1, "width": 10, "height": 10,
+            "canvas": "#ffffff", "layers": [{"radius": 2, "opacity": 1, "strokes": [
+                STROKE, {"points": points, "color": "#000000"}]}]}
+    source = tmp_path / "s.json"
+    source.write_text(json.dumps(data))
+    one_line(capsys, main(["render", str(source), "-o", str(tmp_path / "o.svg")]), 1, words)
+
+
+def test_deeply_nested_files_are_refused_in_one_line(tmp_path, small_png, capsys):
+    deep_json = tmp_path / "deep.json"
+    deep_json.write_text("[" * 100_000 + "]" * 100_000)
+    one_line(capsys, main(["render", str(deep_json), "-o", str(tmp_path / "o.svg")]), 1,
+             "nested too deeply")
+    deep_style = tmp_path / "deep.toml"
+    deep_style.write_text("radii = " + "[" * 500 + "8" + "]" * 500 + "\n")
+    one_line(capsys, main(["style", "show", str(deep_style)]), 2, "nested too deeply")
+    deep_pens = tmp_path / "pens.toml"
+    deep_pens.write_text("[[pen]]\nname = " + "[" * 500 + "]" * 500 + "\n")
+    code = main(["paint", str(small_png), "-o", str(tmp_path / "o.svg"), "--pens",
+                 str(deep_pens)])
+    one_line(capsys, code, 2, "nested too deeply")
+    code = main(["style", "show", "impressionist", "--set", "radii=" + "[" * 500 + "]" * 500])
+    one_line(capsys, code, 2, "nested too deeply")
+
+
+def test_standard_output_closed_is_one_line(small_png, monkeypatch, capsys):
+    monkeypatch.setattr(sys, "stdout", None)
+    one_line(capsys, main(["paint", str(small_png), "-o", "-"]), 2, "standard output is closed")
+    one_line(capsys, main(["style", "show", "impressionist"]), 2, "standard output is closed")
+
+
+def test_seeds_outside_64_bits_are_refused(small_png, tmp_path, capsys):
+    out = tmp_path / "a.svg"
+    for seed in ("-1", str(2**64)):
+        one_line(capsys, main(["paint", str(small_png), "-o", str(out), "--seed", seed]), 2,
+                 "outside 0 .. 2^64 - 1")
+    assert main(["paint", str(small_png), "-o", str(out), "--seed", str(2**64 - 1), "-q"]) == 0
+
+
+def test_radii_with_the_brush_parameters_is_refused(tmp_path, capsys):
+    code = main(["style", "show", "impressionist", "--set", "radii=5", "--set", "brushes=3"])
+    one_line(capsys, code, 2, "radii and brushes both set the brushes")
+    both = tmp_path / "both.toml"
+    both.write_text("radii = [8]\nsmallest_radius = 2\nbrushes = 2\nsize_ratio = 2\n")
+    one_line(capsys, main(["style", "show", str(both)]), 2,
+             "radii and smallest_radius, brushes, size_ratio both set")
+    # One brush key alone starts from the style's own radii, as before.
+    assert main(["style", "show", "pointillist", "--set", "brushes=3"]) == 0
+    assert "radii = [8, 4, 2]" in capsys.readouterr().out
