@@ -15,3 +15,14 @@ class StyleError(OptionError):
 
 class InputError(PainterlyError, ValueError):
     """An input image or file that cannot be used."""
+
+
+def shown(value: object) -> str:
+    """A value as an error message quotes it: its repr, cut short when it is long or deeply
+    nested, so that a message stays one readable line whatever the file held."""
+    import reprlib
+
+    short = reprlib.Repr()  # attributes, not keywords: Python 3.11 takes none
+    short.maxlevel, short.maxlist, short.maxtuple, short.maxdict = 3, 8, 8, 4
+    short.maxstring, short.maxother, short.maxlong = 60, 60, 40
+    return short.repr(value)

@@ -25,7 +25,7 @@ MAX_PLOT_POINTS = 20_000_000
 
 
 def _megapixels(count: int) -> str:
-    return f"{count / 1e6:.3g} megapixels" if count >= 1e6 else f"{count:,} pixels"
+    return f"{count / 1e6:,.4g} megapixels" if count >= 1e6 else f"{count:,} pixels"
 
 
 def check_max_pixels(value: int) -> int:

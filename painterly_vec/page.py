@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .errors import OptionError
+from .errors import OptionError, shown
 
 # Millimetres per unit, as CSS defines the absolute units.
 MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6,
@@ -48,16 +48,16 @@ def parse_length(text: str, *, what: str = "length", default_unit: str | None = 
     """
     match = _LENGTH.match(str(text))
     if match is None:
-        raise OptionError(f"{what} {text!r} is not a length such as 200mm or 8in")
+        raise OptionError(f"{what} {shown(text)} is not a length such as 200mm or 8in")
     value, unit = float(match.group(1)), match.group(2).lower() or default_unit
     if unit is None:
-        raise OptionError(f"{what} {text!r} needs a unit: one of {', '.join(MM_PER_UNIT)}")
+        raise OptionError(f"{what} {shown(text)} needs a unit: one of {', '.join(MM_PER_UNIT)}")
     if unit not in MM_PER_UNIT:
-        raise OptionError(f"{what} {text!r}: unknown unit {unit!r}; use one of "
+        raise OptionError(f"{what} {shown(text)}: unknown unit {shown(unit)}; use one of "
                          f"{', '.join(MM_PER_UNIT)}")
     # Sizes are written with three decimals: smaller ones would be printed as 0.
     if not (0.001 <= value < 1e9):
-        raise OptionError(f"{what} {text!r} must be from 0.001 to 1e9 {unit}")
+        raise OptionError(f"{what} {shown(text)} must be from 0.001 to 1e9 {unit}")
     return Length(value, unit)
 
 

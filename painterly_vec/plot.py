@@ -15,7 +15,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .errors import OptionError
+from .errors import OptionError, shown
 from .hexcolors import parse_hex
 from .model import Layer
 from .page import parse_length
@@ -40,7 +40,7 @@ def parse_color(text, where: str) -> tuple[int, int, int]:
     """An ``#rrggbb`` colour as an RGB tuple; :class:`OptionError` naming ``where`` otherwise."""
     color = parse_hex(text)
     if color is None:
-        raise OptionError(f"{where}: colour {text!r} is not #rrggbb")
+        raise OptionError(f"{where}: colour {shown(text)} is not #rrggbb")
     return color
 
 
@@ -78,10 +78,10 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
     for number, table in enumerate(tables, start=1):
         where = f"pen file {str(path)!r}, pen {number}"
         if not isinstance(table, dict):
-            raise OptionError(f"{where} is {table!r}, not a table of name, color and width")
+            raise OptionError(f"{where} is {shown(table)}, not a table of name, color and width")
         unknown = set(table) - {"name", "color", "width"}
         if unknown:
-            raise OptionError(f"{where}: unknown key {sorted(unknown)[0]!r} "
+            raise OptionError(f"{where}: unknown key {shown(sorted(unknown)[0])} "
                              "(a pen has name, color, width)")
         name = table.get("name", f"pen {number}")
         if not isinstance(name, str) or not name.strip():
@@ -90,7 +90,7 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         width = table.get("width")
         if width is not None:
             if isinstance(width, bool) or not isinstance(width, int | float | str):
-                raise OptionError(f"{where} ({name}): width {width!r} is not a length")
+                raise OptionError(f"{where} ({name}): width {shown(width)} is not a length")
             width = parse_length(str(width), what=f"{where} ({name}) width",
                                  default_unit="mm").mm
         pens.append(Pen(name=name.strip(), color=color, width_mm=width))
@@ -322,7 +322,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     if not paths.splines:
         raise ValueError("fill_passes takes brush strokes (spline paths), not polylines")
     if not pen_width > 0:
-        raise ValueError(f"pen_width = {pen_width!r} must be positive")
+        raise ValueError(f"pen_width = {shown(pen_width)} must be positive")
     parts, where = [], []
     lengths = np.diff(paths.offsets)
     for radius in np.unique(paths.radii):

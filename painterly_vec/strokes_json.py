@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, OptionError
+from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
 from .limits import nested_too_deeply
 from .model import Layer, Painting
@@ -74,14 +74,14 @@ def _color(value, where: str) -> tuple[int, int, int]:
     color = parse_hex(value)
     if color is not None:
         return color
-    raise InputError(f"{where}: colour {value!r} is not #rrggbb")
+    raise InputError(f"{where}: colour {shown(value)} is not #rrggbb")
 
 
 def _number(value, where: str, *, positive: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise InputError(f"{where} must be a number, not {value!r}")
+        raise InputError(f"{where} must be a number, not {shown(value)}")
     if positive and not value > 0:
-        raise InputError(f"{where} must be positive, not {value!r}")
+        raise InputError(f"{where} must be positive, not {shown(value)}")
     return float(value)
 
 
@@ -94,13 +94,14 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
         raise InputError(f"{source} is not a painterly-vec stroke file "
                          f'(no "format": "{FORMAT}")')
     if data.get("version") != VERSION:
-        raise InputError(f"{source} has version {data.get('version')!r}; this painterly-vec "
+        raise InputError(f"{source} has version {shown(data.get('version'))}; this painterly-vec "
                          f"reads version {VERSION}")
     size = []
     for key in ("width", "height"):
         value = data.get(key)
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise InputError(f"{source}: {key} must be a whole number of pixels, not {value!r}")
+            raise InputError(f"{source}: {key} must be a whole number of pixels, "
+                             f"not {shown(value)}")
         size.append(value)
     canvas = _color(data.get("canvas"), f"{source}: canvas")
     if not isinstance(data.get("layers"), list):
@@ -113,7 +114,7 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
         radius = _number(entry.get("radius"), f"{where} radius", positive=True)
         opacity = _number(entry.get("opacity", 1.0), f"{where} opacity")
         if not 0 < opacity <= 1:
-            raise InputError(f"{where} opacity must be in (0, 1], not {opacity!r}")
+            raise InputError(f"{where} opacity must be in (0, 1], not {shown(opacity)}")
         layers.append(_layer(entry["strokes"], radius, opacity, where))
     return Painting(width=size[0], height=size[1], canvas=canvas, layers=tuple(layers))
 

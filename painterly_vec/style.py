@@ -15,7 +15,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .errors import StyleError
+from .errors import StyleError, shown
 from .hexcolors import hex_color, parse_hex
 
 STROKE_SHAPES = ("spline", "circle", "line")
@@ -75,11 +75,11 @@ class Style:
         for key in ("min_length", "max_length"):
             if not isinstance(getattr(self, key), int):
                 low, high, _ = _RANGES[key]
-                raise StyleError(f"{key} = {getattr(self, key)!r} must be a whole number in "
+                raise StyleError(f"{key} = {shown(getattr(self, key))} must be a whole number in "
                                  f"[{low:g}, {high:g}]")
         for key in ("name", "description"):
             if not isinstance(getattr(self, key), str):
-                raise StyleError(f"{key} = {getattr(self, key)!r} must be a text string")
+                raise StyleError(f"{key} = {shown(getattr(self, key))} must be a text string")
         if self.min_length > self.max_length:
             raise StyleError(
                 f"min_length = {self.min_length} is larger than max_length = {self.max_length}"
@@ -87,7 +87,7 @@ class Style:
         for key, choices in _CHOICES.items():
             value = getattr(self, key)
             if value not in choices:
-                raise StyleError(f"{key} = {value!r} is not one of {', '.join(choices)}")
+                raise StyleError(f"{key} = {shown(value)} is not one of {', '.join(choices)}")
         object.__setattr__(self, "radii", _parse_radii(self.radii))
         object.__setattr__(self, "canvas", parse_color(self.canvas, "canvas"))
 
@@ -122,17 +122,17 @@ def _is_number(value: Any) -> bool:
 def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
     allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
     if not _is_number(value) or math.isnan(value):
-        raise StyleError(f"{key} = {value!r} must be a number in {allowed}")
+        raise StyleError(f"{key} = {shown(value)} must be a number in {allowed}")
     inside = (value >= low if low_inclusive else value > low) and value <= high
     if not inside:
-        raise StyleError(f"{key} = {value!r} is out of range; allowed: {allowed}")
+        raise StyleError(f"{key} = {shown(value)} is out of range; allowed: {allowed}")
 
 
 def _parse_radii(radii: Any) -> tuple[float, ...]:
     if _is_number(radii):
         radii = [radii]
     if not isinstance(radii, list | tuple) or not radii:
-        raise StyleError(f"radii = {radii!r} must be a non-empty list of brush radii")
+        raise StyleError(f"radii = {shown(radii)} must be a non-empty list of brush radii")
     for radius in radii:
         _check_range("radii", radius, 0.0, MAX_RADIUS, False)
     return tuple(sorted({float(r) for r in radii}, reverse=True))
@@ -143,7 +143,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
     if isinstance(value, str):
         color = parse_hex(value if value.startswith("#") else f"#{value}")
         if color is None:
-            raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb'")
+            raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb'")
         return color
     if (
         isinstance(value, list | tuple)
@@ -151,14 +151,16 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
         and all(_is_number(c) and 0 <= c <= 255 for c in value)
     ):
         return tuple(int(round(c)) for c in value)  # type: ignore[return-value]
-    raise StyleError(f"{key} = {value!r} is not a colour; use '#rrggbb' or [r, g, b] in 0..255")
+    raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb' or [r, g, b] in "
+                     "0..255")
 
 
 def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
     """The paper's brush sizes from the smallest radius R1, their number n and R(i+1)/R(i)."""
     _check_range("smallest_radius", smallest_radius, 0.0, MAX_RADIUS, False)
     if isinstance(brushes, bool) or not isinstance(brushes, int) or not 1 <= brushes <= 16:
-        raise StyleError(f"brushes = {brushes!r} is out of range; allowed: whole number in [1, 16]")
+        raise StyleError(f"brushes = {shown(brushes)} is out of range; allowed: whole number "
+                         "in [1, 16]")
     _check_range("size_ratio", size_ratio, 1.0, 16.0, brushes == 1)
     return tuple(smallest_radius * size_ratio**i for i in range(brushes))
 
@@ -184,7 +186,7 @@ def _from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -
     unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
     if unknown:
         raise StyleError(
-            f"{source}: unknown key {unknown[0]!r}; known keys: {', '.join(sorted(known))}, "
+            f"{source}: unknown key {shown(unknown[0])}; known keys: {', '.join(sorted(known))}, "
             f"{', '.join(_BRUSH_KEYS)}"
         )
     brush_keys = [k for k in _BRUSH_KEYS if k in data]
@@ -239,7 +241,7 @@ def builtin_style_text(name: str) -> str:
     resource = _styles_folder() / f"{key}.toml"
     if not resource.is_file():
         raise StyleError(
-            f"unknown style {name!r}; built-in styles: {', '.join(builtin_style_names())}"
+            f"unknown style {shown(name)}; built-in styles: {', '.join(builtin_style_names())}"
         )
     return resource.read_text(encoding="utf-8")
 
@@ -283,7 +285,7 @@ def parse_override(assignment: str) -> tuple[str, Any]:
     key, sep, text = assignment.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise StyleError(f"--set {assignment!r} is not of the form key=value")
+        raise StyleError(f"--set {shown(assignment)} is not of the form key=value")
     text = text.strip()
     for candidate in (text, f"[{text}]"):
         try:
