@@ -128,6 +128,11 @@ def _read_input(args: argparse.Namespace):
         image, note = convert_to_rgb8(stored)
     except InputError as error:
         raise InputError(f"input {str(args.input)!r}: {error}") from None
+    from .limits import image_is_animated
+
+    if image_is_animated(args.input):
+        frames = "animated (or of several pages): painting its first frame"
+        note = f"{note}; {frames}" if note else frames
     if note and not args.quiet:
         print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
     return image, args.input.name

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError, OptionError
-from .io import write_bytes_atomic
+from .io import write_all_atomic, write_bytes_atomic
 from .limits import DEFAULT_MAX_PIXELS, check_max_pixels, check_output_pixels, fill_point_count
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
@@ -153,7 +153,8 @@ class Export:
               json: Path | None = None) -> tuple[str, Travel | None]:
         """Write the outputs asked for; returns the SVG text and the pen-up travel.
 
-        Every output is made before any is written, so a failure leaves none half done.
+        Every output is made, then written to a temporary file, before any is renamed into
+        place: a failure to make or write one leaves every old output as it was.
         """
         text, travel, drawing = self._build(painting)
         outputs: list[tuple[Path, bytes]] = []
@@ -168,8 +169,7 @@ class Export:
             outputs.append((png, self.png(painting, drawing)))
         if pdf is not None:
             outputs.append((pdf, svg_to_pdf(text)))
-        for path, data in outputs:
-            write_bytes_atomic(path, data)
+        write_all_atomic(outputs)
         return text, travel
 
 

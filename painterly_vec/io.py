@@ -33,3 +33,31 @@ def write_bytes_atomic(path: Path, data: bytes) -> None:
 def write_text_atomic(path: Path, text: str) -> None:
     """:func:`write_bytes_atomic` of UTF-8 text."""
     write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_all_atomic(outputs: list[tuple[Path, bytes]]) -> None:
+    """Write several files so that a failure to write any of them changes none.
+
+    Every file goes to its temporary first; only when all are on disk are they renamed over
+    their targets, one after the other (a rename within a folder does not run out of space).
+    An ``OSError`` names the target whose temporary could not be written.
+    """
+    written: list[tuple[Path, Path]] = []
+    try:
+        for path, data in outputs:
+            path = Path(path)
+            temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+            written.append((temporary, path))
+            try:
+                handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+                with os.fdopen(handle, "wb") as file:
+                    file.write(data)
+                    file.flush()
+                    os.fsync(file.fileno())
+            except OSError as error:
+                raise OSError(error.errno, error.strerror, str(path)) from None
+        for temporary, path in written:
+            os.replace(temporary, path)
+    finally:
+        for temporary, _ in written:
+            temporary.unlink(missing_ok=True)

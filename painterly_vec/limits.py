@@ -86,6 +86,25 @@ def image_header_size(path: Path) -> tuple[int, int] | None:
     return int(width), int(height)
 
 
+def image_is_animated(path: Path) -> bool:
+    """Whether an image file holds several frames or pages (an animated GIF, PNG or WebP, a
+    multi-page TIFF), from its header; False when Pillow cannot tell."""
+    try:
+        from PIL import Image
+
+        saved = Image.MAX_IMAGE_PIXELS
+        Image.MAX_IMAGE_PIXELS = None  # the size was checked already; only frames matter
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                with Image.open(path) as image:
+                    return bool(getattr(image, "is_animated", False))
+        finally:
+            Image.MAX_IMAGE_PIXELS = saved
+    except Exception:  # a header Pillow cannot read says nothing about frames
+        return False
+
+
 def check_fill_passes(passes: int, radius: float) -> None:
     """:class:`OptionError` if a brush of ``radius`` would need more than the allowed passes."""
     if passes > MAX_FILL_PASSES:

@@ -14,6 +14,7 @@ import pytest
 from limited import assert_one_line_error, run_limited
 from PIL import Image
 
+import painterly_vec.io
 import painterly_vec.limits
 from painterly_vec.cli import main
 from painterly_vec.limits import image_header_size
@@ -230,3 +231,32 @@ def test_radii_with_the_brush_parameters_is_refused(tmp_path, capsys):
     # One brush key alone starts from the style's own radii, as before.
     assert main(["style", "show", "pointillist", "--set", "brushes=3"]) == 0
     assert "radii = [8, 4, 2]" in capsys.readouterr().out
+
+
+def test_a_failing_second_output_leaves_every_output_as_it_was(small_png, tmp_path,
+                                                               monkeypatch, capsys):
+    svg, png = tmp_path / "a.svg", tmp_path / "a.png"
+    svg.write_text("old")
+    real_open = painterly_vec.io.os.open
+
+    def failing_open(name, *args, **kwargs):
+        if ".a.png." in str(name):
+            raise OSError(28, "No space left on device")
+        return real_open(name, *args, **kwargs)
+
+    monkeypatch.setattr(painterly_vec.io.os, "open", failing_open)
+    code = main(["paint", str(small_png), "-o", str(svg), "--png", str(png)])
+    one_line(capsys, code, 1, "a.png", "No space left on device")
+    assert svg.read_text() == "old" and not png.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.svg", "small.png"]  # no temporaries
+
+
+def test_an_animated_image_is_painted_from_its_first_frame_with_a_note(tmp_path, capsys):
+    frames = [Image.new("RGB", (20, 20), (40 * i, 90, 10)) for i in range(3)]
+    path = tmp_path / "anim.gif"
+    frames[0].save(path, save_all=True, append_images=frames[1:])
+    assert main(["paint", str(path), "-o", str(tmp_path / "a.svg")]) == 0
+    assert "painting its first frame" in capsys.readouterr().err
+    frames[0].save(tmp_path / "still.gif")
+    assert main(["paint", str(tmp_path / "still.gif"), "-o", str(tmp_path / "b.svg")]) == 0
+    assert "first frame" not in capsys.readouterr().err
