@@ -330,7 +330,16 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
             data[f.name] = round(mix(x, y), 6)
     data["name"] = f"{a.name} to {b.name} at {t:g}"
     data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
-    style = _from_mapping(data, source="interpolate")
+    try:
+        style = _from_mapping(data, source="interpolate")
+    except StyleError as error:
+        if "radii" in data:
+            raise
+        # The user gave radii: say how they became the brush parameters the error names.
+        inner = str(error).removeprefix("interpolate: ")
+        raise StyleError(f"interpolate: radii {shown(list(a.radii))} and {shown(list(b.radii))} "
+                         f"differ in number, so they are mixed as smallest_radius, brushes and "
+                         f"size_ratio, and at t = {t:g} {inner}") from None
     return replace(style, radii=tuple(round(r, 6) for r in style.radii))
 
 

@@ -260,3 +260,12 @@ def test_an_animated_image_is_painted_from_its_first_frame_with_a_note(tmp_path,
     frames[0].save(tmp_path / "still.gif")
     assert main(["paint", str(tmp_path / "still.gif"), "-o", str(tmp_path / "b.svg")]) == 0
     assert "first frame" not in capsys.readouterr().err
+
+
+def test_interpolate_says_how_differing_radii_were_mixed(tmp_path, capsys):
+    first, second = tmp_path / "a.toml", tmp_path / "b.toml"
+    first.write_text("radii = [1024, 1]\n")
+    second.write_text("radii = [4, 2, 1]\n")
+    code = main(["interpolate", str(first), str(second), "--t", "0.3"])
+    one_line(capsys, code, 2, "radii [1024.0, 1.0] and [4.0, 2.0, 1.0] differ in number",
+             "size_ratio = 717.4 is out of range")
