@@ -47,3 +47,23 @@ def test_a_10000_point_stroke_converts_renders_and_plots_within_limits():
     assert result["inked"] > 2000  # the spiral was drawn
     assert result["plot"] > 100_000
     assert result["seconds"] < 5.0
+
+
+def test_max_length_10000_paints_in_a_bounded_time(tmp_path):
+    import cv2
+    import numpy as np
+    from limited import run_limited
+
+    # Rings: isocontours that strokes follow for hundreds of control points.
+    y, x = np.mgrid[0:96, 0:128]
+    rings = np.hypot(x - 64, y - 48)
+    image = np.stack([rings * 2.5, 255 - rings * 2, (x * 2) % 256], axis=-1)
+    cv2.imwrite(str(tmp_path / "rings.png"), image.clip(0, 255).astype(np.uint8))
+    svg = tmp_path / "a.svg"
+    command = ["paint", str(tmp_path / "rings.png"), "-o", str(svg), "--png",
+               str(tmp_path / "a.png"), "-q", "--set", "min_length=10000",
+               "--set", "max_length=10000"]
+    (result,) = run_limited([command], tmp_path)
+    assert result["code"] == 0, result
+    assert result["seconds"] < 3.0
+    assert max(line.count("C") for line in svg.read_text().splitlines()) > 200
