@@ -15,7 +15,13 @@ import numpy as np
 
 from .errors import InputError, OptionError
 from .io import write_all_atomic, write_bytes_atomic
-from .limits import DEFAULT_MAX_PIXELS, check_max_pixels, check_output_pixels, fill_point_count
+from .limits import (
+    DEFAULT_MAX_PIXELS,
+    check_fill_passes,
+    check_max_pixels,
+    check_output_pixels,
+    fill_pass_counts,
+)
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
 from .plot import DEFAULT_PEN_MM, Paths, Pen, load_pens, quantize_colors
@@ -129,7 +135,8 @@ class Export:
             per_mm = CSS_DPI / 25.4
         else:
             per_mm = self.size.units_per_mm(width_px, height_px)
-        fill_point_count(np.array([max(radii)]), np.array([2]), self.fill_pen_mm * per_mm)
+        widest = max(radii)
+        check_fill_passes(int(fill_pass_counts([widest], self.fill_pen_mm * per_mm)[0]), widest)
 
     def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's

@@ -113,6 +113,13 @@ def check_fill_passes(passes: int, radius: float) -> None:
                           "wider --fill-pen or a smaller --size")
 
 
+def fill_pass_counts(radii: np.ndarray, pen_width: float) -> np.ndarray:
+    """ceil(2 R / w) passes for each brush radius R, as ``plot.fill_passes`` makes them
+    (capped far above any limit, so that a pen of width 1e-300 still gives a number)."""
+    passes = np.ceil(2 * np.asarray(radii, dtype=np.float64) / pen_width - 1e-9)
+    return np.clip(np.nan_to_num(passes, posinf=2.0**62), 1, 2.0**62)
+
+
 def fill_point_count(radii: np.ndarray, lengths: np.ndarray, pen_width: float,
                      samples: int = 4) -> int:
     """How many points ``plot.fill_passes`` makes for paths of these radii and control-point
@@ -121,9 +128,9 @@ def fill_point_count(radii: np.ndarray, lengths: np.ndarray, pen_width: float,
     lengths = np.asarray(lengths, dtype=np.int64)
     if not pen_width > 0 or not len(radii):
         return 0
-    passes = np.maximum(1, np.ceil(2 * radii / pen_width - 1e-9))
+    passes = fill_pass_counts(radii, pen_width)
     widest = int(np.argmax(passes))
-    check_fill_passes(int(min(passes[widest], 2**62)), float(radii[widest]))
+    check_fill_passes(int(passes[widest]), float(radii[widest]))
     # A curve: each pass runs along samples points per segment plus the end, and two caps.
     curves = passes * (samples * segment_counts(lengths) + 3)
     # A disc: rings of 25 points each, joined inwards to its centre.

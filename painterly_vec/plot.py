@@ -322,7 +322,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     if not paths.splines:
         raise ValueError("fill_passes takes brush strokes (spline paths), not polylines")
     if not pen_width > 0:
-        raise ValueError(f"pen_width = {shown(pen_width)} must be positive")
+        raise ValueError(f"pen_width = {pen_width!r} must be positive")
     parts, where = [], []
     lengths = np.diff(paths.offsets)
     for radius in np.unique(paths.radii):
