@@ -124,13 +124,13 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     try:
         lengths = [len(stroke["points"]) for stroke in strokes]
         # No dtype: numbers only give an integer or float array ("1" would be read as 1).
-        points = np.array(list(chain.from_iterable(s["points"] for s in strokes)))
-        if not strokes:
-            points = np.zeros((0, 2))
+        flat = list(chain.from_iterable(s["points"] for s in strokes))
+        points = np.array(flat) if strokes else np.zeros((0, 2))
         colors = [parse_hex(stroke["color"]) for stroke in strokes]
         valid = (points.ndim == 2 and points.shape[1] == 2 and min(lengths, default=1) >= 1
                  and points.dtype.kind in "iuf" and len(points) == sum(lengths)
-                 and bool(np.all(np.abs(points) <= MAX_COORDINATE)) and None not in colors)
+                 and bool(np.all(np.abs(points) <= MAX_COORDINATE)) and None not in colors
+                 and not _has_booleans(flat))
         points = points.astype(np.float64)
     except (TypeError, ValueError, KeyError, OverflowError):
         valid = False
@@ -139,6 +139,11 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
                      offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
                      colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
     return _layer_one_by_one(strokes, radius, opacity, where)
+
+
+def _has_booleans(points: list) -> bool:
+    """Whether [x, y] pairs hold true or false, which numpy would silently take as 1 and 0."""
+    return any(type(x) is bool or type(y) is bool for x, y in points)
 
 
 def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) -> Layer:
@@ -152,7 +157,7 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         except (TypeError, ValueError, OverflowError):
             array = np.zeros((0, 0))
         if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or \
-                array.dtype.kind not in "iuf":
+                array.dtype.kind not in "iuf" or _has_booleans(stroke["points"]):
             raise InputError(f"{at}: points must be a list of one or more [x, y] numbers")
         if not np.all(np.abs(array) <= MAX_COORDINATE):
             raise InputError(f"{at}: points must be finite and within {MAX_COORDINATE:g} "

@@ -180,6 +180,7 @@ STROKE = {"points": [[1, 1], [5, 5]], "color": "#000000"}
     ([["1", 1], [5, 5]], "[x, y] numbers"),
     ([[10**400, 1], [5, 5]], "[x, y] numbers"),
     ([[float("nan"), 1], [5, 5]], "finite"),
+    ([[True, 1.5], [5, 5]], "[x, y] numbers"),
 ])
 def test_stroke_data_with_unusable_coordinates_is_refused(tmp_path, capsys, points, words):
     data = {"format": "painterly-vec-strokes", "version": 1, "width": 10, "height": 10,
