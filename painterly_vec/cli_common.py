@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import OptionError
+from .io import creation_error
 
 PROG = "painterly-vec"
 
@@ -57,7 +58,7 @@ def check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) -
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
     if path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a folder")
-    if not os.access(path.parent, os.W_OK | os.X_OK):
+    if not os.access(path.parent, os.W_OK | os.X_OK) or creation_error(path.parent):
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} is not writable")
     for source in inputs:
         if path.resolve() == source.resolve():

@@ -61,3 +61,16 @@ def write_all_atomic(outputs: list[tuple[Path, bytes]]) -> None:
     finally:
         for temporary, _ in written:
             temporary.unlink(missing_ok=True)
+
+
+def creation_error(folder: Path) -> OSError | None:
+    """Why a file cannot be created in ``folder`` (None if it can), found by creating and
+    removing an empty temporary one: permission bits do not tell, e.g. for /proc or /sys, or
+    a read-only mount."""
+    probe = Path(folder) / f".painterly-vec.{secrets.token_hex(4)}.tmp"
+    try:
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except OSError as error:
+        return error
+    probe.unlink(missing_ok=True)
+    return None

@@ -270,3 +270,10 @@ def test_interpolate_says_how_differing_radii_were_mixed(tmp_path, capsys):
     code = main(["interpolate", str(first), str(second), "--t", "0.3"])
     one_line(capsys, code, 2, "radii [1024.0, 1.0] and [4.0, 2.0, 1.0] differ in number",
              "size_ratio = 717.4 is out of range")
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+def test_an_output_folder_that_refuses_files_is_a_usage_error(small_png, capsys):
+    # Permission bits say /proc is writable for root; creating a file there still fails.
+    code = main(["paint", str(small_png), "-o", "/proc/x.svg"])
+    one_line(capsys, code, 2, "folder '/proc' is not writable")
