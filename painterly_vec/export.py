@@ -7,13 +7,21 @@ one SVG text, so that the PDF, and the PNG of a plot, show exactly what the SVG 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError, OptionError
-from .files import write_bytes_atomic
+from .files import write_all_atomic, write_bytes_atomic
+from .limits import (
+    DEFAULT_MAX_PIXELS,
+    check_fill_passes,
+    check_max_pixels,
+    check_output_pixels,
+    fill_pass_counts,
+)
 from .model import Layer, Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
 from .plot.paths import Paths, Travel
@@ -58,6 +66,7 @@ class Export:
     seed: int = 0
     speed: float = DEFAULT_SPEED
     visible_only: bool | None = None
+    max_pixels: int = DEFAULT_MAX_PIXELS
 
     @classmethod
     def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
@@ -65,11 +74,12 @@ class Export:
                      dpi: float | None = None, pens: str | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
                      seed: int = 0, speed: float | None = None,
-                     visible_only: bool | None = None) -> Export:
+                     visible_only: bool | None = None,
+                     max_pixels: int = DEFAULT_MAX_PIXELS) -> Export:
         """Output options as given on the command line, checked; :class:`OptionError` if not.
 
         ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm";
-        ``speed`` in mm/s, in (0, 10000].
+        ``speed`` in mm/s, in (0, 10000]; ``max_pixels`` bounds the PNG's pixels.
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set = None if pens is None else read_pens_option(pens)
@@ -80,7 +90,7 @@ class Export:
             raise OptionError("--visible-only applies to plots: give --pens or --fill-pen")
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed, speed=DEFAULT_SPEED if speed is None else float(speed),
-                   visible_only=visible_only)
+                   visible_only=visible_only, max_pixels=check_max_pixels(max_pixels))
 
     @property
     def is_plot(self) -> bool:
@@ -150,13 +160,30 @@ class Export:
         return groups, travel
 
     def png_scale(self, width_px: int, height_px: int) -> float:
-        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big."""
+        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big or
+        the PNG would have more than ``max_pixels`` pixels."""
         scale = raster_scale(width_px, height_px, self.size, self.dpi)
         side = round(max(width_px, height_px) * scale)
         if side > MAX_SIDE:
             raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
                               f"{MAX_SIDE} pixels a side (lower --dpi)")
+        # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
+        check_output_pixels(max(1, round(width_px * scale)), max(1, round(height_px * scale)),
+                            "the PNG", self.max_pixels)
         return scale
+
+    def check_fill(self, width_px: int, height_px: int, radii: Sequence[float]) -> None:
+        """Before painting: :class:`OptionError` if the fill pen is too thin for the brushes
+        (more than ``limits.MAX_FILL_PASSES`` passes a stroke). Pens of a pen file that give
+        their own width are checked when the plot is made."""
+        if self.fill_pen_mm is None or not radii:
+            return
+        if self.size is None:
+            per_mm = CSS_DPI / 25.4
+        else:
+            per_mm = self.size.units_per_mm(width_px, height_px)
+        widest = max(radii)
+        check_fill_passes(int(fill_pass_counts([widest], self.fill_pen_mm * per_mm)[0]), widest)
 
     def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
@@ -202,7 +229,8 @@ class Export:
 
         ``pen_previews`` is a folder for one PNG per pen of a plot (made if missing);
         ``built`` what :meth:`build` made of this painting, if it is at hand. Every output is
-        made before any is written, so a failure leaves none half done.
+        made, then written to a temporary file, before any is renamed into place: a failure to
+        make or write one leaves every old output as it was.
         """
         built = built or self.build(painting)
         targets = {"svg": svg, "json": json, "png": png, "pdf": pdf}
@@ -214,8 +242,7 @@ class Export:
                 raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
             files += self._pen_previews(painting, built.drawing, Path(pen_previews))
             Path(pen_previews).mkdir(exist_ok=True)
-        for path, data in files:
-            write_bytes_atomic(path, data)
+        write_all_atomic(files)
         return built.text, travel
 
     def _pen_previews(self, painting: Painting, groups: list,
@@ -269,13 +296,15 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                 dpi: float | None = None, pens: str | None = None, plot_order: bool = False,
                 fill_pen: str | None = None, speed: float | None = None,
                 visible_only: bool | None = None, seed: int = 0,
-                pen_previews: Path | None = None) -> Built | None:
+                pen_previews: Path | None = None,
+                max_pixels: int = DEFAULT_MAX_PIXELS) -> Built | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
     given a new one, and takes every plot option ``paint`` takes (the same options and seed
     give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be drawn
-    as it is. ``dpi`` sets the resolution of a PNG. Returns what was built from stroke data.
+    as it is. ``dpi`` sets the resolution of a PNG, which may have at most ``max_pixels``
+    pixels. Returns what was built from stroke data.
     """
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
@@ -293,7 +322,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         export = Export.from_options(painting.width, painting.height, size=size, width=width,
                                      height=height, dpi=dpi, pens=pens, plot_order=plot_order,
                                      fill_pen=fill_pen, seed=seed, speed=speed,
-                                     visible_only=visible_only)
+                                     visible_only=visible_only, max_pixels=max_pixels)
         if pen_previews is not None and not export.is_plot:
             raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
@@ -314,7 +343,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     if size or width or height:
         raise OptionError("an SVG keeps its printed size; --size, --width and --height apply "
                          "to stroke data (.json)")
-    render_svg_file(source, target, dpi=dpi)
+    render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
     return None
 
 
@@ -333,19 +362,15 @@ def svg_to_pdf(svg: str) -> bytes:
                   count=1)
 
 
-def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> None:
-    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper)
-    or PDF."""
+def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
+                    max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
+    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper,
+    at most ``max_pixels`` pixels) or PDF."""
     check_dpi(dpi)
-    import xml.etree.ElementTree as ElementTree
+    check_max_pixels(max_pixels)
+    from .svg_read import read_our_svg
 
-    try:
-        text = Path(source).read_text(encoding="utf-8")
-        root = ElementTree.fromstring(text.encode("utf-8"))
-    except (UnicodeDecodeError, ElementTree.ParseError) as error:
-        raise InputError(f"{str(source)!r} is not an SVG file ({error})") from None
-    if root.tag != "{http://www.w3.org/2000/svg}svg":
-        raise InputError(f"{str(source)!r} is XML but not SVG (its root is {root.tag!r})")
+    text, root = read_our_svg(Path(source))
     suffix = Path(target).suffix.lower()
     if suffix == ".pdf":
         write_bytes_atomic(target, svg_to_pdf(text))
@@ -363,6 +388,7 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None) -> 
     if max(sizes) > MAX_SIDE:
         raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
                           f"{MAX_SIDE} pixels a side (lower --dpi)")
+    check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],
                                                 background_color="white"))

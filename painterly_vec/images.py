@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
+from .limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
 EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
 # The file types taken from folders and globs of images.
@@ -74,8 +76,12 @@ def _to_0_255(array: np.ndarray) -> tuple[np.ndarray, str | None]:
     raise InputError(f"cannot paint an image of type {array.dtype}")
 
 
-def read_image(path: Path) -> np.ndarray:
-    """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order."""
+def read_image(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order.
+
+    Its size is read from the header first: :class:`InputError`, before any decoding, if it
+    has more than ``max_pixels`` pixels.
+    """
     if not path.exists():
         raise InputError(f"input {str(path)!r} does not exist")
     if path.is_dir():
@@ -84,15 +90,19 @@ def read_image(path: Path) -> np.ndarray:
         data = np.fromfile(path, dtype=np.uint8)
     except OSError as error:
         raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
-    return decode_image(data, str(path))
+    return decode_image(data, str(path), max_pixels)
 
 
-def decode_image(data: bytes | np.ndarray, name: str) -> np.ndarray:
+def decode_image(data: bytes | np.ndarray, name: str,
+                 max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
     """The image encoded in ``data`` (the bytes of a file called ``name``), as in
-    :func:`read_image`."""
+    :func:`read_image`, its size checked from its header before it is decoded."""
     data = np.frombuffer(data, dtype=np.uint8) if isinstance(data, bytes) else data
     if data.size == 0:
         raise InputError(f"input {name!r} is empty")
+    size = image_header_size(io.BytesIO(data.tobytes()))
+    if size is not None:
+        check_input_pixels(*size, f"input {name!r}", max_pixels)
     # JPEG has no alpha and often an EXIF orientation, which only the colour mode applies.
     import cv2
 
@@ -104,6 +114,7 @@ def decode_image(data: bytes | np.ndarray, name: str) -> np.ndarray:
     if image is None:
         raise InputError(f"input {name!r} is not an image OpenCV can read "
                          "(or the file is corrupt)")
+    check_input_pixels(image.shape[1], image.shape[0], f"input {name!r}", max_pixels)
     # OpenCV's channel order is BGR(A); slicing works for every sample type it reads.
     if image.ndim == 3 and image.shape[2] == 3:
         image = image[..., ::-1]

@@ -23,13 +23,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, OptionError
+from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
+from .limits import nested_too_deeply
 from .model import Layer, Painting
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1
+# Coordinates beyond this are refused: their Bezier points would overflow to infinity (1e308
+# gives "Minf" in the SVG), and no canvas is a billion pixels across.
+MAX_COORDINATE = 1e9
 
 
 def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None) -> dict:
@@ -70,14 +74,14 @@ def _color(value, where: str) -> tuple[int, int, int]:
     color = parse_hex(value)
     if color is not None:
         return color
-    raise InputError(f"{where}: colour {value!r} is not #rrggbb")
+    raise InputError(f"{where}: colour {shown(value)} is not #rrggbb")
 
 
 def _number(value, where: str, *, positive: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise InputError(f"{where} must be a number, not {value!r}")
+        raise InputError(f"{where} must be a number, not {shown(value)}")
     if positive and not value > 0:
-        raise InputError(f"{where} must be positive, not {value!r}")
+        raise InputError(f"{where} must be positive, not {shown(value)}")
     return float(value)
 
 
@@ -90,13 +94,14 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
         raise InputError(f"{source} is not a painterly-vec stroke file "
                          f'(no "format": "{FORMAT}")')
     if data.get("version") != VERSION:
-        raise InputError(f"{source} has version {data.get('version')!r}; this painterly-vec "
+        raise InputError(f"{source} has version {shown(data.get('version'))}; this painterly-vec "
                          f"reads version {VERSION}")
     size = []
     for key in ("width", "height"):
         value = data.get(key)
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise InputError(f"{source}: {key} must be a whole number of pixels, not {value!r}")
+            raise InputError(f"{source}: {key} must be a whole number of pixels, "
+                             f"not {shown(value)}")
         size.append(value)
     canvas = _color(data.get("canvas"), f"{source}: canvas")
     if not isinstance(data.get("layers"), list):
@@ -109,7 +114,7 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
         radius = _number(entry.get("radius"), f"{where} radius", positive=True)
         opacity = _number(entry.get("opacity", 1.0), f"{where} opacity")
         if not 0 < opacity <= 1:
-            raise InputError(f"{where} opacity must be in (0, 1], not {opacity!r}")
+            raise InputError(f"{where} opacity must be in (0, 1], not {shown(opacity)}")
         layers.append(_layer(entry["strokes"], radius, opacity, where))
     return Painting(width=size[0], height=size[1], canvas=canvas, layers=tuple(layers))
 
@@ -118,14 +123,15 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     """The layer of some strokes' data: all checked at once, one by one only to name an error."""
     try:
         lengths = [len(stroke["points"]) for stroke in strokes]
-        points = np.array(list(chain.from_iterable(s["points"] for s in strokes)),
-                          dtype=np.float64)
-        if not strokes:
-            points = np.zeros((0, 2))
+        # No dtype: numbers only give an integer or float array ("1" would be read as 1).
+        flat = list(chain.from_iterable(s["points"] for s in strokes))
+        points = np.array(flat) if strokes else np.zeros((0, 2))
         colors = [parse_hex(stroke["color"]) for stroke in strokes]
         valid = (points.ndim == 2 and points.shape[1] == 2 and min(lengths, default=1) >= 1
-                 and len(points) == sum(lengths) and np.isfinite(points).all()
-                 and None not in colors)
+                 and points.dtype.kind in "iuf" and len(points) == sum(lengths)
+                 and bool(np.all(np.abs(points) <= MAX_COORDINATE)) and None not in colors
+                 and not _has_booleans(flat))
+        points = points.astype(np.float64)
     except (TypeError, ValueError, KeyError, OverflowError):
         valid = False
     if valid:
@@ -135,6 +141,11 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     return _layer_one_by_one(strokes, radius, opacity, where)
 
 
+def _has_booleans(points: list) -> bool:
+    """Whether [x, y] pairs hold true or false, which numpy would silently take as 1 and 0."""
+    return any(type(x) is bool or type(y) is bool for x, y in points)
+
+
 def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) -> Layer:
     points, lengths, colors = [], [], []
     for i, stroke in enumerate(strokes):
@@ -142,11 +153,15 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         if not isinstance(stroke, dict):
             raise InputError(f"{at} must be an object with points and color")
         try:
-            array = np.asarray(stroke.get("points"), dtype=np.float64)
+            array = np.asarray(stroke.get("points"))
         except (TypeError, ValueError, OverflowError):
             array = np.zeros((0, 0))
-        if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or not np.isfinite(array).all():
+        if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1 or \
+                array.dtype.kind not in "iuf" or _has_booleans(stroke["points"]):
             raise InputError(f"{at}: points must be a list of one or more [x, y] numbers")
+        if not np.all(np.abs(array) <= MAX_COORDINATE):
+            raise InputError(f"{at}: points must be finite and within {MAX_COORDINATE:g} "
+                             "pixels of the origin")
         points.append(array)
         lengths.append(len(array))
         colors.append(_color(stroke.get("color"), at))
@@ -185,6 +200,8 @@ def read_strokes(path: Path) -> tuple[Painting, tuple[str, str] | None]:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise InputError(f"{str(path)!r} is not JSON ({error})") from None
+    except RecursionError:  # the decoder recurses into nested lists and objects
+        raise nested_too_deeply(repr(str(path))) from None
     painting = painting_from_dict(data, repr(str(path)))
     return painting, print_size_from_dict(data, repr(str(path)))
 

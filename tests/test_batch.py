@@ -159,10 +159,16 @@ def test_a_task_whose_worker_died_is_tried_again(tmp_path):
     assert isinstance(lost[0].error, WorkerDied)
 
 
-def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(photos, tmp_path):
+def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(tmp_path):
+    many = tmp_path / "many"
+    many.mkdir()
+    for n in range(12):  # enough work that the stop comes before the end
+        photo = small_photo(NAMES[n % 4], 160)
+        skimage.io.imsave(many / f"{n:02d}.png", photo if n < 4 else photo[:, ::-1] // (n - 2),
+                          check_contrast=False)
     out = tmp_path / "out"
     script = (f"import sys; from painterly_vec.cli import main; sys.exit(main(['batch', "
-              f"{str(photos)!r}, '-o', {str(out)!r}, '--workers', '2', '-q']))")
+              f"{str(many)!r}, '-o', {str(out)!r}, '--workers', '2', '-q']))")
     child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE,
                              start_new_session=True)
     # Stop it once the first image is written, like a user pressing Ctrl-C.
@@ -174,7 +180,8 @@ def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(photos, tmp_path):
         time.sleep(0.02)
     os.killpg(child.pid, signal.SIGINT)
     _, err = child.communicate(timeout=60)
-    assert child.returncode in (0, 130)  # 0: it had finished
+    assert child.returncode == 130
+    assert 0 < len(list(out.iterdir())) < 12
     assert b"Traceback" not in err
     for path in out.iterdir():
         assert not path.name.endswith(".tmp")

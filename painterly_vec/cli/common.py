@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import OptionError
+from ..files import creation_error
 
 PROG = "painterly-vec"
 
@@ -26,7 +27,7 @@ def add_style_options(parser: argparse.ArgumentParser) -> None:
                         help="a built-in style name or a .toml file (default: impressionist)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a style parameter, e.g. --set threshold=50 (repeatable)")
-    parser.add_argument("--seed", type=int, default=0,
+    parser.add_argument("--seed", type=_seed, default=0,
                         help="the random seed for stroke order and jitter (default 0)")
 
 
@@ -63,6 +64,20 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
                           help="write one PNG per pen into DIR: what that pen draws")
 
 
+def add_max_pixels(parser: argparse.ArgumentParser) -> None:
+    from ..limits import DEFAULT_MAX_PIXELS, parse_max_pixels
+
+    def max_pixels(text: str) -> int:
+        try:
+            return parse_max_pixels(text)
+        except OptionError as error:  # argparse names the option and exits with 2
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    parser.add_argument("--max-pixels", type=max_pixels, default=DEFAULT_MAX_PIXELS,
+                        metavar="N", help="refuse to decode or draw images of more pixels "
+                        f"than N (default {DEFAULT_MAX_PIXELS:,})")
+
+
 def add_engine_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("where the work runs")
     engine = group.add_mutually_exclusive_group()
@@ -77,6 +92,15 @@ def duration(seconds: float) -> str:
     """h:mm:ss of a number of seconds."""
     seconds = round(seconds)
     return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
+def _seed(text: str) -> int:
+    from ..seeding import parse_seed
+
+    try:
+        return parse_seed(text)
+    except OptionError as error:  # argparse names the option and exits with 2
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def resolve_style(name: str, assignments: Sequence[str]):
@@ -97,7 +121,7 @@ def check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) -
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
     if path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a folder")
-    if not os.access(path.parent, os.W_OK | os.X_OK):
+    if not os.access(path.parent, os.W_OK | os.X_OK) or creation_error(path.parent):
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} is not writable")
     for source in inputs:
         if path.resolve() == source.resolve():

@@ -18,6 +18,7 @@ from .common import (
     PROG,
     Parser,
     UsageError,
+    add_max_pixels,
     add_plot_options,
     add_print_options,
     add_style_options,
@@ -53,6 +54,7 @@ def _build_parser() -> argparse.ArgumentParser:
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(paint)
     add_plot_options(paint, previews=True)
+    add_max_pixels(paint)
 
     render = commands.add_parser("render", help="convert a painting's .svg or .json to "
                                  ".png, .pdf or .svg")
@@ -64,6 +66,7 @@ def _build_parser() -> argparse.ArgumentParser:
     render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(render)
     add_plot_options(render, previews=True)
+    add_max_pixels(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -102,11 +105,16 @@ def _read_input(args: argparse.Namespace):
 
     if args.input is None:
         return example_image(args.example), args.example
-    stored = read_image(args.input)
+    stored = read_image(args.input, args.max_pixels)
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
         raise InputError(f"input {str(args.input)!r}: {error}") from None
+    from ..limits import image_is_animated
+
+    if image_is_animated(args.input):
+        frames = "animated (or of several pages): painting its first frame"
+        note = f"{note}; {frames}" if note else frames
     if note and not args.quiet:
         print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
     return image, args.input.name
@@ -149,6 +157,8 @@ def _cmd_paint(args: argparse.Namespace) -> int:
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
+    if args.output == "-":
+        _stdout()  # before the work, not after it
     style = resolve_style(args.style, args.set)
     inputs = [args.input] if args.input is not None else []
     outputs = {
@@ -170,11 +180,12 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     image, name = _read_input(args)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
-                                 **_plot_options(args))
+                                 max_pixels=args.max_pixels, **_plot_options(args))
     if args.pen_previews is not None and not export.is_plot:
         raise UsageError("--pen-previews applies to plots: give --pens or --fill-pen")
     if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
+    export.check_fill(image.shape[1], image.shape[0], style.radii)
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     started = time.perf_counter()
@@ -191,7 +202,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
     if outputs["svg"] is None:
-        sys.stdout.write(built.text)
+        _stdout().write(built.text)
         sys.stdout.flush()
     if not args.quiet:
         _print_summary(name, style, painting, elapsed, outputs, built.travel)
@@ -225,6 +236,13 @@ def _distance(mm: float) -> str:
     return f"{mm / 1000:.1f} m" if mm >= 999.5 else f"{mm:.0f} mm"
 
 
+def _stdout():
+    """Standard output, or a usage error when it is closed (Python then sets it to None)."""
+    if sys.stdout is None:
+        raise UsageError("standard output is closed, so the output cannot be written there")
+    return sys.stdout
+
+
 def _cmd_render(args: argparse.Namespace) -> int:
     from ..export import render_file
 
@@ -235,6 +253,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
     built = render_file(args.input, target, size=args.size, width=args.width,
                         height=args.height, dpi=args.dpi, pen_previews=args.pen_previews,
+                        max_pixels=args.max_pixels,
                         **_plot_options(args))
     if built is not None and not args.quiet:
         _print_travel(built.travel)
@@ -254,7 +273,7 @@ def _cmd_styles(args: argparse.Namespace) -> int:
 
 
 def _cmd_style_show(args: argparse.Namespace) -> int:
-    sys.stdout.write(resolve_style(args.style, args.set).to_toml())
+    _stdout().write(resolve_style(args.style, args.set).to_toml())
     return 0
 
 
@@ -264,7 +283,7 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
     text = interpolate(load_style(args.first), load_style(args.second), args.t).to_toml()
     if args.output == "-":
-        sys.stdout.write(text)
+        _stdout().write(text)
     else:
         styles = [Path(name) for name in (args.first, args.second) if Path(name).is_file()]
         write_text_atomic(check_output(Path(args.output), ".toml", "-o", styles), text)
@@ -299,6 +318,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except BrokenPipeError:  # the reader of -o - went away: not worth a message
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except RecursionError:  # a reader that recursed into a file nested too deeply
+        print(f"{PROG}: error: an input is nested too deeply to read", file=sys.stderr)
         return 1
     except MemoryError:
         print(f"{PROG}: error: out of memory; try a smaller image", file=sys.stderr)

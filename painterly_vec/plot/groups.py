@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..limits import check_plot_points, fill_point_count
 from ..model import Painting
 from ..svg import fmt
 from .cut import cut_polylines, inside_page, join_along_edge
@@ -59,6 +60,9 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
                      for (layer, first), c in zip(layers, choice, strict=True)]
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
+    if fill:  # counted before any pass is made: a very thin pen would need gigabytes
+        check_plot_points(sum(fill_point_count(p.radii, np.diff(p.offsets), w)
+                              for _, _, w, p in raw))
     if visible_only and raw:
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
         labels = id_buffer(painting, labels_scale)

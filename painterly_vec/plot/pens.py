@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, shown
 from ..hexcolors import parse_hex
 from ..page import parse_length
 
@@ -31,7 +31,7 @@ def parse_color(text, where: str) -> tuple[int, int, int]:
     """An ``#rrggbb`` colour as an RGB tuple; :class:`OptionError` naming ``where`` otherwise."""
     color = parse_hex(text)
     if color is None:
-        raise OptionError(f"{where}: colour {text!r} is not #rrggbb")
+        raise OptionError(f"{where}: colour {shown(text)} is not #rrggbb")
     return color
 
 
@@ -60,6 +60,8 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise OptionError(f"pen file {str(path)!r} is nested too deeply to read") from None
     tables = data.get("pen")
     if not isinstance(tables, list) or not tables:
         raise OptionError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")
@@ -67,10 +69,10 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
     for number, table in enumerate(tables, start=1):
         where = f"pen file {str(path)!r}, pen {number}"
         if not isinstance(table, dict):
-            raise OptionError(f"{where} is {table!r}, not a table of name, color and width")
+            raise OptionError(f"{where} is {shown(table)}, not a table of name, color and width")
         unknown = set(table) - {"name", "color", "width"}
         if unknown:
-            raise OptionError(f"{where}: unknown key {sorted(unknown)[0]!r} "
+            raise OptionError(f"{where}: unknown key {shown(sorted(unknown)[0])} "
                              "(a pen has name, color, width)")
         name = table.get("name", f"pen {number}")
         if not isinstance(name, str) or not name.strip():
@@ -79,7 +81,7 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         width = table.get("width")
         if width is not None:
             if isinstance(width, bool) or not isinstance(width, int | float | str):
-                raise OptionError(f"{where} ({name}): width {width!r} is not a length")
+                raise OptionError(f"{where} ({name}): width {shown(width)} is not a length")
             width = parse_length(str(width), what=f"{where} ({name}) width",
                                  default_unit="mm").mm
         pens.append(Pen(name=name.strip(), color=color, width_mm=width))
