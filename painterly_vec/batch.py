@@ -21,6 +21,7 @@ from .errors import InputError, OptionError, PainterlyError
 from .export import Export
 from .files import write_bytes_atomic
 from .images import IMAGE_SUFFIXES
+from .limits import DEFAULT_MAX_PIXELS
 from .style import Style, load_style
 
 OUTPUT_KINDS = ("svg", "png", "pdf", "json")
@@ -47,13 +48,14 @@ class BatchSettings:
     fill_pen: str | None = None
     speed: float | None = None
     visible_only: bool | None = None
+    max_pixels: int = DEFAULT_MAX_PIXELS
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
         export = Export.from_options(width_px, height_px, size=self.size, width=self.width,
                                      height=self.height, dpi=self.dpi, plot_order=self.plot_order,
                                      fill_pen=self.fill_pen, seed=self.seed, speed=self.speed,
-                                     visible_only=self.visible_only)
+                                     visible_only=self.visible_only, max_pixels=self.max_pixels)
         return replace(export, pens=self.pens)
 
 
@@ -122,6 +124,12 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
     return unique
 
 
+def max_file_bytes(max_pixels: int) -> int:
+    """The largest image file a batch reads into memory: an uncompressed 16-bit RGBA image of
+    ``max_pixels`` pixels, and room for its headers."""
+    return 8 * max_pixels + (16 << 20)
+
+
 def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str, Path]:
     return {kind: out_dir / f"{source.stem}.{kind}" for kind in kinds}
 
@@ -134,7 +142,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
     from .images import convert_to_rgb8, decode_image
     from .painter import paint
 
-    image, note = convert_to_rgb8(decode_image(data, name))
+    image, note = convert_to_rgb8(decode_image(data, name, settings.max_pixels))
     export = settings.export(image.shape[1], image.shape[0])
     if "png" in settings.outputs:
         export.png_scale(image.shape[1], image.shape[0])  # too large: fail before painting
@@ -247,8 +255,16 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
            record: Callable[[ImageResult], None]
            ) -> Iterator[tuple[Path, tuple[str, bytes, BatchSettings]]]:
     """Each image's task, its file read only when a worker is free for it."""
+    most = max_file_bytes(settings.max_pixels)
     for source in sources:
         try:
+            size = source.stat().st_size
+            if size > most:
+                record(ImageResult(source, "failed", error=f"input {str(source)!r} is "
+                                   f"{size / 2**20:,.0f} MiB, more than an image of the pixel "
+                                   f"budget needs ({most / 2**20:,.0f} MiB; --max-pixels "
+                                   "raises both)"))
+                continue
             data = source.read_bytes()
         except OSError as error:  # one image's problem does not stop the batch
             record(ImageResult(source, "failed", error=f"cannot read {str(source)!r}: "

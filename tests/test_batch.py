@@ -12,12 +12,15 @@ from pathlib import Path
 import pytest
 import skimage.io
 
-from painterly_vec.batch import collect_images, paint_many
+from painterly_vec.batch import BatchSettings, collect_images, paint_many
 from painterly_vec.cli import main
 from painterly_vec.engine import Engine, WorkerDied
 from painterly_vec.errors import InputError
+from painterly_vec.style import load_style
 
 from .conftest import small_photo
+from .limited import assert_one_line_error, run_limited
+from .test_hostile import png_claiming
 
 NAMES = ("astronaut", "chelsea", "coffee", "rocket")
 
@@ -186,3 +189,29 @@ def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(tmp_path):
     for path in out.iterdir():
         assert not path.name.endswith(".tmp")
         assert path.read_bytes().rstrip().endswith(b"</svg>")
+
+
+def test_a_huge_declared_image_fails_alone_within_the_memory_limit(photos, tmp_path):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    (folder / "bomb.png").write_bytes(png_claiming(30000, 30000))
+    (folder / "coffee.png").write_bytes((photos / "coffee.png").read_bytes())
+    out = tmp_path / "out"
+    results = run_limited([["batch", str(folder), "-o", str(out), "--workers", "1", "-q"],
+                           ["batch", str(folder), "-o", str(tmp_path / "small"), "--workers",
+                            "1", "-q", "--max-pixels", "1000"]], tmp_path)
+    assert_one_line_error(results[0], 1, "bomb.png", "30000 x 30000", "--max-pixels")
+    assert sorted(p.name for p in out.iterdir()) == ["coffee.svg"]
+    # A smaller budget holds the photo back too (64 x 43 pixels), before it is decoded.
+    assert results[1]["code"] == 1 and "coffee.png" in results[1]["stderr"]
+    assert max(r["seconds"] for r in results) < 10
+
+
+def test_a_file_too_large_for_the_budget_is_not_read(tmp_path):
+    big = tmp_path / "big.png"
+    with big.open("wb") as file:
+        file.truncate(8 * 1000 + (16 << 20) + 1)  # sparse: no disk, yet over the limit
+    report = paint_many([big], out_dir=tmp_path / "out", workers=1,
+                        settings=BatchSettings(style=load_style("impressionist"),
+                                               max_pixels=1000))
+    assert report.failed == 1 and "MiB" in report.results[0].error

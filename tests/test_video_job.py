@@ -18,6 +18,9 @@ import skimage.data
 from painterly_vec.cli import main
 from painterly_vec.video.segments import Segment, blend, plan_segments, scan_cuts
 
+from .limited import assert_one_line_error, run_limited
+from .test_hostile import png_claiming
+
 SIZE = (48, 32)
 
 
@@ -150,3 +153,15 @@ def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys,
     assert "painted another input" in capsys.readouterr().err
     assert main(["video", str(clip), "-o", str(out), "--resume", "--seed", "3"]) == 1
     assert "other settings" in capsys.readouterr().err
+
+
+def test_frames_over_the_pixel_budget_are_refused_before_decoding(tmp_path):
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for n in range(3):
+        (folder / f"f_{n}.png").write_bytes(png_claiming(30000, 30000))
+    results = run_limited([["video", str(folder), "-o", str(tmp_path / "v.mkv"), "-q",
+                            "--workers", "1"]], tmp_path)
+    assert_one_line_error(results[0], 1, "30000 x 30000", "--max-pixels")
+    assert results[0]["seconds"] < 10
+    assert not (tmp_path / "v.mkv").exists()

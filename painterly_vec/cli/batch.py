@@ -10,6 +10,7 @@ from pathlib import Path
 from .common import (
     PROG,
     add_engine_options,
+    add_max_pixels,
     add_plot_options,
     add_print_options,
     add_style_options,
@@ -33,6 +34,7 @@ def add_batch_parser(commands) -> None:
     batch.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(batch)
     add_plot_options(batch)
+    add_max_pixels(batch)
     add_engine_options(batch)
 
 
@@ -49,7 +51,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
     settings = BatchSettings(style=style, seed=args.seed, outputs=kinds, size=args.size,
                              width=args.width, height=args.height, dpi=args.dpi, pens=pens,
                              plot_order=args.plot_order, fill_pen=args.fill_pen,
-                             speed=args.speed, visible_only=args.visible_only)
+                             speed=args.speed, visible_only=args.visible_only,
+                             max_pixels=args.max_pixels)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())

@@ -13,6 +13,7 @@ from .common import (
     PROG,
     UsageError,
     add_engine_options,
+    add_max_pixels,
     add_style_options,
     check_folder,
     check_output,
@@ -45,6 +46,7 @@ def add_video_parser(commands) -> None:
                        help="paint a long shot in segments of N frames, in parallel, joined by "
                             "cross-fades (default: about 10 seconds of video)")
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_max_pixels(video)
     add_engine_options(video)
 
 
@@ -78,7 +80,7 @@ def cmd_video(args: argparse.Namespace) -> int:
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start, segment=args.segment)
-    source = FrameSource(args.input)
+    source = FrameSource(args.input, args.max_pixels)
     for _, folder in folders:
         folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import InputError, PainterlyError
 from ..images import IMAGE_SUFFIXES
+from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
 # Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.
 FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
@@ -39,12 +40,15 @@ def _number_key(path: str) -> tuple:
 class FrameSource:
     """The frames of a video file, a folder of numbered images or a glob of them, as RGB uint8.
 
-    ``skipped`` counts frames that could not be decoded and were left out.
+    ``skipped`` counts frames that could not be decoded and were left out. A frame of more than
+    ``max_pixels`` pixels is refused from the video's properties or the image file's header,
+    before it is decoded.
     """
 
-    def __init__(self, location: str | Path) -> None:
+    def __init__(self, location: str | Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
         text = str(location)
         path = Path(text)
+        self.max_pixels = max_pixels
         self.skipped = 0
         self._images: list[str] | None = None
         self.fps = FOLDER_FPS
@@ -67,6 +71,9 @@ class FrameSource:
                     raise VideoError(f"input {text!r} is not a video OpenCV can read")
                 fps = capture.get(cv2.CAP_PROP_FPS)
                 count = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+                check_input_pixels(int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)),
+                                   int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT)),
+                                   f"the frames of {text!r}", max_pixels)
             finally:
                 capture.release()
             self.fps = fps if np.isfinite(fps) and 0 < fps < 1000 else FOLDER_FPS
@@ -103,6 +110,9 @@ class FrameSource:
 
     def _read_images(self) -> Iterator[np.ndarray | str]:
         for name in self._images or []:
+            size = image_header_size(Path(name))
+            if size is not None:
+                check_input_pixels(*size, f"frame {name!r}", self.max_pixels)
             image = cv2.imread(name, cv2.IMREAD_COLOR)
             if image is None:
                 yield f"{name!r} is not a readable image"

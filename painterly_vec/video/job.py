@@ -99,6 +99,7 @@ class SegmentTask:
     svg_dir: str | None
     png_dir: str | None
     fps: float
+    max_pixels: int
 
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
@@ -115,7 +116,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
                            keyframe_every=settings.keyframe_every, detect_cuts=False)
-    frames = islice(FrameSource(task.location).frames(settings.start + segment.start),
+    source = FrameSource(task.location, task.max_pixels)
+    frames = islice(source.frames(settings.start + segment.start),
                     segment.stop - segment.start)
     chunk = chunk_path(parts, segment)
     partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}.mkv")
@@ -219,7 +221,8 @@ class VideoJob:
     def _task(self, segment: Segment) -> SegmentTask:
         return SegmentTask(self.source.location, self.settings, segment, str(self.parts),
                            None if self.svg_dir is None else str(self.svg_dir),
-                           None if self.png_dir is None else str(self.png_dir), self.source.fps)
+                           None if self.png_dir is None else str(self.png_dir), self.source.fps,
+                           self.source.max_pixels)
 
     def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
         """The segments: read back when resuming, else from a scan of the frames."""
