@@ -78,6 +78,11 @@ def test_the_scan_finds_the_cut(clip):
 def test_every_frame_is_written_once_with_a_fade_inside_the_shot(one_process):
     assert sum(k.startswith("svg/") for k in one_process) == 26
     assert sum(k.startswith("video/") for k in one_process) == 26
+    # The segments are kept losslessly: the video's frames are the PNG frames, exactly.
+    for n in (0, 12, 25):
+        png = cv2.imdecode(np.frombuffer(one_process[f"png/frame_{n + 1:06d}.png"], np.uint8),
+                           cv2.IMREAD_COLOR)
+        assert png.tobytes() == one_process[f"video/{n}"]
     fades = [k for k in one_process if k.startswith("svg/") and b'id="fade"' in one_process[k]]
     # Segments start at frames 9 and 17 (fading in over 8 and 4 frames) and at the cut, 21.
     assert fades == [f"svg/frame_{n:06d}.svg" for n in [*range(9, 17), *range(17, 21)]]

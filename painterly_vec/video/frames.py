@@ -140,21 +140,23 @@ class FrameSource:
 class VideoOutput:
     """A video file that RGB frames are appended to, at a fixed frame rate and size."""
 
-    def __init__(self, path: Path, fps: float, size: tuple[int, int]) -> None:
+    def __init__(self, path: Path, fps: float, size: tuple[int, int], *,
+                 codec: str | None = None) -> None:
         suffix = path.suffix.lower()
         if suffix not in FOURCC:
             raise VideoError(f"cannot write {str(path)!r}: the output must end in "
                              f"{', '.join(FOURCC)}")
         self.path = path
         self.size = size
+        codec = codec or FOURCC[suffix]
         try:
-            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*FOURCC[suffix]),
+            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*codec),
                                            float(fps), size)
             opened = self._writer.isOpened()
         except cv2.error:
             opened = False
         if not opened:
-            raise VideoError(f"cannot encode {str(path)!r} ({FOURCC[suffix]} at "
+            raise VideoError(f"cannot encode {str(path)!r} ({codec} at "
                              f"{size[0]} x {size[1]})")
         self.written = 0
 

@@ -3,8 +3,8 @@
 The job is cut into segments (:mod:`.segments`) that paint on any engine, one process or a
 cluster. Its work folder, ``.<output name>.parts`` beside the output, holds the plan (the
 settings, the input it was made for and the segments) and, per finished segment, its frames
-as a lossless FFV1 chunk and the paintings of its fade frames. A segment's chunk appears only
-once the segment is whole, so a job stopped in any way, ``kill -9`` included, goes on with
+as a lossless chunk (HuffYUV) and the paintings of its fade frames. A segment's chunk appears
+only once the segment is whole, so a job stopped in any way, ``kill -9`` included, goes on with
 ``resume`` from its finished segments. The video is then encoded from the chunks into a
 temporary file that replaces the output only when whole: an old video survives a failed run.
 
@@ -46,6 +46,9 @@ from .segments import (
 )
 
 PLAN_NAME = "plan.json"
+# Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
+# second here (FFV1 at about 13), at about 2 MB a frame.
+CHUNK_CODEC = "HFYU"
 # Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
 SEGMENT_SECONDS = 10
 FADE_FRAMES = 8
@@ -128,7 +131,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
             result = painter.step(frame, render=False)
             image = result.painting.render()
             if video is None:
-                video = VideoOutput(partial, task.fps, (frame.shape[1], frame.shape[0]))
+                video = VideoOutput(partial, task.fps, (frame.shape[1], frame.shape[0]),
+                                    codec=CHUNK_CODEC)
             video.write(image)
             painted += 1
             strokes += result.painting.stroke_count
@@ -242,10 +246,11 @@ class VideoJob:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
                              f"{settings.start}")
         # Fail now, not after painting, if the video or its chunks cannot be encoded.
-        for suffix, what in ((self.output.suffix, ""), (".mkv", " (its lossless segments)")):
+        for suffix, codec, what in ((self.output.suffix, None, ""),
+                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
             probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
             try:
-                VideoOutput(probe, self.source.fps, size).close()
+                VideoOutput(probe, self.source.fps, size, codec=codec).close()
             except VideoError:
                 raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
                                  f"{size[1]} in {str(self.output.parent)!r}") from None
