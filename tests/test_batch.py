@@ -215,3 +215,16 @@ def test_a_file_too_large_for_the_budget_is_not_read(tmp_path):
                         settings=BatchSettings(style=load_style("impressionist"),
                                                max_pixels=1000))
     assert report.failed == 1 and "MiB" in report.results[0].error
+
+
+def test_a_dask_task_whose_worker_died_runs_on_another(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    marker = str(tmp_path / "died")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster, set_as_default=False) as client, \
+            Engine(executor=client) as engine:
+        outcomes = {o.key: o.result for o in engine.run(die_once, [(n, (marker, n))
+                                                                    for n in range(4)])}
+    assert os.path.exists(marker)
+    assert outcomes == {n: n * n for n in range(4)}
