@@ -12,22 +12,7 @@ def write_bytes_atomic(path: Path, data: bytes) -> None:
 
     An ``OSError`` names ``path`` itself, not the temporary file.
     """
-    path = Path(path)
-    temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-    try:
-        # Mode 0o666 lets the umask give the file the permissions any new file would get.
-        handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        with os.fdopen(handle, "wb") as file:
-            file.write(data)
-            file.flush()
-            os.fsync(file.fileno())
-        os.replace(temporary, path)
-    except OSError as error:
-        temporary.unlink(missing_ok=True)
-        raise OSError(error.errno, error.strerror, str(path)) from None
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
+    write_all_atomic([(Path(path), data)])
 
 
 def write_text_atomic(path: Path, text: str) -> None:
@@ -49,6 +34,7 @@ def write_all_atomic(outputs: list[tuple[Path, bytes]]) -> None:
             temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
             written.append((temporary, path))
             try:
+                # Mode 0o666 lets the umask give the file the permissions any new file gets.
                 handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
                 with os.fdopen(handle, "wb") as file:
                     file.write(data)
