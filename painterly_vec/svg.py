@@ -20,7 +20,7 @@ import numpy as np
 
 from .hexcolors import hex_color
 from .model import Layer, Painting
-from .spline import layer_beziers
+from .spline import layer_beziers, packed_beziers
 
 SVG_NS = "http://www.w3.org/2000/svg"
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
@@ -53,7 +53,11 @@ def path_data(beziers: np.ndarray) -> list[str]:
 
 
 def layer_markup(layer: Layer, number: int) -> list[str]:
-    """The elements of a layer's strokes, in drawing order, with ids ``s-<layer>-<n>``."""
+    """The elements of a layer's strokes, in drawing order, with ids ``s-<layer>-<n>``.
+
+    One ``str.format`` per stroke: the reference form of :func:`layer_text`, which writes the
+    same text and falls back to this for coordinates it does not format (not finite, huge).
+    """
     elements = [""] * len(layer)
     colors = [hex_color(c) for c in layer.colors.tolist()]
     radius = fmt_size(layer.radius)
@@ -66,6 +70,140 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
             for i, d in zip(index.tolist(), path_data(beziers), strict=True):
                 elements[i] = f'<path id="s-{number}-{i}" stroke="{colors[i]}" d="{d}"/>'
     return elements
+
+
+# Text is assembled as bytes in numpy: each piece (a stroke's opening up to its first
+# coordinate, or one Bezier point with what follows it) is a row of a zero-padded byte matrix,
+# and dropping the zeros leaves the text. str.format per stroke wrote about 20 MB a second.
+_TEXT_CHUNK = 8192  # strokes per block, so the padded matrices stay a few megabytes
+_MAX_HUNDREDTHS = 10**15  # beyond this float repr turns to exponents: left to layer_markup
+_HEX = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
+
+
+def _const(text: str, rows: int) -> np.ndarray:
+    return np.broadcast_to(np.frombuffer(text.encode("ascii"), dtype=np.uint8),
+                           (rows, len(text)))
+
+
+def _pad(matrix: np.ndarray, width: int) -> np.ndarray:
+    return np.pad(matrix, ((0, 0), (0, width - matrix.shape[1])))
+
+
+def _int_bytes(values: np.ndarray) -> np.ndarray:
+    """Decimal digits of non-negative integers, right-aligned, leading zeros as 0 bytes."""
+    top = int(values.max()) if len(values) else 0
+    powers = 10 ** np.arange(len(str(top)) - 1, -1, -1, dtype=np.int64)
+    digits = (values[:, None] // powers) % 10 + ord("0")
+    shown = (values[:, None] >= powers) | (powers == 1)  # the units digit always shows
+    return np.where(shown, digits, 0).astype(np.uint8)
+
+
+def _number_bytes(hundredths: np.ndarray) -> np.ndarray:
+    """``fmt`` of non-negative values given in integer hundredths: digits, at most two
+    decimals (the sign is written apart)."""
+    whole, fraction = np.divmod(hundredths, 100)
+    tenths, last = np.divmod(fraction, 10)
+    tail = np.stack([np.where(fraction > 0, ord("."), 0), np.where(fraction > 0, tenths + 48, 0),
+                     np.where(last > 0, last + 48, 0)], axis=1).astype(np.uint8)
+    return np.concatenate([_int_bytes(whole), tail], axis=1)
+
+
+_number_table = np.zeros((0, 4), dtype=np.uint8)
+
+
+def _numbers_bytes(hundredths: np.ndarray) -> np.ndarray:
+    """:func:`_number_bytes` of |values|, looked up in a table of every value up to the largest
+    when that table is smaller than the values (coordinates repeat: a 4K image has 384,000
+    hundredths across, an Expressionist layer millions of coordinates)."""
+    global _number_table
+    top = int(hundredths.max(initial=0))
+    if top >= len(hundredths):
+        return _number_bytes(hundredths)
+    if top >= len(_number_table):
+        size = max(top + 1, 2 * len(_number_table))
+        _number_table = _number_bytes(np.arange(size, dtype=np.int64))
+    return _number_table[hundredths]
+
+
+def _colors_bytes(colors: np.ndarray) -> np.ndarray:
+    """``#rrggbb`` of each RGB row."""
+    nibbles = np.stack([colors >> 4, colors & 15], axis=2).reshape(len(colors), 6)
+    return np.concatenate([_const("#", len(colors)), _HEX[nibbles]], axis=1)
+
+
+def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | None:
+    """The text of strokes ``start:stop``, each element followed by a newline."""
+    offsets = layer.offsets[start : stop + 1]
+    beziers, starts = packed_beziers(layer.points[offsets[0] : offsets[-1]],
+                                     offsets - offsets[0])
+    # np.round(x, 2) is rint(x * 100) / 100, and repr of that is these hundredths' decimal.
+    scaled = np.rint(beziers * 100)
+    if not (np.isfinite(scaled).all() and np.abs(scaled).max(initial=0) < _MAX_HUNDREDTHS):
+        return None
+    hundredths = scaled.astype(np.int64)
+    m, rows = stop - start, len(beziers)
+    disc = np.diff(offsets) == 1
+    any_disc = bool(disc.any())
+    colors = _colors_bytes(layer.colors[start:stop])
+    ids = _int_bytes(np.arange(start, stop, dtype=np.int64))
+    # A stroke's opening, up to its first coordinate.
+    path_end = np.concatenate([_const('" stroke="', m), colors, _const('" d="M', m)], axis=1)
+    kind, end = _pad(_const("path", m), 6), path_end
+    if any_disc:
+        kind = np.where(disc[:, None], _const("circle", m), kind)
+        end = np.where(disc[:, None], _pad(_const('" cx="', m), path_end.shape[1]), path_end)
+    heads = np.concatenate([_const("<", m), kind, _const(f' id="s-{number}-', m), ids, end],
+                           axis=1)
+    # Each Bezier point: x, a space (a disc's '" cy="'), y, then what follows the point:
+    # "C" before a segment, a space inside one, the closing after the last point.
+    x, y = _numbers_bytes(np.abs(hundredths[:, 0])), _numbers_bytes(np.abs(hundredths[:, 1]))
+    after = np.zeros((rows, 4), dtype=np.uint8)
+    after[:, 0] = ord(" ")
+    counts = np.diff(starts)
+    stroke = np.repeat(np.arange(m), counts)
+    local = np.arange(rows) - starts[stroke]
+    after[local % 3 == 0, 0] = ord("C")
+    after[starts[1:] - 1] = np.frombuffer(b'"/>\n', dtype=np.uint8)
+    middle = _pad(_const(" ", rows), 6)
+    widths = [1, x.shape[1], middle.shape[1], 1, y.shape[1], after.shape[1]]
+    edges = np.cumsum([0, *widths])
+    disc_tail = f'" r="{fmt_size(layer.radius)}" fill="'
+    # Per stroke: its opening in two rows (so the matrix stays about as narrow as a point's
+    # text), its points, and a row for what closes a disc (empty for a path).
+    width = max(-(-heads.shape[1] // 2), int(edges[-1]), len(disc_tail) + 11)
+    text = np.zeros((3 * m + rows, width), dtype=np.uint8)
+    opening = starts[:-1] + 3 * np.arange(m)
+    heads = _pad(heads, 2 * width)
+    text[opening] = heads[:, :width]
+    text[opening + 1] = heads[:, width:]
+    points = np.zeros((rows, width), dtype=np.uint8)
+    points[:, 0] = np.where(hundredths[:, 0] < 0, ord("-"), 0)
+    points[:, edges[1] : edges[2]] = x
+    points[:, edges[2] : edges[3]] = middle
+    points[:, edges[3]] = np.where(hundredths[:, 1] < 0, ord("-"), 0)
+    points[:, edges[4] : edges[5]] = y
+    points[:, edges[5] : edges[6]] = after
+    if any_disc:
+        disc_rows = starts[:-1][disc]
+        points[disc_rows, edges[2] : edges[3]] = _const('" cy="', 1)
+        points[disc_rows, edges[5] : edges[6]] = 0
+        closing = np.concatenate([_const(disc_tail, len(disc_rows)),
+                                  colors[disc], _const('"/>\n', len(disc_rows))], axis=1)
+        text[(opening + 2 + np.diff(starts))[disc], : closing.shape[1]] = closing
+    text[np.arange(rows) + 3 * stroke + 2] = points
+    return text[text != 0].tobytes()
+
+
+def layer_text(layer: Layer, number: int) -> str:
+    """The elements of a layer's strokes as :func:`layer_markup` gives them, each followed by
+    a newline, formatted with a few array operations per block of strokes."""
+    blocks = []
+    for start in range(0, len(layer), _TEXT_CHUNK):
+        block = _strokes_bytes(layer, number, start, min(start + _TEXT_CHUNK, len(layer)))
+        if block is None:
+            return "".join(element + "\n" for element in layer_markup(layer, number))
+        blocks.append(block)
+    return b"".join(blocks).decode("ascii")
 
 
 def attributes_text(attributes: dict[str, str]) -> str:
@@ -147,7 +285,8 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
         parts += canvas_markup(w, h, painting.canvas)
     for number, layer in enumerate(painting.layers, start=1):
         parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
-        parts += layer_markup(layer, number)
+        if len(layer):
+            parts.append(layer_text(layer, number)[:-1])  # its last newline is the join's
         parts.append("</g>")
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
