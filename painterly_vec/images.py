@@ -125,10 +125,19 @@ def decode_image(data: bytes | np.ndarray, name: str,
 
 def example_image(name: str) -> np.ndarray:
     """One of the photographs that scikit-image ships (no download), as RGB."""
-    import skimage.data
-
     if name not in EXAMPLES:
         raise InputError(f"unknown example {name!r}; choose one of {', '.join(EXAMPLES)}")
+    import skimage.data
+
+    # The PNGs are read with OpenCV, which painting loads anyway: scikit-image's reader brings
+    # its I/O plugins and SciPy, about 0.15 s of a 1 s command. PNG is lossless, so the pixels
+    # are the same; the JPEG (rocket) stays with scikit-image, whose decoder may round apart.
+    png = Path(skimage.data.__file__).parent / f"{name}.png"
+    if png.is_file():  # 8-bit RGB, all four; read without the header check (Pillow, 10 ms)
+        import cv2
+
+        bgr = cv2.imdecode(np.fromfile(png, dtype=np.uint8), cv2.IMREAD_COLOR)
+        return as_rgb8(bgr[..., ::-1])
     if name == "motorcycle_left":  # the left view of scikit-image's stereo pair
         return as_rgb8(skimage.data.stereo_motorcycle()[0])
     return as_rgb8(getattr(skimage.data, name)())
