@@ -10,9 +10,8 @@ stroke costs three calls into cairo (append its slice, set its colour, stroke).
 from __future__ import annotations
 
 import numpy as np
-from cairocffi import cairo as lib
-from cairocffi import ffi
 
+from .cairo_lib import ffi, lib
 from .errors import InputError
 from .model import Layer, Painting
 from .spline import packed_beziers, segment_counts

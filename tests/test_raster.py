@@ -133,3 +133,14 @@ def test_background_shows_only_where_strokes_are_translucent(painted):
     # Opacity 0.5 and at least one stroke everywhere: the background shows by at most half.
     assert np.all(on_white - on_black <= 128 + 1)
     assert np.all(on_white >= on_black)
+
+
+def test_own_cairo_bindings_agree_with_cairocffi():
+    import cairocffi
+
+    from painterly_vec.cairo_lib import ffi, lib
+
+    names = [name for name in dir(lib) if name.startswith("CAIRO_")]
+    assert names and all(getattr(lib, n) == getattr(cairocffi.cairo, n) for n in names)
+    assert ffi.sizeof("cairo_path_t") == cairocffi.ffi.sizeof("cairo_path_t")
+    assert ffi.sizeof("cairo_path_data_t") == cairocffi.ffi.sizeof("cairo_path_data_t")

@@ -7,8 +7,8 @@ such an SVG back, cairo draws the same paths from numpy buffers in about one.
 from __future__ import annotations
 
 import numpy as np
-from cairocffi import cairo as lib
 
+from ..cairo_lib import lib
 from ..model import Layer, Painting
 from ..raster import CairoCanvas
 from .groups import PlotGroup
