@@ -70,6 +70,7 @@ class ImageResult:
     note: str | None = None
     error: str | None = None
     peak_mb: float = 0.0  # the peak memory of the process that painted it
+    error_options: tuple[str, ...] = ()  # the settings ``error`` names (PainterlyError.options)
 
 
 @dataclass
@@ -262,8 +263,8 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
             if size > most:
                 record(ImageResult(source, "failed", error=f"input {str(source)!r} is "
                                    f"{size / 2**20:,.0f} MiB, more than an image of the pixel "
-                                   f"budget needs ({most / 2**20:,.0f} MiB; --max-pixels "
-                                   "raises both)"))
+                                   f"budget needs ({most / 2**20:,.0f} MiB; max_pixels "
+                                   "raises both)", error_options=("max_pixels",)))
                 continue
             data = source.read_bytes()
         except OSError as error:  # one image's problem does not stop the batch
@@ -280,7 +281,8 @@ def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageRe
         reason = _reason(outcome.error)
         if str(source) not in reason:
             reason = f"{source}: {reason}"
-        return ImageResult(source, "failed", error=reason)
+        return ImageResult(source, "failed", error=reason,
+                           error_options=getattr(outcome.error, "options", ()))
     targets = output_paths(source, out_dir, settings.outputs)
     try:
         for kind, path in targets.items():

@@ -2,7 +2,17 @@
 
 
 class PainterlyError(Exception):
-    """An error caused by the user's input, reported without a traceback."""
+    """An error caused by the user's input, reported without a traceback.
+
+    The message speaks the library's words: a setting by its keyword name, as ``dpi = 0`` or
+    ``max_pixels``. ``options`` lists the names the message uses, so that a front end can put
+    its own names in their place (the command line shows ``--dpi 0``). The names travel with
+    the error when it is pickled (from a worker process), as an exception's ``__dict__`` does.
+    """
+
+    def __init__(self, message: str = "", *, options: tuple[str, ...] = ()) -> None:
+        super().__init__(message)
+        self.options = tuple(options)
 
 
 class OptionError(PainterlyError, ValueError):

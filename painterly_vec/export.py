@@ -83,11 +83,13 @@ class Export:
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set = None if pens is None else read_pens_option(pens)
-        fill = None if fill_pen is None else parse_length(fill_pen, what="--fill-pen").mm
+        fill = None if fill_pen is None else parse_length(fill_pen, what="fill_pen").mm
         if speed is not None and not 0 < speed <= MAX_SPEED:  # also refuses nan
-            raise OptionError(f"--speed {speed:g} must be in (0, {MAX_SPEED:g}] mm/s")
+            raise OptionError(f"speed = {speed:g} must be in (0, {MAX_SPEED:g}] mm/s",
+                              options=("speed",))
         if visible_only and pen_set is None and fill is None:
-            raise OptionError("--visible-only applies to plots: give --pens or --fill-pen")
+            raise OptionError("visible_only applies to plots: give pens or fill_pen",
+                              options=("visible_only", "pens", "fill_pen"))
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed, speed=DEFAULT_SPEED if speed is None else float(speed),
                    visible_only=visible_only, max_pixels=check_max_pixels(max_pixels))
@@ -166,7 +168,7 @@ class Export:
         side = round(max(width_px, height_px) * scale)
         if side > MAX_SIDE:
             raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
-                              f"{MAX_SIDE} pixels a side (lower --dpi)")
+                              f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
         # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
         check_output_pixels(max(1, round(width_px * scale)), max(1, round(height_px * scale)),
                             "the PNG", self.max_pixels)
@@ -239,7 +241,8 @@ class Export:
         files = [(path, outputs[kind]) for kind, path in targets.items() if path is not None]
         if pen_previews is not None:
             if not self.is_plot:
-                raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
+                raise OptionError("pen_previews applies to plots: give pens or fill_pen",
+                                  options=("pen_previews", "pens", "fill_pen"))
             files += self._pen_previews(painting, built.drawing, Path(pen_previews))
             Path(pen_previews).mkdir(exist_ok=True)
         write_all_atomic(files)
@@ -263,26 +266,26 @@ class Export:
 
 
 def pen_preview_paths(folder: Path, groups: list) -> list[Path]:
-    """Where ``--pen-previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
+    """Where ``pen_previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
     from .plot.svg import slug
 
     return [Path(folder) / f"pen_{group.number}_{slug(group.name)}.png" for group in groups]
 
 
 def read_pens_option(text: str) -> int | tuple[Pen, ...]:
-    """``--pens``: a pen count ("6"), or the pens of a TOML pen file."""
+    """``pens``: a pen count ("6"), or the pens of a TOML pen file."""
     return load_pens(Path(text)) if text.lower().endswith(".toml") else _pen_count(text)
 
 
 def _pen_count(text: str) -> int:
-    """``--pens N``: a whole number of pens, at least one."""
+    """``pens``: a whole number of pens, at least one."""
     try:
         count = int(text.strip()) if text.strip().isascii() else -1
     except ValueError:
         count = -1
     if count < 1:
-        raise OptionError(f"--pens {text!r} must be a number of pens (1 or more) "
-                          "or a .toml pen file")
+        raise OptionError(f"pens = {text!r} must be a number of pens (1 or more) "
+                          "or a .toml pen file", options=("pens",))
     return count
 
 
@@ -309,10 +312,10 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
-        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf")
-    plotting = {"--pens": pens, "--plot-order": plot_order or None, "--fill-pen": fill_pen,
-                "--speed": speed, "--visible-only": visible_only,
-                "--pen-previews": pen_previews}
+        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
+                          options=("output",))
+    plotting = {"pens": pens, "plot_order": plot_order or None, "fill_pen": fill_pen,
+                "speed": speed, "visible_only": visible_only, "pen_previews": pen_previews}
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -324,7 +327,8 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                                      fill_pen=fill_pen, seed=seed, speed=speed,
                                      visible_only=visible_only, max_pixels=max_pixels)
         if pen_previews is not None and not export.is_plot:
-            raise OptionError("--pen-previews applies to plots: give --pens or --fill-pen")
+            raise OptionError("pen_previews applies to plots: give pens or fill_pen",
+                              options=("pen_previews", "pens", "fill_pen"))
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
         built = export.build(painting)
         export.write(painting, built=built, pen_previews=pen_previews,
@@ -337,12 +341,12 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     given = [option for option, value in plotting.items() if value is not None]
     if given:
         raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "
-                         "(paint --json) rather than its SVG")
+                          "(.json) rather than its SVG", options=(given[0],))
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if size or width or height:
-        raise OptionError("an SVG keeps its printed size; --size, --width and --height apply "
-                         "to stroke data (.json)")
+        raise OptionError("an SVG keeps its printed size; size, width and height apply "
+                          "to stroke data (.json)", options=("size", "width", "height"))
     render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
     return None
 
@@ -387,7 +391,7 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
         sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
     if max(sizes) > MAX_SIDE:
         raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
-                          f"{MAX_SIDE} pixels a side (lower --dpi)")
+                          f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
     check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],

@@ -1,9 +1,9 @@
 """Stated budgets, checked before the work that would exceed them starts.
 
 * Decoded pixels: an image is not decoded, and no PNG is drawn, with more than ``max_pixels``
-  pixels (100 megapixels by default; ``--max-pixels`` changes it). An image's size is read
+  pixels (100 megapixels by default; ``max_pixels`` changes it). An image's size is read
   from its header first, so a small file that claims a huge size costs nothing.
-* Plot points: a plot (``--fill-pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
+* Plot points: a plot (``fill_pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
   points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
   refused as nested too deeply (see :func:`nested_too_deeply`).
@@ -30,14 +30,16 @@ def _megapixels(count: int) -> str:
 
 
 def check_max_pixels(value: int) -> int:
-    """``--max-pixels``: a whole number of pixels, at least 4 (a 2 x 2 image)."""
+    """``max_pixels``: a whole number of pixels, at least 4 (a 2 x 2 image)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 4:
-        raise OptionError(f"max_pixels = {value!r} must be a whole number of pixels, 4 or more")
+        raise OptionError(f"max_pixels = {value!r} must be a whole number of pixels, 4 or more",
+                          options=("max_pixels",))
     return value
 
 
 def parse_max_pixels(text: str) -> int:
-    """``--max-pixels N`` from the command line (digits, optionally grouped with _ or ,)."""
+    """``max_pixels`` as text, such as a command line gives it (digits, optionally grouped
+    with _ or ,)."""
     cleaned = text.strip().replace("_", "").replace(",", "")
     if not (cleaned.isascii() and cleaned.isdigit() and int(cleaned) >= 4):
         raise OptionError(f"{text!r} is not a whole number of pixels, 4 or more")
@@ -49,8 +51,8 @@ def check_input_pixels(width: int, height: int, what: str, max_pixels: int) -> N
     count = int(width) * int(height)
     if count > max_pixels:
         raise InputError(f"{what} is {width} x {height} pixels ({_megapixels(count)}), more "
-                         f"than the limit of {_megapixels(max_pixels)}; --max-pixels {count} "
-                         "allows it")
+                         f"than the limit of {_megapixels(max_pixels)}; max_pixels = {count} "
+                         "allows it", options=("max_pixels",))
 
 
 def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> None:
@@ -58,8 +60,8 @@ def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> 
     count = int(width) * int(height)
     if count > max_pixels:
         raise OptionError(f"{what} would be {width} x {height} pixels ({_megapixels(count)}), "
-                          f"more than the limit of {_megapixels(max_pixels)}; lower --dpi, or "
-                          f"--max-pixels {count} allows it")
+                          f"more than the limit of {_megapixels(max_pixels)}; lower dpi, or "
+                          f"max_pixels = {count} allows it", options=("dpi", "max_pixels"))
 
 
 def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
@@ -112,7 +114,7 @@ def check_fill_passes(passes: int, radius: float) -> None:
     if passes > MAX_FILL_PASSES:
         raise OptionError(f"filling brushes of radius {radius:g} px would take {passes:,} pen "
                           f"passes a stroke, more than the limit of {MAX_FILL_PASSES:,}; use a "
-                          "wider --fill-pen or a smaller --size")
+                          "wider fill_pen or a smaller size", options=("fill_pen", "size"))
 
 
 def fill_pass_counts(radii: np.ndarray, pen_width: float) -> np.ndarray:
@@ -146,8 +148,8 @@ def check_plot_points(count: int) -> None:
     """:class:`OptionError` if a plot would have more than :data:`MAX_PLOT_POINTS` points."""
     if count > MAX_PLOT_POINTS:
         raise OptionError(f"the plot's pen passes would have {count:,} points, more than the "
-                          f"limit of {MAX_PLOT_POINTS:,}; use a wider --fill-pen or a smaller "
-                          "--size")
+                          f"limit of {MAX_PLOT_POINTS:,}; use a wider fill_pen or a smaller "
+                          "size", options=("fill_pen", "size"))
 
 
 def nested_too_deeply(what: str) -> InputError:

@@ -101,9 +101,12 @@ class Style:
         One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
         this style's radii; ``radii`` with any of them is refused (two answers to one question).
         """
-        _check_one_brush_form(overrides, "--set")
-        return _from_mapping({**_as_mapping(self), **overrides}, source="--set",
-                             radii_given=False)
+        try:
+            _check_one_brush_form(overrides, "overrides")
+            return _from_mapping({**_as_mapping(self), **overrides}, source="overrides",
+                                 radii_given=False)
+        except StyleError as error:  # named, so that a command line can give its flag
+            raise StyleError(str(error), options=("overrides",)) from None
 
     def to_toml(self) -> str:
         """The style as a TOML document that :func:`load_style` reads back unchanged."""
@@ -178,7 +181,7 @@ def _check_one_brush_form(data: dict[str, Any], source: str) -> None:
 
 def _from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -> Style:
     """A style from keys and values; ``radii_given`` False when ``radii`` is the base style's
-    (under ``--set`` overrides) rather than the file's own."""
+    (under overrides) rather than the file's own."""
     if radii_given:
         _check_one_brush_form(data, source)
     data = dict(data)
@@ -281,11 +284,13 @@ def parse_style(text: str, source: str = "style") -> Style:
 
 
 def parse_override(assignment: str) -> tuple[str, Any]:
-    """``key=value`` from the command line; the value is read as TOML, else as a string."""
+    """An override ``key=value`` as text (a command line's); the value is read as TOML, else
+    as a string."""
     key, sep, text = assignment.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise StyleError(f"--set {shown(assignment)} is not of the form key=value")
+        raise StyleError(f"override {shown(assignment)} is not of the form key=value",
+                         options=("override",))
     text = text.strip()
     for candidate in (text, f"[{text}]"):
         try:
@@ -293,7 +298,8 @@ def parse_override(assignment: str) -> tuple[str, Any]:
         except tomllib.TOMLDecodeError:
             continue
         except RecursionError:
-            raise StyleError(f"--set {key}: the value is nested too deeply to read") from None
+            raise StyleError(f"override {key}: the value is nested too deeply to read",
+                             options=("override",)) from None
     return key, text
 
 

@@ -178,8 +178,9 @@ def test_overrides_apply_and_are_validated():
                                          parse_override("threshold=20")]))
     assert changed.radii == (8.0, 4.0, 2.0, 1.0) and changed.threshold == 20.0
     assert style.threshold == 100.0  # the original is unchanged
-    with pytest.raises(StyleError, match="--set.*opacity"):
+    with pytest.raises(StyleError, match="^overrides: opacity") as caught:
         style.with_overrides({"opacity": 7})
+    assert "--" not in str(caught.value) and caught.value.options == ("overrides",)
 
 
 def test_overriding_one_brush_parameter_keeps_the_others():

@@ -15,6 +15,7 @@ from .common import (
     add_print_options,
     add_style_options,
     duration,
+    in_flags,
     resolve_style,
 )
 
@@ -81,7 +82,8 @@ class _Progress:
         self.painted += result.status == "painted"
         if result.status == "failed":
             self._clear()
-            print(f"{PROG}: error: {result.error}", file=sys.stderr)
+            print(f"{PROG}: error: {in_flags(result.error, result.error_options)}",
+                  file=sys.stderr)
         if self.show and result.status == "painted":
             rate = self.painted / (time.perf_counter() - self.started)
             left = duration((self.total - self.seen) / rate)

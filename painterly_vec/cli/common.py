@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -11,6 +12,45 @@ from ..errors import OptionError
 from ..files import creation_error
 
 PROG = "painterly-vec"
+
+# The flag of each setting a library message may name (errors.PainterlyError.options).
+FLAGS = {
+    "dpi": "--dpi", "size": "--size", "width": "--width", "height": "--height",
+    "pens": "--pens", "plot_order": "--plot-order", "fill_pen": "--fill-pen",
+    "speed": "--speed", "visible_only": "--visible-only", "pen_previews": "--pen-previews",
+    "max_pixels": "--max-pixels", "overrides": "--set", "override": "--set", "output": "-o",
+    "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
+    "segment": "--segment", "resume": "--resume",
+}
+
+
+def in_flags(message: str, options: Sequence[str]) -> str:
+    """A library message with the settings it names written as flags: ``dpi = 0`` as
+    ``--dpi 0``, ``max_pixels`` as ``--max-pixels``.
+
+    Only the first place each setting is named changes, and never inside quotes, where paths
+    and values are (a file called ``size.png`` keeps its name).
+    """
+    parts = _QUOTED.split(message)  # odd items are quoted
+    for key in options:
+        flag = FLAGS.get(key)
+        if flag is None:
+            continue
+        pattern = re.compile(rf"(?<![\w.-]){re.escape(key)}(?![\w.-])( = )?")
+        for i in range(0, len(parts), 2):
+            parts[i], found = pattern.subn(lambda m, flag=flag: flag + " " * bool(m.group(1)),
+                                           parts[i], count=1)
+            if found:
+                break
+    return "".join(parts)
+
+
+_QUOTED = re.compile(r"""('(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*")""")
+
+
+def error_text(error: BaseException) -> str:
+    """An error's one-line message as the command line shows it."""
+    return in_flags(str(error), getattr(error, "options", ()))
 
 
 class UsageError(OptionError):

@@ -24,6 +24,7 @@ from .common import (
     add_style_options,
     check_folder,
     check_output,
+    error_text,
     resolve_style,
 )
 from .video import add_video_parser, cmd_video
@@ -109,7 +110,7 @@ def _read_input(args: argparse.Namespace):
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
-        raise InputError(f"input {str(args.input)!r}: {error}") from None
+        raise InputError(f"input {str(args.input)!r}: {error}", options=error.options) from None
     from ..limits import image_is_animated
 
     if image_is_animated(args.input):
@@ -246,8 +247,7 @@ def _stdout():
 def _cmd_render(args: argparse.Namespace) -> int:
     from ..export import render_file
 
-    if args.output.suffix.lower() not in (".svg", ".png", ".pdf"):
-        raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
+    # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
@@ -311,10 +311,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = _build_parser().parse_args(argv)
         return _COMMANDS[args.command](args)
     except OptionError as error:  # usage, style and other option errors
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {error_text(error)}", file=sys.stderr)
         return 2
     except PainterlyError as error:
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {error_text(error)}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # the reader of -o - went away: not worth a message
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

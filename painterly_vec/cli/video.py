@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import glob
 import sys
 import time
 from pathlib import Path
 
-from ..errors import InputError
 from .common import (
     PROG,
     UsageError,
@@ -32,8 +30,9 @@ def add_video_parser(commands) -> None:
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
                        help="write frame_000001.svg ... into DIR")
     video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")
-    video.add_argument("--coherence", choices=("flow", "paint-over", "independent"),
-                       default="flow", help="how a frame follows the last (default: flow)")
+    video.add_argument("--coherence", default="flow",
+                       help="how a frame follows the last: flow (default), paint-over or "
+                            "independent")
     video.add_argument("--start", type=int, default=0, metavar="N",
                        help="skip the first N frames of the input")
     video.add_argument("--frames", type=int, metavar="N", help="paint at most N frames")
@@ -62,25 +61,17 @@ def cmd_video(args: argparse.Namespace) -> int:
     suffix = args.output.suffix.lower()
     if suffix not in FOURCC:
         raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
-    given = Path(args.input)
-    is_glob = not given.exists() and any(c in args.input for c in "*?[")
-    if not given.exists() and not is_glob:
-        raise InputError(f"input {args.input!r} does not exist")
-    inputs = [given] if given.exists() else []
-    check_output(args.output, suffix, "-o", inputs)
-    # Frames from a folder or a glob are image files: never write into their folders.
-    if is_glob:
-        frame_folders = sorted({Path(match).parent for match in glob.glob(args.input)})
-    else:
-        frame_folders = [] if given.is_file() else [given]
-    folders = [(option, folder) for option, folder in
-               (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
-    for option, folder in folders:
-        check_folder(folder, option, frame_folders)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start, segment=args.segment)
     source = FrameSource(args.input, args.max_pixels)
+    given = Path(args.input)
+    check_output(args.output, suffix, "-o", [given] if given.exists() else [])
+    # Frames from a folder or a glob are image files: never write into their folders.
+    folders = [(option, folder) for option, folder in
+               (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
+    for option, folder in folders:
+        check_folder(folder, option, source.folders)
     for _, folder in folders:
         folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,

@@ -20,6 +20,7 @@ import vpype as vp
 import vpype_cli
 
 from ..errors import InputError, OptionError
+from .common import error_text
 
 CSS_PX_PER_MM = 96 / 25.4
 
@@ -131,9 +132,9 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
                                      size=size, pens=pens, fill_pen=fill_pen,
                                      visible_only=visible_only)
     except OptionError as error:
-        raise click.UsageError(str(error)) from None
+        raise click.UsageError(error_text(error)) from None
     except InputError as error:
-        raise click.ClickException(str(error)) from None
+        raise click.ClickException(error_text(error)) from None
     except OSError as error:
         raise click.ClickException(f"{image}: {error.strerror or error}") from None
     document.extend(painted)

@@ -19,7 +19,7 @@ DEFAULT_PEN_MM = 0.5
 class Pen:
     """A plotter pen: a name, an ink colour (RGB 0..255) and a line width in millimetres.
 
-    ``width_mm`` None means the width is set elsewhere (``--fill-pen`` or the default).
+    ``width_mm`` None means the width is set elsewhere (``fill_pen`` or the default).
     """
 
     name: str
@@ -114,10 +114,10 @@ def quantize_colors(colors: np.ndarray, count: int, *, seed: int = 0,
     unique, weights = np.unique(np.asarray(colors, np.uint8).reshape(-1, 3), axis=0,
                                 return_counts=True)
     if count < 1:
-        raise OptionError(f"--pens {count}: a plot needs at least one pen")
+        raise OptionError(f"pens = {count}: a plot needs at least one pen", options=("pens",))
     if count > len(unique):
-        raise OptionError(f"--pens {count}: more pens than the {len(unique)} distinct stroke "
-                         "colours of the painting")
+        raise OptionError(f"pens = {count}: more pens than the {len(unique)} distinct stroke "
+                          "colours of the painting", options=("pens",))
     lab, weights = to_lab(unique), weights.astype(np.float64)
     rng = np.random.default_rng(seed)
     centres = [lab[rng.choice(len(lab), p=weights / weights.sum())]]

@@ -82,6 +82,11 @@ class FrameSource:
             self.frame_count = len(self._images)
         self.location = text
 
+    @property
+    def folders(self) -> list[Path]:
+        """The folders the input's frame images are in; none for a video file."""
+        return sorted({Path(name).parent for name in self._images or []})
+
     def frames(self, start: int = 0, on_skip: SkipCallback | None = None) -> Iterator[np.ndarray]:
         """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.
 

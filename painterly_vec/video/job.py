@@ -33,7 +33,7 @@ from ..files import write_bytes_atomic, write_text_atomic
 from ..images import encode_png
 from ..style import Style
 from .frames import FrameSource, VideoError, VideoOutput
-from .painter import VideoPainter
+from .painter import VideoPainter, check_coherence
 from .segments import (
     Segment,
     blend,
@@ -67,6 +67,9 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+
+    def __post_init__(self) -> None:
+        check_coherence(self.coherence)  # now, not in a worker once the job has started
 
     def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
@@ -274,8 +277,9 @@ class VideoJob:
                              f"input ({plan['input'].split(' ')[0]}); resume with that one")
         if not same[0]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
-                             "other settings (style, seed, coherence, --keyframe-every, "
-                             "--start or --segment); resume with those")
+                             "other settings (style, seed, coherence, keyframe_every, "
+                             "start or segment); resume with those",
+                             options=("keyframe_every", "start", "segment"))
         self.segments, self.cuts = segments, len(cuts)
 
     def _assemble(self) -> None:
@@ -292,7 +296,8 @@ class VideoJob:
                         ok, bgr = capture.read()
                         if not ok:
                             raise VideoError(f"segment {segment.index + 1} of the job is "
-                                             "damaged; paint it again without --resume")
+                                             "damaged; paint it again without resume",
+                                             options=("resume",))
                         image = bgr[..., ::-1]
                         if frame >= segment.end:
                             held[frame] = image

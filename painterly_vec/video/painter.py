@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, OptionError, shown
 from ..flow import grey, occluded, optical_flow, warp
 from ..images import as_rgb8
 from ..model import Layer, Painting
@@ -56,6 +56,13 @@ from .coherence import (
 )
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
+
+
+def check_coherence(coherence: str) -> None:
+    """:class:`OptionError` unless ``coherence`` is one of :data:`COHERENCE_MODES`."""
+    if coherence not in COHERENCE_MODES:
+        raise OptionError(f"coherence = {shown(coherence)} must be one of "
+                          f"{', '.join(COHERENCE_MODES)}", options=("coherence",))
 # A pixel of a layer's reference "changed" when it moved by more than this share of T.
 CHANGE_SHARE = 0.25
 # A kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
@@ -82,7 +89,7 @@ def scene_change(previous: np.ndarray, source: np.ndarray,
 
 @dataclass(frozen=True, eq=False)
 class VideoState:
-    """What carries from one frame to the next (and what ``--resume`` saves)."""
+    """What carries from one frame to the next (and what a resumed job starts from)."""
 
     frame: int = 0  # frames painted so far
     layers: tuple[Layer, ...] = ()
@@ -127,8 +134,7 @@ class VideoPainter:
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
                  state: VideoState | None = None, detect_cuts: bool = True) -> None:
-        if coherence not in COHERENCE_MODES:
-            raise ValueError(f"coherence {coherence!r} must be one of {', '.join(COHERENCE_MODES)}")
+        check_coherence(coherence)
         if keyframe_every is not None and keyframe_every < 1:
             raise ValueError(f"keyframe_every = {keyframe_every} must be at least 1")
         self.style = load_style(style)
