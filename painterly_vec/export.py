@@ -15,6 +15,7 @@ import numpy as np
 
 from .errors import InputError, OptionError
 from .files import write_all_atomic, write_bytes_atomic
+from .hexcolors import rgb
 from .limits import (
     DEFAULT_MAX_PIXELS,
     check_fill_passes,
@@ -45,6 +46,11 @@ class Built:
     travel: Travel | None
     stats: PlotStats | None
     drawing: Painting | list
+
+    @property
+    def groups(self) -> list:
+        """The plot's groups: none when the SVG draws the painting itself."""
+        return [] if isinstance(self.drawing, Painting) else self.drawing
 
 
 @dataclass(frozen=True)
@@ -150,7 +156,7 @@ class Export:
             colors = [layer.colors for layer in painting.layers]
             found = quantize_colors(np.concatenate(colors) if colors else np.zeros((0, 3)),
                                     pens, seed=self.seed)
-            pens = tuple(Pen(f"pen {i + 1}", tuple(int(c) for c in color))
+            pens = tuple(Pen(f"pen {i + 1}", rgb(color))
                          for i, color in enumerate(found.tolist()))
         per_mm = self.units_per_mm(painting)
         pen_width = (self.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
@@ -185,7 +191,8 @@ class Export:
         else:
             per_mm = self.size.units_per_mm(width_px, height_px)
         widest = max(radii)
-        check_fill_passes(int(fill_pass_counts([widest], self.fill_pen_mm * per_mm)[0]), widest)
+        passes = fill_pass_counts(np.array([widest]), self.fill_pen_mm * per_mm)
+        check_fill_passes(int(passes[0]), widest)
 
     def png(self, painting: Painting, drawing: Painting | list | None = None) -> bytes:
         """PNG bytes at ``dpi`` of the printed size, showing what the SVG shows: the painting's
@@ -243,7 +250,7 @@ class Export:
             if not self.is_plot:
                 raise OptionError("pen_previews applies to plots: give pens or fill_pen",
                                   options=("pen_previews", "pens", "fill_pen"))
-            files += self._pen_previews(painting, built.drawing, Path(pen_previews))
+            files += self._pen_previews(painting, built.groups, Path(pen_previews))
             Path(pen_previews).mkdir(exist_ok=True)
         write_all_atomic(files)
         return built.text, travel

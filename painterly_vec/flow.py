@@ -31,7 +31,8 @@ def optical_flow(first: np.ndarray, second: np.ndarray) -> np.ndarray:
     """DIS optical flow from ``first`` to ``second`` (RGB uint8 or grey uint8), H x W x 2."""
     a = first if first.ndim == 2 else grey(first)
     b = second if second.ndim == 2 else grey(second)
-    return cv2.DISOpticalFlow_create(DIS_PRESET).calc(a, b, None)
+    # OpenCV's stubs lack this factory, and calc's None (make the output) is what it documents.
+    return cv2.DISOpticalFlow_create(DIS_PRESET).calc(a, b, None)  # type: ignore[attr-defined]
 
 
 def warp(image: np.ndarray, flow: np.ndarray) -> np.ndarray:

@@ -13,6 +13,12 @@ def hex_color(color: Iterable[int]) -> str:
     return "#{:02x}{:02x}{:02x}".format(*(int(c) for c in color))
 
 
+def rgb(color: Iterable[float]) -> tuple[int, int, int]:
+    """An RGB colour of three numbers as three ints, each rounded to the nearest."""
+    r, g, b = (int(round(c)) for c in color)
+    return r, g, b
+
+
 def parse_hex(text: object) -> tuple[int, int, int] | None:
     """The RGB colour of ``#rrggbb``, or None if it is not one."""
     match = _HEX.fullmatch(text) if isinstance(text, str) else None

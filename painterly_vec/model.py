@@ -8,12 +8,14 @@ A :class:`Layer` stores its strokes packed in arrays (all control points in one 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import IO
 
 import numpy as np
+
+from .hexcolors import rgb
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +41,8 @@ class Layer:
     points: np.ndarray
     offsets: np.ndarray
     colors: np.ndarray
-    ids: np.ndarray = field(default=None)  # type: ignore[assignment]
+    # None gives 0 .. n - 1; __post_init__ always stores an array, so it is typed as one.
+    ids: np.ndarray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
@@ -118,7 +121,7 @@ class Layer:
     @cached_property
     def strokes(self) -> tuple[Stroke, ...]:
         return tuple(
-            Stroke(points=self.points[a:b], color=tuple(int(c) for c in color),
+            Stroke(points=self.points[a:b], color=rgb(color),
                    radius=self.radius, opacity=self.opacity)
             for a, b, color in zip(self.offsets[:-1], self.offsets[1:], self.colors, strict=True)
         )

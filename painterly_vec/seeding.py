@@ -8,6 +8,8 @@ and a whole layer's numbers come from one vectorized step.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -21,7 +23,7 @@ ORDER = 1
 JITTER = 2
 
 
-def _splitmix(x: np.ndarray) -> np.ndarray:
+def _splitmix(x: Any) -> Any:  # a uint64 scalar or array
     x = x + _GOLDEN
     x = (x ^ (x >> np.uint64(30))) * _MIX1
     x = (x ^ (x >> np.uint64(27))) * _MIX2

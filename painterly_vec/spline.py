@@ -125,7 +125,7 @@ def bezier_matrix(n_points: int) -> np.ndarray:
     if n_points < 2:
         raise ValueError("a spline needs at least two control points")
     eye = np.eye(n_points)
-    columns = [packed_beziers(eye[:, j].repeat(2), [0, n_points])[0][:, 0]
+    columns = [packed_beziers(eye[:, j].repeat(2), np.array([0, n_points]))[0][:, 0]
                for j in range(n_points)]
     return np.stack(columns, axis=1)
 

@@ -186,7 +186,7 @@ def print_size_from_dict(data: dict, source: str = "the stroke data") -> tuple[s
                          what=f"{source}: print {key}")
         except OptionError as error:  # here the length is the file's, not an option's
             raise InputError(str(error)) from None
-        sizes.append(value)
+        sizes.append(str(value))  # a length as text: parse_length took it
     return sizes[0], sizes[1]
 
 

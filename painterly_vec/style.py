@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import StyleError, shown
-from .hexcolors import hex_color, parse_hex
+from .hexcolors import hex_color, parse_hex, rgb
 
 STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
@@ -153,7 +153,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
         and len(value) == 3
         and all(_is_number(c) and 0 <= c <= 255 for c in value)
     ):
-        return tuple(int(round(c)) for c in value)  # type: ignore[return-value]
+        return rgb(value)
     raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb' or [r, g, b] in "
                      "0..255")
 

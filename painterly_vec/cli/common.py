@@ -7,6 +7,7 @@ import os
 import re
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 from ..errors import OptionError
 from ..files import creation_error
@@ -58,7 +59,7 @@ class UsageError(OptionError):
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2, as argparse does
+    def error(self, message: str) -> NoReturn:  # one line, exit 2, as argparse does
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 

@@ -138,7 +138,7 @@ class _LayerReport:
             sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
-        if self.canvas is not None:
+        if self.canvas is not None and self.folder is not None:
             from ..files import write_bytes_atomic
             from ..images import encode_png
 
@@ -198,7 +198,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     if args.pen_previews is not None:
         from ..export import pen_preview_paths
 
-        for preview in pen_preview_paths(args.pen_previews, built.drawing):
+        for preview in pen_preview_paths(args.pen_previews, built.groups):
             if any(preview.resolve() == source.resolve() for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)

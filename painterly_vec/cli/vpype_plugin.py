@@ -84,12 +84,15 @@ class _OptionsAfterImage(click.Command):
     """
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
-        flags, valued = set(), set()
+        flags: set[str] = set()
+        valued: set[str] = set()
         for param in self.get_params(ctx):
             if isinstance(param, click.Option):
                 names = param.opts + param.secondary_opts
                 (flags if param.is_flag else valued).update(names)
-        front, image, i = [], [], 0
+        front: list[str] = []
+        image: list[str] = []
+        i = 0
         while i < len(args):
             token = args[i]
             if token in valued and i + 1 < len(args):
@@ -141,4 +144,4 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
     return document
 
 
-painterly.help_group = "Plugins"
+painterly.help_group = "Plugins"  # type: ignore[attr-defined]  # vpype reads it, click has none

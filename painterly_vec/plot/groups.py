@@ -49,7 +49,8 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
     layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
                                                            strict=False) if len(layer)]
     if pens is None:
-        raw = [(f"brush {fmt(layer.radius)}px", None,
+        raw: list[tuple[str, tuple[int, int, int] | None, float, Paths]] = [
+               (f"brush {fmt(layer.radius)}px", None,
                 pen_width if fill else 2 * layer.radius, layer_paths(layer, first_id=first))
                for layer, first in layers]
     else:
@@ -73,6 +74,7 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
         if fill:
             paths = fill_passes(paths, width)
         if visible_only:
+            assert paths.ids is not None  # layer_paths numbers every stroke
             on_top = visible_test(labels, labels_scale, paths.ids)
             paths = cut_polylines(to_polylines(paths), on_top, step=1 / labels_scale)
         elif fill:

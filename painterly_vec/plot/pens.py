@@ -120,11 +120,11 @@ def quantize_colors(colors: np.ndarray, count: int, *, seed: int = 0,
                           "colours of the painting", options=("pens",))
     lab, weights = to_lab(unique), weights.astype(np.float64)
     rng = np.random.default_rng(seed)
-    centres = [lab[rng.choice(len(lab), p=weights / weights.sum())]]
+    chosen = [lab[rng.choice(len(lab), p=weights / weights.sum())]]
     for _ in range(1, count):
-        gap = np.min(((lab[:, None] - np.array(centres)[None]) ** 2).sum(-1), axis=1) * weights
-        centres.append(lab[rng.choice(len(lab), p=gap / gap.sum())])
-    centres = np.array(centres)
+        gap = np.min(((lab[:, None] - np.array(chosen)[None]) ** 2).sum(-1), axis=1) * weights
+        chosen.append(lab[rng.choice(len(lab), p=gap / gap.sum())])
+    centres = np.array(chosen)
     for _ in range(iterations):
         label = np.argmin(((lab[:, None] - centres[None]) ** 2).sum(-1), axis=1)
         totals = np.zeros_like(centres)

@@ -22,7 +22,9 @@ def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray
     points = np.concatenate([starts, ends])
     free = np.ones(count, bool)
     alive = np.arange(2 * count)
-    tree = cKDTree(points) if count else None
+    if not count:
+        return order, flipped
+    tree = cKDTree(points)
     taken_since = 0
     here = np.zeros(2)
     for step in range(count):

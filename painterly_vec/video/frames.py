@@ -153,7 +153,7 @@ class VideoOutput:
         self.path = path
         self.size = size
         try:
-            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*FOURCC[suffix]),
+            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*FOURCC[suffix]),
                                            float(fps), size)
             opened = self._writer.isOpened()
         except cv2.error:

@@ -161,6 +161,7 @@ class VideoPainter:
         fresh = (previous is None or cut or self.coherence == "independent"
                  or (self.keyframe_every is not None
                      and state.since_fresh >= self.keyframe_every))
+        changed: list[np.ndarray | None]
         if fresh:
             kept = [Layer.empty(r, style.opacity) for r in style.radii]
             births = [np.zeros(0) for _ in style.radii]
@@ -198,11 +199,12 @@ class VideoPainter:
         return change, cut and self.detect_cuts
 
     def _carry(self, source: np.ndarray, references: list[Reference]
-               ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray]]:
+               ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray | None]]:
         """The previous frame's strokes brought into this frame (kept strokes and their birth
         mismatches per layer), and per layer where the video changed."""
         state, style = self.state, self.style
         previous = state.previous
+        assert previous is not None  # only a frame after a painted one carries strokes
         if self._previous_references is None:
             self._previous_references = [build_reference(previous, r, style) for r in style.radii]
         still = np.array_equal(previous, source)
@@ -247,7 +249,7 @@ class VideoPainter:
         for old, new, reference in paint_layers(
                 references, self.style, width, height, seed=self.seed, kept=kept,
                 changed=changed, birth=self.state.frame << 32):
-            layers.append(Layer.concatenate([old, new]))
+            layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, reference))
         return layers, births
 
