@@ -20,7 +20,27 @@ from .hexcolors import rgb
 
 @dataclass(frozen=True, eq=False)
 class Stroke:
-    """One brush stroke: control points (N x 2, x and y in pixels), colour, radius, opacity."""
+    """One brush stroke: the control points of a clamped cubic B-spline and how it is drawn.
+
+    Parameters
+    ----------
+    points : ndarray
+        N x 2 control points, x and y in source pixels; one point is a disc.
+    color : tuple of int
+        RGB in 0..255.
+    radius : float
+        The brush radius in source pixels (the stroke is twice as wide).
+    opacity : float
+        In (0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> stroke = Stroke(points=np.array([[2.0, 2.0], [10.0, 6.0]]), color=(200, 40, 40),
+    ...                 radius=2.0)
+    >>> len(stroke.points), stroke.opacity
+    (2, 1.0)
+    """
 
     points: np.ndarray
     color: tuple[int, int, int]
@@ -30,10 +50,36 @@ class Stroke:
 
 @dataclass(frozen=True, eq=False)
 class Layer:
-    """The strokes painted with one brush radius, in drawing order.
+    """The strokes painted with one brush radius, in drawing order, packed in arrays.
 
     Stroke i has control points ``points[offsets[i]:offsets[i + 1]]``, colour ``colors[i]``
     and identity ``ids[i]`` (its grid cell for planned strokes), which keys its random choices.
+    The arrays are read-only: a layer is a value.
+
+    Parameters
+    ----------
+    radius : float
+        The brush radius of every stroke, in source pixels.
+    opacity : float
+        The opacity of every stroke, in (0, 1].
+    points : array_like
+        All strokes' control points, P x 2 float.
+    offsets : array_like
+        n + 1 ints from 0 to P, rising: where each of the n strokes starts.
+    colors : array_like
+        n x 3 uint8 RGB.
+    ids : array_like, optional
+        n int64 identities; 0 .. n - 1 when not given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> layer = Layer(radius=2.0, opacity=1.0, points=[[2, 2], [10, 6], [14, 2], [5, 5]],
+    ...               offsets=[0, 3, 4], colors=[[200, 40, 40], [0, 0, 200]])
+    >>> len(layer), layer.lengths.tolist(), layer.strokes[1].color
+    (2, [3, 1], (0, 0, 200))
+    >>> layer.take([1]).points.tolist()
+    [[5.0, 5.0]]
     """
 
     radius: float
@@ -129,7 +175,28 @@ class Layer:
 
 @dataclass(frozen=True, eq=False)
 class Painting:
-    """A painting: its size in source pixels, the canvas colour and its layers, largest first."""
+    """A painting: its size in source pixels, the canvas colour and its layers, largest first.
+
+    Parameters
+    ----------
+    width, height : int
+        The source image's size in pixels (the SVG's viewBox).
+    canvas : tuple of int
+        The RGB colour under the strokes, 0..255.
+    layers : tuple of Layer
+        Drawn in order, each over the ones before.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> layer = Layer(radius=2.0, opacity=1.0, points=[[2, 2], [10, 6]], offsets=[0, 2],
+    ...               colors=[[200, 40, 40]])
+    >>> painting = Painting(width=16, height=8, canvas=(255, 255, 255), layers=(layer,))
+    >>> painting.stroke_count, painting.render().shape
+    (1, (8, 16, 3))
+    >>> "<path" in painting.to_svg()
+    True
+    """
 
     width: int
     height: int

@@ -32,11 +32,27 @@ LayerCallback = Callable[[int, Layer, Reference], None]
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
           on_layer: LayerCallback | None = None,
           timings: dict[str, float] | None = None) -> Painting:
-    """Paint an image (H x W x 3 uint8 RGB; grey, RGBA and 16-bit are converted) in a style.
+    """Paint an image in a style: one layer of curved strokes per brush, largest first.
 
-    ``on_layer(number, layer, reference)`` is called after each layer is painted (number from
-    1). ``timings``, if given, accumulates the seconds spent in each stage ("reference",
-    "planning" for planning and tracing, "rendering").
+    Parameters
+    ----------
+    image : ndarray
+        H x W x 3 uint8 RGB; grey, RGBA and 16-bit images are converted.
+    style : str, Path or Style
+        A built-in style name, a TOML style file or a :class:`~painterly_vec.Style`.
+    seed : int
+        Keys every random choice (stroke order, colour jitter): the same image, style and seed
+        give the same painting.
+    on_layer : callable, optional
+        ``on_layer(number, layer, reference)`` after each layer is painted (number from 1).
+    timings : dict, optional
+        Accumulates the seconds spent in each stage ("reference", "planning" for planning and
+        tracing, "rendering").
+
+    Returns
+    -------
+    Painting
+        The strokes of every layer, the canvas colour and the image's size.
 
     Examples
     --------

@@ -252,10 +252,26 @@ def builtin_style_text(name: str) -> str:
 def load_style(style: str | Path | Style) -> Style:
     """A style from a built-in name, a TOML file path, or a :class:`Style` (returned as is).
 
+    Parameters
+    ----------
+    style : str, Path or Style
+        A built-in name (see :func:`builtin_style_names`), a path ending in ``.toml`` or
+        holding a folder, or a style.
+
+    Returns
+    -------
+    Style
+        The style, validated; :class:`~painterly_vec.StyleError` names the key, the value and
+        the allowed range of anything out of place.
+
     Examples
     --------
     >>> load_style("impressionist").radii
     (8.0, 4.0, 2.0)
+    >>> load_style("no-such-style")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    painterly_vec.errors.StyleError: unknown style 'no-such-style'; built-in styles: ...
     """
     if isinstance(style, Style):
         return style
@@ -310,6 +326,26 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     otherwise through (smallest radius, number of brushes, size ratio) with the number of
     brushes rounded up; stroke lengths are rounded to whole numbers, and choices (stroke shape,
     smoothing, distance) taken from the nearer style.
+
+    Parameters
+    ----------
+    a, b : Style
+        The styles at t = 0 and t = 1.
+    t : float
+        Where between them, in [0, 1].
+
+    Returns
+    -------
+    Style
+        The style at ``t``, validated as a style file is.
+
+    Examples
+    --------
+    >>> a, b = load_style("impressionist"), load_style("expressionist")
+    >>> interpolate(a, b, 0.0).threshold == a.threshold
+    True
+    >>> interpolate(a, b, 0.5).threshold == (a.threshold + b.threshold) / 2
+    True
     """
     _check_range("t", t, 0.0, 1.0, True)
 

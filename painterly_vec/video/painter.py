@@ -257,9 +257,26 @@ class VideoPainter:
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
                 seed: int = 0, coherence: str = "flow",
                 keyframe_every: int | None = None) -> Iterator[Painting]:
-    """Paint a sequence of frames (each H x W x 3 uint8 RGB), yielding one Painting per frame.
+    """Paint a sequence of frames, coherent in time, yielding one Painting per frame.
 
-    See :class:`VideoPainter` for the parameters.
+    Parameters
+    ----------
+    frames : iterable of ndarray
+        H x W x 3 uint8 RGB frames, all of one size; read one at a time.
+    style : str, Path or Style
+        A built-in style name, a TOML style file or a :class:`~painterly_vec.Style`.
+    seed : int
+        Keys every random choice; a stroke keeps its choices from frame to frame.
+    coherence : {"flow", "paint-over", "independent"}
+        How a frame follows the last: strokes carried along the optical flow, kept in place
+        and painted over where the video changed, or each frame painted afresh.
+    keyframe_every : int, optional
+        Start a fresh painting every this many frames.
+
+    Returns
+    -------
+    iterator of Painting
+        Each frame's painting, as soon as it is painted.
 
     Examples
     --------
