@@ -16,6 +16,7 @@ from typing import IO
 import numpy as np
 
 from .hexcolors import rgb
+from .packed import Packed, gather, join, offsets_from_lengths
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,7 +50,7 @@ class Stroke:
 
 
 @dataclass(frozen=True, eq=False)
-class Layer:
+class Layer(Packed):
     """The strokes painted with one brush radius, in drawing order, packed in arrays.
 
     Stroke i has control points ``points[offsets[i]:offsets[i + 1]]``, colour ``colors[i]``
@@ -123,7 +124,7 @@ class Layer:
         points = (np.concatenate([np.asarray(s.points, float).reshape(-1, 2) for s in strokes])
                   if strokes else np.zeros((0, 2)))
         return cls(radius=float(radius), opacity=float(opacity), points=points,
-                   offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                   offsets=offsets_from_lengths(lengths),
                    colors=np.array([s.color for s in strokes], dtype=np.uint8).reshape(-1, 3))
 
     @classmethod
@@ -140,29 +141,17 @@ class Layer:
         first = layers[0]
         if len(layers) == 1:
             return first  # layers are immutable: nothing to copy
-        lengths = np.concatenate([layer.lengths for layer in layers])
-        return cls(radius=first.radius, opacity=first.opacity,
-                   points=np.concatenate([layer.points for layer in layers]),
-                   offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        points, offsets = join(layers)
+        return cls(radius=first.radius, opacity=first.opacity, points=points, offsets=offsets,
                    colors=np.concatenate([layer.colors for layer in layers]),
                    ids=np.concatenate([layer.ids for layer in layers]))
 
     def take(self, index: np.ndarray) -> Layer:
         """The strokes at ``index`` (positions, or a mask of strokes to keep), in that order."""
         index = np.arange(len(self))[np.asarray(index, dtype=None if len(index) else np.int64)]
-        lengths = self.lengths[index]
-        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-        rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - self.offsets[index], lengths)
+        rows, offsets = gather(self.offsets, index)
         return Layer(radius=self.radius, opacity=self.opacity, points=self.points[rows],
                      offsets=offsets, colors=self.colors[index], ids=self.ids[index])
-
-    def __len__(self) -> int:
-        return len(self.offsets) - 1
-
-    @property
-    def lengths(self) -> np.ndarray:
-        """The number of control points of each stroke."""
-        return np.diff(self.offsets)
 
     @cached_property
     def strokes(self) -> tuple[Stroke, ...]:

@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .packed import offsets_from_lengths
+
 if TYPE_CHECKING:
     from .model import Layer
 
@@ -92,7 +94,7 @@ def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray,
     offsets = np.asarray(offsets, dtype=np.int64)
     lengths = np.diff(offsets)
     k = segment_counts(lengths)
-    starts = np.concatenate([[0], np.cumsum(3 * k + 1)]).astype(np.int64)
+    starts = offsets_from_lengths(3 * k + 1)
     out = np.empty((int(starts[-1]), 2))
     out[starts[:-1]] = points[offsets[:-1]]
     total = int(k.sum())

@@ -27,6 +27,7 @@ from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
 from .limits import nested_too_deeply
 from .model import Layer, Painting
+from .packed import offsets_from_lengths
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
@@ -136,7 +137,7 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
         valid = False
     if valid:
         return Layer(radius=radius, opacity=opacity, points=points,
-                     offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                     offsets=offsets_from_lengths(lengths),
                      colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
     return _layer_one_by_one(strokes, radius, opacity, where)
 
@@ -167,7 +168,7 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         colors.append(_color(stroke.get("color"), at))
     return Layer(radius=radius, opacity=opacity,
                  points=np.concatenate(points) if points else np.zeros((0, 2)),
-                 offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                 offsets=offsets_from_lengths(lengths),
                  colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
 
 

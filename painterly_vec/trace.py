@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .packed import offsets_from_lengths
 from .reference import Reference
 from .style import Style
 
@@ -30,7 +31,7 @@ def _pixels(points: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.
 def _pack(points: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Padded per-stroke points (m x L x 2) and lengths to packed points and offsets."""
     keep = np.arange(points.shape[1])[None, :] < lengths[:, None]
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    offsets = offsets_from_lengths(lengths)
     return points[keep], offsets
 
 
@@ -84,7 +85,7 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         active, position, last = active[growing], nxt[growing], direction[growing]
         steps.append((active, position))
         lengths[active] = step + 1
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    offsets = offsets_from_lengths(lengths)
     points = np.empty((int(offsets[-1]), 2))
     for step, (which, where) in enumerate(steps):
         points[offsets[which] + step] = where

@@ -12,6 +12,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..packed import offsets_from_lengths
 from .paths import Paths
 
 # keep(points (n x 2), path index (n,)) -> bool (n,)
@@ -84,7 +85,7 @@ def cut_polylines(paths: Paths, keep: Test, step: float) -> Paths:
     point_good = good[all_runs]
     all_points, all_runs = all_points[point_good], all_runs[point_good]
     sizes, run_owner = sizes[good], run_owner[good]
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    offsets = offsets_from_lengths(sizes)
     return Paths(all_points, offsets, paths.colors[run_owner], paths.radii[run_owner], False,
                  None if paths.ids is None else paths.ids[run_owner])
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..packed import offsets_from_lengths
 from ..spline import to_beziers
 from .paths import Paths
 
@@ -34,7 +35,7 @@ def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
     sizes = np.zeros(len(paths), np.int64)
     for index, block in zip(where, blocks, strict=True):
         sizes[index] = block.shape[1]
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    offsets = offsets_from_lengths(sizes)
     points = np.zeros((int(offsets[-1]), 2))
     for index, block in zip(where, blocks, strict=True):
         rows = offsets[index][:, None] + np.arange(block.shape[1])[None, :]

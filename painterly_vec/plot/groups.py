@@ -9,6 +9,7 @@ import numpy as np
 
 from ..limits import check_plot_points, fill_point_count
 from ..model import Painting
+from ..packed import offsets_from_lengths
 from ..svg import fmt
 from .cut import cut_polylines, inside_page, join_along_edge
 from .flatten import to_polylines
@@ -45,7 +46,7 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
     passes are cut to the page; ``visible_only`` cuts every path to where its stroke is on top
     in the painting (see :mod:`.visible`), which also keeps it on the page.
     """
-    first_ids = np.cumsum([0] + [len(layer) for layer in painting.layers])
+    first_ids = offsets_from_lengths([len(layer) for layer in painting.layers])
     layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
                                                            strict=False) if len(layer)]
     if pens is None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..packed import offsets_from_lengths
 from ..spline import to_beziers
 from .flatten import bezier_points
 from .paths import Paths
@@ -37,7 +38,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     index = np.concatenate(where) if where else np.zeros(0, np.int64)
     sizes = np.zeros(len(paths), np.int64)
     sizes[index] = np.concatenate([np.full(len(p), p.shape[1]) for p in parts]) if parts else []
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    offsets = offsets_from_lengths(sizes)
     points = np.zeros((offsets[-1], 2))
     for idx, block in zip(where, parts, strict=True):
         rows = offsets[idx][:, None] + np.arange(block.shape[1])[None, :]

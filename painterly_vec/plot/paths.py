@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layer
+from ..packed import Packed, gather, join
 
 
 @dataclass(frozen=True)
@@ -19,7 +20,7 @@ class Travel:
 
 
 @dataclass(frozen=True, eq=False)
-class Paths:
+class Paths(Packed):
     """Pen paths packed like a layer: path i is ``points[offsets[i]:offsets[i + 1]]``.
 
     ``splines`` tells whether the points are B-spline control points (written as Beziers) or
@@ -35,27 +36,15 @@ class Paths:
     splines: bool
     ids: np.ndarray | None = None
 
-    def __len__(self) -> int:
-        return len(self.offsets) - 1
-
-    @property
-    def starts(self) -> np.ndarray:
-        return self.points[self.offsets[:-1]]
-
-    @property
-    def ends(self) -> np.ndarray:
-        return self.points[self.offsets[1:] - 1]
-
     @classmethod
     def concatenate(cls, parts: list[Paths], splines: bool) -> Paths:
         if not parts:
             return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros((0, 3), np.uint8),
                        np.zeros(0), splines, np.zeros(0, np.int64))
-        lengths = np.concatenate([np.diff(p.offsets) for p in parts])
         ids = (None if any(p.ids is None for p in parts)
                else np.concatenate([p.ids for p in parts]))
-        return cls(points=np.concatenate([p.points for p in parts]),
-                   offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        points, offsets = join(parts)
+        return cls(points=points, offsets=offsets,
                    colors=np.concatenate([p.colors for p in parts]),
                    radii=np.concatenate([p.radii for p in parts]), splines=splines, ids=ids)
 
@@ -66,14 +55,8 @@ class Paths:
         backwards, so splines and polylines reverse alike.
         """
         order = np.asarray(order, dtype=np.int64)
-        flipped = np.zeros(len(order), bool) if flipped is None else np.asarray(flipped, bool)
-        lengths = np.diff(self.offsets)[order]
-        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-        step = np.repeat(np.where(flipped, -1, 1), lengths)
-        first = np.repeat(np.where(flipped, self.offsets[order + 1] - 1, self.offsets[order]),
-                          lengths)
-        within = np.arange(offsets[-1]) - np.repeat(offsets[:-1], lengths)
-        return Paths(self.points[first + step * within], offsets, self.colors[order],
+        rows, offsets = gather(self.offsets, order, reverse=flipped)
+        return Paths(self.points[rows], offsets, self.colors[order],
                      self.radii[order], self.splines,
                      None if self.ids is None else self.ids[order])
 

@@ -10,6 +10,7 @@ import numpy as np
 from cairocffi import cairo as lib
 
 from ..model import Layer, Painting
+from ..packed import offsets_from_lengths
 from ..raster import CairoCanvas
 from .groups import PlotGroup
 
@@ -22,7 +23,7 @@ def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -
     lengths = np.diff(paths.offsets)
     points = np.repeat(paths.points, np.repeat(np.where(lengths == 1, 2, 1), lengths), axis=0)
     lengths = np.maximum(lengths, 2)
-    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    offsets = offsets_from_lengths(lengths)
     data = np.zeros((2 * len(points), 2), dtype=np.float64)
     headers = data.view(np.int32).reshape(-1, 4)
     headers[0::2, 0] = lib.CAIRO_PATH_LINE_TO

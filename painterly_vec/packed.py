@@ -1,0 +1,95 @@
+"""Strokes packed in flat arrays: item i is rows ``offsets[i]:offsets[i + 1]`` of ``points``.
+
+Brush layers (:class:`~painterly_vec.model.Layer`) and pen paths
+(:class:`~painterly_vec.plot.paths.Paths`) keep their strokes so, one array of points for all
+and n + 1 offsets, because per-stroke arrays cost a numpy call each. Offsets are made from
+lengths, rows gathered and parts joined only here, so that every packed container agrees.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+class Packed:
+    """What every packed container has: ``points`` (P x 2) and ``offsets`` (n + 1, from 0)."""
+
+    points: np.ndarray
+    offsets: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.offsets) - 1
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """The number of points of each item."""
+        return np.diff(self.offsets)
+
+    @property
+    def starts(self) -> np.ndarray:
+        """Each item's first point."""
+        return self.points[self.offsets[:-1]]
+
+    @property
+    def ends(self) -> np.ndarray:
+        """Each item's last point."""
+        return self.points[self.offsets[1:] - 1]
+
+
+def offsets_from_lengths(lengths: Sequence[int] | np.ndarray) -> np.ndarray:
+    """The n + 1 offsets (int64) of n items of these lengths: 0, then the running total.
+
+    Examples
+    --------
+    >>> offsets_from_lengths([3, 1, 2]).tolist()
+    [0, 3, 4, 6]
+    >>> offsets_from_lengths([]).tolist()
+    [0]
+    """
+    lengths = np.asarray(lengths, dtype=np.int64)
+    offsets = np.zeros(len(lengths) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    return offsets
+
+
+def gather(offsets: np.ndarray, index: np.ndarray,
+           reverse: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The point rows of items ``index`` (positions, in that order) and their new offsets;
+    items with ``reverse`` set have their rows backwards.
+
+    Examples
+    --------
+    >>> rows, offsets = gather(np.array([0, 3, 4, 6]), np.array([2, 0]),
+    ...                        reverse=np.array([True, False]))
+    >>> rows.tolist(), offsets.tolist()
+    ([5, 4, 0, 1, 2], [0, 2, 5])
+    """
+    index = np.asarray(index, dtype=np.int64)
+    lengths = offsets[index + 1] - offsets[index]
+    new = offsets_from_lengths(lengths)
+    within = np.arange(new[-1]) - np.repeat(new[:-1], lengths)
+    if reverse is None:
+        return np.repeat(offsets[index], lengths) + within, new
+    reverse = np.asarray(reverse, dtype=bool)
+    first = np.repeat(np.where(reverse, offsets[index + 1] - 1, offsets[index]), lengths)
+    return first + np.repeat(np.where(reverse, -1, 1), lengths) * within, new
+
+
+def join(parts: Sequence[Packed]) -> tuple[np.ndarray, np.ndarray]:
+    """The points and offsets of the items of ``parts`` one after the other (at least one).
+
+    Examples
+    --------
+    >>> from painterly_vec.model import Layer
+    >>> a = Layer(radius=1.0, opacity=1.0, points=np.zeros((3, 2)), offsets=[0, 1, 3],
+    ...           colors=np.zeros((2, 3)))
+    >>> b = Layer(radius=1.0, opacity=1.0, points=np.ones((2, 2)), offsets=[0, 2],
+    ...           colors=np.zeros((1, 3)))
+    >>> points, offsets = join([a, b])
+    >>> len(points), offsets.tolist()
+    (5, [0, 1, 3, 5])
+    """
+    points = np.concatenate([part.points for part in parts])
+    return points, offsets_from_lengths(np.concatenate([np.diff(part.offsets) for part in parts]))
