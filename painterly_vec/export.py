@@ -104,6 +104,12 @@ class Export:
     def is_plot(self) -> bool:
         return self.pens is not None or self.fill_pen_mm is not None
 
+    def check_pen_previews(self, pen_previews: Path | None) -> None:
+        """:class:`OptionError` if pen previews are asked of an export that has no pens."""
+        if pen_previews is not None and not self.is_plot:
+            raise OptionError("pen_previews applies to plots: give pens or fill_pen",
+                              options=("pen_previews", "pens", "fill_pen"))
+
     @property
     def cuts_hidden(self) -> bool:
         """Whether the plot keeps only what later strokes leave visible: as asked, or by
@@ -246,10 +252,8 @@ class Export:
         outputs, travel = self.encode(painting, png=png is not None, pdf=pdf is not None,
                                       json=json is not None, built=built)
         files = [(path, outputs[kind]) for kind, path in targets.items() if path is not None]
+        self.check_pen_previews(pen_previews)
         if pen_previews is not None:
-            if not self.is_plot:
-                raise OptionError("pen_previews applies to plots: give pens or fill_pen",
-                                  options=("pen_previews", "pens", "fill_pen"))
             files += self._pen_previews(painting, built.groups, Path(pen_previews))
             Path(pen_previews).mkdir(exist_ok=True)
         write_all_atomic(files)
@@ -333,9 +337,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                                      height=height, dpi=dpi, pens=pens, plot_order=plot_order,
                                      fill_pen=fill_pen, seed=seed, speed=speed,
                                      visible_only=visible_only, max_pixels=max_pixels)
-        if pen_previews is not None and not export.is_plot:
-            raise OptionError("pen_previews applies to plots: give pens or fill_pen",
-                              options=("pen_previews", "pens", "fill_pen"))
+        export.check_pen_previews(pen_previews)
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
         built = export.build(painting)
         export.write(painting, built=built, pen_previews=pen_previews,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pickle
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -15,6 +16,7 @@ from painterly_vec.export import Export
 from painterly_vec.limits import check_output_pixels
 from painterly_vec.page import check_dpi, print_size
 from painterly_vec.style import load_style, parse_override
+from painterly_vec.video.frames import check_video_path
 from painterly_vec.video.job import VideoSettings
 
 
@@ -36,6 +38,10 @@ from painterly_vec.video.job import VideoSettings
      ("override",)),
     (lambda: VideoSettings(style=load_style("impressionist"), coherence="still"),
      "coherence = 'still' must be one of", ("coherence",)),
+    (lambda: VideoSettings(style=load_style("impressionist"), start=-1),
+     "start = -1 must be at least 0", ("start",)),
+    (lambda: check_video_path(Path("clip.gif")), "output 'clip.gif' must end in .mp4",
+     ("output",)),
 ])
 def test_a_library_error_names_the_setting_not_a_flag(call, words, options):
     with pytest.raises(OptionError) as caught:
@@ -69,6 +75,13 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
         (["render", image, "-o", tmp_path / "o.txt"], "-o "),
         (["video", str(image), "-o", tmp_path / "o.mp4", "--coherence", "still"],
          "--coherence 'still' must be one of"),
+        (["video", str(image), "-o", tmp_path / "o.mp4", "--segment", "0"],
+         "--segment 0 must be at least 1"),
+        (["video", str(image), "-o", tmp_path / "o.mp4", "--frames", "0"],
+         "--frames 0 must be at least 1"),
+        (["video", str(image), "-o", tmp_path / "o.gif"], "o.gif' must end in .mp4"),
+        (["paint", image, "-o", tmp_path / "o.svg", "--pen-previews", tmp_path],
+         "--pen-previews applies to plots: give --pens or --fill-pen"),
     ]
     for argv, words in cases:
         code = main([str(a) for a in argv])

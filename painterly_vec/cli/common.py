@@ -21,7 +21,7 @@ FLAGS = {
     "speed": "--speed", "visible_only": "--visible-only", "pen_previews": "--pen-previews",
     "max_pixels": "--max-pixels", "overrides": "--set", "override": "--set", "output": "-o",
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
-    "segment": "--segment", "resume": "--resume",
+    "segment": "--segment", "resume": "--resume", "frames": "--frames",
 }
 
 

@@ -182,8 +182,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  max_pixels=args.max_pixels, **_plot_options(args))
-    if args.pen_previews is not None and not export.is_plot:
-        raise UsageError("--pen-previews applies to plots: give --pens or --fill-pen")
+    export.check_pen_previews(args.pen_previews)  # before painting, not after
     if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     export.check_fill(image.shape[1], image.shape[0], style.radii)

@@ -9,7 +9,6 @@ from pathlib import Path
 
 from .common import (
     PROG,
-    UsageError,
     add_engine_options,
     add_max_pixels,
     add_style_options,
@@ -50,23 +49,18 @@ def add_video_parser(commands) -> None:
 
 
 def cmd_video(args: argparse.Namespace) -> int:
-    from ..video.frames import FOURCC, FrameSource
+    from ..video.frames import FrameSource, check_video_path
     from ..video.job import VideoJob, VideoSettings
+    from ..video.painter import check_at_least
 
-    for option, value, low in (("--start", args.start, 0), ("--frames", args.frames, 1),
-                               ("--keyframe-every", args.keyframe_every, 1),
-                               ("--segment", args.segment, 1)):
-        if value is not None and value < low:
-            raise UsageError(f"{option} {value} must be at least {low}")
-    suffix = args.output.suffix.lower()
-    if suffix not in FOURCC:
-        raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
+    check_video_path(args.output)  # before the frames are opened
+    check_at_least("frames", args.frames, 1)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start, segment=args.segment)
     source = FrameSource(args.input, args.max_pixels)
     given = Path(args.input)
-    check_output(args.output, suffix, "-o", [given] if given.exists() else [])
+    check_output(args.output, args.output.suffix.lower(), "-o", [given] if given.exists() else [])
     # Frames from a folder or a glob are image files: never write into their folders.
     folders = [(option, folder) for option, folder in
                (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]

@@ -14,7 +14,7 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
-from ..errors import InputError, PainterlyError
+from ..errors import InputError, OptionError, PainterlyError
 from ..images import IMAGE_SUFFIXES
 from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
@@ -142,24 +142,31 @@ class FrameSource:
             capture.release()
 
 
+def check_video_path(path: Path) -> str:
+    """The codec of a video file named ``path`` (from its suffix); :class:`OptionError` for a
+    suffix with none."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FOURCC:
+        raise OptionError(f"output {str(path)!r} must end in {', '.join(FOURCC)}",
+                          options=("output",))
+    return FOURCC[suffix]
+
+
 class VideoOutput:
     """A video file that RGB frames are appended to, at a fixed frame rate and size."""
 
     def __init__(self, path: Path, fps: float, size: tuple[int, int]) -> None:
-        suffix = path.suffix.lower()
-        if suffix not in FOURCC:
-            raise VideoError(f"cannot write {str(path)!r}: the output must end in "
-                             f"{', '.join(FOURCC)}")
+        fourcc = check_video_path(path)
         self.path = path
         self.size = size
         try:
-            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*FOURCC[suffix]),
+            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*fourcc),
                                            float(fps), size)
             opened = self._writer.isOpened()
         except cv2.error:
             opened = False
         if not opened:
-            raise VideoError(f"cannot encode {str(path)!r} ({FOURCC[suffix]} at "
+            raise VideoError(f"cannot encode {str(path)!r} ({fourcc} at "
                              f"{size[0]} x {size[1]})")
         self.written = 0
 

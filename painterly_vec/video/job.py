@@ -32,8 +32,8 @@ from ..engine import Engine, peak_memory_mb
 from ..files import write_bytes_atomic, write_text_atomic
 from ..images import encode_png
 from ..style import Style
-from .frames import FrameSource, VideoError, VideoOutput
-from .painter import VideoPainter, check_coherence
+from .frames import FrameSource, VideoError, VideoOutput, check_video_path
+from .painter import VideoPainter, check_at_least, check_coherence
 from .segments import (
     Segment,
     blend,
@@ -69,7 +69,10 @@ class VideoSettings:
     fade: int = FADE_FRAMES
 
     def __post_init__(self) -> None:
-        check_coherence(self.coherence)  # now, not in a worker once the job has started
+        # Now, not in a worker once the job has started.
+        check_coherence(self.coherence)
+        for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
+            check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
@@ -175,6 +178,8 @@ class VideoJob:
                  svg_dir: Path | None = None, png_dir: Path | None = None,
                  frames: int | None = None, resume: bool = False, workers: int | None = 1,
                  scheduler: str | None = None, executor: Any = None) -> None:
+        check_video_path(output)  # before any work, not when the video is written
+        check_at_least("frames", frames, 1)
         Engine.check(workers=workers if scheduler is None and executor is None else None,
                      scheduler=scheduler, executor=executor)
         self.source, self.output, self.settings = source, output, settings

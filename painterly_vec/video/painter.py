@@ -58,6 +58,12 @@ from .coherence import (
 COHERENCE_MODES = ("independent", "paint-over", "flow")
 
 
+def check_at_least(name: str, value: int | None, low: int) -> None:
+    """:class:`OptionError` if the setting ``name`` is given and below ``low``."""
+    if value is not None and value < low:
+        raise OptionError(f"{name} = {value} must be at least {low}", options=(name,))
+
+
 def check_coherence(coherence: str) -> None:
     """:class:`OptionError` unless ``coherence`` is one of :data:`COHERENCE_MODES`."""
     if coherence not in COHERENCE_MODES:
@@ -135,8 +141,7 @@ class VideoPainter:
                  coherence: str = "flow", keyframe_every: int | None = None,
                  state: VideoState | None = None, detect_cuts: bool = True) -> None:
         check_coherence(coherence)
-        if keyframe_every is not None and keyframe_every < 1:
-            raise ValueError(f"keyframe_every = {keyframe_every} must be at least 1")
+        check_at_least("keyframe_every", keyframe_every, 1)
         self.style = load_style(style)
         self.seed = seed
         self.coherence = coherence
