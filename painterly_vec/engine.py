@@ -108,7 +108,7 @@ class Engine:
               executor: Any = None) -> None:
         """:class:`OptionError` unless the arguments name one engine; checks no connection."""
         if workers is not None and workers < 1:
-            raise OptionError(f"workers = {workers} must be at least 1")
+            raise OptionError(f"workers = {workers} must be at least 1", options=("workers",))
         if sum(x is not None for x in (workers, scheduler, executor)) > 1:
             raise OptionError("give one of a number of workers, a scheduler address or an "
                               "executor")

@@ -80,6 +80,8 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
         (["video", str(image), "-o", tmp_path / "o.mp4", "--frames", "0"],
          "--frames 0 must be at least 1"),
         (["video", str(image), "-o", tmp_path / "o.gif"], "o.gif' must end in .mp4"),
+        (["batch", image, "-o", tmp_path / "out", "--workers", "0"],
+         "--workers 0 must be at least 1"),
         (["paint", image, "-o", tmp_path / "o.svg", "--pen-previews", tmp_path],
          "--pen-previews applies to plots: give --pens or --fill-pen"),
     ]
