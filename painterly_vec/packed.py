@@ -92,4 +92,4 @@ def join(parts: Sequence[Packed]) -> tuple[np.ndarray, np.ndarray]:
     (5, [0, 1, 3, 5])
     """
     points = np.concatenate([part.points for part in parts])
-    return points, offsets_from_lengths(np.concatenate([np.diff(part.offsets) for part in parts]))
+    return points, offsets_from_lengths(np.concatenate([part.lengths for part in parts]))

@@ -22,7 +22,7 @@ Test = Callable[[np.ndarray, np.ndarray], np.ndarray]
 def _resample(paths: Paths, step: float) -> tuple[np.ndarray, np.ndarray]:
     """Points at most ``step`` apart along each polyline (the original points among them),
     and the index of the path each belongs to."""
-    lengths = np.diff(paths.offsets)
+    lengths = paths.lengths
     owner = np.repeat(np.arange(len(paths)), lengths)
     if not len(owner):
         return paths.points, owner
@@ -79,7 +79,7 @@ def cut_polylines(paths: Paths, keep: Test, step: float) -> Paths:
     all_points, all_runs = all_points[order], all_runs[order]
     run_owner = owner[start]
     sizes = np.bincount(all_runs, minlength=int(start.sum()))
-    single = np.diff(paths.offsets)[run_owner] == 1
+    single = paths.lengths[run_owner] == 1
     good = (sizes >= 2) | single
     # A run of one sample on a longer path is a bit shorter than the step: drop it.
     point_good = good[all_runs]

@@ -24,7 +24,7 @@ def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
     stay single points: dots). Polylines are returned as they are."""
     if not paths.splines:
         return paths
-    lengths = np.diff(paths.offsets)
+    lengths = paths.lengths
     blocks, where = [], []
     for n in np.unique(lengths).tolist():
         index = np.nonzero(lengths == n)[0]

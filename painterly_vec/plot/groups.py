@@ -63,7 +63,7 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
     if fill:  # counted before any pass is made: a very thin pen would need gigabytes
-        check_plot_points(sum(fill_point_count(p.radii, np.diff(p.offsets), w)
+        check_plot_points(sum(fill_point_count(p.radii, p.lengths, w)
                               for _, _, w, p in raw))
     if visible_only and raw:
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))

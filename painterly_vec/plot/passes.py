@@ -23,7 +23,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
     if not pen_width > 0:
         raise ValueError(f"pen_width = {pen_width!r} must be positive")
     parts, where = [], []
-    lengths = np.diff(paths.offsets)
+    lengths = paths.lengths
     for radius in np.unique(paths.radii):
         for n in np.unique(lengths[paths.radii == radius]):
             index = np.nonzero((paths.radii == radius) & (lengths == n))[0]

@@ -87,6 +87,6 @@ def pen_down_lengths(paths: Paths, *, samples: int = 8) -> np.ndarray:
     steps[lines.offsets[1:-1] - 1] = 0.0
     totals = np.zeros(len(lines))
     if len(steps):
-        owner = np.repeat(np.arange(len(lines)), np.diff(lines.offsets))[:-1]
+        owner = np.repeat(np.arange(len(lines)), lines.lengths)[:-1]
         np.add.at(totals, owner, steps)
     return totals

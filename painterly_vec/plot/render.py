@@ -20,7 +20,7 @@ def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -
     point), all in one buffer, each path handed to cairo as a slice of it."""
     paths = group.paths
     # A one-point path is drawn twice, a zero-length line: a dot, as in the SVG.
-    lengths = np.diff(paths.offsets)
+    lengths = paths.lengths
     points = np.repeat(paths.points, np.repeat(np.where(lengths == 1, 2, 1), lengths), axis=0)
     lengths = np.maximum(lengths, 2)
     offsets = offsets_from_lengths(lengths)
