@@ -64,6 +64,8 @@ def test_flags_replace_the_first_naming_and_never_a_quoted_path():
     assert in_flags("job for '/tmp/start.mp4': start or segment", ("start",)) == \
         "job for '/tmp/start.mp4': --start or segment"
     assert in_flags("size is not a flag here", ()) == "size is not a flag here"
+    assert in_flags("use a smaller size.", ("size",)) == "use a smaller --size."
+    assert in_flags("size.png is big; lower size", ("size",)) == "size.png is big; lower --size"
 
 
 def test_the_command_line_shows_flags(capsys, tmp_path):

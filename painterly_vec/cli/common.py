@@ -38,7 +38,8 @@ def in_flags(message: str, options: Sequence[str]) -> str:
         flag = FLAGS.get(key)
         if flag is None:
             continue
-        pattern = re.compile(rf"(?<![\w.-]){re.escape(key)}(?![\w.-])( = )?")
+        # A whole word: not part of another name or of a file name (a full stop may end it).
+        pattern = re.compile(rf"(?<![\w.-]){re.escape(key)}(?![\w-]|\.\w)( = )?")
         for i in range(0, len(parts), 2):
             parts[i], found = pattern.subn(lambda m, flag=flag: flag + " " * bool(m.group(1)),
                                            parts[i], count=1)
