@@ -354,7 +354,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if size or width or height:
-        raise OptionError("an SVG keeps its printed size; size, width and height apply "
+        raise OptionError("an SVG prints as large as it says; size, width and height apply "
                           "to stroke data (.json)", options=("size", "width", "height"))
     render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
     return None

@@ -75,6 +75,8 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
         (["paint", image, "-o", tmp_path / "o.svg", "--dpi", "0"], "--dpi 0 must be"),
         (["paint", image, "-o", tmp_path / "o.svg", "--set", "opacity=7"], "--set: opacity"),
         (["render", image, "-o", tmp_path / "o.txt"], "-o "),
+        (["render", tmp_path / "painted.svg", "-o", tmp_path / "o.png", "--size", "5mm"],
+         "as large as it says; --size, --width and --height apply"),
         (["video", str(image), "-o", tmp_path / "o.mp4", "--coherence", "still"],
          "--coherence 'still' must be one of"),
         (["video", str(image), "-o", tmp_path / "o.mp4", "--segment", "0"],
@@ -87,6 +89,7 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
         (["paint", image, "-o", tmp_path / "o.svg", "--pen-previews", tmp_path],
          "--pen-previews applies to plots: give --pens or --fill-pen"),
     ]
+    assert main(["paint", str(image), "-o", str(tmp_path / "painted.svg"), "-q"]) == 0
     for argv, words in cases:
         code = main([str(a) for a in argv])
         err = capsys.readouterr().err
