@@ -137,7 +137,8 @@ def example_image(name: str) -> np.ndarray:
         import cv2
 
         bgr = cv2.imdecode(np.fromfile(png, dtype=np.uint8), cv2.IMREAD_COLOR)
-        return as_rgb8(bgr[..., ::-1])
+        if bgr is not None:
+            return as_rgb8(bgr[..., ::-1])
     if name == "motorcycle_left":  # the left view of scikit-image's stereo pair
         return as_rgb8(skimage.data.stereo_motorcycle()[0])
     return as_rgb8(getattr(skimage.data, name)())

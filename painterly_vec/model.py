@@ -8,17 +8,40 @@ A :class:`Layer` stores its strokes packed in arrays (all control points in one 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 
+from .hexcolors import rgb
+from .packed import Packed, gather, join, offsets_from_lengths
+
 
 @dataclass(frozen=True, eq=False)
 class Stroke:
-    """One brush stroke: control points (N x 2, x and y in pixels), colour, radius, opacity."""
+    """One brush stroke: the control points of a clamped cubic B-spline and how it is drawn.
+
+    Parameters
+    ----------
+    points : ndarray
+        N x 2 control points, x and y in source pixels; one point is a disc.
+    color : tuple of int
+        RGB in 0..255.
+    radius : float
+        The brush radius in source pixels (the stroke is twice as wide).
+    opacity : float
+        In (0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> stroke = Stroke(points=np.array([[2.0, 2.0], [10.0, 6.0]]), color=(200, 40, 40),
+    ...                 radius=2.0)
+    >>> len(stroke.points), stroke.opacity
+    (2, 1.0)
+    """
 
     points: np.ndarray
     color: tuple[int, int, int]
@@ -27,11 +50,37 @@ class Stroke:
 
 
 @dataclass(frozen=True, eq=False)
-class Layer:
-    """The strokes painted with one brush radius, in drawing order.
+class Layer(Packed):
+    """The strokes painted with one brush radius, in drawing order, packed in arrays.
 
     Stroke i has control points ``points[offsets[i]:offsets[i + 1]]``, colour ``colors[i]``
     and identity ``ids[i]`` (its grid cell for planned strokes), which keys its random choices.
+    The arrays are read-only: a layer is a value.
+
+    Parameters
+    ----------
+    radius : float
+        The brush radius of every stroke, in source pixels.
+    opacity : float
+        The opacity of every stroke, in (0, 1].
+    points : array_like
+        All strokes' control points, P x 2 float.
+    offsets : array_like
+        n + 1 ints from 0 to P, rising: where each of the n strokes starts.
+    colors : array_like
+        n x 3 uint8 RGB.
+    ids : array_like, optional
+        n int64 identities; 0 .. n - 1 when not given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> layer = Layer(radius=2.0, opacity=1.0, points=[[2, 2], [10, 6], [14, 2], [5, 5]],
+    ...               offsets=[0, 3, 4], colors=[[200, 40, 40], [0, 0, 200]])
+    >>> len(layer), layer.lengths.tolist(), layer.strokes[1].color
+    (2, [3, 1], (0, 0, 200))
+    >>> layer.take([1]).points.tolist()
+    [[5.0, 5.0]]
     """
 
     radius: float
@@ -39,7 +88,8 @@ class Layer:
     points: np.ndarray
     offsets: np.ndarray
     colors: np.ndarray
-    ids: np.ndarray = field(default=None)  # type: ignore[assignment]
+    # None gives 0 .. n - 1; __post_init__ always stores an array, so it is typed as one.
+    ids: np.ndarray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
@@ -74,7 +124,7 @@ class Layer:
         points = (np.concatenate([np.asarray(s.points, float).reshape(-1, 2) for s in strokes])
                   if strokes else np.zeros((0, 2)))
         return cls(radius=float(radius), opacity=float(opacity), points=points,
-                   offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                   offsets=offsets_from_lengths(lengths),
                    colors=np.array([s.color for s in strokes], dtype=np.uint8).reshape(-1, 3))
 
     @classmethod
@@ -91,34 +141,22 @@ class Layer:
         first = layers[0]
         if len(layers) == 1:
             return first  # layers are immutable: nothing to copy
-        lengths = np.concatenate([layer.lengths for layer in layers])
-        return cls(radius=first.radius, opacity=first.opacity,
-                   points=np.concatenate([layer.points for layer in layers]),
-                   offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        points, offsets = join(layers)
+        return cls(radius=first.radius, opacity=first.opacity, points=points, offsets=offsets,
                    colors=np.concatenate([layer.colors for layer in layers]),
                    ids=np.concatenate([layer.ids for layer in layers]))
 
     def take(self, index: np.ndarray) -> Layer:
         """The strokes at ``index`` (positions, or a mask of strokes to keep), in that order."""
         index = np.arange(len(self))[np.asarray(index, dtype=None if len(index) else np.int64)]
-        lengths = self.lengths[index]
-        offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-        rows = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - self.offsets[index], lengths)
+        rows, offsets = gather(self.offsets, index)
         return Layer(radius=self.radius, opacity=self.opacity, points=self.points[rows],
                      offsets=offsets, colors=self.colors[index], ids=self.ids[index])
-
-    def __len__(self) -> int:
-        return len(self.offsets) - 1
-
-    @property
-    def lengths(self) -> np.ndarray:
-        """The number of control points of each stroke."""
-        return np.diff(self.offsets)
 
     @cached_property
     def strokes(self) -> tuple[Stroke, ...]:
         return tuple(
-            Stroke(points=self.points[a:b], color=tuple(int(c) for c in color),
+            Stroke(points=self.points[a:b], color=rgb(color),
                    radius=self.radius, opacity=self.opacity)
             for a, b, color in zip(self.offsets[:-1], self.offsets[1:], self.colors, strict=True)
         )
@@ -126,7 +164,28 @@ class Layer:
 
 @dataclass(frozen=True, eq=False)
 class Painting:
-    """A painting: its size in source pixels, the canvas colour and its layers, largest first."""
+    """A painting: its size in source pixels, the canvas colour and its layers, largest first.
+
+    Parameters
+    ----------
+    width, height : int
+        The source image's size in pixels (the SVG's viewBox).
+    canvas : tuple of int
+        The RGB colour under the strokes, 0..255.
+    layers : tuple of Layer
+        Drawn in order, each over the ones before.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> layer = Layer(radius=2.0, opacity=1.0, points=[[2, 2], [10, 6]], offsets=[0, 2],
+    ...               colors=[[200, 40, 40]])
+    >>> painting = Painting(width=16, height=8, canvas=(255, 255, 255), layers=(layer,))
+    >>> painting.stroke_count, painting.render().shape
+    (1, (8, 16, 3))
+    >>> "<path" in painting.to_svg()
+    True
+    """
 
     width: int
     height: int

@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .packed import offsets_from_lengths
+
 if TYPE_CHECKING:
     from .model import Layer
 
@@ -92,7 +94,7 @@ def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray,
     offsets = np.asarray(offsets, dtype=np.int64)
     lengths = np.diff(offsets)
     k = segment_counts(lengths)
-    starts = np.concatenate([[0], np.cumsum(3 * k + 1)]).astype(np.int64)
+    starts = offsets_from_lengths(3 * k + 1)
     out = np.empty((int(starts[-1]), 2))
     out[starts[:-1]] = points[offsets[:-1]]
     total = int(k.sum())
@@ -125,7 +127,7 @@ def bezier_matrix(n_points: int) -> np.ndarray:
     if n_points < 2:
         raise ValueError("a spline needs at least two control points")
     eye = np.eye(n_points)
-    columns = [packed_beziers(eye[:, j].repeat(2), [0, n_points])[0][:, 0]
+    columns = [packed_beziers(eye[:, j].repeat(2), np.array([0, n_points]))[0][:, 0]
                for j in range(n_points)]
     return np.stack(columns, axis=1)
 

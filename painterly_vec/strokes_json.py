@@ -27,6 +27,7 @@ from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
 from .limits import nested_too_deeply
 from .model import Layer, Painting
+from .packed import offsets_from_lengths
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
@@ -136,7 +137,7 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
         valid = False
     if valid:
         return Layer(radius=radius, opacity=opacity, points=points,
-                     offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                     offsets=offsets_from_lengths(lengths),
                      colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
     return _layer_one_by_one(strokes, radius, opacity, where)
 
@@ -167,7 +168,7 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         colors.append(_color(stroke.get("color"), at))
     return Layer(radius=radius, opacity=opacity,
                  points=np.concatenate(points) if points else np.zeros((0, 2)),
-                 offsets=np.concatenate([[0], np.cumsum(lengths, dtype=np.int64)]),
+                 offsets=offsets_from_lengths(lengths),
                  colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
 
 
@@ -186,7 +187,7 @@ def print_size_from_dict(data: dict, source: str = "the stroke data") -> tuple[s
                          what=f"{source}: print {key}")
         except OptionError as error:  # here the length is the file's, not an option's
             raise InputError(str(error)) from None
-        sizes.append(value)
+        sizes.append(str(value))  # a length as text: parse_length took it
     return sizes[0], sizes[1]
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import StyleError, shown
-from .hexcolors import hex_color, parse_hex
+from .hexcolors import hex_color, parse_hex, rgb
 
 STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
@@ -101,9 +101,12 @@ class Style:
         One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
         this style's radii; ``radii`` with any of them is refused (two answers to one question).
         """
-        _check_one_brush_form(overrides, "--set")
-        return _from_mapping({**_as_mapping(self), **overrides}, source="--set",
-                             radii_given=False)
+        try:
+            _check_one_brush_form(overrides, "overrides")
+            return _from_mapping({**_as_mapping(self), **overrides}, source="overrides",
+                                 radii_given=False)
+        except StyleError as error:  # named, so that a command line can give its flag
+            raise StyleError(str(error), options=("overrides",)) from None
 
     def to_toml(self) -> str:
         """The style as a TOML document that :func:`load_style` reads back unchanged."""
@@ -150,7 +153,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
         and len(value) == 3
         and all(_is_number(c) and 0 <= c <= 255 for c in value)
     ):
-        return tuple(int(round(c)) for c in value)  # type: ignore[return-value]
+        return rgb(value)
     raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb' or [r, g, b] in "
                      "0..255")
 
@@ -178,7 +181,7 @@ def _check_one_brush_form(data: dict[str, Any], source: str) -> None:
 
 def _from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -> Style:
     """A style from keys and values; ``radii_given`` False when ``radii`` is the base style's
-    (under ``--set`` overrides) rather than the file's own."""
+    (under overrides) rather than the file's own."""
     if radii_given:
         _check_one_brush_form(data, source)
     data = dict(data)
@@ -249,10 +252,26 @@ def builtin_style_text(name: str) -> str:
 def load_style(style: str | Path | Style) -> Style:
     """A style from a built-in name, a TOML file path, or a :class:`Style` (returned as is).
 
+    Parameters
+    ----------
+    style : str, Path or Style
+        A built-in name (see :func:`builtin_style_names`), a path ending in ``.toml`` or
+        holding a folder, or a style.
+
+    Returns
+    -------
+    Style
+        The style, validated; :class:`~painterly_vec.StyleError` names the key, the value and
+        the allowed range of anything out of place.
+
     Examples
     --------
     >>> load_style("impressionist").radii
     (8.0, 4.0, 2.0)
+    >>> load_style("no-such-style")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    painterly_vec.errors.StyleError: unknown style 'no-such-style'; built-in styles: ...
     """
     if isinstance(style, Style):
         return style
@@ -281,11 +300,13 @@ def parse_style(text: str, source: str = "style") -> Style:
 
 
 def parse_override(assignment: str) -> tuple[str, Any]:
-    """``key=value`` from the command line; the value is read as TOML, else as a string."""
+    """An override ``key=value`` as text (a command line's); the value is read as TOML, else
+    as a string."""
     key, sep, text = assignment.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise StyleError(f"--set {shown(assignment)} is not of the form key=value")
+        raise StyleError(f"override {shown(assignment)} is not of the form key=value",
+                         options=("override",))
     text = text.strip()
     for candidate in (text, f"[{text}]"):
         try:
@@ -293,7 +314,8 @@ def parse_override(assignment: str) -> tuple[str, Any]:
         except tomllib.TOMLDecodeError:
             continue
         except RecursionError:
-            raise StyleError(f"--set {key}: the value is nested too deeply to read") from None
+            raise StyleError(f"override {key}: the value is nested too deeply to read",
+                             options=("override",)) from None
     return key, text
 
 
@@ -304,6 +326,26 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     otherwise through (smallest radius, number of brushes, size ratio) with the number of
     brushes rounded up; stroke lengths are rounded to whole numbers, and choices (stroke shape,
     smoothing, distance) taken from the nearer style.
+
+    Parameters
+    ----------
+    a, b : Style
+        The styles at t = 0 and t = 1.
+    t : float
+        Where between them, in [0, 1].
+
+    Returns
+    -------
+    Style
+        The style at ``t``, validated as a style file is.
+
+    Examples
+    --------
+    >>> a, b = load_style("impressionist"), load_style("expressionist")
+    >>> interpolate(a, b, 0.0).threshold == a.threshold
+    True
+    >>> interpolate(a, b, 0.5).threshold == (a.threshold + b.threshold) / 2
+    True
     """
     _check_range("t", t, 0.0, 1.0, True)
 

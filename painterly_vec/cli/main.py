@@ -24,6 +24,7 @@ from .common import (
     add_style_options,
     check_folder,
     check_output,
+    error_text,
     resolve_style,
 )
 from .video import add_video_parser, cmd_video
@@ -109,7 +110,7 @@ def _read_input(args: argparse.Namespace):
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
-        raise InputError(f"input {str(args.input)!r}: {error}") from None
+        raise InputError(f"input {str(args.input)!r}: {error}", options=error.options) from None
     from ..limits import image_is_animated
 
     if image_is_animated(args.input):
@@ -137,7 +138,7 @@ class _LayerReport:
             sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
-        if self.canvas is not None:
+        if self.canvas is not None and self.folder is not None:
             from ..files import write_bytes_atomic
             from ..images import encode_png
 
@@ -181,8 +182,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  max_pixels=args.max_pixels, **_plot_options(args))
-    if args.pen_previews is not None and not export.is_plot:
-        raise UsageError("--pen-previews applies to plots: give --pens or --fill-pen")
+    export.check_pen_previews(args.pen_previews)  # before painting, not after
     if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     export.check_fill(image.shape[1], image.shape[0], style.radii)
@@ -197,7 +197,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     if args.pen_previews is not None:
         from ..export import pen_preview_paths
 
-        for preview in pen_preview_paths(args.pen_previews, built.drawing):
+        for preview in pen_preview_paths(args.pen_previews, built.groups):
             if any(preview.resolve() == source.resolve() for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
@@ -246,8 +246,7 @@ def _stdout():
 def _cmd_render(args: argparse.Namespace) -> int:
     from ..export import render_file
 
-    if args.output.suffix.lower() not in (".svg", ".png", ".pdf"):
-        raise UsageError(f"-o {str(args.output)!r} must end in .svg, .png or .pdf")
+    # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
@@ -311,10 +310,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = _build_parser().parse_args(argv)
         return _COMMANDS[args.command](args)
     except OptionError as error:  # usage, style and other option errors
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {error_text(error)}", file=sys.stderr)
         return 2
     except PainterlyError as error:
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {error_text(error)}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # the reader of -o - went away: not worth a message
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -3,15 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import glob
 import sys
 import time
 from pathlib import Path
 
-from ..errors import InputError
 from .common import (
     PROG,
-    UsageError,
     add_engine_options,
     add_max_pixels,
     add_style_options,
@@ -32,8 +29,9 @@ def add_video_parser(commands) -> None:
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
                        help="write frame_000001.svg ... into DIR")
     video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")
-    video.add_argument("--coherence", choices=("flow", "paint-over", "independent"),
-                       default="flow", help="how a frame follows the last (default: flow)")
+    video.add_argument("--coherence", default="flow",
+                       help="how a frame follows the last: flow (default), paint-over or "
+                            "independent")
     video.add_argument("--start", type=int, default=0, metavar="N",
                        help="skip the first N frames of the input")
     video.add_argument("--frames", type=int, metavar="N", help="paint at most N frames")
@@ -51,36 +49,23 @@ def add_video_parser(commands) -> None:
 
 
 def cmd_video(args: argparse.Namespace) -> int:
-    from ..video.frames import FOURCC, FrameSource
+    from ..video.frames import FrameSource, check_video_path
     from ..video.job import VideoJob, VideoSettings
+    from ..video.painter import check_at_least
 
-    for option, value, low in (("--start", args.start, 0), ("--frames", args.frames, 1),
-                               ("--keyframe-every", args.keyframe_every, 1),
-                               ("--segment", args.segment, 1)):
-        if value is not None and value < low:
-            raise UsageError(f"{option} {value} must be at least {low}")
-    suffix = args.output.suffix.lower()
-    if suffix not in FOURCC:
-        raise UsageError(f"-o {str(args.output)!r} must end in {', '.join(FOURCC)}")
-    given = Path(args.input)
-    is_glob = not given.exists() and any(c in args.input for c in "*?[")
-    if not given.exists() and not is_glob:
-        raise InputError(f"input {args.input!r} does not exist")
-    inputs = [given] if given.exists() else []
-    check_output(args.output, suffix, "-o", inputs)
-    # Frames from a folder or a glob are image files: never write into their folders.
-    if is_glob:
-        frame_folders = sorted({Path(match).parent for match in glob.glob(args.input)})
-    else:
-        frame_folders = [] if given.is_file() else [given]
-    folders = [(option, folder) for option, folder in
-               (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
-    for option, folder in folders:
-        check_folder(folder, option, frame_folders)
+    check_video_path(args.output)  # before the frames are opened
+    check_at_least("frames", args.frames, 1)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
                              start=args.start, segment=args.segment)
     source = FrameSource(args.input, args.max_pixels)
+    given = Path(args.input)
+    check_output(args.output, args.output.suffix.lower(), "-o", [given] if given.exists() else [])
+    # Frames from a folder or a glob are image files: never write into their folders.
+    folders = [(option, folder) for option, folder in
+               (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]
+    for option, folder in folders:
+        check_folder(folder, option, source.folders)
     for _, folder in folders:
         folder.mkdir(exist_ok=True)
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,

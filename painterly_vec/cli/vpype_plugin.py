@@ -20,6 +20,7 @@ import vpype as vp
 import vpype_cli
 
 from ..errors import InputError, OptionError
+from .common import error_text
 
 CSS_PX_PER_MM = 96 / 25.4
 
@@ -83,12 +84,15 @@ class _OptionsAfterImage(click.Command):
     """
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
-        flags, valued = set(), set()
+        flags: set[str] = set()
+        valued: set[str] = set()
         for param in self.get_params(ctx):
             if isinstance(param, click.Option):
                 names = param.opts + param.secondary_opts
                 (flags if param.is_flag else valued).update(names)
-        front, image, i = [], [], 0
+        front: list[str] = []
+        image: list[str] = []
+        i = 0
         while i < len(args):
             token = args[i]
             if token in valued and i + 1 < len(args):
@@ -131,13 +135,13 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
                                      size=size, pens=pens, fill_pen=fill_pen,
                                      visible_only=visible_only)
     except OptionError as error:
-        raise click.UsageError(str(error)) from None
+        raise click.UsageError(error_text(error)) from None
     except InputError as error:
-        raise click.ClickException(str(error)) from None
+        raise click.ClickException(error_text(error)) from None
     except OSError as error:
         raise click.ClickException(f"{image}: {error.strerror or error}") from None
     document.extend(painted)
     return document
 
 
-painterly.help_group = "Plugins"
+painterly.help_group = "Plugins"  # type: ignore[attr-defined]  # vpype reads it, click has none

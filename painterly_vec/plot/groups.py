@@ -9,6 +9,7 @@ import numpy as np
 
 from ..limits import check_plot_points, fill_point_count
 from ..model import Painting
+from ..packed import offsets_from_lengths
 from ..svg import fmt
 from .cut import cut_polylines, inside_page, join_along_edge
 from .flatten import to_polylines
@@ -45,11 +46,12 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
     passes are cut to the page; ``visible_only`` cuts every path to where its stroke is on top
     in the painting (see :mod:`.visible`), which also keeps it on the page.
     """
-    first_ids = np.cumsum([0] + [len(layer) for layer in painting.layers])
+    first_ids = offsets_from_lengths([len(layer) for layer in painting.layers])
     layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
                                                            strict=False) if len(layer)]
     if pens is None:
-        raw = [(f"brush {fmt(layer.radius)}px", None,
+        raw: list[tuple[str, tuple[int, int, int] | None, float, Paths]] = [
+               (f"brush {fmt(layer.radius)}px", None,
                 pen_width if fill else 2 * layer.radius, layer_paths(layer, first_id=first))
                for layer, first in layers]
     else:
@@ -61,7 +63,7 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
             raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
     if fill:  # counted before any pass is made: a very thin pen would need gigabytes
-        check_plot_points(sum(fill_point_count(p.radii, np.diff(p.offsets), w)
+        check_plot_points(sum(fill_point_count(p.radii, p.lengths, w)
                               for _, _, w, p in raw))
     if visible_only and raw:
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
@@ -73,6 +75,7 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
         if fill:
             paths = fill_passes(paths, width)
         if visible_only:
+            assert paths.ids is not None  # layer_paths numbers every stroke
             on_top = visible_test(labels, labels_scale, paths.ids)
             paths = cut_polylines(to_polylines(paths), on_top, step=1 / labels_scale)
         elif fill:

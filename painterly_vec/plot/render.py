@@ -10,6 +10,7 @@ import numpy as np
 
 from ..cairo_lib import lib
 from ..model import Layer, Painting
+from ..packed import offsets_from_lengths
 from ..raster import CairoCanvas
 from .groups import PlotGroup
 
@@ -19,10 +20,10 @@ def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -
     point), all in one buffer, each path handed to cairo as a slice of it."""
     paths = group.paths
     # A one-point path is drawn twice, a zero-length line: a dot, as in the SVG.
-    lengths = np.diff(paths.offsets)
+    lengths = paths.lengths
     points = np.repeat(paths.points, np.repeat(np.where(lengths == 1, 2, 1), lengths), axis=0)
     lengths = np.maximum(lengths, 2)
-    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    offsets = offsets_from_lengths(lengths)
     data = np.zeros((2 * len(points), 2), dtype=np.float64)
     headers = data.view(np.int32).reshape(-1, 4)
     headers[0::2, 0] = lib.CAIRO_PATH_LINE_TO

@@ -14,7 +14,7 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
-from ..errors import InputError, PainterlyError
+from ..errors import InputError, OptionError, PainterlyError
 from ..images import IMAGE_SUFFIXES
 from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
@@ -82,6 +82,11 @@ class FrameSource:
             self.frame_count = len(self._images)
         self.location = text
 
+    @property
+    def folders(self) -> list[Path]:
+        """The folders the input's frame images are in; none for a video file."""
+        return sorted({Path(name).parent for name in self._images or []})
+
     def frames(self, start: int = 0, on_skip: SkipCallback | None = None) -> Iterator[np.ndarray]:
         """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.
 
@@ -137,20 +142,26 @@ class FrameSource:
             capture.release()
 
 
+def check_video_path(path: Path) -> str:
+    """The codec of a video file named ``path`` (from its suffix); :class:`OptionError` for a
+    suffix with none."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FOURCC:
+        raise OptionError(f"output {str(path)!r} must end in {', '.join(FOURCC)}",
+                          options=("output",))
+    return FOURCC[suffix]
+
+
 class VideoOutput:
     """A video file that RGB frames are appended to, at a fixed frame rate and size."""
 
     def __init__(self, path: Path, fps: float, size: tuple[int, int], *,
                  codec: str | None = None) -> None:
-        suffix = path.suffix.lower()
-        if suffix not in FOURCC:
-            raise VideoError(f"cannot write {str(path)!r}: the output must end in "
-                             f"{', '.join(FOURCC)}")
+        codec = codec or check_video_path(path)
         self.path = path
         self.size = size
-        codec = codec or FOURCC[suffix]
         try:
-            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*codec),
+            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*codec),
                                            float(fps), size)
             opened = self._writer.isOpened()
         except cv2.error:

@@ -32,8 +32,8 @@ from ..engine import Engine, peak_memory_mb
 from ..files import write_bytes_atomic, write_text_atomic
 from ..images import encode_png
 from ..style import Style
-from .frames import FrameSource, VideoError, VideoOutput
-from .painter import VideoPainter
+from .frames import FrameSource, VideoError, VideoOutput, check_video_path
+from .painter import VideoPainter, check_at_least, check_coherence
 from .segments import (
     Segment,
     blend,
@@ -70,6 +70,12 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+
+    def __post_init__(self) -> None:
+        # Now, not in a worker once the job has started.
+        check_coherence(self.coherence)
+        for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
+            check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
@@ -176,6 +182,8 @@ class VideoJob:
                  svg_dir: Path | None = None, png_dir: Path | None = None,
                  frames: int | None = None, resume: bool = False, workers: int | None = 1,
                  scheduler: str | None = None, executor: Any = None) -> None:
+        check_video_path(output)  # before any work, not when the video is written
+        check_at_least("frames", frames, 1)
         Engine.check(workers=workers if scheduler is None and executor is None else None,
                      scheduler=scheduler, executor=executor)
         self.source, self.output, self.settings = source, output, settings
@@ -279,8 +287,9 @@ class VideoJob:
                              f"input ({plan['input'].split(' ')[0]}); resume with that one")
         if not same[0]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
-                             "other settings (style, seed, coherence, --keyframe-every, "
-                             "--start or --segment); resume with those")
+                             "other settings (style, seed, coherence, keyframe_every, "
+                             "start or segment); resume with those",
+                             options=("keyframe_every", "start", "segment"))
         self.segments, self.cuts = segments, len(cuts)
 
     def _assemble(self) -> None:
@@ -297,7 +306,8 @@ class VideoJob:
                         ok, bgr = capture.read()
                         if not ok:
                             raise VideoError(f"segment {segment.index + 1} of the job is "
-                                             "damaged; paint it again without --resume")
+                                             "damaged; paint it again without resume",
+                                             options=("resume",))
                         image = bgr[..., ::-1]
                         if frame >= segment.end:
                             held[frame] = image

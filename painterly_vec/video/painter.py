@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, OptionError, shown
 from ..flow import grey, occluded, optical_flow, warp
 from ..images import as_rgb8
 from ..model import Layer, Painting
@@ -56,6 +56,19 @@ from .coherence import (
 )
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
+
+
+def check_at_least(name: str, value: int | None, low: int) -> None:
+    """:class:`OptionError` if the setting ``name`` is given and below ``low``."""
+    if value is not None and value < low:
+        raise OptionError(f"{name} = {value} must be at least {low}", options=(name,))
+
+
+def check_coherence(coherence: str) -> None:
+    """:class:`OptionError` unless ``coherence`` is one of :data:`COHERENCE_MODES`."""
+    if coherence not in COHERENCE_MODES:
+        raise OptionError(f"coherence = {shown(coherence)} must be one of "
+                          f"{', '.join(COHERENCE_MODES)}", options=("coherence",))
 # A pixel of a layer's reference "changed" when it moved by more than this share of T.
 CHANGE_SHARE = 0.25
 # A kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
@@ -82,7 +95,7 @@ def scene_change(previous: np.ndarray, source: np.ndarray,
 
 @dataclass(frozen=True, eq=False)
 class VideoState:
-    """What carries from one frame to the next (and what ``--resume`` saves)."""
+    """What carries from one frame to the next (and what a resumed job starts from)."""
 
     frame: int = 0  # frames painted so far
     layers: tuple[Layer, ...] = ()
@@ -127,10 +140,8 @@ class VideoPainter:
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
                  state: VideoState | None = None, detect_cuts: bool = True) -> None:
-        if coherence not in COHERENCE_MODES:
-            raise ValueError(f"coherence {coherence!r} must be one of {', '.join(COHERENCE_MODES)}")
-        if keyframe_every is not None and keyframe_every < 1:
-            raise ValueError(f"keyframe_every = {keyframe_every} must be at least 1")
+        check_coherence(coherence)
+        check_at_least("keyframe_every", keyframe_every, 1)
         self.style = load_style(style)
         self.seed = seed
         self.coherence = coherence
@@ -155,6 +166,7 @@ class VideoPainter:
         fresh = (previous is None or cut or self.coherence == "independent"
                  or (self.keyframe_every is not None
                      and state.since_fresh >= self.keyframe_every))
+        changed: list[np.ndarray | None]
         if fresh:
             kept = [Layer.empty(r, style.opacity) for r in style.radii]
             births = [np.zeros(0) for _ in style.radii]
@@ -192,11 +204,12 @@ class VideoPainter:
         return change, cut and self.detect_cuts
 
     def _carry(self, source: np.ndarray, references: list[Reference]
-               ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray]]:
+               ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray | None]]:
         """The previous frame's strokes brought into this frame (kept strokes and their birth
         mismatches per layer), and per layer where the video changed."""
         state, style = self.state, self.style
         previous = state.previous
+        assert previous is not None  # only a frame after a painted one carries strokes
         if self._previous_references is None:
             self._previous_references = [build_reference(previous, r, style) for r in style.radii]
         still = np.array_equal(previous, source)
@@ -241,7 +254,7 @@ class VideoPainter:
         for old, new, reference in paint_layers(
                 references, self.style, width, height, seed=self.seed, kept=kept,
                 changed=changed, birth=self.state.frame << 32):
-            layers.append(Layer.concatenate([old, new]))
+            layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, reference))
         return layers, births
 
@@ -249,9 +262,26 @@ class VideoPainter:
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
                 seed: int = 0, coherence: str = "flow",
                 keyframe_every: int | None = None) -> Iterator[Painting]:
-    """Paint a sequence of frames (each H x W x 3 uint8 RGB), yielding one Painting per frame.
+    """Paint a sequence of frames, coherent in time, yielding one Painting per frame.
 
-    See :class:`VideoPainter` for the parameters.
+    Parameters
+    ----------
+    frames : iterable of ndarray
+        H x W x 3 uint8 RGB frames, all of one size; read one at a time.
+    style : str, Path or Style
+        A built-in style name, a TOML style file or a :class:`~painterly_vec.Style`.
+    seed : int
+        Keys every random choice; a stroke keeps its choices from frame to frame.
+    coherence : {"flow", "paint-over", "independent"}
+        How a frame follows the last: strokes carried along the optical flow, kept in place
+        and painted over where the video changed, or each frame painted afresh.
+    keyframe_every : int, optional
+        Start a fresh painting every this many frames.
+
+    Returns
+    -------
+    iterator of Painting
+        Each frame's painting, as soon as it is painted.
 
     Examples
     --------
