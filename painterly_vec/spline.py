@@ -140,15 +140,15 @@ def to_beziers(points: np.ndarray) -> np.ndarray:
     return out.reshape(m, -1, 2)
 
 
-def evaluate_bezier(bezier: np.ndarray, samples_per_segment: int = 16) -> np.ndarray:
-    """Points along a stroke's Bezier chain (3 k + 1, 2), for drawing and tests."""
-    s = np.linspace(0.0, 1.0, samples_per_segment + 1)[:, None]
-    out = []
-    for i in range(0, len(bezier) - 1, 3):
-        p0, p1, p2, p3 = bezier[i : i + 4]
-        out.append((1 - s) ** 3 * p0 + 3 * s * (1 - s) ** 2 * p1 + 3 * s**2 * (1 - s) * p2
-                   + s**3 * p3)
-    return np.concatenate(out)
+def sample_beziers(beziers: np.ndarray, samples: int) -> np.ndarray:
+    """Points along Bezier chains: m x (3 k + 1) x 2 -> m x (k samples + 1) x 2, ``samples``
+    evenly spaced parameters per segment from its start, then the chain's end."""
+    t = np.linspace(0.0, 1.0, samples, endpoint=False)
+    basis = np.stack([(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3], axis=1)
+    k = (beziers.shape[1] - 1) // 3
+    segments = beziers[:, 3 * np.arange(k)[:, None] + np.arange(4)]  # m x k x 4 x 2
+    along = np.einsum("tc,mkcd->mktd", basis, segments).reshape(len(beziers), -1, 2)
+    return np.concatenate([along, beziers[:, -1:]], axis=1)
 
 
 def layer_beziers(layer: Layer, start: int = 0,

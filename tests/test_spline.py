@@ -10,9 +10,9 @@ from painterly_vec.model import Layer
 from painterly_vec.spline import (
     bezier_matrix,
     clamped_knots,
-    evaluate_bezier,
     layer_beziers,
     packed_beziers,
+    sample_beziers,
     segment_count,
     to_beziers,
 )
@@ -21,13 +21,12 @@ SAMPLES = 16
 
 
 def scipy_samples(points: np.ndarray) -> np.ndarray:
-    """The clamped uniform B-spline over ``points``, sampled like :func:`evaluate_bezier`."""
+    """The clamped uniform B-spline over ``points``, sampled like :func:`sample_beziers`."""
     knots, degree = clamped_knots(len(points))
     spline = BSpline(knots, points, degree)
     segments = segment_count(len(points))
-    end = knots[-1]
-    u = np.concatenate([np.linspace(i, i + 1, SAMPLES + 1) * end / segments
-                        for i in range(segments)])
+    u = np.concatenate([np.linspace(0, segments, segments * SAMPLES, endpoint=False),
+                        [segments]]) * knots[-1] / segments
     return spline(u)
 
 
@@ -37,7 +36,7 @@ def test_bezier_chain_equals_the_b_spline(n):
     points = rng.uniform(-100, 400, size=(n, 2))
     bezier = to_beziers(points[None])[0]
     assert len(bezier) == 3 * segment_count(n) + 1
-    np.testing.assert_allclose(evaluate_bezier(bezier, SAMPLES), scipy_samples(points),
+    np.testing.assert_allclose(sample_beziers(bezier[None], SAMPLES)[0], scipy_samples(points),
                                rtol=0, atol=1e-9)
 
 
@@ -78,7 +77,7 @@ def test_a_whole_layer_is_converted_at_once_like_one_by_one():
 
 def test_collinear_evenly_spaced_points_give_a_straight_stroke():
     points = np.stack([np.arange(8) * 4.0, np.full(8, 10.0)], axis=1)
-    samples = evaluate_bezier(to_beziers(points[None])[0])
+    samples = sample_beziers(to_beziers(points[None]), SAMPLES)[0]
     np.testing.assert_allclose(samples[:, 1], 10.0, atol=1e-12)
     assert np.all(np.diff(samples[:, 0]) >= -1e-12)
 

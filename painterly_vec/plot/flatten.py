@@ -5,18 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..packed import offsets_from_lengths
-from ..spline import to_beziers
+from ..spline import sample_beziers, to_beziers
 from .paths import Paths
-
-
-def bezier_points(beziers: np.ndarray, samples: int) -> np.ndarray:
-    """Points along each Bezier chain (m x (3 k + 1) x 2) -> m x (k samples + 1) x 2."""
-    t = np.linspace(0.0, 1.0, samples, endpoint=False)
-    basis = np.stack([(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3], axis=1)
-    k = (beziers.shape[1] - 1) // 3
-    segments = beziers[:, 3 * np.arange(k)[:, None] + np.arange(4)]  # m x k x 4 x 2
-    along = np.einsum("tc,mkcd->mktd", basis, segments).reshape(len(beziers), -1, 2)
-    return np.concatenate([along, beziers[:, -1:]], axis=1)
 
 
 def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
@@ -30,7 +20,7 @@ def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
         index = np.nonzero(lengths == n)[0]
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         control = paths.points[rows]
-        blocks.append(control if n == 1 else bezier_points(to_beziers(control), samples))
+        blocks.append(control if n == 1 else sample_beziers(to_beziers(control), samples))
         where.append(index)
     sizes = np.zeros(len(paths), np.int64)
     for index, block in zip(where, blocks, strict=True):

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..packed import offsets_from_lengths
-from ..spline import to_beziers
-from .flatten import bezier_points
+from ..spline import sample_beziers, to_beziers
 from .paths import Paths
 
 
@@ -47,7 +46,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
 
 
 def _curve_passes(beziers: np.ndarray, radius: float, width: float, samples: int) -> np.ndarray:
-    line = bezier_points(beziers, samples)
+    line = sample_beziers(beziers, samples)
     tangent = np.gradient(line, axis=1)
     tangent /= np.maximum(np.linalg.norm(tangent, axis=2, keepdims=True), 1e-9)
     normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=2)
