@@ -138,7 +138,7 @@ def main() -> None:
             from distributed import LocalCluster
 
             cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address=None)
+                                   host="127.0.0.1", dashboard_address="127.0.0.1:0")
         address = cluster.scheduler_address if cluster else None
         print(f"machine: {os.cpu_count()} cores; python {sys.version.split()[0]}")
 

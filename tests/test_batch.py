@@ -65,7 +65,7 @@ def test_two_local_workers_give_the_same_bytes(photos, one_process, tmp_path):
 def test_a_dask_cluster_gives_the_same_bytes(photos, one_process, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0") as cluster:
         out = tmp_path / "out"
         assert run(str(photos), "-o", str(out), "--png", "--json", "--scheduler",
                    cluster.scheduler_address, "--style", "expressionist", "--seed", "5") == 0
@@ -221,7 +221,7 @@ def test_a_dask_task_whose_worker_died_runs_on_another(tmp_path):
     distributed = pytest.importorskip("distributed")
     marker = str(tmp_path / "died")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0") as cluster, \
             distributed.Client(cluster, set_as_default=False) as client, \
             Engine(executor=client) as engine:
         outcomes = {o.key: o.result for o in engine.run(die_once, [(n, (marker, n))

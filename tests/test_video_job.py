@@ -92,7 +92,7 @@ def test_two_workers_and_a_dask_cluster_give_the_same_bytes(clip, one_process, t
     assert paint_job(clip, tmp_path / "two", "--workers", "2") == one_process
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0") as cluster:
         assert paint_job(clip, tmp_path / "dask", "--scheduler",
                          cluster.scheduler_address) == one_process
 
