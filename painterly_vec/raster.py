@@ -9,12 +9,16 @@ stroke costs three calls into cairo (append its slice, set its colour, stroke).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .cairo_lib import ffi, lib
 from .errors import InputError
-from .model import Layer, Painting
 from .spline import packed_beziers, segment_counts
+
+if TYPE_CHECKING:  # value types only: model imports this module to draw itself
+    from .model import Layer, Painting
 
 
 def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:

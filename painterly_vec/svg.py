@@ -14,13 +14,16 @@ element tree costs about twenty times as much time for the same bytes.
 from __future__ import annotations
 
 import base64
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
 from .hexcolors import hex_color
-from .model import Layer, Painting
 from .spline import layer_beziers, packed_beziers
+
+if TYPE_CHECKING:  # value types only: model imports this module to draw itself
+    from .model import Layer, Painting
 
 SVG_NS = "http://www.w3.org/2000/svg"
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"

@@ -14,9 +14,10 @@ import painterly_vec as pv
 from painterly_vec.errors import OptionError
 from painterly_vec.export import Export
 from painterly_vec.plot.cut import cut_polylines, inside_page
+from painterly_vec.plot.flatten import pen_down_lengths
 from painterly_vec.plot.groups import plot_groups
 from painterly_vec.plot.passes import fill_passes
-from painterly_vec.plot.paths import Paths, layer_paths, pen_down_lengths, pen_up_travel
+from painterly_vec.plot.paths import Paths, layer_paths, pen_up_travel
 from painterly_vec.plot.pens import Pen, assign_pens, load_pens, quantize_colors, to_lab
 from painterly_vec.plot.route import plot_order
 from painterly_vec.plot.visible import id_buffer, id_scale, visible_test

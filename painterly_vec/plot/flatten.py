@@ -31,3 +31,16 @@ def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
         rows = offsets[index][:, None] + np.arange(block.shape[1])[None, :]
         points[rows] = block
     return Paths(points, offsets, paths.colors, paths.radii, False, paths.ids)
+
+
+def pen_down_lengths(paths: Paths, *, samples: int = 8) -> np.ndarray:
+    """The length of each path as the pen draws it (splines measured along their curves)."""
+    lines = to_polylines(paths, samples=samples) if paths.splines else paths
+    steps = np.linalg.norm(np.diff(lines.points, axis=0), axis=1)
+    # Steps from one path's end to the next path's start are pen-up moves, not ink.
+    steps[lines.offsets[1:-1] - 1] = 0.0
+    totals = np.zeros(len(lines))
+    if len(steps):
+        owner = np.repeat(np.arange(len(lines)), lines.lengths)[:-1]
+        np.add.at(totals, owner, steps)
+    return totals

@@ -75,18 +75,3 @@ def pen_up_travel(paths: Paths) -> float:
     if len(paths) < 2:
         return 0.0
     return float(np.linalg.norm(paths.starts[1:] - paths.ends[:-1], axis=1).sum())
-
-
-def pen_down_lengths(paths: Paths, *, samples: int = 8) -> np.ndarray:
-    """The length of each path as the pen draws it (splines measured along their curves)."""
-    from .flatten import to_polylines
-
-    lines = to_polylines(paths, samples=samples) if paths.splines else paths
-    steps = np.linalg.norm(np.diff(lines.points, axis=0), axis=1)
-    # Steps from one path's end to the next path's start are pen-up moves, not ink.
-    steps[lines.offsets[1:-1] - 1] = 0.0
-    totals = np.zeros(len(lines))
-    if len(steps):
-        owner = np.repeat(np.arange(len(lines)), lines.lengths)[:-1]
-        np.add.at(totals, owner, steps)
-    return totals

@@ -14,8 +14,9 @@ import numpy as np
 
 from ..hexcolors import hex_color
 from ..svg import attributes_text
+from .flatten import pen_down_lengths
 from .groups import PlotGroup
-from .paths import pen_down_lengths, pen_up_travel
+from .paths import pen_up_travel
 
 DEFAULT_SPEED = 50.0  # mm/s: AxiDraw's default pen-down speed
 MAX_SPEED = 10_000.0  # mm/s
