@@ -130,6 +130,7 @@ def test_kill_9_then_resume_gives_the_same_bytes(clip, one_process, tmp_path):
     assert (parts / "segment_00000.mkv").is_file()
     assert main(["video", *args, "--resume"]) == 0
     assert paint_job_files(out) == one_process
+    assert sorted(p.name for p in out.iterdir()) == ["png", "svg", "v.mkv"]  # nothing left
 
 
 def paint_job_files(out: Path) -> dict[str, bytes]:

@@ -5,8 +5,9 @@ cluster. Its work folder, ``.<output name>.parts`` beside the output, holds the 
 settings, the input it was made for and the segments) and, per finished segment, its frames
 as a lossless chunk (HuffYUV) and the paintings of its fade frames. A segment's chunk appears
 only once the segment is whole, so a job stopped in any way, ``kill -9`` included, goes on with
-``resume`` from its finished segments. The video is then encoded from the chunks into a
-temporary file that replaces the output only when whole: an old video survives a failed run.
+``resume`` from its finished segments. The video is encoded from the chunks, in order, as
+they finish, into a temporary file that replaces the output only when whole: an old video
+survives a failed run.
 
 Workers read the input and write the SVG and PNG frames themselves, so every worker must see
 the input, the output's folder and the SVG and PNG folders at the same paths (on one machine
@@ -216,18 +217,24 @@ class VideoJob:
         self.done = sum(s.end - s.start for s in self.segments
                         if chunk_path(self.parts, s).is_file())
         tasks = [(s.index, (self._task(s),)) for s in todo]
-        with Engine(**self.engine_options) as engine:
-            for outcome in engine.run(paint_segment, tasks):
-                if outcome.error is not None:
-                    raise outcome.error
-                finished += 1
-                self.done += outcome.result["frames"]
-                self.painted += outcome.result["frames"]
-                self.strokes += outcome.result["strokes"]
-                self.peak_worker_mb = max(self.peak_worker_mb, outcome.result["peak_mb"])
-                if on_segment is not None:
-                    on_segment(finished, len(self.segments), self.done)
-        self._assemble()
+        encoder = _Encoder(self)
+        try:
+            encoder.add_finished()  # a resumed job's segments, while the others paint
+            with Engine(**self.engine_options) as engine:
+                for outcome in engine.run(paint_segment, tasks):
+                    if outcome.error is not None:
+                        raise outcome.error
+                    finished += 1
+                    self.done += outcome.result["frames"]
+                    self.painted += outcome.result["frames"]
+                    self.strokes += outcome.result["strokes"]
+                    self.peak_worker_mb = max(self.peak_worker_mb, outcome.result["peak_mb"])
+                    encoder.add_finished()
+                    if on_segment is not None:
+                        on_segment(finished, len(self.segments), self.done)
+            encoder.finish()
+        finally:
+            encoder.discard()
         shutil.rmtree(self.parts, ignore_errors=True)
 
     def _task(self, segment: Segment) -> SegmentTask:
@@ -292,43 +299,6 @@ class VideoJob:
                              options=("keyframe_every", "start", "segment"))
         self.segments, self.cuts = segments, len(cuts)
 
-    def _assemble(self) -> None:
-        """Encode the video from the chunks, writing the fade frames' outputs on the way."""
-        target = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}"
-                                       f"{self.output.suffix}")
-        video = None
-        held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
-        try:
-            for segment in self.segments:
-                capture = cv2.VideoCapture(str(chunk_path(self.parts, segment)))
-                try:
-                    for frame in range(segment.start, segment.stop):
-                        ok, bgr = capture.read()
-                        if not ok:
-                            raise VideoError(f"segment {segment.index + 1} of the job is "
-                                             "damaged; paint it again without resume",
-                                             options=("resume",))
-                        image = bgr[..., ::-1]
-                        if frame >= segment.end:
-                            held[frame] = image
-                            continue
-                        if frame < segment.start + segment.fade_in:
-                            image = self._fade(segment, frame, held.pop(frame), image)
-                        if video is None:
-                            video = VideoOutput(target, self.source.fps,
-                                                (image.shape[1], image.shape[0]))
-                        video.write(image)
-                finally:
-                    capture.release()
-            if video is None:
-                raise VideoError("the job has no frames")
-            video.close()
-            os.replace(target, self.output)
-        finally:
-            if video is not None:
-                video.close()
-            target.unlink(missing_ok=True)
-
     def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
               later_image: np.ndarray) -> np.ndarray:
         weight = fade_weight(segment, frame)
@@ -342,3 +312,58 @@ class VideoJob:
         _write_frame(None if self.svg_dir is None else str(self.svg_dir),
                      None if self.png_dir is None else str(self.png_dir), frame, svg, image)
         return image
+
+
+class _Encoder:
+    """The job's video, encoded from the segments' chunks in order as soon as each and those
+    before it are finished (while later ones still paint), into a file in the parts folder that
+    :meth:`finish` renames over the output; the fade frames' outputs are written on the way."""
+
+    def __init__(self, job: VideoJob) -> None:
+        self.job = job
+        # In the parts folder, beside the output: a hard stop leaves nothing outside it, and
+        # the rename stays within one file system.
+        self.target = job.parts / f"video{job.output.suffix}"
+        self.video: VideoOutput | None = None
+        self.next = 0  # the first segment not yet encoded
+        self.held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
+
+    def add_finished(self) -> None:
+        segments = self.job.segments
+        while self.next < len(segments) and chunk_path(self.job.parts,
+                                                       segments[self.next]).is_file():
+            self._add(segments[self.next])
+            self.next += 1
+
+    def _add(self, segment: Segment) -> None:
+        capture = cv2.VideoCapture(str(chunk_path(self.job.parts, segment)))
+        try:
+            for frame in range(segment.start, segment.stop):
+                ok, bgr = capture.read()
+                if not ok:
+                    raise VideoError(f"segment {segment.index + 1} of the job is damaged; "
+                                     "paint it again without resume", options=("resume",))
+                image = bgr[..., ::-1]
+                if frame >= segment.end:
+                    self.held[frame] = image
+                    continue
+                if frame < segment.start + segment.fade_in:
+                    image = self.job._fade(segment, frame, self.held.pop(frame), image)
+                if self.video is None:
+                    self.video = VideoOutput(self.target, self.job.source.fps,
+                                             (image.shape[1], image.shape[0]))
+                self.video.write(image)
+        finally:
+            capture.release()
+
+    def finish(self) -> None:
+        if self.video is None or self.next < len(self.job.segments):
+            raise VideoError("the job's segments are not all finished")
+        self.video.close()
+        os.replace(self.target, self.job.output)
+
+    def discard(self) -> None:
+        """Close and remove the temporary video (nothing is left once it was renamed)."""
+        if self.video is not None:
+            self.video.close()
+        self.target.unlink(missing_ok=True)
