@@ -115,7 +115,11 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
         else:
             raise InputError(f"input {str(given)!r} does not exist")
         found += matches
-    unique = list(dict.fromkeys(p.resolve() for p in found))
+    # One file named twice (or through a link) is painted once, under the name first given.
+    by_file: dict[Path, Path] = {}
+    for path in found:
+        by_file.setdefault(path.resolve(), path.absolute())
+    unique = list(by_file.values())
     stems: dict[str, Path] = {}
     for path in unique:
         other = stems.setdefault(path.stem, path)
@@ -244,7 +248,7 @@ def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str])
     if not out_dir.parent.is_dir():
         raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} does "
                           "not exist")
-    inputs = set(sources)
+    inputs = {source.resolve() for source in sources}
     for source in sources:
         for path in output_paths(source, out_dir, kinds).values():
             if path.resolve() in inputs:

@@ -59,11 +59,38 @@ class Outcome:
     error: BaseException | None = None
 
 
+def _executor_workers(executor: Any) -> int | None:
+    """How many tasks an executor the caller brings runs at once, where it says: a Dask
+    client's threads, a pool's processes or threads."""
+    if executor is None:
+        return None
+    if hasattr(executor, "scheduler_info"):  # a distributed.Client
+        workers = executor.scheduler_info().get("workers", {})
+        return max(1, sum(w.get("nthreads", 1) for w in workers.values()))
+    count = getattr(executor, "_max_workers", None)  # concurrent.futures' pools
+    return count if isinstance(count, int) and count > 0 else None
+
+
+def _die_with_parent() -> None:
+    """On Linux, end this worker when the process that started it ends (a fork server, which
+    itself ends with the client): a client killed hard leaves no workers painting on."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # no prctl: the workers end when their queue closes
+        pass
+
+
 def _quiet_worker() -> None:
     """Local workers leave Ctrl-C to the parent, which stops them, and use one thread each:
     the pool already puts every core to work."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
     import cv2
 
     cv2.setNumThreads(1)
@@ -94,10 +121,11 @@ class Engine:
         self.scheduler = scheduler
         self._client: Any = None
         self._own = executor is None
+        given_workers = _executor_workers(executor)
         if executor is not None and hasattr(executor, "get_executor"):  # a distributed.Client
             executor = executor.get_executor(pure=False)
         self.executor: Executor | None = executor
-        self.workers = workers or (1 if executor is not None else default_workers())
+        self.workers = workers or given_workers or default_workers()
         if scheduler is not None:
             self._connect(scheduler)
         elif self.executor is None and self.workers > 1:
@@ -122,8 +150,7 @@ class Engine:
             self._client = Client(address, timeout=10, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:
             raise OptionError(f"cannot reach the Dask scheduler {address!r}: {error}") from None
-        self.workers = max(1, sum(w.get("nthreads", 1) for w in
-                                  self._client.scheduler_info()["workers"].values()))
+        self.workers = _executor_workers(self._client) or 1
         self.executor = self._client.get_executor(pure=False)
 
     def _local_pool(self) -> ProcessPoolExecutor:
@@ -202,20 +229,27 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
     running: dict[Future, tuple[Hashable, tuple, int]] = {}
     retry: list[tuple[Hashable, tuple, int]] = []
 
-    def submit(key: Hashable, args: tuple, attempt: int) -> None:
-        running[engine.submit(function, *args)] = (key, args, attempt)
+    def submit(key: Hashable, args: tuple, attempt: int) -> Outcome | None:
+        try:
+            running[engine.submit(function, *args)] = (key, args, attempt)
+        except BrokenProcessPool:  # a pool of the caller's whose worker died: it takes no more
+            return Outcome(key, error=WorkerDied("a worker process of the executor died, and "
+                                                 "its pool takes no more tasks"))
+        return None
 
     exhausted = False
     while True:
         while len(running) < window and (retry or not exhausted):
             if retry:
-                submit(*retry.pop(0))
-                continue
-            item = next(pending, None)
-            if item is None:
-                exhausted = True
-                break
-            submit(item[0], item[1], 1)
+                refused = submit(*retry.pop(0))
+            else:
+                item = next(pending, None)
+                if item is None:
+                    exhausted = True
+                    break
+                refused = submit(item[0], item[1], 1)
+            if refused is not None:
+                yield refused
         if not running:
             return
         done, _ = wait(running, return_when=FIRST_COMPLETED)
@@ -229,6 +263,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
                     retry.append((key, args, attempt + 1))
                     continue
                 failure = WorkerDied(f"its worker process died {ATTEMPTS} times")
+            elif isinstance(failure, BrokenProcessPool):
+                failure = WorkerDied("a worker process of the executor died while painting it")
             if failure is None:
                 yield Outcome(key, future.result())
             else:

@@ -106,6 +106,9 @@ def decode_image(data: bytes | np.ndarray, name: str,
     # JPEG has no alpha and often an EXIF orientation, which only the colour mode applies.
     import cv2
 
+    # A corrupt file is our one-line error; OpenCV's own warnings about it would add lines.
+    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
+
     is_jpeg = data[:3].tobytes() == b"\xff\xd8\xff"
     try:
         image = cv2.imdecode(data, cv2.IMREAD_COLOR if is_jpeg else cv2.IMREAD_UNCHANGED)

@@ -228,3 +228,15 @@ def test_a_dask_task_whose_worker_died_runs_on_another(tmp_path):
                                                                     for n in range(4)])}
     assert os.path.exists(marker)
     assert outcomes == {n: n * n for n in range(4)}
+
+
+def test_an_executor_of_the_callers_is_kept_busy_and_its_broken_pool_reported(tmp_path):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    context = multiprocessing.get_context("forkserver")
+    with ProcessPoolExecutor(3, mp_context=context) as pool:
+        assert Engine(executor=pool).workers == 3  # tasks in flight: twice that
+        outcomes = list(Engine(executor=pool).run(always_die, [(n, (n,)) for n in range(4)]))
+    assert len(outcomes) == 4
+    assert all(isinstance(o.error, WorkerDied) for o in outcomes)

@@ -16,6 +16,7 @@ import pytest
 import skimage.data
 
 from painterly_vec.cli import main
+from painterly_vec.video.frames import VideoError
 from painterly_vec.video.segments import Segment, blend, plan_segments, scan_cuts
 
 from .limited import assert_one_line_error, run_limited
@@ -67,6 +68,12 @@ def test_segments_start_at_cuts_and_fade_only_inside_shots():
     assert [(s.start, s.end, s.stop, s.fade_in) for s in segments] == [
         (0, 8, 11, 0), (8, 16, 19, 3), (16, 20, 20, 3), (20, 26, 26, 0)]
     assert plan_segments(5, [], length=8, fade=3) == [Segment(0, 0, 5, 5, 0)]
+    # No boundary within a fade of a cut: the segment runs on to it, and no fade crosses it.
+    near = plan_segments(30, [18], length=8, fade=3)
+    assert [(s.start, s.end, s.stop, s.fade_in) for s in near] == [
+        (0, 8, 11, 0), (8, 18, 18, 3), (18, 26, 29, 0), (26, 30, 30, 3)]
+    for segment in plan_segments(40, [9, 17, 31], length=4, fade=8):
+        assert not any(segment.start < c < segment.stop for c in (9, 17, 31))
 
 
 def test_the_scan_finds_the_cut(clip):
@@ -84,8 +91,9 @@ def test_every_frame_is_written_once_with_a_fade_inside_the_shot(one_process):
                            cv2.IMREAD_COLOR)
         assert png.tobytes() == one_process[f"video/{n}"]
     fades = [k for k in one_process if k.startswith("svg/") and b'id="fade"' in one_process[k]]
-    # Segments start at frames 9 and 17 (fading in over 8 and 4 frames) and at the cut, 21.
-    assert fades == [f"svg/frame_{n:06d}.svg" for n in [*range(9, 17), *range(17, 21)]]
+    # Segments start at frame 9 (fading in over 8 frames) and at the cut, 21; none at 17, a
+    # fade's length before the cut.
+    assert fades == [f"svg/frame_{n:06d}.svg" for n in range(9, 17)]
 
 
 def test_two_workers_and_a_dask_cluster_give_the_same_bytes(clip, one_process, tmp_path):
@@ -171,3 +179,71 @@ def test_frames_over_the_pixel_budget_are_refused_before_decoding(tmp_path):
     assert_one_line_error(results[0], 1, "30000 x 30000", "--max-pixels")
     assert results[0]["seconds"] < 10
     assert not (tmp_path / "v.mkv").exists()
+
+
+def test_frames_of_odd_size_keep_every_pixel(clip, tmp_path):
+    odd = tmp_path / "odd"
+    odd.mkdir()
+    for n, path in enumerate(sorted(clip.iterdir())[:12]):
+        cv2.imwrite(str(odd / f"f_{n:02d}.png"), cv2.imread(str(path))[:31, :47])
+    out = tmp_path / "out"
+    paint_job(odd, out, "--workers", "1", "--segment", "5")
+    sizes = {cv2.imread(str(p)).shape[:2] for p in (out / "png").iterdir()}
+    assert sizes == {(31, 47)}  # the fade frames too, made from the lossless segments
+
+
+def test_resume_refuses_changed_frames_of_a_folder_and_other_outputs(clip, tmp_path, capsys,
+                                                                     monkeypatch):
+    from painterly_vec.video.painter import VideoPainter
+
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    for path in sorted(clip.iterdir())[:10]:
+        (frames / path.name).write_bytes(path.read_bytes())
+    calls = []
+    step = VideoPainter.step
+
+    def stop_later(self, frame, **options):
+        calls.append(1)
+        if len(calls) == 12:  # in the second segment
+            raise KeyboardInterrupt
+        return step(self, frame, **options)
+
+    monkeypatch.setattr(VideoPainter, "step", stop_later)
+    out = tmp_path / "v.mkv"
+    base = ["video", str(frames), "-o", str(out), "--workers", "1", "--segment", "5"]
+    assert main([*base, "-q"]) == 130
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert main([*base, "--resume", "--frames", "6"]) == 1
+    assert "other outputs (--frames, --svg-dir, --png-dir)" in capsys.readouterr().err
+    assert main([*base, "--resume", "--svg-dir", str(tmp_path / "svg")]) == 1
+    assert "--svg-dir" in capsys.readouterr().err
+    first = sorted(frames.iterdir())[0]
+    first.write_bytes(sorted(clip.iterdir())[-1].read_bytes())  # a frame changed since
+    assert main([*base, "--resume"]) == 1
+    assert "painted another input" in capsys.readouterr().err
+
+
+def test_a_worker_of_a_replaced_job_writes_nothing(tmp_path):
+    from painterly_vec.video.job import PLAN_NAME, _check_still_ours
+
+    (tmp_path / PLAN_NAME).write_text('{"job": "new"}')
+    _check_still_ours(tmp_path, "new")
+    with pytest.raises(VideoError, match="replaced"):
+        _check_still_ours(tmp_path, "old")
+    (tmp_path / PLAN_NAME).unlink()
+    with pytest.raises(VideoError, match="replaced"):
+        _check_still_ours(tmp_path, "new")
+
+
+def test_ctrl_c_while_the_frames_are_scanned_says_there_is_nothing_to_resume(
+        clip, tmp_path, capsys, monkeypatch):
+    import painterly_vec.video.job as job
+
+    def interrupted(frames):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(job, "scan_cuts", interrupted)
+    assert main(["video", str(clip), "-o", str(tmp_path / "v.mkv"), "--workers", "1"]) == 130
+    assert "before painting began" in capsys.readouterr().err

@@ -95,6 +95,8 @@ def cmd_video(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         if show:
             sys.stderr.write("\r\033[K")
+        if not job.segments:  # stopped while the frames were scanned: no plan was written
+            raise KeyboardInterrupt("interrupted before painting began") from None
         raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
                                 "finished; --resume goes on from there") from None
     elapsed = time.perf_counter() - started

@@ -18,6 +18,9 @@ from ..errors import InputError, OptionError, PainterlyError
 from ..images import IMAGE_SUFFIXES
 from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
+# An unreadable frame is our one-line warning; OpenCV's own would add lines.
+cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
+
 # Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.
 FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
 FOLDER_FPS = 25.0
@@ -86,6 +89,11 @@ class FrameSource:
     def folders(self) -> list[Path]:
         """The folders the input's frame images are in; none for a video file."""
         return sorted({Path(name).parent for name in self._images or []})
+
+    @property
+    def images(self) -> list[str]:
+        """The image files of a folder or glob, in frame order (none for a video file)."""
+        return list(self._images or [])
 
     def frames(self, start: int = 0, on_skip: SkipCallback | None = None) -> Iterator[np.ndarray]:
         """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.

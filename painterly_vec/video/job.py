@@ -16,6 +16,7 @@ they do; on a cluster, a shared folder). Decoded frames are far too large to shi
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import secrets
@@ -50,6 +51,13 @@ PLAN_NAME = "plan.json"
 # Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
 # second here (FFV1 at about 13), at about 2 MB a frame.
 CHUNK_CODEC = "HFYU"
+
+
+def even(image: np.ndarray) -> np.ndarray:
+    """The frame padded to an even width and height (its edge repeated): OpenCV's encoders
+    keep only even sizes, and the chunks must give every pixel back."""
+    height, width = image.shape[:2]
+    return np.pad(image, ((0, height % 2), (0, width % 2), (0, 0)), mode="edge")
 # Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
 SEGMENT_SECONDS = 10
 FADE_FRAMES = 8
@@ -89,13 +97,18 @@ def frame_name(number: int, suffix: str) -> str:
     return f"frame_{number:06d}{suffix}"
 
 
-def input_identity(location: str) -> str:
-    """What names the input: its full path, size and time of change (a folder: its images')."""
-    path = Path(location)
+def input_identity(source: FrameSource) -> str:
+    """What names the input: its full path, size and time of change (a folder or a glob: its
+    images', as a digest), so that a resume notices another or a changed input."""
+    path = Path(source.location)
     if path.is_file():
         status = path.stat()
         return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
-    return f"{Path(location).absolute()}"
+    digest = hashlib.sha256()
+    for name in source.images:
+        status = Path(name).stat()
+        digest.update(f"{Path(name).name} {status.st_size} {status.st_mtime_ns}\n".encode())
+    return f"{path.absolute()} {len(source.images)} images {digest.hexdigest()[:16]}"
 
 
 @dataclass(frozen=True)
@@ -110,6 +123,7 @@ class SegmentTask:
     png_dir: str | None
     fps: float
     max_pixels: int
+    job_id: str
 
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
@@ -135,12 +149,14 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     video = None
     try:
         for frame_number, frame in enumerate(frames, start=segment.start):
+            _check_still_ours(parts, task.job_id)
             result = painter.step(frame, render=False)
             image = result.painting.render()
+            padded = even(image)
             if video is None:
-                video = VideoOutput(partial, task.fps, (frame.shape[1], frame.shape[0]),
+                video = VideoOutput(partial, task.fps, (padded.shape[1], padded.shape[0]),
                                     codec=CHUNK_CODEC)
-            video.write(image)
+            video.write(padded)
             painted += 1
             strokes += result.painting.stroke_count
             fades = (frame_number < segment.start + segment.fade_in
@@ -154,6 +170,7 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
             raise VideoError(f"input {task.location!r} ended at frame {segment.start + painted}"
                              f" of {segment.stop}; it changed since the job began")
         video.close()
+        _check_still_ours(parts, task.job_id)
         os.replace(partial, chunk)
     finally:
         if video is not None:
@@ -161,6 +178,17 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
         partial.unlink(missing_ok=True)
     return {"frames": segment.end - segment.start, "strokes": strokes,
             "peak_mb": peak_memory_mb()}
+
+
+def _check_still_ours(parts: Path, job_id: str) -> None:
+    """A :class:`VideoError` once the job's plan names another job: a worker left running by a
+    client that was killed must not write into the job that replaced it."""
+    try:
+        current = json.loads((parts / PLAN_NAME).read_text(encoding="utf-8")).get("job")
+    except (OSError, ValueError):
+        current = None
+    if current != job_id:
+        raise VideoError("the job this segment belongs to was replaced or removed")
 
 
 def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
@@ -199,6 +227,8 @@ class VideoJob:
         self.cuts = 0
         self.strokes = 0  # strokes over the frames painted by this run
         self.peak_worker_mb = 0.0  # the most memory a process that painted segments held
+        self.size = (0, 0)  # the frames' width and height
+        self.job_id = secrets.token_hex(8)  # names this job's plan, read by its workers
 
     @property
     def frame_count(self) -> int:
@@ -212,6 +242,9 @@ class VideoJob:
         reason)`` for each unreadable input frame (found by the scan before painting).
         """
         self._plan(on_skip)
+        for folder in (self.svg_dir, self.png_dir):
+            if folder is not None:
+                folder.mkdir(exist_ok=True)
         todo = [s for s in self.segments if not chunk_path(self.parts, s).is_file()]
         finished = len(self.segments) - len(todo)
         self.done = sum(s.end - s.start for s in self.segments
@@ -241,14 +274,14 @@ class VideoJob:
         return SegmentTask(self.source.location, self.settings, segment, str(self.parts),
                            None if self.svg_dir is None else str(self.svg_dir),
                            None if self.png_dir is None else str(self.png_dir), self.source.fps,
-                           self.source.max_pixels)
+                           self.source.max_pixels, self.job_id)
 
     def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
         """The segments: read back when resuming, else from a scan of the frames."""
         settings = self.settings
         length = settings.segment or max(1, round(SEGMENT_SECONDS * self.source.fps))
         fingerprint = settings.fingerprint(length)
-        identity = input_identity(self.source.location)
+        identity = input_identity(self.source)
         plan_file = self.parts / PLAN_NAME
         if self.resume:
             self._read_plan(plan_file, fingerprint, identity)
@@ -265,7 +298,8 @@ class VideoJob:
                                     (".mkv", CHUNK_CODEC, " (its lossless segments)")):
             probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
             try:
-                VideoOutput(probe, self.source.fps, size, codec=codec).close()
+                VideoOutput(probe, self.source.fps, (size[0] + size[0] % 2, size[1] + size[1] % 2),
+                            codec=codec).close()
             except VideoError:
                 raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
                                  f"{size[1]} in {str(self.output.parent)!r}") from None
@@ -275,7 +309,9 @@ class VideoJob:
         self.cuts = len(cuts)
         shutil.rmtree(self.parts, ignore_errors=True)  # an earlier job's leftovers
         self.parts.mkdir()
-        plan = {"fingerprint": fingerprint, "input": identity, "cuts": cuts,
+        self.size = size
+        plan = {"fingerprint": fingerprint, "input": identity, "outputs": self._outputs(),
+                "job": self.job_id, "size": list(size), "cuts": cuts,
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
 
@@ -286,7 +322,10 @@ class VideoJob:
             plan = json.loads(plan_file.read_text(encoding="utf-8"))
             segments = [Segment(**s) for s in plan["segments"]]
             cuts = list(plan["cuts"])
-            same = (plan["fingerprint"] == fingerprint, plan["input"] == identity)
+            width, height = (int(v) for v in plan["size"])
+            job_id = str(plan["job"])
+            same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
+                    plan["outputs"] == self._outputs())
         except (OSError, ValueError, KeyError, TypeError) as error:
             raise VideoError(f"cannot read the job's plan {str(plan_file)!r}: {error}") from None
         if not same[1]:
@@ -297,7 +336,18 @@ class VideoJob:
                              "other settings (style, seed, coherence, keyframe_every, "
                              "start or segment); resume with those",
                              options=("keyframe_every", "start", "segment"))
+        if not same[2]:
+            raise VideoError(f"the unfinished job for {str(self.output)!r} was asked for "
+                             "other outputs (frames, svg_dir, png_dir); resume with those",
+                             options=("frames", "svg_dir", "png_dir"))
         self.segments, self.cuts = segments, len(cuts)
+        self.size, self.job_id = (width, height), job_id
+
+    def _outputs(self) -> dict[str, Any]:
+        """What the job writes besides its video: a resume must write the same."""
+        folders = {"svg_dir": self.svg_dir, "png_dir": self.png_dir}
+        return {"frames": self.limit} | {key: None if folder is None else str(folder.absolute())
+                                         for key, folder in folders.items()}
 
     def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
               later_image: np.ndarray) -> np.ndarray:
@@ -324,6 +374,7 @@ class _Encoder:
         # In the parts folder, beside the output: a hard stop leaves nothing outside it, and
         # the rename stays within one file system.
         self.target = job.parts / f"video{job.output.suffix}"
+        self.width, self.height = job.size
         self.video: VideoOutput | None = None
         self.next = 0  # the first segment not yet encoded
         self.held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
@@ -343,7 +394,7 @@ class _Encoder:
                 if not ok:
                     raise VideoError(f"segment {segment.index + 1} of the job is damaged; "
                                      "paint it again without resume", options=("resume",))
-                image = bgr[..., ::-1]
+                image = bgr[: self.height, : self.width, ::-1]  # without the chunk's padding
                 if frame >= segment.end:
                     self.held[frame] = image
                     continue

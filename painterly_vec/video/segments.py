@@ -56,21 +56,24 @@ def scan_cuts(frames: Iterable[np.ndarray]) -> tuple[int, list[int], tuple[int, 
 
 
 def plan_segments(count: int, cuts: Iterable[int], length: int, fade: int) -> list[Segment]:
-    """Segments of at most ``length`` frames, one starting at each cut, covering ``count``
-    frames; those that end inside a shot paint ``fade`` frames further (as far as there are)."""
+    """Segments covering ``count`` frames, one starting at each cut and, within a shot, after
+    every ``length`` frames, unless a cut comes within ``fade`` frames of there (the segment
+    then runs on to the cut). A segment that ends inside a shot paints the next ``fade``
+    frames too, as far as there are, never across a cut."""
     if count < 1:
         return []
     cut_set = {c for c in cuts if 0 < c < count}
     starts = [0]
     for frame in range(1, count):
-        if frame in cut_set or frame - starts[-1] >= length:
+        if frame in cut_set or frame - starts[-1] >= length and not any(
+                c in cut_set for c in range(frame + 1, frame + fade + 1)):
             starts.append(frame)
     ends = [*starts[1:], count]
     segments: list[Segment] = []
     for index, (start, end) in enumerate(zip(starts, ends, strict=True)):
         continues = end < count and end not in cut_set
         stop = min(end + fade, count) if continues else end
-        fade_in = 0 if index == 0 or start in cut_set else segments[-1].stop - start
+        fade_in = 0 if index == 0 or start in cut_set else min(segments[-1].stop, end) - start
         segments.append(Segment(index, start, end, stop, fade_in))
     return segments
 
