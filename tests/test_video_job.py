@@ -247,3 +247,20 @@ def test_ctrl_c_while_the_frames_are_scanned_says_there_is_nothing_to_resume(
     monkeypatch.setattr(job, "scan_cuts", interrupted)
     assert main(["video", str(clip), "-o", str(tmp_path / "v.mkv"), "--workers", "1"]) == 130
     assert "before painting began" in capsys.readouterr().err
+
+
+def test_a_segment_reads_only_its_own_frames(clip, tmp_path, monkeypatch):
+    import painterly_vec.video.frames as frames
+
+    reads = []
+    imread = cv2.imread
+
+    def counted(name, *args):
+        reads.append(name)
+        return imread(name, *args)
+
+    monkeypatch.setattr(frames.cv2, "imread", counted)
+    assert main(["video", str(clip), "-o", str(tmp_path / "v.mkv"), "--segment", "8",
+                 "--workers", "1", "-q"]) == 0
+    painted = sum(s.stop - s.start for s in plan_segments(26, [20], length=8, fade=8))
+    assert len(reads) == 26 + painted  # the scan, then each segment's frames once

@@ -53,6 +53,7 @@ class FrameSource:
         path = Path(text)
         self.max_pixels = max_pixels
         self.skipped = 0
+        self.last_item = -1
         self._images: list[str] | None = None
         self.fps = FOLDER_FPS
         self.frame_count: int | None = None
@@ -95,15 +96,22 @@ class FrameSource:
         """The image files of a folder or glob, in frame order (none for a video file)."""
         return list(self._images or [])
 
-    def frames(self, start: int = 0, on_skip: SkipCallback | None = None) -> Iterator[np.ndarray]:
+    def frames(self, start: int = 0, on_skip: SkipCallback | None = None, *,
+               skip_items: int = 0) -> Iterator[np.ndarray]:
         """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.
 
         Frames that cannot be decoded are skipped; ``on_skip(position, reason)`` hears of each.
+        ``skip_items`` first passes over that many files (or video frames) without decoding
+        them, as a segment of a job does to reach its first frame. ``last_item`` is then the
+        file (or video frame) number of the frame last given.
         """
-        reader = self._read_images() if self._images is not None else self._read_video()
+        if self._images is not None:
+            reader = self._read_images(skip_items)
+        else:
+            reader = self._read_video(skip_items)
         size = None
         position = 0
-        for item in reader:
+        for index, item in reader:
             if isinstance(item, str):
                 self.skipped += 1
                 if on_skip is not None:
@@ -116,36 +124,43 @@ class FrameSource:
                                  f"but the first is {size[1]} x {size[0]}; frames must keep "
                                  "one size")
             if position >= start:
+                self.last_item = index
                 yield item
             position += 1
         if size is None:
             raise VideoError(f"input {self.location!r} has no readable frames")
 
-    def _read_images(self) -> Iterator[np.ndarray | str]:
-        for name in self._images or []:
+    def _read_images(self, skip: int) -> Iterator[tuple[int, np.ndarray | str]]:
+        images = self._images or []
+        for index in range(skip, len(images)):
+            name = images[index]
             size = image_header_size(Path(name))
             if size is not None:
                 check_input_pixels(*size, f"frame {name!r}", self.max_pixels)
             image = cv2.imread(name, cv2.IMREAD_COLOR)
             if image is None:
-                yield f"{name!r} is not a readable image"
+                yield index, f"{name!r} is not a readable image"
             else:
-                yield cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+                yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
 
-    def _read_video(self) -> Iterator[np.ndarray | str]:
+    def _read_video(self, skip: int) -> Iterator[tuple[int, np.ndarray | str]]:
         capture = cv2.VideoCapture(self.location)
         failed = 0
         try:
+            for _ in range(skip):  # grab without the colour conversion of a read
+                capture.grab()
+            index = skip - 1
             while failed < MAX_FAILED_READS:
                 ok, image = capture.read()
+                index += 1
                 if not ok or image is None:
                     failed += 1
                     continue
                 # Failures count as skipped frames only when a good frame follows them.
-                for _ in range(failed):
-                    yield "a frame could not be decoded"
+                for back in range(failed, 0, -1):
+                    yield index - back, "a frame could not be decoded"
                 failed = 0
-                yield cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+                yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
         finally:
             capture.release()
 

@@ -124,6 +124,7 @@ class SegmentTask:
     fps: float
     max_pixels: int
     job_id: str
+    first_item: int  # the input file (or video frame) number of the segment's first frame
 
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
@@ -141,8 +142,9 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
                            keyframe_every=settings.keyframe_every, detect_cuts=False)
     source = FrameSource(task.location, task.max_pixels)
-    frames = islice(source.frames(settings.start + segment.start),
-                    segment.stop - segment.start)
+    # Straight to the segment's first frame, known from the client's scan: the frames before
+    # it are neither decoded nor read (a video's are grabbed).
+    frames = islice(source.frames(0, skip_items=task.first_item), segment.stop - segment.start)
     chunk = chunk_path(parts, segment)
     partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}.mkv")
     strokes = painted = 0
@@ -229,6 +231,7 @@ class VideoJob:
         self.peak_worker_mb = 0.0  # the most memory a process that painted segments held
         self.size = (0, 0)  # the frames' width and height
         self.job_id = secrets.token_hex(8)  # names this job's plan, read by its workers
+        self.items: list[int] = []  # per segment, the input number of its first frame
 
     @property
     def frame_count(self) -> int:
@@ -274,7 +277,7 @@ class VideoJob:
         return SegmentTask(self.source.location, self.settings, segment, str(self.parts),
                            None if self.svg_dir is None else str(self.svg_dir),
                            None if self.png_dir is None else str(self.png_dir), self.source.fps,
-                           self.source.max_pixels, self.job_id)
+                           self.source.max_pixels, self.job_id, self.items[segment.index])
 
     def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
         """The segments: read back when resuming, else from a scan of the frames."""
@@ -286,10 +289,17 @@ class VideoJob:
         if self.resume:
             self._read_plan(plan_file, fingerprint, identity)
             return
+        items: list[int] = []  # each frame's file (or video frame) number
+
+        def numbered(frames):
+            for frame in frames:
+                items.append(self.source.last_item)
+                yield frame
+
         frames = self.source.frames(settings.start, on_skip)
         if self.limit is not None:
             frames = islice(frames, self.limit)
-        count, cuts, size = scan_cuts(frames)
+        count, cuts, size = scan_cuts(numbered(frames))
         if count == 0:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
                              f"{settings.start}")
@@ -306,12 +316,13 @@ class VideoJob:
             finally:
                 probe.unlink(missing_ok=True)
         self.segments = plan_segments(count, cuts, length, settings.fade)
+        self.items = [items[segment.start] for segment in self.segments]
         self.cuts = len(cuts)
         shutil.rmtree(self.parts, ignore_errors=True)  # an earlier job's leftovers
         self.parts.mkdir()
         self.size = size
         plan = {"fingerprint": fingerprint, "input": identity, "outputs": self._outputs(),
-                "job": self.job_id, "size": list(size), "cuts": cuts,
+                "job": self.job_id, "size": list(size), "cuts": cuts, "items": self.items,
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
 
@@ -323,6 +334,7 @@ class VideoJob:
             segments = [Segment(**s) for s in plan["segments"]]
             cuts = list(plan["cuts"])
             width, height = (int(v) for v in plan["size"])
+            items = [int(v) for v in plan["items"]]
             job_id = str(plan["job"])
             same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
                     plan["outputs"] == self._outputs())
@@ -341,7 +353,7 @@ class VideoJob:
                              "other outputs (frames, svg_dir, png_dir); resume with those",
                              options=("frames", "svg_dir", "png_dir"))
         self.segments, self.cuts = segments, len(cuts)
-        self.size, self.job_id = (width, height), job_id
+        self.size, self.job_id, self.items = (width, height), job_id, items
 
     def _outputs(self) -> dict[str, Any]:
         """What the job writes besides its video: a resume must write the same."""
