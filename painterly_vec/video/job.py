@@ -335,7 +335,6 @@ class VideoJob:
             cuts = list(plan["cuts"])
             width, height = (int(v) for v in plan["size"])
             items = [int(v) for v in plan["items"]]
-            job_id = str(plan["job"])
             same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
                     plan["outputs"] == self._outputs())
         except (OSError, ValueError, KeyError, TypeError) as error:
@@ -353,7 +352,9 @@ class VideoJob:
                              "other outputs (frames, svg_dir, png_dir); resume with those",
                              options=("frames", "svg_dir", "png_dir"))
         self.segments, self.cuts = segments, len(cuts)
-        self.size, self.job_id, self.items = (width, height), job_id, items
+        self.size, self.items = (width, height), items
+        # A new id for the resumed job: workers of the stopped one, if any still run, stop.
+        write_text_atomic(plan_file, json.dumps(plan | {"job": self.job_id}, indent=1) + "\n")
 
     def _outputs(self) -> dict[str, Any]:
         """What the job writes besides its video: a resume must write the same."""
