@@ -118,7 +118,6 @@ class Engine:
     def __init__(self, *, workers: int | None = None, scheduler: str | None = None,
                  executor: Any = None) -> None:
         self.check(workers=workers, scheduler=scheduler, executor=executor)
-        self.scheduler = scheduler
         self._client: Any = None
         self._own = executor is None
         given_workers = _executor_workers(executor)

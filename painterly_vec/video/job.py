@@ -52,16 +52,17 @@ PLAN_NAME = "plan.json"
 # second here (FFV1 at about 13), at about 2 MB a frame.
 CHUNK_CODEC = "HFYU"
 
+# Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
+SEGMENT_SECONDS = 10
+FADE_FRAMES = 8
+SegmentCallback = Callable[[int, int, int], None]
+
 
 def even(image: np.ndarray) -> np.ndarray:
     """The frame padded to an even width and height (its edge repeated): OpenCV's encoders
     keep only even sizes, and the chunks must give every pixel back."""
     height, width = image.shape[:2]
     return np.pad(image, ((0, height % 2), (0, width % 2), (0, 0)), mode="edge")
-# Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
-SEGMENT_SECONDS = 10
-FADE_FRAMES = 8
-SegmentCallback = Callable[[int, int, int], None]
 
 
 @dataclass(frozen=True)
@@ -163,8 +164,9 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
             strokes += result.painting.stroke_count
             fades = (frame_number < segment.start + segment.fade_in
                      or frame_number >= segment.end)
-            if fades:
-                save_painting(fade_path(parts, segment, frame_number), result.painting)
+            if fades:  # written once both segments are painted; the SVG needs the strokes
+                if task.svg_dir is not None:
+                    save_painting(fade_path(parts, segment, frame_number), result.painting)
                 continue
             _write_frame(task.svg_dir, task.png_dir, frame_number, result.painting.to_svg(),
                          image)
@@ -205,23 +207,20 @@ def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
 class VideoJob:
     """Paints ``source`` into ``output`` (and optional SVG and PNG folders).
 
-    ``workers``, ``scheduler`` and ``executor`` choose the engine as for
+    ``workers`` (default: every core), ``scheduler`` or ``executor`` choose the engine as for
     :class:`painterly_vec.engine.Engine`; every engine gives the same bytes.
     """
 
     def __init__(self, source: FrameSource, output: Path, settings: VideoSettings, *,
                  svg_dir: Path | None = None, png_dir: Path | None = None,
-                 frames: int | None = None, resume: bool = False, workers: int | None = 1,
+                 frames: int | None = None, resume: bool = False, workers: int | None = None,
                  scheduler: str | None = None, executor: Any = None) -> None:
         check_video_path(output)  # before any work, not when the video is written
         check_at_least("frames", frames, 1)
-        Engine.check(workers=workers if scheduler is None and executor is None else None,
-                     scheduler=scheduler, executor=executor)
+        Engine.check(workers=workers, scheduler=scheduler, executor=executor)
         self.source, self.output, self.settings = source, output, settings
         self.svg_dir, self.png_dir, self.limit, self.resume = svg_dir, png_dir, frames, resume
         self.engine_options = {"workers": workers, "scheduler": scheduler, "executor": executor}
-        if scheduler is not None or executor is not None:
-            self.engine_options["workers"] = None
         self.parts = output.with_name(f".{output.name}.parts")
         self.segments: list[Segment] = []
         self.done = 0  # frames finished, counting those of a resumed run
@@ -362,20 +361,6 @@ class VideoJob:
         return {"frames": self.limit} | {key: None if folder is None else str(folder.absolute())
                                          for key, folder in folders.items()}
 
-    def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
-              later_image: np.ndarray) -> np.ndarray:
-        weight = fade_weight(segment, frame)
-        image = blend(earlier_image, later_image, weight)
-        if self.svg_dir is not None:
-            before = self.segments[segment.index - 1]
-            svg = faded_svg(load_painting(fade_path(self.parts, before, frame)),
-                            load_painting(fade_path(self.parts, segment, frame)), weight)
-        else:
-            svg = ""
-        _write_frame(None if self.svg_dir is None else str(self.svg_dir),
-                     None if self.png_dir is None else str(self.png_dir), frame, svg, image)
-        return image
-
 
 class _Encoder:
     """The job's video, encoded from the segments' chunks in order as soon as each and those
@@ -412,13 +397,27 @@ class _Encoder:
                     self.held[frame] = image
                     continue
                 if frame < segment.start + segment.fade_in:
-                    image = self.job._fade(segment, frame, self.held.pop(frame), image)
+                    image = self._fade(segment, frame, self.held.pop(frame), image)
                 if self.video is None:
                     self.video = VideoOutput(self.target, self.job.source.fps,
                                              (image.shape[1], image.shape[0]))
                 self.video.write(image)
         finally:
             capture.release()
+
+    def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
+              later_image: np.ndarray) -> np.ndarray:
+        weight = fade_weight(segment, frame)
+        image = blend(earlier_image, later_image, weight)
+        job = self.job
+        svg = ""
+        if job.svg_dir is not None:
+            before = job.segments[segment.index - 1]
+            svg = faded_svg(load_painting(fade_path(job.parts, before, frame)),
+                            load_painting(fade_path(job.parts, segment, frame)), weight)
+        _write_frame(None if job.svg_dir is None else str(job.svg_dir),
+                     None if job.png_dir is None else str(job.png_dir), frame, svg, image)
+        return image
 
     def finish(self) -> None:
         if self.video is None or self.next < len(self.job.segments):
