@@ -107,8 +107,9 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
         if birth:
             new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
                         offsets=new.offsets, colors=new.colors, ids=new.ids | np.int64(birth))
-        with _timed(timings, "rendering"):
-            canvas.draw_layer(new)
+        if number < len(style.radii):  # the last layer plans nothing after it
+            with _timed(timings, "rendering"):
+                canvas.draw_layer(new)
         yield old, new, reference
         del reference
 
