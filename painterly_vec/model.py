@@ -103,7 +103,7 @@ class Layer(Packed):
         if len(colors) != count or len(ids) != count:
             raise ValueError(f"{count} strokes need {count} colours and ids, "
                              f"not {len(colors)} and {len(ids)}")
-        if count and np.any(np.diff(offsets) < 1):
+        if count and np.any(offsets[1:] <= offsets[:-1]):
             raise ValueError("every stroke needs at least one control point")
         for name, value in (("points", points), ("offsets", offsets), ("colors", colors),
                             ("ids", ids)):

@@ -24,7 +24,7 @@ from .style import Style, load_style
 from .trace import trace_strokes
 
 _BAND_ROWS = 64
-_CHUNK = 4096
+_CHUNK = 2048
 
 LayerCallback = Callable[[int, Layer, Reference], None]
 
@@ -66,12 +66,13 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     style = load_style(style)
     height, width = source.shape[:2]
     layers: list[Layer] = []
-    for number, (_, layer, reference) in enumerate(
-            paint_layers(_references(source, style, timings), style, width, height, seed=seed,
-                         timings=timings), start=1):
+    # No enumerate() over the layers: it holds its last item, a whole reference, until the
+    # next one is made.
+    for _, layer, reference in paint_layers(_references(source, style, timings), style, width,
+                                            height, seed=seed, timings=timings):
         layers.append(layer)
         if on_layer is not None:
-            on_layer(number, layer, reference)
+            on_layer(len(layers), layer, reference)
         del reference  # free this layer's images before the next are made
     return Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
 
@@ -89,7 +90,9 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
     except on bare canvas, which is always painted. ``birth`` is or-ed into the new strokes' ids.
     """
     canvas = guide_canvas(width, height)
-    for number, reference in enumerate(references, start=1):
+    number = 0
+    for reference in references:  # not enumerate(): see paint()
+        number += 1  # noqa: SIM113 (enumerate would hold the last reference)
         old = kept[number - 1] if kept is not None else None
         mask = changed[number - 1] if changed is not None else None
         if old is not None:
@@ -169,10 +172,35 @@ def paint_layer(reference: Reference, difference: np.ndarray, radius: float, sty
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]
     # In chunks, so that the working arrays of strokes in flight stay small.
-    return Layer.concatenate([
-        _strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK], reference, difference, radius,
-                 style, seed=seed, number=number)
-        for i in range(0, max(len(starts), 1), _CHUNK)])
+    chunks = [_strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK], reference, difference,
+                       radius, style, seed=seed, number=number)
+              for i in range(0, max(len(starts), 1), _CHUNK)]
+    del starts, ids  # a start and an id are the size of a disc stroke: free them first
+    return _joined(chunks)
+
+
+def _joined(chunks: list[Layer]) -> Layer:
+    """The chunks' strokes as one layer, held about once rather than twice: the list is
+    emptied as each chunk is copied, and the arrays grow in place."""
+    radius, opacity = chunks[0].radius, chunks[0].opacity
+    points, colors = np.empty((0, 2)), np.empty((0, 3), dtype=np.uint8)
+    offsets, ids = np.zeros(1, dtype=np.int64), np.empty(0, dtype=np.int64)
+    while chunks:
+        chunk = chunks.pop(0)
+        _grow(offsets, chunk.offsets[1:] + len(points))
+        for joined, part in ((points, chunk.points), (colors, chunk.colors), (ids, chunk.ids)):
+            _grow(joined, part)
+        del chunk
+    return Layer(radius=radius, opacity=opacity, points=points, offsets=offsets,
+                 colors=colors, ids=ids)
+
+
+def _grow(array: np.ndarray, rows: np.ndarray) -> None:
+    """Append rows to an array of ours (no views of it exist) in place: ``realloc``, which
+    moves a large block by remapping its pages rather than copying it."""
+    done = len(array)
+    array.resize((done + len(rows), *array.shape[1:]), refcheck=False)
+    array[done:] = rows
 
 
 def _strokes(starts: np.ndarray, ids: np.ndarray, reference: Reference, difference: np.ndarray,

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+_CHUNK = 16384
+
 
 @dataclass(frozen=True)
 class Grid:
@@ -46,12 +48,17 @@ class Grid:
             first = np.arange(count) * self.step - self.offset
             return np.minimum(first + self.step, size) - np.maximum(first, 0)
 
-        return np.outer(extent(self.rows, shape[0]), extent(self.cols, shape[1]))
+        # float32 holds these counts exactly, in half the bytes of int64 (a fine grid has
+        # about as many cells as the image has pixels).
+        return np.multiply.outer(extent(self.rows, shape[0]).astype(np.float32),
+                                 extent(self.cols, shape[1]).astype(np.float32))
 
 
 def area_errors(cells: np.ndarray, grid: Grid, shape: tuple[int, int]) -> np.ndarray:
     """The mean difference of each cell, over the cell's pixels inside the image."""
-    return cells.sum(axis=(1, 3), dtype=np.float64) / grid.pixel_counts(shape)
+    errors = cells.sum(axis=(1, 3), dtype=np.float64)
+    errors /= grid.pixel_counts(shape)
+    return errors
 
 
 def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
@@ -61,18 +68,32 @@ def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
     ``difference`` is the H x W distance between canvas and reference, ``inf`` where the canvas
     is still unpainted.
     """
-    height, width = difference.shape
     grid = Grid.for_layer(difference.shape, radius, grid_factor)
     cells = grid.cells(difference.astype(np.float32, copy=False))
-    rows, cols = np.nonzero(area_errors(cells, grid, difference.shape) > threshold)
+    # Cell ids are row-major numbers of the chosen cells: row * cols + col.
+    ids = np.flatnonzero(area_errors(cells, grid, difference.shape) > threshold)
+    counts = grid.pixel_counts(difference.shape)
+    starts = np.empty((len(ids), 2))
+    # In chunks: a fine grid chooses a cell every few pixels, and each needs working arrays.
+    for first in range(0, len(ids), _CHUNK):
+        part = slice(first, first + _CHUNK)
+        starts[part] = _cell_starts(cells, grid, counts, ids[part], difference.shape)
+    return starts, ids
+
+
+def _cell_starts(cells: np.ndarray, grid: Grid, counts: np.ndarray, ids: np.ndarray,
+                 shape: tuple[int, int]) -> np.ndarray:
+    """The start point (x, y at pixel centres) in each chosen cell (``counts``: the pixels of
+    each cell inside the image)."""
+    height, width = shape
+    rows, cols = np.divmod(ids, grid.cols)
     # A chosen cell's mean exceeds T >= 0, so its largest value is a pixel inside the image.
     chosen = cells[rows, :, cols, :].reshape(len(rows), grid.step * grid.step)
     best = np.argmax(chosen, axis=-1)
     y = rows * grid.step - grid.offset + best // grid.step
     x = cols * grid.step - grid.offset + best % grid.step
     # A wholly unpainted cell has nothing to choose between: start at its centre.
-    unpainted = np.isinf(chosen).sum(axis=-1) == grid.pixel_counts(difference.shape)[rows, cols]
+    unpainted = np.isinf(chosen).sum(axis=-1) == counts[rows, cols]
     y[unpainted] = np.minimum(rows[unpainted] * grid.step, height - 1)
     x[unpainted] = np.minimum(cols[unpainted] * grid.step, width - 1)
-    starts = np.stack([x + 0.5, y + 0.5], axis=-1).astype(np.float64)
-    return starts, (rows * grid.cols + cols).astype(np.int64)
+    return np.stack([x + 0.5, y + 0.5], axis=-1)

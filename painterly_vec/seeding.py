@@ -25,9 +25,13 @@ JITTER = 2
 
 def _splitmix(x: Any) -> Any:  # a uint64 scalar or array
     x = x + _GOLDEN
-    x = (x ^ (x >> np.uint64(30))) * _MIX1
-    x = (x ^ (x >> np.uint64(27))) * _MIX2
-    return x ^ (x >> np.uint64(31))
+    # In place on arrays (a layer's worth of uint64s each), rebinding on scalars.
+    x ^= x >> np.uint64(30)
+    x *= _MIX1
+    x ^= x >> np.uint64(27)
+    x *= _MIX2
+    x ^= x >> np.uint64(31)
+    return x
 
 
 def keyed_uniform(seed: int, layer: int, ids: np.ndarray, purpose: int,
@@ -39,7 +43,10 @@ def keyed_uniform(seed: int, layer: int, ids: np.ndarray, purpose: int,
         key = _splitmix(key ^ np.uint64(purpose))
         base = _splitmix(key ^ ids)[:, None]
         words = _splitmix(base + np.arange(count, dtype=np.uint64)[None, :])
-    return (words >> np.uint64(11)).astype(np.float64) * (1.0 / (1 << 53))
+    words >>= np.uint64(11)
+    uniform = words.astype(np.float64)
+    uniform *= 1.0 / (1 << 53)
+    return uniform
 
 
 def keyed_order(seed: int, layer: int, ids: np.ndarray) -> np.ndarray:

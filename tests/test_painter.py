@@ -106,3 +106,36 @@ def test_stroke_lengths_respect_max_length(painted):
         style = pv.load_style(name)
         for layer in painted(name).layers:
             assert layer.lengths.max() <= style.max_length + 1
+
+
+def test_each_layers_reference_is_freed_before_the_next_is_made(astronaut, monkeypatch):
+    import weakref
+
+    import painterly_vec.painter as painter
+
+    made: list[weakref.ref] = []
+
+    def build(*args, **kwargs):
+        assert all(ref() is None for ref in made), "an earlier layer's reference is still held"
+        reference = build_reference(*args, **kwargs)
+        made.append(weakref.ref(reference))
+        return reference
+
+    build_reference = painter.build_reference
+    monkeypatch.setattr(painter, "build_reference", build)
+    painting = pv.paint(astronaut[:96, :128], "impressionist")
+    assert len(made) == len(painting.layers) == 3
+
+
+def test_chunks_of_a_layer_join_in_order_and_the_list_is_emptied():
+    from painterly_vec.painter import _joined
+
+    parts = [pv.Layer(radius=2.0, opacity=1.0, points=np.arange(2 * n, dtype=float).reshape(n, 2)
+                      + 100 * i, offsets=[0, n], colors=[[i, i, i]], ids=[i])
+             for i, n in enumerate((3, 1, 2))]
+    expected = pv.Layer.concatenate(parts)
+    chunks = list(parts)
+    joined = _joined(chunks)
+    assert chunks == []
+    for name in ("points", "offsets", "colors", "ids"):
+        np.testing.assert_array_equal(getattr(joined, name), getattr(expected, name))
