@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import base64
 from typing import TYPE_CHECKING
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
@@ -209,8 +208,23 @@ def layer_text(layer: Layer, number: int) -> str:
     return b"".join(blocks).decode("ascii")
 
 
+_ESCAPES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;", "\n": "&#10;",
+                          "\r": "&#13;", "\t": "&#9;"})
+
+
+def quote_attribute(value: str) -> str:
+    """An XML attribute value with its quotes, as ``xml.sax.saxutils.quoteattr`` writes it
+    (which would cost its urllib imports, 15 ms, at every start)."""
+    text = value.translate(_ESCAPES)
+    if '"' not in text:
+        return f'"{text}"'
+    if "'" not in text:
+        return f"'{text}'"
+    return '"' + text.replace('"', "&quot;") + '"'
+
+
 def attributes_text(attributes: dict[str, str]) -> str:
-    return " ".join(f"{key}={quoteattr(str(value))}" for key, value in attributes.items())
+    return " ".join(f"{key}={quote_attribute(str(value))}" for key, value in attributes.items())
 
 
 def layer_attributes(layer: Layer, number: int) -> dict[str, str]:

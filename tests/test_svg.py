@@ -177,3 +177,15 @@ def test_to_svg_writes_a_file_or_a_text_stream(impressionist, tmp_path):
     text = impressionist.to_svg(stream)
     impressionist.to_svg(tmp_path / "out.svg")
     assert stream.getvalue() == text == (tmp_path / "out.svg").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("value", ["plain", 'say "hi"', "it's", """both ' and " here""",
+                                   "a < b & c > d", "tab\there\nnew\rline", ""])
+def test_attribute_values_are_quoted_as_the_standard_library_quotes_them(value):
+    from xml.sax.saxutils import quoteattr
+
+    from painterly_vec.svg import quote_attribute
+
+    assert quote_attribute(value) == quoteattr(value)
+    element = ET.fromstring(f"<g name={quote_attribute(value)}/>")
+    assert element.get("name") == value
