@@ -5,10 +5,15 @@ with ``ctypes.util.find_library``, which runs ``ldconfig`` or a compiler: togeth
 of a 1 s command. These declarations are the dozen functions used here. The library is opened
 by its usual file name; where that fails (a macOS or Windows install that only cairocffi's
 search finds), cairocffi's own bindings are used, which declare the same names.
+
+Parsing even these declarations imports pycparser (40 ms at every start), so they ship
+compiled by cffi as ``_cairo_decls.py`` (cffi's out-of-line ABI mode: no C compiler involved);
+``python -m painterly_vec.cairo_lib`` writes it again after the declarations change.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 _DECLARATIONS = """
@@ -54,11 +59,25 @@ void cairo_stroke(cairo_t *cr);
 _FILES = ("libcairo.so.2", "libcairo.2.dylib", "libcairo-2.dll")
 
 
-def _bind() -> tuple[Any, Any]:
+def parsed() -> Any:
+    """An FFI of the declarations, parsed now."""
     from cffi import FFI
 
     ffi = FFI()
     ffi.cdef(_DECLARATIONS)
+    return ffi
+
+
+def _declared() -> Any:
+    try:
+        from ._cairo_decls import ffi
+    except ImportError:  # written by a cffi this one cannot read
+        return parsed()
+    return ffi
+
+
+def _bind() -> tuple[Any, Any]:
+    ffi = _declared()
     for name in _FILES:
         try:
             return ffi, ffi.dlopen(name)
@@ -71,3 +90,14 @@ def _bind() -> tuple[Any, Any]:
 
 
 ffi, lib = _bind()
+
+
+def write_compiled(folder: Path) -> Path:
+    """Write the compiled declarations, ``_cairo_decls.py``, into ``folder``."""
+    ffi = parsed()
+    ffi.set_source("_cairo_decls", None)
+    return Path(ffi.compile(tmpdir=str(folder)))
+
+
+if __name__ == "__main__":
+    print(write_compiled(Path(__file__).parent))

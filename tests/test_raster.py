@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import cairosvg
 import cv2
@@ -144,3 +145,12 @@ def test_own_cairo_bindings_agree_with_cairocffi():
     assert names and all(getattr(lib, n) == getattr(cairocffi.cairo, n) for n in names)
     assert ffi.sizeof("cairo_path_t") == cairocffi.ffi.sizeof("cairo_path_t")
     assert ffi.sizeof("cairo_path_data_t") == cairocffi.ffi.sizeof("cairo_path_data_t")
+
+
+def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
+    from painterly_vec import _cairo_decls, cairo_lib
+
+    assert cairo_lib.ffi is _cairo_decls.ffi  # nothing parsed at start
+    shipped = Path(_cairo_decls.__file__).read_text()
+    assert cairo_lib.write_compiled(tmp_path).read_text() == shipped, (
+        "the declarations changed: run python -m painterly_vec.cairo_lib")
