@@ -264,3 +264,73 @@ def test_a_segment_reads_only_its_own_frames(clip, tmp_path, monkeypatch):
                  "--workers", "1", "-q"]) == 0
     painted = sum(s.stop - s.start for s in plan_segments(26, [20], length=8, fade=8))
     assert len(reads) == 26 + painted  # the scan, then each segment's frames once
+
+
+@pytest.fixture(scope="module")
+def clip_video(clip, tmp_path_factory) -> Path:
+    """The clip as an MPEG-4 video at 25 frames a second."""
+    path = tmp_path_factory.mktemp("clip_video") / "clip.mp4"
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), 25, SIZE)
+    for name in sorted(clip.iterdir()):
+        writer.write(cv2.imread(str(name)))
+    writer.release()
+    return path
+
+
+@pytest.fixture()
+def grabs(monkeypatch) -> list[int]:
+    """Counts the frames OpenCV grabs (through the real capture, which does the work)."""
+    import painterly_vec.video.frames as frames
+
+    counted: list[int] = []
+    capture = cv2.VideoCapture
+
+    class CountedCapture:
+        def __init__(self, *args) -> None:
+            self.capture = capture(*args)
+
+        def grab(self) -> bool:
+            counted.append(1)
+            return self.capture.grab()
+
+        def __getattr__(self, name: str):
+            return getattr(self.capture, name)
+
+    monkeypatch.setattr(frames.cv2, "VideoCapture", CountedCapture)
+    return counted
+
+
+def test_an_evenly_timed_video_is_sought_to_a_segments_first_frame(clip_video, grabs):
+    from painterly_vec.video.frames import FrameSource
+
+    source = FrameSource(clip_video)
+    every = [frame.tobytes() for frame in source.frames()]
+    assert len(every) == 26 and source.evenly_timed
+    for first in (1, 13, 25):
+        frames = FrameSource(clip_video).frames(skip_items=first, seek=True)
+        assert [frame.tobytes() for frame in frames] == every[first:]
+    assert grabs == []
+    frames = FrameSource(clip_video).frames(skip_items=13)  # without seek: every frame grabbed
+    assert [frame.tobytes() for frame in frames] == every[13:] and len(grabs) == 13
+
+
+def test_a_seek_past_the_end_grabs_its_way_there_and_finds_nothing(clip_video, grabs):
+    from painterly_vec.video.frames import FrameSource
+
+    with pytest.raises(VideoError, match="no readable frames"):
+        list(FrameSource(clip_video).frames(skip_items=40, seek=True))
+    assert len(grabs) == 40
+
+
+def test_a_video_file_job_paints_what_a_folder_of_its_frames_paints(clip_video, tmp_path,
+                                                                   grabs):
+    decoded = tmp_path / "decoded"
+    decoded.mkdir()
+    for n, frame in enumerate(video_frames(clip_video), start=1):
+        cv2.imwrite(str(decoded / f"f_{n:03d}.png"), frame)
+    # One worker paints in this process, where the grabs are counted: the segments that start
+    # inside the video seek there.
+    from_video = paint_job(clip_video, tmp_path / "video", "--workers", "1")
+    assert grabs == []
+    assert sum(k.startswith("svg/") for k in from_video) == 26
+    assert from_video == paint_job(decoded, tmp_path / "folder", "--workers", "1")

@@ -45,7 +45,9 @@ class FrameSource:
 
     ``skipped`` counts frames that could not be decoded and were left out. A frame of more than
     ``max_pixels`` pixels is refused from the video's properties or the image file's header,
-    before it is decoded.
+    before it is decoded. ``evenly_timed`` tells, once a video file has been read from its
+    first frame, whether every frame read decoded and sat at time (number / fps): then a seek
+    by frame number lands exactly on the frame of that number.
     """
 
     def __init__(self, location: str | Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
@@ -54,6 +56,7 @@ class FrameSource:
         self.max_pixels = max_pixels
         self.skipped = 0
         self.last_item = -1
+        self.evenly_timed = False
         self._images: list[str] | None = None
         self.fps = FOLDER_FPS
         self.frame_count: int | None = None
@@ -97,18 +100,19 @@ class FrameSource:
         return list(self._images or [])
 
     def frames(self, start: int = 0, on_skip: SkipCallback | None = None, *,
-               skip_items: int = 0) -> Iterator[np.ndarray]:
+               skip_items: int = 0, seek: bool = False) -> Iterator[np.ndarray]:
         """RGB uint8 frames from number ``start`` (counting readable ones from 0), all one size.
 
         Frames that cannot be decoded are skipped; ``on_skip(position, reason)`` hears of each.
         ``skip_items`` first passes over that many files (or video frames) without decoding
-        them, as a segment of a job does to reach its first frame. ``last_item`` is then the
-        file (or video frame) number of the frame last given.
+        them, as a segment of a job does to reach its first frame: a video's are grabbed one by
+        one, or with ``seek`` (for a video found ``evenly_timed``) sought past. ``last_item``
+        is then the file (or video frame) number of the frame last given.
         """
         if self._images is not None:
             reader = self._read_images(skip_items)
         else:
-            reader = self._read_video(skip_items)
+            reader = self._read_video(skip_items, seek)
         size = None
         position = 0
         for index, item in reader:
@@ -143,12 +147,11 @@ class FrameSource:
             else:
                 yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
 
-    def _read_video(self, skip: int) -> Iterator[tuple[int, np.ndarray | str]]:
-        capture = cv2.VideoCapture(self.location)
+    def _read_video(self, skip: int, seek: bool) -> Iterator[tuple[int, np.ndarray | str]]:
+        capture = self._open_at(skip, seek)
         failed = 0
+        self.evenly_timed = not skip
         try:
-            for _ in range(skip):  # grab without the colour conversion of a read
-                capture.grab()
             index = skip - 1
             while failed < MAX_FAILED_READS:
                 ok, image = capture.read()
@@ -156,6 +159,7 @@ class FrameSource:
                 if not ok or image is None:
                     failed += 1
                     continue
+                self.evenly_timed &= not failed and self._at_time_of(capture, index)
                 # Failures count as skipped frames only when a good frame follows them.
                 for back in range(failed, 0, -1):
                     yield index - back, "a frame could not be decoded"
@@ -163,6 +167,28 @@ class FrameSource:
                 yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
         finally:
             capture.release()
+
+    def _open_at(self, item: int, seek: bool) -> cv2.VideoCapture:
+        """The video, opened so that its next frame is frame ``item``.
+
+        A seek is kept only where OpenCV, which decodes up to the frame before the one sought,
+        then shows that frame's time: a frame past the end, or a seek that lands elsewhere, is
+        reached by grabbing every frame before it instead (a grab skips the colour conversion
+        of a read, not the decoding: 0.7 ms a frame of 1280 x 720 MPEG-4, 22 ms of FFV1).
+        """
+        capture = cv2.VideoCapture(self.location)
+        if (not seek or item <= 0 or not capture.set(cv2.CAP_PROP_POS_FRAMES, item)
+                or not self._at_time_of(capture, item - 1)):
+            capture.release()
+            capture = cv2.VideoCapture(self.location)
+            for _ in range(item):
+                capture.grab()
+        return capture
+
+    def _at_time_of(self, capture: cv2.VideoCapture, index: int) -> bool:
+        """Is the frame last decoded at video frame ``index``'s time, to a quarter frame?"""
+        time = capture.get(cv2.CAP_PROP_POS_MSEC)
+        return abs(time - 1000.0 * index / self.fps) < 250.0 / self.fps
 
 
 def check_video_path(path: Path) -> str:

@@ -126,6 +126,7 @@ class SegmentTask:
     max_pixels: int
     job_id: str
     first_item: int  # the input file (or video frame) number of the segment's first frame
+    seek: bool  # a video found evenly timed: sought to its first frame, not read up to it
 
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
@@ -144,8 +145,9 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
                            keyframe_every=settings.keyframe_every, detect_cuts=False)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
-    # it are neither decoded nor read (a video's are grabbed).
-    frames = islice(source.frames(0, skip_items=task.first_item), segment.stop - segment.start)
+    # it are not read (a video is sought past them, or they are grabbed).
+    frames = islice(source.frames(0, skip_items=task.first_item, seek=task.seek),
+                    segment.stop - segment.start)
     chunk = chunk_path(parts, segment)
     partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}.mkv")
     strokes = painted = 0
@@ -231,6 +233,7 @@ class VideoJob:
         self.size = (0, 0)  # the frames' width and height
         self.job_id = secrets.token_hex(8)  # names this job's plan, read by its workers
         self.items: list[int] = []  # per segment, the input number of its first frame
+        self.seekable = False  # whether segments seek to their first frame (see FrameSource)
 
     @property
     def frame_count(self) -> int:
@@ -276,7 +279,8 @@ class VideoJob:
         return SegmentTask(self.source.location, self.settings, segment, str(self.parts),
                            None if self.svg_dir is None else str(self.svg_dir),
                            None if self.png_dir is None else str(self.png_dir), self.source.fps,
-                           self.source.max_pixels, self.job_id, self.items[segment.index])
+                           self.source.max_pixels, self.job_id, self.items[segment.index],
+                           self.seekable)
 
     def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
         """The segments: read back when resuming, else from a scan of the frames."""
@@ -316,12 +320,14 @@ class VideoJob:
                 probe.unlink(missing_ok=True)
         self.segments = plan_segments(count, cuts, length, settings.fade)
         self.items = [items[segment.start] for segment in self.segments]
+        self.seekable = self.source.evenly_timed
         self.cuts = len(cuts)
         shutil.rmtree(self.parts, ignore_errors=True)  # an earlier job's leftovers
         self.parts.mkdir()
         self.size = size
         plan = {"fingerprint": fingerprint, "input": identity, "outputs": self._outputs(),
                 "job": self.job_id, "size": list(size), "cuts": cuts, "items": self.items,
+                "seekable": self.seekable,
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
 
@@ -334,6 +340,7 @@ class VideoJob:
             cuts = list(plan["cuts"])
             width, height = (int(v) for v in plan["size"])
             items = [int(v) for v in plan["items"]]
+            seekable = plan.get("seekable") is True
             same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
                     plan["outputs"] == self._outputs())
         except (OSError, ValueError, KeyError, TypeError) as error:
@@ -351,7 +358,7 @@ class VideoJob:
                              "other outputs (frames, svg_dir, png_dir); resume with those",
                              options=("frames", "svg_dir", "png_dir"))
         self.segments, self.cuts = segments, len(cuts)
-        self.size, self.items = (width, height), items
+        self.size, self.items, self.seekable = (width, height), items, seekable
         # A new id for the resumed job: workers of the stopped one, if any still run, stop.
         write_text_atomic(plan_file, json.dumps(plan | {"job": self.job_id}, indent=1) + "\n")
 
