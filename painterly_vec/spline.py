@@ -106,15 +106,23 @@ def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray,
     n, ks = lengths[stroke], k[stroke]
     block = np.where(n == 2, _LINEAR, np.where(n == 3, _QUADRATIC,
                                                3 * np.minimum(s, 2) + np.minimum(ks - s, 3) - 1))
-    weights = _blocks()[block]  # (segments, 3, 4)
     base = offsets[stroke] + s
     last = offsets[stroke] + n - 1
-    # Short strokes weigh the columns past their end by zero; clip so they stay in the stroke.
-    segment = weights[:, :, 0, None] * points[base][:, None]
-    for q in range(1, 4):
-        segment = segment + weights[:, :, q, None] * points[np.minimum(base + q, last)][:, None]
     rows = starts[stroke] + 1 + 3 * s
-    out[(rows[:, None] + np.arange(3)).ravel()] = segment.reshape(-1, 2)
+    # Block by block, so that its weights are scalars: half the time of gathering each
+    # segment's weights, and the same sums in the same order, so the same bits.
+    for b, weights in enumerate(_blocks()):
+        chosen = np.flatnonzero(block == b)
+        if not len(chosen):
+            continue
+        # Short strokes weigh the columns past their end by zero; clip to stay in the stroke.
+        end = last[chosen]
+        control = [points[np.minimum(base[chosen] + q, end)] for q in range(4)]
+        for r in range(3):
+            value = weights[r, 0] * control[0]
+            for q in range(1, 4):
+                value = value + weights[r, q] * control[q]
+            out[rows[chosen] + r] = value
     return out, starts
 
 
