@@ -171,36 +171,40 @@ def paint_layer(reference: Reference, difference: np.ndarray, radius: float, sty
     # Put the starts in drawing order first, so the traced strokes need no reordering.
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]
-    # In chunks, so that the working arrays of strokes in flight stay small.
-    chunks = [_strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK], reference, difference,
-                       radius, style, seed=seed, number=number)
+    del order
+    # In chunks, so that the working arrays of strokes in flight stay small. Each chunk's ids
+    # are its own, not a view that would keep the whole array alive.
+    chunks = [_strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK].copy(), reference,
+                       difference, radius, style, seed=seed, number=number)
               for i in range(0, max(len(starts), 1), _CHUNK)]
     del starts, ids  # a start and an id are the size of a disc stroke: free them first
     return _joined(chunks)
 
 
 def _joined(chunks: list[Layer]) -> Layer:
-    """The chunks' strokes as one layer, held about once rather than twice: the list is
-    emptied as each chunk is copied, and the arrays grow in place."""
+    """The chunks' strokes as one layer, held once plus at most one chunk: the list is
+    emptied as each chunk is copied, and the joined arrays grow in place."""
+    if len(chunks) == 1:
+        return chunks.pop()
+
+    def grow(array: np.ndarray, rows: np.ndarray) -> None:
+        # In place (realloc, which moves a large block by remapping its pages rather than
+        # copying it); safe only because no view of these new arrays exists yet.
+        done = len(array)
+        array.resize((done + len(rows), *array.shape[1:]), refcheck=False)
+        array[done:] = rows
+
     radius, opacity = chunks[0].radius, chunks[0].opacity
     points, colors = np.empty((0, 2)), np.empty((0, 3), dtype=np.uint8)
     offsets, ids = np.zeros(1, dtype=np.int64), np.empty(0, dtype=np.int64)
     while chunks:
         chunk = chunks.pop(0)
-        _grow(offsets, chunk.offsets[1:] + len(points))
+        grow(offsets, chunk.offsets[1:] + len(points))
         for joined, part in ((points, chunk.points), (colors, chunk.colors), (ids, chunk.ids)):
-            _grow(joined, part)
+            grow(joined, part)
         del chunk
     return Layer(radius=radius, opacity=opacity, points=points, offsets=offsets,
                  colors=colors, ids=ids)
-
-
-def _grow(array: np.ndarray, rows: np.ndarray) -> None:
-    """Append rows to an array of ours (no views of it exist) in place: ``realloc``, which
-    moves a large block by remapping its pages rather than copying it."""
-    done = len(array)
-    array.resize((done + len(rows), *array.shape[1:]), refcheck=False)
-    array[done:] = rows
 
 
 def _strokes(starts: np.ndarray, ids: np.ndarray, reference: Reference, difference: np.ndarray,

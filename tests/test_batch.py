@@ -165,8 +165,8 @@ def test_a_task_whose_worker_died_is_tried_again(tmp_path):
 def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(tmp_path):
     many = tmp_path / "many"
     many.mkdir()
-    for n in range(12):  # enough work that the stop comes before the end
-        photo = small_photo(NAMES[n % 4], 160)
+    for n in range(24):  # enough work (a second or more) that the stop comes before the end
+        photo = small_photo(NAMES[n % 4], 320)
         skimage.io.imsave(many / f"{n:02d}.png", photo if n < 4 else photo[:, ::-1] // (n - 2),
                           check_contrast=False)
     out = tmp_path / "out"
@@ -184,7 +184,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_finished_outputs(tmp_path):
     os.killpg(child.pid, signal.SIGINT)
     _, err = child.communicate(timeout=60)
     assert child.returncode == 130
-    assert 0 < len(list(out.iterdir())) < 12
+    assert 0 < len(list(out.iterdir())) < 24
     assert b"Traceback" not in err
     for path in out.iterdir():
         assert not path.name.endswith(".tmp")

@@ -148,9 +148,15 @@ def test_own_cairo_bindings_agree_with_cairocffi():
 
 
 def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
+    import cairocffi
+    import cffi
+
     from painterly_vec import _cairo_decls, cairo_lib
 
+    if cairo_lib.ffi is cairocffi.ffi:
+        pytest.skip("cairo is found here only by cairocffi, whose declarations are used")
     assert cairo_lib.ffi is _cairo_decls.ffi  # nothing parsed at start
     shipped = Path(_cairo_decls.__file__).read_text()
     assert cairo_lib.write_compiled(tmp_path).read_text() == shipped, (
-        "the declarations changed: run python -m painterly_vec.cairo_lib")
+        f"cffi {cffi.__version__} compiles the declarations otherwise: run "
+        "python -m painterly_vec.cairo_lib")

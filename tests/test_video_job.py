@@ -334,3 +334,38 @@ def test_a_video_file_job_paints_what_a_folder_of_its_frames_paints(clip_video, 
     assert grabs == []
     assert sum(k.startswith("svg/") for k in from_video) == 26
     assert from_video == paint_job(decoded, tmp_path / "folder", "--workers", "1")
+
+
+@pytest.mark.parametrize("confirmed", ["neither", "the frame before only"])
+def test_a_seek_that_time_does_not_confirm_grabs_instead(clip_video, grabs, monkeypatch,
+                                                         confirmed):
+    from painterly_vec.video.frames import FrameSource
+
+    every = [frame.tobytes() for frame in FrameSource(clip_video).frames()]
+    # OpenCV's seek lands right here; these stand in for a video where it lands elsewhere:
+    # before the first frame read, or on that frame.
+    monkeypatch.setattr(FrameSource, "_at_time_of",
+                        lambda self, capture, index: confirmed != "neither" and index == 12)
+    frames = FrameSource(clip_video).frames(skip_items=13, seek=True)
+    assert [frame.tobytes() for frame in frames] == every[13:] and len(grabs) == 13
+
+
+def test_a_video_with_an_undecodable_frame_is_not_evenly_timed(tmp_path):
+    from painterly_vec.video.frames import FrameSource
+
+    path = tmp_path / "noise.avi"
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 25, SIZE)
+    noise = np.random.default_rng(0).integers(0, 256, (26, SIZE[1], SIZE[0], 3), np.uint8)
+    for frame in noise:
+        writer.write(frame)
+    writer.release()
+    source = FrameSource(path)
+    assert len(list(source.frames())) == 26 and source.evenly_timed
+    data = bytearray(path.read_bytes())
+    jpegs = [i for i in range(len(data) - 2) if data[i : i + 3] == b"\xff\xd8\xff"]
+    data[jpegs[12] : jpegs[12] + 300] = bytes(300)  # frame 12's JPEG headers
+    path.write_bytes(bytes(data))
+    skipped: list[int] = []
+    source = FrameSource(path)
+    assert len(list(source.frames(on_skip=lambda position, _: skipped.append(position)))) == 25
+    assert skipped == [12] and not source.evenly_timed

@@ -148,7 +148,7 @@ class FrameSource:
                 yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
 
     def _read_video(self, skip: int, seek: bool) -> Iterator[tuple[int, np.ndarray | str]]:
-        capture = self._open_at(skip, seek)
+        capture, sought = self._open_at(skip, seek)
         failed = 0
         self.evenly_timed = not skip
         try:
@@ -159,7 +159,14 @@ class FrameSource:
                 if not ok or image is None:
                     failed += 1
                     continue
-                self.evenly_timed &= not failed and self._at_time_of(capture, index)
+                timed = not failed and self._at_time_of(capture, index)
+                if sought and not timed:  # the seek landed elsewhere: grab the way there
+                    capture.release()
+                    capture, sought = self._open_at(skip, seek=False)
+                    index, failed = skip - 1, 0
+                    continue
+                sought = False
+                self.evenly_timed &= timed
                 # Failures count as skipped frames only when a good frame follows them.
                 for back in range(failed, 0, -1):
                     yield index - back, "a frame could not be decoded"
@@ -168,22 +175,25 @@ class FrameSource:
         finally:
             capture.release()
 
-    def _open_at(self, item: int, seek: bool) -> cv2.VideoCapture:
-        """The video, opened so that its next frame is frame ``item``.
+    def _open_at(self, item: int, seek: bool) -> tuple[cv2.VideoCapture, bool]:
+        """The video, opened so that its next frame is frame ``item``, and whether a seek took
+        it there.
 
         A seek is kept only where OpenCV, which decodes up to the frame before the one sought,
-        then shows that frame's time: a frame past the end, or a seek that lands elsewhere, is
-        reached by grabbing every frame before it instead (a grab skips the colour conversion
-        of a read, not the decoding: 0.7 ms a frame of 1280 x 720 MPEG-4, 22 ms of FFV1).
+        then shows that frame's time (and the reader checks the next frame's time too): a frame
+        past the end, or a seek that lands elsewhere, is reached by grabbing every frame before
+        it instead (a grab skips the colour conversion of a read, not the decoding: 0.6 ms a
+        frame of 1280 x 720 MPEG-4, 19 ms of FFV1).
         """
         capture = cv2.VideoCapture(self.location)
-        if (not seek or item <= 0 or not capture.set(cv2.CAP_PROP_POS_FRAMES, item)
-                or not self._at_time_of(capture, item - 1)):
+        if seek and item > 0:
+            if capture.set(cv2.CAP_PROP_POS_FRAMES, item) and self._at_time_of(capture, item - 1):
+                return capture, True
             capture.release()
             capture = cv2.VideoCapture(self.location)
-            for _ in range(item):
-                capture.grab()
-        return capture
+        for _ in range(item):
+            capture.grab()
+        return capture, False
 
     def _at_time_of(self, capture: cv2.VideoCapture, index: int) -> bool:
         """Is the frame last decoded at video frame ``index``'s time, to a quarter frame?"""
