@@ -95,8 +95,8 @@ class BatchReport:
 
 def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
     """The images that files, folders (their images, not sub-folders) and globs name, in the
-    order given, each once. An :class:`InputError` for a name that matches nothing, and for
-    two images of one stem (they would write the same outputs)."""
+    order given, each once. An :class:`InputError` for a name that matches nothing, an
+    :class:`OptionError` for two images of one stem (they would write the same outputs)."""
     found: list[Path] = []
     for given in inputs:
         path = Path(given)
@@ -124,7 +124,7 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
     for path in unique:
         other = stems.setdefault(path.stem, path)
         if other != path:
-            raise InputError(f"{str(other)!r} and {str(path)!r} have the same name; their "
+            raise OptionError(f"{str(other)!r} and {str(path)!r} have the same name; their "
                              "outputs would be the same files (rename one, or paint them apart)")
     return unique
 

@@ -60,7 +60,8 @@ def _check_size(root: ElementTree.Element, source: str) -> None:
         value = root.get(key)
         match = _LENGTH.fullmatch(value or "")
         if not match or not 0 < float(match.group(1)) < math.inf:
-            raise _not_ours(source, f"its {key} is {value!r}, not a positive length")
+            raise _not_ours(source, f"it has no {key}" if value is None
+                            else f"its {key} is {value!r}, not a positive length")
     box = (root.get("viewBox") or "").split()
     try:
         numbers = [float(v) for v in box]
@@ -68,7 +69,9 @@ def _check_size(root: ElementTree.Element, source: str) -> None:
         numbers = []
     if len(numbers) != 4 or not all(math.isfinite(v) for v in numbers) or \
             not (numbers[2] > 0 and numbers[3] > 0):
-        raise _not_ours(source, f"its viewBox is {root.get('viewBox')!r}")
+        box_text = root.get("viewBox")
+        raise _not_ours(source, "it has no viewBox" if box_text is None
+                        else f"its viewBox is {box_text!r}, not four numbers with a positive size")
 
 
 def _check_attributes(element: ElementTree.Element, allowed: set[str], source: str) -> None:

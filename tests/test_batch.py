@@ -15,7 +15,7 @@ import skimage.io
 from painterly_vec.batch import BatchSettings, collect_images, paint_many
 from painterly_vec.cli import main
 from painterly_vec.engine import Engine, WorkerDied
-from painterly_vec.errors import InputError
+from painterly_vec.errors import OptionError
 from painterly_vec.style import load_style
 
 from .conftest import small_photo
@@ -116,9 +116,9 @@ def test_inputs_of_one_name_are_refused_up_front(photos, tmp_path, capsys):
     other = tmp_path / "other"
     other.mkdir()
     (other / "coffee.jpg").write_bytes((photos / "coffee.png").read_bytes())
-    with pytest.raises(InputError, match="same name"):
+    with pytest.raises(OptionError, match="same name"):
         collect_images([photos, other / "coffee.jpg"])
-    assert run(str(photos), str(other), "-o", str(tmp_path / "out")) == 1
+    assert run(str(photos), str(other), "-o", str(tmp_path / "out")) == 2
     assert "same name" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
 

@@ -247,6 +247,17 @@ def test_usage_and_style_errors_exit_2_with_one_line(capsys, tmp_path, photo_fil
     assert files_in(tmp_path) == before
 
 
+@pytest.mark.parametrize("argv, words", [
+    (["-o", "{input}/out.svg"], "folder '{input}' is a file, not a folder"),
+    (["-o", "{tmp}/no/out.svg"], "folder '{tmp}/no' does not exist"),
+    (["-o", "{tmp}/out.svg", "--no-such-option"], "(see painterly-vec paint --help)"),
+])
+def test_usage_errors_say_what_is_wrong(capsys, tmp_path, photo_file, argv, words):
+    argv = [a.format(tmp=tmp_path, input=photo_file) for a in argv]
+    code, _, err = run(capsys, "paint", photo_file, *argv)
+    assert code == 2 and words.format(tmp=tmp_path, input=photo_file) in err
+
+
 def test_output_equal_to_input_is_refused(capsys, tmp_path, photo):
     source = tmp_path / "picture.svg"  # a PNG under an SVG name
     ok, data = cv2.imencode(".png", photo)

@@ -143,7 +143,10 @@ USE_BOMB = ('<defs><rect id="a0" width="1" height="1"/>'
 HOSTILE_SVGS = {
     "entity": ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY c "red">]>'
                + _svg('<g><rect width="5" height="5" fill="&c;"/></g>'), "document type"),
-    "no-size": (_svg("<g/>", size=""), "width is None"),
+    "no-size": (_svg("<g/>", size=""), "it has no width"),
+    "no-viewbox": (_svg("<g/>", size='width="10" height="10"'), "it has no viewBox"),
+    "bad-viewbox": (_svg("<g/>", size='width="10" height="10" viewBox="0 0 0 10"'),
+                    "its viewBox is '0 0 0 10', not four numbers with a positive size"),
     "negative": (_svg("<g/>", size='width="-10" height="10" viewBox="0 0 10 10"'),
                  "width is '-10'"),
     "nested": (_svg("<g>" * 200_000 + "</g>" * 200_000), "a layer holds <g>"),

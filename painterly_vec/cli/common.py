@@ -156,12 +156,19 @@ def resolve_style(name: str, assignments: Sequence[str]):
     return style
 
 
+def _check_parent(path: Path, option: str) -> None:
+    parent = path.parent
+    if parent.is_dir():
+        return
+    what = "is a file, not a folder" if parent.exists() else "does not exist"
+    raise UsageError(f"{option} {str(path)!r}: folder {str(parent)!r} {what}")
+
+
 def check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) -> Path:
     """An output file with the right suffix, in a writable folder, that is none of the inputs."""
     if path.suffix.lower() != suffix:
         raise UsageError(f"{option} {str(path)!r} must end in {suffix}")
-    if not path.parent.is_dir():
-        raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    _check_parent(path, option)
     if path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a folder")
     if not os.access(path.parent, os.W_OK | os.X_OK) or creation_error(path.parent):
@@ -176,8 +183,7 @@ def check_folder(path: Path, option: str, inputs: Sequence[Path] = ()) -> Path:
     """An output folder that can be made or written, and holds none of the inputs."""
     if path.exists() and not path.is_dir():
         raise UsageError(f"{option} {str(path)!r} is a file, not a folder")
-    if not path.parent.is_dir():
-        raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    _check_parent(path, option)
     writable = path if path.is_dir() else path.parent
     if not os.access(writable, os.W_OK | os.X_OK):
         raise UsageError(f"{option} {str(path)!r}: folder {str(writable)!r} is not writable")

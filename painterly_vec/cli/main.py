@@ -307,7 +307,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 done, 1 failed, 2 usage error)."""
     _stop_on_sigterm()
     try:
-        args = _build_parser().parse_args(argv)
+        args, extras = _build_parser().parse_known_args(argv)
+        if extras:  # argparse would point to the main --help, not the command's
+            command = " ".join(filter(None, (args.command, getattr(args, "style_command", None))))
+            raise UsageError(f"unrecognized arguments: {' '.join(extras)} "
+                             f"(see {PROG} {command} --help)")
         return _COMMANDS[args.command](args)
     except OptionError as error:  # usage, style and other option errors
         print(f"{PROG}: error: {error_text(error)}", file=sys.stderr)

@@ -109,7 +109,8 @@ def cmd_video(args: argparse.Namespace) -> int:
         notes += f", {source.skipped} unreadable frames skipped" if source.skipped else ""
         notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
         mean = job.strokes / job.painted if job.painted else 0
-        print(f"{PROG}: painted {job.painted} frames in {len(job.segments)} segments "
+        segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
+        print(f"{PROG}: painted {job.painted} frames in {segments} "
               f"({settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "
               f"{rate:.2f} frames/s{notes} -> {args.output}{extras}", file=sys.stderr)
     return 0

@@ -124,9 +124,11 @@ class FrameSource:
             if size is None:
                 size = item.shape
             elif item.shape != size:
-                raise VideoError(f"frame {position} is {item.shape[1]} x {item.shape[0]} pixels "
-                                 f"but the first is {size[1]} x {size[0]}; frames must keep "
-                                 "one size")
+                frame = (repr(self._images[index]) if self._images is not None
+                         else f"frame {position + 1}")
+                raise VideoError(f"{frame} is {item.shape[1]} x {item.shape[0]} pixels but the "
+                                 f"first frame is {size[1]} x {size[0]}; frames must keep one "
+                                 "size")
             if position >= start:
                 self.last_item = index
                 yield item
