@@ -24,6 +24,7 @@ from .style import Style, load_style
 from .trace import trace_strokes
 
 _BAND_ROWS = 64
+GUIDE_TOLERANCE = 0.25  # cairo's flattening tolerance on the guide canvas, in pixels
 _CHUNK = 2048
 
 LayerCallback = Callable[[int, Layer, Reference], None]
@@ -133,7 +134,7 @@ def guide_canvas(width: int, height: int) -> CairoCanvas:
     It only guides later layers: a pixel counts as painted when a stroke covers its centre,
     which halves cairo's work. Outputs are rendered anti-aliased.
     """
-    return CairoCanvas(width, height, antialias="none", tolerance=0.25)
+    return CairoCanvas(width, height, antialias="none", tolerance=GUIDE_TOLERANCE)
 
 
 def canvas_difference(canvas: CairoCanvas, reference: Reference, style: Style) -> np.ndarray:

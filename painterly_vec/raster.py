@@ -9,6 +9,7 @@ stroke costs three calls into cairo (append its slice, set its colour, stroke).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -91,18 +92,19 @@ class CairoCanvas:
             lib.cairo_set_source_rgb(cr, *(c / 255 for c in background))
             lib.cairo_paint(cr)
 
-    def draw_layer(self, layer: Layer) -> None:
-        """Paint a layer's strokes in their order."""
+    def draw_layer(self, layer: Layer, *, colors: np.ndarray | None = None,
+                   opacity: float | None = None) -> None:
+        """Paint a layer's strokes in their order, in their colours and opacity or in these."""
         if not len(layer):
             return
+        colors = layer.colors if colors is None else colors
+        opacity = layer.opacity if opacity is None else opacity
         lib.cairo_set_line_width(self._context, 2 * layer.radius)
         # In chunks, so that the path data in flight stays small whatever the layer's size.
         for start in range(0, len(layer), _CHUNK):
-            self._draw_strokes(layer, start, min(start + _CHUNK, len(layer)))
-
-    def _draw_strokes(self, layer: Layer, start: int, stop: int) -> None:
-        data, starts = _path_buffer(layer, start, stop)
-        self.stroke_paths(data, starts, layer.colors[start:stop], layer.opacity)
+            stop = min(start + _CHUNK, len(layer))
+            data, starts = _path_buffer(layer, start, stop)
+            self.stroke_paths(data, starts, colors[start:stop], opacity)
 
     def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,
                      opacity: float = 1.0, width: float | None = None) -> None:
@@ -140,9 +142,39 @@ class CairoCanvas:
         raw = np.frombuffer(ffi.buffer(pointer, stride * self.height), dtype=np.uint8)
         return raw.reshape(self.height, stride // 4, 4)[:, : self.width]
 
+    def labels(self) -> np.ndarray:
+        """Each pixel's colour as a 24-bit number, H x W uint32: what :func:`label_buffer`
+        drew. cairo keeps an ARGB pixel as one native-endian 32-bit word."""
+        lib.cairo_surface_flush(self._surface)
+        stride = lib.cairo_image_surface_get_stride(self._surface)
+        pointer = lib.cairo_image_surface_get_data(self._surface)
+        words = np.frombuffer(ffi.buffer(pointer, stride * self.height), dtype=np.uint32)
+        return words.reshape(self.height, stride // 4)[:, : self.width] & 0xFFFFFF
+
     def to_rgb(self) -> np.ndarray:
         """The canvas as H x W x 3 uint8 (unpainted pixels black unless a background was set)."""
         return np.ascontiguousarray(self.bgra()[..., 2::-1])
+
+
+MAX_LABELS = (1 << 24) - 1
+
+
+def label_buffer(layers: Sequence[Layer], width: int, height: int, *, scale: float = 1.0,
+                 tolerance: float = 0.1) -> np.ndarray:
+    """Per pixel, 1 + the number of the last stroke drawn over it (0: none), the layers'
+    strokes numbered one after the other: drawn opaque, without antialiasing, in colours that
+    encode the numbers. H x W uint32 (of the canvas at ``scale``)."""
+    total = sum(len(layer) for layer in layers)
+    if total > MAX_LABELS:
+        raise OverflowError(f"an id buffer holds at most {MAX_LABELS:,} strokes, not {total:,}")
+    canvas = CairoCanvas(width, height, scale=scale, antialias="none", tolerance=tolerance)
+    first = 1  # label 0 is the bare canvas
+    for layer in layers:
+        labels = np.arange(first, first + len(layer), dtype=np.int64)
+        colors = (np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF).astype(np.uint8)
+        canvas.draw_layer(layer, colors=colors, opacity=1.0)
+        first += len(layer)
+    return canvas.labels()
 
 
 def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.ndarray,

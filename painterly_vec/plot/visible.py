@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import Layer, Painting
-from ..raster import CairoCanvas
+from ..model import Painting
+from ..raster import label_buffer
 from .cut import Test
 
 # The id buffer's cells are at most half the pen's width, and at most a source pixel, across.
 CELLS_PER_PEN = 2.0
 MAX_ID_SIDE = 16384
-MAX_IDS = (1 << 24) - 1
 
 
 def id_scale(painting: Painting, pen_width: float) -> float:
@@ -28,20 +27,7 @@ def id_scale(painting: Painting, pen_width: float) -> float:
 
 def id_buffer(painting: Painting, scale: float) -> np.ndarray:
     """Per pixel, 1 + the number of the last stroke painted over it (0: bare canvas)."""
-    total = painting.stroke_count
-    if total > MAX_IDS:
-        raise OverflowError(f"an id buffer holds at most {MAX_IDS:,} strokes, not {total:,}")
-    canvas = CairoCanvas(painting.width, painting.height, scale=scale, antialias="none")
-    first = 1
-    for layer in painting.layers:
-        labels = np.arange(first, first + len(layer), dtype=np.int64)
-        colors = (np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF).astype(np.uint8)
-        canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
-                                offsets=layer.offsets, colors=colors))
-        first += len(layer)
-    bgra = canvas.bgra()
-    return ((bgra[..., 2].astype(np.int64) << 16) | (bgra[..., 1].astype(np.int64) << 8)
-            | bgra[..., 0])
+    return label_buffer(painting.layers, painting.width, painting.height, scale=scale)
 
 
 def visible_test(labels: np.ndarray, scale: float, ids: np.ndarray) -> Test:

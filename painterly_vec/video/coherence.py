@@ -15,8 +15,8 @@ import numpy as np
 
 from ..flow import sample
 from ..model import Layer
-from ..painter import guide_canvas
-from ..raster import CairoCanvas
+from ..painter import GUIDE_TOLERANCE
+from ..raster import label_buffer
 from ..reference import Reference, to_features
 
 # A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
@@ -87,13 +87,6 @@ def mismatch(layer: Layer, reference: Reference) -> np.ndarray:
         return np.where(counts > 0, totals / np.maximum(counts, 1), np.inf)
 
 
-def _labels(canvas: CairoCanvas) -> np.ndarray:
-    """The 24-bit colour of every pixel of a canvas (0 where nothing was drawn), H x W int64."""
-    bgra = canvas.bgra()
-    return ((bgra[..., 2].astype(np.int64) << 16) | (bgra[..., 1].astype(np.int64) << 8)
-            | bgra[..., 0])
-
-
 def cover_depth(opacity: float) -> int:
     """How many strokes of this opacity on top hide the one below (see HIDDEN_WEIGHT).
 
@@ -107,15 +100,8 @@ def cover_depth(opacity: float) -> int:
 
 def _top_labels(layer: Layer, width: int, height: int) -> np.ndarray:
     """Per pixel of the guide canvas, 1 + the number of the layer's last stroke over it (0:
-    none), from the layer drawn opaque in colours that encode the numbers."""
-    if len(layer) >= 1 << 24:
-        raise OverflowError("an id buffer holds at most 16,777,215 strokes")
-    canvas = guide_canvas(width, height)
-    labels = np.arange(1, len(layer) + 1, dtype=np.int64)  # label 0 is the bare canvas
-    colors = np.stack([labels >> 16, labels >> 8, labels], axis=-1) & 0xFF
-    canvas.draw_layer(Layer(radius=layer.radius, opacity=1.0, points=layer.points,
-                            offsets=layer.offsets, colors=colors.astype(np.uint8)))
-    return _labels(canvas)
+    none)."""
+    return label_buffer([layer], width, height, tolerance=GUIDE_TOLERANCE)
 
 
 def _top_strokes(layer: Layer, width: int, height: int) -> np.ndarray:
