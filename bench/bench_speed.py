@@ -18,6 +18,7 @@ counts as little as it can.
 from __future__ import annotations
 
 import argparse
+import compileall
 import os
 import platform
 import subprocess
@@ -54,6 +55,9 @@ def best_of(repeat: int, run: Callable[[], object]) -> float:
 
 
 def whole_command(repeat: int, cpu: int) -> float:
+    # An installed package has its bytecode; a checkout may hold stale or none (and
+    # PYTHONDONTWRITEBYTECODE would keep it so), which would time the compiler.
+    compileall.compile_dir(Path(pv.__file__).parent, quiet=1)
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder)
         command = [sys.executable, "-m", "painterly_vec", "paint", "--example", "astronaut",
