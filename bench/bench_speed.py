@@ -56,7 +56,8 @@ def best_of(repeat: int, run: Callable[[], object]) -> float:
 
 def whole_command(repeat: int, cpu: int) -> float:
     # An installed package has its bytecode; a checkout may hold stale or none (and
-    # PYTHONDONTWRITEBYTECODE would keep it so), which would time the compiler.
+    # PYTHONDONTWRITEBYTECODE would keep it so), which would time the compiler. This writes
+    # the checkout's __pycache__ folders.
     compileall.compile_dir(Path(pv.__file__).parent, quiet=1)
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder)

@@ -246,8 +246,8 @@ def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str])
     if out_dir.exists() and not out_dir.is_dir():
         raise OptionError(f"output folder {str(out_dir)!r} is a file")
     if not out_dir.parent.is_dir():
-        raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} does "
-                          "not exist")
+        what = "is a file, not a folder" if out_dir.parent.exists() else "does not exist"
+        raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} {what}")
     inputs = {source.resolve() for source in sources}
     for source in sources:
         for path in output_paths(source, out_dir, kinds).values():

@@ -24,8 +24,10 @@ from .style import Style, load_style
 from .trace import trace_strokes
 
 _BAND_ROWS = 64
-GUIDE_TOLERANCE = 0.25  # cairo's flattening tolerance on the guide canvas, in pixels
 _CHUNK = 2048
+# cairo's flattening tolerance (pixels) on the guide canvas, and on the video's id buffers,
+# which must cover the pixels the guide canvas does.
+GUIDE_TOLERANCE = 0.25
 
 LayerCallback = Callable[[int, Layer, Reference], None]
 

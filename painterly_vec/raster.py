@@ -99,6 +99,8 @@ class CairoCanvas:
             return
         colors = layer.colors if colors is None else colors
         opacity = layer.opacity if opacity is None else opacity
+        if len(colors) != len(layer):
+            raise ValueError(f"{len(layer)} strokes need {len(layer)} colours, not {len(colors)}")
         lib.cairo_set_line_width(self._context, 2 * layer.radius)
         # In chunks, so that the path data in flight stays small whatever the layer's size.
         for start in range(0, len(layer), _CHUNK):
@@ -143,8 +145,9 @@ class CairoCanvas:
         return raw.reshape(self.height, stride // 4, 4)[:, : self.width]
 
     def labels(self) -> np.ndarray:
-        """Each pixel's colour as a 24-bit number, H x W uint32: what :func:`label_buffer`
-        drew. cairo keeps an ARGB pixel as one native-endian 32-bit word."""
+        """Each pixel's colour as a 24-bit number, H x W uint32 (unsigned: convert before
+        subtracting), as :func:`label_buffer` reads its labels. cairo keeps an ARGB pixel as
+        one native-endian 32-bit word."""
         lib.cairo_surface_flush(self._surface)
         stride = lib.cairo_image_surface_get_stride(self._surface)
         pointer = lib.cairo_image_surface_get_data(self._surface)

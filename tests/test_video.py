@@ -309,8 +309,8 @@ def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):
 @pytest.mark.parametrize("case, code, message", [
     ("text", 1, "not a video"),
     ("empty", 1, "holds no images"),
-    ("sizes", 1, "f_2.png' is 48 x 40 pixels but the first frame is 48 x 32; frames must "
-                 "keep one size"),
+    ("sizes", 1, "f_2.png' is 48 x 40 pixels but the first frame read is 48 x 32; frames "
+                 "must keep one size"),
     ("wide", 1, "cannot encode"),
     ("suffix", 2, "must end in"),
     ("resume", 1, "nothing to resume"),

@@ -125,10 +125,10 @@ class FrameSource:
                 size = item.shape
             elif item.shape != size:
                 frame = (repr(self._images[index]) if self._images is not None
-                         else f"frame {position + 1}")
+                         else f"frame {index + 1}")
                 raise VideoError(f"{frame} is {item.shape[1]} x {item.shape[0]} pixels but the "
-                                 f"first frame is {size[1]} x {size[0]}; frames must keep one "
-                                 "size")
+                                 f"first frame read is {size[1]} x {size[0]}; frames must keep "
+                                 "one size")
             if position >= start:
                 self.last_item = index
                 yield item
