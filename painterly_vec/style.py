@@ -122,13 +122,16 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool) -> None:
+def _check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool,
+                 options: tuple[str, ...] = ()) -> None:
     allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
     if not _is_number(value) or math.isnan(value):
-        raise StyleError(f"{key} = {shown(value)} must be a number in {allowed}")
+        raise StyleError(f"{key} = {shown(value)} must be a number in {allowed}",
+                         options=options)
     inside = (value >= low if low_inclusive else value > low) and value <= high
     if not inside:
-        raise StyleError(f"{key} = {shown(value)} is out of range; allowed: {allowed}")
+        raise StyleError(f"{key} = {shown(value)} is out of range; allowed: {allowed}",
+                         options=options)
 
 
 def _parse_radii(radii: Any) -> tuple[float, ...]:
@@ -347,7 +350,7 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     >>> interpolate(a, b, 0.5).threshold == (a.threshold + b.threshold) / 2
     True
     """
-    _check_range("t", t, 0.0, 1.0, True)
+    _check_range("t", t, 0.0, 1.0, True, options=("t",))
 
     def mix(x: float, y: float) -> float:
         return (1 - t) * x + t * y

@@ -318,7 +318,7 @@ def test_interpolated_style_file_paints(capsys, tmp_path, photo_file):
 
 def test_interpolate_out_of_range_is_a_style_error(capsys):
     code, _, err = run(capsys, "interpolate", "impressionist", "pointillist", "--t", "2")
-    assert code == 2
+    assert code == 2 and "--t 2.0 is out of range; allowed: [0, 1]" in err
     assert_one_line_error(err)
 
 

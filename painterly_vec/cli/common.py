@@ -22,7 +22,7 @@ FLAGS = {
     "max_pixels": "--max-pixels", "overrides": "--set", "override": "--set", "output": "-o",
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
-    "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir",
+    "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
 }
 
 
