@@ -251,6 +251,7 @@ def test_usage_and_style_errors_exit_2_with_one_line(capsys, tmp_path, photo_fil
     (["-o", "{input}/out.svg"], "folder '{input}' is a file, not a folder"),
     (["-o", "{tmp}/no/out.svg"], "folder '{tmp}/no' does not exist"),
     (["-o", "{tmp}/out.svg", "--no-such-option"], "(see painterly-vec paint --help)"),
+    (["-o", "{tmp}/out.svg", "--size", "-3mm"], "starts with '-' is written --size=VALUE"),
 ])
 def test_usage_errors_say_what_is_wrong(capsys, tmp_path, photo_file, argv, words):
     argv = [a.format(tmp=tmp_path, input=photo_file) for a in argv]

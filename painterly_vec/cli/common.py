@@ -62,6 +62,10 @@ class UsageError(OptionError):
 
 class Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line, exit 2, as argparse does
+        # argparse takes a value that starts with "-" (as "-3mm") for an option.
+        missing = re.fullmatch(r"argument (--[\w-]+)(?:/\S+)?: expected one argument", message)
+        if missing:
+            message += f" (a value that starts with '-' is written {missing.group(1)}=VALUE)"
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 
