@@ -139,3 +139,17 @@ def test_chunks_of_a_layer_join_in_order_and_the_list_is_emptied():
     assert chunks == []
     for name in ("points", "offsets", "colors", "ids"):
         np.testing.assert_array_equal(getattr(joined, name), getattr(expected, name))
+
+
+def test_chunks_of_strokes_change_nothing(monkeypatch):
+    import skimage.data
+
+    import painterly_vec.painter as painter
+    import painterly_vec.planner as planner
+
+    crop = skimage.data.astronaut()[:256, :256]
+    chunked = pv.paint(crop, "pointillist", seed=3)  # over 16,000 strokes a layer
+    assert max(len(layer) for layer in chunked.layers) > 4 * painter._CHUNK
+    monkeypatch.setattr(painter, "_CHUNK", 10**9)
+    monkeypatch.setattr(planner, "_CHUNK", 10**9)
+    assert pv.paint(crop, "pointillist", seed=3).to_svg() == chunked.to_svg()
