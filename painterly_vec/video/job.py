@@ -27,31 +27,23 @@ from itertools import islice
 from pathlib import Path
 from typing import Any
 
-import cv2
 import numpy as np
 
 from ..engine import Engine, peak_memory_mb
-from ..files import write_bytes_atomic, write_text_atomic
-from ..images import encode_png
+from ..files import write_text_atomic
 from ..style import Style
+from .encode import Encoder
 from .frames import FrameSource, VideoError, VideoOutput, check_video_path
 from .painter import VideoPainter, check_at_least, check_coherence
+from .parts import CHUNK_CODEC, chunk_path, fade_path, write_frame
 from .segments import (
     Segment,
-    blend,
-    fade_weight,
-    faded_svg,
-    load_painting,
     plan_segments,
     save_painting,
     scan_cuts,
 )
 
 PLAN_NAME = "plan.json"
-# Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
-# second here (FFV1 at about 13), at about 2 MB a frame.
-CHUNK_CODEC = "HFYU"
-
 # Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
 SEGMENT_SECONDS = 10
 FADE_FRAMES = 8
@@ -93,11 +85,6 @@ class VideoSettings:
                 f"fade={self.fade}\n{self.style.to_toml()}")
 
 
-def frame_name(number: int, suffix: str) -> str:
-    """``frame_000001.svg`` for the first frame painted."""
-    return f"frame_{number:06d}{suffix}"
-
-
 def input_identity(source: FrameSource) -> str:
     """What names the input: its full path, size and time of change (a folder or a glob: its
     images', as a digest), so that a resume notices another or a changed input."""
@@ -127,14 +114,6 @@ class SegmentTask:
     job_id: str
     first_item: int  # the input file (or video frame) number of the segment's first frame
     seek: bool  # a video found evenly timed: sought to its first frame, not read up to it
-
-
-def chunk_path(parts: Path, segment: Segment) -> Path:
-    return parts / f"segment_{segment.index:05d}.mkv"
-
-
-def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
-    return parts / f"segment_{segment.index:05d}_frame_{frame:06d}.npz"
 
 
 def paint_segment(task: SegmentTask) -> dict[str, float]:
@@ -170,7 +149,7 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
                 if task.svg_dir is not None:
                     save_painting(fade_path(parts, segment, frame_number), result.painting)
                 continue
-            _write_frame(task.svg_dir, task.png_dir, frame_number, result.painting.to_svg(),
+            write_frame(task.svg_dir, task.png_dir, frame_number, result.painting.to_svg(),
                          image)
         if video is None or painted != segment.stop - segment.start:
             raise VideoError(f"input {task.location!r} ended at frame {segment.start + painted}"
@@ -195,15 +174,6 @@ def _check_still_ours(parts: Path, job_id: str) -> None:
         current = None
     if current != job_id:
         raise VideoError("the job this segment belongs to was replaced or removed")
-
-
-def _write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
-                 image: np.ndarray) -> None:
-    if svg_dir is not None:
-        write_text_atomic(Path(svg_dir) / frame_name(frame + 1, ".svg"), svg)
-    if png_dir is not None:
-        write_bytes_atomic(Path(png_dir) / frame_name(frame + 1, ".png"),
-                           encode_png(image))
 
 
 class VideoJob:
@@ -255,7 +225,7 @@ class VideoJob:
         self.done = sum(s.end - s.start for s in self.segments
                         if chunk_path(self.parts, s).is_file())
         tasks = [(s.index, (self._task(s),)) for s in todo]
-        encoder = _Encoder(self)
+        encoder = Encoder(self)
         try:
             encoder.add_finished()  # a resumed job's segments, while the others paint
             with Engine(**self.engine_options) as engine:
@@ -367,73 +337,3 @@ class VideoJob:
         folders = {"svg_dir": self.svg_dir, "png_dir": self.png_dir}
         return {"frames": self.limit} | {key: None if folder is None else str(folder.absolute())
                                          for key, folder in folders.items()}
-
-
-class _Encoder:
-    """The job's video, encoded from the segments' chunks in order as soon as each and those
-    before it are finished (while later ones still paint), into a file in the parts folder that
-    :meth:`finish` renames over the output; the fade frames' outputs are written on the way."""
-
-    def __init__(self, job: VideoJob) -> None:
-        self.job = job
-        # In the parts folder, beside the output: a hard stop leaves nothing outside it, and
-        # the rename stays within one file system.
-        self.target = job.parts / f"video{job.output.suffix}"
-        self.width, self.height = job.size
-        self.video: VideoOutput | None = None
-        self.next = 0  # the first segment not yet encoded
-        self.held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
-
-    def add_finished(self) -> None:
-        segments = self.job.segments
-        while self.next < len(segments) and chunk_path(self.job.parts,
-                                                       segments[self.next]).is_file():
-            self._add(segments[self.next])
-            self.next += 1
-
-    def _add(self, segment: Segment) -> None:
-        capture = cv2.VideoCapture(str(chunk_path(self.job.parts, segment)))
-        try:
-            for frame in range(segment.start, segment.stop):
-                ok, bgr = capture.read()
-                if not ok:
-                    raise VideoError(f"segment {segment.index + 1} of the job is damaged; "
-                                     "paint it again without resume", options=("resume",))
-                image = bgr[: self.height, : self.width, ::-1]  # without the chunk's padding
-                if frame >= segment.end:
-                    self.held[frame] = image
-                    continue
-                if frame < segment.start + segment.fade_in:
-                    image = self._fade(segment, frame, self.held.pop(frame), image)
-                if self.video is None:
-                    self.video = VideoOutput(self.target, self.job.source.fps,
-                                             (image.shape[1], image.shape[0]))
-                self.video.write(image)
-        finally:
-            capture.release()
-
-    def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
-              later_image: np.ndarray) -> np.ndarray:
-        weight = fade_weight(segment, frame)
-        image = blend(earlier_image, later_image, weight)
-        job = self.job
-        svg = ""
-        if job.svg_dir is not None:
-            before = job.segments[segment.index - 1]
-            svg = faded_svg(load_painting(fade_path(job.parts, before, frame)),
-                            load_painting(fade_path(job.parts, segment, frame)), weight)
-        _write_frame(None if job.svg_dir is None else str(job.svg_dir),
-                     None if job.png_dir is None else str(job.png_dir), frame, svg, image)
-        return image
-
-    def finish(self) -> None:
-        if self.video is None or self.next < len(self.job.segments):
-            raise VideoError("the job's segments are not all finished")
-        self.video.close()
-        os.replace(self.target, self.job.output)
-
-    def discard(self) -> None:
-        """Close and remove the temporary video (nothing is left once it was renamed)."""
-        if self.video is not None:
-            self.video.close()
-        self.target.unlink(missing_ok=True)

@@ -1,0 +1,143 @@
+"""The video of a job, encoded by the client from the segments' chunks as they finish.
+
+Decoding a lossless chunk costs about three times what encoding its frames does (HuffYUV at
+1080p: about 40 frames a second, mp4v 135), so a thread decodes the next blocks of frames
+while the encoder writes the current one. One thread, reading each chunk straight through:
+OpenCV starts a seek 16 frames early, so threads reading blocks of a chunk side by side
+decode far more than they save.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import deque
+from collections.abc import Iterable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import cv2
+import numpy as np
+
+from .frames import VideoError, VideoOutput
+from .parts import chunk_path, fade_path, write_frame
+from .segments import Segment, blend, fade_weight, faded_svg, load_painting
+
+if TYPE_CHECKING:
+    from .job import VideoJob
+
+# Frames decoded at a time, and blocks decoded ahead of the one being encoded: at most
+# (BLOCKS_AHEAD + 1) x BLOCK_FRAMES decoded frames are held (6 MB each at 1080p).
+BLOCK_FRAMES = 8
+BLOCKS_AHEAD = 2
+
+
+class Encoder:
+    """The job's video, encoded from the segments' chunks in order as soon as each and those
+    before it are finished (while later ones still paint), into a file in the parts folder that
+    :meth:`finish` renames over the output; the fade frames' outputs are written on the way."""
+
+    def __init__(self, job: VideoJob) -> None:
+        self.job = job
+        # In the parts folder, beside the output: a hard stop leaves nothing outside it, and
+        # the rename stays within one file system.
+        self.target = job.parts / f"video{job.output.suffix}"
+        self.width, self.height = job.size
+        self.video: VideoOutput | None = None
+        self.next = 0  # the first segment not yet encoded
+        self.held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
+        # One thread, so that a chunk's blocks are read in order from one open capture.
+        self._decoder = ThreadPoolExecutor(1, thread_name_prefix="decode")
+        self._reading: tuple[Segment, Any] | None = None  # the decoder thread's own
+
+    def add_finished(self) -> None:
+        segments = self.job.segments
+        ready = []
+        while self.next < len(segments) and chunk_path(self.job.parts,
+                                                       segments[self.next]).is_file():
+            ready.append(segments[self.next])
+            self.next += 1
+        blocks = ((segment, first) for segment in ready
+                  for first in range(0, segment.stop - segment.start, BLOCK_FRAMES))
+        for (segment, first), frames in self._decoded(blocks):
+            for offset, image in enumerate(frames, start=segment.start + first):
+                self._add(segment, offset, image)
+
+    def _decoded(self, blocks: Iterable[tuple[Segment, int]]
+                 ) -> Iterator[tuple[tuple[Segment, int], list[np.ndarray]]]:
+        """Each block with its frames, in order, the next ones decoding meanwhile."""
+        pending: deque[tuple[tuple[Segment, int], Future]] = deque()
+        for block in blocks:
+            pending.append((block, self._decoder.submit(self._read, *block)))
+            if len(pending) > BLOCKS_AHEAD:
+                done, future = pending.popleft()
+                yield done, future.result()
+        while pending:
+            done, future = pending.popleft()
+            yield done, future.result()
+
+    def _read(self, segment: Segment, first: int) -> list[np.ndarray]:
+        """The block of a segment's chunk from its frame ``first`` (counted in the segment),
+        RGB, without the chunk's padding. In the decoder thread, block after block."""
+        if first == 0:
+            self._close_chunk()
+            self._reading = (segment, cv2.VideoCapture(str(chunk_path(self.job.parts,
+                                                                          segment))))
+        assert self._reading is not None and self._reading[0] == segment
+        capture = self._reading[1]
+        count = min(BLOCK_FRAMES, segment.stop - segment.start - first)
+        block = []
+        for _ in range(count):
+            ok, bgr = capture.read()
+            if not ok:
+                raise VideoError(f"segment {segment.index + 1} of the job is damaged; paint it "
+                                 "again without resume", options=("resume",))
+            block.append(bgr[: self.height, : self.width, ::-1])
+        if first + count == segment.stop - segment.start:
+            self._close_chunk()
+        return block
+
+    def _close_chunk(self) -> None:
+        if self._reading is not None:
+            self._reading[1].release()
+            self._reading = None
+
+    def _add(self, segment: Segment, frame: int, image: np.ndarray) -> None:
+        if frame >= segment.end:
+            self.held[frame] = image
+            return
+        if frame < segment.start + segment.fade_in:
+            image = self._fade(segment, frame, self.held.pop(frame), image)
+        if self.video is None:
+            self.video = VideoOutput(self.target, self.job.source.fps,
+                                     (image.shape[1], image.shape[0]))
+        self.video.write(image)
+
+    def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
+              later_image: np.ndarray) -> np.ndarray:
+        weight = fade_weight(segment, frame)
+        image = blend(earlier_image, later_image, weight)
+        job = self.job
+        svg = ""
+        if job.svg_dir is not None:
+            before = job.segments[segment.index - 1]
+            svg = faded_svg(load_painting(fade_path(job.parts, before, frame)),
+                            load_painting(fade_path(job.parts, segment, frame)), weight)
+        write_frame(None if job.svg_dir is None else str(job.svg_dir),
+                    None if job.png_dir is None else str(job.png_dir), frame, svg, image)
+        return image
+
+    def finish(self) -> None:
+        if self.video is None or self.next < len(self.job.segments):
+            raise VideoError("the job's segments are not all finished")
+        self.video.close()
+        os.replace(self.target, self.job.output)
+        self._decoder.shutdown()
+
+    def discard(self) -> None:
+        """Close and remove the temporary video (nothing is left once it was renamed)."""
+        self._decoder.shutdown(wait=True, cancel_futures=True)
+        self._close_chunk()
+        if self.video is not None:
+            self.video.close()
+        Path(self.target).unlink(missing_ok=True)

@@ -1,0 +1,38 @@
+"""The files of a video job: each segment's lossless chunk and fade paintings in the job's
+parts folder, and each finished frame's SVG and PNG."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..files import write_bytes_atomic, write_text_atomic
+from ..images import encode_png
+from .segments import Segment
+
+# Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
+# second here (FFV1 at about 13), at about 2 MB a frame.
+CHUNK_CODEC = "HFYU"
+
+
+def chunk_path(parts: Path, segment: Segment) -> Path:
+    return parts / f"segment_{segment.index:05d}.mkv"
+
+
+def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
+    return parts / f"segment_{segment.index:05d}_frame_{frame:06d}.npz"
+
+
+def frame_name(number: int, suffix: str) -> str:
+    """``frame_000001.svg`` for the first frame painted."""
+    return f"frame_{number:06d}{suffix}"
+
+
+def write_frame(svg_dir: str | None, png_dir: str | None, frame: int, svg: str,
+                image: np.ndarray) -> None:
+    """Frame ``frame`` (from 0)'s SVG and PNG, into the folders given."""
+    if svg_dir is not None:
+        write_text_atomic(Path(svg_dir) / frame_name(frame + 1, ".svg"), svg)
+    if png_dir is not None:
+        write_bytes_atomic(Path(png_dir) / frame_name(frame + 1, ".png"), encode_png(image))
