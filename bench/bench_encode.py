@@ -51,8 +51,11 @@ def main() -> None:
                               svg_dir=None, png_dir=None)
         started = time.perf_counter()
         encoder = Encoder(job)
-        encoder.add_finished()
-        encoder.finish()
+        try:
+            encoder.add_finished()
+            encoder.finish()
+        finally:
+            encoder.discard()
         elapsed = time.perf_counter() - started
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     print(f"{width} x {height}, {args.segments} segments of {args.frames} frames, {cores} cores,"

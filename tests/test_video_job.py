@@ -369,3 +369,28 @@ def test_a_video_with_an_undecodable_frame_is_not_evenly_timed(tmp_path):
     source = FrameSource(path)
     assert len(list(source.frames(on_skip=lambda position, _: skipped.append(position)))) == 25
     assert skipped == [12] and not source.evenly_timed
+
+
+def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys, monkeypatch):
+    from painterly_vec.video.painter import VideoPainter
+
+    step, calls = VideoPainter.step, []
+
+    def stop_after_the_first_segment(self, frame, **options):
+        calls.append(1)
+        if len(calls) > 16:  # the first segment: its 8 frames and 8 more to fade over
+            raise KeyboardInterrupt
+        return step(self, frame, **options)
+
+    monkeypatch.setattr(VideoPainter, "step", stop_after_the_first_segment)
+    out = tmp_path / "v.mkv"
+    args = ["video", str(clip), "-o", str(out), "--segment", "8", "--workers", "1", "-q"]
+    assert main(args) == 130
+    monkeypatch.undo()
+    chunk = tmp_path / ".v.mkv.parts" / "segment_00000.mkv"
+    chunk.write_bytes(chunk.read_bytes()[: chunk.stat().st_size // 2])
+    capsys.readouterr()
+    assert main([*args, "--resume"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "segment 1 of the job is damaged" in err
+    assert not out.exists()

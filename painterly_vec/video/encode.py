@@ -1,8 +1,8 @@
 """The video of a job, encoded by the client from the segments' chunks as they finish.
 
-Decoding a lossless chunk costs about three times what encoding its frames does (HuffYUV at
-1080p: about 40 frames a second, mp4v 135), so a thread decodes the next blocks of frames
-while the encoder writes the current one. One thread, reading each chunk straight through:
+Decoding a lossless chunk costs more than encoding its frames does (HuffYUV decodes 1080p at
+about 55 frames a second here, mp4v encodes about 130), so a thread decodes the next blocks
+of frames while the encoder writes the current one. One thread, reading each chunk straight through:
 OpenCV starts a seek 16 frames early, so threads reading blocks of a chunk side by side
 decode far more than they save.
 """
@@ -27,7 +27,8 @@ if TYPE_CHECKING:
     from .job import VideoJob
 
 # Frames decoded at a time, and blocks decoded ahead of the one being encoded: at most
-# (BLOCKS_AHEAD + 1) x BLOCK_FRAMES decoded frames are held (6 MB each at 1080p).
+# (BLOCKS_AHEAD + 1) x BLOCK_FRAMES decoded frames are held (6 MB each at 1080p), and the
+# frames a segment paints past its end until the next one fades in over them.
 BLOCK_FRAMES = 8
 BLOCKS_AHEAD = 2
 
@@ -52,29 +53,33 @@ class Encoder:
 
     def add_finished(self) -> None:
         segments = self.job.segments
-        ready = []
-        while self.next < len(segments) and chunk_path(self.job.parts,
-                                                       segments[self.next]).is_file():
-            ready.append(segments[self.next])
-            self.next += 1
-        blocks = ((segment, first) for segment in ready
+        ready = self.next
+        while ready < len(segments) and chunk_path(self.job.parts, segments[ready]).is_file():
+            ready += 1
+        blocks = ((segment, first) for segment in segments[self.next : ready]
                   for first in range(0, segment.stop - segment.start, BLOCK_FRAMES))
         for (segment, first), frames in self._decoded(blocks):
-            for offset, image in enumerate(frames, start=segment.start + first):
-                self._add(segment, offset, image)
+            for frame, image in enumerate(frames, start=segment.start + first):
+                self._add(segment, frame, image)
+            if segment.start + first + len(frames) == segment.stop:
+                self.next = segment.index + 1  # this segment is encoded whole
 
     def _decoded(self, blocks: Iterable[tuple[Segment, int]]
                  ) -> Iterator[tuple[tuple[Segment, int], list[np.ndarray]]]:
         """Each block with its frames, in order, the next ones decoding meanwhile."""
         pending: deque[tuple[tuple[Segment, int], Future]] = deque()
-        for block in blocks:
-            pending.append((block, self._decoder.submit(self._read, *block)))
-            if len(pending) > BLOCKS_AHEAD:
+        try:
+            for block in blocks:
+                pending.append((block, self._decoder.submit(self._read, *block)))
+                if len(pending) > BLOCKS_AHEAD:
+                    done, future = pending.popleft()
+                    yield done, future.result()
+            while pending:
                 done, future = pending.popleft()
                 yield done, future.result()
-        while pending:
-            done, future = pending.popleft()
-            yield done, future.result()
+        finally:  # stopped early: the blocks not yet decoded are not wanted
+            for _, future in pending:
+                future.cancel()
 
     def _read(self, segment: Segment, first: int) -> list[np.ndarray]:
         """The block of a segment's chunk from its frame ``first`` (counted in the segment),
