@@ -53,6 +53,8 @@ void cairo_set_source_rgba(cairo_t *cr, double red, double green, double blue, d
 void cairo_paint(cairo_t *cr);
 void cairo_append_path(cairo_t *cr, const cairo_path_t *path);
 void cairo_stroke(cairo_t *cr);
+void cairo_arc(cairo_t *cr, double xc, double yc, double radius, double angle1, double angle2);
+void cairo_fill(cairo_t *cr);
 """
 
 # The file names cairocffi tries after its search, on Linux, macOS and Windows.

@@ -2,13 +2,15 @@
 
 Strokes are drawn exactly as the SVG describes them: each one is its B-spline's Bezier chain,
 stroked with width 2 R, round caps and joins, in its colour at the layer's opacity; a one-point
-stroke is a zero-length segment, which cairo draws as a disc of radius R. A whole layer's path
-data is built in one numpy buffer laid out as cairo's ``cairo_path_data_t`` array, so each
-stroke costs three calls into cairo (append its slice, set its colour, stroke).
+stroke, the SVG's ``<circle>`` of radius R, is filled as cairo's own circle (``cairo_arc``), as
+SVG renderers on cairo draw it. A whole layer's path data is built in one numpy buffer laid out
+as cairo's ``cairo_path_data_t`` array, so each stroke costs three calls into cairo (append its
+slice, set its colour, stroke; a disc: its circle, its colour, fill).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -27,8 +29,9 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
 
     A stroke of k Bezier segments takes 2 + 4 k rows of 16 bytes (a MOVE_TO header and point,
     then a CURVE_TO header and three points per segment); a disc takes a MOVE_TO and a LINE_TO
-    to the same point. Built from the packed Bezier points in a few array operations, so the
-    cost is linear in the number of points whatever the strokes' lengths.
+    to the same point (its centre, where :meth:`CairoCanvas.stroke_paths` fills a circle).
+    Built from the packed Bezier points in a few array operations, so the cost is linear in
+    the number of points whatever the strokes' lengths.
     """
     offsets = layer.offsets[start : stop + 1]
     beziers, bezier_starts = packed_beziers(layer.points[offsets[0] : offsets[-1]],
@@ -106,14 +109,18 @@ class CairoCanvas:
         for start in range(0, len(layer), _CHUNK):
             stop = min(start + _CHUNK, len(layer))
             data, starts = _path_buffer(layer, start, stop)
-            self.stroke_paths(data, starts, colors[start:stop], opacity)
+            self.stroke_paths(data, starts, colors[start:stop], opacity,
+                              discs=(np.diff(layer.offsets[start : stop + 1]) == 1,
+                                     layer.radius))
 
     def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,
-                     opacity: float = 1.0, width: float | None = None) -> None:
+                     opacity: float = 1.0, width: float | None = None,
+                     discs: tuple[np.ndarray, float] | None = None) -> None:
         """Stroke paths given as cairo path data, one after the other, each in its colour.
 
         ``data`` is a (rows x 2) float64 array laid out as ``cairo_path_data_t``; path i is
         rows ``starts[i]:starts[i + 1]``. ``width`` (source pixels) replaces the line width.
+        ``discs``, (which paths, radius), fills those paths' circles around their first points.
         """
         cr = self._context
         count = len(starts) - 1
@@ -127,11 +134,24 @@ class CairoCanvas:
         fields[:, 2] = np.diff(starts)
         red, green, blue = (np.asarray(colors) / 255.0).T.tolist()
         append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
-        stroke = lib.cairo_stroke
+        stroke, arc, fill = lib.cairo_stroke, lib.cairo_arc, lib.cairo_fill
+        if discs is None or not discs[0].any():
+            for i in range(count):
+                append(cr, paths + i)
+                set_rgba(cr, red[i], green[i], blue[i], opacity)
+                stroke(cr)
+            return
+        is_disc, radius = discs[0].tolist(), discs[1]
+        x, y = data[starts[:-1] + 1].T.tolist()
         for i in range(count):
-            append(cr, paths + i)
-            set_rgba(cr, red[i], green[i], blue[i], opacity)
-            stroke(cr)
+            if is_disc[i]:
+                arc(cr, x[i], y[i], radius, 0.0, math.tau)
+                set_rgba(cr, red[i], green[i], blue[i], opacity)
+                fill(cr)
+            else:
+                append(cr, paths + i)
+                set_rgba(cr, red[i], green[i], blue[i], opacity)
+                stroke(cr)
 
     def bgra(self) -> np.ndarray:
         """The surface's premultiplied pixels, H x W x 4 uint8 in B, G, R, A order.

@@ -160,3 +160,12 @@ def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
     assert cairo_lib.write_compiled(tmp_path).read_text() == shipped, (
         f"cffi {cffi.__version__} compiles the declarations otherwise: run "
         "python -m painterly_vec.cairo_lib")
+
+
+def test_discs_are_drawn_as_svg_renderers_draw_their_circles(painted):
+    """A one-point stroke is the SVG's <circle>: cairosvg fills cairo's own circle, and so do
+    the guide canvas and the render, to the pixel."""
+    painting = painted("pointillist")
+    assert all((np.diff(layer.offsets) == 1).all() for layer in painting.layers)
+    ok, mad = compare(svg_to_rgb(painting.to_svg()), painting.render(), tolerance=0.01)
+    assert ok, f"mean absolute difference {mad:.4f}"
