@@ -54,10 +54,11 @@ class Grid:
                                  extent(self.cols, shape[1]).astype(np.float32))
 
 
-def area_errors(cells: np.ndarray, grid: Grid, shape: tuple[int, int]) -> np.ndarray:
-    """The mean difference of each cell, over the cell's pixels inside the image."""
+def area_errors(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """The mean difference of each cell, over its pixels inside the image (``counts``, from
+    :meth:`Grid.pixel_counts`)."""
     errors = cells.sum(axis=(1, 3), dtype=np.float64)
-    errors /= grid.pixel_counts(shape)
+    errors /= counts
     return errors
 
 
@@ -71,8 +72,8 @@ def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
     grid = Grid.for_layer(difference.shape, radius, grid_factor)
     cells = grid.cells(difference.astype(np.float32, copy=False))
     # Cell ids are row-major numbers of the chosen cells: row * cols + col.
-    ids = np.flatnonzero(area_errors(cells, grid, difference.shape) > threshold)
     counts = grid.pixel_counts(difference.shape)
+    ids = np.flatnonzero(area_errors(cells, counts) > threshold)
     starts = np.empty((len(ids), 2))
     # In chunks: a fine grid chooses a cell every few pixels, and each needs working arrays.
     for first in range(0, len(ids), _CHUNK):

@@ -135,23 +135,16 @@ class CairoCanvas:
         red, green, blue = (np.asarray(colors) / 255.0).T.tolist()
         append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
         stroke, arc, fill = lib.cairo_stroke, lib.cairo_arc, lib.cairo_fill
-        if discs is None or not discs[0].any():
-            for i in range(count):
-                append(cr, paths + i)
-                set_rgba(cr, red[i], green[i], blue[i], opacity)
-                stroke(cr)
-            return
-        is_disc, radius = discs[0].tolist(), discs[1]
-        x, y = data[starts[:-1] + 1].T.tolist()
+        flags, radius = discs if discs is not None else (np.zeros(count, bool), 0.0)
+        is_disc = flags.tolist()
+        x, y = data[starts[:-1] + 1].T.tolist()  # each path's first point: a disc's centre
         for i in range(count):
             if is_disc[i]:
                 arc(cr, x[i], y[i], radius, 0.0, math.tau)
-                set_rgba(cr, red[i], green[i], blue[i], opacity)
-                fill(cr)
             else:
                 append(cr, paths + i)
-                set_rgba(cr, red[i], green[i], blue[i], opacity)
-                stroke(cr)
+            set_rgba(cr, red[i], green[i], blue[i], opacity)
+            (fill if is_disc[i] else stroke)(cr)
 
     def bgra(self) -> np.ndarray:
         """The surface's premultiplied pixels, H x W x 4 uint8 in B, G, R, A order.

@@ -87,7 +87,7 @@ def test_one_hot_pixel_does_not_lift_a_cell_over_the_threshold_alone():
 def test_area_error_is_the_cell_mean():
     difference = np.random.default_rng(0).uniform(0, 9, size=(16, 16))
     grid = Grid.for_layer(difference.shape, 4, 1.0)
-    errors = area_errors(grid.cells(difference), grid, difference.shape)
+    errors = area_errors(grid.cells(difference), grid.pixel_counts(difference.shape))
     np.testing.assert_allclose(errors[2, 3], difference[6:10, 10:14].mean())
 
 
