@@ -170,7 +170,8 @@ def _timed(timings: dict[str, float] | None, stage: str) -> Iterator[None]:
 def paint_layer(reference: Reference, difference: np.ndarray, radius: float, style: Style, *,
                 seed: int, number: int) -> Layer:
     """One layer's strokes, in drawing order, planned against ``difference`` (inf: unpainted)."""
-    starts, ids = plan_starts(difference, radius, style.grid, style.threshold)
+    starts, ids = plan_starts(difference, radius, style.grid, style.threshold,
+                               style.cell_test)
     # Put the starts in drawing order first, so the traced strokes need no reordering.
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]

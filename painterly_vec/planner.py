@@ -1,9 +1,19 @@
 """Where a layer's strokes start (the grid loop of the paper's paintLayer).
 
-The image is cut into square cells of side f_g * R centred on the grid points. A cell whose mean
-difference between canvas and reference exceeds T gets one stroke, starting at its pixel of
-largest difference. Unpainted canvas has an infinite difference, so the first layer covers
-every cell; a cell that is wholly unpainted starts its stroke at its centre.
+Grid points are f_g * R apart; each has a cell around it, and a cell whose error is over the
+threshold gets one stroke, starting at its pixel of largest difference. Two readings of the cell
+test (the style's ``cell_test``):
+
+* "author", the author's program (``Painter.doLayer``): grid step g = max(int(f_g R), 1) from
+  pixel 0; a cell is the pixels x - g/2 .. x + g/2 (integer division, both ends included,
+  clipped to the image), painted when the SUM of its differences exceeds T g^2. A cell of
+  (g + 1)^2 pixels against g^2 makes the test finer than the text's: 0.44 T at g = 2. Where the
+  author's last cell ends short of the image's edge, one more row or column of cells is added.
+* "text", the paper's text: square cells of g = f_g R pixels centred on the grid points,
+  painted when their MEAN difference exceeds T.
+
+Unpainted canvas has an infinite difference, so the first layer covers every cell; a cell that is
+wholly unpainted starts its stroke at its centre.
 """
 
 from __future__ import annotations
@@ -63,15 +73,16 @@ def area_errors(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
 
 
 def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
-                threshold: float) -> tuple[np.ndarray, np.ndarray]:
+                threshold: float, cell_test: str = "text") -> tuple[np.ndarray, np.ndarray]:
     """Start points (N x 2, x and y at pixel centres) and cell ids of one layer's strokes.
 
     ``difference`` is the H x W distance between canvas and reference, ``inf`` where the canvas
-    is still unpainted.
+    is still unpainted. Cell ids are row-major numbers of the grid's cells: row * cols + col.
     """
+    if cell_test == "author":
+        return _author_starts(difference, radius, grid_factor, threshold)
     grid = Grid.for_layer(difference.shape, radius, grid_factor)
     cells = grid.cells(difference.astype(np.float32, copy=False))
-    # Cell ids are row-major numbers of the chosen cells: row * cols + col.
     counts = grid.pixel_counts(difference.shape)
     ids = np.flatnonzero(area_errors(cells, counts) > threshold)
     starts = np.empty((len(ids), 2))
@@ -97,4 +108,74 @@ def _cell_starts(cells: np.ndarray, grid: Grid, counts: np.ndarray, ids: np.ndar
     unpainted = np.isinf(chosen).sum(axis=-1) == counts[rows, cols]
     y[unpainted] = np.minimum(rows[unpainted] * grid.step, height - 1)
     x[unpainted] = np.minimum(cols[unpainted] * grid.step, width - 1)
+    return np.stack([x + 0.5, y + 0.5], axis=-1)
+
+
+def _author_starts(difference: np.ndarray, radius: float, grid_factor: float,
+                   threshold: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`plan_starts` with the author's cells: sums over x - g/2 .. x + g/2 against T g^2."""
+    step = max(int(radius * grid_factor), 1)
+    half = step // 2
+    height, width = difference.shape
+    centre_y, centre_x = _author_centres(height, step), _author_centres(width, step)
+    # In bands of grid rows, so that the partial sums stay a small fraction of the image.
+    band = max(1, _CHUNK // len(centre_x))
+    sums = np.concatenate([
+        _window_sums(_window_sums(difference, centre_y[top : top + band], half, axis=0),
+                     centre_x, half, axis=1)
+        for top in range(0, len(centre_y), band)])
+    ids = np.flatnonzero(sums > threshold * step * step)  # inf (unpainted) always is
+    starts = np.empty((len(ids), 2))
+    for first in range(0, len(ids), _CHUNK):
+        rows, cols = np.divmod(ids[first : first + _CHUNK], len(centre_x))
+        starts[first : first + _CHUNK] = _largest_in_windows(
+            difference, centre_y[rows], centre_x[cols], half)
+    return starts, ids
+
+
+def _author_centres(size: int, step: int) -> np.ndarray:
+    """Grid points 0, g, 2g, ... below ``size``, and one more where the last window ends short
+    of the image: the author's grid leaves those last pixels to later layers, but the first layer
+    must cover every pixel."""
+    centres = np.arange(0, size, step)
+    if centres[-1] + step // 2 < size - 1:
+        centres = np.append(centres, centres[-1] + step)
+    return centres
+
+
+def _window_sums(values: np.ndarray, centres: np.ndarray, half: int, axis: int) -> np.ndarray:
+    """Sums of ``values`` over centre - half .. centre + half along ``axis`` (clipped)."""
+    shape = list(values.shape)
+    shape[axis] = len(centres)
+    sums = np.zeros(shape)
+    for shift in range(-half, half + 1):
+        index = centres + shift
+        inside = (index >= 0) & (index < values.shape[axis])
+        if axis == 0:
+            sums[inside] += values[index[inside]]
+        else:
+            sums[:, inside] += values[:, index[inside]]
+    return sums
+
+
+def _largest_in_windows(difference: np.ndarray, ys: np.ndarray, xs: np.ndarray,
+                        half: int) -> np.ndarray:
+    """The pixel of largest difference in each window (x, y at pixel centres): the first in
+    x-major order among equals, as the author's loop finds it; a wholly unpainted window's
+    centre."""
+    height, width = difference.shape
+    shifts = np.arange(-half, half + 1)
+    cols, rows = xs[:, None] + shifts, ys[:, None] + shifts  # n x w each
+    col_in, row_in = (cols >= 0) & (cols < width), (rows >= 0) & (rows < height)
+    # n x w(x) x w(y): x-major, so that argmax meets equal values in the author's order.
+    window = difference[np.clip(rows, 0, height - 1)[:, None, :],
+                        np.clip(cols, 0, width - 1)[:, :, None]]
+    inside = col_in[:, :, None] & row_in[:, None, :]
+    window = np.where(inside, window, -1.0)
+    best = np.argmax(window.reshape(len(xs), -1), axis=-1)
+    x = cols[np.arange(len(xs)), best // len(shifts)]
+    y = rows[np.arange(len(xs)), best % len(shifts)]
+    unpainted = np.isinf(window).sum(axis=(1, 2)) == inside.sum(axis=(1, 2))
+    x[unpainted] = np.minimum(xs[unpainted], width - 1)
+    y[unpainted] = np.minimum(ys[unpainted], height - 1)
     return np.stack([x + 0.5, y + 0.5], axis=-1)

@@ -1,10 +1,17 @@
 """The reference image of one layer: the source blurred for the brush, its gradients, distances.
 
-The reference is the source convolved with a Gaussian of sigma = f_sigma * R (or smoothed by
-Perona-Malik diffusion of the same extent, the paper's footnote 3). Stroke directions come from
-the Sobel gradient of its luminance L = 0.30 R + 0.59 G + 0.11 B (footnote 6), on the 0..255
-scale. Colour distances are Euclidean, in RGB (0..255) or in CIE LUV scaled so that L spans
-0..255 like the RGB channels (footnote 4).
+Two readings of the blur (the style's ``blur_kernel``):
+
+* "author", the author's program (``IntImage.gaussianBlur``), which made the paper's figures: a
+  standard deviation s = f_sigma R / 6, taps exp(-(x - c)^2 / (2 pi s^2)) (an effective sigma
+  of sqrt(pi) s, 0.148 R at f_sigma = 0.5) over max(3, int(8 s)) pixels, normalized, and no
+  blur at all when the 3-tap kernel's end tap is under 0.01 (R = 2 at f_sigma = 0.5);
+* "text", the paper's text: a Gaussian of sigma = f_sigma R.
+
+Either may be replaced by Perona-Malik diffusion of the same extent (the paper's footnote 3).
+Stroke directions come from the Sobel gradient of its luminance L = 0.30 R + 0.59 G + 0.11 B
+(footnote 6), on the 0..255 scale. Colour distances are Euclidean, in RGB (0..255) or in CIE
+LUV scaled so that L spans 0..255 like the RGB channels (footnote 4).
 """
 
 from __future__ import annotations
@@ -49,17 +56,39 @@ class Reference:
         return self.gradient[:, rows, cols].T.astype(np.float64)
 
 
+def author_taps(radius: float, blur: float) -> np.ndarray | None:
+    """The author's blur kernel for a brush of ``radius`` (None: the image is kept as is)."""
+    std = blur * radius / 6  # "to make the blurFac consistent with the previous version"
+    if std <= 0:
+        return None
+    length = max(3, int(8 * std))
+    taps = np.exp(-((np.arange(length) - length // 2) ** 2) / (2 * math.pi * std * std))
+    taps /= taps.sum()
+    return None if length == 3 and taps[0] < 0.01 else taps.astype(np.float32)
+
+
 def blur_sigma(radius: float, style: Style) -> float:
     """The standard deviation of the reference's blur for a brush of ``radius``."""
-    return style.blur * radius
+    if style.blur_kernel == "text":
+        return style.blur * radius
+    if author_taps(radius, style.blur) is None:
+        return 0.0
+    return math.sqrt(math.pi) * style.blur * radius / 6
 
 
-def smooth(source: np.ndarray, sigma: float, method: str = "gaussian") -> np.ndarray:
-    """The source (H x W x 3 uint8) smoothed to about ``sigma`` pixels, as float32 0..255."""
+def smooth(source: np.ndarray, sigma: float, method: str = "gaussian",
+           taps: np.ndarray | None = None) -> np.ndarray:
+    """The source (H x W x 3 uint8) smoothed to about ``sigma`` pixels, as float32 0..255.
+
+    ``taps``, when given, is the separable kernel of a Gaussian blur (anchored at its middle
+    tap, as the author's convolution is) in place of one of ``sigma``.
+    """
     if method == "diffusion" and sigma > 0:
         return _diffuse(source, sigma).astype(np.float32)
     image = source.astype(np.float32)
-    if sigma > 0:
+    if taps is not None:
+        cv2.sepFilter2D(image, -1, taps, taps, dst=image, borderType=cv2.BORDER_REFLECT)
+    elif sigma > 0:
         cv2.GaussianBlur(image, (0, 0), sigmaX=sigma, sigmaY=sigma, dst=image,
                          borderType=cv2.BORDER_REFLECT)
     return image
@@ -108,7 +137,8 @@ def luminance_gradient(luminance: np.ndarray) -> np.ndarray:
 
 def build_reference(source: np.ndarray, radius: float, style: Style) -> Reference:
     """The reference image for the layer of brush ``radius``."""
-    smoothed = smooth(source, blur_sigma(radius, style), style.smoothing)
+    taps = author_taps(radius, style.blur) if style.blur_kernel == "author" else None
+    smoothed = smooth(source, blur_sigma(radius, style), style.smoothing, taps)
     luminance = smoothed @ LUMINANCE
     image = np.clip(np.rint(smoothed, out=smoothed), 0, 255, out=smoothed).astype(np.uint8)
     del smoothed  # the float image is the largest array here: free it before the gradient

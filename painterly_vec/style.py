@@ -21,6 +21,8 @@ from .hexcolors import hex_color, parse_hex, rgb
 STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
 DISTANCES = ("rgb", "luv")
+# How the paper is read: as its author's program paints ("author") or as its text says ("text").
+READINGS = ("author", "text")
 JITTERS = ("jitter_h", "jitter_s", "jitter_v", "jitter_r", "jitter_g", "jitter_b")
 
 # Numeric ranges as (low, high, low_inclusive); high is always inclusive.
@@ -35,7 +37,8 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     **{name: (0.0, 1.0, True) for name in JITTERS},
 }
 _FLOAT_KEYS = [key for key in _RANGES if not key.endswith("_length")]
-_CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES}
+_CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES,
+            "blur_kernel": READINGS, "cell_test": READINGS, "curve_filter": READINGS}
 _BRUSH_KEYS = ("smallest_radius", "brushes", "size_ratio")
 MAX_RADIUS = 1024.0
 
@@ -46,6 +49,10 @@ class Style:
 
     Attributes mirror the paper's symbols: ``threshold`` is T, ``radii`` are R_n..R_1 (largest
     first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
+    ``blur_kernel``, ``cell_test`` and ``curve_filter`` choose between the author's program
+    ("author", the look of the paper's figures) and the paper's text ("text"); see
+    :mod:`painterly_vec.reference`, :mod:`painterly_vec.planner` and :mod:`painterly_vec.trace`.
+    The canvas starts as the author's warm off-white.
     """
 
     name: str = "Custom"
@@ -67,7 +74,10 @@ class Style:
     stroke: str = "spline"
     smoothing: str = "gaussian"
     distance: str = "rgb"
-    canvas: tuple[int, int, int] = (255, 255, 255)
+    blur_kernel: str = "author"
+    cell_test: str = "author"
+    curve_filter: str = "author"
+    canvas: tuple[int, int, int] = (255, 243, 221)
 
     def __post_init__(self) -> None:
         for key, (low, high, low_inclusive) in _RANGES.items():
@@ -328,7 +338,7 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     Numbers are interpolated linearly; brush radii one by one when both styles have as many,
     otherwise through (smallest radius, number of brushes, size ratio) with the number of
     brushes rounded up; stroke lengths are rounded to whole numbers, and choices (stroke shape,
-    smoothing, distance) taken from the nearer style.
+    smoothing, distance and the readings) taken from the nearer style.
 
     Parameters
     ----------

@@ -9,6 +9,11 @@ rules are the paper's, checked at the current point before each step:
   stroke's colour is (``|ref - canvas| < |ref - strokeColor|``);
 * the gradient vanishes there (R |grad L| < 1 on the 0..255 Sobel scale);
 * the next control point would leave the image.
+
+The curvature filter D'_i = f_c D_i + (1 - f_c) D'_(i-1) has two readings (the style's
+``curve_filter``): the paper's text filters unit normals; the author's program (``Painter.doLayer``)
+filters the normals at their gradient's length, so that a strong edge steers the stroke and
+weak, noisy gradients barely bend it.
 """
 
 from __future__ import annotations
@@ -62,11 +67,14 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
     active = np.arange(count)
     position = starts.astype(np.float64)
     last = np.zeros((count, 2))
+    weighted = style.curve_filter == "author" and style.curvature != 1  # else the same path
     for step in range(1, style.max_length + 1):
         if not len(active):
             break
         rows, cols = _pixels(position, shape)
         normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
+        if weighted:
+            normals *= magnitude[:, None]
         growing = radius * magnitude >= 1.0
         if step > style.min_length:
             here = reference.features_at(rows, cols)
@@ -75,14 +83,17 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         # Of the two normals, take the one within 90 degrees of the last direction.
         flip = np.einsum("ij,ij->i", last, normals) < 0
         normals[flip] *= -1
-        direction = style.curvature * normals + (1 - style.curvature) * last
+        # The first step follows the normal; the filter then runs at full strength.
+        direction = normals if step == 1 else style.curvature * normals + (
+            1 - style.curvature) * last
         norm = np.hypot(direction[:, 0], direction[:, 1])
         growing &= norm > 1e-12
-        direction /= np.where(norm > 0, norm, 1.0)[:, None]
-        nxt = position + radius * direction
+        unit = direction / np.where(norm > 0, norm, 1.0)[:, None]
+        nxt = position + radius * unit
         growing &= (nxt[:, 0] >= 0) & (nxt[:, 0] < width) & (nxt[:, 1] >= 0) & (nxt[:, 1] < height)
 
-        active, position, last = active[growing], nxt[growing], direction[growing]
+        active, position = active[growing], nxt[growing]
+        last = (direction if weighted else unit)[growing]
         steps.append((active, position))
         lengths[active] = step + 1
     offsets = offsets_from_lengths(lengths)
@@ -104,6 +115,8 @@ def trace_lines(starts: np.ndarray, reference: Reference,
     height, width = reference.shape
     ends = np.stack([starts + _reach(starts, sign * normals, 2 * radius, (width, height))[:, None]
                      * sign * normals for sign in (-1.0, 1.0)], axis=1)
+    # Rounding may put an end a hair outside the image: the ends stay within it.
+    np.clip(ends, 0, (width, height), out=ends)
     lengths = np.where(radius * magnitude >= 1.0, 2, 1)
     ends[lengths == 1, 0] = starts[lengths == 1]
     return _pack(ends, lengths)

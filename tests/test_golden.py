@@ -51,6 +51,14 @@ def test_svg_of_every_style(style, update):
     check_golden(f"{style}.svg", painting.to_svg(), update)
 
 
+def test_svg_of_the_papers_text_reading(update):
+    # The paper read as its text says: sigma = f_sigma R, the mean of g x g cells against T,
+    # unit normals in the curvature filter, a white canvas.
+    style = pv.load_style("expressionist").with_overrides(
+        {"blur_kernel": "text", "cell_test": "text", "curve_filter": "text", "canvas": "#ffffff"})
+    check_golden("expressionist-text.svg", pv.paint(crop(), style, seed=3).to_svg(), update)
+
+
 def test_plot_svg_with_pens_order_and_fill(update):
     painting = pv.paint(crop(), "impressionist", seed=3)
     export = Export.from_options(painting.width, painting.height, size="40mm", pens="3",

@@ -104,3 +104,60 @@ def test_partly_unpainted_cell_starts_on_an_unpainted_pixel():
     difference[5, 6] = np.inf  # in the cell of grid point (8, 4)
     starts, _ = plan_starts(difference, 4, 1.0, threshold=10.0)
     np.testing.assert_array_equal(starts, [[6.5, 5.5]])
+
+
+def authors_loop(difference: np.ndarray, radius: float, factor: float,
+                 threshold: float) -> list[tuple[float, float]]:
+    """The author's grid loop (Painter.doLayer), pixel by pixel: the starts it paints."""
+    height, width = difference.shape
+    step = max(int(radius * factor), 1)
+    starts = []
+    for y in range(0, height, step):
+        for x in range(0, width, step):
+            total, best, where = 0.0, 0.0, (x, y)
+            for i in range(x - step // 2, x + step // 2 + 1):  # x-major, as the author's loop
+                for j in range(y - step // 2, y + step // 2 + 1):
+                    if 0 <= i < width and 0 <= j < height:
+                        total += difference[j, i]
+                        if difference[j, i] > best:
+                            best, where = difference[j, i], (i, j)
+            if total > threshold * step * step:
+                starts.append((where[0] + 0.5, where[1] + 0.5))
+    return starts
+
+
+@pytest.mark.parametrize(("radius", "factor", "threshold"),
+                         [(8, 1.0, 30.0), (4, 1.0, 50.0), (2, 1.0, 45.0), (4, 0.5, 30.0),
+                          (3, 1.0, 50.0), (5, 0.7, 40.0)])
+def test_author_cell_test_paints_where_the_authors_loop_does(radius, factor, threshold):
+    # 48 x 40 with these steps: the author's cells reach the image's edges, so no cell is added.
+    rng = np.random.default_rng(radius)
+    difference = (rng.uniform(0, 100, size=(40, 48)) * (rng.uniform(size=(40, 48)) < 0.5))
+    difference = difference.astype(np.float32)
+    starts, ids = plan_starts(difference, radius, factor, threshold, "author")
+    expected = authors_loop(difference, radius, factor, threshold)
+    assert 0 < len(expected) < difference.size
+    assert sorted(map(tuple, starts)) == sorted(expected)
+    assert len(np.unique(ids)) == len(ids)
+
+
+def test_author_cell_sums_its_g_plus_one_square_against_t_g_squared():
+    # Step 4: the cell of grid point (8, 8) is the 5 x 5 pixels 6..10; T g^2 = 16 T.
+    threshold = 25.0
+    difference = np.zeros((24, 24), dtype=np.float32)
+    difference[6:11, 6:11] = 16 * threshold / 25  # a sum of exactly T g^2: not painted
+    assert len(plan_starts(difference, 4, 1.0, threshold, "author")[0]) == 0
+    difference[10, 10] += 0.01  # now over; this pixel is shared with cells (12, 8) ... (12, 12)
+    starts, _ = plan_starts(difference, 4, 1.0, threshold, "author")
+    np.testing.assert_array_equal(starts, [[10.5, 10.5]])
+
+
+def test_author_grid_on_bare_canvas_starts_at_its_grid_points_and_reaches_the_edges():
+    difference = np.full((47, 50), np.inf, dtype=np.float32)
+    starts, _ = plan_starts(difference, 8, 1.0, 100.0, "author")
+    # x: 0, 8, ..., 48 (the last cell, 44..52, reaches the edge); y: 0, ..., 40, and one more
+    # for rows 45 and 46, which the cell of 40 (36..44) leaves out: it starts on the last row.
+    xs, ys = np.unique(starts[:, 0]), np.unique(starts[:, 1])
+    np.testing.assert_array_equal(xs, np.arange(0, 50, 8) + 0.5)
+    np.testing.assert_array_equal(ys, [*(np.arange(0, 41, 8) + 0.5), 46.5])
+    assert len(starts) == len(xs) * len(ys)

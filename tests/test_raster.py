@@ -19,16 +19,16 @@ STYLES = ["impressionist", "expressionist", "colorist-wash", "pointillist", "cir
 
 # Recorded bounds (like earcut's expected.json): error_to_source of the 128 px astronaut
 # painted with seed 0, as measured when the bound was set, plus a margin of about 8%.
-# Measured: impressionist 46.7, expressionist 77.1, colorist-wash 76.7, pointillist 72.3,
-# circles 41.3, short-lines 49.6, soft-edges 52.1.
+# Measured with the author's readings: impressionist 52.1, expressionist 70.2, colorist-wash
+# 51.6, pointillist 72.8, circles 33.9, short-lines 52.9, soft-edges 51.5.
 ERROR_BOUNDS = {
-    "impressionist": 50.5,
-    "expressionist": 83.5,
-    "colorist-wash": 83.0,
-    "pointillist": 78.0,
-    "circles": 44.5,
-    "short-lines": 53.5,
-    "soft-edges": 56.5,
+    "impressionist": 56.5,
+    "expressionist": 76.0,
+    "colorist-wash": 56.0,
+    "pointillist": 78.5,
+    "circles": 36.5,
+    "short-lines": 57.0,
+    "soft-edges": 55.5,
 }
 
 

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.ndimage import correlate1d
 from scipy.stats import norm
 from skimage.color import rgb2luv
 from skimage.filters import gaussian
 
 from painterly_vec.reference import (
+    author_taps,
     blur_sigma,
     build_reference,
     distance,
@@ -33,7 +35,7 @@ def blurred_step(x: np.ndarray, sigma: float) -> np.ndarray:
 @pytest.mark.parametrize("blur", [0.5, 1.0])
 @pytest.mark.parametrize("radius", [8.0, 4.0, 2.0])
 def test_blur_sigma_is_blur_factor_times_radius(radius, blur):
-    style = Style(blur=blur)
+    style = Style(blur=blur, blur_kernel="text")
     reference = build_reference(step_image(), radius, style)
     assert blur_sigma(radius, style) == pytest.approx(blur * radius)
     row, x = reference.image[4, :, 0].astype(float), np.arange(160)
@@ -47,8 +49,36 @@ def test_blur_matches_scikit_image_gaussian(astronaut):
         expected = gaussian(astronaut.astype(np.float64), sigma=0.5 * radius, mode="reflect",
                             truncate=4.0, channel_axis=-1, preserve_range=True)
         assert np.abs(smooth(astronaut, 0.5 * radius) - expected).max() < 0.01
-        reference = build_reference(astronaut, radius, Style(blur=0.5))
+        reference = build_reference(astronaut, radius, Style(blur=0.5, blur_kernel="text"))
         assert np.abs(reference.image - expected).max() <= 0.5 + 0.01  # rounded to uint8
+
+
+@pytest.mark.parametrize(("radius", "length"), [(8.0, 5), (4.0, 3), (16.0, 10), (32.0, 21)])
+def test_author_kernel_has_the_authors_length_and_taps(radius, length):
+    taps = author_taps(radius, 0.5)
+    std = 0.5 * radius / 6
+    assert len(taps) == length == max(3, int(8 * std))
+    expected = np.exp(-((np.arange(length) - length // 2) ** 2) / (2 * np.pi * std**2))
+    np.testing.assert_allclose(taps, expected / expected.sum(), rtol=1e-6)
+    # The effective sigma is sqrt(pi) * std, about 0.148 R at f_sigma = 0.5.
+    assert blur_sigma(radius, Style(blur=0.5)) == pytest.approx(0.1477 * radius, rel=1e-3)
+
+
+def test_author_blur_is_the_kernel_applied_along_both_axes(astronaut):
+    taps = author_taps(8.0, 0.5)
+    expected = astronaut.astype(np.float64)
+    for axis in (0, 1):
+        expected = correlate1d(expected, taps, axis=axis, mode="reflect")
+    reference = build_reference(astronaut, 8.0, Style(blur=0.5))
+    assert np.abs(reference.image - expected).max() <= 0.5 + 0.01
+
+
+def test_author_blur_leaves_the_smallest_brush_unblurred(astronaut):
+    # At R = 2 the 3-tap kernel's end tap is under 0.01: the author keeps the image as is.
+    assert author_taps(2.0, 0.5) is None and author_taps(4.0, 0.5) is not None
+    assert blur_sigma(2.0, Style(blur=0.5)) == 0.0
+    np.testing.assert_array_equal(build_reference(astronaut, 2.0, Style(blur=0.5)).image,
+                                  astronaut)
 
 
 def test_zero_blur_keeps_the_source():

@@ -191,3 +191,12 @@ def test_overriding_one_brush_parameter_keeps_the_others():
 def test_style_is_frozen():
     with pytest.raises(AttributeError):
         Style().threshold = 3  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("key", ["blur_kernel", "cell_test", "curve_filter"])
+def test_readings_default_to_the_authors_program_and_refuse_others(key):
+    assert getattr(load_style("impressionist"), key) == "author"
+    assert load_style("impressionist").canvas == (255, 243, 221)
+    assert getattr(Style(**{key: "text"}), key) == "text"
+    with pytest.raises(StyleError, match=f"{key} = 'mean' is not one of author, text"):
+        Style(**{key: "mean"})

@@ -71,7 +71,8 @@ def test_stroke_is_normal_to_a_diagonal_gradient():
     stroke = trace_one(DIAGONAL, (10.5, 10.5), 3.0, max_length=10)
     gradient = np.array([1.5, 1.0]) / np.hypot(1.5, 1.0)
     assert len(stroke) > 5
-    np.testing.assert_allclose((stroke - stroke[0]) @ gradient, 0.0, atol=1e-6)
+    # float32 gradients: each step's direction is good to about 1e-7.
+    np.testing.assert_allclose((stroke - stroke[0]) @ gradient, 0.0, atol=1e-5)
     np.testing.assert_allclose(np.hypot(*np.diff(stroke, axis=0).T), 3.0, atol=1e-9)
 
 
@@ -220,3 +221,18 @@ def test_a_large_layer_painted_in_chunks_equals_one_pass(monkeypatch):
     assert len(whole) > 4 * 500
     for name in ("points", "offsets", "colors", "ids"):
         np.testing.assert_array_equal(getattr(chunked, name), getattr(whole, name))
+
+
+def test_author_filter_lets_a_strong_edge_steer_past_weak_gradients():
+    # A steep x ramp above row 20 (normal: down the column), a faint y ramp below it (normal:
+    # sideways). Unit normals (the text) turn the stroke sideways within a few steps; the
+    # author's normals at their gradient's length keep the strong edge's heading.
+    image = grey(np.where(Y < 20, 100 + 4.0 * X, 100 + 4.0 * 20 + 0.2 * Y))
+    reference = reference_of(image)
+    paths = {reading: trace_one(reference, (20.5, 4.5), 2.0, max_length=16, curvature=0.25,
+                                curve_filter=reading) for reading in ("author", "text")}
+    assert len(paths["author"]) == len(paths["text"]) == 17
+    below = {reading: path[path[:, 1] > 22] for reading, path in paths.items()}
+    sideways = {reading: np.abs(np.diff(p[:, 0])).sum() / np.abs(np.diff(p[:, 1])).sum()
+                for reading, p in below.items() if len(p) > 2}
+    assert sideways["author"] < 0.5 and sideways["text"] > 1.0  # still down; turned sideways

@@ -227,16 +227,17 @@ class VideoPainter:
                 before_features = warp(before.features, backward)
             else:
                 before_features = before.features
+            moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
             error = mismatch(layer, reference)
             spacing = layer.radius * (4 if style.stroke == "line" else 1)
             keep = (in_frame(layer, source.shape[:2])
                     & (error <= born + PRUNE_MARGIN * style.threshold)
+                    & ~start_moved(layer, moved)
                     & (longest_segment(layer) <= STRETCH_LIMIT * spacing))
             kept.append(layer.take(keep))
             births.append(born[keep])
             carried.append(layer)
             leaving.append(~keep)
-            moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
             changed.append(moved if uncovered is None else moved | uncovered)
         # Where a leaving stroke was on top of its layer, the layer's canvas now shows what lay
         # under it: that changed too, for that layer and the finer ones painted over it.
@@ -257,6 +258,16 @@ class VideoPainter:
             layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, reference))
         return layers, births
+
+
+def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
+    """Per stroke: whether the reference changed under its first point, where its colour came
+    from (a stroke born matching badly along its path would otherwise outlive any change)."""
+    height, width = moved.shape
+    starts = layer.points[layer.offsets[:-1]]
+    cols = np.clip(starts[:, 0].astype(np.int64), 0, width - 1)
+    rows = np.clip(starts[:, 1].astype(np.int64), 0, height - 1)
+    return moved[rows, cols]
 
 
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
