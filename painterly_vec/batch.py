@@ -23,6 +23,7 @@ from .files import write_bytes_atomic
 from .images import IMAGE_SUFFIXES
 from .limits import DEFAULT_MAX_PIXELS
 from .style import Style, load_style
+from .worksize import WORK_SIZE
 
 OUTPUT_KINDS = ("svg", "png", "pdf", "json")
 
@@ -49,6 +50,7 @@ class BatchSettings:
     speed: float | None = None
     visible_only: bool | None = None
     max_pixels: int = DEFAULT_MAX_PIXELS
+    work_size: int | None = WORK_SIZE
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
@@ -151,7 +153,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
     export = settings.export(image.shape[1], image.shape[0])
     if "png" in settings.outputs:
         export.png_scale(image.shape[1], image.shape[0])  # too large: fail before painting
-    painting = paint(image, settings.style, seed=settings.seed)
+    painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size)
     files, _ = export.encode(painting, png="png" in settings.outputs,
                              pdf="pdf" in settings.outputs, json="json" in settings.outputs)
     return {"files": {kind: files[kind] for kind in settings.outputs},

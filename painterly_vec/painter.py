@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from .images import as_rgb8
@@ -22,6 +23,7 @@ from .reference import Reference, build_reference, distance, to_features
 from .seeding import JITTER, keyed_order, keyed_uniform
 from .style import Style, load_style
 from .trace import trace_strokes
+from .worksize import WORK_SIZE, scale_layer, to_photo, work_shape
 
 _BAND_ROWS = 64
 _CHUNK = 2048
@@ -33,7 +35,7 @@ LayerCallback = Callable[[int, Layer, Reference], None]
 
 
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
-          on_layer: LayerCallback | None = None,
+          work_size: int | None = WORK_SIZE, on_layer: LayerCallback | None = None,
           timings: dict[str, float] | None = None) -> Painting:
     """Paint an image in a style: one layer of curved strokes per brush, largest first.
 
@@ -46,8 +48,13 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     seed : int
         Keys every random choice (stroke order, colour jitter): the same image, style and seed
         give the same painting.
+    work_size : int or None
+        A photo whose longer side exceeds this many pixels is painted as if scaled down to it,
+        its strokes given in the photo's own coordinates (see :mod:`painterly_vec.worksize`);
+        None paints every pixel.
     on_layer : callable, optional
-        ``on_layer(number, layer, reference)`` after each layer is painted (number from 1).
+        ``on_layer(number, layer, reference)`` after each layer is painted (number from 1); the
+        layer in the photo's coordinates, the reference at the working size.
     timings : dict, optional
         Accumulates the seconds spent in each stage ("reference", "planning" for planning and
         tracing, "rendering").
@@ -67,6 +74,25 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     """
     source = as_rgb8(image)
     style = load_style(style)
+    height, width = source.shape[:2]
+    shape = work_shape(height, width, work_size)
+    if shape is None:
+        return _paint(source, style, seed, on_layer, timings)
+    small = cv2.resize(source, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
+    del source  # a converted copy (16-bit, grey) would stay held through the painting
+    fx, fy = width / shape[1], height / shape[0]
+
+    def scaled(number: int, layer: Layer, reference: Reference) -> None:
+        assert on_layer is not None
+        on_layer(number, scale_layer(layer, fx, fy), reference)
+
+    painting = _paint(small, style, seed, scaled if on_layer else None, timings)
+    return to_photo(painting, width, height)
+
+
+def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback | None,
+           timings: dict[str, float] | None) -> Painting:
+    """:func:`paint` of an image at the size it is painted at."""
     height, width = source.shape[:2]
     layers: list[Layer] = []
     # No enumerate() over the layers: it holds its last item, a whole reference, until the

@@ -64,6 +64,17 @@ class Grid:
                                  extent(self.cols, shape[1]).astype(np.float32))
 
 
+def cell_count(shape: tuple[int, int], radius: float, grid_factor: float,
+               cell_test: str = "text") -> int:
+    """How many cells a layer of brush ``radius`` has on an image of ``shape``: the strokes of
+    a layer on bare canvas."""
+    if cell_test == "author":
+        step = max(int(radius * grid_factor), 1)
+        return len(_author_centres(shape[0], step)) * len(_author_centres(shape[1], step))
+    grid = Grid.for_layer(shape, radius, grid_factor)
+    return grid.rows * grid.cols
+
+
 def area_errors(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """The mean difference of each cell, over its pixels inside the image (``counts``, from
     :meth:`Grid.pixel_counts`)."""

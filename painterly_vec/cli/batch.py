@@ -14,6 +14,7 @@ from .common import (
     add_plot_options,
     add_print_options,
     add_style_options,
+    add_work_size,
     duration,
     in_flags,
     resolve_style,
@@ -35,6 +36,7 @@ def add_batch_parser(commands) -> None:
     batch.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(batch)
     add_plot_options(batch)
+    add_work_size(batch)
     add_max_pixels(batch)
     add_engine_options(batch)
 
@@ -53,7 +55,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
                              width=args.width, height=args.height, dpi=args.dpi, pens=pens,
                              plot_order=args.plot_order, fill_pen=args.fill_pen,
                              speed=args.speed, visible_only=args.visible_only,
-                             max_pixels=args.max_pixels)
+                             max_pixels=args.max_pixels, work_size=args.work_size)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())

@@ -23,6 +23,7 @@ FLAGS = {
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
+    "strokes": "--strokes", "work_size": "--work-size",
 }
 
 
@@ -109,6 +110,27 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
     if previews:
         plot.add_argument("--pen-previews", type=Path, metavar="DIR",
                           help="write one PNG per pen into DIR: what that pen draws")
+
+
+def add_work_size(parser: argparse.ArgumentParser) -> None:
+    from ..worksize import MIN_WORK_SIZE, WORK_SIZE
+
+    def work_size(text: str) -> int | None:
+        if text.strip().lower() == "full":
+            return None
+        try:
+            value = int(text)
+        except ValueError:
+            value = -1
+        if value < MIN_WORK_SIZE:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number of pixels of at least "
+                                             f"{MIN_WORK_SIZE}, nor full")
+        return value
+
+    parser.add_argument("--work-size", type=work_size, default=WORK_SIZE, metavar="PX|full",
+                        help="paint a photo whose longer side is larger as if scaled to PX "
+                             "pixels, the strokes in the photo's own coordinates; full paints "
+                             f"every pixel (default {WORK_SIZE})")
 
 
 def add_max_pixels(parser: argparse.ArgumentParser) -> None:

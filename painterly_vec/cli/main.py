@@ -22,6 +22,7 @@ from .common import (
     add_plot_options,
     add_print_options,
     add_style_options,
+    add_work_size,
     check_folder,
     check_output,
     error_text,
@@ -55,6 +56,10 @@ def _build_parser() -> argparse.ArgumentParser:
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(paint)
     add_plot_options(paint, previews=True)
+    add_work_size(paint)
+    paint.add_argument("--strokes", type=int, metavar="N",
+                       help="a stroke budget: paint about N strokes (within 10%%), choosing the "
+                            "threshold (and, if it must, a smaller working size)")
     add_max_pixels(paint)
 
     render = commands.add_parser("render", help="convert a painting's .svg or .json to "
@@ -147,6 +152,11 @@ class _LayerReport:
             write_bytes_atomic(self.folder / f"layer_{number}.png",
                                encode_png(self.canvas.to_rgb()))
 
+    def replay(self, painting) -> None:
+        """Report a painting made without reports (a budget's search paints many)."""
+        for number, layer in enumerate(painting.layers, start=1):
+            self(number, layer, None)
+
     def done(self) -> None:
         if self.show:
             sys.stderr.write("\r\033[K")
@@ -188,9 +198,16 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     export.check_fill(image.shape[1], image.shape[0], style.radii)
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
-    started = time.perf_counter()
-    painting = paint(image, style, seed=args.seed, on_layer=report)
-    elapsed = time.perf_counter() - started
+    budget = None
+    if args.strokes is not None:
+        from ..budget import paint_to_budget
+
+        painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
+                                           work_size=args.work_size)
+        report.replay(painting)
+    else:
+        painting = paint(image, style, seed=args.seed, work_size=args.work_size,
+                         on_layer=report)
     report.done()
 
     built = export.build(painting)
@@ -205,9 +222,26 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         _stdout().write(built.text)
         sys.stdout.flush()
     if not args.quiet:
-        _print_summary(name, style, painting, elapsed, outputs, built.travel)
+        scale = _scale_note(image.shape, args.work_size, budget)
+        _print_summary(name, style, painting, time.perf_counter() - args.started, outputs,
+                       built.travel, scale)
         _print_plot(built)
     return 0
+
+
+def _scale_note(shape, work_size, budget) -> str:
+    """What the summary says of the size the photo was painted at and of a budget."""
+    from ..worksize import work_shape
+
+    height, width = shape[:2]
+    notes = []
+    if budget is not None:
+        notes.append(f"budget: threshold {budget.threshold:.4g}")
+        work_size = budget.work_size
+    painted = work_shape(height, width, work_size)
+    if painted is not None:
+        notes.append(f"painted at a working size of {painted[1]} x {painted[0]}")
+    return f" ({'; '.join(notes)})" if notes else ""
 
 
 def _print_plot(built) -> None:
@@ -216,11 +250,11 @@ def _print_plot(built) -> None:
             print(f"{PROG}: {line}", file=sys.stderr)
 
 
-def _print_summary(name, style, painting, elapsed, outputs, travel) -> None:
+def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:
     counts = " + ".join(str(len(layer)) for layer in painting.layers)
     written = ", ".join(str(p) for p in outputs.values() if p) or "stdout"
     print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
-          f"{counts} = {painting.stroke_count} strokes in {elapsed:.2f} s -> {written}",
+          f"{counts} = {painting.stroke_count} strokes{scale} in {elapsed:.2f} s -> {written}",
           file=sys.stderr)
     _print_travel(travel)
 
@@ -306,8 +340,10 @@ def _stop_on_sigterm() -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 done, 1 failed, 2 usage error)."""
     _stop_on_sigterm()
+    started = time.perf_counter()  # the summary gives the whole run's time
     try:
         args, extras = _build_parser().parse_known_args(argv)
+        args.started = started
         if extras:  # argparse would point to the main --help, not the command's
             command = " ".join(filter(None, (args.command, getattr(args, "style_command", None))))
             raise UsageError(f"unrecognized arguments: {' '.join(extras)} "
