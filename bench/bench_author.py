@@ -6,7 +6,10 @@ and paints the same photos with the built-in styles. Prints strokes per layer an
 scikit-image) to the photo for both, and the time of a whole Impressionist run of each.
 
     python bench/bench_author.py --java-repo PATH [--photos astronaut,chelsea,coffee]
-        [--save-dir DIR]
+        [--save-dir DIR] [--figure FILE.png] [--no-timing]
+
+``--figure`` writes the README's picture: a crop of astronaut's face as the photo, the
+author's program, painterly_vec and painterly_vec's text-literal reading paint it (Impressionist).
 
 Skips with a message (exit 0) when ``javac``, ``java`` or ``xvfb-run`` is missing, or no copy of
 the repository is given.
@@ -100,6 +103,25 @@ def java_seconds(classes: Path, photo: Path, repeat: int = 3) -> float:
     return min(run_java(classes, photo)[1]["imp"] for _ in range(repeat))
 
 
+TEXT_READING = {"blur_kernel": "text", "cell_test": "text", "curve_filter": "text",
+                "stop_test": "text", "canvas": "#ffffff"}
+FACE = (slice(40, 296), slice(100, 356))  # rows, columns of astronaut's face and collar
+
+
+def write_figure(path: Path, work: Path) -> None:
+    """Photo, the author's program, ours, ours as the text reads: astronaut's face."""
+    photo = skimage.data.astronaut()
+    if not (work / "astronaut-imp.ppm").exists():
+        cv2.imwrite(str(work / "astronaut.png"), cv2.cvtColor(photo, cv2.COLOR_RGB2BGR))
+        run_java(work / "classes", work / "astronaut.png")
+    author = cv2.cvtColor(cv2.imread(str(work / "astronaut-imp.ppm")), cv2.COLOR_BGR2RGB)
+    style = pv.load_style("impressionist")
+    ours = render_painting(pv.paint(photo, style, seed=0))
+    text = render_painting(pv.paint(photo, style.with_overrides(TEXT_READING), seed=0))
+    panels = [image[FACE] for image in (photo, author, ours, text)]
+    cv2.imwrite(str(path), cv2.cvtColor(np.hstack(panels), cv2.COLOR_RGB2BGR))
+
+
 def fmt(counts: list[int]) -> str:
     return " + ".join(f"{c:,}" for c in counts)
 
@@ -110,6 +132,7 @@ def main() -> None:
                         help="a copy of github.com/hertzmann/painterJava (the folder with java/)")
     parser.add_argument("--photos", default="astronaut,chelsea,coffee")
     parser.add_argument("--save-dir", type=Path, help="keep both paintings here as PNG")
+    parser.add_argument("--figure", type=Path, help="write the four-way picture of the face here")
     parser.add_argument("--no-timing", action="store_true")
     args = parser.parse_args()
     missing = [tool for tool in ("javac", "java", "xvfb-run") if shutil.which(tool) is None]
@@ -147,6 +170,8 @@ def main() -> None:
                     for who, image in (("ours", rendered), ("author", theirs_image)):
                         cv2.imwrite(str(args.save_dir / f"{name}-{style}-{who}.png"),
                                     cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+        if args.figure:
+            write_figure(args.figure, work)
         if not args.no_timing:
             ours_s = command_seconds(work)
             theirs_s = java_seconds(work / "classes", work / "astronaut.png")

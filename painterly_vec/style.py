@@ -38,7 +38,8 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
 }
 _FLOAT_KEYS = [key for key in _RANGES if not key.endswith("_length")]
 _CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES,
-            "blur_kernel": READINGS, "cell_test": READINGS, "curve_filter": READINGS}
+            "blur_kernel": READINGS, "cell_test": READINGS, "curve_filter": READINGS,
+            "stop_test": READINGS}
 _BRUSH_KEYS = ("smallest_radius", "brushes", "size_ratio")
 MAX_RADIUS = 1024.0
 
@@ -49,9 +50,10 @@ class Style:
 
     Attributes mirror the paper's symbols: ``threshold`` is T, ``radii`` are R_n..R_1 (largest
     first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
-    ``blur_kernel``, ``cell_test`` and ``curve_filter`` choose between the author's program
-    ("author", the look of the paper's figures) and the paper's text ("text"); see
-    :mod:`painterly_vec.reference`, :mod:`painterly_vec.planner` and :mod:`painterly_vec.trace`.
+    ``blur_kernel``, ``cell_test``, ``curve_filter`` and ``stop_test`` choose between the
+    author's program ("author", the look of the paper's figures) and the paper's text ("text");
+    see :mod:`painterly_vec.reference`, :mod:`painterly_vec.planner` and
+    :mod:`painterly_vec.trace`.
     The canvas starts as the author's warm off-white.
     """
 
@@ -77,6 +79,7 @@ class Style:
     blur_kernel: str = "author"
     cell_test: str = "author"
     curve_filter: str = "author"
+    stop_test: str = "author"
     canvas: tuple[int, int, int] = (255, 243, 221)
 
     def __post_init__(self) -> None:

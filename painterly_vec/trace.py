@@ -2,11 +2,14 @@
 
 Every stroke of a layer advances together: positions, last directions and the set of strokes
 still growing are numpy arrays, and each step is a handful of vectorized operations. The stop
-rules are the paper's, checked at the current point before each step:
+rules are the paper's:
 
 * the stroke has ``max_length`` points after its start;
-* past ``min_length`` points, the canvas there is already closer to the reference than the
-  stroke's colour is (``|ref - canvas| < |ref - strokeColor|``);
+* past ``min_length`` points, the canvas is already closer to the reference than the stroke's
+  colour is (``|ref - canvas| < |ref - strokeColor|``): with the style's ``stop_test`` "text",
+  at the current point before each step (the paper's pseudocode, which keeps that point); with
+  "author", at the next control point, which is left out when it fails (``Painter.doLayer``:
+  a stroke stops short of paint that is already right, and has at least ``min_length`` points);
 * the gradient vanishes there (R |grad L| < 1 on the 0..255 Sobel scale);
 * the next control point would leave the image.
 
@@ -48,6 +51,13 @@ def _unit_normals(gradient: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return normals, magnitude
 
 
+def _canvas_is_closer(rows: np.ndarray, cols: np.ndarray, stroke_colors: np.ndarray,
+                      reference: Reference, difference: np.ndarray) -> np.ndarray:
+    """The colour stop test at some pixels: |ref - canvas| < |ref - strokeColor|."""
+    gap = np.linalg.norm(reference.features_at(rows, cols) - stroke_colors, axis=-1)
+    return difference[rows, cols] < gap
+
+
 def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarray,
                   radius: float, style: Style) -> tuple[np.ndarray, np.ndarray]:
     """Control points (packed) and offsets of curved strokes from ``starts`` (N x 2).
@@ -68,6 +78,7 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
     position = starts.astype(np.float64)
     last = np.zeros((count, 2))
     weighted = style.curve_filter == "author" and style.curvature != 1  # else the same path
+    look_ahead = style.stop_test == "author"
     for step in range(1, style.max_length + 1):
         if not len(active):
             break
@@ -76,10 +87,9 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         if weighted:
             normals *= magnitude[:, None]
         growing = radius * magnitude >= 1.0
-        if step > style.min_length:
-            here = reference.features_at(rows, cols)
-            colour_gap = np.linalg.norm(here - stroke_colors[active], axis=-1)
-            growing &= ~(difference[rows, cols] < colour_gap)
+        if not look_ahead and step > style.min_length:
+            growing &= ~_canvas_is_closer(rows, cols, stroke_colors[active], reference,
+                                          difference)
         # Of the two normals, take the one within 90 degrees of the last direction.
         flip = np.einsum("ij,ij->i", last, normals) < 0
         normals[flip] *= -1
@@ -91,6 +101,9 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         unit = direction / np.where(norm > 0, norm, 1.0)[:, None]
         nxt = position + radius * unit
         growing &= (nxt[:, 0] >= 0) & (nxt[:, 0] < width) & (nxt[:, 1] >= 0) & (nxt[:, 1] < height)
+        if look_ahead and step >= style.min_length:
+            growing &= ~_canvas_is_closer(*_pixels(nxt, shape), stroke_colors[active],
+                                          reference, difference)
 
         active, position = active[growing], nxt[growing]
         last = (direction if weighted else unit)[growing]

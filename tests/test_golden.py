@@ -53,9 +53,10 @@ def test_svg_of_every_style(style, update):
 
 def test_svg_of_the_papers_text_reading(update):
     # The paper read as its text says: sigma = f_sigma R, the mean of g x g cells against T,
-    # unit normals in the curvature filter, a white canvas.
+    # unit normals in the curvature filter, the stop test before each step, a white canvas.
     style = pv.load_style("expressionist").with_overrides(
-        {"blur_kernel": "text", "cell_test": "text", "curve_filter": "text", "canvas": "#ffffff"})
+        {"blur_kernel": "text", "cell_test": "text", "curve_filter": "text", "stop_test": "text",
+         "canvas": "#ffffff"})
     check_golden("expressionist-text.svg", pv.paint(crop(), style, seed=3).to_svg(), update)
 
 

@@ -193,7 +193,7 @@ def test_style_is_frozen():
         Style().threshold = 3  # type: ignore[misc]
 
 
-@pytest.mark.parametrize("key", ["blur_kernel", "cell_test", "curve_filter"])
+@pytest.mark.parametrize("key", ["blur_kernel", "cell_test", "curve_filter", "stop_test"])
 def test_readings_default_to_the_authors_program_and_refuse_others(key):
     assert getattr(load_style("impressionist"), key) == "author"
     assert load_style("impressionist").canvas == (255, 243, 221)

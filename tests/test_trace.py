@@ -106,10 +106,16 @@ def test_colour_rule_stops_just_after_min_length_where_canvas_is_closer():
     assert abs(reference.gradient[1][5:-5, 5:-5]).max() < 1e-3  # no luminance change in y
     canvas_matches = np.zeros((SIZE, SIZE), dtype=np.float32)  # canvas equals the reference
     for min_length in (3, 7):
-        stroke = trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=min_length)
+        stroke = trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=min_length,
+                           stop_test="text")
         assert len(stroke) == min_length + 1
+        # The author tests the next point and leaves it out: min_length points in all.
+        stroke = trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=min_length)
+        assert len(stroke) == min_length
     # At i = 1 the stroke is at its start, where its colour gap is 0: it cannot stop there.
-    assert len(trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=0)) == 2
+    assert len(trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=0,
+                         stop_test="text")) == 2
+    assert len(trace_one(reference, (20.5, 2.5), 3.0, canvas_matches, min_length=0)) == 1
 
 
 def test_colour_rule_lets_the_stroke_grow_where_canvas_is_worse():
@@ -127,8 +133,10 @@ def test_colour_rule_compares_against_the_stroke_colour_not_the_previous_point()
                                        100 + 2 * x], axis=-1))
     gap_per_step = 3.0 * np.hypot(2 * 0.59, 2 * 0.30)
     canvas = np.full((SIZE, SIZE), 2.5 * gap_per_step, dtype=np.float32)
-    stroke = trace_one(reference, (20.5, 2.5), 3.0, canvas, max_length=12)
+    stroke = trace_one(reference, (20.5, 2.5), 3.0, canvas, max_length=12, stop_test="text")
     assert len(stroke) == 4  # stops at the first point whose gap exceeds 2.5 steps' worth
+    # The author's test leaves that point out.
+    assert len(trace_one(reference, (20.5, 2.5), 3.0, canvas, max_length=12)) == 3
 
 
 @pytest.mark.parametrize(("slope", "grows"), [(1 / 64, False), (3 / 64, True)])

@@ -22,7 +22,7 @@ from painterly_vec.video.coherence import (
     revealed,
     visible,
 )
-from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video
+from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video, steadied
 
 SPEED = 2  # pixels per frame of the synthetic pan
 
@@ -185,7 +185,8 @@ def test_strokes_whose_colour_no_longer_matches_are_pruned(astronaut):
     assert result.counts["pruned"] > 0 and result.counts["added"] > 0
     for layer, births in zip(result.painting.layers, painter.state.births, strict=True):
         old = layer.ids < (1 << 32)  # born in the first frame
-        error = mismatch(layer, build_reference(repainted, layer.radius, style))
+        steady = steadied(build_reference(repainted, layer.radius, style), layer.radius, style)
+        error = mismatch(layer, steady)
         limit = births + PRUNE_MARGIN * style.threshold
         assert np.all(error[old] <= limit[old])
         deep = [o and np.all((p > 30) & (p < 90))

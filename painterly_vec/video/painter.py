@@ -34,9 +34,10 @@ frame has exactly the strokes that ``paint`` gives it.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from ..errors import InputError, OptionError, shown
@@ -148,7 +149,7 @@ class VideoPainter:
         self.keyframe_every = keyframe_every
         self.detect_cuts = detect_cuts
         self.state = state or VideoState()
-        self._previous_references: list[Reference] | None = None
+        self._previous_steady: list[Reference] | None = None
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
         """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
@@ -162,6 +163,8 @@ class VideoPainter:
             raise InputError(f"frame {state.frame + 1} is {source.shape[1]} x {source.shape[0]} "
                              f"pixels, the previous one {previous.shape[1]} x {previous.shape[0]}")
         references = [build_reference(source, radius, style) for radius in style.radii]
+        steady = [steadied(reference, radius, style)
+                  for reference, radius in zip(references, style.radii, strict=True)]
         change, cut = self._scene_change(source)
         fresh = (previous is None or cut or self.coherence == "independent"
                  or (self.keyframe_every is not None
@@ -172,8 +175,8 @@ class VideoPainter:
             births = [np.zeros(0) for _ in style.radii]
             changed = [None] * len(style.radii)
         else:
-            kept, births, changed = self._carry(source, references)
-        layers, new_births = self._paint_layers(references, kept, changed)
+            kept, births, changed = self._carry(source, steady)
+        layers, new_births = self._paint_layers(references, steady, kept, changed)
         births = [np.concatenate([b, n]) for b, n in zip(births, new_births, strict=True)]
         height, width = source.shape[:2]
         if self.coherence != "independent":
@@ -190,7 +193,7 @@ class VideoPainter:
             frame=state.frame + 1, layers=painting.layers, births=tuple(births),
             previous=source, changes=changes,
             since_fresh=1 if fresh else state.since_fresh + 1)
-        self._previous_references = references
+        self._previous_steady = steady
         counts = {"kept": carried, "added": painting.stroke_count - carried,
                   "pruned": before - carried}
         image = painting.render() if render else None
@@ -203,15 +206,17 @@ class VideoPainter:
         change, cut = scene_change(self.state.previous, source, self.state.changes)
         return change, cut and self.detect_cuts
 
-    def _carry(self, source: np.ndarray, references: list[Reference]
+    def _carry(self, source: np.ndarray, steady: list[Reference]
                ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray | None]]:
         """The previous frame's strokes brought into this frame (kept strokes and their birth
-        mismatches per layer), and per layer where the video changed."""
+        mismatches per layer), and per layer where the video changed, judged on the layers'
+        steady references (see :func:`steadied`)."""
         state, style = self.state, self.style
         previous = state.previous
         assert previous is not None  # only a frame after a painted one carries strokes
-        if self._previous_references is None:
-            self._previous_references = [build_reference(previous, r, style) for r in style.radii]
+        if self._previous_steady is None:
+            self._previous_steady = [steadied(build_reference(previous, r, style), r, style)
+                                     for r in style.radii]
         still = np.array_equal(previous, source)
         backward = uncovered = None
         if self.coherence == "flow" and not still:
@@ -220,14 +225,14 @@ class VideoPainter:
             uncovered = occluded(backward, forward)
         kept, births, changed, carried, leaving = [], [], [], [], []
         for layer, born, reference, before in zip(
-                state.layers, state.births, references,
-                self._previous_references, strict=True):
+                state.layers, state.births, steady, self._previous_steady, strict=True):
             if backward is not None:
                 layer = advect(layer, forward)
                 before_features = warp(before.features, backward)
             else:
                 before_features = before.features
-            moved = distance(reference.features, before_features) > CHANGE_SHARE * style.threshold
+            moved = (distance(reference.features, before_features)
+                     > CHANGE_SHARE * style.threshold)
             error = mismatch(layer, reference)
             spacing = layer.radius * (4 if style.stroke == "line" else 1)
             keep = (in_frame(layer, source.shape[:2])
@@ -245,19 +250,33 @@ class VideoPainter:
         left = revealed(carried, leaving, width, height)
         return kept, births, [mask | gone for mask, gone in zip(changed, left, strict=True)]
 
-    def _paint_layers(self, references: list[Reference], kept: list[Layer],
-                      changed: list[np.ndarray | None]
+    def _paint_layers(self, references: list[Reference], steady: list[Reference],
+                      kept: list[Layer], changed: list[np.ndarray | None]
                       ) -> tuple[list[Layer], list[np.ndarray]]:
         """Each layer: its kept strokes, then new ones where the canvas needs them (and the new
         strokes' birth mismatches), by the layer loop of :func:`painterly_vec.paint`."""
         height, width = references[0].shape
         layers, births = [], []
-        for old, new, reference in paint_layers(
+        for (old, new, _), calm in zip(paint_layers(
                 references, self.style, width, height, seed=self.seed, kept=kept,
-                changed=changed, birth=self.state.frame << 32):
+                changed=changed, birth=self.state.frame << 32), steady, strict=True):
             layers.append(new if old is None else Layer.concatenate([old, new]))
-            births.append(mismatch(new, reference))
+            births.append(mismatch(new, calm))
         return layers, births
+
+
+def steadied(reference: Reference, radius: float, style: Style) -> Reference:
+    """The reference whose colours judge, from frame to frame, what changed and which strokes
+    still match: blurred as the paper's text blurs (sigma = f_sigma R, at least R / 2).
+
+    The author's references are nearly sharp (R = 2 paints against the frame itself), and a sharp
+    texture moved by the flow differs from the next frame at every edge by a pixel's
+    misalignment: judged on it, strokes would leave and be repainted every frame.
+    """
+    sigma = max(style.blur, 0.5) * radius
+    features = cv2.GaussianBlur(np.asarray(reference.features, dtype=np.float32), (0, 0), sigma,
+                                borderType=cv2.BORDER_REFLECT)
+    return replace(reference, features=features)
 
 
 def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
