@@ -19,8 +19,8 @@ from typing import Any
 from .engine import Engine, Outcome, WorkerDied, peak_memory_mb
 from .errors import InputError, OptionError, PainterlyError
 from .export import Export
-from .files import write_bytes_atomic
-from .images import IMAGE_SUFFIXES
+from .files import real_path, write_bytes_atomic
+from .images import IMAGE_SUFFIXES, read_image_bytes
 from .limits import DEFAULT_MAX_PIXELS
 from .style import Style, load_style
 from .worksize import WORK_SIZE
@@ -107,8 +107,8 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
                              if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
             if not matches:
                 raise InputError(f"folder {str(path)!r} holds no images")
-        elif path.exists():
-            matches = [path]
+        elif path.exists() or path.is_symlink():
+            matches = [path]  # whatever it is: it is refused by its kind when it is read
         elif any(c in str(given) for c in "*?["):
             matches = sorted(Path(p) for p in glob.glob(str(given))
                              if Path(p).suffix.lower() in IMAGE_SUFFIXES and Path(p).is_file())
@@ -120,7 +120,7 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
     # One file named twice (or through a link) is painted once, under the name first given.
     by_file: dict[Path, Path] = {}
     for path in found:
-        by_file.setdefault(path.resolve(), path.absolute())
+        by_file.setdefault(real_path(path), path.absolute())
     unique = list(by_file.values())
     stems: dict[str, Path] = {}
     for path in unique:
@@ -129,12 +129,6 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
             raise OptionError(f"{str(other)!r} and {str(path)!r} have the same name; their "
                              "outputs would be the same files (rename one, or paint them apart)")
     return unique
-
-
-def max_file_bytes(max_pixels: int) -> int:
-    """The largest image file a batch reads into memory: an uncompressed 16-bit RGBA image of
-    ``max_pixels`` pixels, and room for its headers."""
-    return 8 * max_pixels + (16 << 20)
 
 
 def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str, Path]:
@@ -250,10 +244,10 @@ def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str])
     if not out_dir.parent.is_dir():
         what = "is a file, not a folder" if out_dir.parent.exists() else "does not exist"
         raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} {what}")
-    inputs = {source.resolve() for source in sources}
+    inputs = {real_path(source) for source in sources}
     for source in sources:
         for path in output_paths(source, out_dir, kinds).values():
-            if path.resolve() in inputs:
+            if real_path(path) in inputs:
                 raise OptionError(f"{str(path)!r} would be written over an input; choose "
                                   "another output folder")
 
@@ -262,20 +256,11 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
            record: Callable[[ImageResult], None]
            ) -> Iterator[tuple[Path, tuple[str, bytes, BatchSettings]]]:
     """Each image's task, its file read only when a worker is free for it."""
-    most = max_file_bytes(settings.max_pixels)
     for source in sources:
         try:
-            size = source.stat().st_size
-            if size > most:
-                record(ImageResult(source, "failed", error=f"input {str(source)!r} is "
-                                   f"{size / 2**20:,.0f} MiB, more than an image of the pixel "
-                                   f"budget needs ({most / 2**20:,.0f} MiB; max_pixels "
-                                   "raises both)", error_options=("max_pixels",)))
-                continue
-            data = source.read_bytes()
-        except OSError as error:  # one image's problem does not stop the batch
-            record(ImageResult(source, "failed", error=f"cannot read {str(source)!r}: "
-                               f"{error.strerror or error}"))
+            data = read_image_bytes(source, settings.max_pixels)
+        except InputError as error:  # one image's problem does not stop the batch
+            record(ImageResult(source, "failed", error=str(error), error_options=error.options))
             continue
         yield source, (str(source), data, settings)
 

@@ -16,6 +16,7 @@ import numpy as np
 from .errors import InputError, OptionError
 from .files import write_all_atomic, write_bytes_atomic
 from .hexcolors import rgb
+from .input_files import check_regular_file
 from .limits import (
     DEFAULT_MAX_PIXELS,
     check_fill_passes,
@@ -345,8 +346,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         return built
     if source.suffix.lower() != ".svg":
         raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
-    if not source.is_file():
-        raise InputError(f"input {str(source)!r} does not exist")
+    check_regular_file(source)
     given = [option for option, value in plotting.items() if value is not None]
     if given:
         raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "

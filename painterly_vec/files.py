@@ -60,3 +60,9 @@ def creation_error(folder: Path) -> OSError | None:
         return error
     probe.unlink(missing_ok=True)
     return None
+
+
+def real_path(path: Path) -> Path:
+    """``path`` with its symbolic links followed, as ``Path.resolve`` gives it, but a symbolic
+    link loop as it is rather than a RuntimeError (Python 3.11 and 3.12 raise one)."""
+    return Path(os.path.realpath(path))

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import io
+import os
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
-from .limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
+from .input_files import open_regular_file
+from .limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size, max_file_bytes
 
 EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
 # The file types taken from folders and globs of images.
@@ -80,17 +82,32 @@ def read_image(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
     """The image at ``path`` as stored (grey, RGB or RGBA, any sample type), in RGB order.
 
     Its size is read from the header first: :class:`InputError`, before any decoding, if it
-    has more than ``max_pixels`` pixels.
+    has more than ``max_pixels`` pixels (see :func:`read_image_bytes` for the file itself).
     """
-    if not path.exists():
-        raise InputError(f"input {str(path)!r} does not exist")
-    if path.is_dir():
-        raise InputError(f"input {str(path)!r} is a folder, not an image")
-    try:
-        data = np.fromfile(path, dtype=np.uint8)
-    except OSError as error:
-        raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
-    return decode_image(data, str(path), max_pixels)
+    return decode_image(read_image_bytes(path, max_pixels), str(path), max_pixels)
+
+
+def read_image_bytes(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> bytes:
+    """The bytes of the image file at ``path``: a regular file (a FIFO or a device is refused
+    by its kind, unread) of at most :func:`~painterly_vec.limits.max_file_bytes` bytes."""
+    most = max_file_bytes(max_pixels)
+    with open_regular_file(path) as file:
+        size = os.fstat(file.fileno()).st_size
+        if size > most:
+            raise _too_large(path, size, most)
+        try:
+            data = file.read(most + 1)  # no more, should the file grow while it is read
+        except OSError as error:
+            raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
+    if len(data) > most:
+        raise _too_large(path, len(data), most)
+    return data
+
+
+def _too_large(path: Path, size: int, most: int) -> InputError:
+    return InputError(f"input {str(path)!r} is {size / 2**20:,.0f} MiB, more than an image of "
+                      f"the pixel budget needs ({most / 2**20:,.0f} MiB; max_pixels raises "
+                      "both)", options=("max_pixels",))
 
 
 def decode_image(data: bytes | np.ndarray, name: str,

@@ -2,7 +2,8 @@
 
 * Decoded pixels: an image is not decoded, and no PNG is drawn, with more than ``max_pixels``
   pixels (100 megapixels by default; ``max_pixels`` changes it). An image's size is read
-  from its header first, so a small file that claims a huge size costs nothing.
+  from its header first, so a small file that claims a huge size costs nothing, and a file
+  larger than such an image can be (:func:`max_file_bytes`) is not read.
 * Plot points: a plot (``fill_pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
   points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
@@ -44,6 +45,12 @@ def parse_max_pixels(text: str) -> int:
     if not (cleaned.isascii() and cleaned.isdigit() and int(cleaned) >= 4):
         raise OptionError(f"{text!r} is not a whole number of pixels, 4 or more")
     return int(cleaned)
+
+
+def max_file_bytes(max_pixels: int) -> int:
+    """The largest image file read into memory: an uncompressed 16-bit RGBA image of
+    ``max_pixels`` pixels, and room for its headers."""
+    return 8 * max_pixels + (16 << 20)
 
 
 def check_input_pixels(width: int, height: int, what: str, max_pixels: int) -> None:
@@ -90,9 +97,9 @@ def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
     return int(width), int(height)
 
 
-def image_is_animated(path: Path) -> bool:
-    """Whether an image file holds several frames or pages (an animated GIF, PNG or WebP, a
-    multi-page TIFF), from its header; False when Pillow cannot tell."""
+def image_is_animated(path: Path | BinaryIO) -> bool:
+    """Whether an image file (or in-memory file) holds several frames or pages (an animated
+    GIF, PNG or WebP, a multi-page TIFF), from its header; False when Pillow cannot tell."""
     try:
         from PIL import Image
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
+from .input_files import read_regular_file
 from .limits import nested_too_deeply
 from .model import Layer, Painting
 from .packed import offsets_from_lengths
@@ -195,10 +196,9 @@ def read_strokes(path: Path) -> tuple[Painting, tuple[str, str] | None]:
     """The painting in a stroke file written by :func:`painting_to_json`, and its printed size
     (None if it has none)."""
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"input {str(path)!r} does not exist")
+    text = read_regular_file(path)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = json.loads(text.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise InputError(f"{str(path)!r} is not JSON ({error})") from None
     except RecursionError:  # the decoder recurses into nested lists and objects

@@ -19,6 +19,7 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 from .errors import InputError
+from .input_files import read_regular_file
 from .limits import nested_too_deeply
 
 _SVG = "{http://www.w3.org/2000/svg}"
@@ -171,7 +172,7 @@ def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
     """The text and root of an SVG file painterly-vec wrote; :class:`InputError` if not."""
     source = repr(str(path))
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = read_regular_file(Path(path)).decode("utf-8")
     except UnicodeDecodeError as error:
         raise InputError(f"{source} is not an SVG file ({error})") from None
     return text, check_our_svg(text, source)

@@ -42,12 +42,13 @@ def _limits() -> None:
     resource.setrlimit(resource.RLIMIT_CPU, (CPU_SECONDS, CPU_SECONDS))
 
 
-def run_limited(commands: list[list[str]], tmp_path: Path) -> list[dict]:
-    """Each command line's {"code", "stderr", "seconds"}, run in one limited child process."""
+def run_limited(commands: list[list[str]], tmp_path: Path, timeout: float = 120) -> list[dict]:
+    """Each command line's {"code", "stderr", "seconds"}, run in one limited child process
+    (killed after ``timeout`` seconds: a read that blocks must fail the test, not hang it)."""
     report = tmp_path / "report.json"
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
     done = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(commands), str(report)],
-                          capture_output=True, text=True, preexec_fn=_limits, timeout=120,
+                          capture_output=True, text=True, preexec_fn=_limits, timeout=timeout,
                           env=env, check=False, stdin=subprocess.DEVNULL)
     assert done.returncode == 0, f"the child died ({done.returncode}): {done.stderr[-2000:]}"
     return json.loads(report.read_text())

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import signal
 import struct
 import sys
 import zlib
@@ -14,8 +17,12 @@ import pytest
 from PIL import Image
 
 import painterly_vec.files
+import painterly_vec.input_files
 import painterly_vec.limits
+from painterly_vec.batch import paint_many
 from painterly_vec.cli import main
+from painterly_vec.errors import InputError
+from painterly_vec.images import read_image_bytes
 from painterly_vec.limits import image_header_size
 
 from .limited import assert_one_line_error, run_limited
@@ -281,3 +288,103 @@ def test_an_output_folder_that_refuses_files_is_a_usage_error(small_png, capsys)
     # Permission bits say /proc is writable for root; creating a file there still fails.
     code = main(["paint", str(small_png), "-o", "/proc/x.svg"])
     one_line(capsys, code, 2, "folder '/proc' is not writable")
+
+
+@pytest.fixture
+def unreadable_inputs(tmp_path) -> dict[str, Path]:
+    """A FIFO, a symbolic link loop and a link to nothing, named as images."""
+    fifo, loop, broken = tmp_path / "fifo.png", tmp_path / "loop.png", tmp_path / "broken.png"
+    os.mkfifo(fifo)
+    os.symlink(loop.name, loop)
+    os.symlink("nothing.png", broken)
+    return {"fifo": fifo, "loop": loop, "broken": broken}
+
+
+KIND_WORDS = {"/dev/zero": "'/dev/zero' is a character device, not a regular file",
+              "fifo": "fifo.png' is a FIFO (named pipe), not a regular file",
+              "loop": "loop.png' is a symbolic link loop",
+              "broken": "broken.png' is a symbolic link to a missing file"}
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_paint_refuses_inputs_that_are_not_regular_files_by_their_kind(tmp_path,
+                                                                       unreadable_inputs):
+    # Each would read without end or block for ever: the child is killed after 30 s.
+    given = {"/dev/zero": Path("/dev/zero"), **unreadable_inputs}
+    commands = [["paint", str(path), "-o", str(tmp_path / "a.svg")] for path in given.values()]
+    results = run_limited(commands, tmp_path, timeout=30)
+    for name, result in zip(given, results, strict=True):
+        assert_one_line_error(result, 1, KIND_WORDS[name])
+        assert result["seconds"] < 2
+    assert not (tmp_path / "a.svg").exists()
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_batch_refuses_each_unusable_input_and_paints_the_rest(tmp_path, small_png,
+                                                               unreadable_inputs):
+    inputs = ["/dev/zero", *map(str, unreadable_inputs.values()), str(small_png)]
+    out = tmp_path / "out"
+    [result] = run_limited([["batch", *inputs, "-o", str(out), "--workers", "1", "-q"]],
+                           tmp_path, timeout=30)
+    lines = result["stderr"].splitlines()
+    assert result["code"] == 1 and len(lines) == 4 and "Traceback" not in result["stderr"]
+    for words in KIND_WORDS.values():
+        assert any(words in line for line in lines), (words, lines)
+    assert sorted(p.name for p in out.iterdir()) == ["small.svg"]
+
+
+def test_render_refuses_a_fifo_by_its_kind(tmp_path, capsys):
+    for name, target in (("fifo.json", "o.svg"), ("fifo.svg", "o.png")):
+        os.mkfifo(tmp_path / name)
+        with alarm(5):
+            code = main(["render", str(tmp_path / name), "-o", str(tmp_path / target)])
+        one_line(capsys, code, 1, f"{name}' is a FIFO (named pipe), not a regular file")
+
+
+@contextlib.contextmanager
+def alarm(seconds: int):
+    """Fail, rather than hang, when what runs inside blocks for ``seconds``."""
+    def expired(signum, frame):
+        raise TimeoutError(f"blocked for {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_a_fifo_swapped_in_after_the_check_is_refused_not_waited_on(tmp_path, monkeypatch):
+    fifo = tmp_path / "late.png"
+    os.mkfifo(fifo)
+    # As though the check of the path had seen the regular file that was there before.
+    monkeypatch.setattr(painterly_vec.input_files, "check_regular_file", lambda path: None)
+    with alarm(5), pytest.raises(InputError, match=r"is a FIFO \(named pipe\), not a regular"):
+        read_image_bytes(fifo)
+
+
+def test_an_image_replaced_by_a_fifo_during_a_batch_fails_alone(tmp_path, small_png):
+    second = tmp_path / "second.png"
+    second.write_bytes(small_png.read_bytes())
+
+    def replace_second(result) -> None:
+        if result.source.name == "small.png":  # painted: the second is read next
+            second.unlink()
+            os.mkfifo(second)
+
+    with alarm(20):
+        report = paint_many([small_png, second], out_dir=tmp_path / "out", workers=1,
+                            on_image=replace_second)
+    assert [r.status for r in report.results] == ["painted", "failed"]
+    assert "is a FIFO (named pipe)" in report.results[1].error
+
+
+def test_paint_does_not_read_a_file_too_large_for_the_budget(tmp_path, capsys):
+    big = tmp_path / "big.png"
+    with big.open("wb") as file:
+        file.truncate(8 * 1000 + (16 << 20) + 1)  # sparse: no disk, yet over the limit
+    code = main(["paint", str(big), "-o", str(tmp_path / "a.svg"), "--max-pixels", "1000"])
+    one_line(capsys, code, 1, "big.png' is 16 MiB, more than an image of the pixel budget",
+             "--max-pixels raises both")

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from ..errors import OptionError
-from ..files import creation_error
+from ..files import creation_error, real_path
 
 PROG = "painterly-vec"
 
@@ -200,7 +200,7 @@ def check_output(path: Path, suffix: str, option: str, inputs: Sequence[Path]) -
     if not os.access(path.parent, os.W_OK | os.X_OK) or creation_error(path.parent):
         raise UsageError(f"{option} {str(path)!r}: folder {str(path.parent)!r} is not writable")
     for source in inputs:
-        if path.resolve() == source.resolve():
+        if real_path(path) == real_path(source):
             raise UsageError(f"{option} {str(path)!r} is the input; refusing to overwrite it")
     return path
 
@@ -214,7 +214,7 @@ def check_folder(path: Path, option: str, inputs: Sequence[Path] = ()) -> Path:
     if not os.access(writable, os.W_OK | os.X_OK):
         raise UsageError(f"{option} {str(path)!r}: folder {str(writable)!r} is not writable")
     for source in inputs:
-        if path.resolve() == source.resolve():
+        if real_path(path) == real_path(source):
             raise UsageError(f"{option} {str(path)!r} holds the input frames; "
                              "refusing to write into it")
     return path

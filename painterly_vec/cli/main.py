@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InputError, OptionError, PainterlyError
+from ..files import real_path
 from ..images import EXAMPLES
 from .batch import add_batch_parser, cmd_batch
 from .common import (
@@ -107,18 +108,22 @@ def _version() -> str:
 
 def _read_input(args: argparse.Namespace):
     """The image to paint (8-bit RGB) and the name the summary gives it."""
-    from ..images import convert_to_rgb8, example_image, read_image
+    import io
+
+    from ..images import convert_to_rgb8, decode_image, example_image, read_image_bytes
 
     if args.input is None:
         return example_image(args.example), args.example
-    stored = read_image(args.input, args.max_pixels)
+    # Read once: the frames are counted in these bytes, not in whatever the path is by then.
+    data = read_image_bytes(args.input, args.max_pixels)
+    stored = decode_image(data, str(args.input), args.max_pixels)
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
         raise InputError(f"input {str(args.input)!r}: {error}", options=error.options) from None
     from ..limits import image_is_animated
 
-    if image_is_animated(args.input):
+    if image_is_animated(io.BytesIO(data)):
         frames = "animated (or of several pages): painting its first frame"
         note = f"{note}; {frames}" if note else frames
     if note and not args.quiet:
@@ -183,7 +188,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         check_folder(args.layers_dir, "--layers-dir")
         for n in range(1, len(style.radii) + 1):
             preview = args.layers_dir / f"layer_{n}.png"
-            if any(preview.resolve() == source.resolve() for source in inputs):
+            if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
 
     if args.pen_previews is not None:
@@ -215,7 +220,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         from ..export import pen_preview_paths
 
         for preview in pen_preview_paths(args.pen_previews, built.groups):
-            if any(preview.resolve() == source.resolve() for source in inputs):
+            if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
     if outputs["svg"] is None:
