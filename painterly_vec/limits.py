@@ -8,10 +8,15 @@
   points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
   refused as nested too deeply (see :func:`nested_too_deeply`).
+* Brush radii: what cannot be seen is not drawn. A stroke that reaches every point of its
+  page with a margin looks the same at any larger radius, so stroke data's radii are cut to
+  :func:`visible_radius` and an SVG's to :func:`largest_visible_radius`; cairo's time and
+  memory grow with the radius (1e50 took 17 s and 3.5 GB, 1e300 never ended).
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 from typing import BinaryIO
@@ -20,8 +25,12 @@ import numpy as np
 
 from .errors import InputError, OptionError
 from .spline import segment_counts
+from .style import MAX_RADIUS
 
 DEFAULT_MAX_PIXELS = 100_000_000
+# Coordinates beyond this are refused: their Bezier points would overflow to infinity (1e308
+# gives "Minf" in the SVG), and no canvas is a billion pixels across.
+MAX_COORDINATE = 1e9
 MAX_FILL_PASSES = 1000
 MAX_PLOT_POINTS = 20_000_000
 
@@ -157,6 +166,43 @@ def check_plot_points(count: int) -> None:
         raise OptionError(f"the plot's pen passes would have {count:,} points, more than the "
                           f"limit of {MAX_PLOT_POINTS:,}; use a wider fill_pen or a smaller "
                           "size", options=("fill_pen", "size"))
+
+
+def _round_up(value: float) -> float:
+    """``value`` rounded up to two significant digits, which an SVG writes exactly."""
+    if not math.isfinite(value):  # a viewBox near the float limit: no bound to round
+        return value
+    step = 10.0 ** (math.floor(math.log10(value)) - 1)
+    return math.ceil(value / step) * step
+
+
+def _page_reach(farthest: float, width: float, height: float) -> float:
+    """The radius past which a stroke ``farthest`` from each of a page's points covers the
+    page whole: that distance and the page's diagonal as a margin (antialiasing and cairo's
+    flattening, a fraction of a pixel, stay outside the page), and at least a style's largest
+    brush, so that no painting painterly-vec makes is changed."""
+    return max(MAX_RADIUS, _round_up(farthest + math.hypot(width, height)))
+
+
+def visible_radius(radius: float, points: np.ndarray, width: float, height: float) -> float:
+    """``radius``, or a smaller one that draws the same pixels on a ``width`` x ``height``
+    page, for strokes through these control points (P x 2, source pixels).
+
+    Every point of the page is within the farthest distance from a control point to a corner
+    of each stroke (a stroke starts in its control points' hull), so beyond that a stroke
+    covers the whole page at either radius.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    across = np.maximum(np.abs(points), np.abs(points - [width, height]))
+    farthest = float(np.hypot(across[:, 0], across[:, 1]).max(initial=0.0))
+    return min(radius, _page_reach(farthest, width, height))
+
+
+def largest_visible_radius(width: float, height: float) -> float:
+    """The largest radius :func:`visible_radius` gives on such a page, whatever the points
+    (within :data:`MAX_COORDINATE` of the origin): a file that asks more is not ours."""
+    return _page_reach(math.hypot(MAX_COORDINATE + width, MAX_COORDINATE + height), width,
+                       height)
 
 
 def nested_too_deeply(what: str) -> InputError:

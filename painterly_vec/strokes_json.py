@@ -26,16 +26,13 @@ import numpy as np
 from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
 from .input_files import read_regular_file
-from .limits import nested_too_deeply
+from .limits import MAX_COORDINATE, nested_too_deeply, visible_radius
 from .model import Layer, Painting
 from .packed import offsets_from_lengths
 from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1
-# Coordinates beyond this are refused: their Bezier points would overflow to infinity (1e308
-# gives "Minf" in the SVG), and no canvas is a billion pixels across.
-MAX_COORDINATE = 1e9
 
 
 def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None) -> dict:
@@ -117,7 +114,7 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
         opacity = _number(entry.get("opacity", 1.0), f"{where} opacity")
         if not 0 < opacity <= 1:
             raise InputError(f"{where} opacity must be in (0, 1], not {shown(opacity)}")
-        layers.append(_layer(entry["strokes"], radius, opacity, where))
+        layers.append(_visible(_layer(entry["strokes"], radius, opacity, where), *size))
     return Painting(width=size[0], height=size[1], canvas=canvas, layers=tuple(layers))
 
 
@@ -141,6 +138,16 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
                      offsets=offsets_from_lengths(lengths),
                      colors=np.array(colors, dtype=np.uint8).reshape(-1, 3))
     return _layer_one_by_one(strokes, radius, opacity, where)
+
+
+def _visible(layer: Layer, width: int, height: int) -> Layer:
+    """The layer with its radius cut to what draws the same pixels on the page: a radius of
+    1e300 would never finish drawing."""
+    radius = visible_radius(layer.radius, layer.points, width, height)
+    if radius == layer.radius:
+        return layer
+    return Layer(radius=radius, opacity=layer.opacity, points=layer.points,
+                 offsets=layer.offsets, colors=layer.colors)
 
 
 def _has_booleans(points: list) -> bool:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .errors import InputError
 from .input_files import read_regular_file
-from .limits import nested_too_deeply
+from .limits import largest_visible_radius, nested_too_deeply
 
 _SVG = "{http://www.w3.org/2000/svg}"
 _INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -56,7 +56,8 @@ def _not_ours(source: str, what: str) -> InputError:
     return InputError(f"{source} is not an SVG painterly-vec wrote ({what})")
 
 
-def _check_size(root: ElementTree.Element, source: str) -> None:
+def _check_size(root: ElementTree.Element, source: str) -> float:
+    """Check the root's size and viewBox; the largest brush radius its page can show."""
     for key in ("width", "height"):
         value = root.get(key)
         match = _LENGTH.fullmatch(value or "")
@@ -73,6 +74,23 @@ def _check_size(root: ElementTree.Element, source: str) -> None:
         box_text = root.get("viewBox")
         raise _not_ours(source, "it has no viewBox" if box_text is None
                         else f"its viewBox is {box_text!r}, not four numbers with a positive size")
+    return largest_visible_radius(abs(numbers[0]) + numbers[2], abs(numbers[1]) + numbers[3])
+
+
+def _check_radius(element: ElementTree.Element, key: str, halved: bool, largest: float,
+                  source: str) -> None:
+    """A circle's r or a layer's stroke-width: a number that reaches no further than the page
+    needs (cairo's time grows with it; a radius of 1e300 never finishes drawing)."""
+    value = element.get(key)
+    if value is None:
+        return
+    try:
+        number = float(value) / (2 if halved else 1)
+    except ValueError:
+        number = math.nan
+    if not 0 <= number <= largest:  # also nan and inf
+        raise _not_ours(source, f"a <{_local(element.tag)}> has {key} {value!r}, not a number "
+                        f"from 0 to {(2 if halved else 1) * largest:.2g}, the most its page shows")
 
 
 def _check_attributes(element: ElementTree.Element, allowed: set[str], source: str) -> None:
@@ -110,7 +128,7 @@ def check_our_svg(text: str, source: str) -> ElementTree.Element:
     if root.tag != f"{_SVG}svg":
         raise InputError(f"{source} is XML but not SVG (its root is {root.tag!r})")
     _check_attributes(root, _ROOT, source)
-    _check_size(root, source)
+    largest = _check_size(root, source)
     for child in root:
         if child.tag == f"{_SODIPODI}namedview":
             _check_attributes(child, _NAMEDVIEW, source)
@@ -123,16 +141,17 @@ def check_our_svg(text: str, source: str) -> ElementTree.Element:
             for layer in child:
                 if layer.tag != f"{_SVG}g":
                     raise _not_ours(source, f"its fade group holds <{_local(layer.tag)}>")
-                _check_layer(layer, source)
+                _check_layer(layer, source, largest)
         elif child.tag == f"{_SVG}g":
-            _check_layer(child, source)
+            _check_layer(child, source, largest)
         else:
             raise _not_ours(source, f"it has <{_local(child.tag)}> outside a layer")
     return root
 
 
-def _check_layer(group: ElementTree.Element, source: str) -> None:
+def _check_layer(group: ElementTree.Element, source: str, largest: float) -> None:
     _check_attributes(group, _GROUP, source)
+    _check_radius(group, "stroke-width", True, largest, source)
     for shape in group:
         name = _local(shape.tag)
         if name not in _SHAPES or not shape.tag.startswith(_SVG):
@@ -140,6 +159,8 @@ def _check_layer(group: ElementTree.Element, source: str) -> None:
         _check_attributes(shape, _SHAPES[name], source)
         if len(shape):
             raise _not_ours(source, f"a <{name}> has children")
+        if name == "circle":
+            _check_radius(shape, "r", False, largest, source)
         if name == "path" and not _PATH_DATA.fullmatch(shape.get("d", "")):
             raise _not_ours(source, "a path has commands it never writes")
         if name == "image" and not _is_canvas_image(shape.get(f"{_XLINK}href", "")):

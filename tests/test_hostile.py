@@ -388,3 +388,48 @@ def test_paint_does_not_read_a_file_too_large_for_the_budget(tmp_path, capsys):
     code = main(["paint", str(big), "-o", str(tmp_path / "a.svg"), "--max-pixels", "1000"])
     one_line(capsys, code, 1, "big.png' is 16 MiB, more than an image of the pixel budget",
              "--max-pixels raises both")
+
+
+def _strokes(radius: float, points: list) -> dict:
+    return {"format": "painterly-vec-strokes", "version": 1, "width": 10, "height": 10,
+            "canvas": "#ffffff", "layers": [{"radius": radius, "opacity": 1, "strokes": [
+                {"points": points, "color": "#ff0000"}]}]}
+
+
+def test_render_draws_a_huge_radius_as_the_page_shows_it(tmp_path):
+    # A disc on the page, a curve across it, a disc whose centre is far off the page: each
+    # covers the page whole, at the radius asked and at one just large enough to.
+    shapes = {"disc": ([[5, 5]], 1000), "curve": ([[2, 2], [8, 8]], 1000),
+              "far": ([[-5000, 5]], 5020)}
+    commands = []
+    for name, (points, enough) in shapes.items():
+        for radius, tag in ((1e300, "huge"), (1e50, "large"), (enough, "enough")):
+            source = tmp_path / f"{name}-{tag}.json"
+            source.write_text(json.dumps(_strokes(radius, points)))
+            commands += [["render", str(source), "-o", str(source.with_suffix(suffix))]
+                         for suffix in (".png", ".pdf", ".svg")]
+    results = run_limited(commands, tmp_path, timeout=60)
+    assert all(r["code"] == 0 and r["seconds"] < 5 for r in results), results
+    for name in shapes:
+        enough = cv2.imread(str(tmp_path / f"{name}-enough.png"))
+        assert (enough == [0, 0, 255]).all()  # all red
+        for tag in ("huge", "large"):
+            assert np.array_equal(cv2.imread(str(tmp_path / f"{name}-{tag}.png")), enough)
+    assert 'r="1024"' in (tmp_path / "disc-huge.svg").read_text()
+    # The SVG written is one render takes back.
+    assert main(["render", str(tmp_path / "disc-huge.svg"), "-o", str(tmp_path / "d.png")]) == 0
+
+
+@pytest.mark.parametrize(("body", "words"), [
+    ('<g><circle cx="5" cy="5" r="1e300" fill="#ff0000"/></g>', "<circle> has r '1e300'"),
+    ('<g stroke-width="1e50"><path stroke="#ff0000" d="M2 2C3 3 5 5 8 8"/></g>',
+     "<g> has stroke-width '1e50'"),
+    ('<g stroke-width="nan"/>', "<g> has stroke-width 'nan'"),
+])
+def test_render_refuses_an_svg_radius_beyond_what_its_page_shows(tmp_path, body, words):
+    source = tmp_path / "wide.svg"
+    source.write_text(_svg(body))
+    [result] = run_limited([["render", str(source), "-o", str(tmp_path / "o.png")]], tmp_path,
+                           timeout=30)
+    assert_one_line_error(result, 1, words, "the most its page shows")
+    assert result["seconds"] < 2 and not (tmp_path / "o.png").exists()
