@@ -394,3 +394,42 @@ def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "segment 1 of the job is damaged" in err
     assert not out.exists()
+
+
+
+@pytest.mark.parametrize(("size", "svg", "chunks", "cut_short"), [
+    # Room for the first segment's chunk (16 frames, 40 KB), not the second's.
+    ("60k", False, ["segment_00000.mkv"], ".segment_00001."),
+    # Room for every chunk and fade painting, not for the video made from them.
+    ("400k", True, [f"segment_0000{n}.mkv" for n in range(3)], "video.mkv"),
+])
+def test_a_full_disk_is_named_and_resume_after_freeing_space_gives_the_same_bytes(
+        clip, one_process, tmp_path, capsys, size, svg, chunks, cut_short):
+    from .disk import resize_disk, small_disk
+
+    out = tmp_path / "out"
+    (out / "svg").mkdir(parents=True)
+    with small_disk(tmp_path / "disk", size) as disk:
+        args = ["video", str(clip), "-o", str(disk / "v.mkv"), "--png-dir", str(out / "png"),
+                "--segment", "8", "-q", "--workers", "1"]
+        args += ["--svg-dir", str(out / "svg")] if svg else []
+        assert main(args) == 1
+        err = capsys.readouterr().err
+        parts = disk / ".v.mkv.parts"
+        assert err.count("\n") == 1 and "Traceback" not in err, err
+        assert "no space left on device" in err and str(parts / cut_short) in err, err
+        assert "--resume" in err
+        # Only whole segments are kept: one cut short is not renamed into place.
+        kept = sorted(p.name for p in parts.iterdir() if p.suffix == ".mkv")
+        assert kept == chunks and not any(p.name.startswith(".") for p in parts.iterdir())
+        assert len(video_frames(parts / "segment_00000.mkv")) == 16
+        assert not (disk / "v.mkv").exists()
+        resize_disk(disk, "4m")
+        assert main([*args, "--resume"]) == 0
+        frames = {f"video/{n}": f.tobytes() for n, f in enumerate(video_frames(disk / "v.mkv"))}
+        assert sorted(p.name for p in disk.iterdir()) == ["v.mkv"]  # the parts removed
+    files = {f"{p.parent.name}/{p.name}": p.read_bytes()
+             for p in sorted((out / "svg").iterdir()) + sorted((out / "png").iterdir())}
+    expected = one_process if svg else {k: v for k, v in one_process.items()
+                                        if not k.startswith("svg/")}
+    assert files | frames == expected

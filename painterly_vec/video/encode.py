@@ -20,7 +20,7 @@ import cv2
 import numpy as np
 
 from .frames import VideoError, VideoOutput
-from .parts import chunk_path, fade_path, write_frame
+from .parts import chunk_path, fade_path, kept_for_resume, write_frame
 from .segments import Segment, blend, fade_weight, faded_svg, load_painting
 
 if TYPE_CHECKING:
@@ -135,7 +135,10 @@ class Encoder:
     def finish(self) -> None:
         if self.video is None or self.next < len(self.job.segments):
             raise VideoError("the job's segments are not all finished")
-        self.video.close()
+        try:
+            self.video.finish()
+        except VideoError as error:
+            raise kept_for_resume(error) from None
         os.replace(self.target, self.job.output)
         self._decoder.shutdown()
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import glob
 import os
 import re
+import secrets
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -26,6 +27,9 @@ FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
 FOLDER_FPS = 25.0
 # Failed reads in a row after which a video file is taken to have ended.
 MAX_FAILED_READS = 25
+# What a probe writes to learn why a video could not be written: more than FFmpeg's 32 KB
+# write buffer, whose failed flush is what cut the video short.
+PROBE_BYTES = 1 << 16
 
 SkipCallback = Callable[[int, str], None]
 
@@ -213,6 +217,42 @@ def check_video_path(path: Path) -> str:
     return FOURCC[suffix]
 
 
+def decodable_frames(path: Path) -> int:
+    """The frames of a video that decode, counted by decoding them: a file cut short keeps the
+    frame count its header promised."""
+    capture = cv2.VideoCapture(str(path))
+    count = 0
+    try:
+        while capture.read()[0]:
+            count += 1
+    finally:
+        capture.release()
+    return count
+
+
+def os_reason(error: OSError) -> str:
+    """An OS error's reason as our messages put it: "no space left on device"."""
+    reason = error.strerror or str(error)
+    return reason[:1].lower() + reason[1:]
+
+
+def write_failure(folder: Path) -> str | None:
+    """Why a file cannot be written in ``folder`` now, in an error's words ("no space left on
+    device"), found by writing :data:`PROBE_BYTES` to a temporary; None if it can."""
+    probe = Path(folder) / f".painterly-vec.{secrets.token_hex(4)}.probe"
+    try:
+        handle = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with os.fdopen(handle, "wb") as file:  # buffered: it writes on after a short write
+            file.write(bytes(PROBE_BYTES))
+            file.flush()
+            os.fsync(file.fileno())
+    except OSError as error:
+        return os_reason(error)
+    finally:
+        probe.unlink(missing_ok=True)
+    return None
+
+
 class VideoOutput:
     """A video file that RGB frames are appended to, at a fixed frame rate and size."""
 
@@ -228,8 +268,9 @@ class VideoOutput:
         except cv2.error:
             opened = False
         if not opened:
+            cause = write_failure(Path(path).parent)
             raise VideoError(f"cannot encode {str(path)!r} ({codec} at "
-                             f"{size[0]} x {size[1]})")
+                             f"{size[0]} x {size[1]}){'' if cause is None else ': ' + cause}")
         self.written = 0
 
     def write(self, rgb: np.ndarray) -> None:
@@ -240,7 +281,18 @@ class VideoOutput:
         self.written += 1
 
     def close(self) -> None:
+        """Release the file, whole or not (again: nothing)."""
         self._writer.release()
+
+    def finish(self) -> None:
+        """Close the file and check that it holds every frame written: OpenCV drops FFmpeg's
+        write errors, so a full disk shows only as a short (or unreadable) file."""
+        self.close()
+        count = decodable_frames(self.path)
+        if count != self.written:
+            cause = write_failure(Path(self.path).parent)
+            raise VideoError(f"cannot write {str(self.path)!r}: {cause or 'it holds '}"
+                             f"{'' if cause else f'{count} of its {self.written} frames'}")
 
     def __enter__(self) -> VideoOutput:
         return self

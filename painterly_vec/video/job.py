@@ -33,9 +33,22 @@ from ..engine import Engine, peak_memory_mb
 from ..files import write_text_atomic
 from ..style import Style
 from .encode import Encoder
-from .frames import FrameSource, VideoError, VideoOutput, check_video_path
+from .frames import (
+    FrameSource,
+    VideoError,
+    VideoOutput,
+    check_video_path,
+    write_failure,
+)
 from .painter import VideoPainter, check_at_least, check_coherence
-from .parts import CHUNK_CODEC, chunk_path, fade_path, write_frame
+from .parts import (
+    CHUNK_CODEC,
+    chunk_path,
+    fade_path,
+    kept_for_resume,
+    unwritten,
+    write_frame,
+)
 from .segments import (
     Segment,
     plan_segments,
@@ -154,7 +167,10 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
         if video is None or painted != segment.stop - segment.start:
             raise VideoError(f"input {task.location!r} ended at frame {segment.start + painted}"
                              f" of {segment.stop}; it changed since the job began")
-        video.close()
+        try:  # whole, or it is not renamed into place: a resume paints it again
+            video.finish()
+        except VideoError as error:
+            raise kept_for_resume(error) from None
         _check_still_ours(parts, task.job_id)
         os.replace(partial, chunk)
     finally:
@@ -241,6 +257,8 @@ class VideoJob:
                     if on_segment is not None:
                         on_segment(finished, len(self.segments), self.done)
             encoder.finish()
+        except OSError as error:  # a frame's outputs, here or in a worker
+            raise unwritten(error) from None
         finally:
             encoder.discard()
         shutil.rmtree(self.parts, ignore_errors=True)
@@ -284,8 +302,10 @@ class VideoJob:
                 VideoOutput(probe, self.source.fps, (size[0] + size[0] % 2, size[1] + size[1] % 2),
                             codec=codec).close()
             except VideoError:
+                cause = write_failure(self.output.parent)
                 raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
-                                 f"{size[1]} in {str(self.output.parent)!r}") from None
+                                 f"{size[1]} in {str(self.output.parent)!r}"
+                                 f"{'' if cause is None else ': ' + cause}") from None
             finally:
                 probe.unlink(missing_ok=True)
         self.segments = plan_segments(count, cuts, length, settings.fade)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..files import write_bytes_atomic, write_text_atomic
 from ..images import encode_png
+from .frames import VideoError, os_reason
 from .segments import Segment
 
 # Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
@@ -18,6 +19,19 @@ CHUNK_CODEC = "HFYU"
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
     return parts / f"segment_{segment.index:05d}.mkv"
+
+
+def kept_for_resume(error: VideoError) -> VideoError:
+    """``error`` (a segment or the video not written whole) telling that the finished
+    segments are kept for a resume once the cause, a full disk say, is put right."""
+    return VideoError(f"{error}; the finished segments are kept: free space, then resume",
+                      options=("resume",))
+
+
+def unwritten(error: OSError) -> VideoError:
+    """A frame, fade painting or plan a job could not write, as :func:`kept_for_resume`."""
+    where = f" {str(error.filename)!r}" if error.filename else ""
+    return kept_for_resume(VideoError(f"cannot write{where}: {os_reason(error)}"))
 
 
 def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
