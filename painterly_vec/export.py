@@ -19,8 +19,10 @@ from .hexcolors import rgb
 from .input_files import check_regular_file
 from .limits import (
     DEFAULT_MAX_PIXELS,
+    DEFAULT_MAX_POINTS,
     check_fill_passes,
     check_max_pixels,
+    check_max_points,
     check_output_pixels,
     fill_pass_counts,
 )
@@ -312,14 +314,16 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                 fill_pen: str | None = None, speed: float | None = None,
                 visible_only: bool | None = None, seed: int = 0,
                 pen_previews: Path | None = None,
-                max_pixels: int = DEFAULT_MAX_PIXELS) -> Built | None:
+                max_pixels: int = DEFAULT_MAX_PIXELS,
+                max_points: int = DEFAULT_MAX_POINTS) -> Built | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
     given a new one, and takes every plot option ``paint`` takes (the same options and seed
     give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be drawn
     as it is. ``dpi`` sets the resolution of a PNG, which may have at most ``max_pixels``
-    pixels. Returns what was built from stroke data.
+    pixels. Stroke data of more than ``max_points`` points is refused before it is parsed.
+    Returns what was built from stroke data.
     """
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
@@ -331,7 +335,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
-        painting, recorded = read_strokes(source)
+        painting, recorded = read_strokes(source, check_max_points(max_points))
         if recorded and not (size or width or height):
             width, height = recorded
         export = Export.from_options(painting.width, painting.height, size=size, width=width,

@@ -6,6 +6,8 @@
   larger than such an image can be (:func:`max_file_bytes`) is not read.
 * Plot points: a plot (``fill_pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
   points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
+* Stroke points: ``render`` takes stroke data of at most ``max_points`` points (10 million by
+  default), counted in the file's text before it is parsed (:func:`count_json_points`).
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
   refused as nested too deeply (see :func:`nested_too_deeply`).
 * Brush radii: what cannot be seen is not drawn. A stroke that reaches every point of its
@@ -33,6 +35,10 @@ DEFAULT_MAX_PIXELS = 100_000_000
 MAX_COORDINATE = 1e9
 MAX_FILL_PASSES = 1000
 MAX_PLOT_POINTS = 20_000_000
+# Stroke data: about 9 s and 0.6 GB a million points to PNG here (README, "Limits").
+DEFAULT_MAX_POINTS = 10_000_000
+# What may follow a list's "[" when the list does not hold a number first: a point does.
+_NOT_A_POINT = (b"[[", b"[{", b"[]", b'["', b"[t", b"[f", b"[n")
 
 
 def _megapixels(count: int) -> str:
@@ -166,6 +172,29 @@ def check_plot_points(count: int) -> None:
         raise OptionError(f"the plot's pen passes would have {count:,} points, more than the "
                           f"limit of {MAX_PLOT_POINTS:,}; use a wider fill_pen or a smaller "
                           "size", options=("fill_pen", "size"))
+
+
+def count_json_points(text: bytes) -> int:
+    """The [x, y] points of stroke data's JSON text, counted without parsing it: its lists
+    that start with a number (exact for any file :mod:`painterly_vec.strokes_json` reads)."""
+    compact = text.translate(None, b" \t\r\n")
+    return compact.count(b"[") - sum(compact.count(pair) for pair in _NOT_A_POINT)
+
+
+def check_input_points(count: int, what: str, max_points: int) -> None:
+    """:class:`InputError` if stroke data of ``count`` points is over the budget."""
+    if count > max_points:
+        raise InputError(f"{what} holds {count:,} points, more than the limit of "
+                         f"{max_points:,}; max_points = {count} allows it",
+                         options=("max_points",))
+
+
+def check_max_points(value: int) -> int:
+    """``max_points``: a whole number of points, 1 or more."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise OptionError(f"max_points = {value!r} must be a whole number of points, 1 or "
+                          "more", options=("max_points",))
+    return value
 
 
 def _round_up(value: float) -> float:

@@ -17,7 +17,10 @@ back renders to the same bytes.
 
 from __future__ import annotations
 
+import gc
 import json
+from collections.abc import Iterator
+from contextlib import contextmanager
 from itertools import chain
 from pathlib import Path
 
@@ -26,7 +29,14 @@ import numpy as np
 from .errors import InputError, OptionError, shown
 from .hexcolors import hex_color, parse_hex
 from .input_files import read_regular_file
-from .limits import MAX_COORDINATE, nested_too_deeply, visible_radius
+from .limits import (
+    DEFAULT_MAX_POINTS,
+    MAX_COORDINATE,
+    check_input_points,
+    count_json_points,
+    nested_too_deeply,
+    visible_radius,
+)
 from .model import Layer, Painting
 from .packed import offsets_from_lengths
 from .page import parse_length
@@ -199,21 +209,39 @@ def print_size_from_dict(data: dict, source: str = "the stroke data") -> tuple[s
     return sizes[0], sizes[1]
 
 
-def read_strokes(path: Path) -> tuple[Painting, tuple[str, str] | None]:
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """No cyclic garbage collection meanwhile: decoding makes a list per point, and each
+    collection walks every one made so far, so parsing took time growing as the square of the
+    points (a million: 13 s of 20). Decoded JSON holds no cycles for it to find."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def read_strokes(path: Path, max_points: int = DEFAULT_MAX_POINTS
+                 ) -> tuple[Painting, tuple[str, str] | None]:
     """The painting in a stroke file written by :func:`painting_to_json`, and its printed size
-    (None if it has none)."""
+    (None if it has none). A file of more than ``max_points`` points is refused unparsed."""
     path = Path(path)
     text = read_regular_file(path)
-    try:
-        data = json.loads(text.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise InputError(f"{str(path)!r} is not JSON ({error})") from None
-    except RecursionError:  # the decoder recurses into nested lists and objects
-        raise nested_too_deeply(repr(str(path))) from None
-    painting = painting_from_dict(data, repr(str(path)))
-    return painting, print_size_from_dict(data, repr(str(path)))
+    check_input_points(count_json_points(text), repr(str(path)), max_points)
+    with _collector_paused():
+        try:
+            data = json.loads(text.decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError) as error:
+            raise InputError(f"{str(path)!r} is not JSON ({error})") from None
+        except RecursionError:  # the decoder recurses into nested lists and objects
+            raise nested_too_deeply(repr(str(path))) from None
+        del text
+        painting = painting_from_dict(data, repr(str(path)))
+        return painting, print_size_from_dict(data, repr(str(path)))
 
 
-def read_painting(path: Path) -> Painting:
+def read_painting(path: Path, max_points: int = DEFAULT_MAX_POINTS) -> Painting:
     """The painting in a stroke file written by :func:`painting_to_json`."""
-    return read_strokes(path)[0]
+    return read_strokes(path, max_points)[0]

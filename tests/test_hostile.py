@@ -433,3 +433,29 @@ def test_render_refuses_an_svg_radius_beyond_what_its_page_shows(tmp_path, body,
                            timeout=30)
     assert_one_line_error(result, 1, words, "the most its page shows")
     assert result["seconds"] < 2 and not (tmp_path / "o.png").exists()
+
+
+def strokes_of(points: int, per_stroke: int = 10) -> str:
+    """Stroke data of ``points`` points, spaced as a hand might write them."""
+    stroke = {"points": [[1.5, 2]] * per_stroke, "color": "#102030"}
+    strokes = [stroke] * (points // per_stroke)
+    return json.dumps({"format": "painterly-vec-strokes", "version": 1, "width": 20,
+                       "height": 20, "canvas": "#ffffff",
+                       "layers": [{"radius": 2.0, "strokes": strokes}]}, indent=1)
+
+
+def test_render_refuses_stroke_data_over_the_points_budget_before_parsing(tmp_path):
+    source = tmp_path / "many.json"
+    source.write_text(strokes_of(200_000))
+    commands = [["render", str(source), "-o", str(tmp_path / f"{n}.png"), "--max-points", n]
+                for n in ("199999", "200000")]
+    over, at = run_limited(commands, tmp_path, timeout=60)
+    assert_one_line_error(over, 1, "200,000 points", "limit of 199,999", "--max-points 200000")
+    assert over["seconds"] < 2  # counted in the text, not parsed
+    assert at["code"] == 0 and (tmp_path / "200000.png").is_file()
+    assert not (tmp_path / "199999.png").exists()
+    from painterly_vec.limits import DEFAULT_MAX_POINTS, count_json_points
+
+    assert DEFAULT_MAX_POINTS == 10_000_000
+    assert count_json_points(source.read_bytes()) == 200_000
+    assert count_json_points(b'{"a": [ [ -1 , 2], [3e2,4]], "b": [ ], "c": ["[", {"d": []}]}') == 2

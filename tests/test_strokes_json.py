@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import InputError
+from painterly_vec.model import Painting
 from painterly_vec.strokes_json import (
     FORMAT,
     painting_from_dict,
@@ -103,3 +104,26 @@ def test_a_file_that_is_not_json_is_refused(tmp_path):
     path.write_text("<svg/>")
     with pytest.raises(InputError, match="is not JSON"):
         read_painting(path)
+
+
+def test_stroke_data_is_parsed_without_the_cyclic_collector(tmp_path, monkeypatch):
+    """Each collection walks every list decoded so far: with it, a million points took 13 s
+    to parse and ten million did not finish."""
+    import gc
+    import json
+
+    import painterly_vec.strokes_json as strokes_json
+
+    seen = []
+    loads = json.loads
+
+    def watched(text):
+        seen.append(gc.isenabled())
+        return loads(text)
+
+    monkeypatch.setattr(strokes_json.json, "loads", watched)
+    path = tmp_path / "p.json"
+    path.write_text(strokes_json.painting_to_json(Painting(4, 4, (255, 255, 255), ())))
+    assert gc.isenabled()
+    strokes_json.read_painting(path)
+    assert seen == [False] and gc.isenabled()

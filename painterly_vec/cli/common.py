@@ -19,7 +19,8 @@ FLAGS = {
     "dpi": "--dpi", "size": "--size", "width": "--width", "height": "--height",
     "pens": "--pens", "plot_order": "--plot-order", "fill_pen": "--fill-pen",
     "speed": "--speed", "visible_only": "--visible-only", "pen_previews": "--pen-previews",
-    "max_pixels": "--max-pixels", "overrides": "--set", "override": "--set", "output": "-o",
+    "max_pixels": "--max-pixels", "max_points": "--max-points",
+    "overrides": "--set", "override": "--set", "output": "-o",
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
@@ -131,6 +132,21 @@ def add_work_size(parser: argparse.ArgumentParser) -> None:
                         help="paint a photo whose longer side is larger as if scaled to PX "
                              "pixels, the strokes in the photo's own coordinates; full paints "
                              f"every pixel (default {WORK_SIZE})")
+
+
+def add_max_points(parser: argparse.ArgumentParser) -> None:
+    from ..limits import DEFAULT_MAX_POINTS
+
+    def max_points(text: str) -> int:
+        cleaned = text.strip().replace("_", "").replace(",", "")
+        if not (cleaned.isascii() and cleaned.isdigit() and int(cleaned) >= 1):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of points, "
+                                             "1 or more")
+        return int(cleaned)
+
+    parser.add_argument("--max-points", type=max_points, default=DEFAULT_MAX_POINTS,
+                        metavar="N", help="refuse stroke data of more points than N "
+                        f"(default {DEFAULT_MAX_POINTS:,})")
 
 
 def add_max_pixels(parser: argparse.ArgumentParser) -> None:

@@ -20,6 +20,7 @@ from .common import (
     Parser,
     UsageError,
     add_max_pixels,
+    add_max_points,
     add_plot_options,
     add_print_options,
     add_style_options,
@@ -74,6 +75,7 @@ def _build_parser() -> argparse.ArgumentParser:
     add_print_options(render)
     add_plot_options(render, previews=True)
     add_max_pixels(render)
+    add_max_points(render)
 
     commands.add_parser("styles", help="list the built-in styles")
 
@@ -291,7 +293,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
     built = render_file(args.input, target, size=args.size, width=args.width,
                         height=args.height, dpi=args.dpi, pen_previews=args.pen_previews,
-                        max_pixels=args.max_pixels,
+                        max_pixels=args.max_pixels, max_points=args.max_points,
                         **_plot_options(args))
     if built is not None and not args.quiet:
         _print_travel(built.travel)
