@@ -1,5 +1,6 @@
-"""Every snippet of the README runs: its Python blocks, and its command lines that are not
-synopses (a synopsis has [options], placeholders in capitals or a machine's prompt)."""
+"""Every snippet of the README and docs/ runs: their Python blocks, and their command lines
+that are not synopses (a synopsis has [options], placeholders in capitals or a machine's
+prompt), a block's lines in order in one folder."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ from painterly_vec.cli import main
 
 from .conftest import small_photo
 
-README = Path(__file__).parent.parent / "README.md"
+ROOT = Path(__file__).parent.parent
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 _BLOCK = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 # Lines that cannot run here, and why.
 NOT_RUN = {
@@ -26,22 +28,26 @@ NOT_RUN = {
 }
 
 
-def blocks(kind: str) -> list[str]:
-    return [body for info, body in _BLOCK.findall(README.read_text(encoding="utf-8"))
-            if info == kind]
+def blocks(kind: str) -> list[tuple[str, str]]:
+    """(page name, block text) of every fenced block of this kind."""
+    return [(page.name, body) for page in PAGES
+            for info, body in _BLOCK.findall(page.read_text(encoding="utf-8")) if info == kind]
 
 
-def command_lines() -> list[str]:
-    lines = []
-    for body in blocks(""):
-        for line in body.splitlines():
-            line = line.split(" #")[0].strip()
-            if not line.startswith(("painterly-vec ", "vpype ")):
-                continue
-            synopsis = ("[" in line or "..." in line or re.search(r"\b[A-Z][A-Z_.]+\b", line))
-            if not synopsis and not any(skip in line for skip in NOT_RUN):
-                lines.append(line)
-    return lines
+def runnable(line: str) -> bool:
+    synopsis = "[" in line or "..." in line or re.search(r"\b[A-Z][A-Z_.]+\b", line)
+    return (line.startswith(("painterly-vec ", "vpype ")) and not synopsis
+            and not any(skip in line for skip in NOT_RUN))
+
+
+def command_blocks() -> list[tuple[str, list[str]]]:
+    """Per block with something to run: its page and its runnable lines, in order."""
+    found = []
+    for page, body in blocks(""):
+        lines = [line.split(" #")[0].strip() for line in body.splitlines()]
+        if lines := [line for line in lines if runnable(line)]:
+            found.append((page, lines))
+    return found
 
 
 @pytest.fixture
@@ -57,23 +63,26 @@ def workplace(tmp_path, monkeypatch) -> Path:
     return tmp_path
 
 
-def test_the_readme_has_snippets_to_run():
-    assert len(blocks("python")) >= 2 and len(command_lines()) >= 3
+def test_the_pages_have_snippets_to_run():
+    assert len(blocks("python")) >= 2 and len(command_blocks()) >= 3
 
 
-@pytest.mark.parametrize("code", blocks("python"), ids=lambda c: c.splitlines()[0][:40])
-def test_python_snippet_runs(workplace, code):
-    exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
+@pytest.mark.parametrize(("page", "code"), blocks("python"),
+                         ids=lambda v: v if v.endswith(".md") else v.splitlines()[0][:40])
+def test_python_snippet_runs(workplace, page, code):
+    exec(compile(code, page, "exec"), {"__name__": "snippet"})
 
 
-@pytest.mark.parametrize("line", command_lines())
-def test_command_line_runs(workplace, line):
-    args = shlex.split(line)
-    if args[0] == "vpype":
-        vpype_cli.execute(shlex.join(args[1:]))
-        assert any(workplace.iterdir())
-    else:
-        assert main(args[1:]) == 0
-    written = [a for a in args if "." in a and not a.startswith("-") and a != "photo.jpg"]
-    for name in written:
-        assert (workplace / name).stat().st_size > 0, name
+@pytest.mark.parametrize(("page", "lines"), command_blocks(),
+                         ids=lambda v: v if isinstance(v, str) else v[0][:40])
+def test_command_lines_run(workplace, page, lines):
+    for line in lines:
+        args = shlex.split(line)
+        if args[0] == "vpype":
+            vpype_cli.execute(shlex.join(args[1:]))
+        else:
+            assert main(args[1:]) == 0, f"{page}: {line}"
+        written = [a for a in args[1:] if re.fullmatch(r"[\w/-]*[A-Za-z][\w/-]*\.[A-Za-z]+", a)
+                   and not (workplace / a).is_dir() and a != "photo.jpg"]
+        for name in written:
+            assert (workplace / name).stat().st_size > 0, f"{page}: {line}: {name}"
