@@ -64,8 +64,8 @@ def _build_parser() -> argparse.ArgumentParser:
                             "threshold (and, if it must, a smaller working size)")
     add_max_pixels(paint)
 
-    render = commands.add_parser("render", help="convert a painting's .svg or .json to "
-                                 ".png, .pdf or .svg")
+    render = commands.add_parser("render", help="turn a painting's .json into .svg, .png or "
+                                 ".pdf, or its .svg into .png or .pdf")
     render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
