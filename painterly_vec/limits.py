@@ -112,23 +112,29 @@ def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
     return int(width), int(height)
 
 
-def image_is_animated(path: Path | BinaryIO) -> bool:
-    """Whether an image file (or in-memory file) holds several frames or pages (an animated
-    GIF, PNG or WebP, a multi-page TIFF), from its header; False when Pillow cannot tell."""
+def header_notes(path: Path | BinaryIO) -> list[str]:
+    """What an image file's header says that painting it changes: several frames or pages (an
+    animated GIF, PNG or WebP, a multi-page TIFF: the first is painted), or CMYK colours
+    (converted to RGB). Empty when Pillow cannot read the header."""
     try:
         from PIL import Image
 
         saved = Image.MAX_IMAGE_PIXELS
-        Image.MAX_IMAGE_PIXELS = None  # the size was checked already; only frames matter
+        Image.MAX_IMAGE_PIXELS = None  # the size was checked already
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 with Image.open(path) as image:
-                    return bool(getattr(image, "is_animated", False))
+                    notes = []
+                    if image.mode == "CMYK":
+                        notes.append("CMYK, converted to RGB")
+                    if getattr(image, "is_animated", False):
+                        notes.append("animated (or of several pages): painting its first frame")
+                    return notes
         finally:
             Image.MAX_IMAGE_PIXELS = saved
-    except Exception:  # a header Pillow cannot read says nothing about frames
-        return False
+    except Exception:  # a header Pillow cannot read says nothing
+        return []
 
 
 def check_fill_passes(passes: int, radius: float) -> None:

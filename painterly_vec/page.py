@@ -59,8 +59,8 @@ def parse_length(text: str, *, what: str = "length", default_unit: str | None = 
                           f"{', '.join(MM_PER_UNIT)}", options=(what,))
     # Sizes are written with three decimals: smaller ones would be printed as 0.
     if not (0.001 <= value < 1e9):
-        raise OptionError(f"{what} {shown(text)} must be from 0.001 to 1e9 {unit}",
-                          options=(what,))
+        raise OptionError(f"{what} {shown(text)} must be at least 0.001 {unit} and less than "
+                          f"1e9 {unit}", options=(what,))
     return Length(value, unit)
 
 

@@ -459,3 +459,16 @@ def test_render_refuses_stroke_data_over_the_points_budget_before_parsing(tmp_pa
     assert DEFAULT_MAX_POINTS == 10_000_000
     assert count_json_points(source.read_bytes()) == 200_000
     assert count_json_points(b'{"a": [ [ -1 , 2], [3e2,4]], "b": [ ], "c": ["[", {"d": []}]}') == 2
+
+
+def test_small_messages_say_what_they_mean(capsys, tmp_path):
+    photo = tmp_path / "cmyk.jpg"
+    Image.fromarray(np.full((24, 32, 3), 120, np.uint8)).convert("CMYK").save(photo)
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg")]) == 0
+    assert "note: " in (err := capsys.readouterr().err) and "CMYK, converted to RGB" in err
+    assert main(["paint", str(photo), "-o", str(tmp_path / "b.svg"), "--size", "1e9mm"]) == 2
+    assert "less than 1e9 mm" in capsys.readouterr().err
+    pens = tmp_path / "pens.toml"
+    pens.write_text('[[pen]]\ncolor = "#zz0000"\n', encoding="utf-8")
+    assert main(["paint", str(photo), "-o", str(tmp_path / "c.svg"), "--pens", str(pens)]) == 2
+    assert f"pen file {str(pens)!r}, pen 1: colour '#zz0000'" in capsys.readouterr().err

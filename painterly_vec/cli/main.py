@@ -123,11 +123,9 @@ def _read_input(args: argparse.Namespace):
         image, note = convert_to_rgb8(stored)
     except InputError as error:
         raise InputError(f"input {str(args.input)!r}: {error}", options=error.options) from None
-    from ..limits import image_is_animated
+    from ..limits import header_notes
 
-    if image_is_animated(io.BytesIO(data)):
-        frames = "animated (or of several pages): painting its first frame"
-        note = f"{note}; {frames}" if note else frames
+    note = "; ".join([*header_notes(io.BytesIO(data)), *([note] if note else [])])
     if note and not args.quiet:
         print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
     return image, args.input.name

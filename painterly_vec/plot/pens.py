@@ -77,7 +77,7 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         name = table.get("name", f"pen {number}")
         if not isinstance(name, str) or not name.strip():
             raise OptionError(f"{where}: name must be a non-empty string")
-        color = parse_color(table.get("color"), f"{where} ({name})")
+        color = parse_color(table.get("color"), f"{where} ({name})" if "name" in table else where)
         width = table.get("width")
         if width is not None:
             if isinstance(width, bool) or not isinstance(width, int | float | str):
