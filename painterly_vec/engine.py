@@ -145,8 +145,12 @@ class Engine:
             from distributed import Client
         except ImportError:
             raise OptionError(f"a scheduler needs Dask's distributed: {DASK_INSTALL}") from None
+        from .scheduler import PROBE_SECONDS, check_scheduler
+
+        # A Client made for something else hangs or reads its bytes as a frame's length.
+        check_scheduler(address)
         try:
-            self._client = Client(address, timeout=10, set_as_default=False)
+            self._client = Client(address, timeout=PROBE_SECONDS, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:
             raise OptionError(f"cannot reach the Dask scheduler {address!r}: {error}") from None
         self.workers = _executor_workers(self._client) or 1

@@ -23,7 +23,7 @@ FLAGS = {
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
-    "strokes": "--strokes", "work_size": "--work-size",
+    "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
 }
 
 

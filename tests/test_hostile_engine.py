@@ -1,0 +1,140 @@
+"""Hostile engines: scheduler addresses that name something else, a scheduler that goes away,
+a client killed hard. Each ends in one line, in bounded time, with nothing left running."""
+
+from __future__ import annotations
+
+import contextlib
+import http.server
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+import skimage.io
+
+from .conftest import small_photo
+
+pytest.importorskip("distributed")
+
+PROBE_SECONDS = 1.0  # the check's deadline in these tests (15 s by default)
+
+
+@contextlib.contextmanager
+def serving(answer: Callable[[socket.socket], None]) -> Iterator[str]:
+    """A TCP server on 127.0.0.1 calling ``answer`` on each connection; yields its address."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    held: list[socket.socket] = []
+
+    def accept() -> None:
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = listener.accept()
+                held.append(connection)  # open until the test ends
+                answer(connection)
+
+    threading.Thread(target=accept, daemon=True).start()
+    try:
+        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    finally:
+        listener.close()
+        for connection in held:
+            connection.close()
+
+
+def silent(connection: socket.socket) -> None:
+    pass
+
+
+def random_bytes(connection: socket.socket) -> None:
+    connection.sendall(os.urandom(4096))
+
+
+def small_garbage(connection: socket.socket) -> None:
+    """A first message of a plausible length whose bytes are not Dask's."""
+    connection.sendall((40).to_bytes(8, sys.byteorder) + os.urandom(40))
+
+
+@contextlib.contextmanager
+def http_server() -> Iterator[str]:
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0),
+                                             http.server.SimpleHTTPRequestHandler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        yield f"tcp://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+@pytest.fixture(scope="module")
+def photo(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("photo") / "coffee.png"
+    skimage.io.imsave(path, small_photo("coffee", 32), check_contrast=False)
+    return path
+
+
+def start_batch(photo: Path, out: Path, scheduler: str) -> subprocess.Popen:
+    """The batch command in a child whose check waits :data:`PROBE_SECONDS`; a child, so
+    that what prints at its exit (a client's ``__del__``) is seen too."""
+    script = ("import sys, painterly_vec.scheduler as s; from painterly_vec.cli import main; "
+              f"s.PROBE_SECONDS = {PROBE_SECONDS}; sys.exit(main(['batch', {str(photo)!r}, "
+              f"'-o', {str(out)!r}, '-q', '--scheduler', {scheduler!r}]))")
+    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])}
+    return subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True,
+                            env=env)
+
+
+def test_scheduler_addresses_that_are_not_schedulers_are_one_line(photo, tmp_path):
+    with contextlib.ExitStack() as stack:
+        addresses = {
+            "silent": stack.enter_context(serving(silent)),
+            "http": stack.enter_context(http_server()),
+            "random": stack.enter_context(serving(random_bytes)),
+            "garbage": stack.enter_context(serving(small_garbage)),
+        }
+        addresses |= {"tls": addresses["silent"].replace("tcp://", "tls://"),
+                      "foo": "foo", "scheme": "http://127.0.0.1:1/"}
+        started = time.monotonic()
+        children = {name: start_batch(photo, tmp_path / name, address)
+                    for name, address in addresses.items()}
+        errors = {}
+        for name, child in children.items():
+            try:
+                errors[name] = child.communicate(timeout=60)[1]
+            finally:
+                child.kill()
+            assert child.returncode == 2, (name, errors[name])
+        seconds = time.monotonic() - started
+    expected = {"silent": "did not answer as a Dask scheduler within 1 s",
+                "http": "did not answer as a Dask scheduler within 1 s",
+                "random": "answered, but not as a Dask scheduler",
+                "garbage": "answered, but not as a Dask scheduler",
+                "tls": "needs Dask's TLS settings",
+                "foo": "is not a scheduler address (missing port number",
+                "scheme": "its scheme 'http' is not tcp:// or tls://"}
+    for name, words in expected.items():
+        err = errors[name]
+        assert err.count("\n") == 1 and "Traceback" not in err, (name, err)
+        assert err.startswith(f"painterly-vec: error: --scheduler {addresses[name]} "), err
+        assert words in err, (name, err)
+    assert seconds < 30
+
+
+def test_a_scheduler_address_is_checked_before_a_client_is_made():
+    from painterly_vec.engine import Engine
+    from painterly_vec.errors import OptionError
+    from painterly_vec.scheduler import check_scheduler
+
+    with serving(silent) as address:
+        started = time.monotonic()
+        with pytest.raises(OptionError, match="within 0.5 s") as caught:
+            check_scheduler(address, seconds=0.5)
+        assert time.monotonic() - started < 3
+        assert caught.value.options == ("scheduler",)
+    with serving(random_bytes) as address, pytest.raises(OptionError, match="answered, but"):
+        Engine(scheduler=address)
