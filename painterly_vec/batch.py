@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from .engine import Engine, Outcome, WorkerDied, peak_memory_mb
+from .engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
 from .errors import InputError, OptionError, PainterlyError
 from .export import Export
 from .files import real_path, write_bytes_atomic
@@ -77,10 +77,16 @@ class ImageResult:
 
 @dataclass
 class BatchReport:
-    """What a batch did, image by image, and how long it took."""
+    """What a batch did, image by image, and how long it took.
+
+    ``stopped`` says why the batch ended before every image was painted (its engine was lost:
+    a Dask scheduler went away); ``unfinished`` images then have no result.
+    """
 
     results: list[ImageResult] = field(default_factory=list)
     seconds: float = 0.0
+    stopped: str | None = None
+    unfinished: int = 0
 
     @property
     def peak_worker_mb(self) -> float:
@@ -192,7 +198,8 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     Returns
     -------
     BatchReport
-        Every image's result; ``report.failed`` counts the images that could not be painted.
+        Every image's result; ``report.failed`` counts the images that could not be painted,
+        ``report.stopped`` says why a batch ended early (its Dask scheduler went away).
 
     Examples
     --------
@@ -231,9 +238,13 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
         else:
             todo.append(source)
     out_dir.mkdir(exist_ok=True)
-    with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
-        for outcome in engine.run(paint_image, _tasks(todo, settings, record)):
-            record(_finish(outcome, out_dir, settings))
+    try:
+        with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
+            for outcome in engine.run(paint_image, _tasks(todo, settings, record)):
+                record(_finish(outcome, out_dir, settings))
+    except EngineLost as lost:  # what was finished is written; the rest waits for a rerun
+        report.stopped = str(lost)
+        report.unfinished = len(sources) - len(report.results)
     report.seconds = time.perf_counter() - started
     return report
 

@@ -22,7 +22,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import OptionError
+from .errors import OptionError, PainterlyError
 
 # Tries of a task whose worker process died before it is reported as failed.
 ATTEMPTS = 3
@@ -48,6 +48,11 @@ def default_workers() -> int:
 
 class WorkerDied(RuntimeError):
     """A task's worker process ended before the task did, on every try."""
+
+
+class EngineLost(PainterlyError):
+    """The engine stopped taking tasks: a Dask scheduler went away, or an executor of the
+    caller's was shut down. Outcomes yielded before it stand."""
 
 
 @dataclass
@@ -121,6 +126,8 @@ class Engine:
         self._client: Any = None
         self._own = executor is None
         given_workers = _executor_workers(executor)
+        self.scheduler_address: str | None = scheduler or getattr(
+            getattr(executor, "scheduler", None), "address", None)
         if executor is not None and hasattr(executor, "get_executor"):  # a distributed.Client
             executor = executor.get_executor(pure=False)
         self.executor: Executor | None = executor
@@ -163,6 +170,13 @@ class Engine:
     @property
     def owns_pool(self) -> bool:
         return self._own and self._client is None and self.executor is not None
+
+    def lost(self) -> EngineLost:
+        """What to raise when the engine cancelled tasks it was given."""
+        if self.scheduler_address is not None:
+            return EngineLost(f"the Dask scheduler {self.scheduler_address} went away "
+                              "(stopped, or the connection to it was lost)")
+        return EngineLost("the executor cancelled its tasks (it was shut down)")
 
     def submit(self, function: Callable[..., Any], *args: Any) -> Future:
         if self.executor is None:
@@ -218,7 +232,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
 
     At most ``window`` tasks (default: twice the workers) are in flight, and ``tasks`` is read
     only as fast as they finish. A task's exception is its outcome's ``error``; when its worker
-    process died :data:`ATTEMPTS` times, that error is :class:`WorkerDied`.
+    process died :data:`ATTEMPTS` times, that error is :class:`WorkerDied`. An engine that
+    cancels the tasks (a Dask scheduler gone) raises :class:`EngineLost`.
     """
     if engine.executor is None:
         for key, args in tasks:
@@ -238,6 +253,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
         except BrokenProcessPool:  # a pool of the caller's whose worker died: it takes no more
             return Outcome(key, error=WorkerDied("a worker process of the executor died, and "
                                                  "its pool takes no more tasks"))
+        except RuntimeError:  # shut down (a caller's pool, a client whose scheduler is gone)
+            raise engine.lost() from None
         return None
 
     exhausted = False
@@ -256,9 +273,12 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
         if not running:
             return
         done, _ = wait(running, return_when=FIRST_COMPLETED)
-        broken = False
+        broken = lost = False
         for future in done:
             key, args, attempt = running.pop(future)
+            if future.cancelled():  # only the engine cancels a task in flight here
+                lost = True
+                continue
             failure = future.exception()
             if isinstance(failure, BrokenProcessPool) and engine.owns_pool:
                 broken = True
@@ -272,6 +292,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
                 yield Outcome(key, future.result())
             else:
                 yield Outcome(key, error=failure)
+        if lost:  # after the outcomes that finished with it
+            raise engine.lost()
         if broken:
             # Every task of a broken pool fails; those still in flight are tried again.
             for future, (key, args, attempt) in list(running.items()):

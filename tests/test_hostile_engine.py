@@ -138,3 +138,78 @@ def test_a_scheduler_address_is_checked_before_a_client_is_made():
         assert caught.value.options == ("scheduler",)
     with serving(random_bytes) as address, pytest.raises(OptionError, match="answered, but"):
         Engine(scheduler=address)
+
+
+@pytest.fixture(scope="module")
+def photos(tmp_path_factory) -> Path:
+    """Twelve small photos: enough work that a batch is still running after its first."""
+    folder = tmp_path_factory.mktemp("photos")
+    for n in range(12):
+        photo = small_photo(("astronaut", "chelsea", "coffee", "rocket")[n % 4], 128)
+        skimage.io.imsave(folder / f"{n:02d}.png", photo[:, ::-1] // (1 + n // 4),
+                          check_contrast=False)
+    return folder
+
+
+def batch_command(*argv: str) -> list[str]:
+    script = f"import sys; from painterly_vec.cli import main; sys.exit(main({list(argv)!r}))"
+    return [sys.executable, "-c", script]
+
+
+def wait_for_svg(folder: Path, child: subprocess.Popen, seconds: float = 60) -> None:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and child.poll() is None:
+        if folder.is_dir() and any(p.suffix == ".svg" for p in folder.iterdir()):
+            return
+        time.sleep(0.02)
+    raise AssertionError("the batch wrote no SVG")
+
+
+def test_a_scheduler_closed_mid_batch_is_one_line_and_a_summary(photos, tmp_path):
+    import dask
+    import distributed
+
+    out = tmp_path / "out"
+    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])}
+    # Closing a cluster whose scheduler is gone waits out the connect timeout (30 s).
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}), \
+            distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                     protocol="tcp", host="127.0.0.1",
+                                     dashboard_address="127.0.0.1:0") as cluster:
+        address = cluster.scheduler_address
+        child = subprocess.Popen(batch_command("batch", str(photos), "-o", str(out),
+                                               "--scheduler", address),
+                                 stderr=subprocess.PIPE, text=True, env=env)
+        try:
+            wait_for_svg(out, child)
+            cluster.sync(cluster.scheduler.close)
+            err = child.communicate(timeout=60)[1]
+        finally:
+            child.kill()
+    assert child.returncode == 1, err
+    assert "Traceback" not in err and err.count("\n") == 2, err
+    lost, summary = err.splitlines()
+    painted = sorted(out.iterdir())
+    assert 0 < len(painted) < 12
+    assert lost.startswith(f"painterly-vec: error: the Dask scheduler {address} went away")
+    assert f"; {12 - len(painted)} images not painted" in lost
+    assert f"batch: {len(painted)} painted, 0 skipped (outputs exist), 0 failed" in summary
+    for path in painted:
+        assert path.read_bytes().rstrip().endswith(b"</svg>")
+
+
+def test_an_executor_that_cancels_its_tasks_is_reported_as_lost():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from painterly_vec.engine import Engine, EngineLost
+
+    with ThreadPoolExecutor(1) as pool:
+        def shut(value: int) -> int:  # the caller's pool shut down while tasks wait
+            time.sleep(0.1)  # the next task is submitted by then
+            pool.shutdown(wait=False, cancel_futures=True)
+            return value
+
+        outcomes = []
+        with pytest.raises(EngineLost, match="executor cancelled its tasks"):
+            outcomes.extend(Engine(executor=pool).run(shut, [(n, (n,)) for n in range(4)]))
+    assert [o.result for o in outcomes] == [0]

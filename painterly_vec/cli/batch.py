@@ -17,6 +17,7 @@ from .common import (
     add_work_size,
     duration,
     in_flags,
+    quiet_dask_logs,
     resolve_style,
 )
 
@@ -58,18 +59,23 @@ def cmd_batch(args: argparse.Namespace) -> int:
                              max_pixels=args.max_pixels, work_size=args.work_size)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
+    if args.scheduler is not None:
+        quiet_dask_logs()
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())
     report = paint_many(sources, out_dir=args.output, settings=settings,
                         workers=args.workers, scheduler=args.scheduler, force=args.force,
                         on_image=progress)
     progress.done()
+    if report.stopped is not None:
+        print(f"{PROG}: error: {report.stopped}; {report.unfinished} images not painted (run "
+              "it again: finished images are skipped)", file=sys.stderr)
     if not args.quiet:
         rate = report.count("painted") / report.seconds if report.seconds > 0 else 0.0
         print(f"{PROG}: batch: {report.count('painted')} painted, {report.count('skipped')} "
               f"skipped (outputs exist), {report.failed} failed in {report.seconds:.1f} s "
               f"({rate:.2f} images/s, at most {report.peak_worker_mb:.0f} MB a worker) -> "
               f"{args.output}", file=sys.stderr)
-    return 1 if report.failed else 0
+    return 1 if report.failed or report.stopped is not None else 0
 
 
 class _Progress:

@@ -157,6 +157,21 @@ def add_engine_options(parser: argparse.ArgumentParser) -> None:
                              '(needs pip install "painterly-vec[dask]")')
 
 
+def quiet_dask_logs() -> None:
+    """Silence Dask's own log lines in the client (a lost scheduler's reconnect tracebacks):
+    the command reports what went wrong in one line of its own."""
+    import logging
+
+    try:
+        import distributed  # noqa: F401  (its import sets the levels this replaces)
+    except ImportError:  # the engine says how to install it
+        return
+    for name, logger in list(logging.root.manager.loggerDict.items()):
+        if name.split(".")[0] in ("distributed", "tornado") and isinstance(logger,
+                                                                           logging.Logger):
+            logger.setLevel(logging.CRITICAL + 1)
+
+
 def duration(seconds: float) -> str:
     """h:mm:ss of a number of seconds."""
     seconds = round(seconds)

@@ -15,6 +15,7 @@ from .common import (
     check_folder,
     check_output,
     duration,
+    quiet_dask_logs,
     resolve_style,
 )
 
@@ -68,6 +69,8 @@ def cmd_video(args: argparse.Namespace) -> int:
         check_folder(folder, option, source.folders)
     for _, folder in folders:
         folder.mkdir(exist_ok=True)
+    if args.scheduler is not None:
+        quiet_dask_logs()
     job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
                    frames=args.frames, resume=args.resume, workers=args.workers,
                    scheduler=args.scheduler)

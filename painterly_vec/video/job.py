@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from ..engine import Engine, peak_memory_mb
+from ..engine import Engine, EngineLost, peak_memory_mb
 from ..files import write_text_atomic
 from ..style import Style
 from .encode import Encoder
@@ -241,6 +241,9 @@ class VideoJob:
                     if on_segment is not None:
                         on_segment(finished, len(self.segments), self.done)
             encoder.finish()
+        except EngineLost as lost:
+            raise EngineLost(f"{lost}; {finished} of {len(self.segments)} segments are finished "
+                             "and kept (resume goes on from them)", options=("resume",)) from None
         finally:
             encoder.discard()
         shutil.rmtree(self.parts, ignore_errors=True)
