@@ -14,8 +14,11 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import select
 import signal
 import sys
+import threading
+import time
 from collections.abc import Callable, Hashable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -77,8 +80,7 @@ def _executor_workers(executor: Any) -> int | None:
 
 
 def _die_with_parent() -> None:
-    """On Linux, end this worker when the process that started it ends (a fork server, which
-    itself ends with the client): a client killed hard leaves no workers painting on."""
+    """On Linux, end this worker when the process that started it (its fork server) ends."""
     if not sys.platform.startswith("linux"):
         return
     import ctypes
@@ -90,12 +92,48 @@ def _die_with_parent() -> None:
         pass
 
 
-def _quiet_worker() -> None:
-    """Local workers leave Ctrl-C to the parent, which stops them, and use one thread each:
-    the pool already puts every core to work."""
+def _end_with_client(client: int) -> None:
+    """End this worker when the client that made its pool ends, however it ends. Its fork
+    server outlives a client killed hard (every worker holds the pipe the server watches),
+    and a worker blocks writing a result nobody reads, so the worker watches the client."""
+    if os.name != "posix":  # Windows: os.kill(pid, 0) would end the client
+        return
+    threading.Thread(target=_watch_client, args=(client,), name="painterly-vec-client-watch",
+                     daemon=True).start()
+
+
+def _watch_client(client: int) -> None:
+    try:
+        handle: int | None = os.pidfd_open(client)  # Linux: readable once the client ends
+    except ProcessLookupError:
+        os._exit(1)
+    except (AttributeError, OSError):  # no pidfd here: ask every half second
+        handle = None
+    if handle is not None:
+        select.select([handle], [], [])
+    else:
+        while _running(client):
+            time.sleep(0.5)
+    os._exit(1)
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # it exists, under another user
+        return True
+    return True
+
+
+def _quiet_worker(client: int) -> None:
+    """Local workers leave Ctrl-C to the parent, which stops them, end with the client, and
+    use one thread each: the pool already puts every core to work."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent()
+    _end_with_client(client)
     import cv2
 
     cv2.setNumThreads(1)
@@ -165,7 +203,7 @@ class Engine:
 
     def _local_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(self.workers, mp_context=_start_method(),
-                                   initializer=_quiet_worker)
+                                   initializer=_quiet_worker, initargs=(os.getpid(),))
 
     @property
     def owns_pool(self) -> bool:

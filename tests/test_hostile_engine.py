@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import http.server
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -213,3 +214,67 @@ def test_an_executor_that_cancels_its_tasks_is_reported_as_lost():
         with pytest.raises(EngineLost, match="executor cancelled its tasks"):
             outcomes.extend(Engine(executor=pool).run(shut, [(n, (n,)) for n in range(4)]))
     assert [o.result for o in outcomes] == [0]
+
+
+def child_processes(pid: int) -> list[int]:
+    """The processes ``pid`` started (Linux's /proc lists each thread's children)."""
+    found: list[int] = []
+    with contextlib.suppress(FileNotFoundError):
+        for thread in os.listdir(f"/proc/{pid}/task"):
+            with contextlib.suppress(FileNotFoundError):
+                text = Path(f"/proc/{pid}/task/{thread}/children").read_text()
+                found += [int(child) for child in text.split()]
+    return found
+
+
+def descendants(pid: int) -> list[int]:
+    found, todo = [], [pid]
+    while todo:
+        children = child_processes(todo.pop())
+        found += children
+        todo += children
+    return found
+
+
+def running(pid: int) -> bool:
+    """Whether ``pid`` is a process that is not a zombie (one nobody reaped has ended)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0]
+    except (FileNotFoundError, IndexError):
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="lists processes in /proc")
+def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
+    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])}
+    client = subprocess.Popen(batch_command("batch", str(photos), "-o", str(tmp_path / "out"),
+                                            "--workers", "2", "-q"),
+                              stderr=subprocess.DEVNULL, env=env)
+    try:
+        # Its fork server, resource tracker and two workers (the fork server's children).
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and client.poll() is None:
+            started = descendants(client.pid)
+            if sum(len(child_processes(p)) for p in started) >= 2:
+                break
+            time.sleep(0.02)
+        else:
+            raise AssertionError("the batch started no workers")
+        assert len(started) >= 4, started
+        os.kill(client.pid, signal.SIGKILL)
+        client.wait(timeout=10)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and any(running(p) for p in started):
+            time.sleep(0.05)
+        left = {p: Path(f"/proc/{p}/cmdline").read_bytes()[:100] for p in started
+                if running(p)}
+    finally:
+        client.kill()
+        for pid in descendants(client.pid):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+    for pid in left:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
+    assert not left, left
