@@ -14,15 +14,18 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import select
 import signal
 import sys
+import threading
+import time
 from collections.abc import Callable, Hashable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import OptionError
+from .errors import OptionError, PainterlyError
 
 # Tries of a task whose worker process died before it is reported as failed.
 ATTEMPTS = 3
@@ -50,6 +53,11 @@ class WorkerDied(RuntimeError):
     """A task's worker process ended before the task did, on every try."""
 
 
+class EngineLost(PainterlyError):
+    """The engine stopped taking tasks: a Dask scheduler went away, or an executor of the
+    caller's was shut down. Outcomes yielded before it stand."""
+
+
 @dataclass
 class Outcome:
     """What became of one task: its result, or the exception it raised."""
@@ -72,8 +80,7 @@ def _executor_workers(executor: Any) -> int | None:
 
 
 def _die_with_parent() -> None:
-    """On Linux, end this worker when the process that started it ends (a fork server, which
-    itself ends with the client): a client killed hard leaves no workers painting on."""
+    """On Linux, end this worker when the process that started it (its fork server) ends."""
     if not sys.platform.startswith("linux"):
         return
     import ctypes
@@ -85,12 +92,48 @@ def _die_with_parent() -> None:
         pass
 
 
-def _quiet_worker() -> None:
-    """Local workers leave Ctrl-C to the parent, which stops them, and use one thread each:
-    the pool already puts every core to work."""
+def _end_with_client(client: int) -> None:
+    """End this worker when the client that made its pool ends, however it ends. Its fork
+    server outlives a client killed hard (every worker holds the pipe the server watches),
+    and a worker blocks writing a result nobody reads, so the worker watches the client."""
+    if os.name != "posix":  # Windows: os.kill(pid, 0) would end the client
+        return
+    threading.Thread(target=_watch_client, args=(client,), name="painterly-vec-client-watch",
+                     daemon=True).start()
+
+
+def _watch_client(client: int) -> None:
+    try:
+        handle: int | None = os.pidfd_open(client)  # Linux: readable once the client ends
+    except ProcessLookupError:
+        os._exit(1)
+    except (AttributeError, OSError):  # no pidfd here: ask every half second
+        handle = None
+    if handle is not None:
+        select.select([handle], [], [])
+    else:
+        while _running(client):
+            time.sleep(0.5)
+    os._exit(1)
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # it exists, under another user
+        return True
+    return True
+
+
+def _quiet_worker(client: int) -> None:
+    """Local workers leave Ctrl-C to the parent, which stops them, end with the client, and
+    use one thread each: the pool already puts every core to work."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent()
+    _end_with_client(client)
     import cv2
 
     cv2.setNumThreads(1)
@@ -121,6 +164,8 @@ class Engine:
         self._client: Any = None
         self._own = executor is None
         given_workers = _executor_workers(executor)
+        self.scheduler_address: str | None = scheduler or getattr(
+            getattr(executor, "scheduler", None), "address", None)
         if executor is not None and hasattr(executor, "get_executor"):  # a distributed.Client
             executor = executor.get_executor(pure=False)
         self.executor: Executor | None = executor
@@ -145,8 +190,12 @@ class Engine:
             from distributed import Client
         except ImportError:
             raise OptionError(f"a scheduler needs Dask's distributed: {DASK_INSTALL}") from None
+        from .scheduler import PROBE_SECONDS, check_scheduler
+
+        # A Client made for something else hangs or reads its bytes as a frame's length.
+        check_scheduler(address)
         try:
-            self._client = Client(address, timeout=10, set_as_default=False)
+            self._client = Client(address, timeout=PROBE_SECONDS, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:
             raise OptionError(f"cannot reach the Dask scheduler {address!r}: {error}") from None
         self.workers = _executor_workers(self._client) or 1
@@ -154,11 +203,18 @@ class Engine:
 
     def _local_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(self.workers, mp_context=_start_method(),
-                                   initializer=_quiet_worker)
+                                   initializer=_quiet_worker, initargs=(os.getpid(),))
 
     @property
     def owns_pool(self) -> bool:
         return self._own and self._client is None and self.executor is not None
+
+    def lost(self) -> EngineLost:
+        """What to raise when the engine cancelled tasks it was given."""
+        if self.scheduler_address is not None:
+            return EngineLost(f"the Dask scheduler {self.scheduler_address} went away "
+                              "(stopped, or the connection to it was lost)")
+        return EngineLost("the executor cancelled its tasks (it was shut down)")
 
     def submit(self, function: Callable[..., Any], *args: Any) -> Future:
         if self.executor is None:
@@ -214,7 +270,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
 
     At most ``window`` tasks (default: twice the workers) are in flight, and ``tasks`` is read
     only as fast as they finish. A task's exception is its outcome's ``error``; when its worker
-    process died :data:`ATTEMPTS` times, that error is :class:`WorkerDied`.
+    process died :data:`ATTEMPTS` times, that error is :class:`WorkerDied`. An engine that
+    cancels the tasks (a Dask scheduler gone) raises :class:`EngineLost`.
     """
     if engine.executor is None:
         for key, args in tasks:
@@ -234,6 +291,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
         except BrokenProcessPool:  # a pool of the caller's whose worker died: it takes no more
             return Outcome(key, error=WorkerDied("a worker process of the executor died, and "
                                                  "its pool takes no more tasks"))
+        except RuntimeError:  # shut down (a caller's pool, a client whose scheduler is gone)
+            raise engine.lost() from None
         return None
 
     exhausted = False
@@ -252,9 +311,12 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
         if not running:
             return
         done, _ = wait(running, return_when=FIRST_COMPLETED)
-        broken = False
+        broken = lost = False
         for future in done:
             key, args, attempt = running.pop(future)
+            if future.cancelled():  # only the engine cancels a task in flight here
+                lost = True
+                continue
             failure = future.exception()
             if isinstance(failure, BrokenProcessPool) and engine.owns_pool:
                 broken = True
@@ -268,6 +330,8 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
                 yield Outcome(key, future.result())
             else:
                 yield Outcome(key, error=failure)
+        if lost:  # after the outcomes that finished with it
+            raise engine.lost()
         if broken:
             # Every task of a broken pool fails; those still in flight are tried again.
             for future, (key, args, attempt) in list(running.items()):

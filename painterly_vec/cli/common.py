@@ -24,7 +24,7 @@ FLAGS = {
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
-    "strokes": "--strokes", "work_size": "--work-size",
+    "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
 }
 
 
@@ -171,6 +171,21 @@ def add_engine_options(parser: argparse.ArgumentParser) -> None:
     engine.add_argument("--scheduler", metavar="ADDRESS",
                         help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 "
                              '(needs pip install "painterly-vec[dask]")')
+
+
+def quiet_dask_logs() -> None:
+    """Silence Dask's own log lines in the client (a lost scheduler's reconnect tracebacks):
+    the command reports what went wrong in one line of its own."""
+    import logging
+
+    try:
+        import distributed  # noqa: F401  (its import sets the levels this replaces)
+    except ImportError:  # the engine says how to install it
+        return
+    for name, logger in list(logging.root.manager.loggerDict.items()):
+        if name.split(".")[0] in ("distributed", "tornado") and isinstance(logger,
+                                                                           logging.Logger):
+            logger.setLevel(logging.CRITICAL + 1)
 
 
 def duration(seconds: float) -> str:
