@@ -70,10 +70,14 @@ def check_coherence(coherence: str) -> None:
     if coherence not in COHERENCE_MODES:
         raise OptionError(f"coherence = {shown(coherence)} must be one of "
                           f"{', '.join(COHERENCE_MODES)}", options=("coherence",))
-# A pixel of a layer's reference "changed" when it moved by more than this share of T.
-CHANGE_SHARE = 0.25
-# A kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
-PRUNE_MARGIN = 0.15
+# A pixel of a layer's steady reference "changed" when it moved by more than this share of T,
+# and a kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
+# Both were measured on bench/bench_video.py: at half of T, the flow mode's warping error
+# against independent painting is that of the text's reading (0.03 and 0.17 at 320 x 180 on
+# the pan and the moving object; at 0.25 and 0.15 of T, 0.06 and 0.24), for an error to source
+# 1% to 2% higher.
+CHANGE_SHARE = 0.5
+PRUNE_MARGIN = 0.5
 # A kept stroke leaves once the flow stretched a gap between its control points past this many
 # times the gap it was traced with (R, or 4 R for straight lines).
 STRETCH_LIMIT = 2.0
