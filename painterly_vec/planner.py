@@ -129,17 +129,20 @@ def _author_starts(difference: np.ndarray, radius: float, grid_factor: float,
     half = step // 2
     height, width = difference.shape
     centre_y, centre_x = _author_centres(height, step), _author_centres(width, step)
-    # In bands of grid rows, so that the partial sums stay a small fraction of the image.
+    # In bands of grid rows, so that the partial sums stay a small fraction of the image; a
+    # one-pixel cell's sum is its pixel.
     band = max(1, _CHUNK // len(centre_x))
-    sums = np.concatenate([
+    sums = difference if step == 1 else np.concatenate([
         _window_sums(_window_sums(difference, centre_y[top : top + band], half, axis=0),
                      centre_x, half, axis=1)
         for top in range(0, len(centre_y), band)])
     ids = np.flatnonzero(sums > threshold * step * step)  # inf (unpainted) always is
     starts = np.empty((len(ids), 2))
-    for first in range(0, len(ids), _CHUNK):
-        rows, cols = np.divmod(ids[first : first + _CHUNK], len(centre_x))
-        starts[first : first + _CHUNK] = _largest_in_windows(
+    # Each chosen cell gathers its (g + 1)^2 window: as many cells at once as keep that small.
+    chunk = max(1, _CHUNK // (2 * half + 1) ** 2)
+    for first in range(0, len(ids), chunk):
+        rows, cols = np.divmod(ids[first : first + chunk], len(centre_x))
+        starts[first : first + chunk] = _largest_in_windows(
             difference, centre_y[rows], centre_x[cols], half)
     return starts, ids
 
@@ -182,7 +185,7 @@ def _largest_in_windows(difference: np.ndarray, ys: np.ndarray, xs: np.ndarray,
     window = difference[np.clip(rows, 0, height - 1)[:, None, :],
                         np.clip(cols, 0, width - 1)[:, :, None]]
     inside = col_in[:, :, None] & row_in[:, None, :]
-    window = np.where(inside, window, -1.0)
+    window = np.where(inside, window, np.float32(-1))
     best = np.argmax(window.reshape(len(xs), -1), axis=-1)
     x = cols[np.arange(len(xs)), best // len(shifts)]
     y = rows[np.arange(len(xs)), best % len(shifts)]
