@@ -19,7 +19,7 @@ from .model import Painting
 from .painter import paint
 from .planner import cell_count
 from .style import Style, load_style
-from .worksize import MIN_WORK_SIZE, WORK_SIZE
+from .worksize import MIN_WORK_SIZE, WORK_SIZE, work_shape
 
 # The budget is met when the count is within this share of it; the search aims at half that.
 BUDGET_TOLERANCE = 0.1
@@ -76,7 +76,7 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
     size = min(longer, work_size or longer)
 
     def first_layer(side: int) -> int:
-        shape = (max(1, round(height * side / longer)), max(1, round(width * side / longer)))
+        shape = work_shape(height, width, side) or (height, width)
         return cell_count(shape, style.radii[0], style.grid, style.cell_test)
 
     if first_layer(size) > strokes / 2:

@@ -1,4 +1,4 @@
-"""The same look at any photo size: a working size, and a stroke budget.
+"""The same look at any photo size: a working size.
 
 Radii, grid and stroke lengths are in source pixels, so a 12-megapixel phone photo would be a
 far finer painting than the same photo at 1,000 px, with millions of strokes that no

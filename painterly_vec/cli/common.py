@@ -114,18 +114,17 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
 
 
 def add_work_size(parser: argparse.ArgumentParser) -> None:
-    from ..worksize import MIN_WORK_SIZE, WORK_SIZE
+    from ..worksize import MIN_WORK_SIZE, WORK_SIZE, check_work_size
 
     def work_size(text: str) -> int | None:
         if text.strip().lower() == "full":
             return None
         try:
             value = int(text)
-        except ValueError:
-            value = -1
-        if value < MIN_WORK_SIZE:
+            check_work_size(value)
+        except (ValueError, OptionError):  # argparse names the option and exits with 2
             raise argparse.ArgumentTypeError(f"{text!r} is not a number of pixels of at least "
-                                             f"{MIN_WORK_SIZE}, nor full")
+                                             f"{MIN_WORK_SIZE}, nor full") from None
         return value
 
     parser.add_argument("--work-size", type=work_size, default=WORK_SIZE, metavar="PX|full",

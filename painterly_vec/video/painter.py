@@ -72,10 +72,10 @@ def check_coherence(coherence: str) -> None:
                           f"{', '.join(COHERENCE_MODES)}", options=("coherence",))
 # A pixel of a layer's steady reference "changed" when it moved by more than this share of T,
 # and a kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
-# Both were measured on bench/bench_video.py: at half of T, the flow mode's warping error
-# against independent painting is that of the text's reading (0.03 and 0.17 at 320 x 180 on
-# the pan and the moving object; at 0.25 and 0.15 of T, 0.06 and 0.24), for an error to source
-# 1% to 2% higher.
+# Both were measured on bench/bench_video.py (640 x 360): at half of T, the flow mode's warping
+# error against independent painting is 0.04 and 0.16 on the pan and the moving object (the
+# text's reading: 0.04 and 0.13; at 0.25 and 0.15 of T, 0.06 and 0.23), for an error to source
+# within 1% of that at the lower shares.
 CHANGE_SHARE = 0.5
 PRUNE_MARGIN = 0.5
 # A kept stroke leaves once the flow stretched a gap between its control points past this many
@@ -271,12 +271,15 @@ class VideoPainter:
 
 def steadied(reference: Reference, radius: float, style: Style) -> Reference:
     """The reference whose colours judge, from frame to frame, what changed and which strokes
-    still match: blurred as the paper's text blurs (sigma = f_sigma R, at least R / 2).
+    still match: blurred as the paper's text blurs (sigma = f_sigma R, at least R / 2); a text
+    reading's reference is that already.
 
     The author's references are nearly sharp (R = 2 paints against the frame itself), and a sharp
     texture moved by the flow differs from the next frame at every edge by a pixel's
     misalignment: judged on it, strokes would leave and be repainted every frame.
     """
+    if style.blur_kernel == "text":
+        return reference
     sigma = max(style.blur, 0.5) * radius
     features = cv2.GaussianBlur(np.asarray(reference.features, dtype=np.float32), (0, 0), sigma,
                                 borderType=cv2.BORDER_REFLECT)
