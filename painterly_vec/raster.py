@@ -74,9 +74,12 @@ class CairoCanvas:
 
     def __init__(self, width: int, height: int, *, scale: float = 1.0,
                  background: tuple[int, int, int] | None = None,
-                 antialias: str = "default", tolerance: float = 0.1) -> None:
-        self.width = max(1, round(width * scale))
-        self.height = max(1, round(height * scale))
+                 antialias: str = "default", tolerance: float = 0.1,
+                 size: tuple[int, int] | None = None) -> None:
+        """A ``width`` x ``height`` source drawn at ``scale``, or stretched to ``size``
+        (pixels across, down), as a video's even sides need."""
+        self.width, self.height = size or (max(1, round(width * scale)),
+                                           max(1, round(height * scale)))
         if max(self.width, self.height) > MAX_SIDE:
             raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
                              f"{self.width} x {self.height}")
@@ -96,9 +99,12 @@ class CairoCanvas:
             lib.cairo_paint(cr)
 
     def draw_layer(self, layer: Layer, *, colors: np.ndarray | None = None,
-                   opacity: float | None = None) -> None:
-        """Paint a layer's strokes in their order, in their colours and opacity or in these."""
-        if not len(layer):
+                   opacity: float | None = None, start: int = 0,
+                   stop: int | None = None) -> None:
+        """Paint a layer's strokes (those of ``start:stop``) in their order, in their colours
+        and opacity or in these (``colors`` one per stroke of the whole layer)."""
+        stop = len(layer) if stop is None else min(stop, len(layer))
+        if start >= stop:
             return
         colors = layer.colors if colors is None else colors
         opacity = layer.opacity if opacity is None else opacity
@@ -106,11 +112,11 @@ class CairoCanvas:
             raise ValueError(f"{len(layer)} strokes need {len(layer)} colours, not {len(colors)}")
         lib.cairo_set_line_width(self._context, 2 * layer.radius)
         # In chunks, so that the path data in flight stays small whatever the layer's size.
-        for start in range(0, len(layer), _CHUNK):
-            stop = min(start + _CHUNK, len(layer))
-            data, starts = _path_buffer(layer, start, stop)
-            self.stroke_paths(data, starts, colors[start:stop], opacity,
-                              discs=(np.diff(layer.offsets[start : stop + 1]) == 1,
+        for first in range(start, stop, _CHUNK):
+            last = min(first + _CHUNK, stop)
+            data, starts = _path_buffer(layer, first, last)
+            self.stroke_paths(data, starts, colors[first:last], opacity,
+                              discs=(np.diff(layer.offsets[first : last + 1]) == 1,
                                      layer.radius))
 
     def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,

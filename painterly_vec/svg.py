@@ -289,15 +289,19 @@ def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[
 
 
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
-                    background: bool = True) -> str:
+                    background: bool = True, css: str | None = None) -> str:
     """SVG text of a painting.
 
     ``width`` and ``height`` (e.g. "200mm") set the printed size; by default they are the
     source's size in pixels. ``background`` adds a rectangle of the canvas colour in a first
-    group of its own.
+    group of its own. ``css`` is a style sheet put in a ``<style>`` before the layers.
     """
     w, h = painting.width, painting.height
     parts = document_head(w, h, width=width, height=height)
+    if css is not None:
+        if "<" in css or "&" in css:
+            raise ValueError("a style sheet in SVG may not hold '<' or '&'")
+        parts.append(f"<style>{css}</style>")
     if background:
         parts += canvas_markup(w, h, painting.canvas)
     for number, layer in enumerate(painting.layers, start=1):

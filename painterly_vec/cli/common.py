@@ -25,6 +25,8 @@ FLAGS = {
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
     "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
+    "timelapse_seconds": "--timelapse-seconds", "timelapse_hold": "--timelapse-hold",
+    "timelapse_size": "--timelapse-size",
 }
 
 

@@ -30,6 +30,7 @@ from .common import (
     error_text,
     resolve_style,
 )
+from .timelapse import Watch, add_timelapse_options
 from .video import add_video_parser, cmd_video
 
 
@@ -63,6 +64,7 @@ def _build_parser() -> argparse.ArgumentParser:
                        help="a stroke budget: paint about N strokes (within 10%%), choosing the "
                             "threshold (and, if it must, a smaller working size)")
     add_max_pixels(paint)
+    add_timelapse_options(paint)
 
     render = commands.add_parser("render", help="turn a painting's .json into .svg, .png or "
                                  ".pdf, or its .svg into .png or .pdf")
@@ -201,6 +203,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     export.check_fill(image.shape[1], image.shape[0], style.radii)
+    watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0])
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     budget = None
@@ -223,6 +226,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
+    watch.write(painting, quiet=args.quiet)
     if outputs["svg"] is None:
         _stdout().write(built.text)
         sys.stdout.flush()

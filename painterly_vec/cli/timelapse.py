@@ -1,0 +1,92 @@
+"""``paint``'s options for watching the painting being made: a timelapse and an animated SVG."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .common import PROG, UsageError, check_output
+
+
+def add_timelapse_options(parser: argparse.ArgumentParser) -> None:
+    from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, MAX_SIDE
+
+    group = parser.add_argument_group("watching it paint")
+    group.add_argument("--timelapse", type=Path, metavar="OUT.mp4|OUT.gif",
+                       help="also write a video of the strokes being painted, in their order")
+    group.add_argument("--animated-svg", type=Path, metavar="OUT.svg",
+                       help="also write an SVG that paints itself when a browser opens it")
+    group.add_argument("--timelapse-seconds", type=float, metavar="S",
+                       help="how long the strokes take to appear in the timelapse and the "
+                            f"animated SVG (default {DEFAULT_SECONDS:g})")
+    group.add_argument("--timelapse-hold", type=float, metavar="S",
+                       help="how long the timelapse then shows the finished painting "
+                            f"(default {DEFAULT_HOLD:g})")
+    group.add_argument("--timelapse-size", type=int, metavar="PX",
+                       help="the timelapse frames' longer side in pixels (default: the "
+                            f"painting's, at most {MAX_SIDE})")
+
+
+@dataclass(frozen=True)
+class Watch:
+    """The timelapse and animated SVG asked for, checked before the painting is made."""
+
+    timelapse: Path | None
+    animated_svg: Path | None
+    seconds: float
+    hold: float
+    side: int | None
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace, inputs: list[Path], width: int,
+                  height: int) -> Watch:
+        """:class:`OptionError` (or :class:`UsageError`) now, not after the painting."""
+        from ..animated_svg import check_seconds
+        from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
+
+        timelapse, animated = args.timelapse, args.animated_svg
+        if timelapse is None:
+            given = [flag for flag, value in (("--timelapse-hold", args.timelapse_hold),
+                                              ("--timelapse-size", args.timelapse_size))
+                     if value is not None]
+            if animated is None and args.timelapse_seconds is not None:
+                given.insert(0, "--timelapse-seconds")
+            if given:
+                raise UsageError(f"{given[0]} applies to a timelapse: give --timelapse"
+                                 f"{' or --animated-svg' if 'seconds' in given[0] else ''}")
+        watch = cls(timelapse, animated,
+                    DEFAULT_SECONDS if args.timelapse_seconds is None else args.timelapse_seconds,
+                    DEFAULT_HOLD if args.timelapse_hold is None else args.timelapse_hold,
+                    args.timelapse_size)
+        if timelapse is not None:
+            if timelapse.suffix.lower() not in SUFFIXES:
+                raise UsageError(f"--timelapse {str(timelapse)!r} must end in "
+                                 f"{' or '.join(SUFFIXES)}")
+            check_output(timelapse, timelapse.suffix.lower(), "--timelapse", inputs)
+            plan_timelapse(width, height, timelapse.suffix, seconds=watch.seconds,
+                           hold=watch.hold, side=watch.side)
+        if animated is not None:
+            check_output(animated, ".svg", "--animated-svg", inputs)
+            check_seconds(watch.seconds)
+        return watch
+
+    def write(self, painting, *, quiet: bool) -> None:
+        if self.timelapse is not None:
+            from ..video.timelapse import FPS, write_timelapse
+
+            plan = write_timelapse(painting, self.timelapse, seconds=self.seconds,
+                                   hold=self.hold, side=self.side)
+            if not quiet:
+                held = f" + {plan.hold} held" if plan.hold else ""
+                print(f"{PROG}: timelapse: {plan.drawing}{held} frames of {plan.width} x "
+                      f"{plan.height} at {FPS} a second -> {self.timelapse}", file=sys.stderr)
+        if self.animated_svg is not None:
+            from ..animated_svg import animated_svg
+            from ..files import write_text_atomic
+
+            write_text_atomic(self.animated_svg, animated_svg(painting, seconds=self.seconds))
+            if not quiet:
+                print(f"{PROG}: animated SVG, {self.seconds:g} s -> {self.animated_svg}",
+                      file=sys.stderr)

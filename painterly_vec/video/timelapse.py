@@ -1,0 +1,181 @@
+"""A painting being made, as a video: its strokes drawn in their painted order, layer by layer.
+
+The frames come from one cairo canvas that each frame draws its next strokes onto, so a frame
+costs its own strokes, not the whole painting's; the last drawing frame is the painting as
+:meth:`~painterly_vec.model.Painting.render` draws it. An MP4 goes through the video mode's
+encoder (OpenCV's FFmpeg, MPEG-4 part 2); a GIF through :class:`~.gif.GifWriter`.
+
+Budgets: at most :data:`MAX_FRAMES` frames (two minutes at :data:`FPS` frames a second) and
+:data:`MAX_SIDE` pixels on a frame's longer side; one frame is held at a time, so memory does
+not grow with the frame count.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import secrets
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import OptionError
+
+if TYPE_CHECKING:  # the writers import OpenCV, Pillow and cairo when they run, not the CLI
+    from ..model import Painting
+    from ..raster import CairoCanvas
+
+FPS = 25
+MAX_FRAMES = 3000
+MAX_SIDE = 1280
+DEFAULT_SECONDS = 6.0
+DEFAULT_HOLD = 2.0
+SUFFIXES = (".mp4", ".gif")
+
+
+@dataclass(frozen=True)
+class TimelapsePlan:
+    """A timelapse's frame size and counts: ``drawing`` frames, the last one the whole
+    painting, then that frame held for ``hold`` frames (an MP4 repeats it; a GIF shows its
+    last frame that much longer)."""
+
+    width: int
+    height: int
+    drawing: int
+    hold: int
+
+    @property
+    def frames(self) -> int:
+        return self.drawing + self.hold
+
+
+def _seconds(value: float, name: str, *, positive: bool) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and (value > 0 if positive else value >= 0)):
+        kind = "positive" if positive else "non-negative"
+        raise OptionError(f"{name} = {value:g} must be a {kind} number of seconds",
+                          options=(name,))
+    return value
+
+
+def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEFAULT_SECONDS,
+                   hold: float = DEFAULT_HOLD, side: int | None = None) -> TimelapsePlan:
+    """The frames of a ``width`` x ``height`` painting's timelapse, checked against the
+    budgets (:class:`OptionError` if over one). ``side`` is the frame's longer side in pixels
+    (default: the painting's, up to :data:`MAX_SIDE`); an MP4's sides are made even."""
+    suffix = suffix.lower()
+    if suffix not in SUFFIXES:
+        raise OptionError(f"a timelapse must end in {' or '.join(SUFFIXES)}, not {suffix!r}")
+    seconds = _seconds(seconds, "timelapse_seconds", positive=True)
+    hold = _seconds(hold, "timelapse_hold", positive=False)
+    longest = max(width, height)
+    if side is None:
+        side = min(longest, MAX_SIDE)
+    elif isinstance(side, bool) or not isinstance(side, int) or not 2 <= side <= MAX_SIDE:
+        raise OptionError(f"timelapse_size = {side!r} must be a whole number of pixels from 2 "
+                          f"to {MAX_SIDE}", options=("timelapse_size",))
+    sides = [max(1, round(n * side / longest)) for n in (width, height)]
+    if suffix == ".mp4":  # the encoder's 4:2:0 colour needs even sides
+        sides = [max(2, 2 * round(n / 2)) for n in sides]
+    drawing = max(1, round(seconds * FPS))
+    held = round(hold * FPS) if suffix == ".mp4" else 0
+    if drawing + held > MAX_FRAMES:
+        raise OptionError(f"timelapse_seconds {seconds:g} + timelapse_hold {hold:g} make "
+                          f"{drawing + held:,} frames at {FPS} a second; a timelapse has at "
+                          f"most {MAX_FRAMES:,} ({MAX_FRAMES // FPS} s)",
+                          options=("timelapse_seconds", "timelapse_hold"))
+    return TimelapsePlan(sides[0], sides[1], drawing, held)
+
+
+def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.ndarray]:
+    """The drawing frames, RGB uint8: frame i (from 1) shows the first N i / n of the N
+    strokes in painted order, so the last one is the whole painting. Each frame is a view of
+    the canvas, valid until the next one is made."""
+    canvas = _canvas(painting, plan)
+    layers = [layer for layer in painting.layers if len(layer)]
+    counts = painting.stroke_count * np.arange(1, plan.drawing + 1) // plan.drawing
+    layer, drawn = 0, 0  # the layer being drawn, and its strokes already drawn
+    done = 0  # strokes drawn in all
+    for count in counts.tolist():
+        while done < count:
+            take = min(count - done, len(layers[layer]) - drawn)
+            canvas.draw_layer(layers[layer], start=drawn, stop=drawn + take)
+            drawn += take
+            done += take
+            if drawn == len(layers[layer]):
+                layer, drawn = layer + 1, 0
+        yield canvas.to_rgb()
+
+
+def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DEFAULT_SECONDS,
+                    hold: float = DEFAULT_HOLD, side: int | None = None) -> TimelapsePlan:
+    """Write a timelapse of ``painting`` being painted to ``path`` (.mp4 or .gif), whole (a
+    temporary file renamed over it): ``seconds`` of drawing at :data:`FPS` frames a second,
+    then the painting held ``hold`` seconds. ``side`` is the frames' longer side in pixels.
+    Returns the plan it followed.
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv, tempfile, pathlib
+    >>> painting = pv.paint(np.full((32, 48, 3), 90, np.uint8), "impressionist", seed=0)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     plan = write_timelapse(painting, pathlib.Path(folder) / "t.gif", seconds=1, hold=0)
+    >>> plan.drawing, plan.width, plan.height
+    (25, 48, 32)
+    """
+    path = Path(path)
+    plan = plan_timelapse(painting.width, painting.height, path.suffix, seconds=seconds,
+                          hold=hold, side=side)
+    temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp{path.suffix}")
+    try:
+        if path.suffix.lower() == ".gif":
+            _write_gif(painting, plan, temporary, hold)
+        else:
+            _write_mp4(painting, plan, temporary)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)
+    return plan
+
+
+def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
+    from .frames import VideoOutput
+
+    video = VideoOutput(target, FPS, (plan.width, plan.height))
+    try:
+        for frame in timelapse_frames(painting, plan):
+            video.write(frame)
+        for _ in range(plan.hold):
+            video.write(frame)
+        video.finish()
+    finally:
+        video.close()
+
+
+def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float) -> None:
+    from .gif import GifWriter
+
+    # The palette: the last frame's colours (the painting's), and its canvas exactly.
+    last = _canvas(painting, plan)
+    for layer in painting.layers:
+        last.draw_layer(layer)
+    with open(target, "xb") as file:
+        writer = GifWriter(file, last.to_rgb(), exact=[painting.canvas])
+        del last
+        for number, frame in enumerate(timelapse_frames(painting, plan), start=1):
+            writer.write(frame, 1 / FPS + (hold if number == plan.drawing else 0.0))
+        writer.finish()
+        file.flush()
+        os.fsync(file.fileno())
+
+
+def _canvas(painting: Painting, plan: TimelapsePlan) -> CairoCanvas:
+    """A canvas of the frames' size: the painting's own (as its PNG is drawn) or stretched."""
+    from ..raster import CairoCanvas
+
+    size = (plan.width, plan.height)
+    return CairoCanvas(painting.width, painting.height, background=painting.canvas,
+                       size=None if size == (painting.width, painting.height) else size)
