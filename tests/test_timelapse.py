@@ -1,0 +1,182 @@
+"""The timelapse: strokes drawn in painted order, ending on the painting as its PNG shows it."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+from PIL import Image
+
+import painterly_vec as pv
+from painterly_vec.cli import main
+from painterly_vec.errors import OptionError
+from painterly_vec.video.timelapse import (
+    FPS,
+    MAX_FRAMES,
+    MAX_SIDE,
+    plan_timelapse,
+    timelapse_frames,
+    write_timelapse,
+)
+
+from .conftest import small_photo
+
+# Lossy encoders, stated: mean |difference| (0..255) of the last frame to the painting's PNG.
+# A GIF maps the painting to 254 of its colours (and its canvas exactly): about 2.3 here. An
+# MP4 is MPEG-4 with 4:2:0 colour (a stroke's edge shares its chroma with its neighbours):
+# about 7 on the last drawing frame of this small painting, 4.6 once held; the frame before
+# the last drawing frame is 16 away.
+GIF_TOLERANCE = 4.0
+MP4_TOLERANCE = 8.0
+
+
+@pytest.fixture(scope="module")
+def painting() -> pv.Painting:
+    photo = small_photo("astronaut", 96)[16:80]  # 96 x 64
+    return pv.paint(photo, "impressionist", seed=0)
+
+
+def gif_frames(path) -> tuple[list[np.ndarray], list[int]]:
+    with Image.open(path) as gif:
+        frames, durations = [], []
+        for index in range(gif.n_frames):
+            gif.seek(index)
+            frames.append(np.asarray(gif.convert("RGB")).astype(np.int16))
+            durations.append(gif.info["duration"])
+    return frames, durations
+
+
+def mp4_frames(path) -> list[np.ndarray]:
+    capture = cv2.VideoCapture(str(path))
+    frames = []
+    while True:
+        ok, bgr = capture.read()
+        if not ok:
+            break
+        frames.append(bgr[..., ::-1].astype(np.int16))
+    capture.release()
+    return frames
+
+
+def test_frames_draw_the_strokes_in_painted_order_and_end_on_the_render(painting):
+    plan = plan_timelapse(painting.width, painting.height, ".gif", seconds=1.2, hold=0)
+    frames = [frame.copy() for frame in timelapse_frames(painting, plan)]
+    assert len(frames) == plan.drawing == 30
+    assert np.array_equal(frames[-1], painting.render())  # drawn on one canvas, bit for bit
+    # Frame i is the painting cut after its first N i / n strokes, layer by layer.
+    sizes = np.cumsum([len(layer) for layer in painting.layers])
+    for i in (1, 7, 15, 22):
+        count = painting.stroke_count * i // plan.drawing
+        layers = []
+        for layer, end in zip(painting.layers, sizes, strict=True):
+            keep = max(0, min(len(layer), count - (end - len(layer))))
+            layers.append(layer.take(np.arange(keep)))
+        cut = pv.Painting(painting.width, painting.height, painting.canvas, tuple(layers))
+        assert np.array_equal(frames[i - 1], cut.render()), i
+    # It comes closer to the painting as it goes.
+    away = [np.abs(f.astype(int) - frames[-1]).mean() for f in frames]
+    assert away[0] > away[len(frames) // 2] > away[-2] > away[-1] == 0
+
+
+def test_gif_ends_on_the_png_and_holds_it(painting, tmp_path):
+    path = tmp_path / "t.gif"
+    plan = write_timelapse(painting, path, seconds=1.0, hold=1.5)
+    frames, durations = gif_frames(path)
+    assert len(frames) == plan.drawing == FPS
+    assert durations[:-1] == [1000 // FPS] * (FPS - 1) and durations[-1] == 1000 // FPS + 1500
+    reference = painting.render().astype(np.int16)
+    assert frames[-1].shape == reference.shape
+    assert np.abs(frames[-1] - reference).mean() < GIF_TOLERANCE
+    # The tolerance sees a wrong frame: the one before the end, still unfinished.
+    assert np.abs(frames[len(frames) // 2] - reference).mean() > GIF_TOLERANCE
+    again = tmp_path / "again.gif"
+    write_timelapse(painting, again, seconds=1.0, hold=1.5)
+    assert again.read_bytes() == path.read_bytes()
+
+
+def test_mp4_has_the_frames_asked_for_and_ends_on_the_png(painting, tmp_path):
+    path = tmp_path / "t.mp4"
+    plan = write_timelapse(painting, path, seconds=0.8, hold=0.4)
+    frames = mp4_frames(path)
+    assert (plan.drawing, plan.hold) == (20, 10)
+    assert len(frames) == 30
+    reference = painting.render().astype(np.int16)
+    assert np.abs(frames[-1] - reference).mean() < MP4_TOLERANCE
+    assert np.abs(frames[plan.drawing - 1] - reference).mean() < MP4_TOLERANCE
+    assert np.abs(frames[plan.drawing // 2] - reference).mean() > MP4_TOLERANCE
+    assert not list(tmp_path.glob(".*"))  # no temporary left
+
+
+def test_frame_size_is_bounded_and_even_for_mp4():
+    assert (plan_timelapse(95, 63, ".mp4").width, plan_timelapse(95, 63, ".mp4").height) \
+        == (96, 64)
+    assert (plan_timelapse(95, 63, ".gif").width, plan_timelapse(95, 63, ".gif").height) \
+        == (95, 63)
+    big = plan_timelapse(4000, 3000, ".mp4")
+    assert (big.width, big.height) == (MAX_SIDE, 960)
+    small = plan_timelapse(4000, 3000, ".gif", side=256)
+    assert (small.width, small.height) == (256, 192)
+
+
+def test_a_smaller_frame_is_the_painting_scaled(painting, tmp_path):
+    plan = write_timelapse(painting, tmp_path / "t.gif", seconds=0.2, hold=0, side=48)
+    frames, _ = gif_frames(tmp_path / "t.gif")
+    assert frames[-1].shape == (32, 48, 3) == (plan.height, plan.width, 3)
+    reference = painting.render(scale=0.5).astype(np.int16)
+    assert np.abs(frames[-1] - reference).mean() < GIF_TOLERANCE
+
+
+@pytest.mark.parametrize(("options", "words"), [
+    ({"seconds": 0}, "timelapse_seconds = 0 must be a positive"),
+    ({"seconds": float("nan")}, "timelapse_seconds = nan"),
+    ({"hold": -1}, "timelapse_hold = -1 must be a non-negative"),
+    ({"seconds": 100, "hold": 21}, f"most {MAX_FRAMES:,}"),
+    ({"side": MAX_SIDE + 1}, f"from 2 to {MAX_SIDE}"),
+    ({"side": 1.5}, "must be a whole number"),
+])
+def test_bad_options_are_refused_before_any_frame(options, words):
+    with pytest.raises(OptionError, match=words):
+        plan_timelapse(96, 64, ".mp4", **options)
+
+
+def test_the_frame_count_bound_is_the_one_stated():
+    seconds = MAX_FRAMES / FPS
+    assert plan_timelapse(96, 64, ".mp4", seconds=seconds - 1, hold=1).frames == MAX_FRAMES
+    with pytest.raises(OptionError):
+        plan_timelapse(96, 64, ".mp4", seconds=seconds, hold=0.04)
+
+
+def test_cli_timelapse_ends_on_the_png_it_writes(tmp_path, capsys, painting):
+    photo = tmp_path / "in.png"
+    cv2.imwrite(str(photo), small_photo("astronaut", 96)[16:80, :, ::-1])
+    png, gif = tmp_path / "a.png", tmp_path / "a.gif"
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--png", str(png),
+                 "--timelapse", str(gif), "--timelapse-seconds", "0.4",
+                 "--timelapse-hold", "1"])
+    assert code == 0, capsys.readouterr().err
+    assert "timelapse: 10 frames of 96 x 64" in capsys.readouterr().err
+    frames, durations = gif_frames(gif)
+    assert len(frames) == 10 and durations[-1] == 1040
+    written = cv2.imread(str(png))[..., ::-1].astype(np.int16)
+    assert np.abs(frames[-1] - written).mean() < GIF_TOLERANCE
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["--timelapse", "{tmp}/t.avi"], "--timelapse '{tmp}/t.avi' must end in .mp4 or .gif"),
+    (["--timelapse", "{tmp}/t.gif", "--timelapse-seconds", "0"],
+     "--timelapse-seconds 0 must be a positive number of seconds"),
+    (["--timelapse", "{tmp}/t.mp4", "--timelapse-seconds", "200"], "at most 3,000"),
+    (["--timelapse", "{tmp}/t.mp4", "--timelapse-size", "9999"], "--timelapse-size 9999"),
+    (["--timelapse-hold", "1"], "--timelapse-hold applies to a timelapse"),
+    (["--timelapse-seconds", "1"], "give --timelapse or --animated-svg"),
+    (["--timelapse", "{tmp}/in.png"], "must end in .mp4 or .gif"),
+    (["--timelapse", "{tmp}/no/t.gif"], "does not exist"),
+])
+def test_cli_refuses_bad_timelapse_options_in_one_line(tmp_path, capsys, argv, words):
+    photo = tmp_path / "in.png"
+    cv2.imwrite(str(photo), np.full((24, 32, 3), 90, np.uint8))
+    argv = [a.format(tmp=tmp_path) for a in argv]
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and words.format(tmp=tmp_path) in err, err
+    assert not (tmp_path / "a.svg").exists()  # refused before painting
