@@ -10,6 +10,9 @@ done
 # The paper's Figure 2: the painting after each layer (brushes 8, 4 and 2).
 painterly-vec paint astronaut.png --style impressionist -o astronaut-impressionist.svg \
     --layers-dir layers
+# The Impressionist painting being made (README): 5 s of strokes, then 2 s of the painting.
+painterly-vec paint astronaut.png --style impressionist -o astronaut-impressionist.svg \
+    --timelapse astronaut-timelapse.gif --timelapse-seconds 5 --timelapse-hold 2
 # The Expressionist SVG (14,000 long strokes) is kept compressed; Inkscape opens .svgz as is.
 gzip -n -9 -c astronaut-expressionist.svg > astronaut-expressionist.svgz
 rm astronaut-expressionist.svg

@@ -15,11 +15,13 @@ _EXPORTS = {
     "paint": "painter", "paint_many": "batch",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
+    "write_timelapse": "video.timelapse", "animated_svg": "svg_animation",
 }
 __all__ = [
     "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
     "StyleError",
-    "interpolate", "load_style", "paint", "paint_many", "paint_video",
+    "animated_svg", "interpolate", "load_style", "paint", "paint_many", "paint_video",
+    "write_timelapse",
 ]
 __version__ = "0.1.0"
 
@@ -29,7 +31,9 @@ if TYPE_CHECKING:
     from .model import Layer, Painting, Stroke
     from .painter import paint
     from .style import Style, interpolate, load_style
+    from .svg_animation import animated_svg
     from .video.painter import paint_video
+    from .video.timelapse import write_timelapse
 
 
 def __getattr__(name: str):

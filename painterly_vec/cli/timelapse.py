@@ -43,7 +43,7 @@ class Watch:
     def from_args(cls, args: argparse.Namespace, inputs: list[Path], width: int,
                   height: int) -> Watch:
         """:class:`OptionError` (or :class:`UsageError`) now, not after the painting."""
-        from ..animated_svg import check_seconds
+        from ..svg_animation import check_seconds
         from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
 
         timelapse, animated = args.timelapse, args.animated_svg
@@ -83,8 +83,8 @@ class Watch:
                 print(f"{PROG}: timelapse: {plan.drawing}{held} frames of {plan.width} x "
                       f"{plan.height} at {FPS} a second -> {self.timelapse}", file=sys.stderr)
         if self.animated_svg is not None:
-            from ..animated_svg import animated_svg
             from ..files import write_text_atomic
+            from ..svg_animation import animated_svg
 
             write_text_atomic(self.animated_svg, animated_svg(painting, seconds=self.seconds))
             if not quiet:

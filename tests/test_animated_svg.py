@@ -1,0 +1,136 @@
+"""The animated SVG: the painting's own SVG with timing, drawn by Chromium as it paints itself.
+
+Chromium is Debian's ``chromium`` driven by Playwright (.ci/run installs it); elsewhere a
+missing browser skips the browser's tests, under CI it fails them.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import shutil
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import painterly_vec as pv
+from painterly_vec.cli import main
+from painterly_vec.errors import OptionError
+from painterly_vec.svg_animation import MAX_STEPS, animated_svg, stroke_delays
+
+from .conftest import small_photo
+
+CHROMIUM = "/usr/bin/chromium"
+RENDERER_TOLERANCE = 2.0  # mean |difference| between renderers, as tests/test_renderers.py
+
+
+@pytest.fixture(scope="module")
+def painting() -> pv.Painting:
+    return pv.paint(small_photo("astronaut", 96)[16:80], "impressionist", seed=0)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if not shutil.which(CHROMIUM) or not _has_playwright():
+        if os.environ.get("CI"):
+            pytest.fail("chromium or playwright is missing; .ci/run should have installed it")
+        pytest.skip("chromium or playwright is not installed")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        yield launched
+        launched.close()
+
+
+def _has_playwright() -> bool:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def test_it_is_the_painting_svg_with_a_style_sheet(painting):
+    text = animated_svg(painting, seconds=3)
+    without = re.sub(r"<style>[^<]*</style>\n", "", text)
+    assert without == painting.to_svg()  # the SVG writer's own text, strokes untouched
+    assert text.count("<style>") == 1
+
+
+def test_delays_grow_in_painted_order_over_the_seconds(painting):
+    delays = np.concatenate(stroke_delays(painting, seconds=3))
+    assert len(delays) == painting.stroke_count
+    assert delays[0] == 0 and np.all(np.diff(delays) >= 0)
+    assert len(np.unique(delays)) == MAX_STEPS  # 1462 strokes in 250 steps
+    assert 2900 <= delays[-1] < 3000
+
+
+def test_every_stroke_gets_its_delay_in_the_browser(painting, browser, tmp_path):
+    path = tmp_path / "a.svg"
+    path.write_text(animated_svg(painting, seconds=3))
+    page = browser.new_page()
+    page.goto(path.as_uri())
+    shown = page.evaluate("""() => [...document.querySelectorAll('path, circle')].map(e => {
+        const style = getComputedStyle(e);
+        return [style.animationName, parseFloat(style.animationDelay) * 1000];
+    })""")
+    page.close()
+    assert len(shown) == painting.stroke_count
+    assert {name for name, _ in shown} == {"painterly-stroke"}
+    assert np.allclose([delay for _, delay in shown],
+                       np.concatenate(stroke_delays(painting, seconds=3)))
+
+
+def screenshot(page, width: int, height: int) -> np.ndarray:
+    png = page.screenshot(clip={"x": 0, "y": 0, "width": width, "height": height})
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(np.float32)
+
+
+def test_it_ends_as_the_painting_and_starts_bare(painting, browser, tmp_path):
+    path = tmp_path / "a.svg"
+    path.write_text(animated_svg(painting, seconds=3))
+    page = browser.new_page(viewport={"width": painting.width, "height": painting.height})
+    page.goto(path.as_uri())
+    ours = painting.render().astype(np.float32)
+    states = {}
+    for name, time in (("start", 0), ("middle", 1500)):
+        page.evaluate(f"""() => document.getAnimations().forEach(a => {{
+            a.pause(); a.currentTime = {time}; }})""")
+        states[name] = screenshot(page, painting.width, painting.height)
+    page.evaluate("() => document.getAnimations().forEach(a => a.finish())")
+    states["end"] = screenshot(page, painting.width, painting.height)
+    page.close()
+    assert np.abs(states["end"] - ours).mean() < RENDERER_TOLERANCE
+    canvas = np.array(painting.canvas, dtype=np.float32)
+    assert np.abs(states["start"] - canvas).max() == 0  # nothing painted yet
+    # Half way it is neither: the comparison above can fail.
+    assert np.abs(states["middle"] - ours).mean() > RENDERER_TOLERANCE
+    assert np.abs(states["middle"] - canvas).mean() > RENDERER_TOLERANCE
+
+
+def test_the_style_sheet_stays_small_whatever_the_strokes(painting):
+    css = re.search(r"<style>([^<]*)</style>", animated_svg(painting)).group(1)
+    assert css.count("animation-delay") <= MAX_STEPS + len(painting.layers)
+    assert len(css) < 60 * (MAX_STEPS + len(painting.layers))
+
+
+@pytest.mark.parametrize("seconds", [0, -1, float("inf"), 4000])
+def test_bad_seconds_are_refused(painting, seconds):
+    with pytest.raises(OptionError, match="timelapse_seconds"):
+        animated_svg(painting, seconds=seconds)
+
+
+def test_cli_writes_the_animated_svg(tmp_path, capsys, painting):
+    photo = tmp_path / "in.png"
+    Image.fromarray(small_photo("astronaut", 96)[16:80]).save(photo)
+    target = tmp_path / "anim.svg"
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--animated-svg",
+                 str(target), "--timelapse-seconds", "3"])
+    assert code == 0, capsys.readouterr().err
+    assert target.read_text() == animated_svg(painting, seconds=3)
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--animated-svg",
+                 str(photo)]) == 2
+    assert "--animated-svg" in capsys.readouterr().err
