@@ -159,6 +159,7 @@ def test_cli_timelapse_ends_on_the_png_it_writes(tmp_path, capsys, painting):
     assert len(frames) == 10 and durations[-1] == 1040
     written = cv2.imread(str(png))[..., ::-1].astype(np.int16)
     assert np.abs(frames[-1] - written).mean() < GIF_TOLERANCE
+    assert not list(tmp_path.glob(".*"))  # the temporaries were renamed or removed
 
 
 @pytest.mark.parametrize(("argv", "words"), [
@@ -171,6 +172,7 @@ def test_cli_timelapse_ends_on_the_png_it_writes(tmp_path, capsys, painting):
     (["--timelapse-seconds", "1"], "give --timelapse or --animated-svg"),
     (["--timelapse", "{tmp}/in.png"], "must end in .mp4 or .gif"),
     (["--timelapse", "{tmp}/no/t.gif"], "does not exist"),
+    (["--animated-svg", "{tmp}/a.svg"], "--animated-svg '{tmp}/a.svg' is also the painting's"),
 ])
 def test_cli_refuses_bad_timelapse_options_in_one_line(tmp_path, capsys, argv, words):
     photo = tmp_path / "in.png"
@@ -180,3 +182,23 @@ def test_cli_refuses_bad_timelapse_options_in_one_line(tmp_path, capsys, argv, w
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and words.format(tmp=tmp_path) in err, err
     assert not (tmp_path / "a.svg").exists()  # refused before painting
+
+
+@pytest.mark.parametrize(("size", "named"), [
+    ("120k", "a.svg"),  # room for the timelapse (about 20 KB), not for the SVG beside it
+    ("8k", "a.gif"),  # no room for the timelapse itself
+    ("8k", "a.mp4"),
+])
+def test_a_full_disk_leaves_no_output_and_names_the_file(tmp_path, capsys, size, named):
+    from .disk import small_disk
+
+    photo = tmp_path / "in.png"
+    cv2.imwrite(str(photo), small_photo("astronaut", 96)[16:80, :, ::-1])
+    video = "a.mp4" if named == "a.mp4" else "a.gif"
+    with small_disk(tmp_path / "disk", size) as disk:
+        code = main(["paint", str(photo), "-o", str(disk / "a.svg"), "-q", "--timelapse",
+                     str(disk / video), "--timelapse-seconds", "0.4"])
+        err = capsys.readouterr().err
+        assert code == 1 and err.count("\n") == 1, err
+        assert str(disk / named) in err and "space" in err, err
+        assert not list(disk.iterdir())  # neither output, no temporary

@@ -203,7 +203,8 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     if outputs["png"] or args.pen_previews is not None:
         export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
     export.check_fill(image.shape[1], image.shape[0], style.radii)
-    watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0])
+    watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0],
+                            [path for path in outputs.values() if path])
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
     budget = None
@@ -225,8 +226,8 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         for preview in pen_preview_paths(args.pen_previews, built.groups):
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
-    export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
-    watch.write(painting, quiet=args.quiet)
+    with watch.written(painting, quiet=args.quiet):
+        export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
     if outputs["svg"] is None:
         _stdout().write(built.text)
         sys.stdout.flush()

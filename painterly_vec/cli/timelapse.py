@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import os
+import secrets
 import sys
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import PainterlyError
+from ..files import real_path
 from .common import PROG, UsageError, check_output
 
 
@@ -40,9 +46,10 @@ class Watch:
     side: int | None
 
     @classmethod
-    def from_args(cls, args: argparse.Namespace, inputs: list[Path], width: int,
-                  height: int) -> Watch:
-        """:class:`OptionError` (or :class:`UsageError`) now, not after the painting."""
+    def from_args(cls, args: argparse.Namespace, inputs: Sequence[Path], width: int,
+                  height: int, outputs: Sequence[Path] = ()) -> Watch:
+        """:class:`OptionError` (or :class:`UsageError`) now, not after the painting; the
+        animated SVG may not be one of the run's other ``outputs``."""
         from ..svg_animation import check_seconds
         from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
 
@@ -69,24 +76,50 @@ class Watch:
                            hold=watch.hold, side=watch.side)
         if animated is not None:
             check_output(animated, ".svg", "--animated-svg", inputs)
+            if any(real_path(animated) == real_path(other) for other in outputs):
+                raise UsageError(f"--animated-svg {str(animated)!r} is also the painting's "
+                                 "SVG; give it a name of its own")
             check_seconds(watch.seconds)
         return watch
 
-    def write(self, painting, *, quiet: bool) -> None:
-        if self.timelapse is not None:
-            from ..video.timelapse import FPS, write_timelapse
+    @contextmanager
+    def written(self, painting, *, quiet: bool) -> Iterator[None]:
+        """Make the timelapse and the animated SVG in temporary files, then run the block (the
+        run's other outputs) and rename them into place only if it ends well: like the other
+        outputs, none is replaced unless all could be written."""
+        made: list[tuple[Path, Path]] = []
+        try:
+            if self.timelapse is not None:
+                from ..video.timelapse import FPS, named_for, write_timelapse
 
-            plan = write_timelapse(painting, self.timelapse, seconds=self.seconds,
-                                   hold=self.hold, side=self.side)
-            if not quiet:
-                held = f" + {plan.hold} held" if plan.hold else ""
-                print(f"{PROG}: timelapse: {plan.drawing}{held} frames of {plan.width} x "
-                      f"{plan.height} at {FPS} a second -> {self.timelapse}", file=sys.stderr)
-        if self.animated_svg is not None:
-            from ..files import write_text_atomic
-            from ..svg_animation import animated_svg
+                made.append((_temporary(self.timelapse), self.timelapse))
+                try:
+                    plan = write_timelapse(painting, made[-1][0], seconds=self.seconds,
+                                           hold=self.hold, side=self.side)
+                except (OSError, PainterlyError) as error:
+                    raise named_for(error, *made[-1]) from None
+                if not quiet:
+                    held = f" + {plan.hold} held" if plan.hold else ""
+                    print(f"{PROG}: timelapse: {plan.drawing}{held} frames of {plan.width} x "
+                          f"{plan.height} at {FPS} a second -> {self.timelapse}",
+                          file=sys.stderr)
+            if self.animated_svg is not None:
+                from ..files import write_text_atomic
+                from ..svg_animation import animated_svg
 
-            write_text_atomic(self.animated_svg, animated_svg(painting, seconds=self.seconds))
-            if not quiet:
-                print(f"{PROG}: animated SVG, {self.seconds:g} s -> {self.animated_svg}",
-                      file=sys.stderr)
+                made.append((_temporary(self.animated_svg), self.animated_svg))
+                write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds))
+                if not quiet:
+                    print(f"{PROG}: animated SVG, {self.seconds:g} s -> {self.animated_svg}",
+                          file=sys.stderr)
+            yield
+            for temporary, target in made:
+                os.replace(temporary, target)
+        finally:
+            for temporary, _ in made:
+                temporary.unlink(missing_ok=True)
+
+
+def _temporary(path: Path) -> Path:
+    """A hidden name beside ``path``, with its suffix (the encoder picks its codec by it)."""
+    return path.with_name(f".{path.name}.{secrets.token_hex(4)}.part{path.suffix}")

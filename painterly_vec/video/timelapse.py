@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, PainterlyError
 
 if TYPE_CHECKING:  # the writers import OpenCV, Pillow and cairo when they run, not the CLI
     from ..model import Painting
@@ -136,9 +136,19 @@ def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DE
         else:
             _write_mp4(painting, plan, temporary)
         os.replace(temporary, path)
+    except (OSError, PainterlyError) as error:
+        raise named_for(error, temporary, path) from None
     finally:
         temporary.unlink(missing_ok=True)
     return plan
+
+
+def named_for(error: OSError | PainterlyError, temporary: Path,
+              path: Path) -> OSError | PainterlyError:
+    """The error of writing ``temporary``, naming ``path`` instead (what the user asked for)."""
+    if isinstance(error, OSError):
+        return OSError(error.errno, error.strerror, str(path))
+    return type(error)(str(error).replace(str(temporary), str(path)), options=error.options)
 
 
 def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
