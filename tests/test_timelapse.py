@@ -87,8 +87,12 @@ def test_gif_ends_on_the_png_and_holds_it(painting, tmp_path):
     reference = painting.render().astype(np.int16)
     assert frames[-1].shape == reference.shape
     assert np.abs(frames[-1] - reference).mean() < GIF_TOLERANCE
-    # The tolerance sees a wrong frame: the one before the end, still unfinished.
+    # The tolerance sees a wrong frame: one half way, still unfinished.
     assert np.abs(frames[len(frames) // 2] - reference).mean() > GIF_TOLERANCE
+    # The canvas keeps its colour exactly where it still shows.
+    first = next(timelapse_frames(painting, plan))
+    bare = (first == painting.canvas).all(axis=-1)
+    assert bare.any() and (frames[0][bare] == painting.canvas).all()
     again = tmp_path / "again.gif"
     write_timelapse(painting, again, seconds=1.0, hold=1.5)
     assert again.read_bytes() == path.read_bytes()
@@ -185,7 +189,7 @@ def test_cli_refuses_bad_timelapse_options_in_one_line(tmp_path, capsys, argv, w
 
 
 @pytest.mark.parametrize(("size", "named"), [
-    ("120k", "a.svg"),  # room for the timelapse (about 20 KB), not for the SVG beside it
+    ("120k", "a.svg"),  # room for the timelapse (about 40 KB), not for the SVG beside it
     ("8k", "a.gif"),  # no room for the timelapse itself
     ("8k", "a.mp4"),
 ])

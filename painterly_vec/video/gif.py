@@ -5,8 +5,9 @@ end; Pillow's GIF plugin also gives the header and each frame's bytes apart
 (``getheader``, ``getdata``), and those are written as the frames come.
 
 Every frame is mapped to one palette, found from a picture that holds the animation's colours
-(a timelapse's last frame: the painting) plus colours that must be exact (its canvas), with no
-dithering, so that what does not change between frames keeps its indices. A frame after the
+(a timelapse's: its painting) plus colours that must be exact (its canvas), each pixel to the
+nearest colour without dithering, so that what does not change between frames keeps its
+indices. A frame after the
 first is written as the rectangle around what changed, its unchanged pixels transparent (the
 earlier frame shows through; they compress to almost nothing).
 """
@@ -25,10 +26,11 @@ _TRANSPARENT = 255
 
 
 class GifWriter:
-    """RGB frames of one size appended to an open binary file, each shown ``delay`` seconds
-    (GIF counts hundredths); :meth:`finish` writes the trailer."""
+    """RGB frames of ``size`` (across, down) appended to an open binary file, each shown
+    ``delay`` seconds (GIF counts hundredths), in the colours of ``palette_source`` (an RGB
+    picture of any size) and the ``exact`` ones; :meth:`finish` writes the trailer."""
 
-    def __init__(self, file: BinaryIO, palette_source: np.ndarray,
+    def __init__(self, file: BinaryIO, size: tuple[int, int], palette_source: np.ndarray,
                  exact: Sequence[tuple[int, int, int]] = ()) -> None:
         if len(exact) > _TRANSPARENT - _FOUND:
             raise ValueError(f"a GIF palette keeps at most {_TRANSPARENT - _FOUND} exact colours")
@@ -41,21 +43,16 @@ class GifWriter:
         colors += [0] * (3 * 256 - len(colors))
         self._palette = Image.new("P", (1, 1))
         self._palette.putpalette(colors)
-        # Exact colours take their own index, not the nearest found one.
-        self._exact = [(np.array(color, dtype=np.uint8), _FOUND + i)
-                       for i, color in enumerate(exact)]
         self.file = file
-        self.size = (palette_source.shape[1], palette_source.shape[0])
+        self.size = size
         self.written = 0
         self._previous: np.ndarray | None = None
 
     def _indices(self, rgb: np.ndarray) -> np.ndarray:
+        # Each pixel to its nearest palette colour: an exact colour to itself.
         image = Image.fromarray(np.ascontiguousarray(rgb)).quantize(
             palette=self._palette, dither=Image.Dither.NONE)
-        indices = np.asarray(image).copy()
-        for color, index in self._exact:
-            indices[(rgb == color).all(axis=-1)] = index
-        return indices
+        return np.asarray(image)
 
     def write(self, rgb: np.ndarray, delay: float) -> None:
         if (rgb.shape[1], rgb.shape[0]) != self.size:

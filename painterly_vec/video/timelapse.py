@@ -34,6 +34,7 @@ MAX_SIDE = 1280
 DEFAULT_SECONDS = 6.0
 DEFAULT_HOLD = 2.0
 SUFFIXES = (".mp4", ".gif")
+PALETTE_SIDE = 256
 
 
 @dataclass(frozen=True)
@@ -166,14 +167,18 @@ def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
 
 
 def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float) -> None:
+    from ..raster import CairoCanvas
     from .gif import GifWriter
 
-    # The palette: the last frame's colours (the painting's), and its canvas exactly.
-    last = _canvas(painting, plan)
+    # The palette: the painting's colours (from its render, at most PALETTE_SIDE pixels
+    # across: enough to find 254 colours, a fraction of the drawing's cost), its canvas exact.
+    scale = min(1.0, PALETTE_SIDE / max(painting.width, painting.height))
+    last = CairoCanvas(painting.width, painting.height, scale=scale, background=painting.canvas)
     for layer in painting.layers:
         last.draw_layer(layer)
     with open(target, "xb") as file:
-        writer = GifWriter(file, last.to_rgb(), exact=[painting.canvas])
+        writer = GifWriter(file, (plan.width, plan.height), last.to_rgb(),
+                           exact=[painting.canvas])
         del last
         for number, frame in enumerate(timelapse_frames(painting, plan), start=1):
             writer.write(frame, 1 / FPS + (hold if number == plan.drawing else 0.0))
