@@ -206,3 +206,21 @@ def test_a_full_disk_leaves_no_output_and_names_the_file(tmp_path, capsys, size,
         assert code == 1 and err.count("\n") == 1, err
         assert str(disk / named) in err and "space" in err, err
         assert not list(disk.iterdir())  # neither output, no temporary
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_memory_does_not_grow_with_the_frames(painting, tmp_path, suffix):
+    # numpy's arrays are traced: frames kept until the end would add a frame's bytes each.
+    import tracemalloc
+
+    peaks = []
+    for seconds in (0.4, 4.0):  # 10 frames, then 100
+        tracemalloc.start()
+        try:
+            plan = write_timelapse(painting, tmp_path / f"t{suffix}", seconds=seconds, hold=0,
+                                   side=320)
+            peaks.append(tracemalloc.get_traced_memory()[1])
+        finally:
+            tracemalloc.stop()
+    frame = plan.width * plan.height * 3
+    assert plan.drawing == 100 and peaks[1] < peaks[0] + 2 * frame, (peaks, frame)
