@@ -64,7 +64,7 @@ def test_delays_grow_in_painted_order_over_the_seconds(painting):
     delays = np.concatenate(stroke_delays(painting, seconds=3))
     assert len(delays) == painting.stroke_count
     assert delays[0] == 0 and np.all(np.diff(delays) >= 0)
-    assert len(np.unique(delays)) == MAX_STEPS  # 1462 strokes in 250 steps
+    assert len(np.unique(delays)) == MAX_STEPS  # more strokes than steps
     assert 2900 <= delays[-1] < 3000
 
 
@@ -93,15 +93,23 @@ def test_it_ends_as_the_painting_and_starts_bare(painting, browser, tmp_path):
     path = tmp_path / "a.svg"
     path.write_text(animated_svg(painting, seconds=3))
     page = browser.new_page(viewport={"width": painting.width, "height": painting.height})
+    # The animations' clock stopped before the page loads: none has begun when it is read.
+    devtools = page.context.new_cdp_session(page)
+    devtools.send("Animation.enable")
+    devtools.send("Animation.setPlaybackRate", {"playbackRate": 0})
     page.goto(path.as_uri())
+    assert page.evaluate("document.getAnimations().length") == painting.stroke_count
     ours = painting.render().astype(np.float32)
     states = {}
-    for name, time in (("start", 0), ("middle", 1500)):
-        page.evaluate(f"""() => document.getAnimations().forEach(a => {{
-            a.pause(); a.currentTime = {time}; }})""")
+    for name, time in (("start", 0), ("middle", 1500), ("end", None)):
+        # Every animation held at that time (or finished), then two frames drawn before the
+        # picture is taken.
+        action = "a.finish()" if time is None else f"a.pause(); a.currentTime = {time};"
+        page.evaluate(f"""() => new Promise(done => {{
+            document.getAnimations().forEach(a => {{ {action} }});
+            requestAnimationFrame(() => requestAnimationFrame(done));
+        }})""")
         states[name] = screenshot(page, painting.width, painting.height)
-    page.evaluate("() => document.getAnimations().forEach(a => a.finish())")
-    states["end"] = screenshot(page, painting.width, painting.height)
     page.close()
     assert np.abs(states["end"] - ours).mean() < RENDERER_TOLERANCE
     canvas = np.array(painting.canvas, dtype=np.float32)
@@ -134,3 +142,9 @@ def test_cli_writes_the_animated_svg(tmp_path, capsys, painting):
     assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--animated-svg",
                  str(photo)]) == 2
     assert "--animated-svg" in capsys.readouterr().err
+
+
+def test_a_painting_without_strokes_has_no_step(tmp_path):
+    bare = pv.Painting(40, 30, (10, 200, 60), (pv.Layer.empty(8.0, 1.0),))
+    text = animated_svg(bare, seconds=1)
+    assert "animation-delay" not in text and text.count("<style>") == 1

@@ -58,7 +58,11 @@ def mp4_frames(path) -> list[np.ndarray]:
     return frames
 
 
-def test_frames_draw_the_strokes_in_painted_order_and_end_on_the_render(painting):
+@pytest.mark.parametrize("style", ["impressionist", "colorist-wash", "pointillist"])
+def test_frames_draw_the_strokes_in_painted_order_and_end_on_the_render(painting, style):
+    # Colorist Wash's strokes are translucent, Pointillist's dots are discs.
+    if style != "impressionist":
+        painting = pv.paint(small_photo("astronaut", 96)[16:80], style, seed=0)
     plan = plan_timelapse(painting.width, painting.height, ".gif", seconds=1.2, hold=0)
     frames = [frame.copy() for frame in timelapse_frames(painting, plan)]
     assert len(frames) == plan.drawing == 30
@@ -224,3 +228,13 @@ def test_memory_does_not_grow_with_the_frames(painting, tmp_path, suffix):
             tracemalloc.stop()
     frame = plan.width * plan.height * 3
     assert plan.drawing == 100 and peaks[1] < peaks[0] + 2 * frame, (peaks, frame)
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_a_painting_without_strokes_shows_its_canvas(tmp_path, suffix):
+    bare = pv.Painting(40, 30, (10, 200, 60), (pv.Layer.empty(8.0, 1.0),))
+    plan = write_timelapse(bare, tmp_path / f"t{suffix}", seconds=0.2, hold=0.2)
+    frames = gif_frames(tmp_path / "t.gif")[0] if suffix == ".gif" else mp4_frames(
+        tmp_path / "t.mp4")
+    assert len(frames) == plan.frames
+    assert np.abs(frames[-1] - np.array(bare.canvas)).max() <= (0 if suffix == ".gif" else 3)
