@@ -14,6 +14,7 @@ element tree costs about twenty times as much time for the same bytes.
 from __future__ import annotations
 
 import base64
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -289,12 +290,15 @@ def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[
 
 
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
-                    background: bool = True, css: str | None = None) -> str:
+                    background: bool = True, css: str | None = None,
+                    strokes: Callable[[Layer, int], str] | None = None) -> str:
     """SVG text of a painting.
 
     ``width`` and ``height`` (e.g. "200mm") set the printed size; by default they are the
     source's size in pixels. ``background`` adds a rectangle of the canvas colour in a first
-    group of its own. ``css`` is a style sheet put in a ``<style>`` before the layers.
+    group of its own. ``css`` is a style sheet put in a ``<style>`` before the layers;
+    ``strokes(layer, number)`` the markup inside a layer's group (by default
+    :func:`layer_text`: its strokes, each followed by a newline).
     """
     w, h = painting.width, painting.height
     parts = document_head(w, h, width=width, height=height)
@@ -307,7 +311,8 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
     for number, layer in enumerate(painting.layers, start=1):
         parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
         if len(layer):
-            parts.append(layer_text(layer, number)[:-1])  # its last newline is the join's
+            # Its last newline is the join's.
+            parts.append((strokes or layer_text)(layer, number)[:-1])
         parts.append("</g>")
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

@@ -1,34 +1,36 @@
-"""An SVG that paints itself: the painting's own SVG with a style sheet that fades each stroke
-in at its turn, in painted order, layer by layer (CSS animations: no script, any browser).
+"""An SVG that paints itself: the painting's own SVG with its strokes fading in at their turn,
+in painted order, layer by layer (CSS animations: no script, any browser).
 
-The strokes are cut into at most :data:`MAX_STEPS` steps of painted order; a step's strokes
-fade in together, over one step's time, one step after the other. A step is one CSS rule per
-layer it touches, ``#<layer id>>:nth-child(n+K)``: from stroke K of that layer on, until a later
-rule takes over, so the paths themselves stay as the SVG writer writes them and the style
-sheet stays small (a few kilobytes) whatever the number of strokes. Before its turn a stroke
-is transparent (``animation-fill-mode: both``); after it, the animation has no effect, so
-the last state is the painting.
+The strokes are cut into at most :data:`MAX_STEPS` steps of painted order. A step's strokes in
+a layer sit in a group of their own inside the layer's group, ``<g class="painterly-step"
+style="animation-delay:96ms">``, that fades in over one step's time: a browser animates a few
+hundred groups at ease, where an animation per stroke kept Chromium 5 s loading astronaut's
+10,045 strokes (0.5 s without animations). The strokes are the SVG writer's own text, in its
+order. Before its turn a group is transparent (``animation-fill-mode: both``); after it the
+animation has no effect, so the last state is the painting.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from .errors import OptionError
-from .model import Painting
-from .svg import layer_attributes, painting_to_svg
+from .model import Layer, Painting
+from .svg import layer_text, painting_to_svg
 
 MAX_STEPS = 250
 MAX_SECONDS = 3600.0
 DEFAULT_SECONDS = 6.0
 KEYFRAMES = "painterly-stroke"
+STEP_CLASS = "painterly-step"
 
 
 def stroke_delays(painting: Painting, seconds: float = DEFAULT_SECONDS) -> list[np.ndarray]:
     """Per layer, each stroke's delay in milliseconds: its step's start, steps evenly spread
-    over ``seconds`` in painted order (what the style sheet gives each stroke)."""
+    over ``seconds`` in painted order (the ``animation-delay`` of its step's group)."""
     steps = _steps(painting)
     step_ms = _step_ms(seconds, steps)
     total = painting.stroke_count
@@ -59,21 +61,27 @@ def _step_ms(seconds: float, steps: int) -> int:
 
 
 def timing_css(painting: Painting, seconds: float = DEFAULT_SECONDS) -> str:
-    """The style sheet that makes the painting's SVG draw itself in ``seconds``."""
+    """The style sheet every step's group shares: the fade and its length."""
     step_ms = _step_ms(seconds, _steps(painting))
-    rules = [f"@keyframes {KEYFRAMES}{{from{{opacity:0}}}}",
-             f"path,circle{{animation:{KEYFRAMES} {step_ms}ms linear both}}"]
-    for number, (layer, delays) in enumerate(zip(painting.layers,
-                                                 stroke_delays(painting, seconds),
-                                                 strict=True), start=1):
-        if not len(layer):
-            continue
-        layer_id = layer_attributes(layer, number)["id"]
-        # A rule where the delay changes: at the layer's first stroke and at each new step.
-        starts = np.flatnonzero(np.diff(delays, prepend=-1))
-        rules += [f"#{layer_id}>:nth-child(n+{k + 1}){{animation-delay:{delay}ms}}"
-                  for k, delay in zip(starts.tolist(), delays[starts].tolist(), strict=True)]
-    return "\n".join(rules)
+    return (f"@keyframes {KEYFRAMES}{{from{{opacity:0}}}}\n"
+            f".{STEP_CLASS}{{animation:{KEYFRAMES} {step_ms}ms linear both}}")
+
+
+def _stepped(delays: list[np.ndarray]) -> Callable[[Layer, int], str]:
+    """The markup inside a layer's group: its strokes as :func:`layer_text` writes them (one
+    element a line), in a group per step that holds the step's delay."""
+    def strokes(layer: Layer, number: int) -> str:
+        lines = layer_text(layer, number).split("\n")
+        times = delays[number - 1]
+        starts = np.flatnonzero(np.diff(times, prepend=-1)).tolist()
+        parts = []
+        for first, stop in zip(starts, [*starts[1:], len(layer)], strict=True):
+            parts.append(f'<g class="{STEP_CLASS}" style="animation-delay:{times[first]}ms">')
+            parts += lines[first:stop]
+            parts.append("</g>")
+        return "\n".join(parts) + "\n"
+
+    return strokes
 
 
 def animated_svg(painting: Painting, *, seconds: float = DEFAULT_SECONDS,
@@ -87,8 +95,9 @@ def animated_svg(painting: Painting, *, seconds: float = DEFAULT_SECONDS,
     >>> painting = pv.paint(np.full((32, 48, 3), 90, np.uint8), "impressionist", seed=0)
     >>> text = animated_svg(painting, seconds=2)
     >>> strokes = text.count("<path") + text.count("<circle")
-    >>> "@keyframes" in text and strokes == painting.stroke_count
+    >>> strokes == painting.stroke_count and text.count('class="painterly-step"') <= 250
     True
     """
     return painting_to_svg(painting, width=width, height=height,
-                           css=timing_css(painting, seconds))
+                           css=timing_css(painting, seconds),
+                           strokes=_stepped(stroke_delays(painting, seconds)))

@@ -53,11 +53,20 @@ def _has_playwright() -> bool:
     return True
 
 
-def test_it_is_the_painting_svg_with_a_style_sheet(painting):
+def test_it_is_the_painting_svg_with_its_strokes_in_timed_groups(painting):
     text = animated_svg(painting, seconds=3)
-    without = re.sub(r"<style>[^<]*</style>\n", "", text)
-    assert without == painting.to_svg()  # the SVG writer's own text, strokes untouched
-    assert text.count("<style>") == 1
+    plain = painting.to_svg()
+    # The writer's own text: the same head and canvas, the same strokes in the same order...
+    assert text[: text.index("<style>")] == plain[: plain.index("<g id=\"canvas\"")]
+    strokes = [line for line in text.splitlines() if line.startswith(("<path", "<circle"))]
+    assert strokes == [line for line in plain.splitlines()
+                       if line.startswith(("<path", "<circle"))]
+    # ... the same layers, and nothing else but the style sheet and the steps' groups.
+    untimed = re.sub(r'<style>[^<]*</style>\n|<g class="painterly-step" style="[^"]*">\n',
+                     "", text)
+    assert untimed.count("</g>") - plain.count("</g>") == text.count('class="painterly-step"')
+    assert re.sub(r"</g>\n(?=</g>|<g class|<path|<circle)", "", untimed) == \
+        re.sub(r"</g>\n(?=</g>|<g class|<path|<circle)", "", plain)
 
 
 def test_delays_grow_in_painted_order_over_the_seconds(painting):
@@ -74,14 +83,17 @@ def test_every_stroke_gets_its_delay_in_the_browser(painting, browser, tmp_path)
     page = browser.new_page()
     page.goto(path.as_uri())
     shown = page.evaluate("""() => [...document.querySelectorAll('path, circle')].map(e => {
-        const style = getComputedStyle(e);
-        return [style.animationName, parseFloat(style.animationDelay) * 1000];
+        const step = getComputedStyle(e.parentElement);
+        return [e.parentElement.getAttribute('class'), step.animationName,
+                parseFloat(step.animationDelay) * 1000];
     })""")
+    animations = page.evaluate("document.getAnimations().length")
     page.close()
     assert len(shown) == painting.stroke_count
-    assert {name for name, _ in shown} == {"painterly-stroke"}
-    assert np.allclose([delay for _, delay in shown],
+    assert {(kind, name) for kind, name, _ in shown} == {("painterly-step", "painterly-stroke")}
+    assert np.allclose([delay for *_, delay in shown],
                        np.concatenate(stroke_delays(painting, seconds=3)))
+    assert animations <= MAX_STEPS + len(painting.layers)  # one a step, not one a stroke
 
 
 def screenshot(page, width: int, height: int) -> np.ndarray:
@@ -98,7 +110,8 @@ def test_it_ends_as_the_painting_and_starts_bare(painting, browser, tmp_path):
     devtools.send("Animation.enable")
     devtools.send("Animation.setPlaybackRate", {"playbackRate": 0})
     page.goto(path.as_uri())
-    assert page.evaluate("document.getAnimations().length") == painting.stroke_count
+    steps = page.evaluate("document.getAnimations().length")
+    assert steps == animated_svg(painting, seconds=3).count('class="painterly-step"')
     ours = painting.render().astype(np.float32)
     states = {}
     for name, time in (("start", 0), ("middle", 1500), ("end", None)):
@@ -119,10 +132,9 @@ def test_it_ends_as_the_painting_and_starts_bare(painting, browser, tmp_path):
     assert np.abs(states["middle"] - canvas).mean() > RENDERER_TOLERANCE
 
 
-def test_the_style_sheet_stays_small_whatever_the_strokes(painting):
-    css = re.search(r"<style>([^<]*)</style>", animated_svg(painting)).group(1)
-    assert css.count("animation-delay") <= MAX_STEPS + len(painting.layers)
-    assert len(css) < 60 * (MAX_STEPS + len(painting.layers))
+def test_the_timing_stays_small_whatever_the_strokes(painting):
+    added = len(animated_svg(painting)) - len(painting.to_svg())
+    assert 0 < added < 100 * (MAX_STEPS + len(painting.layers))
 
 
 @pytest.mark.parametrize("seconds", [0, -1, float("inf"), 4000])
@@ -147,4 +159,4 @@ def test_cli_writes_the_animated_svg(tmp_path, capsys, painting):
 def test_a_painting_without_strokes_has_no_step(tmp_path):
     bare = pv.Painting(40, 30, (10, 200, 60), (pv.Layer.empty(8.0, 1.0),))
     text = animated_svg(bare, seconds=1)
-    assert "animation-delay" not in text and text.count("<style>") == 1
+    assert "painterly-step\"" not in text and text.count("<style>") == 1
