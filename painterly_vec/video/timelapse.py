@@ -93,8 +93,8 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
 
 def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.ndarray]:
     """The drawing frames, RGB uint8: frame i (from 1) shows the first N i / n of the N
-    strokes in painted order, so the last one is the whole painting. Each frame is a view of
-    the canvas, valid until the next one is made."""
+    strokes in painted order, so the last one is the whole painting (as its render). Each
+    frame is an array of its own; the canvas draws only the strokes new to it."""
     canvas = _canvas(painting, plan)
     layers = [layer for layer in painting.layers if len(layer)]
     counts = painting.stroke_count * np.arange(1, plan.drawing + 1) // plan.drawing
