@@ -113,6 +113,8 @@ def test_mp4_has_the_frames_asked_for_and_ends_on_the_png(painting, tmp_path):
     assert np.abs(frames[plan.drawing - 1] - reference).mean() < MP4_TOLERANCE
     assert np.abs(frames[plan.drawing // 2] - reference).mean() > MP4_TOLERANCE
     assert not list(tmp_path.glob(".*"))  # no temporary left
+    write_timelapse(painting, tmp_path / "again.mp4", seconds=0.8, hold=0.4)
+    assert (tmp_path / "again.mp4").read_bytes() == path.read_bytes()
 
 
 def test_frame_size_is_bounded_and_even_for_mp4():

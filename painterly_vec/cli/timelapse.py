@@ -88,6 +88,7 @@ class Watch:
         run's other outputs) and rename them into place only if it ends well: like the other
         outputs, none is replaced unless all could be written."""
         made: list[tuple[Path, Path]] = []
+        notes = []
         try:
             if self.timelapse is not None:
                 from ..video.timelapse import FPS, named_for, write_timelapse
@@ -98,26 +99,24 @@ class Watch:
                                            hold=self.hold, side=self.side)
                 except (OSError, PainterlyError) as error:
                     raise named_for(error, *made[-1]) from None
-                if not quiet:
-                    held = f" + {plan.hold} held" if plan.hold else ""
-                    print(f"{PROG}: timelapse: {plan.drawing}{held} frames of {plan.width} x "
-                          f"{plan.height} at {FPS} a second -> {self.timelapse}",
-                          file=sys.stderr)
+                held = f" + {plan.hold} held" if plan.hold else ""
+                notes.append(f"timelapse: {plan.drawing}{held} frames of {plan.width} x "
+                             f"{plan.height} at {FPS} a second -> {self.timelapse}")
             if self.animated_svg is not None:
                 from ..files import write_text_atomic
                 from ..svg_animation import animated_svg
 
                 made.append((_temporary(self.animated_svg), self.animated_svg))
                 write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds))
-                if not quiet:
-                    print(f"{PROG}: animated SVG, {self.seconds:g} s -> {self.animated_svg}",
-                          file=sys.stderr)
+                notes.append(f"animated SVG, {self.seconds:g} s -> {self.animated_svg}")
             yield
             for temporary, target in made:
                 os.replace(temporary, target)
         finally:
             for temporary, _ in made:
                 temporary.unlink(missing_ok=True)
+        for note in [] if quiet else notes:
+            print(f"{PROG}: {note}", file=sys.stderr)
 
 
 def _temporary(path: Path) -> Path:
