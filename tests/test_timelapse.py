@@ -240,3 +240,12 @@ def test_a_painting_without_strokes_shows_its_canvas(tmp_path, suffix):
         tmp_path / "t.mp4")
     assert len(frames) == plan.frames
     assert np.abs(frames[-1] - np.array(bare.canvas)).max() <= (0 if suffix == ".gif" else 3)
+
+
+def test_the_input_is_never_the_timelapse(tmp_path, capsys):
+    photo = tmp_path / "in.gif"
+    Image.fromarray(np.full((24, 32, 3), 90, np.uint8)).save(photo)
+    before = photo.read_bytes()
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--timelapse", str(photo)])
+    assert code == 2 and "is the input; refusing to overwrite it" in capsys.readouterr().err
+    assert photo.read_bytes() == before
