@@ -280,48 +280,70 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
             except Exception as error:  # the caller reports it and goes on
                 yield Outcome(key, error=error)
         return
-    window = window or 2 * engine.workers
-    pending = iter(tasks)
-    running: dict[Future, tuple[Hashable, tuple, int]] = {}
-    retry: list[tuple[Hashable, tuple, int]] = []
+    run = _Flight(engine, function, tasks, window or 2 * engine.workers)
+    while True:
+        yield from run.fill()
+        if not run.running:
+            return
+        done, _ = wait(run.running, return_when=FIRST_COMPLETED)
+        yield from run.collect(done)
 
-    def submit(key: Hashable, args: tuple, attempt: int) -> Outcome | None:
+
+_Task = tuple[Hashable, tuple, int]  # key, arguments, attempt (from 1)
+
+
+class _Flight:
+    """The tasks of one :func:`run_tasks` in flight on a pool: a window of them submitted,
+    those of a broken local pool tried again on a new one."""
+
+    def __init__(self, engine: Engine, function: Callable[..., Any],
+                 tasks: Iterable[tuple[Hashable, tuple]], window: int) -> None:
+        self.engine, self.function, self.window = engine, function, window
+        self.pending = iter(tasks)
+        self.exhausted = False
+        self.running: dict[Future, _Task] = {}
+        self.retry: list[_Task] = []
+
+    def fill(self) -> Iterator[Outcome]:
+        """Submit tasks up to the window, retries first; yields the tasks a pool refused."""
+        while len(self.running) < self.window:
+            if self.retry:
+                task = self.retry.pop(0)
+            else:
+                item = None if self.exhausted else next(self.pending, None)
+                if item is None:
+                    self.exhausted = True
+                    return
+                task = (item[0], item[1], 1)
+            refused = self._submit(task)
+            if refused is not None:
+                yield refused
+
+    def _submit(self, task: _Task) -> Outcome | None:
+        key, args, _ = task
         try:
-            running[engine.submit(function, *args)] = (key, args, attempt)
+            self.running[self.engine.submit(self.function, *args)] = task
         except BrokenProcessPool:  # a pool of the caller's whose worker died: it takes no more
             return Outcome(key, error=WorkerDied("a worker process of the executor died, and "
                                                  "its pool takes no more tasks"))
         except RuntimeError:  # shut down (a caller's pool, a client whose scheduler is gone)
-            raise engine.lost() from None
+            raise self.engine.lost() from None
         return None
 
-    exhausted = False
-    while True:
-        while len(running) < window and (retry or not exhausted):
-            if retry:
-                refused = submit(*retry.pop(0))
-            else:
-                item = next(pending, None)
-                if item is None:
-                    exhausted = True
-                    break
-                refused = submit(item[0], item[1], 1)
-            if refused is not None:
-                yield refused
-        if not running:
-            return
-        done, _ = wait(running, return_when=FIRST_COMPLETED)
+    def collect(self, done: Iterable[Future]) -> Iterator[Outcome]:
+        """The outcomes of finished tasks; then EngineLost if the engine cancelled one, or a
+        new pool if a worker of ours died."""
         broken = lost = False
         for future in done:
-            key, args, attempt = running.pop(future)
+            key, args, attempt = self.running.pop(future)
             if future.cancelled():  # only the engine cancels a task in flight here
                 lost = True
                 continue
             failure = future.exception()
-            if isinstance(failure, BrokenProcessPool) and engine.owns_pool:
+            if isinstance(failure, BrokenProcessPool) and self.engine.owns_pool:
                 broken = True
                 if attempt < ATTEMPTS:
-                    retry.append((key, args, attempt + 1))
+                    self.retry.append((key, args, attempt + 1))
                     continue
                 failure = WorkerDied(f"its worker process died {ATTEMPTS} times")
             elif isinstance(failure, BrokenProcessPool):
@@ -331,11 +353,14 @@ def run_tasks(engine: Engine, function: Callable[..., Any],
             else:
                 yield Outcome(key, error=failure)
         if lost:  # after the outcomes that finished with it
-            raise engine.lost()
+            raise self.engine.lost()
         if broken:
-            # Every task of a broken pool fails; those still in flight are tried again.
-            for future, (key, args, attempt) in list(running.items()):
-                future.cancel()
-                retry.append((key, args, attempt))
-            running.clear()
-            engine.renew()
+            self._renew()
+
+    def _renew(self) -> None:
+        # Every task of a broken pool fails; those still in flight are tried again.
+        for future, task in self.running.items():
+            future.cancel()
+            self.retry.append(task)
+        self.running.clear()
+        self.engine.renew()

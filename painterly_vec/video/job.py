@@ -283,34 +283,8 @@ class VideoJob:
         if self.resume:
             self._read_plan(plan_file, fingerprint, identity)
             return
-        items: list[int] = []  # each frame's file (or video frame) number
-
-        def numbered(frames):
-            for frame in frames:
-                items.append(self.source.last_item)
-                yield frame
-
-        frames = self.source.frames(settings.start, on_skip)
-        if self.limit is not None:
-            frames = islice(frames, self.limit)
-        count, cuts, size = scan_cuts(numbered(frames))
-        if count == 0:
-            raise VideoError(f"input {self.source.location!r} has no frames after frame "
-                             f"{settings.start}")
-        # Fail now, not after painting, if the video or its chunks cannot be encoded.
-        for suffix, codec, what in ((self.output.suffix, None, ""),
-                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
-            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
-            try:
-                VideoOutput(probe, self.source.fps, (size[0] + size[0] % 2, size[1] + size[1] % 2),
-                            codec=codec).close()
-            except VideoError:
-                cause = write_failure(self.output.parent)
-                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
-                                 f"{size[1]} in {str(self.output.parent)!r}"
-                                 f"{'' if cause is None else ': ' + cause}") from None
-            finally:
-                probe.unlink(missing_ok=True)
+        count, cuts, size, items = self._scan(on_skip)
+        self._probe_encoders(size)
         self.segments = plan_segments(count, cuts, length, settings.fade)
         self.items = [items[segment.start] for segment in self.segments]
         self.seekable = self.source.evenly_timed
@@ -323,6 +297,42 @@ class VideoJob:
                 "seekable": self.seekable,
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
+
+    def _scan(self, on_skip: Callable[[int, str], None] | None
+              ) -> tuple[int, list[int], tuple[int, int], list[int]]:
+        """The frames' count, shot cuts and size, and each frame's file (or video frame)
+        number, from one pass over the input."""
+        items: list[int] = []
+
+        def numbered(frames):
+            for frame in frames:
+                items.append(self.source.last_item)
+                yield frame
+
+        frames = self.source.frames(self.settings.start, on_skip)
+        if self.limit is not None:
+            frames = islice(frames, self.limit)
+        count, cuts, size = scan_cuts(numbered(frames))
+        if count == 0:
+            raise VideoError(f"input {self.source.location!r} has no frames after frame "
+                             f"{self.settings.start}")
+        return count, cuts, size, items
+
+    def _probe_encoders(self, size: tuple[int, int]) -> None:
+        """Fail now, not after painting, if the video or its chunks cannot be encoded."""
+        even_size = (size[0] + size[0] % 2, size[1] + size[1] % 2)
+        for suffix, codec, what in ((self.output.suffix, None, ""),
+                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
+            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
+            try:
+                VideoOutput(probe, self.source.fps, even_size, codec=codec).close()
+            except VideoError:
+                cause = write_failure(self.output.parent)
+                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
+                                 f"{size[1]} in {str(self.output.parent)!r}"
+                                 f"{'' if cause is None else ': ' + cause}") from None
+            finally:
+                probe.unlink(missing_ok=True)
 
     def _read_plan(self, plan_file: Path, fingerprint: str, identity: str) -> None:
         if not plan_file.is_file():
