@@ -2,7 +2,7 @@
 
 cairocffi declares all of cairo's API and parses it at every start, and looks the library up
 with ``ctypes.util.find_library``, which runs ``ldconfig`` or a compiler: together about 0.1 s
-of a 1 s command. These declarations are the dozen functions used here. The library is opened
+of a 1 s command. These declarations are the few functions used here. The library is opened
 by its usual file name; where that fails (a macOS or Windows install that only cairocffi's
 search finds), cairocffi's own bindings are used, which declare the same names.
 
@@ -55,6 +55,15 @@ void cairo_append_path(cairo_t *cr, const cairo_path_t *path);
 void cairo_stroke(cairo_t *cr);
 void cairo_arc(cairo_t *cr, double xc, double yc, double radius, double angle1, double angle2);
 void cairo_fill(cairo_t *cr);
+void cairo_translate(cairo_t *cr, double tx, double ty);
+void cairo_rectangle(cairo_t *cr, double x, double y, double width, double height);
+void cairo_show_page(cairo_t *cr);
+void cairo_surface_finish(cairo_surface_t *surface);
+typedef cairo_status_t (*cairo_write_func_t)(void *closure, const unsigned char *data,
+                                             unsigned int length);
+cairo_surface_t *cairo_pdf_surface_create_for_stream(cairo_write_func_t write_func,
+                                                     void *closure, double width_in_points,
+                                                     double height_in_points);
 """
 
 # The file names cairocffi tries after its search, on Linux, macOS and Windows.

@@ -220,6 +220,15 @@ class Export:
 
         return encode_png(render_plot(painting, drawing, scale=scale))
 
+    def pdf(self, built: Built) -> bytes:
+        """The PDF of what :meth:`build` made: a painting drawn from its strokes, a plot
+        from its SVG."""
+        from .pdf import painting_pdf, svg_to_pdf
+
+        if isinstance(built.drawing, Painting):
+            return painting_pdf(built.drawing, self.size)
+        return svg_to_pdf(built.text)
+
     def encode(self, painting: Painting, *, png: bool = False, pdf: bool = False,
                json: bool = False,
                built: Built | None = None) -> tuple[dict[str, bytes], Travel | None]:
@@ -236,7 +245,7 @@ class Export:
         if png:
             outputs["png"] = self.png(painting, built.drawing)
         if pdf:
-            outputs["pdf"] = svg_to_pdf(built.text)
+            outputs["pdf"] = self.pdf(built)
         return outputs, built.travel
 
     def write(self, painting: Painting, *, svg: Path | None = None, png: Path | None = None,
@@ -364,21 +373,6 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     return None
 
 
-def svg_to_pdf(svg: str) -> bytes:
-    """A PDF of the SVG at its printed size, curves kept as curves (cairosvg).
-
-    cairo stamps the time of writing into the file; it is replaced by a fixed date of the same
-    length (so the cross-reference offsets stay right), and the same SVG gives the same bytes.
-    """
-    import re
-
-    import cairosvg
-
-    pdf = cairosvg.svg2pdf(bytestring=svg.encode("utf-8"))
-    return re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", pdf,
-                  count=1)
-
-
 def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
                     max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
     """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper,
@@ -390,6 +384,8 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
     text, root = read_our_svg(Path(source))
     suffix = Path(target).suffix.lower()
     if suffix == ".pdf":
+        from .pdf import svg_to_pdf
+
         write_bytes_atomic(target, svg_to_pdf(text))
         return
     import cairosvg

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -69,31 +69,39 @@ _ANTIALIAS = {"default": lib.CAIRO_ANTIALIAS_DEFAULT, "fast": lib.CAIRO_ANTIALIA
               "none": lib.CAIRO_ANTIALIAS_NONE}
 
 
-class CairoCanvas:
-    """A cairo ARGB image that layers are painted onto, read back as numpy arrays."""
+class CairoDrawing:
+    """Strokes drawn onto a cairo surface as the SVG draws them: round caps and joins, each
+    stroke blended in its turn. ``scale`` is surface units per source pixel and ``offset``
+    where the source's origin lies; the background fills the surface, or only the source's
+    ``size`` when given."""
 
-    def __init__(self, width: int, height: int, *, scale: float = 1.0,
-                 background: tuple[int, int, int] | None = None,
-                 antialias: str = "default", tolerance: float = 0.1) -> None:
-        self.width = max(1, round(width * scale))
-        self.height = max(1, round(height * scale))
-        if max(self.width, self.height) > MAX_SIDE:
-            raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
-                             f"{self.width} x {self.height}")
-        surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
+    def __init__(self, surface: Any, scale: tuple[float, float], *,
+                 offset: tuple[float, float] = (0.0, 0.0),
+                 background: tuple[int, int, int] | None = None, antialias: str = "default",
+                 tolerance: float = 0.1, size: tuple[int, int] | None = None) -> None:
         self._surface = ffi.gc(surface, lib.cairo_surface_destroy)
         self._context = ffi.gc(lib.cairo_create(self._surface), lib.cairo_destroy)
         if lib.cairo_status(self._context) != lib.CAIRO_STATUS_SUCCESS:
-            raise MemoryError(f"cairo cannot make a {self.width} x {self.height} image")
+            raise MemoryError("cairo cannot make a surface to draw on")
         cr = self._context
-        lib.cairo_scale(cr, self.width / width, self.height / height)
+        lib.cairo_translate(cr, *offset)
+        lib.cairo_scale(cr, *scale)
         lib.cairo_set_line_cap(cr, lib.CAIRO_LINE_CAP_ROUND)
         lib.cairo_set_line_join(cr, lib.CAIRO_LINE_JOIN_ROUND)
         lib.cairo_set_antialias(cr, _ANTIALIAS[antialias])
         lib.cairo_set_tolerance(cr, tolerance)
         if background is not None:
             lib.cairo_set_source_rgb(cr, *(c / 255 for c in background))
-            lib.cairo_paint(cr)
+            if size is None:
+                lib.cairo_paint(cr)
+            else:
+                lib.cairo_rectangle(cr, 0.0, 0.0, *size)
+                lib.cairo_fill(cr)
+
+    def finish(self) -> None:
+        """End the page and write out a document surface (PDF); no drawing after this."""
+        lib.cairo_show_page(self._context)
+        lib.cairo_surface_finish(self._surface)
 
     def draw_layer(self, layer: Layer, *, colors: np.ndarray | None = None,
                    opacity: float | None = None) -> None:
@@ -145,6 +153,24 @@ class CairoCanvas:
                 append(cr, paths + i)
             set_rgba(cr, red[i], green[i], blue[i], opacity)
             (fill if is_disc[i] else stroke)(cr)
+
+class CairoCanvas(CairoDrawing):
+    """A cairo ARGB image that layers are painted onto, read back as numpy arrays."""
+
+    def __init__(self, width: int, height: int, *, scale: float = 1.0,
+                 background: tuple[int, int, int] | None = None,
+                 antialias: str = "default", tolerance: float = 0.1) -> None:
+        self.width = max(1, round(width * scale))
+        self.height = max(1, round(height * scale))
+        if max(self.width, self.height) > MAX_SIDE:
+            raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
+                             f"{self.width} x {self.height}")
+        surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
+        try:
+            super().__init__(surface, (self.width / width, self.height / height),
+                             background=background, antialias=antialias, tolerance=tolerance)
+        except MemoryError:
+            raise MemoryError(f"cairo cannot make a {self.width} x {self.height} image") from None
 
     def bgra(self) -> np.ndarray:
         """The surface's premultiplied pixels, H x W x 4 uint8 in B, G, R, A order.

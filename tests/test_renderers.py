@@ -113,3 +113,27 @@ def test_the_comparison_sees_a_one_pixel_shift(svgs, impressionist):
     images = [decode(cairosvg.svg2png(bytestring=t.encode(), output_width=w, output_height=h,
                                       background_color="white")) for t in (text, shifted)]
     assert np.abs(images[0] - images[1]).mean() > 2.0
+
+
+def test_the_pdf_drawn_from_the_strokes_shows_what_the_svg_shows(impressionist, tmp_path):
+    """The PDF is drawn from the strokes, not from the SVG: Inkscape's reading of it must show
+    what cairosvg shows of the SVG, on a page of another shape too (the painting fitted and
+    centred, as the SVG's viewBox puts it)."""
+    exe = tool("inkscape")
+    w, h = impressionist.width, impressionist.height
+    export = Export.from_options(w, h, width=f"{2 * w}px", height=f"{h}px")  # a wide page
+    pdf, out = tmp_path / "page.pdf", tmp_path / "page.png"
+    svg = export.write(impressionist, pdf=pdf)[0]
+    subprocess.run([exe, str(pdf), "--export-type=png", f"--export-filename={out}",
+                    "--export-dpi=96", "--export-background=white",
+                    "--export-background-opacity=1"], check=True, capture_output=True,
+                   timeout=120)
+    page = decode(out.read_bytes())
+    expected = decode(cairosvg.svg2png(bytestring=svg.encode(), output_width=2 * w,
+                                       output_height=h, background_color="white"))
+    assert page.shape == expected.shape
+    difference = np.abs(page - expected)
+    assert difference.mean() < 2.0, difference.mean()
+    margin = w // 2  # the page's middle holds the painting, not its left edge
+    assert np.abs(page[:, margin : margin + w, ::-1].mean(axis=(0, 1)) -
+                  impressionist.render().mean(axis=(0, 1))).max() < 2.0
