@@ -9,10 +9,12 @@ import skimage.data
 
 import painterly_vec as pv
 from painterly_vec.cli import main
+from painterly_vec.errors import InputError
 from painterly_vec.flow import sample
 from painterly_vec.metrics import coverage, error_to_source, warping_error
 from painterly_vec.model import Layer
 from painterly_vec.reference import build_reference
+from painterly_vec.style import load_style
 from painterly_vec.video.coherence import (
     MIN_FLOW,
     advect,
@@ -49,6 +51,23 @@ def test_a_fresh_frame_has_exactly_the_strokes_of_paint(astronaut):
     result = VideoPainter("colorist-wash", seed=4, coherence="independent").step(astronaut)
     assert result.fresh
     assert result.painting.to_svg() == pv.paint(astronaut, "colorist-wash", seed=4).to_svg()
+
+
+def test_frames_over_the_working_size_paint_as_paint_paints_them(astronaut):
+    """A frame larger than the working size is painted scaled down to it, its strokes in the
+    frame's coordinates; a carried frame stays in the frame's coordinates too."""
+    fresh = VideoPainter("colorist-wash", seed=4, coherence="independent", work_size=64)
+    assert fresh.step(astronaut, render=False).painting.to_svg() == pv.paint(
+        astronaut, "colorist-wash", seed=4, work_size=64).to_svg()
+    painter = VideoPainter("colorist-wash", seed=4, coherence="flow", work_size=64)
+    first = painter.step(astronaut, render=False).painting
+    second = painter.step(np.roll(astronaut, 3, axis=1)).painting
+    assert (second.width, second.height) == (128, 128)
+    assert second.layers[0].radius == first.layers[0].radius == 2 * load_style(
+        "colorist-wash").radii[0]  # brushes of the 64-pixel frame, in 128-pixel coordinates
+    assert painter.state.previous.shape == (64, 64, 3)  # carried at the working size
+    with pytest.raises(InputError, match="128 x 128"):
+        painter.step(astronaut[:100])
 
 
 def test_a_fresh_coherent_frame_drops_only_the_strokes_its_layer_covers(astronaut):
@@ -295,6 +314,16 @@ def test_cli_start_and_frames_pick_the_frames(tmp_path, wide):
     assert [p.name for p in (tmp_path / "svg").glob("*.svg")] == ["frame_000001.svg"]
     assert (tmp_path / "svg" / "frame_000001.svg").read_text() == pv.paint(frames[2],
                                                                           seed=5).to_svg()
+
+
+def test_cli_work_size_paints_frames_scaled_down(tmp_path, wide):
+    frames = pan(wide, 2, size=(48, 32))
+    write_frames(tmp_path / "in", frames)
+    assert main(["video", str(tmp_path / "in") + "/f_*.png", "-o", str(tmp_path / "o.mp4"),
+                 "--svg-dir", str(tmp_path / "svg"), "--frames", "1", "--work-size", "24",
+                 "--coherence", "independent", "-q"]) == 0
+    assert (tmp_path / "svg" / "frame_000001.svg").read_text() == pv.paint(
+        frames[0], work_size=24).to_svg() != pv.paint(frames[0]).to_svg()
 
 
 def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):

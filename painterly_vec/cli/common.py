@@ -128,9 +128,9 @@ def add_work_size(parser: argparse.ArgumentParser) -> None:
         return value
 
     parser.add_argument("--work-size", type=work_size, default=WORK_SIZE, metavar="PX|full",
-                        help="paint a photo whose longer side is larger as if scaled to PX "
-                             "pixels, the strokes in the photo's own coordinates; full paints "
-                             f"every pixel (default {WORK_SIZE})")
+                        help="paint an image (or frame) whose longer side is larger as if "
+                             "scaled to PX pixels, the strokes in its own coordinates; full "
+                             f"paints every pixel (default {WORK_SIZE})")
 
 
 def add_max_points(parser: argparse.ArgumentParser) -> None:

@@ -12,6 +12,7 @@ from .common import (
     add_engine_options,
     add_max_pixels,
     add_style_options,
+    add_work_size,
     check_folder,
     check_output,
     duration,
@@ -46,6 +47,7 @@ def add_video_parser(commands) -> None:
                             "cross-fades (default: about 10 seconds of video)")
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_max_pixels(video)
+    add_work_size(video)
     add_engine_options(video)
 
 
@@ -58,6 +60,7 @@ def cmd_video(args: argparse.Namespace) -> int:
     check_at_least("frames", args.frames, 1)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
+                             work_size=args.work_size,
                              start=args.start, segment=args.segment)
     source = FrameSource(args.input, args.max_pixels)
     given = Path(args.input)

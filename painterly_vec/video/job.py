@@ -32,6 +32,7 @@ import numpy as np
 from ..engine import Engine, EngineLost, peak_memory_mb
 from ..files import write_text_atomic
 from ..style import Style
+from ..worksize import WORK_SIZE, check_work_size
 from .encode import Encoder
 from .frames import (
     FrameSource,
@@ -85,17 +86,19 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+    work_size: int | None = WORK_SIZE
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
+        check_work_size(self.work_size)
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\n{self.style.to_toml()}")
+                f"fade={self.fade}\nwork_size={self.work_size}\n{self.style.to_toml()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -134,7 +137,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
-                           keyframe_every=settings.keyframe_every, detect_cuts=False)
+                           keyframe_every=settings.keyframe_every, detect_cuts=False,
+                           work_size=settings.work_size)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).

@@ -47,6 +47,7 @@ from ..model import Layer, Painting
 from ..painter import paint_layers
 from ..reference import Reference, build_reference, distance
 from ..style import Style, load_style
+from ..worksize import WORK_SIZE, check_work_size, to_photo, work_shape
 from .coherence import (
     advect,
     in_frame,
@@ -105,7 +106,7 @@ class VideoState:
     frame: int = 0  # frames painted so far
     layers: tuple[Layer, ...] = ()
     births: tuple[np.ndarray, ...] = ()  # per stroke: its mismatch when it was painted
-    previous: np.ndarray | None = None  # the last input frame, RGB uint8
+    previous: np.ndarray | None = None  # the last input frame at the working size, RGB uint8
     changes: tuple[float, ...] = ()  # recent frame-to-frame changes, for scene cuts
     since_fresh: int = 0  # frames since the last fresh painting
 
@@ -140,13 +141,21 @@ class VideoPainter:
     detect_cuts : bool
         Start a fresh painting at a scene cut; off where the cuts are known beforehand (a
         segmented job starts a segment at each).
+    work_size : int or None
+        Frames whose longer side exceeds this many pixels are painted scaled down to it, as
+        :func:`painterly_vec.paint` paints a photo; the strokes are given in the frames' own
+        coordinates. None paints every pixel.
     """
 
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
-                 state: VideoState | None = None, detect_cuts: bool = True) -> None:
+                 state: VideoState | None = None, detect_cuts: bool = True,
+                 work_size: int | None = WORK_SIZE) -> None:
         check_coherence(coherence)
         check_at_least("keyframe_every", keyframe_every, 1)
+        check_work_size(work_size)
+        self.work_size = work_size
+        self._frame_size: tuple[int, int] | None = None  # width, height of the first frame
         self.style = load_style(style)
         self.seed = seed
         self.coherence = coherence
@@ -160,12 +169,9 @@ class VideoPainter:
 
         ``render=False`` leaves the frame's ``image`` None, for callers that want strokes only.
         """
-        source = as_rgb8(frame)
+        source = self._at_work_size(as_rgb8(frame))
         state, style = self.state, self.style
         previous = state.previous
-        if previous is not None and previous.shape != source.shape:
-            raise InputError(f"frame {state.frame + 1} is {source.shape[1]} x {source.shape[0]} "
-                             f"pixels, the previous one {previous.shape[1]} x {previous.shape[0]}")
         references = [build_reference(source, radius, style) for radius in style.radii]
         steady = [steadied(reference, radius, style)
                   for reference, radius in zip(references, style.radii, strict=True)]
@@ -200,9 +206,25 @@ class VideoPainter:
         self._previous_steady = steady
         counts = {"kept": carried, "added": painting.stroke_count - carried,
                   "pruned": before - carried}
+        frame_width, frame_height = self._frame_size or (width, height)
+        if (frame_width, frame_height) != (width, height):
+            painting = to_photo(painting, frame_width, frame_height)
         image = painting.render() if render else None
         return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut,
                             counts=counts)
+
+    def _at_work_size(self, frame: np.ndarray) -> np.ndarray:
+        """The frame as it is painted: scaled down (area-averaged) to the working size."""
+        height, width = frame.shape[:2]
+        if self._frame_size is None:
+            self._frame_size = (width, height)
+        elif self._frame_size != (width, height):
+            raise InputError(f"frame {self.state.frame + 1} is {width} x {height} pixels, the "
+                             f"previous one {self._frame_size[0]} x {self._frame_size[1]}")
+        shape = work_shape(height, width, self.work_size)
+        if shape is None:
+            return frame
+        return cv2.resize(frame, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
 
     def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
         if self.state.previous is None:
@@ -297,8 +319,8 @@ def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
 
 
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
-                seed: int = 0, coherence: str = "flow",
-                keyframe_every: int | None = None) -> Iterator[Painting]:
+                seed: int = 0, coherence: str = "flow", keyframe_every: int | None = None,
+                work_size: int | None = WORK_SIZE) -> Iterator[Painting]:
     """Paint a sequence of frames, coherent in time, yielding one Painting per frame.
 
     Parameters
@@ -314,6 +336,8 @@ def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impre
         and painted over where the video changed, or each frame painted afresh.
     keyframe_every : int, optional
         Start a fresh painting every this many frames.
+    work_size : int or None
+        Frames larger than this are painted at it (see :class:`VideoPainter`).
 
     Returns
     -------
@@ -328,6 +352,7 @@ def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impre
     >>> svgs[1] == svgs[2]
     True
     """
-    painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every)
+    painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every,
+                           work_size=work_size)
     for frame in frames:
         yield painter.step(frame, render=False).painting
