@@ -21,6 +21,7 @@ from pathlib import Path
 from .errors import InputError
 from .input_files import read_regular_file
 from .limits import largest_visible_radius, nested_too_deeply
+from .page import MM_PER_UNIT
 
 _SVG = "{http://www.w3.org/2000/svg}"
 _INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -56,24 +57,33 @@ def _not_ours(source: str, what: str) -> InputError:
     return InputError(f"{source} is not an SVG painterly-vec wrote ({what})")
 
 
+# What a page and its viewBox may measure: far past any print or plot, and inside what cairo
+# can scale by (a page of 1e300 mm, or a viewBox of 1e-300, is a matrix it cannot invert).
+PAGE_MM = (0.001, 1e6)
+VIEW_BOX = 1e9  # the largest size and offset of a side, in user units; the least is 1e-3
+
+
 def _check_size(root: ElementTree.Element, source: str) -> float:
     """Check the root's size and viewBox; the largest brush radius its page can show."""
     for key in ("width", "height"):
         value = root.get(key)
         match = _LENGTH.fullmatch(value or "")
-        if not match or not 0 < float(match.group(1)) < math.inf:
+        mm = float(match.group(1)) * MM_PER_UNIT[match.group(2) or "px"] if match else math.nan
+        if not PAGE_MM[0] <= mm <= PAGE_MM[1]:
             raise _not_ours(source, f"it has no {key}" if value is None
-                            else f"its {key} is {value!r}, not a positive length")
+                            else f"its {key} is {value!r}, not a length from "
+                                 f"{PAGE_MM[0]:g} mm to {PAGE_MM[1]:g} mm")
     box = (root.get("viewBox") or "").split()
     try:
         numbers = [float(v) for v in box]
     except ValueError:
         numbers = []
-    if len(numbers) != 4 or not all(math.isfinite(v) for v in numbers) or \
-            not (numbers[2] > 0 and numbers[3] > 0):
+    if len(numbers) != 4 or not all(abs(v) <= VIEW_BOX for v in numbers) or \
+            not (numbers[2] >= 1e-3 and numbers[3] >= 1e-3):
         box_text = root.get("viewBox")
         raise _not_ours(source, "it has no viewBox" if box_text is None
-                        else f"its viewBox is {box_text!r}, not four numbers with a positive size")
+                        else f"its viewBox is {box_text!r}, not four numbers of at most "
+                             f"{VIEW_BOX:g} with a size of at least 0.001")
     return largest_visible_radius(abs(numbers[0]) + numbers[2], abs(numbers[1]) + numbers[3])
 
 

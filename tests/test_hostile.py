@@ -152,8 +152,16 @@ HOSTILE_SVGS = {
                + _svg('<g><rect width="5" height="5" fill="&c;"/></g>'), "document type"),
     "no-size": (_svg("<g/>", size=""), "it has no width"),
     "no-viewbox": (_svg("<g/>", size='width="10" height="10"'), "it has no viewBox"),
+    # Scales cairo cannot invert: a page of 1e300 mm, a viewBox of 1e-300 or 1e300.
+    "huge-page": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="1e300mm" height="10mm" '
+                       'viewBox="0 0 10 10"'), "not a length from 0.001 mm to 1e+06 mm"),
+    "tiny-view": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="10mm" height="10mm" '
+                       'viewBox="0 0 1e-300 1e-300"'), "with a size of at least 0.001"),
+    "huge-view": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="10mm" height="10mm" '
+                       'viewBox="0 0 1e300 1e300"'), "not four numbers of at most 1e+09"),
     "bad-viewbox": (_svg("<g/>", size='width="10" height="10" viewBox="0 0 0 10"'),
-                    "its viewBox is '0 0 0 10', not four numbers with a positive size"),
+                    "its viewBox is '0 0 0 10', not four numbers of at most 1e+09 with a size "
+                    "of at least 0.001"),
     "negative": (_svg("<g/>", size='width="-10" height="10" viewBox="0 0 10 10"'),
                  "width is '-10'"),
     "nested": (_svg("<g>" * 200_000 + "</g>" * 200_000), "a layer holds <g>"),
