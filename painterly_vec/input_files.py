@@ -82,3 +82,27 @@ def read_regular_file(path: Path) -> bytes:
             return file.read()
         except OSError as error:
             raise _unopenable(Path(path), error) from None
+
+
+# The most a settings file (a style, a pen file) may hold: ours are a few hundred bytes.
+SETTINGS_FILE_BYTES = 1 << 20
+
+
+def read_settings_file(path: Path, what: str) -> str:
+    """The text of a small settings file, ``what`` naming it in messages ("style file"): a
+    regular file of at most :data:`SETTINGS_FILE_BYTES`, in UTF-8; else :class:`InputError`."""
+    name = f"{what} {str(path)!r}"
+    try:
+        with open_regular_file(path) as file:
+            data = file.read(SETTINGS_FILE_BYTES + 1)
+    except InputError as error:  # worded for an input: "input '...' is a FIFO ..."
+        raise InputError(str(error).replace(f"input {str(path)!r}", name, 1)) from None
+    except OSError as error:
+        raise InputError(f"cannot read {name}: {error.strerror or error}") from None
+    if len(data) > SETTINGS_FILE_BYTES:
+        raise InputError(f"{name} is larger than {SETTINGS_FILE_BYTES >> 20} MB; a settings file "
+                         "holds a few hundred bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"{name} is not UTF-8 text ({error})") from None

@@ -15,8 +15,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .errors import StyleError, shown
+from .errors import InputError, StyleError, shown
 from .hexcolors import hex_color, parse_hex, rgb
+from .input_files import read_settings_file
 
 STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
@@ -295,11 +296,9 @@ def load_style(style: str | Path | Style) -> Style:
     # A bare word is a built-in style; a file must look like one (a .toml name or a folder).
     if path.suffix == ".toml" or len(path.parts) > 1:
         try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise StyleError(f"style file {str(path)!r} does not exist") from None
-        except (OSError, UnicodeDecodeError) as error:
-            raise StyleError(f"cannot read style file {str(path)!r}: {error}") from None
+            text = read_settings_file(path, "style file")
+        except InputError as error:
+            raise StyleError(str(error)) from None
         return parse_style(text, source=str(path))
     return parse_style(builtin_style_text(str(style)), source=str(style))
 

@@ -341,6 +341,33 @@ def test_batch_refuses_each_unusable_input_and_paints_the_rest(tmp_path, small_p
     assert sorted(p.name for p in out.iterdir()) == ["small.svg"]
 
 
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_settings_files_and_videos_are_refused_by_their_kind_and_size(tmp_path, small_png):
+    """A style or pen file, and a video, that would block or read without end; a settings file
+    over its stated limit (input_files.SETTINGS_FILE_BYTES, 1 MB)."""
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    zero = tmp_path / "zero.toml"
+    os.symlink("/dev/zero", zero)
+    big = tmp_path / "big.toml"
+    big.write_text("# padding\n" * 200_000)
+    paint = ["paint", str(small_png), "-o", str(tmp_path / "a.svg")]
+    cases = [
+        (paint + ["--style", str(fifo)], 2, "style file", "is a FIFO (named pipe)"),
+        (paint + ["--style", str(zero)], 2, "style file", "is a character device"),
+        (paint + ["--style", str(big)], 2, "style file", "is larger than 1 MB"),
+        (paint + ["--pens", str(fifo)], 2, "pen file", "is a FIFO (named pipe)"),
+        (paint + ["--pens", str(zero)], 2, "pen file", "is a character device"),
+        (["video", str(fifo), "-o", str(tmp_path / "v.mp4")], 1, "is a FIFO (named pipe)"),
+        (["video", "/dev/zero", "-o", str(tmp_path / "v.mp4")], 1, "is a character device"),
+    ]
+    results = run_limited([case[0] for case in cases], tmp_path, timeout=60)
+    for (_, code, *words), result in zip(cases, results, strict=True):
+        assert_one_line_error(result, code, *words)
+        assert result["seconds"] < 5
+    assert not (tmp_path / "a.svg").exists() and not (tmp_path / "v.mp4").exists()
+
+
 def test_render_refuses_a_fifo_by_its_kind(tmp_path, capsys):
     for name, target in (("fifo.json", "o.svg"), ("fifo.svg", "o.png")):
         os.mkfifo(tmp_path / name)

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import OptionError, shown
+from ..errors import InputError, OptionError, shown
 from ..hexcolors import parse_hex
+from ..input_files import read_settings_file
 from ..page import parse_length
 
 DEFAULT_PEN_MM = 0.5
@@ -54,11 +55,13 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         color = "#d02020"
     """
     path = Path(path)
-    if not path.is_file():
-        raise OptionError(f"pen file {str(path)!r} does not exist")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        text = read_settings_file(path, "pen file")
+    except InputError as error:
+        raise OptionError(str(error)) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
         raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
     except RecursionError:  # tomllib reads nested arrays and tables recursively
         raise OptionError(f"pen file {str(path)!r} is nested too deeply to read") from None

@@ -15,8 +15,9 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
-from ..errors import InputError, OptionError, PainterlyError
+from ..errors import OptionError, PainterlyError
 from ..images import IMAGE_SUFFIXES
+from ..input_files import check_regular_file
 from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 
 # An unreadable frame is our one-line warning; OpenCV's own would add lines.
@@ -73,9 +74,9 @@ class FrameSource:
             self._images = sorted(glob.glob(text), key=_number_key)
             if not self._images:
                 raise VideoError(f"no files match {text!r}")
-        elif not path.exists():
-            raise InputError(f"input {text!r} does not exist")
         else:
+            # OpenCV would wait on a FIFO and read a device without end.
+            check_regular_file(path)
             capture = cv2.VideoCapture(text)
             try:
                 if not capture.isOpened():
