@@ -152,8 +152,16 @@ HOSTILE_SVGS = {
                + _svg('<g><rect width="5" height="5" fill="&c;"/></g>'), "document type"),
     "no-size": (_svg("<g/>", size=""), "it has no width"),
     "no-viewbox": (_svg("<g/>", size='width="10" height="10"'), "it has no viewBox"),
+    # Scales cairo cannot invert: a page of 1e300 mm, a viewBox of 1e-300 or 1e300.
+    "huge-page": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="1e300mm" height="10mm" '
+                       'viewBox="0 0 10 10"'), "not a length from 0.001 mm to 1e+06 mm"),
+    "tiny-view": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="10mm" height="10mm" '
+                       'viewBox="0 0 1e-300 1e-300"'), "with a size of at least 0.001"),
+    "huge-view": (_svg('<g><path d="M0 0L5 5"/></g>', size='width="10mm" height="10mm" '
+                       'viewBox="0 0 1e300 1e300"'), "not four numbers of at most 1e+09"),
     "bad-viewbox": (_svg("<g/>", size='width="10" height="10" viewBox="0 0 0 10"'),
-                    "its viewBox is '0 0 0 10', not four numbers with a positive size"),
+                    "its viewBox is '0 0 0 10', not four numbers of at most 1e+09 with a size "
+                    "of at least 0.001"),
     "negative": (_svg("<g/>", size='width="-10" height="10" viewBox="0 0 10 10"'),
                  "width is '-10'"),
     "nested": (_svg("<g>" * 200_000 + "</g>" * 200_000), "a layer holds <g>"),
@@ -331,6 +339,33 @@ def test_batch_refuses_each_unusable_input_and_paints_the_rest(tmp_path, small_p
     for words in KIND_WORDS.values():
         assert any(words in line for line in lines), (words, lines)
     assert sorted(p.name for p in out.iterdir()) == ["small.svg"]
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_settings_files_and_videos_are_refused_by_their_kind_and_size(tmp_path, small_png):
+    """A style or pen file, and a video, that would block or read without end; a settings file
+    over its stated limit (input_files.SETTINGS_FILE_BYTES, 1 MB)."""
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    zero = tmp_path / "zero.toml"
+    os.symlink("/dev/zero", zero)
+    big = tmp_path / "big.toml"
+    big.write_text("# padding\n" * 200_000)
+    paint = ["paint", str(small_png), "-o", str(tmp_path / "a.svg")]
+    cases = [
+        (paint + ["--style", str(fifo)], 2, "style file", "is a FIFO (named pipe)"),
+        (paint + ["--style", str(zero)], 2, "style file", "is a character device"),
+        (paint + ["--style", str(big)], 2, "style file", "is larger than 1 MB"),
+        (paint + ["--pens", str(fifo)], 2, "pen file", "is a FIFO (named pipe)"),
+        (paint + ["--pens", str(zero)], 2, "pen file", "is a character device"),
+        (["video", str(fifo), "-o", str(tmp_path / "v.mp4")], 1, "is a FIFO (named pipe)"),
+        (["video", "/dev/zero", "-o", str(tmp_path / "v.mp4")], 1, "is a character device"),
+    ]
+    results = run_limited([case[0] for case in cases], tmp_path, timeout=60)
+    for (_, code, *words), result in zip(cases, results, strict=True):
+        assert_one_line_error(result, code, *words)
+        assert result["seconds"] < 5
+    assert not (tmp_path / "a.svg").exists() and not (tmp_path / "v.mp4").exists()
 
 
 def test_render_refuses_a_fifo_by_its_kind(tmp_path, capsys):

@@ -32,6 +32,7 @@ import numpy as np
 from ..engine import Engine, EngineLost, peak_memory_mb
 from ..files import write_text_atomic
 from ..style import Style
+from ..worksize import WORK_SIZE, check_work_size
 from .encode import Encoder
 from .frames import (
     FrameSource,
@@ -85,17 +86,19 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+    work_size: int | None = WORK_SIZE
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
+        check_work_size(self.work_size)
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\n{self.style.to_toml()}")
+                f"fade={self.fade}\nwork_size={self.work_size}\n{self.style.to_toml()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -134,7 +137,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
-                           keyframe_every=settings.keyframe_every, detect_cuts=False)
+                           keyframe_every=settings.keyframe_every, detect_cuts=False,
+                           work_size=settings.work_size)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).
@@ -283,34 +287,8 @@ class VideoJob:
         if self.resume:
             self._read_plan(plan_file, fingerprint, identity)
             return
-        items: list[int] = []  # each frame's file (or video frame) number
-
-        def numbered(frames):
-            for frame in frames:
-                items.append(self.source.last_item)
-                yield frame
-
-        frames = self.source.frames(settings.start, on_skip)
-        if self.limit is not None:
-            frames = islice(frames, self.limit)
-        count, cuts, size = scan_cuts(numbered(frames))
-        if count == 0:
-            raise VideoError(f"input {self.source.location!r} has no frames after frame "
-                             f"{settings.start}")
-        # Fail now, not after painting, if the video or its chunks cannot be encoded.
-        for suffix, codec, what in ((self.output.suffix, None, ""),
-                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
-            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
-            try:
-                VideoOutput(probe, self.source.fps, (size[0] + size[0] % 2, size[1] + size[1] % 2),
-                            codec=codec).close()
-            except VideoError:
-                cause = write_failure(self.output.parent)
-                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
-                                 f"{size[1]} in {str(self.output.parent)!r}"
-                                 f"{'' if cause is None else ': ' + cause}") from None
-            finally:
-                probe.unlink(missing_ok=True)
+        count, cuts, size, items = self._scan(on_skip)
+        self._probe_encoders(size)
         self.segments = plan_segments(count, cuts, length, settings.fade)
         self.items = [items[segment.start] for segment in self.segments]
         self.seekable = self.source.evenly_timed
@@ -323,6 +301,42 @@ class VideoJob:
                 "seekable": self.seekable,
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
+
+    def _scan(self, on_skip: Callable[[int, str], None] | None
+              ) -> tuple[int, list[int], tuple[int, int], list[int]]:
+        """The frames' count, shot cuts and size, and each frame's file (or video frame)
+        number, from one pass over the input."""
+        items: list[int] = []
+
+        def numbered(frames):
+            for frame in frames:
+                items.append(self.source.last_item)
+                yield frame
+
+        frames = self.source.frames(self.settings.start, on_skip)
+        if self.limit is not None:
+            frames = islice(frames, self.limit)
+        count, cuts, size = scan_cuts(numbered(frames))
+        if count == 0:
+            raise VideoError(f"input {self.source.location!r} has no frames after frame "
+                             f"{self.settings.start}")
+        return count, cuts, size, items
+
+    def _probe_encoders(self, size: tuple[int, int]) -> None:
+        """Fail now, not after painting, if the video or its chunks cannot be encoded."""
+        even_size = (size[0] + size[0] % 2, size[1] + size[1] % 2)
+        for suffix, codec, what in ((self.output.suffix, None, ""),
+                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
+            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
+            try:
+                VideoOutput(probe, self.source.fps, even_size, codec=codec).close()
+            except VideoError:
+                cause = write_failure(self.output.parent)
+                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
+                                 f"{size[1]} in {str(self.output.parent)!r}"
+                                 f"{'' if cause is None else ': ' + cause}") from None
+            finally:
+                probe.unlink(missing_ok=True)
 
     def _read_plan(self, plan_file: Path, fingerprint: str, identity: str) -> None:
         if not plan_file.is_file():
