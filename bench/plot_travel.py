@@ -1,6 +1,6 @@
 """Plots of astronaut (512 px, Impressionist, printed 200 mm wide).
 
-Prints, for brush layers and for pen sets, the pen-up travel in the random order of the paper
+Prints, for pen sets, the pen-up travel in the random order of the paper
 and after --plot-order (nearest neighbour, then 2-opt), with the time the ordering took; then,
 for 4 pens as centre lines and as 0.5 mm fill passes, with and without --visible-only, the
 plot's statistics, its SVG's size, and the time and peak memory of ``vpype read`` of it (in a
@@ -25,7 +25,7 @@ from painterly_vec.images import example_image
 def main() -> None:
     painting = pv.paint(example_image("astronaut"), "impressionist", seed=0)
     print(f"astronaut, impressionist: {painting.stroke_count} strokes, printed 200 mm wide")
-    for label, options in [("brush layers", {}), ("4 pens", {"pens": "4"}),
+    for label, options in [("4 pens", {"pens": "4"}),
                            ("8 pens", {"pens": "8"}),
                            ("6 pens, fill 0.5 mm", {"pens": "6", "fill_pen": "0.5mm"})]:
         export = Export.from_options(painting.width, painting.height, size="200mm",

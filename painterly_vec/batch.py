@@ -12,7 +12,7 @@ from __future__ import annotations
 import glob
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -51,14 +51,20 @@ class BatchSettings:
     visible_only: bool | None = None
     max_pixels: int = DEFAULT_MAX_PIXELS
     work_size: int | None = WORK_SIZE
+    refill: str | None = None
+    well: str | None = None
+    axidraw: bool = False
+    pen_height: float | None = None
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
-        export = Export.from_options(width_px, height_px, size=self.size, width=self.width,
-                                     height=self.height, dpi=self.dpi, plot_order=self.plot_order,
-                                     fill_pen=self.fill_pen, seed=self.seed, speed=self.speed,
-                                     visible_only=self.visible_only, max_pixels=self.max_pixels)
-        return replace(export, pens=self.pens)
+        return Export.from_options(width_px, height_px, size=self.size, width=self.width,
+                                   height=self.height, dpi=self.dpi, pens=self.pens,
+                                   plot_order=self.plot_order, fill_pen=self.fill_pen,
+                                   seed=self.seed, speed=self.speed,
+                                   visible_only=self.visible_only, max_pixels=self.max_pixels,
+                                   refill=self.refill, well=self.well, axidraw=self.axidraw,
+                                   pen_height=self.pen_height)
 
 
 @dataclass(frozen=True)

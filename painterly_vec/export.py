@@ -26,10 +26,13 @@ from .limits import (
     check_output_pixels,
     fill_pass_counts,
 )
-from .model import Layer, Painting
+from .model import Painting
 from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
-from .plot.paths import Paths, Travel
-from .plot.pens import DEFAULT_PEN_MM, Pen, load_pens, quantize_colors
+from .plot.axidraw import AxiDraw
+from .plot.paths import Travel
+from .plot.pen_sets import PenPick, parse_pens
+from .plot.pens import DEFAULT_PEN_MM, Pen, quantize_colors
+from .plot.refill import Refill
 from .plot.stats import DEFAULT_SPEED, MAX_SPEED, PlotStats
 from .raster import MAX_SIDE
 
@@ -60,48 +63,68 @@ class Built:
 class Export:
     """How a painting is written: printed size, PNG resolution, pens and plotting options.
 
-    ``pens`` is a pen count (colours found by k-means), a pen set, or None; ``fill_pen_mm`` the
+    ``pens`` is a pen count (colours found by k-means), a pen set, a :class:`PenPick` (K pens
+    of a set, chosen for the painting), or None; ``fill_pen_mm`` the
     width of the pen that fills each stroke with passes (None: strokes drawn as centre lines);
     ``speed`` the pen-down speed (mm/s) a plot's time is estimated at; ``visible_only`` cuts
     a plot's paths to what later strokes leave visible (None: on for fill passes only, see
-    :attr:`cuts_hidden`).
+    :attr:`cuts_hidden`); ``refill`` cuts each pen's plot into runs; ``axidraw`` names the
+    layers in AxiDraw's syntax.
     """
 
     size: PrintSize | None = None
     dpi: float | None = None
-    pens: int | tuple[Pen, ...] | None = None
+    pens: int | tuple[Pen, ...] | PenPick | None = None
     plot_order: bool = False
     fill_pen_mm: float | None = None
     seed: int = 0
     speed: float = DEFAULT_SPEED
     visible_only: bool | None = None
     max_pixels: int = DEFAULT_MAX_PIXELS
+    refill: Refill | None = None
+    axidraw: AxiDraw | None = None
 
     @classmethod
     def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
                      width: str | None = None, height: str | None = None,
-                     dpi: float | None = None, pens: str | None = None,
+                     dpi: float | None = None, pens: str | int | tuple | PenPick | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
                      seed: int = 0, speed: float | None = None,
                      visible_only: bool | None = None,
-                     max_pixels: int = DEFAULT_MAX_PIXELS) -> Export:
+                     max_pixels: int = DEFAULT_MAX_PIXELS, refill: str | None = None,
+                     well: str | None = None, axidraw: bool = False,
+                     pen_height: float | None = None) -> Export:
         """Output options as given on the command line, checked; :class:`OptionError` if not.
 
-        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm";
-        ``speed`` in mm/s, in (0, 10000]; ``max_pixels`` bounds the PNG's pixels.
+        ``pens`` is a count ("6"), a built-in pen set or a TOML pen file, either optionally
+        with ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already
+        read; ``fill_pen`` a length such as "0.5mm"; ``speed`` in mm/s, in (0, 10000];
+        ``max_pixels`` bounds the PNG's pixels; ``refill`` a length of pen-down a run,
+        ``well`` "X,Y" (see :class:`~painterly_vec.plot.refill.Refill`); ``axidraw`` and
+        ``pen_height`` (percent) name layers for AxiDraw.
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
-        pen_set = None if pens is None else read_pens_option(pens)
+        pen_set = read_pens_option(pens) if isinstance(pens, str) else pens
         fill = None if fill_pen is None else parse_length(fill_pen, what="fill_pen").mm
         if speed is not None and not 0 < speed <= MAX_SPEED:  # also refuses nan
             raise OptionError(f"speed = {speed:g} must be in (0, {MAX_SPEED:g}] mm/s",
                               options=("speed",))
-        if visible_only and pen_set is None and fill is None:
-            raise OptionError("visible_only applies to plots: give pens or fill_pen",
-                              options=("visible_only", "pens", "fill_pen"))
+        plot = pen_set is not None or fill is not None
+        for name, value in (("visible_only", visible_only), ("refill", refill),
+                            ("axidraw", axidraw)):
+            if value and not plot:
+                raise OptionError(f"{name} applies to plots: give pens or fill_pen",
+                                  options=(name, "pens", "fill_pen"))
+        if plot_order and not plot:
+            # Reordering a layer's strokes changes which colour ends on top where they overlap.
+            raise OptionError("plot_order applies to plots (give pens or fill_pen): reordering "
+                              "a painting's strokes would change which colour ends on top",
+                              options=("plot_order", "pens", "fill_pen"))
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed, speed=DEFAULT_SPEED if speed is None else float(speed),
-                   visible_only=visible_only, max_pixels=check_max_pixels(max_pixels))
+                   visible_only=visible_only, max_pixels=check_max_pixels(max_pixels),
+                   refill=Refill.from_options(refill, well),
+                   axidraw=AxiDraw.from_options(axidraw, speed, pen_height))
 
     @property
     def is_plot(self) -> bool:
@@ -135,21 +158,13 @@ class Export:
     def build(self, painting: Painting) -> Built:
         """The SVG text with the travel, statistics and drawing found making it."""
         width, height = self.size.attributes() if self.size else (None, None)
-        if not self.is_plot and not self.plot_order:
+        if not self.is_plot:
             return Built(painting.to_svg(width=width, height=height), None, None, painting)
         from .plot.stats import plot_stats
         from .plot.svg import plot_to_svg
 
         groups, travel = self.plot_groups(painting)
         per_mm = self.units_per_mm(painting)
-        if not self.is_plot:
-            # Only reordered: keep the painting's own markup, canvas and brush widths.
-            ordered = iter(groups)
-            layers = tuple(layer if not len(layer) else _with_paths(layer, next(ordered).paths)
-                           for layer in painting.layers)
-            ordered_painting = Painting(painting.width, painting.height, painting.canvas, layers)
-            return Built(ordered_painting.to_svg(width=width, height=height), travel, None,
-                         ordered_painting)
         stats = plot_stats(groups, per_mm, self.speed)
         text = plot_to_svg(painting, groups, width=width, height=height,
                            metadata=stats.metadata())
@@ -167,11 +182,18 @@ class Export:
                                     pens, seed=self.seed)
             pens = tuple(Pen(f"pen {i + 1}", rgb(color))
                          for i, color in enumerate(found.tolist()))
+        elif isinstance(pens, PenPick):
+            from .plot.pick import choose_pens
+
+            pens = choose_pens(painting, pens.pens, pens.count, seed=self.seed).pens
         per_mm = self.units_per_mm(painting)
         pen_width = (self.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
         groups, travel = plot_groups(painting, pens=pens, pen_width=pen_width,
                                      units_per_mm=per_mm, fill=self.fill_pen_mm is not None,
-                                     order=self.plot_order, visible_only=self.cuts_hidden)
+                                     order=self.plot_order, visible_only=self.cuts_hidden,
+                                     refill=self.refill)
+        if self.axidraw is not None:
+            groups = self.axidraw.name_groups(groups)
         if travel is not None:
             travel = Travel(travel.before / per_mm, travel.after / per_mm)
         return groups, travel
@@ -283,29 +305,14 @@ def pen_preview_paths(folder: Path, groups: list) -> list[Path]:
     """Where ``pen_previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
     from .plot.svg import slug
 
-    return [Path(folder) / f"pen_{group.number}_{slug(group.name)}.png" for group in groups]
+    return [Path(folder) / f"pen_{group.number}_{slug(group.layer_name)}.png"
+            for group in groups]
 
 
-def read_pens_option(text: str) -> int | tuple[Pen, ...]:
-    """``pens``: a pen count ("6"), or the pens of a TOML pen file."""
-    return load_pens(Path(text)) if text.lower().endswith(".toml") else _pen_count(text)
-
-
-def _pen_count(text: str) -> int:
-    """``pens``: a whole number of pens, at least one."""
-    try:
-        count = int(text.strip()) if text.strip().isascii() else -1
-    except ValueError:
-        count = -1
-    if count < 1:
-        raise OptionError(f"pens = {text!r} must be a number of pens (1 or more) "
-                          "or a .toml pen file", options=("pens",))
-    return count
-
-
-def _with_paths(layer: Layer, paths: Paths) -> Layer:
-    return Layer(radius=layer.radius, opacity=layer.opacity, points=paths.points,
-                 offsets=paths.offsets, colors=paths.colors)
+def read_pens_option(text: str) -> int | tuple[Pen, ...] | PenPick:
+    """``pens``: a pen count ("6"), a built-in pen set or the pens of a TOML pen file, either
+    optionally with ":K", K of its pens chosen for the painting."""
+    return parse_pens(text)
 
 
 def render_file(source: Path, target: Path, *, size: str | None = None,
@@ -315,7 +322,9 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
                 visible_only: bool | None = None, seed: int = 0,
                 pen_previews: Path | None = None,
                 max_pixels: int = DEFAULT_MAX_PIXELS,
-                max_points: int = DEFAULT_MAX_POINTS) -> Built | None:
+                max_points: int = DEFAULT_MAX_POINTS, refill: str | None = None,
+                well: str | None = None, axidraw: bool = False,
+                pen_height: float | None = None) -> Built | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
@@ -331,7 +340,9 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
                           options=("output",))
     plotting = {"pens": pens, "plot_order": plot_order or None, "fill_pen": fill_pen,
-                "speed": speed, "visible_only": visible_only, "pen_previews": pen_previews}
+                "speed": speed, "visible_only": visible_only, "pen_previews": pen_previews,
+                "refill": refill, "well": well, "axidraw": axidraw or None,
+                "pen_height": pen_height}
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -341,7 +352,9 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         export = Export.from_options(painting.width, painting.height, size=size, width=width,
                                      height=height, dpi=dpi, pens=pens, plot_order=plot_order,
                                      fill_pen=fill_pen, seed=seed, speed=speed,
-                                     visible_only=visible_only, max_pixels=max_pixels)
+                                     visible_only=visible_only, max_pixels=max_pixels,
+                                     refill=refill, well=well, axidraw=axidraw,
+                                     pen_height=pen_height)
         export.check_pen_previews(pen_previews)
         outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
         built = export.build(painting)

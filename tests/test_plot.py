@@ -211,16 +211,14 @@ def test_plot_png_shows_what_its_svg_shows(impressionist, options):
     assert np.abs(ours.astype(np.float32) - theirs).mean() < 1.5
 
 
-def test_plot_order_alone_keeps_the_painting_markup(impressionist):
-    export = Export.from_options(impressionist.width, impressionist.height, plot_order=True)
-    text, travel = export.svg(impressionist)
-    root = ElementTree.fromstring(text.encode())
-    plain = ElementTree.fromstring(impressionist.to_svg().encode())
-    assert [(g.get("id"), len(g), g.get("stroke-width")) for g in root] == [
-        (g.get("id"), len(g), g.get("stroke-width")) for g in plain]
-    colors = [sorted(e.get("stroke") or e.get("fill") for e in g) for g in root]
-    assert colors == [sorted(e.get("stroke") or e.get("fill") for e in g) for g in plain]
-    assert travel.after * 5 < travel.before
+def test_plot_order_alone_is_refused(impressionist):
+    # Reordering a painting's own strokes would change which colour ends on top (see
+    # tests/test_refill.py), so it takes a plot.
+    with pytest.raises(OptionError, match="plot_order applies to plots"):
+        Export.from_options(impressionist.width, impressionist.height, plot_order=True)
+    export = Export.from_options(impressionist.width, impressionist.height, plot_order=True,
+                                 fill_pen="0.5mm")
+    assert export.build(impressionist).travel is not None
 
 
 def test_fill_passes_stay_on_the_page_and_join_along_its_edge(impressionist):

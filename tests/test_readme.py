@@ -24,7 +24,6 @@ _BLOCK = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 NOT_RUN = {
     "pip install": "installs the package (CI runs it)",
     "python -m pytest": "the test command itself",
-    "gwrite": "needs the vpype-gcode plugin, which this project does not install",
 }
 
 

@@ -56,7 +56,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
                              width=args.width, height=args.height, dpi=args.dpi, pens=pens,
                              plot_order=args.plot_order, fill_pen=args.fill_pen,
                              speed=args.speed, visible_only=args.visible_only,
-                             max_pixels=args.max_pixels, work_size=args.work_size)
+                             max_pixels=args.max_pixels, work_size=args.work_size,
+                             refill=args.refill, well=args.well, axidraw=args.axidraw,
+                             pen_height=args.pen_height)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     if args.scheduler is not None:

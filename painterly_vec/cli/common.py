@@ -25,6 +25,7 @@ FLAGS = {
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
     "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
+    "refill": "--refill", "well": "--well", "axidraw": "--axidraw", "pen_height": "--pen-height",
 }
 
 
@@ -95,9 +96,10 @@ def add_print_options(parser: argparse.ArgumentParser) -> None:
 
 def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False) -> None:
     plot = parser.add_argument_group("pen plotters")
-    plot.add_argument("--pens", metavar="N|FILE",
-                      help="one layer per pen: N pen colours found in the strokes, or a TOML "
-                           "file of [[pen]] tables (name, color, width)")
+    plot.add_argument("--pens", metavar="N|SET[:K]|FILE[:K]",
+                      help="one layer per pen: N pen colours found in the strokes, a built-in "
+                           "pen set (painterly-vec pens) or a TOML file of [[pen]] tables; "
+                           "SET:K plots the K pens of the set that paint the image best")
     plot.add_argument("--plot-order", action="store_true",
                       help="order each layer's strokes to shorten pen-up travel")
     plot.add_argument("--fill-pen", metavar="WIDTH",
@@ -108,9 +110,25 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
     plot.add_argument("--speed", type=float, metavar="MM_PER_S",
                       help="pen-down speed the plot time is estimated at (default 50, "
                            "AxiDraw's default)")
+    add_refill_options(plot)
     if previews:
         plot.add_argument("--pen-previews", type=Path, metavar="DIR",
                           help="write one PNG per pen into DIR: what that pen draws")
+
+
+def add_refill_options(plot) -> None:
+    """Refills and AxiDraw layer names: the plot options of brushes and paint."""
+    plot.add_argument("--refill", metavar="LENGTH",
+                      help="cut each pen's plot into runs of at most this much pen-down, "
+                           "e.g. 300mm (a stroke is never cut)")
+    plot.add_argument("--well", metavar="X,Y",
+                      help="with --refill: dip at a paint well here (mm from the painting's "
+                           "top-left corner) before each run; without, each run is a layer")
+    plot.add_argument("--axidraw", action="store_true",
+                      help="name layers in AxiDraw's syntax: a pause (!) before each pen "
+                           "change or refill, +S from --speed, +H from --pen-height")
+    plot.add_argument("--pen-height", type=float, metavar="PERCENT",
+                      help="with --axidraw: the pen-down height, 0 to 100 (AxiDraw's +H)")
 
 
 def add_work_size(parser: argparse.ArgumentParser) -> None:

@@ -79,6 +79,12 @@ def _build_parser() -> argparse.ArgumentParser:
 
     commands.add_parser("styles", help="list the built-in styles")
 
+    pens = commands.add_parser("pens", help="list the built-in pen sets, or show one")
+    pens_commands = pens.add_subparsers(dest="pens_command", metavar="ACTION",
+                                        parser_class=Parser)
+    pens_show = pens_commands.add_parser("show", help="print a pen set as its pen file")
+    pens_show.add_argument("set", metavar="NAME", help="a built-in pen set")
+
     style = commands.add_parser("style", help="show a style's parameters")
     style_commands = style.add_subparsers(dest="style_command", required=True, metavar="ACTION",
                                           parser_class=Parser)
@@ -99,7 +105,9 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def _plot_options(args: argparse.Namespace) -> dict:
     return {"pens": args.pens, "plot_order": args.plot_order, "fill_pen": args.fill_pen,
-            "speed": args.speed, "visible_only": args.visible_only, "seed": args.seed}
+            "speed": args.speed, "visible_only": args.visible_only, "seed": args.seed,
+            "refill": args.refill, "well": args.well, "axidraw": args.axidraw,
+            "pen_height": args.pen_height}
 
 
 def _version() -> str:
@@ -310,6 +318,20 @@ def _cmd_styles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_pens(args: argparse.Namespace) -> int:
+    from ..plot.pen_sets import builtin_pen_set_names, load_pen_set, pen_set_text
+
+    if args.pens_command == "show":
+        _stdout().write(pen_set_text(args.set))
+        return 0
+    names = builtin_pen_set_names()
+    width = max(len(n) for n in names)
+    for name in names:
+        pen_set = load_pen_set(name)
+        print(f"{name:<{width}}  {pen_set.description}")
+    return 0
+
+
 def _cmd_style_show(args: argparse.Namespace) -> int:
     _stdout().write(resolve_style(args.style, args.set).to_toml())
     return 0
@@ -329,6 +351,7 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
+             "pens": _cmd_pens,
              "interpolate": _cmd_interpolate, "render": _cmd_render, "batch": cmd_batch,
              "video": cmd_video}
 
@@ -350,7 +373,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args, extras = _build_parser().parse_known_args(argv)
         args.started = started
         if extras:  # argparse would point to the main --help, not the command's
-            command = " ".join(filter(None, (args.command, getattr(args, "style_command", None))))
+            command = " ".join(filter(None, (args.command, getattr(args, "style_command", None),
+                                             getattr(args, "pens_command", None))))
             raise UsageError(f"unrecognized arguments: {' '.join(extras)} "
                              f"(see {PROG} {command} --help)")
         return _COMMANDS[args.command](args)

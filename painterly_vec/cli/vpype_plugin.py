@@ -3,11 +3,16 @@
 Registered through the ``vpype.plugins`` entry point (``pip install "painterly-vec[vpype]"``)::
 
     vpype painterly photo.jpg --size 200mm --pens 4 linemerge linesort write out.svg
+    vpype painterly photo.jpg --size 200mm --pens 4 gwrite --profile painterly out.gcode
 
 One vpype layer per pen (or per brush without ``--pens``), numbered as in our plot SVG, with
 the pen's colour, width and name as the layer's ``vp_color``, ``vp_pen_width`` and
 ``vp_name``; the page is the painting's printed size. Brush layers, whose strokes keep their
 own colours, get their strokes' mean colour.
+
+Loading the plugin adds the G-code profiles of ``gcode.toml`` beside this module to vpype's
+configuration (as vpype-gcode adds its own), so that ``gwrite --profile painterly`` works;
+a profile of that name already configured (``~/.vpype.toml``) is kept.
 """
 
 from __future__ import annotations
@@ -23,6 +28,21 @@ from ..errors import InputError, OptionError
 from .common import error_text
 
 CSS_PX_PER_MM = 96 / 25.4
+GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
+
+
+def add_gcode_profiles(path: Path = GCODE_PROFILES) -> None:
+    """Add the gwrite profiles of ``path`` to vpype's configuration, but for those that it
+    has already."""
+    import tomllib
+
+    profiles = tomllib.loads(path.read_text(encoding="utf-8")).get("gwrite", {})
+    configured = vp.config_manager.config.setdefault("gwrite", {})
+    for name, profile in profiles.items():
+        configured.setdefault(name, profile)
+
+
+add_gcode_profiles()
 
 
 def _lines(paths, scale: float) -> vp.LineCollection:
@@ -44,8 +64,11 @@ def painterly_document(image: Path, *, style: str = "impressionist",
                        assignments: tuple[str, ...] = (), seed: int = 0,
                        size: str | None = None, pens: str | None = None,
                        fill_pen: str | None = None,
-                       visible_only: bool | None = None) -> vp.Document:
-    """The painting of ``image`` as a vpype Document of plotter layers.
+                       visible_only: bool | None = None, plot_order: bool = False,
+                       refill: str | None = None, well: str | None = None,
+                       axidraw: bool = False, speed: float | None = None,
+                       pen_height: float | None = None) -> vp.Document:
+    """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
 
     Raises :class:`OptionError` for bad options and :class:`InputError` for an unusable image.
     """
@@ -58,7 +81,9 @@ def painterly_document(image: Path, *, style: str = "impressionist",
     rgb, _ = convert_to_rgb8(read_image(Path(image)))
     height, width = rgb.shape[:2]
     export = Export.from_options(width, height, size=size, pens=pens, fill_pen=fill_pen,
-                                 seed=seed, visible_only=visible_only)
+                                 seed=seed, visible_only=visible_only, plot_order=plot_order,
+                                 refill=refill, well=well, axidraw=axidraw, speed=speed,
+                                 pen_height=pen_height)
     painting = paint(rgb, resolved, seed=seed)
     groups, _ = export.plot_groups(painting)
     scale = CSS_PX_PER_MM / export.units_per_mm(painting)
@@ -71,7 +96,7 @@ def painterly_document(image: Path, *, style: str = "impressionist",
                  else tuple(np.rint(group.paths.colors.mean(axis=0)).astype(int).tolist()))
         layer.set_property(vp.METADATA_FIELD_COLOR, vp.Color(*color))
         layer.set_property(vp.METADATA_FIELD_PEN_WIDTH, group.width * scale)
-        layer.set_property(vp.METADATA_FIELD_NAME, f"{group.number} {group.name}")
+        layer.set_property(vp.METADATA_FIELD_NAME, group.title)
     return document
 
 
@@ -119,21 +144,39 @@ class _OptionsAfterImage(click.Command):
               help="The random seed of stroke order, jitter and pen colours.")
 @click.option("--size", metavar="LENGTH",
               help="Print the longer side this long, e.g. 200mm (default: a pixel a px).")
-@click.option("--pens", metavar="N|FILE",
-              help="One layer per pen: N colours found in the strokes, or a TOML pen file.")
+@click.option("--pens", metavar="N|SET[:K]|FILE[:K]",
+              help="One layer per pen: N colours found in the strokes, a built-in pen set "
+                   "(painterly-vec pens) or a TOML pen file; SET:K the K pens that paint "
+                   "the image best.")
 @click.option("--fill-pen", metavar="WIDTH",
               help="Draw each stroke as parallel passes of a pen this wide, e.g. 0.5mm.")
 @click.option("--visible-only/--no-visible-only", default=None,
               help="Keep only what later strokes leave visible (default: with --fill-pen).")
+@click.option("--plot-order", is_flag=True,
+              help="Order each layer's strokes to shorten pen-up travel (before --refill).")
+@click.option("--refill", metavar="LENGTH",
+              help="Cut each pen's plot into runs of at most this much pen-down, e.g. 300mm.")
+@click.option("--well", metavar="X,Y",
+              help="With --refill: dip at a paint well here (mm) before each run.")
+@click.option("--axidraw", is_flag=True,
+              help="Name layers in AxiDraw's syntax (a pause before each pen or run).")
+@click.option("--speed", type=float, metavar="MM_PER_S",
+              help="With --axidraw: the pen-down speed, as +S.")
+@click.option("--pen-height", type=float, metavar="PERCENT",
+              help="With --axidraw: the pen-down height, 0 to 100, as +H.")
 @vpype_cli.global_processor
 def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
               seed: int, size: str | None, pens: str | None, fill_pen: str | None,
-              visible_only: bool | None) -> vp.Document:
+              visible_only: bool | None, plot_order: bool, refill: str | None,
+              well: str | None, axidraw: bool, speed: float | None,
+              pen_height: float | None) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
     try:
         painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
                                      size=size, pens=pens, fill_pen=fill_pen,
-                                     visible_only=visible_only)
+                                     visible_only=visible_only, plot_order=plot_order,
+                                     refill=refill, well=well, axidraw=axidraw, speed=speed,
+                                     pen_height=pen_height)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:

@@ -3,7 +3,7 @@ filled as asked, with the pen-up travel that ordering saved."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -16,6 +16,7 @@ from .flatten import to_polylines
 from .passes import fill_passes
 from .paths import Paths, Travel, layer_paths, pen_up_travel
 from .pens import Pen, assign_pens
+from .refill import Refill, runs
 from .route import plot_order
 from .visible import id_buffer, id_scale, visible_test
 
@@ -26,25 +27,49 @@ EDGE_MARGIN = 0.01
 
 @dataclass(frozen=True, eq=False)
 class PlotGroup:
-    """One plotter layer: its name, ink (None: each path keeps its colour), width, paths."""
+    """One plotter layer: its name, ink (None: each path keeps its colour), width, paths.
+
+    ``pen`` is the number of the pen (or brush) whose plot it is, when that is not ``number``;
+    ``run`` (k, n) says the layer is run k of that pen's n refill runs; ``label`` is the
+    layer's name when not "number name".
+    """
 
     number: int
     name: str
     color: tuple[int, int, int] | None
     width: float
     paths: Paths
+    pen: int | None = None
+    run: tuple[int, int] | None = None
+    label: str | None = None
+
+    @property
+    def layer_name(self) -> str:
+        """The pen's name, and the run if the layer is one: "red run 2/5"."""
+        return self.name if self.run is None else f"{self.name} run {self.run[0]}/{self.run[1]}"
+
+    @property
+    def title(self) -> str:
+        """The layer's name, its number first: "3 red", or as ``label`` has it."""
+        return self.label or f"{self.number} {self.layer_name}"
+
+    @property
+    def pen_number(self) -> int:
+        return self.number if self.pen is None else self.pen
 
 
 def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: float,
-                units_per_mm: float, fill: bool, order: bool,
-                visible_only: bool = False) -> tuple[list[PlotGroup], Travel | None]:
+                units_per_mm: float, fill: bool, order: bool, visible_only: bool = False,
+                refill: Refill | None = None) -> tuple[list[PlotGroup], Travel | None]:
     """The painting's strokes cut into plotter layers; travel is reported when ``order`` is set.
 
     ``pens`` None keeps one group per brush layer in the strokes' own colours. ``pen_width``
     (source pixels) is the width of pens that do not give their own; ``units_per_mm`` converts
     theirs. A pen that no stroke chose gets no group, the others keep their numbers. Fill
     passes are cut to the page; ``visible_only`` cuts every path to where its stroke is on top
-    in the painting (see :mod:`.visible`), which also keeps it on the page.
+    in the painting (see :mod:`.visible`), which also keeps it on the page. ``refill`` cuts
+    each pen's plot into runs (see :mod:`.refill`): with a well, in the pen's layer, each run
+    after a dip; without, each run a layer, all then numbered in plotting order.
     """
     first_ids = offsets_from_lengths([len(layer) for layer in painting.layers])
     layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
@@ -90,8 +115,24 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
         if not len(paths):
             continue
         if order:
-            before += pen_up_travel(paths)
+            before += _travel(paths, refill, units_per_mm)
             paths = plot_order(paths)
-            after += pen_up_travel(paths)
-        groups.append(PlotGroup(number, name, color, width, paths))
+            after += _travel(paths, refill, units_per_mm)
+        if refill is None:
+            groups.append(PlotGroup(number, name, color, width, paths))
+            continue
+        pieces = runs(paths, refill, units_per_mm)
+        count = len(pieces)
+        groups += [PlotGroup(number, name, color, width, piece, pen=number,
+                             run=None if count == 1 else (k, count))
+                   for k, piece in enumerate(pieces, start=1)]
+    if refill is not None and refill.well_mm is None:
+        groups = [replace(group, number=n) for n, group in enumerate(groups, start=1)]
     return groups, Travel(before, after) if order else None
+
+
+def _travel(paths: Paths, refill: Refill | None, units_per_mm: float) -> float:
+    """The pen-up travel of plotting the paths in order: with a well, visits to it included."""
+    if refill is None or refill.well_mm is None:
+        return pen_up_travel(paths)
+    return sum(pen_up_travel(run) for run in runs(paths, refill, units_per_mm))

@@ -17,6 +17,7 @@ from ..svg import attributes_text
 from .flatten import pen_down_lengths
 from .groups import PlotGroup
 from .paths import pen_up_travel
+from .refill import DIP_ID
 
 DEFAULT_SPEED = 50.0  # mm/s: AxiDraw's default pen-down speed
 MAX_SPEED = 10_000.0  # mm/s
@@ -37,6 +38,8 @@ class PenStats:
     lifts: int
     down_mm: float
     up_mm: float
+    runs: int = 1
+    dips: int = 0
 
     def seconds(self, speed: float) -> float:
         return (self.down_mm / speed + self.up_mm / (PEN_UP_FACTOR * speed)
@@ -66,16 +69,24 @@ class PlotStats:
     def seconds(self) -> float:
         return sum(p.seconds(self.speed) for p in self.pens)
 
+    @property
+    def refills(self) -> int:
+        """Refills: dips at the well, or stops between a pen's runs."""
+        return sum(p.dips or p.runs - 1 for p in self.pens)
+
     def lines(self) -> list[str]:
         """One line for the whole plot, then one per pen."""
         out = [f"plot: {len(self.pens)} pens, pen down {_distance(self.down_mm)}, pen up "
                f"{_distance(self.up_mm)}, {self.lifts} pen lifts, about "
-               f"{_duration(self.seconds)} at {self.speed:g} mm/s"]
+               f"{_duration(self.seconds)} at {self.speed:g} mm/s"
+               + (f", {self.refills} refills" if self.refills else "")]
         for pen in self.pens:
+            refills = (f", {pen.dips} dips at the well" if pen.dips else
+                       f", {pen.runs} runs" if pen.runs > 1 else "")
             out.append(f"  pen {pen.number} {pen.name} ({pen.color or 'stroke colours'}, "
                        f"{pen.width_mm:.2f} mm): {pen.strokes} strokes, {pen.lifts} lifts, "
                        f"down {_distance(pen.down_mm)}, up {_distance(pen.up_mm)}, "
-                       f"{_duration(pen.seconds(self.speed))}")
+                       f"{_duration(pen.seconds(self.speed))}{refills}")
         return out
 
     def metadata(self) -> str:
@@ -86,6 +97,9 @@ class PlotStats:
         whole = {"xmlns:plot": NAMESPACE, "speed-mm-per-s": f"{self.speed:g}",
                  "pen-down-mm": number(self.down_mm), "pen-up-mm": number(self.up_mm),
                  "pen-lifts": str(self.lifts), "seconds": number(self.seconds)}
+        refilled = any(p.runs > 1 or p.dips for p in self.pens)
+        if refilled:  # a plot without refills keeps the attributes it always had
+            whole["refills"] = str(self.refills)
         parts = ['<metadata id="plot-statistics">', f"<plot:plot {attributes_text(whole)}>"]
         for pen in self.pens:
             entry = {"number": str(pen.number), "name": pen.name, "color": pen.color or "",
@@ -93,23 +107,35 @@ class PlotStats:
                      "pen-lifts": str(pen.lifts), "pen-down-mm": number(pen.down_mm),
                      "pen-up-mm": number(pen.up_mm),
                      "seconds": number(pen.seconds(self.speed))}
+            if refilled:
+                entry |= {"runs": str(pen.runs), "dips": str(pen.dips)}
             parts.append(f"<plot:pen {attributes_text(entry)}/>")
         parts += ["</plot:plot>", "</metadata>"]
         return "\n".join(parts)
 
 
 def plot_stats(groups: list[PlotGroup], units_per_mm: float, speed: float) -> PlotStats:
-    """The statistics of plotter groups (source pixels, ``units_per_mm`` of them a mm)."""
-    pens = []
+    """The statistics of plotter groups (source pixels, ``units_per_mm`` of them a mm), one
+    entry per pen: a pen's refill runs, each its own layer, are added up. A dip at the well
+    is a pen lift with its pen-down, but no stroke."""
+    by_pen: dict[int, list[PlotGroup]] = {}
     for group in groups:
-        paths = group.paths
-        strokes = len(np.unique(paths.ids)) if paths.ids is not None else len(paths)
+        by_pen.setdefault(group.pen_number, []).append(group)
+    pens = []
+    for number, runs in by_pen.items():
+        ids = [g.paths.ids for g in runs if g.paths.ids is not None]
+        strokes = (len(np.unique(np.concatenate(ids)[np.concatenate(ids) >= 0]))
+                   if len(ids) == len(runs) else sum(len(g.paths) for g in runs))
+        dips = sum(int((g.paths.ids == DIP_ID).sum()) for g in runs if g.paths.ids is not None)
+        first = runs[0]
         pens.append(PenStats(
-            number=group.number, name=group.name,
-            color=None if group.color is None else hex_color(group.color),
-            width_mm=group.width / units_per_mm, strokes=strokes, lifts=len(paths),
-            down_mm=float(pen_down_lengths(paths).sum()) / units_per_mm,
-            up_mm=pen_up_travel(paths) / units_per_mm))
+            number=number, name=first.name,
+            color=None if first.color is None else hex_color(first.color),
+            width_mm=first.width / units_per_mm, strokes=strokes,
+            lifts=sum(len(g.paths) for g in runs),
+            down_mm=sum(float(pen_down_lengths(g.paths).sum()) for g in runs) / units_per_mm,
+            up_mm=sum(pen_up_travel(g.paths) for g in runs) / units_per_mm,
+            runs=len(runs) if dips == 0 else dips, dips=dips))
     return PlotStats(tuple(pens), speed)
 
 

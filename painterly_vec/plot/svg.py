@@ -25,8 +25,8 @@ def slug(name: str) -> str:
 
 
 def _group_attributes(group: PlotGroup, number: int) -> dict[str, str]:
-    attributes = {"id": f"layer-{number}-{slug(group.name)}", "inkscape:groupmode": "layer",
-                  "inkscape:label": f"{number} {group.name}", "fill": "none"}
+    attributes = {"id": f"layer-{number}-{slug(group.layer_name)}",
+                  "inkscape:groupmode": "layer", "inkscape:label": group.title, "fill": "none"}
     if group.color is not None:
         attributes["stroke"] = hex_color(group.color)
     attributes |= {"stroke-width": fmt(group.width), "stroke-linecap": "round",

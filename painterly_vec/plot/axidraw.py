@@ -1,0 +1,60 @@
+"""AxiDraw's layer names: the layer number first, then control codes, then the pen's name.
+
+Inkscape's AxiDraw extension (and saxi, and vpype, which read the first number of a label as
+the layer) read a layer's name so: ``!`` before the number pauses the plot before that layer
+(here before every layer but the first: a pen change, or a refill between runs); ``+S`` sets
+the pen-down speed in percent of AxiDraw's top speed, ``+H`` the pen-down height in percent.
+``3+S23+H40 red`` plots layer 3 at 23% speed with the pen at 40%; ``!4 blue`` stops first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from ..errors import OptionError
+
+# AxiDraw's top pen-down speed (its speed_lim_xy_hr, 8.6979 in/s) in mm/s.
+TOP_SPEED_MM_S = 8.6979 * 25.4
+
+
+@dataclass(frozen=True)
+class AxiDraw:
+    """Layer names in AxiDraw's syntax: ``speed`` and ``height`` in percent (None: AxiDraw's
+    own settings)."""
+
+    speed: int | None = None
+    height: int | None = None
+
+    @classmethod
+    def from_options(cls, axidraw: bool, speed: float | None,
+                     pen_height: float | None) -> AxiDraw | None:
+        """``speed`` in mm/s (the plot's ``speed`` as given, or None), ``pen_height`` 0..100."""
+        if not axidraw:
+            if pen_height is not None:
+                raise OptionError("pen_height applies to AxiDraw layer names: give axidraw",
+                                  options=("pen_height", "axidraw"))
+            return None
+        if pen_height is not None and not 0 <= pen_height <= 100:  # also refuses nan
+            raise OptionError(f"pen_height = {pen_height:g} must be a percentage, 0 to 100",
+                              options=("pen_height",))
+        percent = None if speed is None else min(100, max(1, round(speed / TOP_SPEED_MM_S
+                                                                   * 100)))
+        return cls(percent, None if pen_height is None else round(pen_height))
+
+    def label(self, number: int, name: str, *, pause: bool) -> str:
+        """A layer's name: ``!`` if it pauses, its number, the codes, then ``name``.
+
+        Examples
+        --------
+        >>> AxiDraw(speed=23, height=40).label(2, "red", pause=True)
+        '!2+S23+H40 red'
+        """
+        codes = "".join(f"+{code}{value}" for code, value in (("S", self.speed),
+                                                               ("H", self.height))
+                        if value is not None)
+        return f"{'!' if pause else ''}{number}{codes} {name}"
+
+    def name_groups(self, groups: list) -> list:
+        """The plot's groups (:class:`~.groups.PlotGroup`) with their AxiDraw labels."""
+        return [replace(group, label=self.label(group.number, group.layer_name, pause=i > 0))
+                for i, group in enumerate(groups)]
