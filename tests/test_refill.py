@@ -124,6 +124,15 @@ def test_bad_refill_and_axidraw_options_are_refused(impressionist, options, mess
         export(impressionist, **options)
 
 
+def test_more_layers_than_axidraw_numbers_are_refused(impressionist, monkeypatch):
+    from painterly_vec.plot import axidraw
+
+    monkeypatch.setattr(axidraw, "MAX_LAYER", 5)
+    plot = export(impressionist, pens="2", refill="50mm", axidraw=True)
+    with pytest.raises(OptionError, match="AxiDraw numbers at most 5 "):
+        plot.plot_groups(impressionist)
+
+
 def test_too_many_runs_are_refused(impressionist, monkeypatch):
     from painterly_vec.plot import refill
 

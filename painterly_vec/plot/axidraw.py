@@ -1,10 +1,12 @@
 """AxiDraw's layer names: the layer number first, then control codes, then the pen's name.
 
-Inkscape's AxiDraw extension (and saxi, and vpype, which read the first number of a label as
-the layer) read a layer's name so: ``!`` before the number pauses the plot before that layer
+AxiDraw's software (its Inkscape extension, CLI and Python API; see "AxiDraw Layer Control"
+on Evil Mad Scientist's wiki) reads a layer's name so, and vpype takes its first number for
+the layer's: ``!`` before the number pauses the plot before that layer
 (here before every layer but the first: a pen change, or a refill between runs); ``+S`` sets
 the pen-down speed in percent of AxiDraw's top speed, ``+H`` the pen-down height in percent.
 ``3+S23+H40 red`` plots layer 3 at 23% speed with the pen at 40%; ``!4 blue`` stops first.
+AxiDraw numbers layers 0 to 1000, and plots them in that order (as ours are numbered).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from ..errors import OptionError
 
 # AxiDraw's top pen-down speed (its speed_lim_xy_hr, 8.6979 in/s) in mm/s.
 TOP_SPEED_MM_S = 8.6979 * 25.4
+MAX_LAYER = 1000  # AxiDraw reads layer numbers 0 to 1000
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,11 @@ class AxiDraw:
         return f"{'!' if pause else ''}{number}{codes} {name}"
 
     def name_groups(self, groups: list) -> list:
-        """The plot's groups (:class:`~.groups.PlotGroup`) with their AxiDraw labels."""
+        """The plot's groups (:class:`~.groups.PlotGroup`) with their AxiDraw labels;
+        :class:`OptionError` if there are more than AxiDraw numbers."""
+        if groups and max(group.number for group in groups) > MAX_LAYER:
+            raise OptionError(f"axidraw: the plot has {len(groups):,} layers, and AxiDraw "
+                              f"numbers at most {MAX_LAYER} (give a longer refill)",
+                              options=("axidraw", "refill"))
         return [replace(group, label=self.label(group.number, group.layer_name, pause=i > 0))
                 for i, group in enumerate(groups)]
