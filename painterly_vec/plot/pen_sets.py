@@ -40,11 +40,8 @@ class PenPick:
 
 
 def _sets_folder():
-    """Where the built-in sets are: installed as painterly_vec.pens, or in a source tree."""
-    try:
-        return resources.files("painterly_vec.pens")
-    except ModuleNotFoundError:  # imported from a checkout that is not installed
-        return resources.files("painterly_vec").joinpath("..", "pens")
+    """Where the built-in sets are: the package painterly_vec.pens (data only)."""
+    return resources.files("painterly_vec.pens")
 
 
 def builtin_pen_set_names() -> list[str]:
