@@ -55,6 +55,16 @@ def test_without_pens_a_layer_per_brush(small):
     assert document.layers[2].property("vp_pen_width") == pytest.approx(4.0)  # 2R, 1 px a px
 
 
+def test_work_size_paints_a_larger_image_as_paint_does(small):
+    path, crop = small
+    document = vpype_cli.execute(f"painterly {path} --work-size 32 --style short-lines")
+    painting = pv.paint(crop, "short-lines", seed=0, work_size=32)
+    assert painting.stroke_count != pv.paint(crop, "short-lines", seed=0).stroke_count
+    assert [len(document.layers[n]) for n in sorted(document.layers)] == [
+        len(layer) for layer in painting.layers]
+    assert document.page_size == pytest.approx((64, 64))  # the photo's size, not the work's
+
+
 def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     path, _ = small
     svg, hpgl = tmp_path / "out.svg", tmp_path / "out.hpgl"
@@ -79,6 +89,7 @@ def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     (["--size", "20ft"], 2, "unknown unit"),
     (["--set", "threshold=-3"], 2, "threshold"),
     (["--visible-only"], 2, "--visible-only applies to plots"),
+    (["--work-size", "8"], 2, "'8' is not a number of pixels of at least 16, nor full"),
 ])
 def test_bad_options_are_usage_errors(small, options, code, message):
     path, _ = small

@@ -133,19 +133,30 @@ def add_refill_options(plot) -> None:
                       help="with --axidraw: the pen-down height, 0 to 100 (AxiDraw's +H)")
 
 
+def work_size_value(text: str) -> int | None:
+    """``--work-size``'s value: a number of pixels (checked as the library checks it) or
+    ``full`` (None); ValueError with the sentence to show otherwise."""
+    from ..worksize import MIN_WORK_SIZE, check_work_size
+
+    if text.strip().lower() == "full":
+        return None
+    try:
+        value = int(text)
+        check_work_size(value)
+    except (ValueError, OptionError):
+        raise ValueError(f"{text!r} is not a number of pixels of at least {MIN_WORK_SIZE}, "
+                         "nor full") from None
+    return value
+
+
 def add_work_size(parser: argparse.ArgumentParser) -> None:
-    from ..worksize import MIN_WORK_SIZE, WORK_SIZE, check_work_size
+    from ..worksize import WORK_SIZE
 
     def work_size(text: str) -> int | None:
-        if text.strip().lower() == "full":
-            return None
         try:
-            value = int(text)
-            check_work_size(value)
-        except (ValueError, OptionError):  # argparse names the option and exits with 2
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number of pixels of at least "
-                                             f"{MIN_WORK_SIZE}, nor full") from None
-        return value
+            return work_size_value(text)
+        except ValueError as error:  # argparse names the option and exits with 2
+            raise argparse.ArgumentTypeError(str(error)) from None
 
     parser.add_argument("--work-size", type=work_size, default=WORK_SIZE, metavar="PX|full",
                         help="paint an image (or frame) whose longer side is larger as if "

@@ -18,6 +18,7 @@ a profile of that name already configured (``~/.vpype.toml``) is kept.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 import numpy as np
@@ -25,7 +26,8 @@ import vpype as vp
 import vpype_cli
 
 from ..errors import InputError, OptionError
-from .common import error_text
+from ..worksize import WORK_SIZE
+from .common import error_text, work_size_value
 
 CSS_PX_PER_MM = 96 / 25.4
 GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
@@ -60,17 +62,28 @@ def _lines(paths, scale: float) -> vp.LineCollection:
     return collection
 
 
+class WorkSize(click.ParamType):
+    """``--work-size``: a number of pixels, or ``full``, checked as the library checks it."""
+
+    name = "work size"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> int | None:
+        if value is None or isinstance(value, int):
+            return value
+        try:
+            return work_size_value(str(value))
+        except ValueError as error:
+            self.fail(str(error), param, ctx)
+
+
 def painterly_document(image: Path, *, style: str = "impressionist",
                        assignments: tuple[str, ...] = (), seed: int = 0,
-                       size: str | None = None, pens: str | None = None,
-                       fill_pen: str | None = None,
-                       visible_only: bool | None = None, plot_order: bool = False,
-                       refill: str | None = None, well: str | None = None,
-                       axidraw: bool = False, speed: float | None = None,
-                       pen_height: float | None = None) -> vp.Document:
+                       work_size: int | None = WORK_SIZE, **plot: Any) -> vp.Document:
     """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
 
-    Raises :class:`OptionError` for bad options and :class:`InputError` for an unusable image.
+    ``plot`` holds the print and plot options of :meth:`Export.from_options` (``size``,
+    ``pens``, ``fill_pen``, ...). Raises :class:`OptionError` for bad options and
+    :class:`InputError` for an unusable image.
     """
     from ..export import Export
     from ..images import convert_to_rgb8, read_image
@@ -80,11 +93,8 @@ def painterly_document(image: Path, *, style: str = "impressionist",
     resolved = resolve_style(style, assignments)
     rgb, _ = convert_to_rgb8(read_image(Path(image)))
     height, width = rgb.shape[:2]
-    export = Export.from_options(width, height, size=size, pens=pens, fill_pen=fill_pen,
-                                 seed=seed, visible_only=visible_only, plot_order=plot_order,
-                                 refill=refill, well=well, axidraw=axidraw, speed=speed,
-                                 pen_height=pen_height)
-    painting = paint(rgb, resolved, seed=seed)
+    export = Export.from_options(width, height, seed=seed, **plot)
+    painting = paint(rgb, resolved, seed=seed, work_size=work_size)
     groups, _ = export.plot_groups(painting)
     scale = CSS_PX_PER_MM / export.units_per_mm(painting)
     document = vp.Document()
@@ -142,6 +152,9 @@ class _OptionsAfterImage(click.Command):
               help="Override a style parameter (repeatable).")
 @click.option("--seed", type=int, default=0, show_default=True,
               help="The random seed of stroke order, jitter and pen colours.")
+@click.option("--work-size", type=WorkSize(), default=str(WORK_SIZE), show_default=True,
+              metavar="PX|full",
+              help="Paint a larger image as if scaled to PX pixels; full paints every pixel.")
 @click.option("--size", metavar="LENGTH",
               help="Print the longer side this long, e.g. 200mm (default: a pixel a px).")
 @click.option("--pens", metavar="N|SET[:K]|FILE[:K]",
@@ -166,17 +179,11 @@ class _OptionsAfterImage(click.Command):
               help="With --axidraw: the pen-down height, 0 to 100, as +H.")
 @vpype_cli.global_processor
 def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
-              seed: int, size: str | None, pens: str | None, fill_pen: str | None,
-              visible_only: bool | None, plot_order: bool, refill: str | None,
-              well: str | None, axidraw: bool, speed: float | None,
-              pen_height: float | None) -> vp.Document:
+              seed: int, work_size: int | None, **plot: Any) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
     try:
         painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
-                                     size=size, pens=pens, fill_pen=fill_pen,
-                                     visible_only=visible_only, plot_order=plot_order,
-                                     refill=refill, well=well, axidraw=axidraw, speed=speed,
-                                     pen_height=pen_height)
+                                     work_size=work_size, **plot)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:
