@@ -13,21 +13,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, OptionError
-from .files import write_all_atomic, write_bytes_atomic
+from .errors import OptionError
+from .files import write_all_atomic
 from .hexcolors import rgb
-from .input_files import check_regular_file
 from .limits import (
     DEFAULT_MAX_PIXELS,
-    DEFAULT_MAX_POINTS,
     check_fill_passes,
     check_max_pixels,
-    check_max_points,
     check_output_pixels,
     fill_pass_counts,
 )
 from .model import Painting
-from .page import CSS_DPI, PrintSize, check_dpi, parse_length, print_size, raster_scale
+from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
 from .plot.axidraw import AxiDraw
 from .plot.paths import Travel
 from .plot.pen_sets import PenPick, parse_pens
@@ -36,7 +33,7 @@ from .plot.refill import Refill
 from .plot.stats import DEFAULT_SPEED, MAX_SPEED, PlotStats
 from .raster import MAX_SIDE
 
-__all__ = ["Built", "Export", "render_file", "render_svg_file"]
+__all__ = ["Built", "Export"]
 
 PREVIEW_PIXELS_PER_PEN = 4.0
 PREVIEW_SIDE = 4096
@@ -322,99 +319,3 @@ def read_pens_option(text: str) -> int | tuple[Pen, ...] | PenPick:
     """``pens``: a pen count ("6"), a built-in pen set or the pens of a TOML pen file, either
     optionally with ":K", K of its pens chosen for the painting."""
     return parse_pens(text)
-
-
-def render_file(source: Path, target: Path, *, size: str | None = None,
-                width: str | None = None, height: str | None = None,
-                dpi: float | None = None, pens: str | None = None, plot_order: bool = False,
-                fill_pen: str | None = None, speed: float | None = None,
-                visible_only: bool | None = None, seed: int = 0,
-                pen_previews: Path | None = None,
-                max_pixels: int = DEFAULT_MAX_PIXELS,
-                max_points: int = DEFAULT_MAX_POINTS, refill: str | None = None,
-                well: str | None = None, axidraw: bool = False,
-                pen_height: float | None = None) -> Built | None:
-    """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
-
-    The output's kind follows its suffix. Stroke data keeps the printed size it records unless
-    given a new one, and takes every plot option ``paint`` takes (the same options and seed
-    give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be drawn
-    as it is. ``dpi`` sets the resolution of a PNG, which may have at most ``max_pixels``
-    pixels. Stroke data of more than ``max_points`` points is refused before it is parsed.
-    Returns what was built from stroke data.
-    """
-    source, target = Path(source), Path(target)
-    kind = target.suffix.lower()
-    if kind not in (".svg", ".png", ".pdf"):
-        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
-                          options=("output",))
-    plotting = {"pens": pens, "plot_order": plot_order or None, "fill_pen": fill_pen,
-                "speed": speed, "visible_only": visible_only, "pen_previews": pen_previews,
-                "refill": refill, "well": well, "axidraw": axidraw or None,
-                "pen_height": pen_height}
-    if source.suffix.lower() == ".json":
-        from .strokes_json import read_strokes
-
-        painting, recorded = read_strokes(source, check_max_points(max_points))
-        if recorded and not (size or width or height):
-            width, height = recorded
-        export = Export.from_options(painting.width, painting.height, size=size, width=width,
-                                     height=height, dpi=dpi, pens=pens, plot_order=plot_order,
-                                     fill_pen=fill_pen, seed=seed, speed=speed,
-                                     visible_only=visible_only, max_pixels=max_pixels,
-                                     refill=refill, well=well, axidraw=axidraw,
-                                     pen_height=pen_height)
-        export.check_pen_previews(pen_previews)
-        outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
-        built = export.build(painting)
-        export.write(painting, built=built, pen_previews=pen_previews,
-                     **{outputs[kind]: target})
-        return built
-    if source.suffix.lower() != ".svg":
-        raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
-    check_regular_file(source)
-    given = [option for option, value in plotting.items() if value is not None]
-    if given:
-        raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "
-                          "(.json) rather than its SVG", options=(given[0],))
-    if kind == ".svg":
-        raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
-    if size or width or height:
-        raise OptionError("an SVG prints as large as it says; size, width and height apply "
-                          "to stroke data (.json)", options=("size", "width", "height"))
-    render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
-    return None
-
-
-def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
-                    max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
-    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper,
-    at most ``max_pixels`` pixels) or PDF."""
-    check_dpi(dpi)
-    check_max_pixels(max_pixels)
-    from .svg_read import read_our_svg
-
-    text, root = read_our_svg(Path(source))
-    suffix = Path(target).suffix.lower()
-    if suffix == ".pdf":
-        from .pdf import svg_to_pdf
-
-        write_bytes_atomic(target, svg_to_pdf(text))
-        return
-    import cairosvg
-
-    sizes = []
-    for key in ("width", "height"):
-        value = root.get(key)
-        try:
-            length = parse_length(value or "", what=key, default_unit="px")
-        except OptionError:
-            raise InputError(f"{str(source)!r} has no usable {key} ({value!r})") from None
-        sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
-    if max(sizes) > MAX_SIDE:
-        raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
-                          f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
-    check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
-    write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
-                                                output_width=sizes[0], output_height=sizes[1],
-                                                background_color="white"))

@@ -296,7 +296,7 @@ def _stdout():
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from ..export import render_file
+    from ..convert import render_file
 
     # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
