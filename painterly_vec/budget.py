@@ -37,7 +37,8 @@ class Budget:
 
 
 def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, *,
-                    seed: int = 0, work_size: int | None = WORK_SIZE) -> tuple[Painting, Budget]:
+                    seed: int = 0, work_size: int | None = WORK_SIZE,
+                    emphasis: np.ndarray | None = None) -> tuple[Painting, Budget]:
     """A painting of about ``strokes`` strokes (within 10%) and what was chosen for it.
 
     Parameters
@@ -52,6 +53,8 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
         As for :func:`painterly_vec.paint`.
     work_size : int or None
         The largest working size the search may use (None: the photo's own).
+    emphasis : ndarray, optional
+        An emphasis map, as for :func:`painterly_vec.paint`.
 
     Returns
     -------
@@ -86,7 +89,8 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
     best: tuple[float, Painting, float] | None = None
     count = 0
     for _ in range(_ROUNDS):
-        painting = paint(image, replace(style, threshold=threshold), seed=seed, work_size=size)
+        painting = paint(image, replace(style, threshold=threshold), seed=seed, work_size=size,
+                         emphasis=emphasis)
         miss = painting.stroke_count / strokes - 1
         if best is None or abs(miss) < abs(best[0]):
             best = (miss, painting, threshold)

@@ -14,6 +14,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from .emphasis import emphasis_map, threshold_scale
 from .images import as_rgb8
 from .jitter import jitter_colors
 from .model import Layer, Painting
@@ -36,7 +37,8 @@ LayerCallback = Callable[[int, Layer, Reference], None]
 
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
           work_size: int | None = WORK_SIZE, on_layer: LayerCallback | None = None,
-          timings: dict[str, float] | None = None) -> Painting:
+          timings: dict[str, float] | None = None,
+          emphasis: str | Path | np.ndarray | None = None) -> Painting:
     """Paint an image in a style: one layer of curved strokes per brush, largest first.
 
     Parameters
@@ -57,7 +59,11 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         layer in the photo's coordinates, the reference at the working size.
     timings : dict, optional
         Accumulates the seconds spent in each stage ("reference", "planning" for planning and
-        tracing, "rendering").
+        tracing, "rendering", and "emphasis" for an automatic map).
+    emphasis : "auto", path or ndarray, optional
+        Where fine strokes go (see :mod:`painterly_vec.emphasis`): a grey map over the image,
+        white for the most detail (an array, floats as 0..1, or an image file), or "auto" for
+        faces and salient regions; the style's ``emphasis`` says how strongly it acts.
 
     Returns
     -------
@@ -76,8 +82,14 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     style = load_style(style)
     height, width = source.shape[:2]
     shape = work_shape(height, width, work_size)
+    scale = None
+    if emphasis is not None:
+        with _timed(timings, "emphasis"):
+            emphasis = emphasis_map(emphasis, source)[0]
+        scale = threshold_scale(emphasis, style.emphasis, shape or (height, width))
+        del emphasis
     if shape is None:
-        return _paint(source, style, seed, on_layer, timings)
+        return _paint(source, style, seed, on_layer, timings, scale)
     small = cv2.resize(source, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
     del source  # a converted copy (16-bit, grey) would stay held through the painting
     fx, fy = width / shape[1], height / shape[0]
@@ -86,19 +98,19 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         assert on_layer is not None
         on_layer(number, scale_layer(layer, fx, fy), reference)
 
-    painting = _paint(small, style, seed, scaled if on_layer else None, timings)
+    painting = _paint(small, style, seed, scaled if on_layer else None, timings, scale)
     return to_photo(painting, width, height)
 
 
 def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback | None,
-           timings: dict[str, float] | None) -> Painting:
+           timings: dict[str, float] | None, scale: np.ndarray | None) -> Painting:
     """:func:`paint` of an image at the size it is painted at."""
     height, width = source.shape[:2]
     layers: list[Layer] = []
     # No enumerate() over the layers: it holds its last item, a whole reference, until the
     # next one is made.
     for _, layer, reference in paint_layers(_references(source, style, timings), style, width,
-                                            height, seed=seed, timings=timings):
+                                            height, seed=seed, timings=timings, scale=scale):
         layers.append(layer)
         if on_layer is not None:
             on_layer(len(layers), layer, reference)
@@ -109,7 +121,7 @@ def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback 
 def paint_layers(references: Iterable[Reference], style: Style, width: int, height: int, *,
                  seed: int, kept: Sequence[Layer] | None = None,
                  changed: Sequence[np.ndarray | None] | None = None, birth: int = 0,
-                 timings: dict[str, float] | None = None
+                 timings: dict[str, float] | None = None, scale: np.ndarray | None = None
                  ) -> Iterator[tuple[Layer | None, Layer, Reference]]:
     """The paper's layer loop, largest brush first: per layer, ``(kept, new, reference)``.
 
@@ -117,6 +129,7 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
     above, then that layer's ``kept`` strokes (a video frame's carried ones), drawn first.
     ``changed`` (per layer; None: everywhere) limits new strokes to where the video changed,
     except on bare canvas, which is always painted. ``birth`` is or-ed into the new strokes' ids.
+    ``scale`` (H x W) multiplies the threshold per cell (an emphasis map's).
     """
     canvas = guide_canvas(width, height)
     number = 0
@@ -134,7 +147,7 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
             else:  # the first layer covers the bare canvas whole
                 difference = np.full((height, width), np.inf, dtype=np.float32)
             new = paint_layer(reference, difference, style.radii[number - 1], style, seed=seed,
-                              number=number)
+                              number=number, scale=scale)
         del difference
         if birth:
             new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,
@@ -194,10 +207,10 @@ def _timed(timings: dict[str, float] | None, stage: str) -> Iterator[None]:
 
 
 def paint_layer(reference: Reference, difference: np.ndarray, radius: float, style: Style, *,
-                seed: int, number: int) -> Layer:
+                seed: int, number: int, scale: np.ndarray | None = None) -> Layer:
     """One layer's strokes, in drawing order, planned against ``difference`` (inf: unpainted)."""
     starts, ids = plan_starts(difference, radius, style.grid, style.threshold,
-                               style.cell_test)
+                               style.cell_test, scale)
     # Put the starts in drawing order first, so the traced strokes need no reordering.
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]

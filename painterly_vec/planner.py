@@ -14,6 +14,9 @@ test (the style's ``cell_test``):
 
 Unpainted canvas has an infinite difference, so the first layer covers every cell; a cell that is
 wholly unpainted starts its stroke at its centre.
+
+Either test may take a threshold ``scale`` per pixel (an emphasis map's, see
+:mod:`painterly_vec.emphasis`): a cell is held to T times the scale at its grid point.
 """
 
 from __future__ import annotations
@@ -84,24 +87,35 @@ def area_errors(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
 
 
 def plan_starts(difference: np.ndarray, radius: float, grid_factor: float,
-                threshold: float, cell_test: str = "text") -> tuple[np.ndarray, np.ndarray]:
+                threshold: float, cell_test: str = "text",
+                scale: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Start points (N x 2, x and y at pixel centres) and cell ids of one layer's strokes.
 
     ``difference`` is the H x W distance between canvas and reference, ``inf`` where the canvas
     is still unpainted. Cell ids are row-major numbers of the grid's cells: row * cols + col.
+    ``scale`` (H x W, positive, or None for 1 everywhere) multiplies the threshold per cell.
     """
     if cell_test == "author":
-        return _author_starts(difference, radius, grid_factor, threshold)
+        return _author_starts(difference, radius, grid_factor, threshold, scale)
     grid = Grid.for_layer(difference.shape, radius, grid_factor)
     cells = grid.cells(difference.astype(np.float32, copy=False))
     counts = grid.pixel_counts(difference.shape)
-    ids = np.flatnonzero(area_errors(cells, counts) > threshold)
+    limits = threshold if scale is None else threshold * _at_points(
+        scale, np.arange(grid.rows) * grid.step, np.arange(grid.cols) * grid.step)
+    ids = np.flatnonzero(area_errors(cells, counts) > limits)
     starts = np.empty((len(ids), 2))
     # In chunks: a fine grid chooses a cell every few pixels, and each needs working arrays.
     for first in range(0, len(ids), _CHUNK):
         part = slice(first, first + _CHUNK)
         starts[part] = _cell_starts(cells, grid, counts, ids[part], difference.shape)
     return starts, ids
+
+
+def _at_points(scale: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """The scale at the grid points (rows x cols; points past the image's edge take the edge's
+    value)."""
+    height, width = scale.shape
+    return scale[np.ix_(np.minimum(rows, height - 1), np.minimum(cols, width - 1))]
 
 
 def _cell_starts(cells: np.ndarray, grid: Grid, counts: np.ndarray, ids: np.ndarray,
@@ -123,7 +137,8 @@ def _cell_starts(cells: np.ndarray, grid: Grid, counts: np.ndarray, ids: np.ndar
 
 
 def _author_starts(difference: np.ndarray, radius: float, grid_factor: float,
-                   threshold: float) -> tuple[np.ndarray, np.ndarray]:
+                   threshold: float, scale: np.ndarray | None
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`plan_starts` with the author's cells: sums over x - g/2 .. x + g/2 against T g^2."""
     step = max(int(radius * grid_factor), 1)
     half = step // 2
@@ -136,7 +151,10 @@ def _author_starts(difference: np.ndarray, radius: float, grid_factor: float,
         _window_sums(_window_sums(difference, centre_y[top : top + band], half, axis=0),
                      centre_x, half, axis=1)
         for top in range(0, len(centre_y), band)])
-    ids = np.flatnonzero(sums > threshold * step * step)  # inf (unpainted) always is
+    limits: float | np.ndarray = threshold * step * step
+    if scale is not None:
+        limits = limits * _at_points(scale, centre_y, centre_x)
+    ids = np.flatnonzero(sums > limits)  # inf (unpainted) always is
     starts = np.empty((len(ids), 2))
     # Each chosen cell gathers its (g + 1)^2 window: as many cells at once as keep that small.
     chunk = max(1, _CHUNK // (2 * half + 1) ** 2)

@@ -33,6 +33,7 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "opacity": (0.0, 1.0, False),
     "grid": (0.0, 8.0, False),
     "min_length": (0, 10_000, True),
+    "emphasis": (0.0, 1.0, True),
     "max_length": (0, 10_000, True),
     **{name: (0.0, 1.0, True) for name in JITTERS},
 }
@@ -81,6 +82,7 @@ class Style:
     curve_filter: str = "author"
     stop_test: str = "author"
     canvas: tuple[int, int, int] = (255, 243, 221)
+    emphasis: float = 1.0  # how strongly an emphasis map moves the threshold (none without one)
 
     def __post_init__(self) -> None:
         for key, (low, high, low_inclusive) in _RANGES.items():

@@ -30,6 +30,13 @@ from .common import (
     error_text,
     resolve_style,
 )
+from .emphasis import (
+    add_emphasis_options,
+    check_emphasis_options,
+    emphasis_inputs,
+    read_emphasis,
+    write_emphasis,
+)
 from .video import add_video_parser, cmd_video
 
 
@@ -63,6 +70,7 @@ def _build_parser() -> argparse.ArgumentParser:
                        help="a stroke budget: paint about N strokes (within 10%%), choosing the "
                             "threshold (and, if it must, a smaller working size)")
     add_max_pixels(paint)
+    add_emphasis_options(paint)
 
     render = commands.add_parser("render", help="turn a painting's .json into .svg, .png or "
                                  ".pdf, or its .svg into .png or .pdf")
@@ -177,6 +185,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         _stdout()  # before the work, not after it
     style = resolve_style(args.style, args.set)
     inputs = [args.input] if args.input is not None else []
+    inputs += emphasis_inputs(args)
     outputs = {
         "svg": None if args.output == "-" else check_output(Path(args.output), ".svg", "-o",
                                                              inputs),
@@ -193,7 +202,9 @@ def _cmd_paint(args: argparse.Namespace) -> int:
 
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", inputs)
+    check_emphasis_options(args, inputs)
     image, name = _read_input(args)
+    emphasis = read_emphasis(args, image)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
                                  width=args.width, height=args.height, dpi=args.dpi,
                                  max_pixels=args.max_pixels, **_plot_options(args))
@@ -208,12 +219,13 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         from ..budget import paint_to_budget
 
         painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
-                                           work_size=args.work_size)
+                                           work_size=args.work_size, emphasis=emphasis)
         report.replay(painting)
     else:
         painting = paint(image, style, seed=args.seed, work_size=args.work_size,
-                         on_layer=report)
+                         on_layer=report, emphasis=emphasis)
     report.done()
+    write_emphasis(args, emphasis)
 
     built = export.build(painting)
     if args.pen_previews is not None:

@@ -1,0 +1,56 @@
+"""The paint command's emphasis options: a map from a file or found in the photo, written out."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .common import PROG, UsageError, check_output
+
+
+def add_emphasis_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--emphasis", metavar="FILE|auto",
+                        help="where to spend fine strokes: a grey image over the photo (white: "
+                             "most detail), or auto for faces and salient regions; the style's "
+                             "emphasis setting (0..1, default 1) says how strongly")
+    parser.add_argument("--emphasis-out", type=Path, metavar="FILE.png",
+                        help="write the emphasis map used (the photo's size) to edit or reuse")
+
+
+def emphasis_inputs(args: argparse.Namespace) -> list[Path]:
+    """The map file the options read, to be kept from being overwritten by any output."""
+    return [Path(args.emphasis)] if args.emphasis not in (None, "auto") else []
+
+
+def check_emphasis_options(args: argparse.Namespace, inputs: list[Path]) -> None:
+    """Before any work: --emphasis-out is a writable .png that is no input, and has a map."""
+    if args.emphasis_out is None:
+        return
+    if args.emphasis is None:
+        raise UsageError("--emphasis-out writes the map of --emphasis: give --emphasis too")
+    check_output(args.emphasis_out, ".png", "--emphasis-out", inputs)
+
+
+def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | None:
+    """The emphasis map (the photo's size, 8-bit grey) the options name, its notes printed."""
+    if args.emphasis is None:
+        return None
+    from ..emphasis import emphasis_map
+
+    spec = "auto" if args.emphasis == "auto" else Path(args.emphasis)
+    emphasis, notes = emphasis_map(spec, image, max_pixels=args.max_pixels)
+    if not args.quiet:
+        for note in notes:
+            print(f"{PROG}: note: {note}", file=sys.stderr)
+    return emphasis
+
+
+def write_emphasis(args: argparse.Namespace, emphasis: np.ndarray | None) -> None:
+    if args.emphasis_out is not None and emphasis is not None:
+        from ..emphasis import encode_map
+        from ..files import write_bytes_atomic
+
+        write_bytes_atomic(args.emphasis_out, encode_map(emphasis))
