@@ -7,6 +7,10 @@ astronaut scaled to 1536 px (painted at the 1,000 px working size, the map resiz
 faces of scikit-image's LFW subset in a 3 x 2 grid. Run:
 
     python bench/bench_emphasis.py [--style impressionist] [--repeat 3] [--figure FILE.png]
+                                   [--video] [--frames 24]
+
+``--video`` adds bench/bench_video.py's videos in the flow mode, without a map and with the
+automatic one averaged over time: the warping error, the error to source and the strokes.
 
 ``--figure`` writes the picture in the README: astronaut's photo, painted without and with the
 automatic map, and the map.
@@ -75,11 +79,36 @@ def write_figure(path: Path, style: str) -> None:
                 [cv2.IMWRITE_PNG_COMPRESSION, 9])
 
 
+def video_rows(style: str, frames: int) -> None:
+    from bench_video import VIDEOS
+
+    from painterly_vec.metrics import errors_to_source, warping_error
+    from painterly_vec.video.painter import VideoPainter
+
+    print(f"{'video (flow)':<16}{'warp err':>9}{'with':>9}{'ratio':>7}{'err src':>8}"
+          f"{'with':>7}{'strokes':>8}{'with':>7}")
+    for name in ("pan+zoom", "moving object"):
+        clip = VIDEOS[name]((640, 360), frames)
+        figures = []
+        for emphasis in (None, "auto"):
+            painter = VideoPainter(style, seed=0, emphasis=emphasis)
+            steps = [painter.step(frame) for frame in clip]
+            outputs = [step.image for step in steps]
+            figures.append((warping_error(clip, outputs),
+                            float(np.mean(errors_to_source(clip, outputs))),
+                            float(np.mean([step.painting.stroke_count for step in steps]))))
+        (warp, source, strokes), (warp_e, source_e, strokes_e) = figures
+        print(f"{name:<16}{warp:>9.5f}{warp_e:>9.5f}{warp_e / warp:>7.3f}{source:>8.2f}"
+              f"{source_e:>7.2f}{strokes:>8.0f}{strokes_e:>7.0f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--style", default="impressionist")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--figure", type=Path, help="write the README's picture here")
+    parser.add_argument("--video", action="store_true", help="add the video figures")
+    parser.add_argument("--frames", type=int, default=24, help="frames per video")
     args = parser.parse_args()
     print(f"style {args.style}; SSIM: grey, over the detected faces' boxes; time: best of "
           f"{args.repeat}, OpenCV with {cv2.getNumThreads()} threads")
@@ -97,6 +126,8 @@ def main() -> None:
         print(f"{name:<22}{len(boxes):>6}{without.stroke_count:>9}{with_map.stroke_count:>8}"
               f"{with_map.stroke_count / without.stroke_count:>7.3f}{plain:>7.3f}{sharp:>7.3f}"
               f"{sharp - plain:>+7.3f}{paint_s:>9.3f}{map_s:>7.3f}{map_s / paint_s:>7.1%}")
+    if args.video:
+        video_rows(args.style, args.frames)
     if args.figure is not None:
         write_figure(args.figure, args.style)
         print(f"wrote {args.figure}")

@@ -90,6 +90,11 @@ def read_map(path: Path, height: int, width: int,
              max_pixels: int = DEFAULT_MAX_PIXELS) -> tuple[np.ndarray, list[str]]:
     """The emphasis map in an image file, fitted to a photo of ``height`` x ``width`` (see
     :func:`fit_map`); the file is bound by ``max_pixels`` as the photo is."""
+    return fit_map(load_map(path, max_pixels), height, width, f"emphasis map {str(path)!r}")
+
+
+def load_map(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """The emphasis map in an image file, at its own size (see :func:`read_map`)."""
     name = f"emphasis map {str(path)!r}"
     try:
         emphasis = as_map(decode_image(read_image_bytes(path, max_pixels), str(path),
@@ -98,7 +103,7 @@ def read_map(path: Path, height: int, width: int,
         message = str(error).replace(f"input {str(path)!r}", name)
         raise InputError(message if name in message else f"{name}: {message}",
                          options=error.options) from None
-    return fit_map(emphasis, height, width, name)
+    return emphasis
 
 
 class Detector:

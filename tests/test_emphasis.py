@@ -16,6 +16,7 @@ from painterly_vec.emphasis import Detector, emphasis_map, fit_map, threshold_sc
 from painterly_vec.errors import InputError
 from painterly_vec.metrics import coverage
 from painterly_vec.planner import cell_count, plan_starts
+from painterly_vec.video.painter import VideoPainter
 
 from .limited import assert_one_line_error, run_limited
 from .test_hostile import png_claiming
@@ -185,3 +186,48 @@ def test_hostile_maps_are_refused_within_the_input_budget(tmp_path):
     assert_one_line_error(results[2], 1, "emphasis map", "limit of 1,000 pixels")
     assert all(r["seconds"] < 5 for r in results)
     assert not (tmp_path / "a.svg").exists()
+
+
+def test_a_fresh_video_frame_is_painted_as_paint_paints_it(astronaut):
+    painter = VideoPainter("impressionist", seed=2, coherence="independent", emphasis="auto")
+    assert (painter.step(astronaut, render=False).painting.to_svg()
+            == pv.paint(astronaut, "impressionist", seed=2, emphasis="auto").to_svg())
+    fixed = VideoPainter("impressionist", coherence="independent", emphasis=MASK)
+    assert (fixed.step(astronaut, render=False).painting.to_svg()
+            == pv.paint(astronaut, "impressionist", emphasis=MASK).to_svg())
+
+
+def test_a_face_missed_for_a_frame_fades_rather_than_vanishes():
+    import skimage.data
+
+    photo = cv2.resize(skimage.data.astronaut(), (256, 256), interpolation=cv2.INTER_AREA)
+    [(x, y, w, h)] = Detector().face_boxes(photo).tolist()
+    hidden = photo.copy()
+    hidden[y : y + h, x : x + w] = np.median(photo, axis=(0, 1))  # no face to find
+    painter = VideoPainter("impressionist", coherence="independent", emphasis="auto")
+    painter.step(photo, render=False)
+    face = (slice(y + h // 4, y + 3 * h // 4), slice(x + w // 4, x + 3 * w // 4))
+    found = painter.state.emphasis
+    assert found is not None and found[face].min() > 200
+    painter.step(hidden, render=False)
+    alone = emphasis_map("auto", hidden)[0]
+    assert alone[face].max() < 150  # found in this frame alone, the face would be gone
+    assert painter.state.emphasis[face].min() > 150
+
+
+def test_the_video_command_takes_a_map_and_refuses_a_bad_one_in_one_line(tmp_path, astronaut,
+                                                                         capsys):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    small = cv2.resize(astronaut, (64, 64), interpolation=cv2.INTER_AREA)
+    for n in (1, 2):
+        cv2.imwrite(str(folder / f"f_{n}.png"), small[..., ::-1])
+    video = ["video", str(folder), "-o", str(tmp_path / "o.mkv"), "--workers", "1", "-q",
+             "--coherence", "independent"]
+    assert main([*video, "--emphasis", "auto", "--svg-dir", str(tmp_path / "svg")]) == 0
+    assert (tmp_path / "svg" / "frame_000001.svg").read_text() == pv.paint(
+        small, emphasis="auto").to_svg()
+    garbage = tmp_path / "garbage.png"
+    garbage.write_bytes(b"nothing")
+    one_line(capsys, main([*video, "--emphasis", str(garbage)]), 1,
+             "emphasis map", "garbage.png' is not an image OpenCV can read")

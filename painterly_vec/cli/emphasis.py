@@ -11,11 +11,15 @@ import numpy as np
 from .common import PROG, UsageError, check_output
 
 
-def add_emphasis_options(parser: argparse.ArgumentParser) -> None:
+def add_emphasis_option(parser: argparse.ArgumentParser, over: str = "the photo") -> None:
     parser.add_argument("--emphasis", metavar="FILE|auto",
-                        help="where to spend fine strokes: a grey image over the photo (white: "
+                        help=f"where to spend fine strokes: a grey image over {over} (white: "
                              "most detail), or auto for faces and salient regions; the style's "
                              "emphasis setting (0..1, default 1) says how strongly")
+
+
+def add_emphasis_options(parser: argparse.ArgumentParser) -> None:
+    add_emphasis_option(parser)
     parser.add_argument("--emphasis-out", type=Path, metavar="FILE.png",
                         help="write the emphasis map used (the photo's size) to edit or reuse")
 
@@ -32,6 +36,14 @@ def check_emphasis_options(args: argparse.Namespace, inputs: list[Path]) -> None
     if args.emphasis is None:
         raise UsageError("--emphasis-out writes the map of --emphasis: give --emphasis too")
     check_output(args.emphasis_out, ".png", "--emphasis-out", inputs)
+
+
+def check_emphasis_file(args: argparse.Namespace) -> None:
+    """A map file that cannot be used fails now, in one line, not in every worker."""
+    if args.emphasis not in (None, "auto"):
+        from ..emphasis import load_map
+
+        load_map(Path(args.emphasis), args.max_pixels)
 
 
 def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | None:

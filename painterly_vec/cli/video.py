@@ -18,6 +18,7 @@ from .common import (
     quiet_dask_logs,
     resolve_style,
 )
+from .emphasis import add_emphasis_option, check_emphasis_file, emphasis_inputs
 
 
 def add_video_parser(commands) -> None:
@@ -47,6 +48,7 @@ def add_video_parser(commands) -> None:
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_max_pixels(video)
     add_engine_options(video)
+    add_emphasis_option(video, "every frame")
 
 
 def cmd_video(args: argparse.Namespace) -> int:
@@ -58,10 +60,13 @@ def cmd_video(args: argparse.Namespace) -> int:
     check_at_least("frames", args.frames, 1)
     settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
                              coherence=args.coherence, keyframe_every=args.keyframe_every,
-                             start=args.start, segment=args.segment)
+                             start=args.start, segment=args.segment,
+                             emphasis=args.emphasis)
     source = FrameSource(args.input, args.max_pixels)
     given = Path(args.input)
-    check_output(args.output, args.output.suffix.lower(), "-o", [given] if given.exists() else [])
+    check_output(args.output, args.output.suffix.lower(), "-o",
+                 ([given] if given.exists() else []) + emphasis_inputs(args))
+    check_emphasis_file(args)
     # Frames from a folder or a glob are image files: never write into their folders.
     folders = [(option, folder) for option, folder in
                (("--svg-dir", args.svg_dir), ("--png-dir", args.png_dir)) if folder is not None]

@@ -85,6 +85,7 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+    emphasis: str | None = None  # "auto" or an emphasis map's path
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
@@ -93,9 +94,11 @@ class VideoSettings:
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
+        # Emphasis only when given, so that the plans of jobs without it read as before.
+        emphasis = "" if self.emphasis is None else f"emphasis={self.emphasis}\n"
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\n{self.style.to_toml()}")
+                f"fade={self.fade}\n{emphasis}{self.style.to_toml()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -134,7 +137,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
-                           keyframe_every=settings.keyframe_every, detect_cuts=False)
+                           keyframe_every=settings.keyframe_every, detect_cuts=False,
+                           emphasis=settings.emphasis)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).

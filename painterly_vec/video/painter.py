@@ -26,6 +26,11 @@ keeps moved strokes from drifting away from the video over hundreds of frames.
 A scene cut (a frame-to-frame change far above the recent median) or ``keyframe_every`` frames
 start a fresh painting.
 
+An emphasis map (see :mod:`painterly_vec.emphasis`) is either one map for every frame or
+``"auto"``: found in each frame and averaged over time (an exponential average, weight
+:data:`EMPHASIS_WEIGHT` for the new frame), so that a face found in one frame and missed in the
+next does not make its strokes come and go. A scene cut starts the average anew.
+
 A stroke carries the id ``(frame of birth << 32) | grid cell``; its jitter and its place among
 the strokes born with it are keyed by its cell, as in :func:`painterly_vec.paint`, so a fresh
 frame has exactly the strokes that ``paint`` gives it.
@@ -40,6 +45,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from ..emphasis import Detector, emphasis_map, threshold_scale
 from ..errors import InputError, OptionError, shown
 from ..flow import grey, occluded, optical_flow, warp
 from ..images import as_rgb8
@@ -86,6 +92,8 @@ STRETCH_LIMIT = 2.0
 CUT_FACTOR = 4.0
 CUT_FLOOR = 30.0
 CUT_HISTORY = 30
+# The weight of a frame's own automatic emphasis map in the running average.
+EMPHASIS_WEIGHT = 0.25
 
 
 def scene_change(previous: np.ndarray, source: np.ndarray,
@@ -108,6 +116,7 @@ class VideoState:
     previous: np.ndarray | None = None  # the last input frame, RGB uint8
     changes: tuple[float, ...] = ()  # recent frame-to-frame changes, for scene cuts
     since_fresh: int = 0  # frames since the last fresh painting
+    emphasis: np.ndarray | None = None  # the automatic emphasis map's running average, float32
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,11 +149,15 @@ class VideoPainter:
     detect_cuts : bool
         Start a fresh painting at a scene cut; off where the cuts are known beforehand (a
         segmented job starts a segment at each).
+    emphasis : "auto", path or ndarray, optional
+        Where fine strokes go: one map for every frame (an array or an image file, fitted to
+        the frames), or "auto" to find it in each frame, averaged over time.
     """
 
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
-                 state: VideoState | None = None, detect_cuts: bool = True) -> None:
+                 state: VideoState | None = None, detect_cuts: bool = True,
+                 emphasis: str | Path | np.ndarray | None = None) -> None:
         check_coherence(coherence)
         check_at_least("keyframe_every", keyframe_every, 1)
         self.style = load_style(style)
@@ -154,6 +167,9 @@ class VideoPainter:
         self.detect_cuts = detect_cuts
         self.state = state or VideoState()
         self._previous_steady: list[Reference] | None = None
+        self.emphasis = emphasis
+        self._detector: Detector | None = None
+        self._fixed_map: np.ndarray | None = None
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
         """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
@@ -180,7 +196,10 @@ class VideoPainter:
             changed = [None] * len(style.radii)
         else:
             kept, births, changed = self._carry(source, steady)
-        layers, new_births = self._paint_layers(references, steady, kept, changed)
+        emphasis = self._emphasis(source, previous is None or cut)
+        scale = None if emphasis is None else threshold_scale(
+            np.rint(emphasis).astype(np.uint8), style.emphasis, source.shape[:2])
+        layers, new_births = self._paint_layers(references, steady, kept, changed, scale)
         births = [np.concatenate([b, n]) for b, n in zip(births, new_births, strict=True)]
         height, width = source.shape[:2]
         if self.coherence != "independent":
@@ -196,13 +215,32 @@ class VideoPainter:
         self.state = VideoState(
             frame=state.frame + 1, layers=painting.layers, births=tuple(births),
             previous=source, changes=changes,
-            since_fresh=1 if fresh else state.since_fresh + 1)
+            since_fresh=1 if fresh else state.since_fresh + 1,
+            emphasis=emphasis if isinstance(self.emphasis, str) and self.emphasis == "auto"
+            else None)
         self._previous_steady = steady
         counts = {"kept": carried, "added": painting.stroke_count - carried,
                   "pruned": before - carried}
         image = painting.render() if render else None
         return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut,
                             counts=counts)
+
+    def _emphasis(self, source: np.ndarray, new_shot: bool) -> np.ndarray | None:
+        """This frame's emphasis map (float, 0..255), or None without one; an automatic one's
+        average starts anew with each shot."""
+        if self.emphasis is None:
+            return None
+        if not (isinstance(self.emphasis, str) and self.emphasis == "auto"):
+            if self._fixed_map is None or self._fixed_map.shape != source.shape[:2]:
+                self._fixed_map = emphasis_map(self.emphasis, source)[0].astype(np.float32)
+            return self._fixed_map
+        if self._detector is None:
+            self._detector = Detector()
+        found = self._detector.emphasis(source).astype(np.float32)
+        before = self.state.emphasis
+        if new_shot or before is None or before.shape != found.shape:
+            return found
+        return before + np.float32(EMPHASIS_WEIGHT) * (found - before)
 
     def _scene_change(self, source: np.ndarray) -> tuple[float | None, bool]:
         if self.state.previous is None:
@@ -255,15 +293,16 @@ class VideoPainter:
         return kept, births, [mask | gone for mask, gone in zip(changed, left, strict=True)]
 
     def _paint_layers(self, references: list[Reference], steady: list[Reference],
-                      kept: list[Layer], changed: list[np.ndarray | None]
-                      ) -> tuple[list[Layer], list[np.ndarray]]:
+                      kept: list[Layer], changed: list[np.ndarray | None],
+                      scale: np.ndarray | None) -> tuple[list[Layer], list[np.ndarray]]:
         """Each layer: its kept strokes, then new ones where the canvas needs them (and the new
         strokes' birth mismatches), by the layer loop of :func:`painterly_vec.paint`."""
         height, width = references[0].shape
         layers, births = [], []
         for (old, new, _), calm in zip(paint_layers(
                 references, self.style, width, height, seed=self.seed, kept=kept,
-                changed=changed, birth=self.state.frame << 32), steady, strict=True):
+                changed=changed, birth=self.state.frame << 32, scale=scale), steady,
+                strict=True):
             layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, calm))
         return layers, births
@@ -297,8 +336,8 @@ def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
 
 
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
-                seed: int = 0, coherence: str = "flow",
-                keyframe_every: int | None = None) -> Iterator[Painting]:
+                seed: int = 0, coherence: str = "flow", keyframe_every: int | None = None,
+                emphasis: str | Path | np.ndarray | None = None) -> Iterator[Painting]:
     """Paint a sequence of frames, coherent in time, yielding one Painting per frame.
 
     Parameters
@@ -314,6 +353,8 @@ def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impre
         and painted over where the video changed, or each frame painted afresh.
     keyframe_every : int, optional
         Start a fresh painting every this many frames.
+    emphasis : "auto", path or ndarray, optional
+        Where fine strokes go (see :class:`VideoPainter`).
 
     Returns
     -------
@@ -328,6 +369,7 @@ def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impre
     >>> svgs[1] == svgs[2]
     True
     """
-    painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every)
+    painter = VideoPainter(style, seed=seed, coherence=coherence, keyframe_every=keyframe_every,
+                           emphasis=emphasis)
     for frame in frames:
         yield painter.step(frame, render=False).painting
