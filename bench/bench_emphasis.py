@@ -66,15 +66,17 @@ def best_seconds(run, repeat: int) -> float:
     return min(times)
 
 
+FIGURE = (slice(0, 256), slice(96, 352))  # rows, columns of astronaut's head and shoulders
+
+
 def write_figure(path: Path, style: str) -> None:
-    """Photo, without, with, the map: astronaut at 256 px a panel."""
+    """Photo, without, with, the map: astronaut's head and shoulders, at full size."""
     photo = skimage.data.astronaut()
     emphasis, _ = emphasis_map("auto", photo)
     without = pv.paint(photo, style, seed=0).render()
     with_map = pv.paint(photo, style, seed=0, emphasis=emphasis).render()
     shown = np.repeat(emphasis[..., None], 3, axis=2)
-    panels = [cv2.resize(image, (256, 256), interpolation=cv2.INTER_AREA)
-              for image in (photo, without, with_map, shown)]
+    panels = [image[FIGURE] for image in (photo, without, with_map, shown)]
     cv2.imwrite(str(path), cv2.cvtColor(np.hstack(panels), cv2.COLOR_RGB2BGR),
                 [cv2.IMWRITE_PNG_COMPRESSION, 9])
 

@@ -6,8 +6,11 @@ image over the photo, white where detail matters most. It scales the threshold o
 cell (see :mod:`painterly_vec.planner`): the style's ``emphasis`` strength s makes a cell of
 emphasis e (0 black .. 1 white) paint at T * 2^(s (LOOSEN (1 - e) - SHARPEN e)): at s = 1, twice
 T on black and T / 16 on white, T itself at e = 0.2. The background, which is most of a photo,
-loosens a little and pays for the few cells that sharpen much; the first layer still covers
-every pixel, as bare canvas is infinitely far from any reference.
+loosens a little and pays for the few cells that sharpen much. A map brighter on average than
+that (faces filling the frame) would sharpen nearly everything: its thresholds are raised
+evenly until their geometric mean is T, so that emphasis moves strokes rather than adds them.
+The first layer still covers every pixel, as bare canvas is infinitely far from any
+reference.
 
 A map is held as 8-bit grey at the photo's size, so that the map written out
 (``--emphasis-out``) paints the same strokes when it is read back. ``auto`` finds it in the
@@ -55,7 +58,9 @@ def threshold_scale(emphasis: np.ndarray, strength: float,
     if emphasis.shape != (height, width):
         emphasis = cv2.resize(emphasis, (width, height), interpolation=cv2.INTER_AREA)
     level = emphasis.astype(np.float32) * np.float32(1 / 255)
-    return np.exp2(np.float32(strength) * (LOOSEN - (LOOSEN + SHARPEN) * level))
+    exponent = np.float32(strength) * (LOOSEN - (LOOSEN + SHARPEN) * level)
+    exponent -= min(0.0, float(exponent.mean()))  # a geometric mean of thresholds below T
+    return np.exp2(exponent)
 
 
 def as_map(image: np.ndarray) -> np.ndarray:

@@ -19,7 +19,7 @@ from painterly_vec.planner import cell_count, plan_starts
 from painterly_vec.video.painter import VideoPainter
 
 from .limited import assert_one_line_error, run_limited
-from .test_hostile import png_claiming
+from .test_hostile import one_line, png_claiming
 
 MASK = Path(__file__).parent / "data" / "emphasis-mask.png"  # brushed over astronaut's face
 
@@ -78,9 +78,13 @@ def test_the_threshold_scale_acts_per_cell(reading):
 
 
 def test_the_scale_runs_from_twice_t_on_black_to_a_sixteenth_on_white():
-    levels = np.array([[0, 51, 255]], dtype=np.uint8)
-    assert np.allclose(threshold_scale(levels, 1.0, (1, 3)), [[2.0, 1.0, 1 / 16]])
-    assert np.allclose(threshold_scale(levels, 0.0, (1, 3)), 1.0)
+    levels = np.array([[0] * 4 + [51] * 5 + [255]], dtype=np.uint8)  # mean exponent 0
+    assert np.allclose(threshold_scale(levels, 1.0, (1, 10)), [[2.0] * 4 + [1.0] * 5 + [1 / 16]])
+    assert np.allclose(threshold_scale(levels, 0.0, (1, 10)), 1.0)
+    # A map brighter on average moves strokes rather than adding them: all white is no map.
+    assert np.allclose(threshold_scale(np.full((2, 2), 255, np.uint8), 1.0, (2, 2)), 1.0)
+    bright = threshold_scale(np.array([[0, 255, 255, 255]], np.uint8), 1.0, (1, 4))
+    assert np.isclose(np.log2(bright).mean(), 0) and np.isclose(bright[0, 0] / bright[0, 1], 32)
 
 
 def test_a_map_follows_the_photo_to_the_working_size(astronaut):
@@ -144,13 +148,6 @@ def test_odd_maps_get_a_note_and_a_whole_painting(tmp_path, capsys):
                      "--emphasis", str(given)]) == 0
         note, summary = capsys.readouterr().err.splitlines()
         assert words in note and "painted photo.png" in summary
-
-
-def one_line(capsys, code: int, expected: int, *words: str) -> None:
-    err = capsys.readouterr().err
-    assert code == expected and err.count("\n") == 1 and "Traceback" not in err, err
-    for word in words:
-        assert word in err, err
 
 
 def test_unusable_maps_and_options_are_one_line(tmp_path, capsys):
