@@ -1,10 +1,13 @@
 """Benchmark of emphasis (``--emphasis auto``): strokes, the detail of faces, the map's time.
 
 Per portrait, painted without a map and with the automatic one: the strokes, the grey SSIM to
-the photo of each detected face's box (mean over the faces), and the seconds of the automatic
-map against those of paint() (best of ``--repeat``). Portraits: scikit-image's astronaut; the
-astronaut scaled to 1536 px (painted at the 1,000 px working size, the map resized to it); six
-faces of scikit-image's LFW subset in a 3 x 2 grid. Run:
+the photo of each detected face's box (mean over the faces), the seconds of the automatic map
+alone against those of paint(), and the seconds of paint() given the map made beforehand and
+of paint(..., emphasis="auto"), which makes the map while its first layer paints (best of
+``--repeat``, the timings interleaved).
+Portraits: scikit-image's astronaut; the astronaut scaled to 1536 px (painted at the 1,000 px
+working size, the map resized to it); six faces of scikit-image's LFW subset in a 3 x 2 grid.
+Run:
 
     python bench/bench_emphasis.py [--style impressionist] [--repeat 3] [--figure FILE.png]
                                    [--video] [--frames 24]
@@ -57,13 +60,16 @@ def face_ssim(painting: pv.Painting, photo: np.ndarray, boxes: np.ndarray) -> fl
     return float(np.mean(scores))
 
 
-def best_seconds(run, repeat: int) -> float:
-    times = []
+def best_seconds(runs: list, repeat: int) -> list[float]:
+    """The fastest of ``repeat`` runs of each, taken in turn (so that a machine's load falls
+    on all alike)."""
+    times: list[list[float]] = [[] for _ in runs]
     for _ in range(repeat):
-        started = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - started)
-    return min(times)
+        for run, taken in zip(runs, times, strict=True):
+            started = time.perf_counter()
+            run()
+            taken.append(time.perf_counter() - started)
+    return [min(taken) for taken in times]
 
 
 FIGURE = (slice(0, 256), slice(96, 352))  # rows, columns of astronaut's head and shoulders
@@ -115,19 +121,24 @@ def main() -> None:
     print(f"style {args.style}; SSIM: grey, over the detected faces' boxes; time: best of "
           f"{args.repeat}, OpenCV with {cv2.getNumThreads()} threads")
     print(f"{'portrait':<22}{'faces':>6}{'strokes':>9}{'with':>8}{'ratio':>7}"
-          f"{'SSIM':>7}{'with':>7}{'gain':>7}{'paint s':>9}{'map s':>7}{'share':>7}")
+          f"{'SSIM':>7}{'with':>7}{'gain':>7}{'paint s':>9}{'map s':>7}{'share':>7}"
+          f"{'given s':>8}{'auto s':>8}{'added':>7}")
     for name, photo in portraits().items():
         boxes = Detector().face_boxes(photo)
         emphasis, _ = emphasis_map("auto", photo)
         without = pv.paint(photo, args.style, seed=0)
         with_map = pv.paint(photo, args.style, seed=0, emphasis=emphasis)
-        paint_s = best_seconds(lambda p=photo: pv.paint(p, args.style, seed=0), args.repeat)
-        map_s = best_seconds(lambda p=photo: emphasis_map("auto", p), args.repeat)
+        paint_s, map_s, given_s, auto_s = best_seconds(
+            [lambda p=photo: pv.paint(p, args.style, seed=0),
+             lambda p=photo: emphasis_map("auto", p),
+             lambda p=photo, e=emphasis: pv.paint(p, args.style, seed=0, emphasis=e),
+             lambda p=photo: pv.paint(p, args.style, seed=0, emphasis="auto")], args.repeat)
         plain = face_ssim(without, photo, boxes) if len(boxes) else float("nan")
         sharp = face_ssim(with_map, photo, boxes) if len(boxes) else float("nan")
         print(f"{name:<22}{len(boxes):>6}{without.stroke_count:>9}{with_map.stroke_count:>8}"
               f"{with_map.stroke_count / without.stroke_count:>7.3f}{plain:>7.3f}{sharp:>7.3f}"
-              f"{sharp - plain:>+7.3f}{paint_s:>9.3f}{map_s:>7.3f}{map_s / paint_s:>7.1%}")
+              f"{sharp - plain:>+7.3f}{paint_s:>9.3f}{map_s:>7.3f}{map_s / paint_s:>7.1%}"
+              f"{given_s:>8.3f}{auto_s:>8.3f}{auto_s / given_s - 1:>+7.1%}")
     if args.video:
         video_rows(args.style, args.frames)
     if args.figure is not None:

@@ -14,7 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .emphasis import emphasis_map
 from .errors import OptionError, shown
+from .images import as_rgb8
 from .model import Painting
 from .painter import paint
 from .planner import cell_count
@@ -38,7 +40,8 @@ class Budget:
 
 def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, *,
                     seed: int = 0, work_size: int | None = WORK_SIZE,
-                    emphasis: np.ndarray | None = None) -> tuple[Painting, Budget]:
+                    emphasis: str | Path | np.ndarray | None = None
+                    ) -> tuple[Painting, Budget]:
     """A painting of about ``strokes`` strokes (within 10%) and what was chosen for it.
 
     Parameters
@@ -53,8 +56,8 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
         As for :func:`painterly_vec.paint`.
     work_size : int or None
         The largest working size the search may use (None: the photo's own).
-    emphasis : ndarray, optional
-        An emphasis map, as for :func:`painterly_vec.paint`.
+    emphasis : "auto", path or ndarray, optional
+        An emphasis map, as for :func:`painterly_vec.paint` (made once, for every trial).
 
     Returns
     -------
@@ -74,6 +77,9 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
         raise OptionError(f"strokes = {shown(strokes)} must be a whole number of at least 1",
                           options=("strokes",))
     style = load_style(style)
+    if emphasis is not None and not isinstance(emphasis, np.ndarray):
+        image = as_rgb8(image)
+        emphasis = emphasis_map(emphasis, image)[0]
     height, width = np.shape(image)[:2]
     longer = max(height, width)
     size = min(longer, work_size or longer)
