@@ -228,3 +228,12 @@ def test_the_video_command_takes_a_map_and_refuses_a_bad_one_in_one_line(tmp_pat
     garbage.write_bytes(b"nothing")
     one_line(capsys, main([*video, "--emphasis", str(garbage)]), 1,
              "emphasis map", "garbage.png' is not an image OpenCV can read")
+
+
+def test_a_stroke_budget_is_met_with_the_strokes_where_the_map_is(astronaut):
+    from painterly_vec.budget import paint_to_budget
+
+    painting, _ = paint_to_budget(astronaut, "impressionist", 1500, emphasis=MASK)
+    assert abs(painting.stroke_count / 1500 - 1) <= 0.1
+    inner, outer = starts_per_pixel(painting, mask() > 127)
+    assert inner >= 2 * outer
