@@ -2,8 +2,7 @@
 
 Per portrait, painted without a map and with the automatic one: the strokes, the grey SSIM to
 the photo of each detected face's box (mean over the faces), the seconds of the automatic map
-alone against those of paint(), and the seconds of paint() given the map made beforehand and
-of paint(..., emphasis="auto"), which makes the map while its first layer paints (best of
+alone against those of paint(), and the seconds of paint() given the map (best of
 ``--repeat``, the timings interleaved).
 Portraits: scikit-image's astronaut; the astronaut scaled to 1536 px (painted at the 1,000 px
 working size, the map resized to it); six faces of scikit-image's LFW subset in a 3 x 2 grid.
@@ -122,23 +121,23 @@ def main() -> None:
           f"{args.repeat}, OpenCV with {cv2.getNumThreads()} threads")
     print(f"{'portrait':<22}{'faces':>6}{'strokes':>9}{'with':>8}{'ratio':>7}"
           f"{'SSIM':>7}{'with':>7}{'gain':>7}{'paint s':>9}{'map s':>7}{'share':>7}"
-          f"{'given s':>8}{'auto s':>8}{'added':>7}")
+          f"{'given s':>8}")
     for name, photo in portraits().items():
         boxes = Detector().face_boxes(photo)
         emphasis, _ = emphasis_map("auto", photo)
         without = pv.paint(photo, args.style, seed=0)
         with_map = pv.paint(photo, args.style, seed=0, emphasis=emphasis)
-        paint_s, map_s, given_s, auto_s = best_seconds(
+        paint_s, map_s, given_s = best_seconds(
             [lambda p=photo: pv.paint(p, args.style, seed=0),
              lambda p=photo: emphasis_map("auto", p),
-             lambda p=photo, e=emphasis: pv.paint(p, args.style, seed=0, emphasis=e),
-             lambda p=photo: pv.paint(p, args.style, seed=0, emphasis="auto")], args.repeat)
+             lambda p=photo, e=emphasis: pv.paint(p, args.style, seed=0, emphasis=e)],
+            args.repeat)
         plain = face_ssim(without, photo, boxes) if len(boxes) else float("nan")
         sharp = face_ssim(with_map, photo, boxes) if len(boxes) else float("nan")
         print(f"{name:<22}{len(boxes):>6}{without.stroke_count:>9}{with_map.stroke_count:>8}"
               f"{with_map.stroke_count / without.stroke_count:>7.3f}{plain:>7.3f}{sharp:>7.3f}"
               f"{sharp - plain:>+7.3f}{paint_s:>9.3f}{map_s:>7.3f}{map_s / paint_s:>7.1%}"
-              f"{given_s:>8.3f}{auto_s:>8.3f}{auto_s / given_s - 1:>+7.1%}")
+              f"{given_s:>8.3f}")
     if args.video:
         video_rows(args.style, args.frames)
     if args.figure is not None:

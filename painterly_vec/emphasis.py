@@ -36,7 +36,7 @@ from .limits import DEFAULT_MAX_PIXELS
 # strokes over the whole background.
 LOOSEN = 1.0
 SHARPEN = 4.0
-ANALYSIS_SIDE = 224
+ANALYSIS_SIDE = 200
 # Faces: the frontal and profile cascades OpenCV ships; a face smaller than this share of the
 # analysis copy's shorter side is not looked for (smaller ones take most of the time).
 FRONTAL = "haarcascade_frontalface_alt2.xml"

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -34,8 +33,6 @@ _CHUNK = 2048
 GUIDE_TOLERANCE = 0.25
 
 LayerCallback = Callable[[int, Layer, Reference], None]
-# A threshold scale per pixel, or a function that gives it once it is needed.
-Scale = np.ndarray | Callable[[], np.ndarray] | None
 
 
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
@@ -62,7 +59,7 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         layer in the photo's coordinates, the reference at the working size.
     timings : dict, optional
         Accumulates the seconds spent in each stage ("reference", "planning" for planning and
-        tracing, "rendering", and "emphasis" for an automatic map).
+        tracing, "rendering", and "emphasis" for making or reading the emphasis map).
     emphasis : "auto", path or ndarray, optional
         Where fine strokes go (see :mod:`painterly_vec.emphasis`): a grey map over the image,
         white for the most detail (an array, floats as 0..1, or an image file), or "auto" for
@@ -81,36 +78,16 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     >>> painting.width, painting.height, len(painting.layers)
     (48, 32, 3)
     """
+    source = as_rgb8(image)
     style = load_style(style)
-    with ThreadPoolExecutor(1) as pool:
-        return _paint_at(as_rgb8(image), work_size, style, seed, on_layer, timings,
-                         emphasis, pool)
-
-
-def _emphasis_scale(emphasis: str | Path | np.ndarray, source: np.ndarray, style: Style,
-                    shape: tuple[int, int], timings: dict[str, float] | None,
-                    pool: ThreadPoolExecutor) -> Scale:
-    """The thresholds' scale from an emphasis map. An automatic map is made in a thread while
-    the first layer paints, which covers bare canvas whatever the thresholds (OpenCV's
-    detectors let go of the GIL); a map given is read now, so that a bad one fails first."""
-    def made(spec: str | Path | np.ndarray) -> np.ndarray:
-        with _timed(timings, "emphasis"):
-            found = emphasis_map(spec, source)[0]
-        return threshold_scale(found, style.emphasis, shape)
-
-    if isinstance(emphasis, str) and emphasis == "auto":
-        return pool.submit(made, emphasis).result
-    return made(emphasis)
-
-
-def _paint_at(source: np.ndarray, work_size: int | None, style: Style, seed: int,
-              on_layer: LayerCallback | None, timings: dict[str, float] | None,
-              emphasis: str | Path | np.ndarray | None, pool: ThreadPoolExecutor) -> Painting:
-    """:func:`paint` of an RGB image at its working size."""
     height, width = source.shape[:2]
     shape = work_shape(height, width, work_size)
-    scale = None if emphasis is None else _emphasis_scale(
-        emphasis, source, style, shape or (height, width), timings, pool)
+    scale = None
+    if emphasis is not None:
+        with _timed(timings, "emphasis"):
+            emphasis = emphasis_map(emphasis, source)[0]
+        scale = threshold_scale(emphasis, style.emphasis, shape or (height, width))
+        del emphasis
     if shape is None:
         return _paint(source, style, seed, on_layer, timings, scale)
     small = cv2.resize(source, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
@@ -126,7 +103,7 @@ def _paint_at(source: np.ndarray, work_size: int | None, style: Style, seed: int
 
 
 def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback | None,
-           timings: dict[str, float] | None, scale: Scale) -> Painting:
+           timings: dict[str, float] | None, scale: np.ndarray | None) -> Painting:
     """:func:`paint` of an image at the size it is painted at."""
     height, width = source.shape[:2]
     layers: list[Layer] = []
@@ -144,7 +121,7 @@ def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback 
 def paint_layers(references: Iterable[Reference], style: Style, width: int, height: int, *,
                  seed: int, kept: Sequence[Layer] | None = None,
                  changed: Sequence[np.ndarray | None] | None = None, birth: int = 0,
-                 timings: dict[str, float] | None = None, scale: Scale = None
+                 timings: dict[str, float] | None = None, scale: np.ndarray | None = None
                  ) -> Iterator[tuple[Layer | None, Layer, Reference]]:
     """The paper's layer loop, largest brush first: per layer, ``(kept, new, reference)``.
 
@@ -152,8 +129,7 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
     above, then that layer's ``kept`` strokes (a video frame's carried ones), drawn first.
     ``changed`` (per layer; None: everywhere) limits new strokes to where the video changed,
     except on bare canvas, which is always painted. ``birth`` is or-ed into the new strokes' ids.
-    ``scale`` (H x W) multiplies the threshold per cell (an emphasis map's); a function that
-    gives it is called once a layer is planned against paint.
+    ``scale`` (H x W) multiplies the threshold per cell (an emphasis map's).
     """
     canvas = guide_canvas(width, height)
     number = 0
@@ -165,15 +141,13 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
             canvas.draw_layer(old)
         with _timed(timings, "planning"):
             if number > 1 or (old is not None and len(old)):
-                if callable(scale):
-                    scale = scale()
                 difference = canvas_difference(canvas, reference, style)
                 if mask is not None:
                     difference[~mask & np.isfinite(difference)] = 0.0
             else:  # the first layer covers the bare canvas whole
                 difference = np.full((height, width), np.inf, dtype=np.float32)
             new = paint_layer(reference, difference, style.radii[number - 1], style, seed=seed,
-                              number=number, scale=None if callable(scale) else scale)
+                              number=number, scale=scale)
         del difference
         if birth:
             new = Layer(radius=new.radius, opacity=new.opacity, points=new.points,

@@ -237,3 +237,15 @@ def test_a_stroke_budget_is_met_with_the_strokes_where_the_map_is(astronaut):
     assert abs(painting.stroke_count / 1500 - 1) <= 0.1
     inner, outer = starts_per_pixel(painting, mask() > 127)
     assert inner >= 2 * outer
+
+
+def test_a_map_file_too_large_for_the_budget_is_not_read(tmp_path, capsys):
+    big = tmp_path / "big.png"
+    with big.open("wb") as file:
+        file.truncate(8 * 1000 + (16 << 20) + 1)  # sparse: no disk, yet over the limit
+    photo = tmp_path / "photo.png"
+    cv2.imwrite(str(photo), np.full((20, 20, 3), 99, np.uint8))
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--emphasis", str(big),
+                 "--max-pixels", "1000"])
+    one_line(capsys, code, 1, "emphasis map", "big.png' is 16 MiB, more than an image of the "
+             "pixel budget", "--max-pixels raises both")

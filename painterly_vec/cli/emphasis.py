@@ -46,13 +46,10 @@ def check_emphasis_file(args: argparse.Namespace) -> None:
         load_map(Path(args.emphasis), args.max_pixels)
 
 
-def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> str | np.ndarray | None:
-    """The emphasis map (the photo's size, 8-bit grey) the options name, its notes printed;
-    "auto" where only one painting needs it, which then finds it while it paints."""
+def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | None:
+    """The emphasis map (the photo's size, 8-bit grey) the options name, its notes printed."""
     if args.emphasis is None:
         return None
-    if args.emphasis == "auto" and args.emphasis_out is None and args.strokes is None:
-        return "auto"
     from ..emphasis import emphasis_map
 
     spec = "auto" if args.emphasis == "auto" else Path(args.emphasis)
@@ -63,8 +60,8 @@ def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> str | np.ndarr
     return emphasis
 
 
-def write_emphasis(args: argparse.Namespace, emphasis: str | np.ndarray | None) -> None:
-    if args.emphasis_out is not None and isinstance(emphasis, np.ndarray):
+def write_emphasis(args: argparse.Namespace, emphasis: np.ndarray | None) -> None:
+    if args.emphasis_out is not None and emphasis is not None:
         from ..emphasis import encode_map
         from ..files import write_bytes_atomic
 
