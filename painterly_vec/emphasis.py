@@ -32,10 +32,12 @@ from .limits import DEFAULT_MAX_PIXELS
 
 # log2 of the threshold's factor on black, and of its inverse on white, at strength 1. Measured
 # on astronaut in Impressionist (bench/bench_emphasis.py): 1 and 4 paint the face's features
-# with 3% fewer strokes than no map; at 1 and 3 the face is coarser, and less than 1 costs
+# with 2% fewer strokes than no map; at 1 and 3 the face is coarser, and less than 1 costs
 # strokes over the whole background.
 LOOSEN = 1.0
 SHARPEN = 4.0
+# The analysis copy's longer side: its smallest face sought (below) is the cascades' 20-pixel
+# window, and the cascades' time grows with its pixels.
 ANALYSIS_SIDE = 200
 # Faces: the frontal and profile cascades OpenCV ships; a face smaller than this share of the
 # analysis copy's shorter side is not looked for (smaller ones take most of the time).
