@@ -67,8 +67,15 @@ def threshold_scale(emphasis: np.ndarray, strength: float,
 
 def as_map(image: np.ndarray) -> np.ndarray:
     """An emphasis map (H x W uint8) from a grey, RGB or RGBA array of any type that
-    :func:`~painterly_vec.images.convert_to_rgb8` takes (floats as 0..1)."""
-    rgb, _ = convert_to_rgb8(image)
+    :func:`~painterly_vec.images.convert_to_rgb8` takes (floats as 0..1). Transparent is no
+    emphasis: a mask painted on a transparent layer emphasizes where it was painted."""
+    array = np.asarray(image)
+    if array.ndim == 3 and array.shape[2] in (2, 4):  # grey or RGB with alpha: over black
+        colour, alpha = array[..., :-1], array[..., -1]
+        grey = as_map(colour).astype(np.float32)
+        opaque = convert_to_rgb8(alpha)[0][..., 0].astype(np.float32) / 255
+        return np.rint(grey * opaque).astype(np.uint8)
+    rgb, _ = convert_to_rgb8(array)
     return cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
 
 

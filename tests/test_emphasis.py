@@ -166,7 +166,18 @@ def test_unusable_maps_and_options_are_one_line(tmp_path, capsys):
                            str(tmp_path / "m.jpg")]), 2, "--emphasis-out", "must end in .png")
     assert not out.exists()
     with pytest.raises(InputError, match="an image must be"):
-        emphasis_map(np.zeros((4, 4, 2)), np.zeros((4, 4, 3), np.uint8))
+        emphasis_map(np.zeros((4, 4, 5)), np.zeros((4, 4, 3), np.uint8))
+
+
+def test_a_mask_painted_on_a_transparent_layer_emphasizes_where_it_was_painted(tmp_path,
+                                                                              astronaut):
+    layer = np.zeros((128, 128, 4), np.uint8)  # transparent black and white strokes
+    layer[..., :3] = 255
+    layer[..., 3] = mask()
+    path = tmp_path / "layer.png"
+    cv2.imwrite(str(path), layer)
+    emphasis, _ = emphasis_map(path, astronaut)
+    assert np.abs(emphasis.astype(int) - mask()).max() <= 1
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
