@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
-from .errors import InputError, OptionError, PainterlyError
+from .errors import InputError, OptionError, PainterlyError, shown
 from .export import Export
 from .files import real_path, write_bytes_atomic
 from .images import IMAGE_SUFFIXES, read_image_bytes
@@ -34,7 +34,8 @@ class BatchSettings:
 
     The print and plot options are those of ``painterly-vec paint`` (see
     :meth:`painterly_vec.export.Export.from_options`); ``pens`` is a count or pens already read
-    from a pen file, so that workers need not see the file.
+    from a pen file, so that workers need not see the file. ``emphasis`` is None or "auto"
+    (each image's own emphasis map, see :mod:`painterly_vec.emphasis`).
     """
 
     style: Style
@@ -51,6 +52,12 @@ class BatchSettings:
     visible_only: bool | None = None
     max_pixels: int = DEFAULT_MAX_PIXELS
     work_size: int | None = WORK_SIZE
+    emphasis: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.emphasis not in (None, "auto"):
+            raise OptionError(f"emphasis = {shown(self.emphasis)} must be None or 'auto' (a "
+                              "batch finds each image's map)", options=("emphasis",))
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
@@ -153,7 +160,8 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
     export = settings.export(image.shape[1], image.shape[0])
     if "png" in settings.outputs:
         export.png_scale(image.shape[1], image.shape[0])  # too large: fail before painting
-    painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size)
+    painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size,
+                     emphasis=settings.emphasis)
     files, _ = export.encode(painting, png="png" in settings.outputs,
                              pdf="pdf" in settings.outputs, json="json" in settings.outputs)
     return {"files": {kind: files[kind] for kind in settings.outputs},

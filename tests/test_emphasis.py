@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
+from painterly_vec.batch import BatchSettings
 from painterly_vec.cli import main
 from painterly_vec.emphasis import Detector, emphasis_map, fit_map, threshold_scale
 from painterly_vec.errors import InputError
@@ -260,3 +261,17 @@ def test_a_map_file_too_large_for_the_budget_is_not_read(tmp_path, capsys):
                  "--max-pixels", "1000"])
     one_line(capsys, code, 1, "emphasis map", "big.png' is 16 MiB, more than an image of the "
              "pixel budget", "--max-pixels raises both")
+
+
+def test_a_batch_finds_each_images_map_as_paint_does(tmp_path, astronaut, chelsea):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    for name, image in (("a", astronaut), ("c", chelsea)):
+        cv2.imwrite(str(folder / f"{name}.png"), image[..., ::-1])
+    out = tmp_path / "out"
+    assert main(["batch", str(folder), "-o", str(out), "--workers", "1", "-q",
+                 "--emphasis", "auto"]) == 0
+    for name, image in (("a", astronaut), ("c", chelsea)):
+        assert (out / f"{name}.svg").read_text() == pv.paint(image, emphasis="auto").to_svg()
+    with pytest.raises(pv.OptionError, match="emphasis = 'map.png' must be None or 'auto'"):
+        BatchSettings(style=pv.load_style("impressionist"), emphasis="map.png")

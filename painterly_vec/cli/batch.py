@@ -40,6 +40,8 @@ def add_batch_parser(commands) -> None:
     add_work_size(batch)
     add_max_pixels(batch)
     add_engine_options(batch)
+    batch.add_argument("--emphasis", choices=["auto"],
+                       help="auto: fine strokes on each image's faces and salient regions")
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
@@ -56,7 +58,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
                              width=args.width, height=args.height, dpi=args.dpi, pens=pens,
                              plot_order=args.plot_order, fill_pen=args.fill_pen,
                              speed=args.speed, visible_only=args.visible_only,
-                             max_pixels=args.max_pixels, work_size=args.work_size)
+                             max_pixels=args.max_pixels, work_size=args.work_size,
+                             emphasis=args.emphasis)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     if args.scheduler is not None:
