@@ -40,6 +40,8 @@ def add_batch_parser(commands) -> None:
     add_work_size(batch)
     add_max_pixels(batch)
     add_engine_options(batch)
+    batch.add_argument("--emphasis", choices=["auto"],
+                       help="auto: fine strokes on each image's faces and salient regions")
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
@@ -58,7 +60,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
                              speed=args.speed, visible_only=args.visible_only,
                              max_pixels=args.max_pixels, work_size=args.work_size,
                              refill=args.refill, well=args.well, axidraw=args.axidraw,
-                             pen_height=args.pen_height)
+                             pen_height=args.pen_height, emphasis=args.emphasis)
     settings.export(100, 100)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     if args.scheduler is not None:

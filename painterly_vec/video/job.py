@@ -87,6 +87,7 @@ class VideoSettings:
     segment: int | None = None
     fade: int = FADE_FRAMES
     work_size: int | None = WORK_SIZE
+    emphasis: str | None = None  # "auto" or an emphasis map's path
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
@@ -96,9 +97,12 @@ class VideoSettings:
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
+        # Emphasis only when given, so that the plans of jobs without it read as before.
+        emphasis = "" if self.emphasis is None else f"emphasis={self.emphasis}\n"
         return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\nwork_size={self.work_size}\n{self.style.to_toml()}")
+                f"fade={self.fade}\nwork_size={self.work_size}\n{emphasis}"
+                f"{self.style.to_toml()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -138,7 +142,7 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
                            keyframe_every=settings.keyframe_every, detect_cuts=False,
-                           work_size=settings.work_size)
+                           work_size=settings.work_size, emphasis=settings.emphasis)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).
