@@ -143,6 +143,21 @@ def decode_image(data: bytes | np.ndarray, name: str,
     return np.ascontiguousarray(image)
 
 
+def decode_photo(data: bytes, name: str,
+                 max_pixels: int = DEFAULT_MAX_PIXELS) -> tuple[np.ndarray, str]:
+    """The photograph in an image file's ``data`` as 8-bit RGB, ready to paint, and a note on
+    what was done to it on the way ("" if nothing): :func:`decode_image`, then
+    :func:`convert_to_rgb8`, with what the header says (several frames, CMYK)."""
+    from .limits import header_notes
+
+    stored = decode_image(data, name, max_pixels)
+    try:
+        image, note = convert_to_rgb8(stored)
+    except InputError as error:
+        raise InputError(f"input {name!r}: {error}", options=error.options) from None
+    return image, "; ".join([*header_notes(io.BytesIO(data)), *([note] if note else [])])
+
+
 def example_image(name: str) -> np.ndarray:
     """One of the photographs that scikit-image ships (no download), as RGB."""
     if name not in EXAMPLES:

@@ -131,6 +131,47 @@ class Style:
         return "\n".join(lines) + "\n"
 
 
+def style_fields() -> list[dict[str, Any]]:
+    """Every parameter of a :class:`Style` as a front end shows it: its ``name``, its ``kind``
+    ("number", "integer", "choice", "radii", "color" or "text"), the default, and the range
+    (``low``, ``high``, ``low_inclusive``) or the ``choices`` that validation holds it to.
+
+    Examples
+    --------
+    >>> next(f for f in style_fields() if f["name"] == "opacity")["low_inclusive"]
+    False
+    """
+    described = []
+    for f in fields(Style):
+        entry: dict[str, Any] = {"name": f.name, "default": _json_value(f.name, f.default)}
+        if f.name in _RANGES:
+            low, high, low_inclusive = _RANGES[f.name]
+            kind = "number" if f.name in _FLOAT_KEYS else "integer"
+            entry |= {"kind": kind, "low": low, "high": high, "low_inclusive": low_inclusive}
+        elif f.name in _CHOICES:
+            entry |= {"kind": "choice", "choices": list(_CHOICES[f.name])}
+        elif f.name == "radii":
+            entry |= {"kind": "radii", "low": 0.0, "high": MAX_RADIUS, "low_inclusive": False}
+        elif f.name == "canvas":
+            entry["kind"] = "color"
+        else:
+            entry["kind"] = "text"
+        described.append(entry)
+    return described
+
+
+def style_values(style: Style) -> dict[str, Any]:
+    """A style's parameters as JSON values (radii a list, the canvas ``"#rrggbb"``), which
+    ``Style().with_overrides`` takes back."""
+    return {key: _json_value(key, value) for key, value in _as_mapping(style).items()}
+
+
+def _json_value(key: str, value: Any) -> Any:
+    if key == "canvas":
+        return hex_color(parse_color(value, key))
+    return list(value) if isinstance(value, tuple) else value
+
+
 def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 

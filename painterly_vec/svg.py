@@ -288,6 +288,15 @@ def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[
             f'preserveAspectRatio="none" xlink:href="{uri}"/>', "</g>"]
 
 
+def layer_group(layer: Layer, number: int) -> str:
+    """A layer's ``<g>`` element with its strokes, as :func:`painting_to_svg` writes it."""
+    parts = [f"<g {attributes_text(layer_attributes(layer, number))}>"]
+    if len(layer):
+        parts.append(layer_text(layer, number)[:-1])  # its last newline is the join's
+    parts.append("</g>")
+    return "\n".join(parts)
+
+
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
                     background: bool = True) -> str:
     """SVG text of a painting.
@@ -300,10 +309,6 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
     parts = document_head(w, h, width=width, height=height)
     if background:
         parts += canvas_markup(w, h, painting.canvas)
-    for number, layer in enumerate(painting.layers, start=1):
-        parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
-        if len(layer):
-            parts.append(layer_text(layer, number)[:-1])  # its last newline is the join's
-        parts.append("</g>")
+    parts += [layer_group(layer, number) for number, layer in enumerate(painting.layers, 1)]
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

@@ -1,4 +1,5 @@
-"""The package's imports only go down: cli -> batch -> export -> plot / video -> the core.
+"""The package's imports only go down: cli -> batch / studio -> export -> plot / video -> the
+core.
 
 Read from the source with ``ast``, so a new upward import fails here before it makes a cycle.
 """
@@ -13,7 +14,7 @@ import pytest
 PACKAGE = Path(__file__).parents[1] / "painterly_vec"
 # Higher ranks may import lower ones; plot and video share a rank and never import each other.
 # Every other module (the core) has rank 0 and imports only the core.
-RANKS = {"cli": 4, "batch": 3, "export": 2, "plot": 1, "video": 1}
+RANKS = {"cli": 4, "studio": 3, "batch": 3, "export": 2, "plot": 1, "video": 1}
 
 
 def room(module: str) -> str:

@@ -11,7 +11,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..errors import InputError, OptionError, PainterlyError
+from ..errors import OptionError, PainterlyError
 from ..files import real_path
 from ..images import EXAMPLES
 from .batch import add_batch_parser, cmd_batch
@@ -30,6 +30,7 @@ from .common import (
     error_text,
     resolve_style,
 )
+from .studio import add_studio_parser, cmd_studio
 from .video import add_video_parser, cmd_video
 
 
@@ -94,6 +95,7 @@ def _build_parser() -> argparse.ArgumentParser:
     mix.add_argument("-o", "--output", default="-", help="the TOML file to write (default: -)")
     add_batch_parser(commands)
     add_video_parser(commands)
+    add_studio_parser(commands)
     return parser
 
 
@@ -110,22 +112,13 @@ def _version() -> str:
 
 def _read_input(args: argparse.Namespace):
     """The image to paint (8-bit RGB) and the name the summary gives it."""
-    import io
-
-    from ..images import convert_to_rgb8, decode_image, example_image, read_image_bytes
+    from ..images import decode_photo, example_image, read_image_bytes
 
     if args.input is None:
         return example_image(args.example), args.example
     # Read once: the frames are counted in these bytes, not in whatever the path is by then.
     data = read_image_bytes(args.input, args.max_pixels)
-    stored = decode_image(data, str(args.input), args.max_pixels)
-    try:
-        image, note = convert_to_rgb8(stored)
-    except InputError as error:
-        raise InputError(f"input {str(args.input)!r}: {error}", options=error.options) from None
-    from ..limits import header_notes
-
-    note = "; ".join([*header_notes(io.BytesIO(data)), *([note] if note else [])])
+    image, note = decode_photo(data, str(args.input), args.max_pixels)
     if note and not args.quiet:
         print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
     return image, args.input.name
@@ -330,7 +323,7 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
 
 _COMMANDS = {"paint": _cmd_paint, "styles": _cmd_styles, "style": _cmd_style_show,
              "interpolate": _cmd_interpolate, "render": _cmd_render, "batch": cmd_batch,
-             "video": cmd_video}
+             "video": cmd_video, "studio": cmd_studio}
 
 
 def _stop_on_sigterm() -> None:

@@ -1,0 +1,72 @@
+"""The studio: a local web app to tune a painting by eye, watch it paint and take it away.
+
+``pip install "painterly-vec[studio]"`` brings its web stack (Starlette, served by uvicorn);
+:func:`serve` runs it until interrupted.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+import socket
+import threading
+import webbrowser
+from collections.abc import Callable
+
+from ..errors import InputError
+from ..limits import DEFAULT_MAX_PIXELS
+from .jobs import Photo
+
+__all__ = ["is_loopback", "serve"]
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` is a name or address only this machine reaches."""
+    if host.lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def listen(host: str, port: int) -> socket.socket:
+    """A listening socket on ``host`` and ``port`` (0: a free port);
+    :class:`~painterly_vec.InputError` if it cannot be had."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+        sock.listen(64)
+    except OSError as error:
+        sock.close()
+        reason = ("is in use; give another with --port" if error.errno == 98 else
+                  f"cannot be opened: {error.strerror or error}")
+        raise InputError(f"port {port} on {host} {reason}") from None
+    return sock
+
+
+def serve(*, host: str = "127.0.0.1", port: int = 8765, photo: Photo | None = None,
+          open_browser: bool = True, max_pixels: int = DEFAULT_MAX_PIXELS,
+          announce: Callable[[str], None] = print) -> None:
+    """Serve the studio on ``host``:``port`` until interrupted; ``announce`` is given its
+    address once it listens, and the default browser opens it unless ``open_browser`` is
+    false. ``photo`` is shown first; ``max_pixels`` bounds uploads as ``paint`` bounds its
+    input."""
+    import uvicorn
+
+    from .jobs import Studio
+    from .safety import host_rule
+    from .server import create_app
+
+    sock = listen(host, port)
+    port = sock.getsockname()[1]
+    app = create_app(Studio(max_pixels), host_rule(host, port), photo)
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+    url = f"http://{f'[{shown}]' if ':' in shown else shown}:{port}/"
+    config = uvicorn.Config(app, log_level="warning", access_log=False, lifespan="on",
+                            timeout_graceful_shutdown=2)
+    announce(url)
+    if open_browser:
+        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    uvicorn.Server(config).run(sockets=[sock])

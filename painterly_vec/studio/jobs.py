@@ -1,0 +1,214 @@
+"""The studio's state: photos and paintings held for a while, and paintings made in threads.
+
+A painting runs in a worker thread and reports each layer through ``paint``'s ``on_layer``;
+its cancel flag is checked there, so a cancelled painting stops after the layer it is on.
+A session (one page) has one painting at a time: a new one cancels the old. At most
+:data:`PAINTERS` paint at once; the photos and paintings held are the last few only.
+"""
+
+from __future__ import annotations
+
+import secrets
+import threading
+import time
+from collections import OrderedDict, deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import OptionError, PainterlyError
+from ..model import Layer, Painting
+from ..painter import paint
+from ..plot.svg import slug
+from ..seeding import parse_seed
+from ..style import Style
+from ..svg import canvas_markup, document_head, layer_group
+from ..worksize import check_work_size
+
+PAINTERS = 2  # paintings made at once (each uses a core)
+KEPT = 6  # photos, and paintings, held at once: the oldest is let go first
+
+
+class Cancelled(Exception):
+    """Raised in ``on_layer`` to stop a painting that nobody waits for any more."""
+
+
+@dataclass(frozen=True, eq=False)
+class Photo:
+    """An image to paint, as the command line would read it; ``note`` says what was done to
+    it (grey made RGB, first frame of several), ``name`` is the file's name, for messages."""
+
+    image: np.ndarray
+    name: str
+    note: str = ""
+
+    @property
+    def width(self) -> int:
+        return int(self.image.shape[1])
+
+    @property
+    def height(self) -> int:
+        return int(self.image.shape[0])
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What a painting is made of: a photo, a style, a seed and a working size."""
+
+    photo_id: str
+    style: Style
+    seed: int = 0
+    work_size: int | None = 1000
+
+    @classmethod
+    def from_json(cls, data: Any) -> Settings:
+        """Settings as the page sends them; :class:`OptionError` names what is wrong."""
+        if not isinstance(data, dict):
+            raise OptionError("the settings must be a JSON object")
+        values = data.get("style")
+        if not isinstance(values, dict):
+            raise OptionError("the settings hold no style")
+        style = Style().with_overrides(values)
+        seed = parse_seed(str(data.get("seed", 0)))
+        work_size = data.get("work_size", 1000)
+        work_size = None if work_size == "full" else work_size
+        check_work_size(work_size)
+        return cls(str(data.get("photo", "")), style, seed, work_size)
+
+
+@dataclass(eq=False)
+class Done:
+    """A finished painting and what it was made of."""
+
+    painting: Painting
+    settings: Settings
+    photo: Photo
+    max_pixels: int  # the PNG's budget
+
+    @property
+    def stem(self) -> str:
+        """The downloads' file name without its suffix: the photo's and the style's names."""
+        photo = slug(self.photo.name.rsplit(".", 1)[0]) or "photo"
+        return f"{photo}-{slug(self.settings.style.name) or 'style'}"
+
+
+class Held(OrderedDict):
+    """The last :data:`KEPT` values put in, by a random id."""
+
+    def add(self, value: Any) -> str:
+        key = secrets.token_hex(8)
+        self[key] = value
+        while len(self) > KEPT:
+            self.popitem(last=False)
+        return key
+
+
+@dataclass(eq=False)
+class Job:
+    """One painting: its id, settings and cancel flag."""
+
+    id: str
+    session: str
+    settings: Settings
+    photo: Photo
+    cancel: threading.Event = field(default_factory=threading.Event)
+
+
+class Studio:
+    """Photos, paintings and the painting jobs of every page."""
+
+    def __init__(self, max_pixels: int) -> None:
+        self.max_pixels = max_pixels
+        self.photos: Held = Held()
+        self.paintings: Held = Held()
+        self.running: dict[str, Job] = {}  # by session
+        self.outcomes: deque[dict] = deque(maxlen=50)  # the last jobs' ends, for /api/status
+        self.lock = threading.Lock()
+        self.painters = threading.BoundedSemaphore(PAINTERS)
+
+    def photo(self, photo_id: str) -> Photo:
+        photo = self.photos.get(photo_id)
+        if photo is None:
+            raise OptionError("that photo is no longer held; open it again")
+        return photo
+
+    def start(self, session: str, settings: Settings) -> Job:
+        """A new job for the session, which cancels the session's running one."""
+        job = Job(secrets.token_hex(8), session, settings, self.photo(settings.photo_id))
+        with self.lock:
+            old = self.running.get(session)
+            if old is not None:
+                old.cancel.set()
+            self.running[session] = job
+        return job
+
+    def cancel_all(self) -> None:
+        with self.lock:
+            for job in self.running.values():
+                job.cancel.set()
+
+    def run(self, job: Job, put: Callable[[dict], None]) -> None:
+        """Paint, calling ``put`` with each event: start, a layer at a time, then done,
+        cancelled or error. Runs in a worker thread."""
+        started = time.perf_counter()
+        layers = 0
+        try:
+            while not self.painters.acquire(timeout=0.1):
+                if job.cancel.is_set():
+                    raise Cancelled
+            try:
+                put(self._head(job))
+
+                def on_layer(number: int, layer: Layer, reference: object) -> None:
+                    nonlocal layers
+                    if job.cancel.is_set():
+                        raise Cancelled
+                    layers = number
+                    put({"type": "layer", "job": job.id, "number": number,
+                         "radius": layer.radius, "strokes": len(layer),
+                         "seconds": round(time.perf_counter() - started, 3),
+                         "markup": layer_group(layer, number)})
+
+                settings = job.settings
+                painting = paint(job.photo.image, settings.style, seed=settings.seed,
+                                 work_size=settings.work_size, on_layer=on_layer)
+            finally:
+                self.painters.release()
+            done = Done(painting, settings, job.photo, self.max_pixels)
+            painting_id = self.paintings.add(done)
+            self._end(job, "done", layers)
+            put({"type": "done", "job": job.id, "painting": painting_id,
+                 "stem": done.stem,
+                 "strokes": painting.stroke_count,
+                 "seconds": round(time.perf_counter() - started, 3)})
+        except Cancelled:
+            self._end(job, "cancelled", layers)
+            put({"type": "cancelled", "job": job.id})
+        except PainterlyError as error:
+            self._end(job, "error", layers)
+            put({"type": "error", "job": job.id, "message": str(error)})
+        except MemoryError:
+            self._end(job, "error", layers)
+            put({"type": "error", "job": job.id,
+                 "message": "out of memory; try a smaller working size"})
+
+    def _head(self, job: Job) -> dict:
+        """The SVG's root and canvas, which the layers go into as they come."""
+        photo, style = job.photo, job.settings.style
+        markup = [*document_head(photo.width, photo.height)[1:],
+                  *canvas_markup(photo.width, photo.height, style.canvas), "</svg>"]
+        return {"type": "start", "job": job.id, "width": photo.width, "height": photo.height,
+                "layers": len(style.radii), "markup": "\n".join(markup)}
+
+    def _end(self, job: Job, outcome: str, layers: int) -> None:
+        with self.lock:
+            if self.running.get(job.session) is job:
+                del self.running[job.session]
+            self.outcomes.append({"job": job.id, "outcome": outcome, "layers": layers,
+                                  "of": len(job.settings.style.radii)})
+
+    def status(self) -> dict:
+        with self.lock:
+            return {"running": len(self.running), "recent": list(self.outcomes)}

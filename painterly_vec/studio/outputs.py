@@ -1,0 +1,85 @@
+"""A studio painting's downloads and plot estimate, made by the library's export as the
+``paint`` command makes them, so that a download holds the bytes the command would write."""
+
+from __future__ import annotations
+
+import base64
+from collections.abc import Mapping
+
+from ..errors import OptionError
+from ..export import Export
+from ..images import encode_png
+from ..plot.render import render_plot
+from .jobs import Done
+
+# Download kinds: (suffix, media type).
+KINDS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
+         "png": (".png", "image/png"), "json": (".json", "application/json"),
+         "plot": ("-plot.svg", "image/svg+xml"), "toml": (".toml", "application/toml")}
+PREVIEW_SIDE = 480  # pixels across a pen's preview in the page
+
+
+def export_options(done: Done, query: Mapping[str, str], *, plot: bool) -> Export:
+    """The export that ``paint``'s options make: ``--size`` always, the plot's options
+    (``--pens N``, ``--plot-order``, ``--fill-pen``, ``--visible-only``, ``--speed``) if
+    ``plot``. Empty values are options not given."""
+    def text(key: str) -> str | None:
+        value = query.get(key, "").strip()
+        return value or None
+
+    painting = done.painting
+    options: dict = {"size": text("size"), "max_pixels": done.max_pixels}
+    if plot:
+        pens = text("pens")
+        if pens is not None and not pens.isdigit():
+            raise OptionError(f"pens = {pens!r} must be a number of pens (1 or more)",
+                              options=("pens",))
+        visible = text("visible_only")
+        speed = text("speed")
+        try:
+            options["speed"] = None if speed is None else float(speed)
+        except ValueError:
+            raise OptionError(f"speed = {speed!r} must be a number of mm/s",
+                              options=("speed",)) from None
+        options |= {"pens": pens, "plot_order": query.get("plot_order") == "on",
+                    "fill_pen": text("fill_pen"), "seed": done.settings.seed,
+                    "visible_only": None if visible in (None, "auto") else visible == "on"}
+    export = Export.from_options(painting.width, painting.height, **options)
+    export.check_fill(painting.width, painting.height, done.settings.style.radii)
+    return export
+
+
+def download(done: Done, kind: str, query: Mapping[str, str]) -> tuple[bytes, str, str]:
+    """A download's bytes, file name and media type."""
+    suffix, media = KINDS[kind]
+    name = done.stem
+    if kind == "toml":
+        return done.settings.style.to_toml().encode("utf-8"), name + suffix, media
+    export = export_options(done, query, plot=kind == "plot")
+    if kind == "plot":
+        return export.build(done.painting).text.encode("utf-8"), name + suffix, media
+    outputs, _ = export.encode(done.painting, png=kind == "png", pdf=kind == "pdf",
+                               json=kind == "json")
+    return outputs[kind], name + suffix, media
+
+
+def plot_estimate(done: Done, query: Mapping[str, str]) -> dict:
+    """The plot's statistics (per pen and in all), pen-up travel, and a PNG preview of each
+    pen as a data URI, for the options in ``query``."""
+    export = export_options(done, query, plot=True)
+    built = export.build(done.painting)
+    travel = None if built.travel is None else {"before_mm": built.travel.before,
+                                                  "after_mm": built.travel.after}
+    if built.stats is None:
+        return {"lines": [], "travel": travel, "pens": []}
+    painting = done.painting
+    scale = PREVIEW_SIDE / max(painting.width, painting.height)
+    pens = []
+    for group, pen in zip(built.groups, built.stats.pens, strict=True):
+        png = encode_png(render_plot(painting, [group], scale=scale))
+        pens.append({"number": pen.number, "name": pen.name, "color": pen.color,
+                     "strokes": pen.strokes, "down_mm": pen.down_mm,
+                     "seconds": pen.seconds(built.stats.speed),
+                     "preview": "data:image/png;base64," + base64.b64encode(png).decode()})
+    return {"lines": built.stats.lines(), "down_mm": built.stats.down_mm,
+            "seconds": built.stats.seconds, "travel": travel, "pens": pens}

@@ -1,0 +1,234 @@
+"""The studio's web app (Starlette): the page, its description of the styles, uploads, the
+painting streamed a layer at a time, the plot estimate and the downloads.
+
+The page never names a file of this machine: photos and paintings are held in memory under
+random ids, examples and built-in styles are chosen by name from the library's own lists.
+Uploads are bounded before they are read: a photo by the command line's budgets (bytes from
+:func:`~painterly_vec.limits.max_file_bytes`, pixels from the header, before decoding), a
+style file and the settings by :data:`TEXT_BYTES`.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import threading
+from collections.abc import AsyncIterator
+from importlib import resources
+
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import JSONResponse, Response, StreamingResponse
+from starlette.routing import Route
+from starlette.types import ASGIApp
+
+from ..errors import InputError, OptionError, PainterlyError
+from ..images import EXAMPLES, decode_photo, encode_png, example_image
+from ..limits import max_file_bytes
+from ..plot.pens import DEFAULT_PEN_MM
+from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
+from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
+from ..worksize import MIN_WORK_SIZE, WORK_SIZE
+from .jobs import Photo, Settings, Studio
+from .outputs import KINDS, download, plot_estimate
+from .safety import HostRule, SameOrigin
+
+TEXT_BYTES = 256 * 1024  # a style file, or the settings of a painting
+STATIC = {"studio.js": "text/javascript", "studio.css": "text/css"}
+# The page loads nothing from elsewhere, runs no inline script and is shown in no frame.
+HEADERS = {"Content-Security-Policy": "default-src 'self'; img-src 'self' data: blob:; "
+                                      "frame-ancestors 'none'; base-uri 'none'",
+           "X-Content-Type-Options": "nosniff", "Referrer-Policy": "no-referrer",
+           "Cache-Control": "no-store"}
+
+
+class TooLarge(InputError):
+    """An upload larger than its budget."""
+
+
+def _error(error: BaseException, status: int = 400) -> JSONResponse:
+    return JSONResponse({"error": str(error)}, status_code=status, headers=HEADERS)
+
+
+async def read_body(request: Request, most: int, what: str) -> bytes:
+    """The request's body, refused by its declared length before any of it is read, and
+    counted as it comes (a body sent in chunks declares none)."""
+    declared = request.headers.get("content-length", "")
+    if declared.isdigit() and int(declared) > most:
+        raise TooLarge(f"{what} is {int(declared):,} bytes, more than the limit of {most:,}")
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > most:
+            raise TooLarge(f"{what} is more than the limit of {most:,} bytes")
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _file_name(request: Request) -> str:
+    """The uploaded file's name, only for messages and download names."""
+    name = request.query_params.get("name", "").replace("\\", "/").rsplit("/", 1)[-1]
+    return "".join(c for c in name if c.isprintable())[:120] or "photo"
+
+
+def _page(name: str) -> bytes:
+    return resources.files("painterly_vec.studio").joinpath("static", name).read_bytes()
+
+
+def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
+               ) -> ASGIApp:
+    """The studio's ASGI app: ``allowed`` judges each request's Host and Origin."""
+    styles = [{"key": key, "values": style_values(load_style(key))}
+              for key in builtin_style_names()]
+    first = None if initial is None else studio.photos.add(initial)
+
+    async def index(request: Request) -> Response:
+        return Response(_page("index.html"), media_type="text/html", headers=HEADERS)
+
+    async def static(request: Request) -> Response:
+        name = request.path_params["name"]
+        if name not in STATIC:
+            return Response("not found", status_code=404)
+        return Response(_page(name), media_type=STATIC[name], headers=HEADERS)
+
+    async def setup(request: Request) -> Response:
+        photo = None if first is None or first not in studio.photos else {
+            "id": first, **_photo_info(studio.photos[first])}
+        return JSONResponse({
+            "fields": style_fields(), "styles": styles, "examples": list(EXAMPLES),
+            "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
+            "plot": {"speed": DEFAULT_SPEED, "max_speed": MAX_SPEED, "pen_mm": DEFAULT_PEN_MM},
+            "photo": photo, "max_bytes": max_file_bytes(studio.max_pixels),
+            "max_pixels": studio.max_pixels}, headers=HEADERS)
+
+    async def upload_photo(request: Request) -> Response:
+        name = _file_name(request)
+        try:
+            data = await read_body(request, max_file_bytes(studio.max_pixels),
+                                   f"input {name!r}")
+            image, note = await asyncio.to_thread(decode_photo, data, name, studio.max_pixels)
+        except TooLarge as error:
+            return _error(error, 413)
+        except PainterlyError as error:
+            return _error(error)
+        except MemoryError:
+            return _error(InputError(f"input {name!r} needs more memory than is free"), 507)
+        photo = Photo(image, name, note)
+        return JSONResponse({"id": studio.photos.add(photo), **_photo_info(photo)},
+                            headers=HEADERS)
+
+    async def open_example(request: Request) -> Response:
+        name = request.path_params["name"]
+        if name not in EXAMPLES:
+            return _error(InputError(f"unknown example {name!r}"), 404)
+        photo = Photo(await asyncio.to_thread(example_image, name), f"{name}.png")
+        return JSONResponse({"id": studio.photos.add(photo), **_photo_info(photo),
+                             "example": name}, headers=HEADERS)
+
+    async def photo_png(request: Request) -> Response:
+        photo = studio.photos.get(request.path_params["photo"])
+        if photo is None:
+            return _error(InputError("that photo is no longer held"), 404)
+        return Response(await asyncio.to_thread(encode_png, photo.image),
+                        media_type="image/png", headers=HEADERS)
+
+    async def upload_style(request: Request) -> Response:
+        name = _file_name(request)
+        try:
+            data = await read_body(request, TEXT_BYTES, f"style file {name!r}")
+            try:
+                text = data.decode("utf-8")
+            except UnicodeDecodeError:
+                raise OptionError(f"style file {name!r} is not UTF-8 text") from None
+            return JSONResponse(style_values(parse_style(text, source=name)), headers=HEADERS)
+        except TooLarge as error:
+            return _error(error, 413)
+        except PainterlyError as error:
+            return _error(error)
+
+    async def start_painting(request: Request) -> Response:
+        try:
+            data = json.loads(await read_body(request, TEXT_BYTES, "the settings"))
+            settings = Settings.from_json(data)
+            job = studio.start(str(data.get("session", "")), settings)
+        except TooLarge as error:
+            return _error(error, 413)
+        except (PainterlyError, ValueError, RecursionError) as error:
+            return _error(error)
+        return StreamingResponse(_events(studio, job, request),
+                                 media_type="application/x-ndjson", headers=HEADERS)
+
+    async def plot(request: Request) -> Response:
+        done = studio.paintings.get(request.path_params["painting"])
+        if done is None:
+            return _error(InputError("that painting is no longer held; paint it again"), 404)
+        try:
+            estimate = await asyncio.to_thread(plot_estimate, done, request.query_params)
+        except PainterlyError as error:
+            return _error(error)
+        return JSONResponse(estimate, headers=HEADERS)
+
+    async def take(request: Request) -> Response:
+        done = studio.paintings.get(request.path_params["painting"])
+        kind = request.path_params["kind"]
+        if done is None or kind not in KINDS:
+            return _error(InputError("that painting is no longer held; paint it again"), 404)
+        try:
+            data, name, media = await asyncio.to_thread(download, done, kind,
+                                                        request.query_params)
+        except PainterlyError as error:
+            return _error(error)
+        return Response(data, media_type=media, headers={
+            **HEADERS, "Content-Disposition": f'attachment; filename="{name}"'})
+
+    async def status(request: Request) -> Response:
+        return JSONResponse(studio.status(), headers=HEADERS)
+
+    routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
+              Route("/api/photo", upload_photo, methods=["POST"]),
+              Route("/api/example/{name}", open_example, methods=["POST"]),
+              Route("/api/photo/{photo}.png", photo_png),
+              Route("/api/style", upload_style, methods=["POST"]),
+              Route("/api/paint", start_painting, methods=["POST"]),
+              Route("/api/plot/{painting}", plot),
+              Route("/api/download/{painting}/{kind}", take),
+              Route("/api/status", status)]
+    @contextlib.asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        yield
+        studio.cancel_all()  # at shutdown: no painting goes on for nobody
+
+    app = Starlette(routes=routes, lifespan=lifespan)
+    return SameOrigin(app, allowed)
+
+
+def _photo_info(photo: Photo) -> dict:
+    return {"name": photo.name, "width": photo.width, "height": photo.height,
+            "note": photo.note}
+
+
+async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
+    """The painting's events as lines of JSON, while the page listens; a page that went
+    away (a closed tab, a newer painting) cancels the job."""
+    loop = asyncio.get_running_loop()
+    queue: asyncio.Queue[dict] = asyncio.Queue()
+
+    def put(event: dict) -> None:
+        loop.call_soon_threadsafe(queue.put_nowait, event)
+
+    threading.Thread(target=studio.run, args=(job, put), daemon=True,
+                     name=f"painting {job.id}").start()
+    try:
+        while True:
+            try:
+                event = await asyncio.wait_for(queue.get(), 0.2)
+            except TimeoutError:
+                if await request.is_disconnected():
+                    return
+                continue
+            yield json.dumps(event) + "\n"
+            if event["type"] in ("done", "cancelled", "error"):
+                return
+    finally:
+        job.cancel.set()

@@ -1,0 +1,431 @@
+// The studio's page: controls made from the server's description of the style fields, the
+// painting streamed a layer at a time into an inline SVG, plot estimate, play and downloads.
+"use strict";
+
+const $ = (selector) => document.querySelector(selector);
+const NS = 'xmlns="http://www.w3.org/2000/svg" ' +
+  'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" ' +
+  'xmlns:sodipodi="http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"';
+
+const studio = {
+  setup: null, photo: null, painting: null, job: null, controller: null,
+  session: crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2),
+  arrived: [], player: null, style: "impressionist",
+};
+window.studio = studio;  // what the page knows, for a look from the console
+
+function message(text, kind = "error") {
+  const box = $("#message");
+  box.textContent = text;
+  box.className = kind;
+  box.hidden = !text;
+}
+
+function status(text) { $("#status").textContent = text; }
+
+async function call(path, options = {}) {
+  const response = await fetch(path, options);
+  if (!response.ok) {
+    let text = `${response.status} ${response.statusText}`;
+    try { text = (await response.json()).error || text; } catch (e) { /* not JSON */ }
+    throw new Error(text);
+  }
+  return response;
+}
+
+function debounce(action, ms) {
+  let timer = null;
+  return () => { clearTimeout(timer); timer = setTimeout(action, ms); };
+}
+
+// ---- Controls, from the server's description of the style's fields ----
+
+function element(tag, attributes = {}, text = "") {
+  const node = document.createElement(tag);
+  for (const [key, value] of Object.entries(attributes)) node.setAttribute(key, value);
+  if (text) node.textContent = text;
+  return node;
+}
+
+function control(field) {
+  const id = `field-${field.name}`;
+  const row = element("div", { class: "field" });
+  row.append(element("label", { for: id }, field.name.replaceAll("_", " ")));
+  let input;
+  if (field.kind === "choice") {
+    input = element("select", { id });
+    for (const choice of field.choices) input.append(element("option", { value: choice }, choice));
+  } else if (field.kind === "number" || field.kind === "integer") {
+    const step = field.kind === "integer" ? "1" : (field.high - field.low <= 2 ? "0.01" : "any");
+    input = element("input", { id, type: "number", min: field.low, max: field.high, step });
+    if (field.high - field.low <= 16) {  // a short range gets a slider as well
+      const slider = element("input", { type: "range", min: field.low, max: field.high,
+        step: field.high - field.low <= 2 ? "0.01" : "0.05", "aria-label": field.name });
+      slider.addEventListener("input", () => { input.value = slider.value; });
+      slider.addEventListener("change", () => input.dispatchEvent(new Event("change")));
+      input.addEventListener("input", () => { slider.value = input.value; });
+      input.slider = slider;
+      row.append(slider);
+    }
+  } else if (field.kind === "color") {
+    input = element("input", { id, type: "color" });
+  } else {  // radii (a list) and text
+    input = element("input", { id, type: "text" });
+  }
+  input.dataset.field = field.name;
+  input.dataset.kind = field.kind;
+  row.append(input);
+  const range = field.kind === "number" || field.kind === "integer" || field.kind === "radii"
+    ? `${field.low_inclusive ? "[" : "("}${field.low}, ${field.high}]` : "";
+  if (range) input.title = `${field.name} in ${range}`;
+  return row;
+}
+
+function setStyle(values) {
+  // The name and description have no control: they go with the style chosen or loaded.
+  studio.about = { name: values.name, description: values.description };
+  for (const input of document.querySelectorAll("[data-field]")) {
+    const value = values[input.dataset.field];
+    input.value = Array.isArray(value) ? value.join(", ") : value;
+    if (input.slider) input.slider.value = input.value;
+  }
+}
+
+function readStyle() {
+  const values = { ...studio.about };
+  for (const input of document.querySelectorAll("[data-field]")) {
+    const text = input.value.trim();
+    const kind = input.dataset.kind;
+    let value = text;
+    if ((kind === "number" || kind === "integer") && text !== "" && !isNaN(Number(text))) {
+      value = Number(text);
+    } else if (kind === "radii") {
+      const parts = text.split(/[\s,]+/).filter(Boolean);
+      value = parts.every((p) => !isNaN(Number(p))) ? parts.map(Number) : text;
+    }
+    values[input.dataset.field] = value;
+  }
+  return values;
+}
+
+function readSeed() {
+  const text = $("#seed").value.trim();
+  return /^\d+$/.test(text) ? text : (text || "0");
+}
+
+function readWorkSize() {
+  const text = $("#work-size").value.trim().toLowerCase();
+  if (text === "full") return "full";
+  return /^\d+$/.test(text) ? Number(text) : text;
+}
+
+// ---- The photo ----
+
+async function openPhoto(request) {
+  message("");
+  status("reading the photo…");
+  try {
+    const info = await (await call(...request)).json();
+    setPhoto(info);
+  } catch (error) {
+    message(error.message);
+    status(studio.photo ? "the photo before is still open" : "no photo");
+  }
+}
+
+function uploadPhoto(file) {
+  if (!file) return;
+  openPhoto([`/api/photo?name=${encodeURIComponent(file.name)}`, { method: "POST", body: file }]);
+}
+
+function setPhoto(info) {
+  studio.photo = info;
+  $("#source").src = `/api/photo/${info.id}.png`;
+  $("#placeholder").hidden = true;
+  $("#stage").style.aspectRatio = `${info.width} / ${info.height}`;
+  $("#photo-info").textContent = `${info.name}: ${info.width} x ${info.height}` +
+    (info.note ? ` (${info.note})` : "");
+  paint();
+}
+
+// ---- Painting, streamed a layer at a time ----
+
+function parseSvg(markup) {
+  const doc = new DOMParser().parseFromString(markup, "image/svg+xml");
+  const error = doc.querySelector("parsererror");
+  if (error) throw new Error("the painting's markup did not parse");
+  return document.importNode(doc.documentElement, true);
+}
+
+async function paint() {
+  if (!studio.photo) return;
+  stopPlaying();
+  if (studio.controller) studio.controller.abort();
+  const controller = new AbortController();
+  studio.controller = controller;
+  studio.painting = null;
+  studio.arrived = [];
+  setDownloads(false);
+  $("#layers tbody").replaceChildren();
+  $("#painting").dataset.state = "painting";
+  message("");
+  status("painting…");
+  const settings = { session: studio.session, photo: studio.photo.id, style: readStyle(),
+    seed: readSeed(), work_size: readWorkSize() };
+  try {
+    const response = await call("/api/paint", { method: "POST", body: JSON.stringify(settings),
+      headers: { "Content-Type": "application/json" }, signal: controller.signal });
+    const reader = response.body.getReader();
+    const decoder = new TextDecoder();
+    let buffer = "";
+    for (;;) {
+      const { value, done } = await reader.read();
+      if (done || controller !== studio.controller) break;
+      buffer += decoder.decode(value, { stream: true });
+      const lines = buffer.split("\n");
+      buffer = lines.pop();
+      for (const line of lines) if (line) take(JSON.parse(line), settings);
+    }
+  } catch (error) {
+    if (controller.signal.aborted) return;  // a newer painting took its place
+    $("#painting").dataset.state = "error";
+    message(error.message);
+    status("not painted");
+  }
+}
+
+function take(event, settings) {
+  const painting = $("#painting");
+  if (event.type === "start") {
+    studio.job = event.job;
+    painting.dataset.job = event.job;
+    painting.replaceChildren(parseSvg(event.markup));
+  } else if (event.type === "layer") {
+    const group = parseSvg(`<svg ${NS}>${event.markup}</svg>`).firstElementChild;
+    painting.firstElementChild.append(group);
+    studio.arrived.push(event.number);
+    const row = element("tr");
+    for (const cell of [event.number, `${event.radius}px`, event.strokes.toLocaleString(),
+      `${event.seconds.toFixed(2)} s`]) row.append(element("td", {}, String(cell)));
+    $("#layers tbody").append(row);
+    status(`painting… layer ${event.number}`);
+  } else if (event.type === "done") {
+    studio.painting = event.painting;
+    studio.settings = settings;
+    studio.stem = event.stem;
+    painting.dataset.state = "done";
+    painting.dataset.painting = event.painting;
+    status(`${event.strokes.toLocaleString()} strokes in ${event.seconds.toFixed(2)} s`);
+    setDownloads(true);
+    showCommand();
+    estimate();
+  } else if (event.type === "error") {
+    painting.dataset.state = "error";
+    message(event.message);
+    status("not painted");
+  }
+}
+
+const repaint = debounce(paint, 150);
+
+// ---- Print, plot and downloads ----
+
+function plotQuery() {
+  const query = new URLSearchParams({
+    size: $("#size").value, pens: $("#pens").value, fill_pen: $("#fill-pen").value,
+    plot_order: $("#plot-order").checked ? "on" : "", visible_only: $("#visible-only").value,
+    speed: $("#speed").value });
+  return query.toString();
+}
+
+function setDownloads(ready) {
+  for (const button of document.querySelectorAll("[data-kind]")) button.disabled = !ready;
+  $("#play").disabled = !ready;
+}
+
+async function download(kind) {
+  if (!studio.painting) return;
+  message("");
+  try {
+    const response = await call(`/api/download/${studio.painting}/${kind}?${plotQuery()}`);
+    const name = /filename="([^"]+)"/.exec(response.headers.get("Content-Disposition"))[1];
+    const url = URL.createObjectURL(await response.blob());
+    const link = element("a", { href: url, download: name });
+    document.body.append(link);
+    link.click();
+    link.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 60000);
+  } catch (error) {
+    message(error.message);
+  }
+}
+
+function minutes(seconds) {
+  return seconds < 60 ? `${seconds.toFixed(0)} s` : seconds < 3600
+    ? `${(seconds / 60).toFixed(0)} min` : `${(seconds / 3600).toFixed(1)} h`;
+}
+
+async function estimate() {
+  const box = $("#estimate");
+  const previews = $("#pen-previews");
+  if (!studio.painting) return;
+  const painting = studio.painting;
+  try {
+    const plot = await (await call(`/api/plot/${painting}?${plotQuery()}`)).json();
+    if (painting !== studio.painting) return;
+    const lines = [];
+    if (plot.lines.length) {
+      lines.push(`pen down ${(plot.down_mm / 1000).toFixed(2)} m, about ` +
+        `${minutes(plot.seconds)}`);
+    } else {
+      lines.push("Give pens or a fill pen for a plot's estimate.");
+    }
+    if (plot.travel) {
+      lines.push(`pen-up travel ${(plot.travel.before_mm / 1000).toFixed(2)} m as painted, ` +
+        `${(plot.travel.after_mm / 1000).toFixed(2)} m in plot order`);
+    }
+    box.replaceChildren(...lines.map((line) => element("p", {}, line)));
+    box.title = plot.lines.join("\n");
+    previews.replaceChildren(...plot.pens.map((pen) => {
+      const figure = element("figure");
+      figure.append(element("img", { src: pen.preview, alt: pen.name }));
+      figure.append(element("figcaption", {}, `${pen.name} ${pen.color || ""}: ` +
+        `${(pen.down_mm / 1000).toFixed(2)} m, ${minutes(pen.seconds)}`));
+      return figure;
+    }));
+  } catch (error) {
+    box.replaceChildren(element("p", { class: "error" }, error.message));
+    previews.replaceChildren();
+  }
+}
+
+function showCommand() {
+  const s = studio.settings;
+  const name = studio.stem;
+  const photo = studio.photo.example ? `--example ${studio.photo.example}` : studio.photo.name;
+  const common = `painterly-vec paint ${photo} --style ${name}.toml --seed ${s.seed}` +
+    (s.work_size !== 1000 ? ` --work-size ${s.work_size}` : "") +
+    ($("#size").value ? ` --size ${$("#size").value}` : "");
+  const plot = [$("#pens").value && `--pens ${$("#pens").value}`,
+    $("#plot-order").checked && "--plot-order",
+    $("#fill-pen").value && `--fill-pen ${$("#fill-pen").value}`,
+    $("#visible-only").value !== "auto" &&
+      ($("#visible-only").value === "on" ? "--visible-only" : "--no-visible-only"),
+    $("#speed").value && `--speed ${$("#speed").value}`].filter(Boolean).join(" ");
+  $("#command").textContent = `${common} -o ${name}.svg --png ${name}.png --pdf ${name}.pdf ` +
+    `--json ${name}.json\n${common} -o ${name}-plot.svg ${plot}`;
+}
+
+// ---- Play: the strokes drawn again in their painted order ----
+
+function playRate() { return Math.round(10 ** Number($("#play-speed").value)); }
+
+function stopPlaying() {
+  const player = studio.player;
+  if (!player) return;
+  cancelAnimationFrame(player.frame);
+  player.svg.classList.remove("playing");
+  for (const stroke of player.strokes) stroke.classList.remove("shown");
+  studio.player = null;
+  $("#play").textContent = "Play";
+}
+
+function play() {
+  if (studio.player) { stopPlaying(); return; }
+  const svg = $("#painting svg");
+  if (!svg) return;
+  const strokes = Array.from(svg.querySelectorAll(":scope > g:not(#canvas) > *"));
+  const player = { svg, strokes, shown: 0, due: 0, last: performance.now(), frame: 0 };
+  studio.player = player;
+  svg.classList.add("playing");
+  $("#play").textContent = "Stop";
+  const step = (now) => {
+    player.due += (now - player.last) / 1000 * playRate();
+    player.last = now;
+    const until = Math.min(strokes.length, Math.floor(player.due));
+    for (; player.shown < until; player.shown++) strokes[player.shown].classList.add("shown");
+    if (player.shown >= strokes.length) { stopPlaying(); return; }
+    player.frame = requestAnimationFrame(step);
+  };
+  player.frame = requestAnimationFrame(step);
+}
+
+// ---- Wiring ----
+
+function split() {
+  const painted = Number($("#split").value);
+  $("#painting").style.clipPath = `inset(0 ${100 - painted}% 0 0)`;
+}
+
+async function start() {
+  const setup = await (await call("/api/setup")).json();
+  studio.setup = setup;
+  const fields = $("#fields");
+  for (const field of setup.fields) {
+    if (field.name !== "name" && field.name !== "description") fields.append(control(field));
+  }
+  for (const style of setup.styles) $("#style").append(element("option", { value: style.key },
+    style.key));
+  for (const name of setup.examples) $("#example").append(element("option", { value: name },
+    name));
+  $("#style").value = studio.style;
+  setStyle(setup.styles.find((s) => s.key === studio.style).values);
+  $("#work-size").value = setup.work_size.default;
+  $("#speed").placeholder = setup.plot.speed;
+  $("#play-rate").textContent = `${playRate()} strokes/s`;
+  split();
+
+  fields.addEventListener("change", repaint);
+  for (const id of ["#seed", "#work-size"]) $(id).addEventListener("change", repaint);
+  $("#style").addEventListener("change", () => {
+    setStyle(setup.styles.find((s) => s.key === $("#style").value).values);
+    repaint();
+  });
+  $("#style-file").addEventListener("change", async (event) => {
+    const file = event.target.files[0];
+    event.target.value = "";
+    if (!file) return;
+    try {
+      const response = await call(`/api/style?name=${encodeURIComponent(file.name)}`,
+        { method: "POST", body: file });
+      setStyle(await response.json());
+      message(`style ${file.name} loaded`, "info");
+      repaint();
+    } catch (error) {
+      message(error.message);
+    }
+  });
+  $("#dice").addEventListener("click", () => {
+    $("#seed").value = Math.floor(Math.random() * 1e6);
+    repaint();
+  });
+  $("#photo-file").addEventListener("change", (event) => {
+    uploadPhoto(event.target.files[0]);
+    event.target.value = "";
+  });
+  for (const zone of [$("#drop"), $("#stage")]) {
+    zone.addEventListener("dragover", (event) => { event.preventDefault(); });
+    zone.addEventListener("drop", (event) => {
+      event.preventDefault();
+      uploadPhoto(event.dataTransfer.files[0]);
+    });
+  }
+  $("#open-example").addEventListener("click", () =>
+    openPhoto([`/api/example/${encodeURIComponent($("#example").value)}`, { method: "POST" }]));
+  const replot = debounce(() => { estimate(); if (studio.painting) showCommand(); }, 200);
+  for (const input of document.querySelectorAll("[data-plot]")) {
+    input.addEventListener("change", replot);
+  }
+  for (const button of document.querySelectorAll("[data-kind]")) {
+    button.addEventListener("click", () => download(button.dataset.kind));
+  }
+  $("#split").addEventListener("input", split);
+  $("#play").addEventListener("click", play);
+  $("#play-speed").addEventListener("input", () => {
+    $("#play-rate").textContent = `${playRate()} strokes/s`;
+  });
+  status("ready");
+  if (setup.photo) setPhoto(setup.photo);
+}
+
+start().catch((error) => message(error.message));

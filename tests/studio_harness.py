@@ -1,0 +1,79 @@
+"""The studio run as its users run it: ``painterly-vec studio`` in a child process on a free
+port of 127.0.0.1 (under the memory and CPU limits of :mod:`tests.limited`), and Debian's
+Chromium driven by Playwright."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from .limited import _limits
+
+ROOT = Path(__file__).parents[1]
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+
+
+def child_env() -> dict[str, str]:
+    """The environment of a child that imports this checkout's painterly_vec."""
+    path = os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))
+    return {**os.environ, "PYTHONPATH": path, "OPENBLAS_NUM_THREADS": "1",
+            "OMP_NUM_THREADS": "1"}
+
+
+@contextmanager
+def studio_server(*args: str, limited: bool = True) -> Iterator[tuple[str, subprocess.Popen]]:
+    """The studio's address while it runs (``args`` added to its command line); stopped
+    with SIGTERM after, as Ctrl-C stops it."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", "painterly_vec", "studio", "--port", "0", "--no-browser",
+         *args], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL,
+        text=True, env=child_env(), preexec_fn=_limits if limited else None)
+    try:
+        assert process.stderr is not None
+        said = []  # what it says before its address (a warning)
+        while True:
+            line = process.stderr.readline()
+            assert line, f"no address: {''.join(said)}"
+            if found := re.search(r"studio at (http://\S+/)", line):
+                break
+            said.append(line)
+        process.said = said  # type: ignore[attr-defined]
+        yield found.group(1), process
+    finally:
+        process.terminate()
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+@contextmanager
+def chromium() -> Iterator[object]:
+    """A headless Chromium (Debian's), through Playwright."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def wait_until(condition, timeout: float = 20.0, step: float = 0.05):
+    """Poll ``condition`` until it gives something true; that value, or AssertionError."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(step)
+    raise AssertionError(f"not within {timeout} s: {condition}")

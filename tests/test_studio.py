@@ -1,0 +1,334 @@
+"""The studio in a real browser: Debian's Chromium driven by Playwright, the server started as
+``painterly-vec studio`` on a free port of 127.0.0.1 (under memory and CPU limits)."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import sys
+import urllib.error
+import urllib.request
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import cv2
+import pytest
+
+from painterly_vec.cli import main
+from painterly_vec.studio.safety import host_rule
+from painterly_vec.style import Style, style_fields
+
+from .conftest import small_photo
+from .studio_harness import CHROMIUM, chromium, studio_server, wait_until
+from .test_hostile import png_claiming
+
+pytest.importorskip("starlette")
+playwright = pytest.importorskip("playwright")
+if not Path(CHROMIUM).exists():
+    if os.environ.get("CI"):
+        raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
+    pytest.skip("chromium is not installed", allow_module_level=True)
+
+SVG = "{http://www.w3.org/2000/svg}"
+# A painting slow enough to be cancelled half way, yet light for the page: astronaut at every
+# pixel with 225 brushes (about 9 s), of which only the first paints (4,225 strokes).
+BRUSHES = 225
+LONG = {"radii": ", ".join(f"{8 - i / 32:g}" for i in range(BRUSHES)), "threshold": "100000"}
+
+
+@pytest.fixture(scope="module")
+def photo(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("studio") / "cat.png"
+    cv2.imwrite(str(path), small_photo("chelsea", 96)[..., ::-1])  # 96 x 64
+    return path
+
+
+@pytest.fixture(scope="module")
+def server():
+    with studio_server() as (url, process):
+        yield url
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with chromium() as browser:
+        yield browser
+
+
+@pytest.fixture
+def page(browser, server):
+    context = browser.new_context(accept_downloads=True, viewport={"width": 1400, "height": 900})
+    page = context.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    page.goto(server)
+    page.wait_for_selector("#fields .field", state="attached")
+    yield page
+    context.close()
+    assert not errors, errors
+
+
+def get(url: str, headers: dict | None = None, data: bytes | None = None):
+    """(status, body) of a request to the studio."""
+    request = urllib.request.Request(url, data=data, headers=headers or {})
+    try:
+        with urllib.request.urlopen(request, timeout=20) as response:
+            return response.status, response.read()
+    except urllib.error.HTTPError as error:
+        return error.code, error.read()
+
+
+def status(server: str) -> dict:
+    return json.loads(get(server + "api/status")[1])
+
+
+def painted(page, timeout: float = 30_000) -> None:
+    page.wait_for_selector("#painting[data-state=done]", state="attached", timeout=timeout)
+
+
+def set_field(page, name: str, value: str) -> None:
+    """A control changed as a person changes it: a new value, then its change event (set
+    from a script: Playwright's fill waits for frames, which a painting's layers delay)."""
+    page.evaluate("([id, value]) => { const input = document.getElementById(id); "
+                  "input.value = value; input.dispatchEvent(new Event('change', "
+                  "{bubbles: true})); }", [f"field-{name}", value])
+
+
+def test_the_page_loads_offline_with_a_control_per_style_field(browser, server):
+    context = browser.new_context()
+    asked: list[str] = []
+
+    def route(request_route):
+        asked.append(request_route.request.url)
+        if request_route.request.url.startswith(server):
+            request_route.continue_()
+        else:
+            request_route.abort()
+
+    context.route("**/*", route)
+    page = context.new_page()
+    page.goto(server)
+    page.wait_for_selector("#fields .field", state="attached")
+    assert page.inner_text("#status") == "ready"
+    assert asked and all(url.startswith(server) for url in asked), asked
+    shown = page.eval_on_selector_all("[data-field]", "nodes => nodes.map(n => n.dataset.field)")
+    assert shown == [f["name"] for f in style_fields() if f["kind"] != "text"]
+    assert page.input_value("#field-threshold") == "100"  # impressionist's
+    context.close()
+
+
+def test_the_description_is_the_style_dataclass():
+    described = {f["name"]: f for f in style_fields()}
+    assert list(described) == list(Style.__dataclass_fields__)
+    opacity = described["opacity"]
+    assert (opacity["low"], opacity["high"], opacity["low_inclusive"]) == (0.0, 1.0, False)
+    assert described["stroke"]["choices"] == ["spline", "circle", "line"]
+    for entry in described.values():  # each range holds the default, and the low end is kept
+        if entry["kind"] in ("number", "integer"):
+            assert entry["low"] <= entry["default"] <= entry["high"]
+            edge = {entry["name"]: entry["low"]}
+            if entry["name"] == "max_length":
+                edge["min_length"] = 0
+            if entry["low_inclusive"]:
+                Style().with_overrides(edge)
+            else:
+                with pytest.raises(ValueError, match=entry["name"]):
+                    Style().with_overrides(edge)
+
+
+def test_an_upload_paints_and_its_layers_arrive_in_order(page, photo, tmp_path):
+    page.set_input_files("#photo-file", str(photo))
+    painted(page)
+    assert page.evaluate("studio.arrived") == [1, 2, 3]
+    groups = page.eval_on_selector_all(
+        "#painting svg > g", "gs => gs.map(g => [g.id, g.childElementCount])")
+    assert main(["paint", str(photo), "-o", str(tmp_path / "cli.svg"), "-q"]) == 0
+    root = ET.parse(tmp_path / "cli.svg").getroot()
+    assert groups == [[g.get("id"), len(g)] for g in root.findall(f"{SVG}g")]
+    rows = page.eval_on_selector_all("#layers tbody tr",
+                                     "rows => rows.map(r => r.cells[2].textContent)")
+    assert rows == [str(count) for _, count in groups[1:]]  # strokes per layer
+    first = root.find(f"{SVG}g[@id='{groups[1][0]}']/*")
+    shown = page.get_attribute(f"#{groups[1][0]} > *", "d")
+    assert first is not None and shown == first.get("d")
+
+
+def test_a_changed_control_repaints_and_cancels_the_painting_under_way(page, server):
+    page.select_option("#example", "astronaut")
+    page.fill("#work-size", "full")
+    for name, value in LONG.items():
+        set_field(page, name, value)
+    page.click("#open-example")
+    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+    first = page.evaluate("studio.job")
+    set_field(page, "radii", "32, 16")
+    painted(page, 60_000)
+    outcomes = {o["job"]: o for o in status(server)["recent"]}
+    assert outcomes[first]["outcome"] == "cancelled"
+    assert 1 <= outcomes[first]["layers"] < BRUSHES
+    second = page.evaluate("studio.job")
+    assert second != first and outcomes[second]["outcome"] == "done"
+    assert page.evaluate("studio.arrived") == [1, 2]
+    assert page.get_attribute("#painting", "data-job") == second
+
+
+def test_a_closed_tab_cancels_its_painting(browser, server):
+    page = browser.new_page()
+    page.goto(server)
+    page.wait_for_selector("#fields .field", state="attached")
+    page.select_option("#example", "astronaut")
+    page.fill("#work-size", "full")
+    for name, value in LONG.items():
+        set_field(page, name, value)
+    page.click("#open-example")
+    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+    job = page.evaluate("studio.job")
+    page.close()
+    outcome = wait_until(lambda: next((o for o in status(server)["recent"]
+                                        if o["job"] == job), None), timeout=30)
+    assert outcome["outcome"] == "cancelled" and outcome["layers"] < BRUSHES
+    assert status(server)["running"] == 0
+
+
+def download(page, kind: str) -> tuple[str, bytes]:
+    with page.expect_download() as info:
+        page.click(f"[data-kind={kind}]")
+    done = info.value
+    return done.suggested_filename, Path(done.path()).read_bytes()
+
+
+def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys):
+    page.set_input_files("#photo-file", str(photo))
+    page.fill("#seed", "7")
+    set_field(page, "threshold", "60")
+    set_field(page, "jitter_v", "0.3")
+    wait_until(lambda: page.evaluate("studio.painting && studio.settings.seed === '7' && "
+                                     "studio.settings.style.threshold === 60 && "
+                                     "studio.settings.style.jitter_v === 0.3"))
+    for selector, value in (("#size", "100mm"), ("#pens", "3")):
+        page.fill(selector, value)
+    page.check("#plot-order")
+    page.dispatch_event("#pens", "change")
+    page.wait_for_selector("#pen-previews figure:nth-child(3)", state="attached")
+    assert "pen down" in page.inner_text("#estimate")
+    files = {kind: download(page, kind) for kind in ("svg", "pdf", "png", "json", "plot",
+                                                      "toml")}
+    assert files["svg"][0] == "cat-impressionist.svg"
+    style = tmp_path / files["toml"][0]
+    style.write_bytes(files["toml"][1])
+    out = {kind: tmp_path / f"cli.{kind}" for kind in ("svg", "pdf", "png", "json")}
+    common = ["paint", str(photo), "--style", str(style), "--seed", "7", "--size", "100mm", "-q"]
+    assert main([*common, "-o", str(out["svg"]), "--png", str(out["png"]), "--pdf",
+                 str(out["pdf"]), "--json", str(out["json"])]) == 0
+    assert main([*common, "-o", str(tmp_path / "plot.svg"), "--pens", "3",
+                 "--plot-order"]) == 0
+    for kind, path in out.items():
+        assert files[kind][1] == path.read_bytes(), kind
+    assert files["plot"][1] == (tmp_path / "plot.svg").read_bytes()
+    assert b"threshold = 60" in files["toml"][1]
+    command = page.inner_text("#command")
+    assert "--seed 7" in command and "--pens 3 --plot-order" in command
+
+
+def test_play_draws_the_strokes_in_painted_order(page, photo):
+    page.set_input_files("#photo-file", str(photo))
+    painted(page)
+    strokes = "Array.from(document.querySelectorAll('#painting svg > g:not(#canvas) > *'))"
+    total = page.evaluate(f"{strokes}.length")
+    page.fill("#play-speed", "2")  # 100 strokes a second
+    page.click("#play")
+    # Which strokes show, in painted order, read in one go while it plays.
+    seen = wait_until(lambda: (lambda v: v if sum(v) > 10 else None)(page.evaluate(
+        f"{strokes}.map(s => getComputedStyle(s).visibility === 'visible')")))
+    count = sum(seen)
+    assert count < total and seen == [True] * count + [False] * (total - count)
+    page.fill("#play-speed", "5")  # 100,000 a second: the rest at once
+    wait_until(lambda: page.inner_text("#play") == "Play", timeout=30)
+    assert page.evaluate(f"{strokes}.every(s => getComputedStyle(s).visibility === "
+                         "'visible')")
+    assert page.evaluate("document.querySelectorAll('#painting .shown, .playing').length") == 0
+
+
+def test_a_bad_upload_shows_a_message_and_the_next_one_works(page, photo, tmp_path):
+    text = tmp_path / "notes.png"
+    text.write_text("not a picture")
+    page.set_input_files("#photo-file", str(text))
+    page.wait_for_selector("#message.error", state="visible")
+    assert "not an image" in page.inner_text("#message")
+    style = tmp_path / "bad.toml"
+    style.write_text("threshold = -1\n")
+    page.set_input_files("#style-file", str(style))
+    wait_until(lambda: "threshold" in page.inner_text("#message"))
+    page.set_input_files("#photo-file", str(photo))
+    painted(page)
+    assert page.is_hidden("#message")
+
+
+@pytest.mark.parametrize(("body", "words"), [
+    (b"", "is empty"),
+    (png_claiming(40_000, 40_000), "more than the limit"),  # a bomb: refused by its header
+    (b"GIF89a" + bytes(40), "not an image"),
+])
+def test_bad_uploads_are_refused_and_the_server_keeps_serving(server, body, words):
+    code, answer = get(server + "api/photo?name=bad.png", data=body)
+    assert code == 400 and words in json.loads(answer)["error"]
+    assert get(server + "api/setup")[0] == 200
+
+
+def test_an_upload_is_refused_by_its_declared_length_before_it_is_read(server):
+    host, port = server.removeprefix("http://").rstrip("/").split(":")
+    with socket.create_connection((host, int(port)), timeout=20) as sock:
+        sock.sendall(f"POST /api/photo?name=big.png HTTP/1.1\r\nHost: {host}:{port}\r\n"
+                     f"Content-Length: {10**12}\r\n\r\n".encode())
+        answer = sock.recv(4096).decode()
+    assert answer.startswith("HTTP/1.1 413") and "more than the limit" in answer
+
+
+def test_a_foreign_origin_or_host_is_refused(server):
+    own = server.removeprefix("http://").rstrip("/")
+    assert get(server + "api/setup", {"Origin": f"http://{own}"})[0] == 200
+    for headers in ({"Origin": "http://evil.example"}, {"Origin": "null"},
+                    {"Host": "evil.example:" + own.split(":")[1]},
+                    {"Host": own, "Origin": f"https://{own}"}):
+        code, body = get(server + "api/setup", headers)
+        assert code == 403 and b"refused" in body, headers
+    code, _ = get(server + "api/example/chelsea", {"Origin": "http://evil.example"}, b"")
+    assert code == 403
+
+
+def test_the_host_rule():
+    rule = host_rule("127.0.0.1", 8765)
+    assert rule.allows("127.0.0.1:8765") and rule.allows("localhost:8765")
+    assert rule.allows("[::1]:8765")  # an address cannot be rebound
+    assert not rule.allows("127.0.0.1:8766") and not rule.allows("127.0.0.1")
+    assert not rule.allows("attacker.example:8765")
+    assert host_rule("studio.lan", 80).allows("studio.lan:80")
+
+
+def test_the_studio_listens_beyond_this_machine_only_when_asked_and_says_so():
+    with studio_server("--host", "0.0.0.0") as (url, process):
+        assert get(url + "api/setup")[0] == 200
+        said = "".join(process.said)
+    assert said.count("\n") == 1 and "anyone who can reach this port" in said
+
+
+def test_studio_errors_are_one_line(capsys, tmp_path, monkeypatch):
+    taken = socket.socket()
+    taken.bind(("127.0.0.1", 0))
+    taken.listen()
+    port = taken.getsockname()[1]
+    cases = [(["--port", str(port)], 1, "is in use"),
+             ([str(tmp_path / "none.png")], 1, "does not exist"),
+             (["--port", "70000"], 2, "--port")]
+    try:
+        for args, code, words in cases:
+            assert main(["studio", "--no-browser", *args]) == code
+            err = capsys.readouterr().err
+            assert err.count("\n") == 1 and words in err, err
+    finally:
+        taken.close()
+    monkeypatch.setitem(sys.modules, "uvicorn", None)  # the extra not installed
+    assert main(["studio", "--no-browser"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and 'pip install "painterly-vec[studio]"' in err
