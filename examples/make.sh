@@ -13,3 +13,5 @@ painterly-vec paint astronaut.png --style impressionist -o astronaut-impressioni
 # The Expressionist SVG (14,000 long strokes) is kept compressed; Inkscape opens .svgz as is.
 gzip -n -9 -c astronaut-expressionist.svg > astronaut-expressionist.svgz
 rm astronaut-expressionist.svg
+# The studio as its tests see it (needs pip install ".[studio]", playwright and chromium).
+python studio_screenshot.py

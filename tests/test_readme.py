@@ -25,6 +25,7 @@ NOT_RUN = {
     "pip install": "installs the package (CI runs it)",
     "python -m pytest": "the test command itself",
     "gwrite": "needs the vpype-gcode plugin, which this project does not install",
+    "painterly-vec studio": "serves until stopped (tests/test_studio.py runs it)",
 }
 
 

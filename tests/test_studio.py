@@ -306,10 +306,12 @@ def test_the_host_rule():
     assert host_rule("studio.lan", 80).allows("studio.lan:80")
 
 
-def test_the_studio_listens_beyond_this_machine_only_when_asked_and_says_so():
-    with studio_server("--host", "0.0.0.0") as (url, process):
-        assert get(url + "api/setup")[0] == 200
+def test_the_studio_listens_beyond_this_machine_only_when_asked_and_says_so(photo):
+    with studio_server(str(photo), "--host", "0.0.0.0") as (url, process):
+        code, body = get(url + "api/setup")
         said = "".join(process.said)
+    first = json.loads(body)["photo"]  # the PHOTO of the command line, opened first
+    assert code == 200 and (first["name"], first["width"], first["height"]) == ("cat.png", 96, 64)
     assert said.count("\n") == 1 and "anyone who can reach this port" in said
 
 

@@ -269,10 +269,10 @@ async function estimate() {
   const box = $("#estimate");
   const previews = $("#pen-previews");
   if (!studio.painting) return;
-  const painting = studio.painting;
+  const asked = (studio.estimates = (studio.estimates || 0) + 1);  // only the latest is shown
   try {
-    const plot = await (await call(`/api/plot/${painting}?${plotQuery()}`)).json();
-    if (painting !== studio.painting) return;
+    const plot = await (await call(`/api/plot/${studio.painting}?${plotQuery()}`)).json();
+    if (asked !== studio.estimates) return;
     const lines = [];
     if (plot.lines.length) {
       lines.push(`pen down ${(plot.down_mm / 1000).toFixed(2)} m, about ` +
@@ -294,6 +294,7 @@ async function estimate() {
       return figure;
     }));
   } catch (error) {
+    if (asked !== studio.estimates) return;
     box.replaceChildren(element("p", { class: "error" }, error.message));
     previews.replaceChildren();
   }
@@ -355,6 +356,7 @@ function play() {
 function split() {
   const painted = Number($("#split").value);
   $("#painting").style.clipPath = `inset(0 ${100 - painted}% 0 0)`;
+  $("#divider").style.left = `${painted}%`;
 }
 
 async function start() {
