@@ -11,6 +11,7 @@ from __future__ import annotations
 import secrets
 import threading
 import time
+import traceback
 from collections import OrderedDict, deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -25,7 +26,7 @@ from ..plot.svg import slug
 from ..seeding import parse_seed
 from ..style import Style
 from ..svg import canvas_markup, document_head, layer_group
-from ..worksize import check_work_size
+from ..worksize import WORK_SIZE, check_work_size
 
 PAINTERS = 2  # paintings made at once (each uses a core)
 KEPT = 6  # photos, and paintings, held at once: the oldest is let go first
@@ -60,7 +61,7 @@ class Settings:
     photo_id: str
     style: Style
     seed: int = 0
-    work_size: int | None = 1000
+    work_size: int | None = WORK_SIZE
 
     @classmethod
     def from_json(cls, data: Any) -> Settings:
@@ -72,7 +73,7 @@ class Settings:
             raise OptionError("the settings hold no style")
         style = Style().with_overrides(values)
         seed = parse_seed(str(data.get("seed", 0)))
-        work_size = data.get("work_size", 1000)
+        work_size = data.get("work_size", WORK_SIZE)
         work_size = None if work_size == "full" else work_size
         check_work_size(work_size)
         return cls(str(data.get("photo", "")), style, seed, work_size)
@@ -94,15 +95,25 @@ class Done:
         return f"{photo}-{slug(self.settings.style.name) or 'style'}"
 
 
-class Held(OrderedDict):
-    """The last :data:`KEPT` values put in, by a random id."""
+class Held:
+    """The last :data:`KEPT` values put in, by a random id (put in from worker threads, read
+    from the server's)."""
+
+    def __init__(self) -> None:
+        self._values: OrderedDict[str, Any] = OrderedDict()
+        self._lock = threading.Lock()
 
     def add(self, value: Any) -> str:
         key = secrets.token_hex(8)
-        self[key] = value
-        while len(self) > KEPT:
-            self.popitem(last=False)
+        with self._lock:
+            self._values[key] = value
+            while len(self._values) > KEPT:
+                self._values.popitem(last=False)
         return key
+
+    def get(self, key: str) -> Any:
+        with self._lock:
+            return self._values.get(key)
 
 
 @dataclass(eq=False)
@@ -193,6 +204,11 @@ class Studio:
             self._end(job, "error", layers)
             put({"type": "error", "job": job.id,
                  "message": "out of memory; try a smaller working size"})
+        except Exception as error:  # a fault of ours: the page hears of it, the server goes on
+            traceback.print_exc()
+            self._end(job, "error", layers)
+            put({"type": "error", "job": job.id,
+                 "message": f"the painting failed: {type(error).__name__}: {error}"})
 
     def _head(self, job: Job) -> dict:
         """The SVG's root and canvas, which the layers go into as they come."""

@@ -4,8 +4,8 @@ painting streamed a layer at a time, the plot estimate and the downloads.
 The page never names a file of this machine: photos and paintings are held in memory under
 random ids, examples and built-in styles are chosen by name from the library's own lists.
 Uploads are bounded before they are read: a photo by the command line's budgets (bytes from
-:func:`~painterly_vec.limits.max_file_bytes`, pixels from the header, before decoding), a
-style file and the settings by :data:`TEXT_BYTES`.
+:func:`~painterly_vec.limits.max_file_bytes`, pixels from the header, before decoding;
+:data:`UPLOADS` at once), a style file and the settings by :data:`TEXT_BYTES`.
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ from .outputs import KINDS, download, plot_estimate
 from .safety import HostRule, SameOrigin
 
 TEXT_BYTES = 256 * 1024  # a style file, or the settings of a painting
+UPLOADS = 2  # photos read at once: each may hold max_file_bytes while it is decoded
 STATIC = {"studio.js": "text/javascript", "studio.css": "text/css"}
 # The page loads nothing from elsewhere, runs no inline script and is shown in no frame.
 HEADERS = {"Content-Security-Policy": "default-src 'self'; img-src 'self' data: blob:; "
@@ -82,6 +83,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
     styles = [{"key": key, "values": style_values(load_style(key))}
               for key in builtin_style_names()]
     first = None if initial is None else studio.photos.add(initial)
+    uploads = asyncio.Semaphore(UPLOADS)
 
     async def index(request: Request) -> Response:
         return Response(_page("index.html"), media_type="text/html", headers=HEADERS)
@@ -93,8 +95,8 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         return Response(_page(name), media_type=STATIC[name], headers=HEADERS)
 
     async def setup(request: Request) -> Response:
-        photo = None if first is None or first not in studio.photos else {
-            "id": first, **_photo_info(studio.photos[first])}
+        held = None if first is None else studio.photos.get(first)
+        photo = None if held is None else {"id": first, **_photo_info(held)}
         return JSONResponse({
             "fields": style_fields(), "styles": styles, "examples": list(EXAMPLES),
             "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
@@ -105,9 +107,12 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
     async def upload_photo(request: Request) -> Response:
         name = _file_name(request)
         try:
-            data = await read_body(request, max_file_bytes(studio.max_pixels),
-                                   f"input {name!r}")
-            image, note = await asyncio.to_thread(decode_photo, data, name, studio.max_pixels)
+            async with uploads:
+                data = await read_body(request, max_file_bytes(studio.max_pixels),
+                                       f"input {name!r}")
+                image, note = await asyncio.to_thread(decode_photo, data, name,
+                                                      studio.max_pixels)
+                del data
         except TooLarge as error:
             return _error(error, 413)
         except PainterlyError as error:
@@ -215,7 +220,8 @@ async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
     queue: asyncio.Queue[dict] = asyncio.Queue()
 
     def put(event: dict) -> None:
-        loop.call_soon_threadsafe(queue.put_nowait, event)
+        with contextlib.suppress(RuntimeError):  # the loop closed: the server is stopping
+            loop.call_soon_threadsafe(queue.put_nowait, event)
 
     threading.Thread(target=studio.run, args=(job, put), daemon=True,
                      name=f"painting {job.id}").start()
