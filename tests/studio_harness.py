@@ -53,6 +53,7 @@ def studio_server(*args: str, limited: bool = True) -> Iterator[tuple[str, subpr
         except subprocess.TimeoutExpired:
             process.kill()
             process.wait()
+        process.rest = process.stderr.read() if process.stderr else ""  # type: ignore[attr-defined]
 
 
 @contextmanager

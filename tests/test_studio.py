@@ -229,6 +229,12 @@ def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys
     assert b"threshold = 60" in files["toml"][1]
     command = page.inner_text("#command")
     assert "--seed 7" in command and "--pens 3 --plot-order" in command
+    page.select_option("#style", "pointillist")  # then the downloaded style, loaded back
+    assert page.input_value("#field-radii") == "4, 2"
+    page.set_input_files("#style-file", str(style))
+    wait_until(lambda: page.input_value("#field-threshold") == "60")
+    assert page.input_value("#field-jitter_v") == "0.3"
+    assert page.input_value("#field-radii") == "8, 4, 2"
 
 
 def test_play_draws_the_strokes_in_painted_order(page, photo):
@@ -281,8 +287,10 @@ def test_an_upload_is_refused_by_its_declared_length_before_it_is_read(server):
     with socket.create_connection((host, int(port)), timeout=20) as sock:
         sock.sendall(f"POST /api/photo?name=big.png HTTP/1.1\r\nHost: {host}:{port}\r\n"
                      f"Content-Length: {10**12}\r\n\r\n".encode())
-        answer = sock.recv(4096).decode()
-    assert answer.startswith("HTTP/1.1 413") and "more than the limit" in answer
+        answer = b""
+        while b"more than the limit" not in answer and (part := sock.recv(4096)):
+            answer += part
+    assert answer.startswith(b"HTTP/1.1 413") and b"more than the limit" in answer
 
 
 def test_a_foreign_origin_or_host_is_refused(server):
@@ -313,6 +321,7 @@ def test_the_studio_listens_beyond_this_machine_only_when_asked_and_says_so(phot
     first = json.loads(body)["photo"]  # the PHOTO of the command line, opened first
     assert code == 200 and (first["name"], first["width"], first["height"]) == ("cat.png", 96, 64)
     assert said.count("\n") == 1 and "anyone who can reach this port" in said
+    assert process.returncode == 0 and process.rest == "painterly-vec: studio stopped\n"
 
 
 def test_studio_errors_are_one_line(capsys, tmp_path, monkeypatch):

@@ -66,7 +66,13 @@ def serve(*, host: str = "127.0.0.1", port: int = 8765, photo: Photo | None = No
     url = f"http://{f'[{shown}]' if ':' in shown else shown}:{port}/"
     config = uvicorn.Config(app, log_level="warning", access_log=False, lifespan="on",
                             timeout_graceful_shutdown=2)
-    announce(url)
-    if open_browser:
-        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
-    uvicorn.Server(config).run(sockets=[sock])
+
+    class Server(uvicorn.Server):
+        async def startup(self, sockets: list[socket.socket] | None = None) -> None:
+            await super().startup(sockets=sockets)
+            if not self.should_exit:  # serving: now the address works
+                announce(url)
+                if open_browser:
+                    threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+
+    Server(config).run(sockets=[sock])
