@@ -16,7 +16,6 @@ import cv2
 import pytest
 
 from painterly_vec.cli import main
-from painterly_vec.studio.safety import host_rule
 from painterly_vec.style import Style, style_fields
 
 from .conftest import small_photo
@@ -24,7 +23,7 @@ from .studio_harness import CHROMIUM, chromium, studio_server, wait_until
 from .test_hostile import png_claiming
 
 pytest.importorskip("starlette")
-playwright = pytest.importorskip("playwright")
+pytest.importorskip("playwright")
 if not Path(CHROMIUM).exists():
     if os.environ.get("CI"):
         raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
@@ -235,6 +234,7 @@ def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys
     wait_until(lambda: page.input_value("#field-threshold") == "60")
     assert page.input_value("#field-jitter_v") == "0.3"
     assert page.input_value("#field-radii") == "8, 4, 2"
+    assert page.input_value("#style") == f"file: {style.name}"
 
 
 def test_play_draws_the_strokes_in_painted_order(page, photo):
@@ -306,6 +306,8 @@ def test_a_foreign_origin_or_host_is_refused(server):
 
 
 def test_the_host_rule():
+    from painterly_vec.studio.safety import host_rule
+
     rule = host_rule("127.0.0.1", 8765)
     assert rule.allows("127.0.0.1:8765") and rule.allows("localhost:8765")
     assert rule.allows("[::1]:8765")  # an address cannot be rebound

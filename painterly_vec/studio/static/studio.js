@@ -390,7 +390,14 @@ async function start() {
     try {
       const response = await call(`/api/style?name=${encodeURIComponent(file.name)}`,
         { method: "POST", body: file });
-      setStyle(await response.json());
+      const values = await response.json();
+      // The file joins the list of styles, chosen, so that it can be chosen again.
+      setup.styles = setup.styles.filter((s) => s.key !== `file: ${file.name}`);
+      setup.styles.push({ key: `file: ${file.name}`, values });
+      $("#style").querySelector(`option[value="file: ${CSS.escape(file.name)}"]`)?.remove();
+      $("#style").append(element("option", { value: `file: ${file.name}` }, file.name));
+      $("#style").value = `file: ${file.name}`;
+      setStyle(values);
       message(`style ${file.name} loaded`, "info");
       repaint();
     } catch (error) {
