@@ -333,7 +333,8 @@ def test_studio_errors_are_one_line(capsys, tmp_path, monkeypatch):
     port = taken.getsockname()[1]
     cases = [(["--port", str(port)], 1, "is in use"),
              ([str(tmp_path / "none.png")], 1, "does not exist"),
-             (["--port", "70000"], 2, "--port")]
+             (["--port", "70000"], 2, "--port"),
+             (["--host", "no-such-host.invalid"], 1, "cannot listen on 'no-such-host.invalid'")]
     try:
         for args, code, words in cases:
             assert main(["studio", "--no-browser", *args]) == code

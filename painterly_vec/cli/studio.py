@@ -45,11 +45,11 @@ def cmd_studio(args: argparse.Namespace) -> int:
         data = read_image_bytes(args.photo, args.max_pixels)
         image, note = decode_photo(data, str(args.photo), args.max_pixels)
         photo = Photo(image, args.photo.name, note)
-    if not is_loopback(args.host):
-        print(f"{PROG}: warning: listening on {args.host}: anyone who can reach this port "
-              "can use the studio", file=sys.stderr)
 
     def announce(url: str) -> None:
+        if not is_loopback(args.host):
+            print(f"{PROG}: warning: listening on {args.host}: anyone who can reach this port "
+                  "can use the studio", file=sys.stderr)
         print(f"{PROG}: studio at {url} (Ctrl-C stops it)", file=sys.stderr, flush=True)
 
     with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C is how it stops

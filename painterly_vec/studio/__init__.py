@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import errno
 import ipaddress
 import socket
 import threading
@@ -40,9 +41,13 @@ def listen(host: str, port: int) -> socket.socket:
         sock.listen(64)
     except OSError as error:
         sock.close()
-        reason = ("is in use; give another with --port" if error.errno == 98 else
-                  f"cannot be opened: {error.strerror or error}")
-        raise InputError(f"port {port} on {host} {reason}") from None
+        reason = error.strerror or str(error)
+        if isinstance(error, socket.gaierror) or error.errno == errno.EADDRNOTAVAIL:
+            raise InputError(f"cannot listen on {host!r}: {reason}") from None
+        if error.errno == errno.EADDRINUSE:
+            raise InputError(f"port {port} on {host} is in use; give another with --port"
+                             ) from None
+        raise InputError(f"port {port} on {host} cannot be opened: {reason}") from None
     return sock
 
 
