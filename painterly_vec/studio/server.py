@@ -101,8 +101,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
             "fields": style_fields(), "styles": styles, "examples": list(EXAMPLES),
             "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
             "plot": {"speed": DEFAULT_SPEED, "max_speed": MAX_SPEED, "pen_mm": DEFAULT_PEN_MM},
-            "photo": photo, "max_bytes": max_file_bytes(studio.max_pixels),
-            "max_pixels": studio.max_pixels}, headers=HEADERS)
+            "photo": photo, "max_pixels": studio.max_pixels}, headers=HEADERS)
 
     async def upload_photo(request: Request) -> Response:
         name = _file_name(request)
@@ -112,7 +111,6 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
                                        f"input {name!r}")
                 image, note = await asyncio.to_thread(decode_photo, data, name,
                                                       studio.max_pixels)
-                del data
         except TooLarge as error:
             return _error(error, 413)
         except PainterlyError as error:

@@ -374,6 +374,9 @@ async function start() {
   setStyle(setup.styles.find((s) => s.key === studio.style).values);
   $("#work-size").value = setup.work_size.default;
   $("#speed").placeholder = setup.plot.speed;
+  $("#speed").max = setup.plot.max_speed;
+  $("#fill-pen").placeholder = `e.g. ${setup.plot.pen_mm}mm`;
+  $("#photo-info").textContent = `up to ${(setup.max_pixels / 1e6).toLocaleString()} megapixels`;
   $("#play-rate").textContent = `${playRate()} strokes/s`;
   split();
 
