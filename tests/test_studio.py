@@ -237,9 +237,14 @@ def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys
     assert page.input_value("#style") == f"file: {style.name}"
 
 
-def test_play_draws_the_strokes_in_painted_order(page, photo):
-    page.set_input_files("#photo-file", str(photo))
+def test_a_dropped_photo_paints_and_play_draws_its_strokes_in_painted_order(page, photo):
+    dropped = page.evaluate_handle(
+        "([bytes, name]) => { const files = new DataTransfer(); files.items.add(new File("
+        "[new Uint8Array(bytes)], name, {type: 'image/png'})); return files; }",
+        [list(photo.read_bytes()), photo.name])
+    page.dispatch_event("#stage", "drop", {"dataTransfer": dropped})
     painted(page)
+    assert page.inner_text("#photo-info").startswith("cat.png: 96 x 64")
     strokes = "Array.from(document.querySelectorAll('#painting svg > g:not(#canvas) > *'))"
     total = page.evaluate(f"{strokes}.length")
     page.fill("#play-speed", "2")  # 100 strokes a second
