@@ -148,9 +148,12 @@ def test_an_upload_paints_and_its_layers_arrive_in_order(page, photo, tmp_path):
     rows = page.eval_on_selector_all("#layers tbody tr",
                                      "rows => rows.map(r => r.cells[2].textContent)")
     assert rows == [str(count) for _, count in groups[1:]]  # strokes per layer
-    first = root.find(f"{SVG}g[@id='{groups[1][0]}']/*")
-    shown = page.get_attribute(f"#{groups[1][0]} > *", "d")
-    assert first is not None and shown == first.get("d")
+    # Every stroke as the file has it: its id, colour and geometry, in order.
+    keys = ("id", "stroke", "d", "cx", "cy", "r", "fill")
+    shown = page.evaluate(f"Array.from(document.querySelectorAll('#painting svg > g:not("
+                          f"#canvas) > *')).map(s => {list(keys)}.map(k => s.getAttribute(k)))")
+    strokes = [[e.get(k) for k in keys] for g in root.findall(f"{SVG}g")[1:] for e in g]
+    assert shown == strokes and len(strokes) > 100
 
 
 def test_a_changed_control_repaints_and_cancels_the_painting_under_way(page, server):
