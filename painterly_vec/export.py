@@ -80,18 +80,19 @@ class Export:
     @classmethod
     def from_options(cls, width_px: int, height_px: int, *, size: str | None = None,
                      width: str | None = None, height: str | None = None,
-                     dpi: float | None = None, pens: str | None = None,
+                     dpi: float | None = None, pens: str | tuple[Pen, ...] | None = None,
                      plot_order: bool = False, fill_pen: str | None = None,
                      seed: int = 0, speed: float | None = None,
                      visible_only: bool | None = None,
                      max_pixels: int = DEFAULT_MAX_PIXELS) -> Export:
         """Output options as given on the command line, checked; :class:`OptionError` if not.
 
-        ``pens`` is a count ("6") or a TOML pen file; ``fill_pen`` a length such as "0.5mm";
+        ``pens`` is a count ("6"), a TOML pen file or the pens themselves; ``fill_pen`` a
+        length such as "0.5mm";
         ``speed`` in mm/s, in (0, 10000]; ``max_pixels`` bounds the PNG's pixels.
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
-        pen_set = None if pens is None else read_pens_option(pens)
+        pen_set = pens if pens is None or isinstance(pens, tuple) else read_pens_option(pens)
         fill = None if fill_pen is None else parse_length(fill_pen, what="fill_pen").mm
         if speed is not None and not 0 < speed <= MAX_SPEED:  # also refuses nan
             raise OptionError(f"speed = {speed:g} must be in (0, {MAX_SPEED:g}] mm/s",

@@ -240,6 +240,28 @@ def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys
     assert page.input_value("#style") == f"file: {style.name}"
 
 
+def test_a_pen_file_plots_as_the_command_plots_it(page, photo, tmp_path):
+    bad = tmp_path / "bad-pens.toml"
+    bad.write_text('[[pen]]\nname = "black"\n')
+    page.set_input_files("#pen-file", str(bad))
+    wait_until(lambda: "pen 1" in page.inner_text("#message"))
+    pens = tmp_path / "pens.toml"
+    pens.write_text('[[pen]]\nname = "sepia"\ncolor = "#704214"\nwidth = "0.3mm"\n\n'
+                    '[[pen]]\nname = "cream"\ncolor = "#e0c8a0"\n')
+    page.set_input_files("#pen-file", str(pens))
+    page.set_input_files("#photo-file", str(photo))
+    painted(page)
+    page.wait_for_selector("#pen-previews figure:nth-child(2)", state="attached")
+    assert "sepia #704214" in page.inner_text("#pen-file-info")
+    assert [page.get_attribute(f"#pen-previews figure:nth-child({n}) img", "alt")
+            for n in (1, 2)] == ["sepia", "cream"]
+    _, plot = download(page, "plot")
+    assert main(["paint", str(photo), "-o", str(tmp_path / "plot.svg"), "--pens", str(pens),
+                 "-q"]) == 0
+    assert plot == (tmp_path / "plot.svg").read_bytes()
+    assert f"--pens {pens.name}" in page.inner_text("#command")
+
+
 def test_a_dropped_photo_paints_and_play_draws_its_strokes_in_painted_order(page, photo):
     dropped = page.evaluate_handle(
         "([bytes, name]) => { const files = new DataTransfer(); files.items.add(new File("

@@ -57,17 +57,27 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
     if not path.is_file():
         raise OptionError(f"pen file {str(path)!r} does not exist")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
         raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
+    return parse_pens(text, f"pen file {str(path)!r}")
+
+
+def parse_pens(text: str, source: str = "pen file") -> tuple[Pen, ...]:
+    """The pens of a pen file's TOML text (see :func:`load_pens`); ``source`` names the file
+    in messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise OptionError(f"{source} is not TOML ({error})") from None
     except RecursionError:  # tomllib reads nested arrays and tables recursively
-        raise OptionError(f"pen file {str(path)!r} is nested too deeply to read") from None
+        raise OptionError(f"{source} is nested too deeply to read") from None
     tables = data.get("pen")
     if not isinstance(tables, list) or not tables:
-        raise OptionError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")
+        raise OptionError(f"{source} defines no pens (it needs [[pen]] tables)")
     pens = []
     for number, table in enumerate(tables, start=1):
-        where = f"pen file {str(path)!r}, pen {number}"
+        where = f"{source}, pen {number}"
         if not isinstance(table, dict):
             raise OptionError(f"{where} is {shown(table)}, not a table of name, color and width")
         unknown = set(table) - {"name", "color", "width"}

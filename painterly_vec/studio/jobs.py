@@ -134,6 +134,7 @@ class Studio:
         self.max_pixels = max_pixels
         self.photos: Held = Held()
         self.paintings: Held = Held()
+        self.pen_files: Held = Held()  # pens read from pen files the page sent
         self.running: dict[str, Job] = {}  # by session
         self.outcomes: deque[dict] = deque(maxlen=50)  # the last jobs' ends, for /api/status
         self.lock = threading.Lock()

@@ -10,7 +10,7 @@ from ..errors import OptionError
 from ..export import Export
 from ..images import encode_png
 from ..plot.render import render_plot
-from .jobs import Done
+from .jobs import Done, Held
 
 # Download kinds: (suffix, media type).
 KINDS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
@@ -19,10 +19,12 @@ KINDS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
 PREVIEW_SIDE = 480  # pixels across a pen's preview in the page
 
 
-def export_options(done: Done, query: Mapping[str, str], *, plot: bool) -> Export:
+def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
+                   pen_files: Held | None = None) -> Export:
     """The export that ``paint``'s options make: ``--size`` always, the plot's options
-    (``--pens N``, ``--plot-order``, ``--fill-pen``, ``--visible-only``, ``--speed``) if
-    ``plot``. Empty values are options not given."""
+    (``--pens N`` or a pen file's pens, held in ``pen_files`` under the id ``pen_file``,
+    ``--plot-order``, ``--fill-pen``, ``--visible-only``, ``--speed``) if ``plot``. Empty
+    values are options not given."""
     def text(key: str) -> str | None:
         value = query.get(key, "").strip()
         return value or None
@@ -30,10 +32,15 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool) -> Expor
     painting = done.painting
     options: dict = {"size": text("size"), "max_pixels": done.max_pixels}
     if plot:
-        pens = text("pens")
-        if pens is not None and not pens.isdigit():
-            raise OptionError(f"pens = {pens!r} must be a number of pens (1 or more)",
+        count = text("pens")
+        if count is not None and not count.isdigit():  # a number: never a file of this disk
+            raise OptionError(f"pens = {count!r} must be a number of pens (1 or more)",
                               options=("pens",))
+        pens: str | tuple | None = count
+        if text("pen_file") is not None:
+            pens = None if pen_files is None else pen_files.get(query["pen_file"])
+            if pens is None:
+                raise OptionError("that pen file is no longer held; load it again")
         visible = text("visible_only")
         speed = text("speed")
         try:
@@ -49,13 +56,14 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool) -> Expor
     return export
 
 
-def download(done: Done, kind: str, query: Mapping[str, str]) -> tuple[bytes, str, str]:
+def download(done: Done, kind: str, query: Mapping[str, str],
+             pen_files: Held | None = None) -> tuple[bytes, str, str]:
     """A download's bytes, file name and media type."""
     suffix, media = KINDS[kind]
     name = done.stem
     if kind == "toml":
         return done.settings.style.to_toml().encode("utf-8"), name + suffix, media
-    export = export_options(done, query, plot=kind == "plot")
+    export = export_options(done, query, plot=kind == "plot", pen_files=pen_files)
     if kind == "plot":
         return export.build(done.painting).text.encode("utf-8"), name + suffix, media
     outputs, _ = export.encode(done.painting, png=kind == "png", pdf=kind == "pdf",
@@ -63,10 +71,10 @@ def download(done: Done, kind: str, query: Mapping[str, str]) -> tuple[bytes, st
     return outputs[kind], name + suffix, media
 
 
-def plot_estimate(done: Done, query: Mapping[str, str]) -> dict:
+def plot_estimate(done: Done, query: Mapping[str, str], pen_files: Held | None = None) -> dict:
     """The plot's statistics (per pen and in all), pen-up travel, and a PNG preview of each
     pen as a data URI, for the options in ``query``."""
-    export = export_options(done, query, plot=True)
+    export = export_options(done, query, plot=True, pen_files=pen_files)
     built = export.build(done.painting)
     travel = None if built.travel is None else {"before_mm": built.travel.before,
                                                   "after_mm": built.travel.after}

@@ -24,9 +24,10 @@ from starlette.routing import Route
 from starlette.types import ASGIApp
 
 from ..errors import InputError, OptionError, PainterlyError
+from ..hexcolors import hex_color
 from ..images import EXAMPLES, decode_photo, encode_png, example_image
 from ..limits import max_file_bytes
-from ..plot.pens import DEFAULT_PEN_MM
+from ..plot.pens import DEFAULT_PEN_MM, parse_pens
 from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
 from ..worksize import MIN_WORK_SIZE, WORK_SIZE
@@ -150,6 +151,23 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         except PainterlyError as error:
             return _error(error)
 
+    async def upload_pens(request: Request) -> Response:
+        name = _file_name(request)
+        try:
+            data = await read_body(request, TEXT_BYTES, f"pen file {name!r}")
+            try:
+                text = data.decode("utf-8")
+            except UnicodeDecodeError:
+                raise OptionError(f"pen file {name!r} is not UTF-8 text") from None
+            pens = parse_pens(text, f"pen file {name!r}")
+        except TooLarge as error:
+            return _error(error, 413)
+        except PainterlyError as error:
+            return _error(error)
+        return JSONResponse({"id": studio.pen_files.add(pens), "name": name, "pens": [
+            {"name": pen.name, "color": hex_color(pen.color), "width_mm": pen.width_mm}
+            for pen in pens]}, headers=HEADERS)
+
     async def start_painting(request: Request) -> Response:
         try:
             data = json.loads(await read_body(request, TEXT_BYTES, "the settings"))
@@ -167,7 +185,8 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         if done is None:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
-            estimate = await asyncio.to_thread(plot_estimate, done, request.query_params)
+            estimate = await asyncio.to_thread(plot_estimate, done, request.query_params,
+                                               studio.pen_files)
         except PainterlyError as error:
             return _error(error)
         return JSONResponse(estimate, headers=HEADERS)
@@ -179,7 +198,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
             data, name, media = await asyncio.to_thread(download, done, kind,
-                                                        request.query_params)
+                                                        request.query_params, studio.pen_files)
         except PainterlyError as error:
             return _error(error)
         return Response(data, media_type=media, headers={
@@ -193,6 +212,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
               Route("/api/example/{name}", open_example, methods=["POST"]),
               Route("/api/photo/{photo}.png", photo_png),
               Route("/api/style", upload_style, methods=["POST"]),
+              Route("/api/pens", upload_pens, methods=["POST"]),
               Route("/api/paint", start_painting, methods=["POST"]),
               Route("/api/plot/{painting}", plot),
               Route("/api/download/{painting}/{kind}", take),

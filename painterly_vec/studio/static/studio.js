@@ -233,6 +233,7 @@ const repaint = debounce(paint, 150);
 function plotQuery() {
   const query = new URLSearchParams({
     size: $("#size").value, pens: $("#pens").value, fill_pen: $("#fill-pen").value,
+    pen_file: studio.penFile ? studio.penFile.id : "",
     plot_order: $("#plot-order").checked ? "on" : "", visible_only: $("#visible-only").value,
     speed: $("#speed").value });
   return query.toString();
@@ -307,7 +308,8 @@ function showCommand() {
   const common = `painterly-vec paint ${photo} --style ${name}.toml --seed ${s.seed}` +
     (s.work_size !== 1000 ? ` --work-size ${s.work_size}` : "") +
     ($("#size").value ? ` --size ${$("#size").value}` : "");
-  const plot = [$("#pens").value && `--pens ${$("#pens").value}`,
+  const pens = studio.penFile ? studio.penFile.name : $("#pens").value;
+  const plot = [pens && `--pens ${pens}`,
     $("#plot-order").checked && "--plot-order",
     $("#fill-pen").value && `--fill-pen ${$("#fill-pen").value}`,
     $("#visible-only").value !== "auto" &&
@@ -428,6 +430,31 @@ async function start() {
   for (const input of document.querySelectorAll("[data-plot]")) {
     input.addEventListener("change", replot);
   }
+  const setPenFile = (file) => {
+    studio.penFile = file;
+    $("#pen-file-clear").hidden = !file;
+    $("#pen-file-info").hidden = !file;
+    if (file) {
+      $("#pens").value = "";
+      $("#pen-file-info").textContent = `${file.name}: ` +
+        file.pens.map((pen) => `${pen.name} ${pen.color}`).join(", ");
+    }
+    replot();
+  };
+  $("#pen-file").addEventListener("change", async (event) => {
+    const file = event.target.files[0];
+    event.target.value = "";
+    if (!file) return;
+    try {
+      const response = await call(`/api/pens?name=${encodeURIComponent(file.name)}`,
+        { method: "POST", body: file });
+      setPenFile(await response.json());
+    } catch (error) {
+      message(error.message);
+    }
+  });
+  $("#pen-file-clear").addEventListener("click", () => setPenFile(null));
+  $("#pens").addEventListener("input", () => { if (studio.penFile) setPenFile(null); });
   for (const button of document.querySelectorAll("[data-kind]")) {
     button.addEventListener("click", () => download(button.dataset.kind));
   }
