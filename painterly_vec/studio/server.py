@@ -68,6 +68,15 @@ async def read_body(request: Request, most: int, what: str) -> bytes:
     return b"".join(chunks)
 
 
+async def read_text(request: Request, what: str) -> str:
+    """The request's body as UTF-8 text of at most :data:`TEXT_BYTES`."""
+    data = await read_body(request, TEXT_BYTES, what)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise OptionError(f"{what} is not UTF-8 text") from None
+
+
 def _file_name(request: Request) -> str:
     """The uploaded file's name, only for messages and download names."""
     name = request.query_params.get("name", "").replace("\\", "/").rsplit("/", 1)[-1]
@@ -140,11 +149,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
     async def upload_style(request: Request) -> Response:
         name = _file_name(request)
         try:
-            data = await read_body(request, TEXT_BYTES, f"style file {name!r}")
-            try:
-                text = data.decode("utf-8")
-            except UnicodeDecodeError:
-                raise OptionError(f"style file {name!r} is not UTF-8 text") from None
+            text = await read_text(request, f"style file {name!r}")
             return JSONResponse(style_values(parse_style(text, source=name)), headers=HEADERS)
         except TooLarge as error:
             return _error(error, 413)
@@ -154,12 +159,8 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
     async def upload_pens(request: Request) -> Response:
         name = _file_name(request)
         try:
-            data = await read_body(request, TEXT_BYTES, f"pen file {name!r}")
-            try:
-                text = data.decode("utf-8")
-            except UnicodeDecodeError:
-                raise OptionError(f"pen file {name!r} is not UTF-8 text") from None
-            pens = parse_pens(text, f"pen file {name!r}")
+            pens = parse_pens(await read_text(request, f"pen file {name!r}"),
+                              f"pen file {name!r}")
         except TooLarge as error:
             return _error(error, 413)
         except PainterlyError as error:

@@ -148,6 +148,13 @@ function setPhoto(info) {
   paint();
 }
 
+async function sendFile(path, file) {
+  // A file's bytes, never its path: the server reads what the page sends.
+  const response = await call(`${path}?name=${encodeURIComponent(file.name)}`,
+    { method: "POST", body: file });
+  return response.json();
+}
+
 // ---- Painting, streamed a layer at a time ----
 
 function parseSvg(markup) {
@@ -393,9 +400,7 @@ async function start() {
     event.target.value = "";
     if (!file) return;
     try {
-      const response = await call(`/api/style?name=${encodeURIComponent(file.name)}`,
-        { method: "POST", body: file });
-      const values = await response.json();
+      const values = await sendFile("/api/style", file);
       // The file joins the list of styles, chosen, so that it can be chosen again.
       setup.styles = setup.styles.filter((s) => s.key !== `file: ${file.name}`);
       setup.styles.push({ key: `file: ${file.name}`, values });
@@ -446,9 +451,7 @@ async function start() {
     event.target.value = "";
     if (!file) return;
     try {
-      const response = await call(`/api/pens?name=${encodeURIComponent(file.name)}`,
-        { method: "POST", body: file });
-      setPenFile(await response.json());
+      setPenFile(await sendFile("/api/pens", file));
     } catch (error) {
       message(error.message);
     }
