@@ -299,6 +299,9 @@ def test_a_bad_upload_shows_a_message_and_the_next_one_works(page, photo, tmp_pa
     page.set_input_files("#photo-file", str(photo))
     painted(page)
     assert page.is_hidden("#message")
+    set_field(page, "threshold", "-5")  # a value out of range: the library's message
+    wait_until(lambda: "threshold = -5.0 is out of range" in page.inner_text("#message"))
+    assert page.get_attribute("#painting", "data-state") == "error"
 
 
 @pytest.mark.parametrize(("body", "words"), [
