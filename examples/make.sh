@@ -18,3 +18,5 @@ gzip -n -9 -c astronaut-expressionist.svg > astronaut-expressionist.svgz
 rm astronaut-expressionist.svg
 # astronaut-emphasis.png (the photo, without, with --emphasis auto, the map) is made by
 # bench/bench_emphasis.py --figure examples/astronaut-emphasis.png, with its figures.
+# The studio as its tests see it (needs pip install ".[studio]", playwright and chromium).
+python studio_screenshot.py

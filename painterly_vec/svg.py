@@ -289,6 +289,17 @@ def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[
             f'preserveAspectRatio="none" xlink:href="{uri}"/>', "</g>"]
 
 
+def layer_group(layer: Layer, number: int,
+                strokes: Callable[[Layer, int], str] | None = None) -> str:
+    """A layer's ``<g>`` element with its strokes (their text by ``strokes``, by default
+    :func:`layer_text`), as :func:`painting_to_svg` writes it."""
+    parts = [f"<g {attributes_text(layer_attributes(layer, number))}>"]
+    if len(layer):
+        parts.append((strokes or layer_text)(layer, number)[:-1])  # the last newline: the join's
+    parts.append("</g>")
+    return "\n".join(parts)
+
+
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
                     background: bool = True, css: str | None = None,
                     strokes: Callable[[Layer, int], str] | None = None) -> str:
@@ -308,11 +319,7 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
         parts.append(f"<style>{css}</style>")
     if background:
         parts += canvas_markup(w, h, painting.canvas)
-    for number, layer in enumerate(painting.layers, start=1):
-        parts.append(f"<g {attributes_text(layer_attributes(layer, number))}>")
-        if len(layer):
-            # Its last newline is the join's.
-            parts.append((strokes or layer_text)(layer, number)[:-1])
-        parts.append("</g>")
+    parts += [layer_group(layer, number, strokes)
+              for number, layer in enumerate(painting.layers, start=1)]
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

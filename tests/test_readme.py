@@ -24,6 +24,7 @@ _BLOCK = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 NOT_RUN = {
     "pip install": "installs the package (CI runs it)",
     "python -m pytest": "the test command itself",
+    "painterly-vec studio": "serves until stopped (tests/test_studio.py runs it)",
 }
 
 

@@ -59,18 +59,24 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
         text = read_settings_file(path, "pen file")
     except InputError as error:
         raise OptionError(str(error)) from None
+    return pens_from_toml(text, f"pen file {str(path)!r}")
+
+
+def pens_from_toml(text: str, source: str = "pen file") -> tuple[Pen, ...]:
+    """The pens of a pen file's TOML text (see :func:`load_pens`); ``source`` names the file
+    in messages."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise OptionError(f"pen file {str(path)!r} is not TOML ({error})") from None
+        raise OptionError(f"{source} is not TOML ({error})") from None
     except RecursionError:  # tomllib reads nested arrays and tables recursively
-        raise OptionError(f"pen file {str(path)!r} is nested too deeply to read") from None
+        raise OptionError(f"{source} is nested too deeply to read") from None
     tables = data.get("pen")
     if not isinstance(tables, list) or not tables:
-        raise OptionError(f"pen file {str(path)!r} defines no pens (it needs [[pen]] tables)")
+        raise OptionError(f"{source} defines no pens (it needs [[pen]] tables)")
     pens = []
     for number, table in enumerate(tables, start=1):
-        where = f"pen file {str(path)!r}, pen {number}"
+        where = f"{source}, pen {number}"
         if not isinstance(table, dict):
             raise OptionError(f"{where} is {shown(table)}, not a table of name, color and width")
         unknown = set(table) - {"name", "color", "width"}
