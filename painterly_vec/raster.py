@@ -11,9 +11,7 @@ slice, set its colour, stroke; a disc: its circle, its colour, fill).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -164,26 +162,22 @@ class CairoCanvas(CairoDrawing):
     """A cairo ARGB image that layers are painted onto, read back as numpy arrays.
 
     A ``width`` x ``height`` source is drawn at ``scale``, or stretched to ``size`` (pixels
-    across, down), as a video's even sides need. ``rows``, (first, count), makes only those
-    rows of the image, for drawing it in bands.
+    across, down), as a video's even sides need.
     """
 
     def __init__(self, width: int, height: int, *, scale: float = 1.0,
                  background: tuple[int, int, int] | None = None,
                  antialias: str = "default", tolerance: float = 0.1,
-                 size: tuple[int, int] | None = None,
-                 rows: tuple[int, int] | None = None) -> None:
-        self.width, full_height = size or (max(1, round(width * scale)),
+                 size: tuple[int, int] | None = None) -> None:
+        self.width, self.height = size or (max(1, round(width * scale)),
                                            max(1, round(height * scale)))
-        if max(self.width, full_height) > MAX_SIDE:
+        if max(self.width, self.height) > MAX_SIDE:
             raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
-                             f"{self.width} x {full_height}")
-        top, self.height = (0, full_height) if rows is None else rows
+                             f"{self.width} x {self.height}")
         surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
         try:
-            super().__init__(surface, (self.width / width, full_height / height),
-                             offset=(0.0, -float(top)), background=background,
-                             antialias=antialias, tolerance=tolerance)
+            super().__init__(surface, (self.width / width, self.height / height),
+                             background=background, antialias=antialias, tolerance=tolerance)
         except MemoryError:
             raise MemoryError(f"cairo cannot make a {self.width} x {self.height} image") from None
 
@@ -246,62 +240,14 @@ def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.nd
     return rgb, alpha > 0
 
 
-# Rows of pixels a band of render_painting: the bytes depend on it, never on the threads.
-RENDER_BAND = 64
-
-
 def render_painting(painting: Painting, *, scale: float = 1.0,
                     background: tuple[int, int, int] | None = None,
-                    layers: int | None = None, threads: int | None = None) -> np.ndarray:
-    """A painting (optionally its first ``layers`` layers) as H x W x 3 uint8 RGB.
-
-    Drawn in bands of :data:`RENDER_BAND` rows, on ``threads`` threads (default: the cores
-    this process may use); each band draws only the strokes that reach it, and cairo leaves
-    the interpreter's lock while it strokes, so the bands draw side by side.
-    """
+                    layers: int | None = None) -> np.ndarray:
+    """A painting (optionally its first ``layers`` layers) as H x W x 3 uint8 RGB."""
     if scale <= 0:
         raise ValueError(f"scale = {scale!r} must be positive")
-    background = painting.canvas if background is None else background
-    shown = [layer for layer in painting.layers[:layers] if len(layer)]
-    extents = [_stroke_rows(layer) for layer in shown]
-    width = max(1, round(painting.width * scale))
-    height = max(1, round(painting.height * scale))
-    image = np.empty((height, width, 3), dtype=np.uint8)
-    rows_per_pixel = painting.height / height  # source rows per output row
-
-    def draw(top: int) -> None:
-        count = min(RENDER_BAND, height - top)
-        band = CairoCanvas(painting.width, painting.height, scale=scale,
-                           background=background, rows=(top, count))
-        # A row of output pixels more on each side: room for cairo's flattening tolerance.
-        first, last = (top - 1) * rows_per_pixel, (top + count + 1) * rows_per_pixel
-        for layer, (low, high) in zip(shown, extents, strict=True):
-            reaching = np.flatnonzero((high >= first) & (low <= last))
-            if len(reaching):
-                band.draw_layer(layer if len(reaching) == len(layer) else layer.take(reaching))
-        image[top : top + count] = band.to_rgb()
-
-    tops = range(0, height, RENDER_BAND)
-    workers = min(len(tops), threads or _cores())
-    if workers <= 1:
-        for top in tops:
-            draw(top)
-    else:
-        with ThreadPoolExecutor(workers) as pool:
-            list(pool.map(draw, tops))  # list(): a band's exception is raised here
-    return image
-
-
-def _stroke_rows(layer: Layer) -> tuple[np.ndarray, np.ndarray]:
-    """Each stroke's top and bottom (source pixels), its brush included: a Bezier curve lies
-    within its control points."""
-    beziers, starts = packed_beziers(layer.points, layer.offsets)
-    ys = beziers[:, 1]
-    return (np.minimum.reduceat(ys, starts[:-1]) - layer.radius,
-            np.maximum.reduceat(ys, starts[:-1]) + layer.radius)
-
-
-def _cores() -> int:
-    if hasattr(os, "sched_getaffinity"):
-        return len(os.sched_getaffinity(0))
-    return os.cpu_count() or 1
+    canvas = CairoCanvas(painting.width, painting.height, scale=scale,
+                         background=painting.canvas if background is None else background)
+    for layer in painting.layers[:layers]:
+        canvas.draw_layer(layer)
+    return canvas.to_rgb()

@@ -170,23 +170,3 @@ def test_discs_are_drawn_as_svg_renderers_draw_their_circles(painted):
     ok, mad = compare(svg_to_rgb(painting.to_svg()), painting.render(), tolerance=0.01)
     assert ok, f"mean absolute difference {mad:.4f}"
 
-
-@pytest.mark.parametrize("scale", [1.0, 1.37, 2.5])
-def test_a_render_in_bands_is_the_whole_canvas_whatever_the_threads(painted, scale):
-    """Bands of a fixed height on any number of threads: the same bytes each time, and the
-    picture one canvas draws (a level or two at a few pixels of a fractional scale, where
-    cairo cuts a stroke's outline at a band's edge)."""
-    from painterly_vec.raster import CairoCanvas, render_painting
-
-    for painting in map(painted, STYLES):
-        canvas = CairoCanvas(painting.width, painting.height, scale=scale,
-                             background=painting.canvas)
-        for layer in painting.layers:
-            canvas.draw_layer(layer)
-        whole = canvas.to_rgb().astype(np.int16)
-        one, two, three = (render_painting(painting, scale=scale, threads=n) for n in (1, 2, 3))
-        assert np.array_equal(one, two) and np.array_equal(one, three)
-        difference = np.abs(one - whole)
-        if scale == 1.0:
-            assert not difference.any()
-        assert difference.max() <= 2 and np.count_nonzero(difference) <= 1e-3 * difference.size
