@@ -1,0 +1,254 @@
+"""The :class:`Style` value: its parameters, their ranges and choices, and the checks that
+hold every value to them (an error names the key, the value and the allowed range)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from ..errors import StyleError, shown
+from ..hexcolors import hex_color, parse_hex, rgb
+
+STROKE_SHAPES = ("spline", "circle", "line")
+SMOOTHINGS = ("gaussian", "diffusion")
+DISTANCES = ("rgb", "luv")
+# How the paper is read: as its author's program paints ("author") or as its text says ("text").
+READINGS = ("author", "text")
+JITTERS = ("jitter_h", "jitter_s", "jitter_v", "jitter_r", "jitter_g", "jitter_b")
+
+# Numeric ranges as (low, high, low_inclusive); high is always inclusive.
+RANGES: dict[str, tuple[float, float, bool]] = {
+    "threshold": (0.0, 1e6, True),
+    "curvature": (0.0, 2.0, False),
+    "blur": (0.0, 8.0, True),
+    "opacity": (0.0, 1.0, False),
+    "grid": (0.0, 8.0, False),
+    "min_length": (0, 10_000, True),
+    "emphasis": (0.0, 1.0, True),
+    "max_length": (0, 10_000, True),
+    **{name: (0.0, 1.0, True) for name in JITTERS},
+}
+FLOAT_KEYS = [key for key in RANGES if not key.endswith("_length")]
+CHOICES = {"stroke": STROKE_SHAPES, "smoothing": SMOOTHINGS, "distance": DISTANCES,
+            "blur_kernel": READINGS, "cell_test": READINGS, "curve_filter": READINGS,
+            "stop_test": READINGS}
+_BRUSH_KEYS = ("smallest_radius", "brushes", "size_ratio")
+MAX_RADIUS = 1024.0
+
+
+@dataclass(frozen=True)
+class Style:
+    """The parameters of one painting style.
+
+    Attributes mirror the paper's symbols: ``threshold`` is T, ``radii`` are R_n..R_1 (largest
+    first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
+    ``blur_kernel``, ``cell_test``, ``curve_filter`` and ``stop_test`` choose between the
+    author's program ("author", the look of the paper's figures) and the paper's text ("text");
+    see :mod:`painterly_vec.reference`, :mod:`painterly_vec.planner` and
+    :mod:`painterly_vec.trace`.
+    The canvas starts as the author's warm off-white.
+    """
+
+    name: str = "Custom"
+    description: str = ""
+    threshold: float = 100.0
+    radii: tuple[float, ...] = (8.0, 4.0, 2.0)
+    curvature: float = 1.0
+    blur: float = 0.5
+    opacity: float = 1.0
+    grid: float = 1.0
+    min_length: int = 4
+    max_length: int = 16
+    jitter_h: float = 0.0
+    jitter_s: float = 0.0
+    jitter_v: float = 0.0
+    jitter_r: float = 0.0
+    jitter_g: float = 0.0
+    jitter_b: float = 0.0
+    stroke: str = "spline"
+    smoothing: str = "gaussian"
+    distance: str = "rgb"
+    blur_kernel: str = "author"
+    cell_test: str = "author"
+    curve_filter: str = "author"
+    stop_test: str = "author"
+    canvas: tuple[int, int, int] = (255, 243, 221)
+    emphasis: float = 1.0  # how strongly an emphasis map moves the threshold (none without one)
+
+    def __post_init__(self) -> None:
+        for key, (low, high, low_inclusive) in RANGES.items():
+            check_range(key, getattr(self, key), low, high, low_inclusive)
+        for key in ("min_length", "max_length"):
+            if not isinstance(getattr(self, key), int):
+                low, high, _ = RANGES[key]
+                raise StyleError(f"{key} = {shown(getattr(self, key))} must be a whole number in "
+                                 f"[{low:g}, {high:g}]")
+        for key in ("name", "description"):
+            if not isinstance(getattr(self, key), str):
+                raise StyleError(f"{key} = {shown(getattr(self, key))} must be a text string")
+        if self.min_length > self.max_length:
+            raise StyleError(
+                f"min_length = {self.min_length} is larger than max_length = {self.max_length}"
+            )
+        for key, choices in CHOICES.items():
+            value = getattr(self, key)
+            if value not in choices:
+                raise StyleError(f"{key} = {shown(value)} is not one of {', '.join(choices)}")
+        object.__setattr__(self, "radii", _parse_radii(self.radii))
+        object.__setattr__(self, "canvas", parse_color(self.canvas, "canvas"))
+
+    @property
+    def has_jitter(self) -> bool:
+        return any(getattr(self, name) > 0 for name in JITTERS)
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Style:
+        """This style with some parameters replaced, validated like a style file.
+
+        One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
+        this style's radii; ``radii`` with any of them is refused (two answers to one question).
+        """
+        try:
+            _check_one_brush_form(overrides, "overrides")
+            return from_mapping({**as_mapping(self), **overrides}, source="overrides",
+                                 radii_given=False)
+        except StyleError as error:  # named, so that a command line can give its flag
+            raise StyleError(str(error), options=("overrides",)) from None
+
+    def to_toml(self) -> str:
+        """The style as a TOML document that :func:`load_style` reads back unchanged."""
+        lines = []
+        for key, value in as_mapping(self).items():
+            if key == "canvas":
+                value = hex_color(value)
+            lines.append(f"{key} = {_toml_value(value)}")
+        return "\n".join(lines) + "\n"
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool,
+                 options: tuple[str, ...] = ()) -> None:
+    allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
+    if not _is_number(value) or math.isnan(value):
+        raise StyleError(f"{key} = {shown(value)} must be a number in {allowed}",
+                         options=options)
+    inside = (value >= low if low_inclusive else value > low) and value <= high
+    if not inside:
+        raise StyleError(f"{key} = {shown(value)} is out of range; allowed: {allowed}",
+                         options=options)
+
+
+def _parse_radii(radii: Any) -> tuple[float, ...]:
+    if _is_number(radii):
+        radii = [radii]
+    if not isinstance(radii, list | tuple) or not radii:
+        raise StyleError(f"radii = {shown(radii)} must be a non-empty list of brush radii")
+    for radius in radii:
+        check_range("radii", radius, 0.0, MAX_RADIUS, False)
+    return tuple(sorted({float(r) for r in radii}, reverse=True))
+
+
+def parse_color(value: Any, key: str) -> tuple[int, int, int]:
+    """A colour given as ``"#rrggbb"`` or as three numbers in 0..255."""
+    if isinstance(value, str):
+        color = parse_hex(value if value.startswith("#") else f"#{value}")
+        if color is None:
+            raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb'")
+        return color
+    if (
+        isinstance(value, list | tuple)
+        and len(value) == 3
+        and all(_is_number(c) and 0 <= c <= 255 for c in value)
+    ):
+        return rgb(value)
+    raise StyleError(f"{key} = {shown(value)} is not a colour; use '#rrggbb' or [r, g, b] in "
+                     "0..255")
+
+
+def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
+    """The paper's brush sizes from the smallest radius R1, their number n and R(i+1)/R(i)."""
+    check_range("smallest_radius", smallest_radius, 0.0, MAX_RADIUS, False)
+    if isinstance(brushes, bool) or not isinstance(brushes, int) or not 1 <= brushes <= 16:
+        raise StyleError(f"brushes = {shown(brushes)} is out of range; allowed: whole number "
+                         "in [1, 16]")
+    check_range("size_ratio", size_ratio, 1.0, 16.0, brushes == 1)
+    return tuple(smallest_radius * size_ratio**i for i in range(brushes))
+
+
+def as_mapping(style: Style) -> dict[str, Any]:
+    return {f.name: getattr(style, f.name) for f in fields(style)}
+
+
+def _check_one_brush_form(data: dict[str, Any], source: str) -> None:
+    given = [k for k in _BRUSH_KEYS if k in data]
+    if "radii" in data and given:
+        raise StyleError(f"{source}: radii and {', '.join(given)} both set the brushes; give "
+                         f"either radii or {', '.join(_BRUSH_KEYS)}")
+
+
+def from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -> Style:
+    """A style from keys and values; ``radii_given`` False when ``radii`` is the base style's
+    (under overrides) rather than the file's own."""
+    if radii_given:
+        _check_one_brush_form(data, source)
+    data = dict(data)
+    known = {f.name for f in fields(Style)}
+    unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
+    if unknown:
+        raise StyleError(
+            f"{source}: unknown key {shown(unknown[0])}; known keys: {', '.join(sorted(known))}, "
+            f"{', '.join(_BRUSH_KEYS)}"
+        )
+    brush_keys = [k for k in _BRUSH_KEYS if k in data]
+    if brush_keys:
+        if "radii" in data and set(brush_keys) != set(_BRUSH_KEYS):
+            # An override of one brush key starts from the style's own radii.
+            data.update({k: v for k, v in brush_parameters(data["radii"]).items() if k not in data})
+        missing = [k for k in _BRUSH_KEYS if k not in data]
+        if missing:
+            raise StyleError(f"{source}: {', '.join(missing)} missing; give all of "
+                             f"{', '.join(_BRUSH_KEYS)} or a radii list")
+        try:
+            data["radii"] = brush_radii(*(data.pop(k) for k in _BRUSH_KEYS))
+        except StyleError as error:
+            raise StyleError(f"{source}: {error}") from None
+    for key in FLOAT_KEYS:  # TOML's 100 means 100.0 here
+        if _is_number(data.get(key)):
+            data[key] = float(data[key])
+    try:
+        return Style(**data)
+    except StyleError as error:
+        raise StyleError(f"{source}: {error}") from None
+    except TypeError as error:
+        raise StyleError(f"{source}: {error}") from None
+
+
+def brush_parameters(radii: Any) -> dict[str, Any]:
+    """The (smallest_radius, brushes, size_ratio) that best describe a list of radii."""
+    radii = _parse_radii(radii)
+    count = len(radii)
+    ratio = (radii[0] / radii[-1]) ** (1 / (count - 1)) if count > 1 else 2.0
+    return {"smallest_radius": radii[-1], "brushes": count, "size_ratio": ratio}
+
+
+_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r"}
+
+
+def _toml_string(text: str) -> str:
+    """A TOML basic string: quotes, backslashes and control characters escaped."""
+    return '"' + "".join(
+        _TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F else c)
+        for c in text) + '"'
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, str):
+        return _toml_string(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, float):
+        return repr(int(value)) if value.is_integer() else repr(value)
+    return repr(value)

@@ -1,0 +1,51 @@
+"""A style's parameters described for a front end (the studio builds its controls from this),
+and a style's values as JSON."""
+
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import Any
+
+from ..hexcolors import hex_color
+from .core import CHOICES, FLOAT_KEYS, MAX_RADIUS, RANGES, Style, as_mapping, parse_color
+
+
+def style_fields() -> list[dict[str, Any]]:
+    """Every parameter of a :class:`Style` as a front end shows it: its ``name``, its ``kind``
+    ("number", "integer", "choice", "radii", "color" or "text"), the default, and the range
+    (``low``, ``high``, ``low_inclusive``) or the ``choices`` that validation holds it to.
+
+    Examples
+    --------
+    >>> next(f for f in style_fields() if f["name"] == "opacity")["low_inclusive"]
+    False
+    """
+    described = []
+    for f in fields(Style):
+        entry: dict[str, Any] = {"name": f.name, "default": _json_value(f.name, f.default)}
+        if f.name in RANGES:
+            low, high, low_inclusive = RANGES[f.name]
+            kind = "number" if f.name in FLOAT_KEYS else "integer"
+            entry |= {"kind": kind, "low": low, "high": high, "low_inclusive": low_inclusive}
+        elif f.name in CHOICES:
+            entry |= {"kind": "choice", "choices": list(CHOICES[f.name])}
+        elif f.name == "radii":
+            entry |= {"kind": "radii", "low": 0.0, "high": MAX_RADIUS, "low_inclusive": False}
+        elif f.name == "canvas":
+            entry["kind"] = "color"
+        else:
+            entry["kind"] = "text"
+        described.append(entry)
+    return described
+
+
+def style_values(style: Style) -> dict[str, Any]:
+    """A style's parameters as JSON values (radii a list, the canvas ``"#rrggbb"``), which
+    ``Style().with_overrides`` takes back."""
+    return {key: _json_value(key, value) for key, value in as_mapping(style).items()}
+
+
+def _json_value(key: str, value: Any) -> Any:
+    if key == "canvas":
+        return hex_color(parse_color(value, key))
+    return list(value) if isinstance(value, tuple) else value

@@ -1,0 +1,105 @@
+"""Styles as TOML: the built-in style files, reading a style and a ``key=value`` override."""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError, StyleError, shown
+from ..input_files import read_settings_file
+from .core import Style, from_mapping
+
+
+def _styles_folder():
+    """Where the built-in styles are: installed as painterly_vec.styles, or in a source tree."""
+    try:
+        return resources.files("painterly_vec.styles")
+    except ModuleNotFoundError:  # imported from a checkout that is not installed
+        return resources.files("painterly_vec").joinpath("..", "styles")
+
+
+def builtin_style_names() -> list[str]:
+    """The names of the styles that ship with the package (file stems, e.g. 'impressionist')."""
+    folder = _styles_folder()
+    return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def builtin_style_text(name: str) -> str:
+    """The TOML text of a built-in style."""
+    key = name.lower().replace(" ", "-").replace("_", "-")
+    resource = _styles_folder() / f"{key}.toml"
+    if not resource.is_file():
+        raise StyleError(
+            f"unknown style {shown(name)}; built-in styles: {', '.join(builtin_style_names())}"
+        )
+    return resource.read_text(encoding="utf-8")
+
+
+def load_style(style: str | Path | Style) -> Style:
+    """A style from a built-in name, a TOML file path, or a :class:`Style` (returned as is).
+
+    Parameters
+    ----------
+    style : str, Path or Style
+        A built-in name (see :func:`builtin_style_names`), a path ending in ``.toml`` or
+        holding a folder, or a style.
+
+    Returns
+    -------
+    Style
+        The style, validated; :class:`~painterly_vec.StyleError` names the key, the value and
+        the allowed range of anything out of place.
+
+    Examples
+    --------
+    >>> load_style("impressionist").radii
+    (8.0, 4.0, 2.0)
+    >>> load_style("no-such-style")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    painterly_vec.errors.StyleError: unknown style 'no-such-style'; built-in styles: ...
+    """
+    if isinstance(style, Style):
+        return style
+    path = Path(style)
+    # A bare word is a built-in style; a file must look like one (a .toml name or a folder).
+    if path.suffix == ".toml" or len(path.parts) > 1:
+        try:
+            text = read_settings_file(path, "style file")
+        except InputError as error:
+            raise StyleError(str(error)) from None
+        return parse_style(text, source=str(path))
+    return parse_style(builtin_style_text(str(style)), source=str(style))
+
+
+def parse_style(text: str, source: str = "style") -> Style:
+    """A style from TOML text; ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise StyleError(f"{source}: not valid TOML: {error}") from None
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise StyleError(f"{source}: nested too deeply to read") from None
+    return from_mapping(data, source)
+
+
+def parse_override(assignment: str) -> tuple[str, Any]:
+    """An override ``key=value`` as text (a command line's); the value is read as TOML, else
+    as a string."""
+    key, sep, text = assignment.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise StyleError(f"override {shown(assignment)} is not of the form key=value",
+                         options=("override",))
+    text = text.strip()
+    for candidate in (text, f"[{text}]"):
+        try:
+            return key, tomllib.loads(f"v = {candidate}")["v"]
+        except tomllib.TOMLDecodeError:
+            continue
+        except RecursionError:
+            raise StyleError(f"override {key}: the value is nested too deeply to read",
+                             options=("override",)) from None
+    return key, text
