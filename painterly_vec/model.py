@@ -16,7 +16,7 @@ from typing import IO
 import numpy as np
 
 from .hexcolors import rgb
-from .packed import Packed, gather, join, offsets_from_lengths
+from .packed import Packed, offsets_from_lengths
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +90,7 @@ class Layer(Packed):
     colors: np.ndarray
     # None gives 0 .. n - 1; __post_init__ always stores an array, so it is typed as one.
     ids: np.ndarray = None  # type: ignore[assignment]
+    ITEM_FIELDS = ("colors", "ids")
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
@@ -133,25 +134,6 @@ class Layer(Packed):
         return cls(radius=radius, opacity=opacity, points=np.zeros((0, 2)),
                    offsets=np.zeros(1, dtype=np.int64), colors=np.zeros((0, 3), np.uint8),
                    ids=np.zeros(0, dtype=np.int64))
-
-    @classmethod
-    def concatenate(cls, layers: Sequence[Layer]) -> Layer:
-        """The strokes of ``layers`` one after the other (later ones drawn over earlier ones),
-        with the first layer's radius and opacity."""
-        first = layers[0]
-        if len(layers) == 1:
-            return first  # layers are immutable: nothing to copy
-        points, offsets = join(layers)
-        return cls(radius=first.radius, opacity=first.opacity, points=points, offsets=offsets,
-                   colors=np.concatenate([layer.colors for layer in layers]),
-                   ids=np.concatenate([layer.ids for layer in layers]))
-
-    def take(self, index: np.ndarray) -> Layer:
-        """The strokes at ``index`` (positions, or a mask of strokes to keep), in that order."""
-        index = np.arange(len(self))[np.asarray(index, dtype=None if len(index) else np.int64)]
-        rows, offsets = gather(self.offsets, index)
-        return Layer(radius=self.radius, opacity=self.opacity, points=self.points[rows],
-                     offsets=offsets, colors=self.colors[index], ids=self.ids[index])
 
     @cached_property
     def strokes(self) -> tuple[Stroke, ...]:

@@ -8,16 +8,48 @@ lengths, rows gathered and parts joined only here, so that every packed containe
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
+from typing import Any, ClassVar, Self
 
 import numpy as np
 
 
 class Packed:
-    """What every packed container has: ``points`` (P x 2) and ``offsets`` (n + 1, from 0)."""
+    """What every packed container has: ``points`` (P x 2) and ``offsets`` (n + 1, from 0).
+
+    Subclasses are dataclasses; ``ITEM_FIELDS`` names their arrays of one row per item (colours,
+    ids, ...), which :meth:`take` and :meth:`concatenate` carry with the points. An item field
+    may be None (not known), and stays None.
+    """
 
     points: np.ndarray
     offsets: np.ndarray
+    ITEM_FIELDS: ClassVar[tuple[str, ...]] = ()
+
+    def take(self, index: Any, reverse: np.ndarray | None = None) -> Self:
+        """The items at ``index`` (positions, or a mask of items to keep), in that order; those
+        with ``reverse`` set have their points backwards."""
+        index = np.arange(len(self))[np.asarray(index, dtype=None if len(index) else np.int64)]
+        rows, offsets = gather(self.offsets, index, reverse=reverse)
+        items = {name: None if (values := getattr(self, name)) is None else values[index]
+                 for name in self.ITEM_FIELDS}
+        return dataclasses.replace(self, points=self.points[rows],  # type: ignore[type-var]
+                                   offsets=offsets, **items)
+
+    @classmethod
+    def concatenate(cls, parts: Sequence[Self]) -> Self:
+        """The items of ``parts`` (at least one) one after the other, with the first part's
+        other fields (a layer's radius and opacity, paths' kind)."""
+        first = parts[0]
+        if len(parts) == 1:
+            return first  # packed containers are values: nothing to copy
+        points, offsets = join(parts)
+        items = {name: None if any(getattr(p, name) is None for p in parts)
+                 else np.concatenate([getattr(p, name) for p in parts])
+                 for name in cls.ITEM_FIELDS}
+        return dataclasses.replace(first, points=points,  # type: ignore[type-var]
+                                   offsets=offsets, **items)
 
     def __len__(self) -> int:
         return len(self.offsets) - 1

@@ -79,7 +79,7 @@ def test_bad_pen_files_name_the_problem(tmp_path, text, message):
 def test_reversed_strokes_draw_the_same_picture(impressionist):
     layer = impressionist.layers[1]
     paths = layer_paths(layer)
-    back = paths.select(np.arange(len(paths)), np.ones(len(paths), bool))
+    back = paths.take(np.arange(len(paths)), np.ones(len(paths), bool))
     assert np.array_equal(back.starts, paths.ends)
     canvas_a, canvas_b = (CairoCanvas(impressionist.width, impressionist.height, scale=2)
                           for _ in range(2))

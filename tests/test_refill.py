@@ -72,7 +72,7 @@ def test_with_a_well_every_run_starts_with_a_dip_in_the_pens_layer(impressionist
         lengths = pen_down_lengths(paths) / per_mm
         for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
             assert lengths[start + 1 : stop].sum() <= 150 + 1e-9 or stop - start == 2
-        strokes = paths.select(np.nonzero(paths.ids != DIP_ID)[0])
+        strokes = paths.take(np.nonzero(paths.ids != DIP_ID)[0])
         assert np.array_equal(strokes.points, dry.paths.points)
     # The travel counts the trips to the well, and so do the statistics and the time.
     assert wet_travel.after > travel.after

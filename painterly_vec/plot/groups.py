@@ -86,7 +86,8 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
             parts = [layer_paths(layer, np.nonzero(c == number)[0], first_id=first)
                      for (layer, first), c in zip(layers, choice, strict=True)]
             width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
-            raw.append((pen.name, pen.color, width, Paths.concatenate(parts, splines=True)))
+            raw.append((pen.name, pen.color, width,
+                        Paths.concatenate(parts) if parts else Paths.empty(splines=True)))
     if fill:  # counted before any pass is made: a very thin pen would need gigabytes
         check_plot_points(sum(fill_point_count(p.radii, p.lengths, w)
                               for _, _, w, p in raw))

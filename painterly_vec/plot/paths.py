@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layer
-from ..packed import Packed, gather, join
+from ..packed import Packed
 
 
 @dataclass(frozen=True)
@@ -36,29 +36,13 @@ class Paths(Packed):
     splines: bool
     ids: np.ndarray | None = None
 
+    ITEM_FIELDS = ("colors", "radii", "ids")
+
     @classmethod
-    def concatenate(cls, parts: list[Paths], splines: bool) -> Paths:
-        if not parts:
-            return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros((0, 3), np.uint8),
-                       np.zeros(0), splines, np.zeros(0, np.int64))
-        ids = (None if any(p.ids is None for p in parts)
-               else np.concatenate([p.ids for p in parts]))
-        points, offsets = join(parts)
-        return cls(points=points, offsets=offsets,
-                   colors=np.concatenate([p.colors for p in parts]),
-                   radii=np.concatenate([p.radii for p in parts]), splines=splines, ids=ids)
-
-    def select(self, order: np.ndarray, flipped: np.ndarray | None = None) -> Paths:
-        """The paths ``order`` names, in that order, those with ``flipped`` set reversed.
-
-        Reversing the control points of a clamped uniform B-spline gives the same curve run
-        backwards, so splines and polylines reverse alike.
-        """
-        order = np.asarray(order, dtype=np.int64)
-        rows, offsets = gather(self.offsets, order, reverse=flipped)
-        return Paths(self.points[rows], offsets, self.colors[order],
-                     self.radii[order], self.splines,
-                     None if self.ids is None else self.ids[order])
+    def empty(cls, splines: bool) -> Paths:
+        """No paths."""
+        return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros((0, 3), np.uint8),
+                   np.zeros(0), splines, np.zeros(0, np.int64))
 
 
 def layer_paths(layer: Layer, index: np.ndarray | None = None, *, first_id: int = 0) -> Paths:
@@ -67,7 +51,7 @@ def layer_paths(layer: Layer, index: np.ndarray | None = None, *, first_id: int 
     full = Paths(layer.points, layer.offsets, layer.colors,
                  np.full(len(layer), layer.radius), splines=True,
                  ids=first_id + np.arange(len(layer), dtype=np.int64))
-    return full if index is None else full.select(index)
+    return full if index is None else full.take(index)
 
 
 def pen_up_travel(paths: Paths) -> float:

@@ -110,7 +110,7 @@ def runs(paths: Paths, refill: Refill, units_per_mm: float) -> list[Paths]:
                           f"{count:,} runs; at most {MAX_RUNS:,} (give a longer refill)",
                           options=("refill",))
     starts = np.searchsorted(run, np.arange(count + 1))
-    parts = [paths.select(np.arange(starts[k], starts[k + 1])) for k in range(count)]
+    parts = [paths.take(np.arange(starts[k], starts[k + 1])) for k in range(count)]
     if refill.well_mm is None:
         return parts
     well = (refill.well_mm[0] * units_per_mm, refill.well_mm[1] * units_per_mm)
@@ -120,4 +120,4 @@ def runs(paths: Paths, refill: Refill, units_per_mm: float) -> list[Paths]:
     with_dips = []
     for part in parts:
         with_dips += [dip, part]
-    return [Paths.concatenate(with_dips, splines=paths.splines)]
+    return [Paths.concatenate(with_dips)]

@@ -96,6 +96,6 @@ def plot_order(paths: Paths, *, budget: int = 10_000_000) -> Paths:
     if len(paths) < 2:
         return paths
     order, flipped = _nearest_neighbour(paths.starts, paths.ends)
-    greedy = paths.select(order, flipped)
+    greedy = paths.take(order, flipped)
     order, flipped = _two_opt(greedy.starts, greedy.ends, budget)
-    return greedy.select(order, flipped)
+    return greedy.take(order, flipped)
