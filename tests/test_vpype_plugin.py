@@ -65,6 +65,15 @@ def test_work_size_paints_a_larger_image_as_paint_does(small):
     assert document.page_size == pytest.approx((64, 64))  # the photo's size, not the work's
 
 
+def test_emphasis_paints_as_paint_does_with_the_same_map(small):
+    path, crop = small
+    document = vpype_cli.execute(f"painterly {path} --emphasis auto --style short-lines")
+    painting = pv.paint(crop, "short-lines", seed=0, emphasis="auto")
+    assert painting.stroke_count != pv.paint(crop, "short-lines", seed=0).stroke_count
+    assert [len(document.layers[n]) for n in sorted(document.layers)] == [
+        len(layer) for layer in painting.layers]
+
+
 def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     path, _ = small
     svg, hpgl = tmp_path / "out.svg", tmp_path / "out.hpgl"
@@ -90,6 +99,7 @@ def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     (["--set", "threshold=-3"], 2, "threshold"),
     (["--visible-only"], 2, "--visible-only applies to plots"),
     (["--work-size", "8"], 2, "'8' is not a number of pixels of at least 16, nor full"),
+    (["--emphasis", "no-such-map.png"], 1, "no-such-map.png' does not exist"),
 ])
 def test_bad_options_are_usage_errors(small, options, code, message):
     path, _ = small

@@ -76,11 +76,25 @@ class WorkSize(click.ParamType):
             self.fail(str(error), param, ctx)
 
 
+def _emphasis(spec: str | None, rgb: np.ndarray) -> np.ndarray | None:
+    """The emphasis map ``spec`` names, its notes (a map stretched to fit) said on stderr."""
+    if spec is None:
+        return None
+    from ..emphasis import emphasis_map
+
+    found, notes = emphasis_map("auto" if spec == "auto" else Path(spec), rgb)
+    for note in notes:
+        click.echo(f"painterly: note: {note}", err=True)
+    return found
+
+
 def painterly_document(image: Path, *, style: str = "impressionist",
                        assignments: tuple[str, ...] = (), seed: int = 0,
-                       work_size: int | None = WORK_SIZE, **plot: Any) -> vp.Document:
+                       work_size: int | None = WORK_SIZE, emphasis: str | None = None,
+                       **plot: Any) -> vp.Document:
     """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
 
+    ``emphasis`` is ``"auto"`` or an emphasis map's file (see :mod:`painterly_vec.emphasis`);
     ``plot`` holds the print and plot options of :meth:`Export.from_options` (``size``,
     ``pens``, ``fill_pen``, ...). Raises :class:`OptionError` for bad options and
     :class:`InputError` for an unusable image.
@@ -94,7 +108,8 @@ def painterly_document(image: Path, *, style: str = "impressionist",
     rgb, _ = convert_to_rgb8(read_image(Path(image)))
     height, width = rgb.shape[:2]
     export = Export.from_options(width, height, seed=seed, **plot)
-    painting = paint(rgb, resolved, seed=seed, work_size=work_size)
+    painting = paint(rgb, resolved, seed=seed, work_size=work_size,
+                     emphasis=_emphasis(emphasis, rgb))
     groups, _ = export.plot_groups(painting)
     scale = CSS_PX_PER_MM / export.units_per_mm(painting)
     document = vp.Document()
@@ -155,6 +170,8 @@ class _OptionsAfterImage(click.Command):
 @click.option("--work-size", type=WorkSize(), default=str(WORK_SIZE), show_default=True,
               metavar="PX|full",
               help="Paint a larger image as if scaled to PX pixels; full paints every pixel.")
+@click.option("--emphasis", metavar="FILE|auto",
+              help="Fine strokes where a grey map is white, or on faces and salient regions.")
 @click.option("--size", metavar="LENGTH",
               help="Print the longer side this long, e.g. 200mm (default: a pixel a px).")
 @click.option("--pens", metavar="N|SET[:K]|FILE[:K]",
@@ -179,11 +196,12 @@ class _OptionsAfterImage(click.Command):
               help="With --axidraw: the pen-down height, 0 to 100, as +H.")
 @vpype_cli.global_processor
 def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
-              seed: int, work_size: int | None, **plot: Any) -> vp.Document:
+              seed: int, work_size: int | None, emphasis: str | None,
+              **plot: Any) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
     try:
         painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
-                                     work_size=work_size, **plot)
+                                     work_size=work_size, emphasis=emphasis, **plot)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:
