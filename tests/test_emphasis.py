@@ -165,7 +165,14 @@ def test_unusable_maps_and_options_are_one_line(tmp_path, capsys):
                            str(garbage)]), 2, "is the input; refusing to overwrite it")
     one_line(capsys, main([*paint, "--emphasis", "auto", "--emphasis-out",
                            str(tmp_path / "m.jpg")]), 2, "--emphasis-out", "must end in .png")
-    assert not out.exists()
+    one_line(capsys, main([*paint, "--emphasis", "auto", "--emphasis-out",
+                           str(tmp_path / "p.png"), "--png", str(tmp_path / "p.png")]), 2,
+             "--emphasis-out", "is also another output")
+    assert not out.exists() and not (tmp_path / "p.png").exists()
+    # A run that fails after painting leaves no map behind either.
+    one_line(capsys, main([*paint, "--work-size", "60", "--emphasis", "auto", "--emphasis-out",
+                           str(tmp_path / "m.png"), "--pens", "100000"]), 2, "more pens")
+    assert not (tmp_path / "m.png").exists()
     with pytest.raises(InputError, match="an image must be"):
         emphasis_map(np.zeros((4, 4, 5)), np.zeros((4, 4, 3), np.uint8))
 

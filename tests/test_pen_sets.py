@@ -97,6 +97,17 @@ def test_the_choice_beats_the_first_k_pens_and_kmeans_snapped_and_is_determinist
             assert other >= choice.difference - 1e-6
 
 
+def test_one_pen_of_a_set_is_the_single_pen_nearest_the_painting(impressionist):
+    pens = load_pen_set("stabilo-point-88").pens
+    choice = choose_pens(impressionist, pens, 1)
+    scale = min(1.0, 256 / max(impressionist.width, impressionist.height))
+    painting = impressionist.render(scale=scale)
+    alone = [mean_difference(painting, preview(impressionist, (pen,), scale=scale))
+             for pen in pens]
+    assert len(choice.pens) == 1 and choice.pens[0] == pens[int(np.argmin(alone))]
+    assert choice.difference == pytest.approx(min(alone), rel=1e-6)
+
+
 def test_a_plot_of_set_colon_k_uses_the_chosen_pens(impressionist):
     export = Export.from_options(impressionist.width, impressionist.height,
                                  pens="stabilo-point-88:4", size="100mm")

@@ -144,9 +144,10 @@ def test_a_smaller_frame_is_the_painting_scaled(painting, tmp_path):
     ({"side": MAX_SIDE + 1}, f"from 2 to {MAX_SIDE}"),
     ({"side": 1.5}, "must be a whole number"),
 ])
-def test_bad_options_are_refused_before_any_frame(options, words):
+@pytest.mark.parametrize("suffix", [".mp4", ".gif"])
+def test_bad_options_are_refused_before_any_frame(options, words, suffix):
     with pytest.raises(OptionError, match=words):
-        plan_timelapse(96, 64, ".mp4", **options)
+        plan_timelapse(96, 64, suffix, **options)
 
 
 def test_the_frame_count_bound_is_the_one_stated():

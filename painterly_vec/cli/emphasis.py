@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..files import real_path
 from .common import PROG, UsageError, check_output
 
 
@@ -29,13 +30,18 @@ def emphasis_inputs(args: argparse.Namespace) -> list[Path]:
     return [Path(args.emphasis)] if args.emphasis not in (None, "auto") else []
 
 
-def check_emphasis_options(args: argparse.Namespace, inputs: list[Path]) -> None:
-    """Before any work: --emphasis-out is a writable .png that is no input, and has a map."""
+def check_emphasis_options(args: argparse.Namespace, inputs: list[Path],
+                           outputs: list[Path]) -> None:
+    """Before any work: --emphasis-out is a writable .png that is no input and no other
+    output, and has a map."""
     if args.emphasis_out is None:
         return
     if args.emphasis is None:
         raise UsageError("--emphasis-out writes the map of --emphasis: give --emphasis too")
-    check_output(args.emphasis_out, ".png", "--emphasis-out", inputs)
+    target = check_output(args.emphasis_out, ".png", "--emphasis-out", inputs)
+    if any(real_path(target) == real_path(Path(other)) for other in outputs):
+        raise UsageError(f"--emphasis-out {str(args.emphasis_out)!r} is also another output; "
+                         "give the map a name of its own")
 
 
 def check_emphasis_file(args: argparse.Namespace) -> None:

@@ -205,7 +205,8 @@ def _cmd_paint(args: argparse.Namespace) -> int:
 
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", inputs)
-    check_emphasis_options(args, inputs)
+    check_emphasis_options(args, inputs, [path for path in (*outputs.values(), args.timelapse,
+                                                            args.animated_svg) if path])
     image, name = _read_input(args)
     emphasis = read_emphasis(args, image)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
@@ -230,7 +231,6 @@ def _cmd_paint(args: argparse.Namespace) -> int:
         painting = paint(image, style, seed=args.seed, work_size=args.work_size,
                          on_layer=report, emphasis=emphasis)
     report.done()
-    write_emphasis(args, emphasis)
 
     built = export.build(painting)
     if args.pen_previews is not None:
@@ -241,6 +241,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     with watch.written(painting, quiet=args.quiet):
         export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
+    write_emphasis(args, emphasis)  # once the painting's outputs are in place
     if outputs["svg"] is None:
         _stdout().write(built.text)
         sys.stdout.flush()

@@ -108,6 +108,10 @@ def _swap_search(terms: _Terms, start: np.ndarray) -> tuple[np.ndarray, float]:
     """From ``start``, the best swap of a chosen pen for one outside, until none helps."""
     chosen = np.sort(start)
     best = terms.difference(chosen)
+    if len(chosen) == 1:  # no second-nearest pen to fall back to: try every pen alone
+        scores = [terms.difference(np.array([j])) for j in range(terms.near.shape[1])]
+        j = int(np.argmin(scores))
+        return (np.array([j]), float(scores[j])) if scores[j] < best - 1e-9 else (chosen, best)
     rows = terms.rows
     while True:
         index, distance = _nearest_two(terms, chosen)

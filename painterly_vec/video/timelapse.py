@@ -82,13 +82,15 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
     if suffix == ".mp4":  # the encoder's 4:2:0 colour needs even sides
         sides = [max(2, 2 * round(n / 2)) for n in sides]
     drawing = max(1, round(seconds * FPS))
-    held = round(hold * FPS) if suffix == ".mp4" else 0
+    # A GIF holds its last frame by that frame's delay rather than by repeating it, but the
+    # budget counts the hold alike: two minutes in all (a GIF's delay stops at 655.35 s).
+    held = round(hold * FPS)
     if drawing + held > MAX_FRAMES:
         raise OptionError(f"timelapse_seconds {seconds:g} + timelapse_hold {hold:g} make "
                           f"{drawing + held:,} frames at {FPS} a second; a timelapse has at "
                           f"most {MAX_FRAMES:,} ({MAX_FRAMES // FPS} s)",
                           options=("timelapse_seconds", "timelapse_hold"))
-    return TimelapsePlan(sides[0], sides[1], drawing, held)
+    return TimelapsePlan(sides[0], sides[1], drawing, held if suffix == ".mp4" else 0)
 
 
 def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.ndarray]:
