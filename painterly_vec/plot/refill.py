@@ -47,6 +47,11 @@ class Refill:
         return cls(length, None if well is None else parse_point(well))
 
 
+# A coordinate of the well: a signed number, and a unit (mm if none).
+_COORDINATE = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z]*)\s*")
+WELL_REACH_MM = 1e6  # a well within a kilometre of the page, as pages are bounded
+
+
 def parse_point(text: str) -> tuple[float, float]:
     """``well``: "X,Y", each a length (mm if bare) that may be zero or negative.
 
@@ -60,18 +65,18 @@ def parse_point(text: str) -> tuple[float, float]:
         raise OptionError(f"well = {text!r} must be X,Y, e.g. 10mm,20mm", options=("well",))
     values = []
     for part in parts:
-        part = part.strip()
-        sign = -1.0 if part.startswith("-") else 1.0
-        bare = part[1:].strip() if part[:1] in "+-" and part else part
-        match = re.fullmatch(r"0*\.?0*([a-zA-Z]*)", bare)
-        if match and bare and bare[0] in "0.":  # zero: parse_length takes only positive ones
-            unit = match.group(1).lower()
-            if unit and unit not in MM_PER_UNIT:
-                raise OptionError(f"well {part!r}: unknown unit {unit!r}; use one of "
-                                  f"{', '.join(MM_PER_UNIT)}", options=("well",))
-            values.append(0.0)
-        else:
-            values.append(sign * parse_length(bare, what="well", default_unit="mm").mm)
+        match = _COORDINATE.fullmatch(part)
+        unit = (match.group(2) or "mm").lower() if match else ""
+        if not match or unit not in MM_PER_UNIT:
+            raise OptionError(f"well = {text!r}: {part.strip()!r} is not a length such as "
+                              f"-20mm or 1.5in (units: {', '.join(MM_PER_UNIT)})",
+                              options=("well",))
+        mm = float(match.group(1)) * MM_PER_UNIT[unit]
+        if not abs(mm) <= WELL_REACH_MM:  # also nan
+            raise OptionError(f"well = {text!r}: {part.strip()!r} is more than "
+                              f"{WELL_REACH_MM / 1000:g} m from the page's corner",
+                              options=("well",))
+        values.append(mm + 0.0)  # -0.0 as 0.0
     return values[0], values[1]
 
 
