@@ -118,6 +118,8 @@ def test_axidraw_without_speed_or_height_names_only_the_pauses(impressionist):
     ({"axidraw": True}, "axidraw applies to plots"),
     ({"pens": "2", "pen_height": 40}, "pen_height applies to AxiDraw layer names"),
     ({"pens": "2", "axidraw": True, "pen_height": 140}, "pen_height = 140 must be a percent"),
+    ({"pens": "2", "axidraw": True, "speed": 500}, "speed = 500 mm/s is 226.3% of AxiDraw's"),
+    ({"pens": "2", "axidraw": True, "speed": 1}, "is 0.5% of AxiDraw's top speed"),
     ({"plot_order": True}, "plot_order applies to plots (give pens or fill_pen): reordering"),
 ])
 def test_bad_refill_and_axidraw_options_are_refused(impressionist, options, message):

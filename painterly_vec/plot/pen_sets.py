@@ -59,8 +59,7 @@ def pen_set_path(name: str) -> Path:
     key = _key(name)
     if key not in builtin_pen_set_names():
         raise OptionError(f"unknown pen set {shown(name)}; built-in sets: "
-                          f"{', '.join(builtin_pen_set_names())} (or a .toml pen file)",
-                          options=("pens",))
+                          f"{', '.join(builtin_pen_set_names())}", options=("pens",))
     return Path(str(_sets_folder() / f"{key}.toml"))
 
 

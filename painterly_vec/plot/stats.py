@@ -2,8 +2,9 @@
 
 The time is an estimate without acceleration, so a plotter takes somewhat longer: pen-down
 length at the pen-down speed, pen-up travel at three times it, and a fixed time per lift.
-The defaults are AxiDraw's (its software's defaults): pen-down speed 25% of the 8.70 in/s
-limit, 50 mm/s; pen-up speed 75%; raising and lowering the pen about 0.13 s and 0.15 s.
+The defaults are near AxiDraw's (its software's defaults): pen-down speed 50 mm/s, a little
+under its 25% of the 8.70 in/s limit (55 mm/s); pen-up speed three times that (its 75%);
+raising and lowering the pen about 0.13 s and 0.15 s.
 """
 
 from __future__ import annotations
