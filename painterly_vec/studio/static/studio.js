@@ -308,22 +308,30 @@ async function estimate() {
   }
 }
 
+// A word as a POSIX shell reads it back: quoted when it holds anything but safe characters.
+function shellWord(text) {
+  const word = String(text);
+  return /^[\w@%+=:,./-]+$/.test(word) ? word : `'${word.replaceAll("'", "'\\''")}'`;
+}
+
 function showCommand() {
   const s = studio.settings;
-  const name = studio.stem;
-  const photo = studio.photo.example ? `--example ${studio.photo.example}` : studio.photo.name;
-  const common = `painterly-vec paint ${photo} --style ${name}.toml --seed ${s.seed}` +
+  const file = (suffix) => shellWord(`${studio.stem}${suffix}`);
+  const photo = studio.photo.example ? `--example ${studio.photo.example}`
+    : shellWord(studio.photo.name);
+  const common = `painterly-vec paint ${photo} --style ${file(".toml")} --seed ${s.seed}` +
     (s.work_size !== 1000 ? ` --work-size ${s.work_size}` : "") +
-    ($("#size").value ? ` --size ${$("#size").value}` : "");
+    ($("#size").value ? ` --size ${shellWord($("#size").value)}` : "");
   const pens = studio.penFile ? studio.penFile.name : $("#pens").value;
-  const plot = [pens && `--pens ${pens}`,
+  const plot = [pens && `--pens ${shellWord(pens)}`,
     $("#plot-order").checked && "--plot-order",
-    $("#fill-pen").value && `--fill-pen ${$("#fill-pen").value}`,
+    $("#fill-pen").value && `--fill-pen ${shellWord($("#fill-pen").value)}`,
     $("#visible-only").value !== "auto" &&
       ($("#visible-only").value === "on" ? "--visible-only" : "--no-visible-only"),
-    $("#speed").value && `--speed ${$("#speed").value}`].filter(Boolean).join(" ");
-  $("#command").textContent = `${common} -o ${name}.svg --png ${name}.png --pdf ${name}.pdf ` +
-    `--json ${name}.json\n${common} -o ${name}-plot.svg ${plot}`;
+    $("#speed").value && `--speed ${shellWord($("#speed").value)}`].filter(Boolean).join(" ");
+  $("#command").textContent = `${common} -o ${file(".svg")} --png ${file(".png")} ` +
+    `--pdf ${file(".pdf")} --json ${file(".json")}\n` +
+    `${common} -o ${file("-plot.svg")} ${plot}`;
 }
 
 // ---- Play: the strokes drawn again in their painted order ----
