@@ -100,7 +100,8 @@ class Watch:
                 except (OSError, PainterlyError) as error:
                     raise named_for(error, *made[-1]) from None
                 held = f" + {plan.hold} held" if plan.hold else ""
-                notes.append(f"timelapse: {plan.drawing}{held} frames of {plan.width} x "
+                frames = "frame" if plan.drawing + plan.hold == 1 else "frames"
+                notes.append(f"timelapse: {plan.drawing}{held} {frames} of {plan.width} x "
                              f"{plan.height} at {FPS} a second -> {self.timelapse}")
             if self.animated_svg is not None:
                 from ..files import write_text_atomic
