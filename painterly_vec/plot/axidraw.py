@@ -40,11 +40,13 @@ class AxiDraw:
         if pen_height is not None and not 0 <= pen_height <= 100:  # also refuses nan
             raise OptionError(f"pen_height = {pen_height:g} must be a percentage, 0 to 100",
                               options=("pen_height",))
-        percent = None if speed is None else round(speed / TOP_SPEED_MM_S * 100)
-        if percent is not None and not 1 <= percent <= 100:  # +S takes 1 to 100
-            raise OptionError(f"speed = {speed:g} mm/s is {speed / TOP_SPEED_MM_S:.1%} of "
-                              f"AxiDraw's top speed ({TOP_SPEED_MM_S:.0f} mm/s); its layer "
-                              "names take 1% to 100%", options=("speed",))
+        percent = None
+        if speed is not None:
+            percent = round(speed / TOP_SPEED_MM_S * 100)
+            if not 1 <= percent <= 100:  # +S takes 1 to 100
+                raise OptionError(f"speed = {speed:g} mm/s is {speed / TOP_SPEED_MM_S:.1%} of "
+                                  f"AxiDraw's top speed ({TOP_SPEED_MM_S:.0f} mm/s); its "
+                                  "layer names take 1% to 100%", options=("speed",))
         return cls(percent, None if pen_height is None else round(pen_height))
 
     def label(self, number: int, name: str, *, pause: bool) -> str:
