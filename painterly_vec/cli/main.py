@@ -180,7 +180,6 @@ class _LayerReport:
 
 def _cmd_paint(args: argparse.Namespace) -> int:
     from ..export import Export
-    from ..painter import paint
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
@@ -189,24 +188,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     style = resolve_style(args.style, args.set)
     inputs = [args.input] if args.input is not None else []
     inputs += emphasis_inputs(args)
-    outputs = {
-        "svg": None if args.output == "-" else check_output(Path(args.output), ".svg", "-o",
-                                                             inputs),
-        "png": args.png and check_output(args.png, ".png", "--png", inputs),
-        "pdf": args.pdf and check_output(args.pdf, ".pdf", "--pdf", inputs),
-        "json": args.json and check_output(args.json, ".json", "--json", inputs),
-    }
-    if args.layers_dir is not None:
-        check_folder(args.layers_dir, "--layers-dir")
-        for n in range(1, len(style.radii) + 1):
-            preview = args.layers_dir / f"layer_{n}.png"
-            if any(real_path(preview) == real_path(source) for source in inputs):
-                raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
-
-    if args.pen_previews is not None:
-        check_folder(args.pen_previews, "--pen-previews", inputs)
-    check_emphasis_options(args, inputs, [path for path in (*outputs.values(), args.timelapse,
-                                                            args.animated_svg) if path])
+    outputs = _check_paint_outputs(args, style, inputs)
     image, name = _read_input(args)
     emphasis = read_emphasis(args, image)
     export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
@@ -220,16 +202,7 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                             [path for path in outputs.values() if path])
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
-    budget = None
-    if args.strokes is not None:
-        from ..budget import paint_to_budget
-
-        painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
-                                           work_size=args.work_size, emphasis=emphasis)
-        report.replay(painting)
-    else:
-        painting = paint(image, style, seed=args.seed, work_size=args.work_size,
-                         on_layer=report, emphasis=emphasis)
+    painting, budget = _paint_or_budget(args, image, style, emphasis, report)
     report.done()
 
     built = export.build(painting)
@@ -251,6 +224,44 @@ def _cmd_paint(args: argparse.Namespace) -> int:
                        built.travel, scale)
         _print_plot(built)
     return 0
+
+
+def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) -> dict:
+    """Before any work: every output ``paint`` writes is a writable file of its kind that is no
+    input (and the emphasis map no other output); the outputs by kind (None: not asked)."""
+    outputs = {
+        "svg": None if args.output == "-" else check_output(Path(args.output), ".svg", "-o",
+                                                             inputs),
+        "png": args.png and check_output(args.png, ".png", "--png", inputs),
+        "pdf": args.pdf and check_output(args.pdf, ".pdf", "--pdf", inputs),
+        "json": args.json and check_output(args.json, ".json", "--json", inputs),
+    }
+    if args.layers_dir is not None:
+        check_folder(args.layers_dir, "--layers-dir")
+        for n in range(1, len(style.radii) + 1):
+            preview = args.layers_dir / f"layer_{n}.png"
+            if any(real_path(preview) == real_path(source) for source in inputs):
+                raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
+    if args.pen_previews is not None:
+        check_folder(args.pen_previews, "--pen-previews", inputs)
+    check_emphasis_options(args, inputs, [path for path in (*outputs.values(), args.timelapse,
+                                                            args.animated_svg) if path])
+    return outputs
+
+
+def _paint_or_budget(args: argparse.Namespace, image, style, emphasis, report):
+    """The painting, and the budget it was held to (None without ``--strokes``)."""
+    from ..painter import paint
+
+    if args.strokes is None:
+        return paint(image, style, seed=args.seed, work_size=args.work_size, on_layer=report,
+                     emphasis=emphasis), None
+    from ..budget import paint_to_budget
+
+    painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
+                                       work_size=args.work_size, emphasis=emphasis)
+    report.replay(painting)
+    return painting, budget
 
 
 def _scale_note(shape, work_size, budget) -> str:

@@ -114,14 +114,19 @@ def cmd_video(args: argparse.Namespace) -> int:
     if show:
         sys.stderr.write("\r\033[K")
     if not args.quiet:
-        rate = job.painted / elapsed if elapsed > 0 else 0.0
-        extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
-        notes = f", {job.cuts} scene cuts" if job.cuts else ""
-        notes += f", {source.skipped} unreadable frames skipped" if source.skipped else ""
-        notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
-        mean = job.strokes / job.painted if job.painted else 0
-        segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
-        print(f"{PROG}: painted {job.painted} frames in {segments} "
-              f"({settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "
-              f"{rate:.2f} frames/s{notes} -> {args.output}{extras}", file=sys.stderr)
+        print(_summary(args, job, source.skipped, elapsed), file=sys.stderr)
     return 0
+
+
+def _summary(args: argparse.Namespace, job, skipped: int, elapsed: float) -> str:
+    """The line a finished video job ends with: what it painted, how fast, where."""
+    rate = job.painted / elapsed if elapsed > 0 else 0.0
+    extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
+    notes = f", {job.cuts} scene cuts" if job.cuts else ""
+    notes += f", {skipped} unreadable frames skipped" if skipped else ""
+    notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
+    mean = job.strokes / job.painted if job.painted else 0
+    segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
+    return (f"{PROG}: painted {job.painted} frames in {segments} "
+            f"({job.settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "
+            f"{rate:.2f} frames/s{notes} -> {args.output}{extras}")
