@@ -240,6 +240,20 @@ def test_every_download_is_what_the_command_writes(page, photo, tmp_path, capsys
     assert page.input_value("#style") == f"file: {style.name}"
 
 
+def test_automatic_emphasis_paints_as_the_command_paints_it(page, photo, tmp_path):
+    page.set_input_files("#photo-file", str(photo))
+    wait_until(lambda: page.evaluate("studio.painting !== null"))
+    page.select_option("#emphasis", "auto")
+    wait_until(lambda: page.evaluate("studio.painting && studio.settings.emphasis === 'auto'"))
+    assert "--emphasis auto" in page.inner_text("#command")
+    name, svg = download(page, "svg")
+    out = tmp_path / "cli.svg"
+    assert main(["paint", str(photo), "-o", str(out), "--emphasis", "auto", "-q"]) == 0
+    plain = tmp_path / "plain.svg"
+    assert main(["paint", str(photo), "-o", str(plain), "-q"]) == 0
+    assert svg == out.read_bytes() != plain.read_bytes()
+
+
 def test_a_pen_file_plots_as_the_command_plots_it(page, photo, tmp_path):
     bad = tmp_path / "bad-pens.toml"
     bad.write_text('[[pen]]\nname = "black"\n')

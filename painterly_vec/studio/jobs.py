@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import OptionError, PainterlyError
+from ..errors import OptionError, PainterlyError, shown
 from ..model import Layer, Painting
 from ..painter import paint
 from ..plot.svg import slug
@@ -56,12 +56,14 @@ class Photo:
 
 @dataclass(frozen=True)
 class Settings:
-    """What a painting is made of: a photo, a style, a seed and a working size."""
+    """What a painting is made of: a photo, a style, a seed, a working size and an emphasis
+    ("auto" or None: the page holds no map of its own)."""
 
     photo_id: str
     style: Style
     seed: int = 0
     work_size: int | None = WORK_SIZE
+    emphasis: str | None = None
 
     @classmethod
     def from_json(cls, data: Any) -> Settings:
@@ -76,7 +78,10 @@ class Settings:
         work_size = data.get("work_size", WORK_SIZE)
         work_size = None if work_size == "full" else work_size
         check_work_size(work_size)
-        return cls(str(data.get("photo", "")), style, seed, work_size)
+        emphasis = data.get("emphasis")
+        if emphasis not in (None, "auto"):
+            raise OptionError(f"emphasis = {shown(emphasis)} must be null or 'auto'")
+        return cls(str(data.get("photo", "")), style, seed, work_size, emphasis)
 
 
 @dataclass(eq=False)
@@ -185,7 +190,8 @@ class Studio:
 
                 settings = job.settings
                 painting = paint(job.photo.image, settings.style, seed=settings.seed,
-                                 work_size=settings.work_size, on_layer=on_layer)
+                                 work_size=settings.work_size, on_layer=on_layer,
+                                 emphasis=settings.emphasis)
             finally:
                 self.painters.release()
             done = Done(painting, settings, job.photo, self.max_pixels)

@@ -178,7 +178,7 @@ async function paint() {
   message("");
   status("painting…");
   const settings = { session: studio.session, photo: studio.photo.id, style: readStyle(),
-    seed: readSeed(), work_size: readWorkSize() };
+    seed: readSeed(), work_size: readWorkSize(), emphasis: $("#emphasis").value || null };
   try {
     const response = await call("/api/paint", { method: "POST", body: JSON.stringify(settings),
       headers: { "Content-Type": "application/json" }, signal: controller.signal });
@@ -321,6 +321,7 @@ function showCommand() {
     : shellWord(studio.photo.name);
   const common = `painterly-vec paint ${photo} --style ${file(".toml")} --seed ${s.seed}` +
     (s.work_size !== 1000 ? ` --work-size ${s.work_size}` : "") +
+    (s.emphasis ? ` --emphasis ${s.emphasis}` : "") +
     ($("#size").value ? ` --size ${shellWord($("#size").value)}` : "");
   const pens = studio.penFile ? studio.penFile.name : $("#pens").value;
   const plot = [pens && `--pens ${shellWord(pens)}`,
@@ -398,7 +399,9 @@ async function start() {
   split();
 
   fields.addEventListener("change", repaint);
-  for (const id of ["#seed", "#work-size"]) $(id).addEventListener("change", repaint);
+  for (const id of ["#seed", "#work-size", "#emphasis"]) {
+    $(id).addEventListener("change", repaint);
+  }
   $("#style").addEventListener("change", () => {
     setStyle(setup.styles.find((s) => s.key === $("#style").value).values);
     repaint();
