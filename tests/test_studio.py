@@ -254,6 +254,25 @@ def test_automatic_emphasis_paints_as_the_command_paints_it(page, photo, tmp_pat
     assert svg == out.read_bytes() != plain.read_bytes()
 
 
+def test_a_built_in_pen_set_plots_as_the_command_plots_it(page, photo, tmp_path):
+    page.set_input_files("#photo-file", str(photo))
+    wait_until(lambda: page.evaluate("studio.painting !== null"))
+    assert "stabilo-point-88" in page.evaluate(
+        "[...document.querySelectorAll('#pen-sets option')].map((o) => o.value)")
+    page.fill("#pens", "stabilo-point-88:3")
+    page.dispatch_event("#pens", "change")
+    page.wait_for_selector("#pen-previews figure:nth-child(3)", state="attached")
+    assert "--pens stabilo-point-88:3" in page.inner_text("#command")
+    _, plot = download(page, "plot")
+    out = tmp_path / "cli.svg"
+    assert main(["paint", str(photo), "-o", str(out), "--pens", "stabilo-point-88:3", "-q"]) == 0
+    assert plot == out.read_bytes()
+    # A name that is no built-in set is refused, a file of the server's disk above all.
+    page.fill("#pens", "/etc/passwd")
+    page.dispatch_event("#pens", "change")
+    wait_until(lambda: "must be a number of pens" in page.inner_text("#estimate"))
+
+
 def test_a_pen_file_plots_as_the_command_plots_it(page, photo, tmp_path):
     bad = tmp_path / "bad-pens.toml"
     bad.write_text('[[pen]]\nname = "black"\n')

@@ -9,6 +9,7 @@ from collections.abc import Mapping
 from ..errors import OptionError
 from ..export import Export
 from ..images import encode_png
+from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.render import render_plot
 from .jobs import Done, Held
 
@@ -17,6 +18,13 @@ KINDS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
          "png": (".png", "image/png"), "json": (".json", "application/json"),
          "plot": ("-plot.svg", "image/svg+xml"), "toml": (".toml", "application/toml")}
 PREVIEW_SIDE = 480  # pixels across a pen's preview in the page
+
+
+def _builtin_set(text: str) -> bool:
+    """Whether ``text`` is a built-in pen set's key, with ":K" or not: never a file of this
+    disk, which a pen file's name would be."""
+    name, colon, count = text.partition(":")
+    return name in builtin_pen_set_names() and (not colon or count.isdigit())
 
 
 def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
@@ -33,9 +41,9 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
     options: dict = {"size": text("size"), "max_pixels": done.max_pixels}
     if plot:
         count = text("pens")
-        if count is not None and not count.isdigit():  # a number: never a file of this disk
-            raise OptionError(f"pens = {count!r} must be a number of pens (1 or more)",
-                              options=("pens",))
+        if count is not None and not (count.isdigit() or _builtin_set(count)):
+            raise OptionError(f"pens = {count!r} must be a number of pens (1 or more) or a "
+                              "built-in pen set, NAME or NAME:K", options=("pens",))
         pens: str | tuple | None = count
         if text("pen_file") is not None:
             pens = None if pen_files is None else pen_files.get(query["pen_file"])

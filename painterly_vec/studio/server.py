@@ -27,6 +27,7 @@ from ..errors import InputError, OptionError, PainterlyError
 from ..hexcolors import hex_color
 from ..images import EXAMPLES, decode_photo, encode_png, example_image
 from ..limits import max_file_bytes
+from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.pens import DEFAULT_PEN_MM, pens_from_toml
 from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
@@ -109,6 +110,7 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         photo = None if held is None else {"id": first, **_photo_info(held)}
         return JSONResponse({
             "fields": style_fields(), "styles": styles, "examples": list(EXAMPLES),
+            "pen_sets": builtin_pen_set_names(),
             "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
             "plot": {"speed": DEFAULT_SPEED, "max_speed": MAX_SPEED, "pen_mm": DEFAULT_PEN_MM},
             "photo": photo, "max_pixels": studio.max_pixels}, headers=HEADERS)

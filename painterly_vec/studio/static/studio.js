@@ -388,6 +388,7 @@ async function start() {
     style.key));
   for (const name of setup.examples) $("#example").append(element("option", { value: name },
     name));
+  for (const name of setup.pen_sets) $("#pen-sets").append(element("option", { value: name }));
   $("#style").value = studio.style;
   setStyle(setup.styles.find((s) => s.key === studio.style).values);
   $("#work-size").value = setup.work_size.default;
