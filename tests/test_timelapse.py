@@ -217,9 +217,7 @@ def test_a_full_disk_leaves_no_output_and_names_the_file(tmp_path, capsys, size,
 
 @pytest.mark.parametrize("suffix", [".gif", ".mp4"])
 def test_memory_does_not_grow_with_the_frames(painting, tmp_path, suffix):
-    # numpy's arrays are traced: frames kept until the end would add a frame's bytes each, 90
-    # frames' more for the longer run. A few frames of slack: the peak moves by a frame or two
-    # with where the collector frees the last frame's arrays.
+    # numpy's arrays are traced: frames kept until the end would add a frame's bytes each.
     import tracemalloc
 
     peaks = []
@@ -232,7 +230,7 @@ def test_memory_does_not_grow_with_the_frames(painting, tmp_path, suffix):
         finally:
             tracemalloc.stop()
     frame = plan.width * plan.height * 3
-    assert plan.drawing == 100 and peaks[1] < peaks[0] + 10 * frame, (peaks, frame)
+    assert plan.drawing == 100 and peaks[1] < peaks[0] + 2 * frame, (peaks, frame)
 
 
 @pytest.mark.parametrize("suffix", [".gif", ".mp4"])

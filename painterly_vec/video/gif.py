@@ -74,7 +74,11 @@ class GifWriter:
             part = np.where(changed[box], indices[box], _TRANSPARENT).astype(np.uint8)
             frame, offset = self._frame(part), (int(columns[0]), int(rows[0]))
             info["transparency"] = _TRANSPARENT
-        self.file.write(b"".join(GifImagePlugin.getdata(frame, offset, **info)))
+        chunks = GifImagePlugin.getdata(frame, offset, **info)
+        self.file.write(b"".join(chunks))
+        # Pillow returns a list held by a class it makes at each call, which only the cycle
+        # collector frees: emptied here, a frame's bytes do not stay until it runs.
+        chunks.clear()
         self._previous = indices
         self.written += 1
 
