@@ -12,9 +12,9 @@ import errno
 import os
 import stat
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
-from .errors import InputError
+from .errors import InputError, PainterlyError
 
 # The kinds of file that are not regular, as a message names them.
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISCHR, "a character device"),
@@ -82,6 +82,19 @@ def read_regular_file(path: Path) -> bytes:
             return file.read()
         except OSError as error:
             raise _unopenable(Path(path), error) from None
+
+
+def settings_table(text: str, source: str, error: type[PainterlyError]) -> dict[str, Any]:
+    """A settings file's TOML text as a table; ``error`` naming ``source`` when it is not TOML
+    or nests deeper than tomllib, which reads nested arrays and tables recursively, can go."""
+    import tomllib
+
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as problem:
+        raise error(f"{source} is not valid TOML ({problem})") from None
+    except RecursionError:
+        raise error(f"{source} is nested too deeply to read") from None
 
 
 # The most a settings file (a style, a pen file) may hold: ours are a few hundred bytes.

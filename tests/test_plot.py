@@ -67,7 +67,7 @@ def test_pen_file_and_nearest_pen(tmp_path):
     ('[[pen]]\nname = "x"\ncolor = "red"', "colour 'red' is not #rrggbb"),
     ('[[pen]]\ncolor = "#000000"\nwidth = "2ft"', "unknown unit"),
     ('[[pen]]\ncolor = "#000000"\nink = 3', "unknown key 'ink'"),
-    ("[[pen]\n", "is not TOML"),
+    ("[[pen]\n", "is not valid TOML"),
 ])
 def test_bad_pen_files_name_the_problem(tmp_path, text, message):
     path = tmp_path / "pens.toml"

@@ -332,11 +332,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_styles(args: argparse.Namespace) -> int:
     from ..style import builtin_style_names, load_style
 
-    names = builtin_style_names()
-    width = max(len(n) for n in names)
-    for name in names:
-        style = load_style(name)
-        print(f"{name:<{width}}  {style.description}")
+    _print_listing({name: load_style(name).description for name in builtin_style_names()})
     return 0
 
 
@@ -346,12 +342,15 @@ def _cmd_pens(args: argparse.Namespace) -> int:
     if args.pens_command == "show":
         _stdout().write(pen_set_text(args.set))
         return 0
-    names = builtin_pen_set_names()
-    width = max(len(n) for n in names)
-    for name in names:
-        pen_set = load_pen_set(name)
-        print(f"{name:<{width}}  {pen_set.description}")
+    _print_listing({name: load_pen_set(name).description for name in builtin_pen_set_names()})
     return 0
+
+
+def _print_listing(descriptions: dict[str, str]) -> None:
+    """One line each: a name, padded to the longest, and its description."""
+    width = max(len(name) for name in descriptions)
+    for name, description in descriptions.items():
+        print(f"{name:<{width}}  {description}")
 
 
 def _cmd_style_show(args: argparse.Namespace) -> int:

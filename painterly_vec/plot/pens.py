@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -10,7 +9,7 @@ import numpy as np
 
 from ..errors import InputError, OptionError, shown
 from ..hexcolors import parse_hex
-from ..input_files import read_settings_file
+from ..input_files import read_settings_file, settings_table
 from ..page import parse_length
 
 DEFAULT_PEN_MM = 0.5
@@ -65,13 +64,7 @@ def load_pens(path: Path) -> tuple[Pen, ...]:
 def pens_from_toml(text: str, source: str = "pen file") -> tuple[Pen, ...]:
     """The pens of a pen file's TOML text (see :func:`load_pens`); ``source`` names the file
     in messages."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise OptionError(f"{source} is not TOML ({error})") from None
-    except RecursionError:  # tomllib reads nested arrays and tables recursively
-        raise OptionError(f"{source} is nested too deeply to read") from None
-    tables = data.get("pen")
+    tables = settings_table(text, source, OptionError).get("pen")
     if not isinstance(tables, list) or not tables:
         raise OptionError(f"{source} defines no pens (it needs [[pen]] tables)")
     pens = []

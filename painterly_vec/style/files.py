@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError, StyleError, shown
-from ..input_files import read_settings_file
+from ..input_files import read_settings_file, settings_table
 from .core import Style, from_mapping
 
 
@@ -76,13 +76,7 @@ def load_style(style: str | Path | Style) -> Style:
 
 def parse_style(text: str, source: str = "style") -> Style:
     """A style from TOML text; ``source`` names it in error messages."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise StyleError(f"{source}: not valid TOML: {error}") from None
-    except RecursionError:  # tomllib reads nested arrays and tables recursively
-        raise StyleError(f"{source}: nested too deeply to read") from None
-    return from_mapping(data, source)
+    return from_mapping(settings_table(text, source, StyleError), source)
 
 
 def parse_override(assignment: str) -> tuple[str, Any]:
