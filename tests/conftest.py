@@ -48,3 +48,14 @@ def painted(astronaut):
 def pytest_addoption(parser):
     parser.addoption("--update-golden", action="store_true",
                      help="rewrite tests/data/golden/ from the current outputs")
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory, astronaut):
+    """A 64 x 64 crop of the astronaut, as a PNG file and as its pixels."""
+    import cv2
+
+    crop = np.ascontiguousarray(astronaut[20:84, 30:94])
+    path = tmp_path_factory.mktemp("in") / "small.png"
+    cv2.imwrite(str(path), crop[..., ::-1])
+    return path, crop

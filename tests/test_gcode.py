@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import re
 
-import cv2
 import numpy as np
 import pytest
 import vpype
@@ -17,14 +16,6 @@ import painterly_vec as pv
 from painterly_vec.export import Export
 
 SIZE_MM = 64.0
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory, astronaut):
-    crop = np.ascontiguousarray(astronaut[20:84, 30:94])
-    path = tmp_path_factory.mktemp("in") / "small.png"
-    cv2.imwrite(str(path), crop[..., ::-1])
-    return path, crop
 
 
 def run(*args: str) -> None:

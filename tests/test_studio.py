@@ -156,13 +156,18 @@ def test_an_upload_paints_and_its_layers_arrive_in_order(page, photo, tmp_path):
     assert shown == strokes and len(strokes) > 100
 
 
-def test_a_changed_control_repaints_and_cancels_the_painting_under_way(page, server):
+def start_a_long_painting(page) -> None:
+    """The full-size astronaut with the slow settings, its first layer arrived."""
     page.select_option("#example", "astronaut")
     page.fill("#work-size", "full")
     for name, value in LONG.items():
         set_field(page, name, value)
     page.click("#open-example")
     wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+
+
+def test_a_changed_control_repaints_and_cancels_the_painting_under_way(page, server):
+    start_a_long_painting(page)
     first = page.evaluate("studio.job")
     set_field(page, "radii", "32, 16")
     painted(page, 60_000)
@@ -179,12 +184,7 @@ def test_a_closed_tab_cancels_its_painting(browser, server):
     page = browser.new_page()
     page.goto(server)
     page.wait_for_selector("#fields .field", state="attached")
-    page.select_option("#example", "astronaut")
-    page.fill("#work-size", "full")
-    for name, value in LONG.items():
-        set_field(page, name, value)
-    page.click("#open-example")
-    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+    start_a_long_painting(page)
     job = page.evaluate("studio.job")
     page.close()
     outcome = wait_until(lambda: next((o for o in status(server)["recent"]

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ElementTree
 
-import cv2
-import numpy as np
 import pytest
 import vpype
 import vpype_cli
@@ -17,14 +15,6 @@ from painterly_vec.export import Export
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
 PX_PER_MM = 96 / 25.4
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory, astronaut):
-    crop = np.ascontiguousarray(astronaut[20:84, 30:94])
-    path = tmp_path_factory.mktemp("in") / "small.png"
-    cv2.imwrite(str(path), crop[..., ::-1])
-    return path, crop
 
 
 def test_one_layer_per_pen_with_its_colour_width_and_name_on_the_page(small):
