@@ -3,8 +3,8 @@
 The strokes are the raster's (:class:`~painterly_vec.raster.CairoDrawing`): each one its
 B-spline's Bezier chain, kept as curves, so the PDF shows what the SVG shows without the SVG
 being parsed again (for the 29,045 strokes of astronaut in Impressionist, 2.1 s against
-cairosvg's 16.1 s, nearly all of it cairo writing the file: ``bench/bench_outputs.py``). Plots, whose SVG is their only form, still go through
-cairosvg (:func:`svg_to_pdf`).
+cairosvg's 16.1 s, nearly all of it cairo writing the file: ``bench/bench_outputs.py``).
+Plots, whose SVG is their only form, still go through cairosvg (:func:`svg_to_pdf`).
 """
 
 from __future__ import annotations
