@@ -261,6 +261,8 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
             time.sleep(0.02)
         else:
             raise AssertionError("the batch started no workers")
+        # Again, now that the workers are there: they may have come after the last snapshot.
+        started = descendants(client.pid)
         assert len(started) >= 4, started
         os.kill(client.pid, signal.SIGKILL)
         client.wait(timeout=10)
