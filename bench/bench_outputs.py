@@ -17,6 +17,7 @@ from skimage import data
 
 import painterly_vec as pv
 from painterly_vec.export import Export
+from painterly_vec.options import OutputOptions
 from painterly_vec.pdf import svg_to_pdf
 
 
@@ -38,15 +39,15 @@ def main() -> None:
     args = parser.parse_args()
     photo = getattr(data, args.image)()
     painting = pv.paint(photo, args.style, seed=0)
-    export = Export.from_options(painting.width, painting.height)
-    built = export.build(painting)
+    export = Export.prepare(OutputOptions(), painting.width, painting.height)
+    svg = export.svg_text(painting)
     print(f"{args.image} in {args.style}: {painting.stroke_count} strokes; "
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
     outputs = {
-        "SVG text": lambda: export.build(painting).text,
-        "PNG": lambda: export.png(painting, built.drawing),
-        "PDF from the strokes": lambda: export.pdf(built),
-        "PDF through cairosvg": lambda: svg_to_pdf(built.text),
+        "SVG text": lambda: export.svg_text(painting),
+        "PNG": lambda: export.encode(painting, ("png",)),
+        "PDF from the strokes": lambda: export.encode(painting, ("pdf",)),
+        "PDF through cairosvg": lambda: svg_to_pdf(svg),
     }
     for name, work in outputs.items():
         seconds, size = best_of(args.repeat, work)

@@ -22,6 +22,7 @@ import numpy as np
 import painterly_vec as pv
 from painterly_vec.export import Export
 from painterly_vec.images import encode_png, example_image
+from painterly_vec.options import OutputOptions
 from painterly_vec.plot.pen_sets import builtin_pen_set_names, load_pen_set
 from painterly_vec.plot.pick import choose_pens, mean_difference, preview, snapped_kmeans
 
@@ -89,10 +90,11 @@ def write_figures() -> None:
     shown = face.render(scale=4)
     panels = [_labelled(shown, "painting")]
     for label, visible in (("by pens, stacked", False), ("by pens, visible only", True)):
-        export = Export.from_options(face.width, face.height, size="50mm",
-                                     pens="stabilo-point-88:6", fill_pen="0.4mm",
-                                     visible_only=visible, dpi=4 * 96 * 192 / (50 / 25.4 * 96))
-        image = cv2.imdecode(np.frombuffer(export.png(face), np.uint8), cv2.IMREAD_COLOR)
+        options = OutputOptions.parse(size="50mm", pens="stabilo-point-88:6", fill_pen="0.4mm",
+                                      visible_only=visible, dpi=4 * 96 * 192 / (50 / 25.4 * 96))
+        export = Export.prepare(options, face.width, face.height)
+        png = export.encode(export.build(face), ("png",))["png"]
+        image = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
         image = cv2.resize(image[..., ::-1], shown.shape[1::-1], interpolation=cv2.INTER_AREA)
         panels.append(_labelled(image, f"{label}: dE {mean_difference(shown, image):.1f}"))
     figure = np.concatenate(panels, axis=1)

@@ -20,6 +20,7 @@ import time
 import painterly_vec as pv
 from painterly_vec.export import Export
 from painterly_vec.images import example_image
+from painterly_vec.options import OutputOptions
 
 
 def main() -> None:
@@ -28,10 +29,11 @@ def main() -> None:
     for label, options in [("4 pens", {"pens": "4"}),
                            ("8 pens", {"pens": "8"}),
                            ("6 pens, fill 0.5 mm", {"pens": "6", "fill_pen": "0.5mm"})]:
-        export = Export.from_options(painting.width, painting.height, size="200mm",
-                                     plot_order=True, **options)
+        export = _export(painting, plot_order=True, **options)
         started = time.perf_counter()
-        _, travel = export.svg(painting)
+        plot = export.build(painting)
+        plot.to_svg()
+        travel = plot.travel
         elapsed = time.perf_counter() - started
         print(f"{label:>22}: {travel.before / 1000:8.1f} m as painted -> "
               f"{travel.after / 1000:6.2f} m plotted ({travel.before / travel.after:5.1f}x "
@@ -40,16 +42,16 @@ def main() -> None:
     for label, options in [("centre lines", {}), ("centre lines, visible", {"visible_only": True}),
                            ("fill 0.5 mm, all", {"fill_pen": "0.5mm", "visible_only": False}),
                            ("fill 0.5 mm, visible", {"fill_pen": "0.5mm"})]:
-        export = Export.from_options(painting.width, painting.height, size="200mm", pens="4",
-                                     plot_order=True, **options)
+        export = _export(painting, pens="4", plot_order=True, **options)
         started = time.perf_counter()
-        built = export.build(painting)
+        plot = export.build(painting)
+        text = plot.to_svg()
         elapsed = time.perf_counter() - started
-        seconds, megabytes, paths = _vpype_read(built.text)
-        stats = built.stats
+        seconds, megabytes, paths = _vpype_read(text)
+        stats = plot.stats
         print(f"{label:>22}: pen down {stats.down_mm / 1000:7.1f} m, pen up "
               f"{stats.up_mm / 1000:5.1f} m, {stats.lifts:6d} lifts, {stats.seconds / 3600:5.1f} h "
-              f"at {stats.speed:g} mm/s; SVG {len(built.text) / 1e6:5.1f} MB in {elapsed:4.1f} s; "
+              f"at {stats.speed:g} mm/s; SVG {len(text) / 1e6:5.1f} MB in {elapsed:4.1f} s; "
               f"vpype read {seconds:5.1f} s, {megabytes:5.0f} MB peak, {paths} paths")
 
 
@@ -74,3 +76,9 @@ def _vpype_read(text: str) -> tuple[float, float, int]:
 
 if __name__ == "__main__":
     main()
+
+
+def _export(painting, **options) -> Export:
+    """The export of a plot printed 200 mm wide with these options, as typed."""
+    return Export.prepare(OutputOptions.parse(size="200mm", **options), painting.width,
+                          painting.height)

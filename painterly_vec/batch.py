@@ -18,60 +18,38 @@ from typing import Any
 
 from .engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
 from .errors import InputError, OptionError, PainterlyError, shown
-from .export import Export
+from .export import KINDS, Export
 from .files import real_path, write_bytes_atomic
 from .images import IMAGE_SUFFIXES, read_image_bytes
-from .limits import DEFAULT_MAX_PIXELS
+from .options import OutputOptions
 from .style import Style, load_style
-from .worksize import WORK_SIZE
-
-OUTPUT_KINDS = ("svg", "png", "pdf", "json")
+from .worksize import WORK_SIZE, check_work_size
 
 
 @dataclass(frozen=True)
 class BatchSettings:
-    """How every image of a batch is painted and written.
+    """How every image of a batch is painted and written: the task's settings.
 
-    The print and plot options are those of ``painterly-vec paint`` (see
-    :meth:`painterly_vec.export.Export.from_options`); ``pens`` is a count or pens already read
-    from a pen file, so that workers need not see the file. ``emphasis`` is None or "auto"
-    (each image's own emphasis map, see :mod:`painterly_vec.emphasis`).
+    ``outputs`` holds "svg" and any of "png", "pdf", "json"; ``options`` the print and plot
+    options of every image (each image's printed size follows its own shape); ``emphasis`` is
+    None or "auto" (each image's own emphasis map, see :mod:`painterly_vec.emphasis`).
     """
 
     style: Style
     seed: int = 0
     outputs: tuple[str, ...] = ("svg",)
-    size: str | None = None
-    width: str | None = None
-    height: str | None = None
-    dpi: float | None = None
-    pens: Any = None
-    plot_order: bool = False
-    fill_pen: str | None = None
-    speed: float | None = None
-    visible_only: bool | None = None
-    max_pixels: int = DEFAULT_MAX_PIXELS
+    options: OutputOptions = OutputOptions()
     work_size: int | None = WORK_SIZE
-    refill: str | None = None
-    well: str | None = None
-    axidraw: bool = False
-    pen_height: float | None = None
     emphasis: str | None = None
 
     def __post_init__(self) -> None:
+        if set(self.outputs) - set(KINDS) or "svg" not in self.outputs:
+            raise OptionError(f"outputs {self.outputs} must hold 'svg' and only "
+                              f"{', '.join(KINDS)}")
         if self.emphasis not in (None, "auto"):
             raise OptionError(f"emphasis = {shown(self.emphasis)} must be None or 'auto' (a "
                               "batch finds each image's map)", options=("emphasis",))
-
-    def export(self, width_px: int, height_px: int) -> Export:
-        """The image's :class:`Export`: its printed size depends on its own shape."""
-        return Export.from_options(width_px, height_px, size=self.size, width=self.width,
-                                   height=self.height, dpi=self.dpi, pens=self.pens,
-                                   plot_order=self.plot_order, fill_pen=self.fill_pen,
-                                   seed=self.seed, speed=self.speed,
-                                   visible_only=self.visible_only, max_pixels=self.max_pixels,
-                                   refill=self.refill, well=self.well, axidraw=self.axidraw,
-                                   pen_height=self.pen_height)
+        check_work_size(self.work_size)
 
 
 @dataclass(frozen=True)
@@ -162,21 +140,21 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
     from .images import convert_to_rgb8, decode_image
     from .painter import paint
 
-    image, note = convert_to_rgb8(decode_image(data, name, settings.max_pixels))
-    export = settings.export(image.shape[1], image.shape[0])
-    if "png" in settings.outputs:
-        export.png_scale(image.shape[1], image.shape[0])  # too large: fail before painting
+    image, note = convert_to_rgb8(decode_image(data, name, settings.options.max_pixels))
+    export = Export.prepare(settings.options, image.shape[1], image.shape[0],
+                            seed=settings.seed, radii=settings.style.radii,
+                            png="png" in settings.outputs)
     painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size,
                      emphasis=settings.emphasis)
-    files, _ = export.encode(painting, png="png" in settings.outputs,
-                             pdf="pdf" in settings.outputs, json="json" in settings.outputs)
-    return {"files": {kind: files[kind] for kind in settings.outputs},
+    files = export.encode(export.build(painting), settings.outputs)
+    return {"files": files,
             "strokes": painting.stroke_count, "note": note, "peak_mb": peak_memory_mb()}
 
 
 def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
                out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
-               json: bool = False, settings: BatchSettings | None = None,
+               json: bool = False, options: OutputOptions | None = None,
+               work_size: int | None = WORK_SIZE, emphasis: str | None = None,
                workers: int | None = None, scheduler: str | None = None,
                executor: Any = None, force: bool = False,
                on_image: Callable[[ImageResult], None] | None = None) -> BatchReport:
@@ -188,15 +166,20 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     inputs : sequence of str or Path
         Image files, folders of images and glob patterns.
     style : str, Path or Style
-        The style of every image (ignored when ``settings`` is given).
+        The style of every image.
     out_dir : str or Path
         Where the outputs go; made if it does not exist (its parent must).
     seed : int
         The random seed of every image.
     png, pdf, json : bool
         Also write these outputs.
-    settings : BatchSettings, optional
-        Every option at once, print and plot options included.
+    options : OutputOptions, optional
+        The print and plot options (see :class:`~painterly_vec.options.OutputOptions`).
+    work_size : int or None
+        Paint an image whose longer side is larger as if scaled to this many pixels (None:
+        every pixel).
+    emphasis : "auto", optional
+        Fine strokes on each image's faces and salient regions.
     workers : int, optional
         Local worker processes (default: every core; 1 paints in this process).
     scheduler : str, optional
@@ -227,13 +210,10 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     """
     started = time.perf_counter()
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
-    if settings is None:
-        kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json))
-                                 if on)
-        settings = BatchSettings(style=load_style(style), seed=seed, outputs=kinds)
-    elif set(settings.outputs) - set(OUTPUT_KINDS) or "svg" not in settings.outputs:
-        raise OptionError(f"outputs {settings.outputs} must hold 'svg' and only "
-                          f"{', '.join(OUTPUT_KINDS)}")
+    kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
+    settings = BatchSettings(style=load_style(style),
+                             seed=seed, outputs=kinds, options=options or OutputOptions(),
+                             work_size=work_size, emphasis=emphasis)
     sources = collect_images(inputs)
     out_dir = Path(out_dir)
     _check_out_dir(out_dir, sources, settings.outputs)
@@ -283,7 +263,7 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
     """Each image's task, its file read only when a worker is free for it."""
     for source in sources:
         try:
-            data = read_image_bytes(source, settings.max_pixels)
+            data = read_image_bytes(source, settings.options.max_pixels)
         except InputError as error:  # one image's problem does not stop the batch
             record(ImageResult(source, "failed", error=str(error), error_options=error.options))
             continue

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 from .errors import InputError, OptionError
-from .export import Built, Export
+from .export import Drawing, Export
 from .files import write_bytes_atomic
 from .input_files import check_regular_file
 from .limits import (
@@ -16,26 +16,25 @@ from .limits import (
     check_max_points,
     check_output_pixels,
 )
+from .options import OutputOptions, PageOptions
 from .page import CSS_DPI, check_dpi, parse_length
 from .raster import MAX_SIDE
 
 
-def render_file(source: Path, target: Path, *, size: str | None = None,
-                width: str | None = None, height: str | None = None,
-                dpi: float | None = None, seed: int = 0, pen_previews: Path | None = None,
-                max_pixels: int = DEFAULT_MAX_PIXELS, max_points: int = DEFAULT_MAX_POINTS,
-                **plot: Any) -> Built | None:
+def render_file(source: Path, target: Path, *, options: OutputOptions | None = None,
+                seed: int = 0, pen_previews: Path | None = None,
+                max_points: int = DEFAULT_MAX_POINTS) -> Drawing | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
     The output's kind follows its suffix. Stroke data keeps the printed size it records unless
-    given a new one, and takes every plot option ``paint`` takes (``plot``, the keywords of
-    :meth:`Export.from_options`: the same options and seed give the same bytes as ``paint``
-    wrote); an SVG keeps its own size and can only be drawn as it is. ``dpi`` sets the
-    resolution of a PNG, which may have at most ``max_pixels`` pixels. Stroke data of more
-    than ``max_points`` points is refused before it is parsed. Returns what was built from
-    stroke data.
+    ``options`` give another, and takes every option ``paint`` takes (the same options and
+    seed give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be
+    drawn as it is. ``options.page.dpi`` sets the resolution of a PNG, which may have at most
+    ``options.max_pixels`` pixels. Stroke data of more than ``max_points`` points is refused
+    before it is parsed. Returns what was drawn from stroke data (the painting or its plot).
     """
     source, target = Path(source), Path(target)
+    options = options or OutputOptions()
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
         raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
@@ -44,32 +43,30 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
         from .strokes_json import read_strokes
 
         painting, recorded = read_strokes(source, check_max_points(max_points))
-        if recorded and not (size or width or height):
+        if recorded and not options.page.given:
             width, height = recorded
-        export = Export.from_options(painting.width, painting.height, size=size, width=width,
-                                     height=height, dpi=dpi, seed=seed, max_pixels=max_pixels,
-                                     **plot)
-        export.check_pen_previews(pen_previews)
-        outputs = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
-        built = export.build(painting)
-        export.write(painting, built=built, pen_previews=pen_previews,
-                     **{outputs[kind]: target})
-        return built
+            page = PageOptions.parse(width=width, height=height, dpi=options.page.dpi)
+            options = replace(options, page=page)
+        export = Export.prepare(options, painting.width, painting.height, seed=seed,
+                                pen_previews=pen_previews is not None)
+        drawing = export.build(painting)
+        export.write(drawing, {kind[1:]: target}, pen_previews=pen_previews)
+        return drawing
     if source.suffix.lower() != ".svg":
         raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
     check_regular_file(source)
-    # False and None are a plot option's "not asked for" (plot_order, axidraw; the others).
-    given = [option for option, value in {**plot, "pen_previews": pen_previews}.items()
-             if value is not None and value is not False]
-    if given:
-        raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "
-                          "(.json) rather than its SVG", options=(given[0],))
+    plot = options.plot
+    if plot is not None or pen_previews is not None:
+        given = ("pen_previews" if plot is None
+                 else "pens" if plot.pens is not None else "fill_pen")
+        raise OptionError(f"{given} needs the strokes: render the painting's stroke data "
+                          "(.json) rather than its SVG", options=(given,))
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
-    if size or width or height:
+    if options.page.given:
         raise OptionError("an SVG prints as large as it says; size, width and height apply "
                           "to stroke data (.json)", options=("size", "width", "height"))
-    render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
+    render_svg_file(source, target, dpi=options.page.dpi, max_pixels=options.max_pixels)
     return None
 
 

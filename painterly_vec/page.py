@@ -98,33 +98,29 @@ class PrintSize:
         return (max(1, round(self.width * inches * dpi)), max(1, round(self.height * inches * dpi)))
 
 
-def print_size(width_px: int, height_px: int, *, size: str | None = None,
-               width: str | None = None, height: str | None = None,
+def print_size(width_px: int, height_px: int, *, size: Length | None = None,
+               width: Length | None = None, height: Length | None = None,
                dpi: float | None = None) -> PrintSize | None:
     """The printed size asked for, keeping the source's aspect ratio unless both sides are given.
 
     ``size`` sets the longer side; ``width`` or ``height`` alone set that side; both set the
     page (the painting is centred in it, as SVG does by default); ``dpi`` alone prints source
     pixels at that many per inch. None when nothing is asked (the size stays in pixels).
+
+    Examples
+    --------
+    >>> print_size(400, 300, size=Length(200, "mm")).attributes()
+    ('200mm', '150mm')
     """
-    if size is not None and (width is not None or height is not None):
-        raise OptionError("give size or width/height, not both",
-                          options=("size", "width", "height"))
-    check_dpi(dpi)
     if size is not None:
-        side = parse_length(size, what="size")
-        scale = side.value / max(width_px, height_px)
-        return PrintSize(width_px * scale, height_px * scale, side.unit)
+        scale = size.value / max(width_px, height_px)
+        return PrintSize(width_px * scale, height_px * scale, size.unit)
     if width is not None and height is not None:
-        w = parse_length(width, what="width")
-        h = parse_length(height, what="height")
-        return PrintSize(w.value, h.mm / MM_PER_UNIT[w.unit], w.unit)
+        return PrintSize(width.value, height.mm / MM_PER_UNIT[width.unit], width.unit)
     if width is not None:
-        w = parse_length(width, what="width")
-        return PrintSize(w.value, w.value * height_px / width_px, w.unit)
+        return PrintSize(width.value, width.value * height_px / width_px, width.unit)
     if height is not None:
-        h = parse_length(height, what="height")
-        return PrintSize(h.value * width_px / height_px, h.value, h.unit)
+        return PrintSize(height.value * width_px / height_px, height.value, height.unit)
     if dpi is not None:
         return PrintSize(width_px / dpi, height_px / dpi, "in")
     return None

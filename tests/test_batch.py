@@ -12,11 +12,11 @@ from pathlib import Path
 import pytest
 import skimage.io
 
-from painterly_vec.batch import BatchSettings, collect_images, paint_many
+from painterly_vec.batch import collect_images, paint_many
 from painterly_vec.cli import main
 from painterly_vec.engine import Engine, WorkerDied
 from painterly_vec.errors import OptionError
-from painterly_vec.style import load_style
+from painterly_vec.options import OutputOptions
 
 from .conftest import small_photo
 from .limited import assert_one_line_error, run_limited
@@ -212,8 +212,7 @@ def test_a_file_too_large_for_the_budget_is_not_read(tmp_path):
     with big.open("wb") as file:
         file.truncate(8 * 1000 + (16 << 20) + 1)  # sparse: no disk, yet over the limit
     report = paint_many([big], out_dir=tmp_path / "out", workers=1,
-                        settings=BatchSettings(style=load_style("impressionist"),
-                                               max_pixels=1000))
+                        options=OutputOptions(max_pixels=1000))
     assert report.failed == 1 and "MiB" in report.results[0].error
 
 

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.batch import BatchSettings
 from painterly_vec.cli import main
 from painterly_vec.emphasis import Detector, emphasis_map, fit_map, threshold_scale
 from painterly_vec.errors import InputError
@@ -281,4 +280,4 @@ def test_a_batch_finds_each_images_map_as_paint_does(tmp_path, astronaut, chelse
     for name, image in (("a", astronaut), ("c", chelsea)):
         assert (out / f"{name}.svg").read_text() == pv.paint(image, emphasis="auto").to_svg()
     with pytest.raises(pv.OptionError, match="emphasis = 'map.png' must be None or 'auto'"):
-        BatchSettings(style=pv.load_style("impressionist"), emphasis="map.png")
+        pv.paint_many([], out_dir=tmp_path / "never", emphasis="map.png")

@@ -12,9 +12,9 @@ import pytest
 from painterly_vec.cli import main
 from painterly_vec.cli.common import in_flags
 from painterly_vec.errors import OptionError
-from painterly_vec.export import Export
 from painterly_vec.limits import check_output_pixels
-from painterly_vec.page import check_dpi, print_size
+from painterly_vec.options import OutputOptions, PageOptions
+from painterly_vec.page import check_dpi
 from painterly_vec.style import load_style, parse_override
 from painterly_vec.video.frames import check_video_path
 from painterly_vec.video.job import VideoSettings
@@ -22,13 +22,13 @@ from painterly_vec.video.job import VideoSettings
 
 @pytest.mark.parametrize("call, words, options", [
     (lambda: check_dpi(0), "dpi = 0 must be a positive number", ("dpi",)),
-    (lambda: print_size(4, 4, size="1mm", width="2mm"), "give size or width/height",
+    (lambda: PageOptions.parse(size="1mm", width="2mm"), "give size or width/height",
      ("size", "width", "height")),
-    (lambda: print_size(4, 4, size="7"), "size '7' needs a unit", ("size",)),
-    (lambda: Export.from_options(4, 4, speed=-1), "speed = -1 must be in", ("speed",)),
-    (lambda: Export.from_options(4, 4, pens="0"), "pens = '0' must be a number of pens",
+    (lambda: PageOptions.parse(size="7"), "size '7' needs a unit", ("size",)),
+    (lambda: OutputOptions.parse(speed=-1), "speed = -1 must be in", ("speed",)),
+    (lambda: OutputOptions.parse(pens="0"), "pens = '0' must be a number of pens",
      ("pens",)),
-    (lambda: Export.from_options(4, 4, visible_only=True), "visible_only applies to plots",
+    (lambda: OutputOptions.parse(visible_only=True), "visible_only applies to plots",
      ("visible_only", "pens", "fill_pen")),
     (lambda: check_output_pixels(10, 10, "the PNG", 50), "lower dpi, or max_pixels = 100",
      ("dpi", "max_pixels")),

@@ -13,7 +13,8 @@ import vpype_cli
 from click.testing import CliRunner
 
 import painterly_vec as pv
-from painterly_vec.export import Export
+
+from .exporting import make_export
 
 SIZE_MM = 64.0
 
@@ -57,8 +58,8 @@ def read_gcode(text: str) -> dict:
 
 def expected_groups(crop, **options):
     painting = pv.paint(crop, "impressionist", seed=0)
-    export = Export.from_options(64, 64, size=f"{SIZE_MM:g}mm", **options)
-    return export.plot_groups(painting)[0]
+    export = make_export(64, 64, size=f"{SIZE_MM:g}mm", **options)
+    return export.build(painting).groups
 
 
 @pytest.mark.parametrize("options", [

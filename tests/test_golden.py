@@ -14,9 +14,10 @@ import pytest
 import skimage.data
 
 import painterly_vec as pv
-from painterly_vec.export import Export
 from painterly_vec.strokes_json import painting_to_json
 from painterly_vec.style import builtin_style_names
+
+from .exporting import export_svg, make_export
 
 GOLDEN = Path(__file__).parent / "data" / "golden"
 
@@ -62,9 +63,9 @@ def test_svg_of_the_papers_text_reading(update):
 
 def test_plot_svg_with_pens_order_and_fill(update):
     painting = pv.paint(crop(), "impressionist", seed=3)
-    export = Export.from_options(painting.width, painting.height, size="40mm", pens="3",
-                                 plot_order=True, fill_pen="0.8mm", seed=3)
-    check_golden("plot.svg", export.svg(painting)[0], update)
+    export = make_export(painting.width, painting.height, size="40mm", pens="3",
+                         plot_order=True, fill_pen="0.8mm", seed=3)
+    check_golden("plot.svg", export_svg(export, painting), update)
 
 
 def test_stroke_data(update):

@@ -14,7 +14,8 @@ import pytest
 PACKAGE = Path(__file__).parents[1] / "painterly_vec"
 # Higher ranks may import lower ones; plot and video share a rank and never import each other.
 # Every other module (the core) has rank 0 and imports only the core.
-RANKS = {"cli": 4, "batch": 3, "convert": 3, "studio": 3, "export": 2, "plot": 1, "video": 1}
+RANKS = {"cli": 4, "batch": 3, "convert": 3, "studio": 3, "vpype_document": 3, "export": 2,
+         "options": 1.5, "plot": 1, "video": 1}
 
 
 def room(module: str) -> str:

@@ -16,6 +16,7 @@ import json, time
 import numpy as np
 from painterly_vec.export import Export
 from painterly_vec.model import Layer, Painting
+from painterly_vec.options import OutputOptions
 
 n = 10_000
 t = np.linspace(0, 20 * np.pi, n)
@@ -25,8 +26,8 @@ painting = Painting(width=200, height=200, canvas=(255, 255, 255), layers=(layer
 started = time.perf_counter()
 svg = painting.to_svg()
 image = painting.render()
-plot = Export.from_options(200, 200, size="100mm", pens="1", plot_order=True,
-                           fill_pen="0.5mm", seed=0).svg(painting)[0]
+options = OutputOptions.parse(size="100mm", pens="1", plot_order=True, fill_pen="0.5mm")
+plot = Export.prepare(options, 200, 200).build(painting).to_svg()
 curves = svg.split(' d="')[1].count("C")  # in the stroke's path, not the canvas image
 print(json.dumps({"seconds": time.perf_counter() - started, "curves": curves,
                   "inked": int((image.min(axis=2) < 128).sum()), "plot": len(plot)}))

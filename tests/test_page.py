@@ -11,8 +11,10 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import OptionError
-from painterly_vec.export import Export
-from painterly_vec.page import parse_length, print_size, raster_scale
+from painterly_vec.options import PageOptions
+from painterly_vec.page import parse_length, raster_scale
+
+from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -33,17 +35,17 @@ def test_bad_lengths_name_the_problem(text):
 
 
 def test_one_side_keeps_the_aspect_ratio():
-    assert print_size(400, 300, size="200mm").attributes() == ("200mm", "150mm")
-    assert print_size(300, 400, size="8in").attributes() == ("6in", "8in")
-    assert print_size(400, 300, width="10cm").attributes() == ("10cm", "7.5cm")
-    assert print_size(400, 300, height="3in").attributes() == ("4in", "3in")
-    assert print_size(600, 300, dpi=300).attributes() == ("2in", "1in")
-    assert print_size(400, 300) is None
+    assert PageOptions.parse(size="200mm").print_size(400, 300).attributes() == ("200mm", "150mm")
+    assert PageOptions.parse(size="8in").print_size(300, 400).attributes() == ("6in", "8in")
+    assert PageOptions.parse(width="10cm").print_size(400, 300).attributes() == ("10cm", "7.5cm")
+    assert PageOptions.parse(height="3in").print_size(400, 300).attributes() == ("4in", "3in")
+    assert PageOptions.parse(dpi=300).print_size(600, 300).attributes() == ("2in", "1in")
+    assert PageOptions().print_size(400, 300) is None
 
 
 def test_svg_root_has_physical_size_and_source_viewbox(impressionist):
-    export = Export.from_options(impressionist.width, impressionist.height, size="200mm")
-    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    export = make_export(impressionist.width, impressionist.height, size="200mm")
+    root = ElementTree.fromstring(export_svg(export, impressionist).encode())
     w, h = impressionist.width, impressionist.height
     assert root.get("width") == "200mm"
     assert float(root.get("height")[:-2]) == pytest.approx(200 * h / w, abs=1e-3)
@@ -58,9 +60,9 @@ def test_svg_root_has_physical_size_and_source_viewbox(impressionist):
 
 
 def test_pdf_has_the_printed_page_size_and_true_curves(impressionist, tmp_path):
-    export = Export.from_options(impressionist.width, impressionist.height, width="120mm")
+    export = make_export(impressionist.width, impressionist.height, width="120mm")
     pdf = tmp_path / "p.pdf"
-    export.write(impressionist, pdf=pdf)
+    export.write(export.build(impressionist), {"pdf": pdf})
     data = pdf.read_bytes()
     box = re.search(rb"/MediaBox \[ *0 0 ([\d.]+) ([\d.]+) *\]", data)
     pt_per_mm = 72 / 25.4
@@ -73,15 +75,15 @@ def test_pdf_has_the_printed_page_size_and_true_curves(impressionist, tmp_path):
     assert len(curves) > impressionist.stroke_count
     # No time stamp: the same SVG gives the same bytes.
     assert b"/CreationDate (D:19700101000000Z)" in data
-    export.write(impressionist, pdf=tmp_path / "again.pdf")
+    export.write(export.build(impressionist), {"pdf": tmp_path / "again.pdf"})
     assert (tmp_path / "again.pdf").read_bytes() == data
 
 
 def test_png_at_300_dpi_has_the_print_pixels(impressionist, tmp_path):
-    export = Export.from_options(impressionist.width, impressionist.height, size="1in",
-                                 dpi=300)
+    export = make_export(impressionist.width, impressionist.height, size="1in",
+                         dpi=300)
     png = tmp_path / "p.png"
-    export.write(impressionist, png=png)
+    export.write(export.build(impressionist), {"png": png})
     image = cv2.imread(str(png))
     assert max(image.shape[:2]) == 300
 
@@ -96,7 +98,7 @@ def test_a_4x_render_downsampled_matches_the_1x_render(impressionist):
 
 def test_a_page_of_another_shape_is_scaled_by_its_tighter_side():
     # 160 x 120 pixels on a 200 x 50 mm page: the height fits, 120 px in 50 mm.
-    page = print_size(160, 120, width="200mm", height="50mm")
+    page = PageOptions.parse(width="200mm", height="50mm").print_size(160, 120)
     assert page.units_per_mm(160, 120) == pytest.approx(120 / 50)
     # A PNG at 254 dpi (10 dots per mm) shows the painting 50 mm high: 500 dots.
     assert raster_scale(160, 120, page, 254) * 120 == pytest.approx(500)

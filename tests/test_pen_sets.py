@@ -9,7 +9,6 @@ import pytest
 
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.export import Export
 from painterly_vec.plot.pen_sets import (
     PenPick,
     builtin_pen_set_names,
@@ -20,6 +19,8 @@ from painterly_vec.plot.pen_sets import (
 )
 from painterly_vec.plot.pens import load_pens, to_lab
 from painterly_vec.plot.pick import choose_pens, mean_difference, preview
+
+from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -109,9 +110,9 @@ def test_one_pen_of_a_set_is_the_single_pen_nearest_the_painting(impressionist):
 
 
 def test_a_plot_of_set_colon_k_uses_the_chosen_pens(impressionist):
-    export = Export.from_options(impressionist.width, impressionist.height,
-                                 pens="stabilo-point-88:4", size="100mm")
-    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    export = make_export(impressionist.width, impressionist.height,
+                         pens="stabilo-point-88:4", size="100mm")
+    root = ElementTree.fromstring(export_svg(export, impressionist).encode())
     chosen = choose_pens(impressionist, load_pen_set("stabilo-point-88").pens, 4)
     strokes = [g.get("stroke") for g in root.findall(f"{SVG}g")]
     inks = ["#{:02x}{:02x}{:02x}".format(*p.color) for p in chosen.pens]

@@ -12,7 +12,6 @@ import pytest
 
 import painterly_vec as pv
 from painterly_vec.errors import OptionError
-from painterly_vec.export import Export
 from painterly_vec.plot.cut import cut_polylines, inside_page
 from painterly_vec.plot.flatten import pen_down_lengths
 from painterly_vec.plot.groups import plot_groups
@@ -22,6 +21,8 @@ from painterly_vec.plot.pens import Pen, assign_pens, load_pens, quantize_colors
 from painterly_vec.plot.route import plot_order
 from painterly_vec.plot.visible import id_buffer, id_scale, visible_test
 from painterly_vec.raster import CairoCanvas
+
+from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -138,9 +139,9 @@ def test_fill_passes_cover_what_the_brush_covered(impressionist, layer_index):
     # Whole passes cover the layer; cut to what is visible they still cover all but the
     # slivers where one stroke's visible part meets another's.
     for visible_only, bound in ((False, 0.99), (True, 0.96)):
-        export = Export.from_options(single.width, single.height, fill_pen="0.3mm",
-                                     visible_only=visible_only)
-        pen = coverage_mask(export.svg(single)[0], single.width * scale, single.height * scale)
+        export = make_export(single.width, single.height, fill_pen="0.3mm",
+                             visible_only=visible_only)
+        pen = coverage_mask(export_svg(export, single), single.width * scale, single.height * scale)
         assert (pen & brush).sum() / brush.sum() > bound
         assert (pen & ~brush).sum() / brush.sum() < 0.01
 
@@ -158,10 +159,11 @@ def test_fill_passes_are_one_pen_down_run_per_stroke(impressionist):
 
 
 def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
-    export = Export.from_options(impressionist.width, impressionist.height, pens="4",
-                                 size="100mm", fill_pen="0.4mm", plot_order=True,
-                                 visible_only=False)
-    text, travel = export.svg(impressionist)
+    export = make_export(impressionist.width, impressionist.height, pens="4",
+                         size="100mm", fill_pen="0.4mm", plot_order=True,
+                         visible_only=False)
+    plot = export.build(impressionist)
+    text, travel = plot.to_svg(), plot.travel
     root = ElementTree.fromstring(text.encode())
     groups = root.findall(f"{SVG}g")
     assert [g.get(f"{INKSCAPE}label").split()[0] for g in groups] == ["1", "2", "3", "4"]
@@ -174,14 +176,15 @@ def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
     runs = sum(len(g) for g in groups)
     assert impressionist.stroke_count <= runs < 1.1 * impressionist.stroke_count
     assert travel.after * 5 < travel.before
-    assert text == export.svg(impressionist)[0]  # same input, same bytes
+    assert text == export_svg(export, impressionist)  # same input, same bytes
 
 
 def test_vpype_reads_pen_layers_paths_page_and_travel(impressionist):
     import vpype  # a test dependency: a missing one must fail, not skip
-    export = Export.from_options(impressionist.width, impressionist.height, pens="5",
-                                 size="150mm", plot_order=True)
-    text, travel = export.svg(impressionist)
+    export = make_export(impressionist.width, impressionist.height, pens="5",
+                         size="150mm", plot_order=True)
+    plot = export.build(impressionist)
+    text, travel = plot.to_svg(), plot.travel
     root = ElementTree.fromstring(text.encode())
     counts = {int(g.get(f"{INKSCAPE}label").split()[0]): len(g) for g in root.findall(f"{SVG}g")}
     # Strokes may reach a brush radius past the page's edge: read them uncut.
@@ -199,10 +202,11 @@ def test_vpype_reads_pen_layers_paths_page_and_travel(impressionist):
 @pytest.mark.parametrize("options", [{"pens": "3"}, {"pens": "4", "fill_pen": "0.3mm"},
                                      {"fill_pen": "0.5mm", "plot_order": True}])
 def test_plot_png_shows_what_its_svg_shows(impressionist, options):
-    export = Export.from_options(impressionist.width, impressionist.height, size="1in",
-                                 dpi=2 * impressionist.width, **options)
-    text, _ = export.svg(impressionist)
-    ours = cv2.imdecode(np.frombuffer(export.png(impressionist), np.uint8), cv2.IMREAD_COLOR)
+    export = make_export(impressionist.width, impressionist.height, size="1in",
+                         dpi=2 * impressionist.width, **options)
+    text = export_svg(export, impressionist)
+    png = export.encode(export.build(impressionist), ("png",))["png"]
+    ours = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
     png = cairosvg.svg2png(bytestring=text.encode(), output_width=ours.shape[1],
                            output_height=ours.shape[0], background_color="white")
     theirs = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
@@ -215,9 +219,9 @@ def test_plot_order_alone_is_refused(impressionist):
     # Reordering a painting's own strokes would change which colour ends on top (see
     # tests/test_refill.py), so it takes a plot.
     with pytest.raises(OptionError, match="plot_order applies to plots"):
-        Export.from_options(impressionist.width, impressionist.height, plot_order=True)
-    export = Export.from_options(impressionist.width, impressionist.height, plot_order=True,
-                                 fill_pen="0.5mm")
+        make_export(impressionist.width, impressionist.height, plot_order=True)
+    export = make_export(impressionist.width, impressionist.height, plot_order=True,
+                         fill_pen="0.5mm")
     assert export.build(impressionist).travel is not None
 
 
@@ -245,11 +249,11 @@ def test_pen_file_order_is_kept_and_counted_pens_go_lightest_first(impressionist
     path = tmp_path / "pens.toml"
     path.write_text('[[pen]]\nname = "dark"\ncolor = "#202020"\n'
                     '[[pen]]\nname = "light"\ncolor = "#f0e0d0"\n')
-    export = Export.from_options(impressionist.width, impressionist.height, pens=str(path))
-    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    export = make_export(impressionist.width, impressionist.height, pens=str(path))
+    root = ElementTree.fromstring(export_svg(export, impressionist).encode())
     assert [g.get(f"{INKSCAPE}label") for g in root.findall(f"{SVG}g")] == ["1 dark", "2 light"]
-    export = Export.from_options(impressionist.width, impressionist.height, pens="5")
-    root = ElementTree.fromstring(export.svg(impressionist)[0].encode())
+    export = make_export(impressionist.width, impressionist.height, pens="5")
+    root = ElementTree.fromstring(export_svg(export, impressionist).encode())
     inks = np.array([[int(g.get("stroke")[i:i + 2], 16) for i in (1, 3, 5)]
                      for g in root.findall(f"{SVG}g")], np.uint8)
     lightness = to_lab(inks)[:, 0]
@@ -290,9 +294,9 @@ def test_cut_polylines_places_cuts_on_the_boundary():
 
 def test_vpype_crop_leaves_fill_passes_whole(impressionist):
     import vpype
-    export = Export.from_options(impressionist.width, impressionist.height, pens="3",
-                                 size="100mm", fill_pen="1.5mm", visible_only=False)
-    text = export.svg(impressionist)[0]
+    export = make_export(impressionist.width, impressionist.height, pens="3",
+                         size="100mm", fill_pen="1.5mm", visible_only=False)
+    text = export_svg(export, impressionist)
     root = ElementTree.fromstring(text.encode())
     counts = {int(g.get(f"{INKSCAPE}label").split()[0]): len(g) for g in root.findall(f"{SVG}g")}
     # Cropped to the page, as vpype reads by default: nothing of ours lies past it, or on its

@@ -12,10 +12,11 @@ import vpype
 
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.export import Export
 from painterly_vec.plot.flatten import pen_down_lengths
 from painterly_vec.plot.paths import pen_up_travel
 from painterly_vec.plot.refill import DIP_ID, split_runs
+
+from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
 LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
@@ -23,7 +24,7 @@ NS = {"plot": "urn:painterly-vec:plot-statistics", "svg": "http://www.w3.org/200
 
 
 def export(painting, **options):
-    return Export.from_options(painting.width, painting.height, size="100mm", **options)
+    return make_export(painting.width, painting.height, size="100mm", **options)
 
 
 def test_split_runs_never_passes_the_length_but_for_a_path_longer_than_it():
@@ -35,12 +36,12 @@ def test_split_runs_never_passes_the_length_but_for_a_path_longer_than_it():
 
 
 def test_without_a_well_each_run_is_a_layer_of_the_same_paths_in_plot_order(impressionist):
-    whole = export(impressionist, pens="3", plot_order=True).plot_groups(impressionist)[0]
+    whole = export(impressionist, pens="3", plot_order=True).build(impressionist).groups
     refilled = export(impressionist, pens="3", plot_order=True,
-                      refill="150mm").plot_groups(impressionist)[0]
+                      refill="150mm").build(impressionist).groups
     assert [g.number for g in refilled] == list(range(1, len(refilled) + 1))
     assert len(refilled) > len(whole)
-    per_mm = export(impressionist, pens="3").units_per_mm(impressionist)
+    per_mm = export(impressionist, pens="3").units_per_mm
     for group in whole:
         runs = [g for g in refilled if g.pen == group.number]
         assert [g.run for g in runs] == [(k, len(runs)) for k in range(1, len(runs) + 1)]
@@ -56,9 +57,10 @@ def test_without_a_well_each_run_is_a_layer_of_the_same_paths_in_plot_order(impr
 def test_with_a_well_every_run_starts_with_a_dip_in_the_pens_layer(impressionist):
     plain = export(impressionist, pens="3", plot_order=True)
     wet = export(impressionist, pens="3", plot_order=True, refill="150mm", well="-10mm,20mm")
-    whole, travel = plain.plot_groups(impressionist)
-    groups, wet_travel = wet.plot_groups(impressionist)
-    per_mm = plain.units_per_mm(impressionist)
+    dry_plot, wet_plot = plain.build(impressionist), wet.build(impressionist)
+    whole, travel = dry_plot.groups, dry_plot.travel
+    groups, wet_travel = wet_plot.groups, wet_plot.travel
+    per_mm = plain.units_per_mm
     assert [g.number for g in groups] == [g.number for g in whole]
     for group, dry in zip(groups, whole, strict=True):
         paths = group.paths
@@ -76,7 +78,7 @@ def test_with_a_well_every_run_starts_with_a_dip_in_the_pens_layer(impressionist
         assert np.array_equal(strokes.points, dry.paths.points)
     # The travel counts the trips to the well, and so do the statistics and the time.
     assert wet_travel.after > travel.after
-    stats, dry_stats = wet.build(impressionist).stats, plain.build(impressionist).stats
+    stats, dry_stats = wet_plot.stats, dry_plot.stats
     assert stats.up_mm == pytest.approx(wet_travel.after, rel=1e-6)
     assert stats.refills == sum(p.dips for p in stats.pens) > 0
     assert stats.seconds > dry_stats.seconds
@@ -88,7 +90,7 @@ def test_axidraw_names_pause_before_every_pen_and_run_and_vpype_reads_the_number
         impressionist, tmp_path):
     plot = export(impressionist, pens="3", refill="200mm", axidraw=True, speed=44.2,
                   pen_height=35)
-    text = plot.svg(impressionist)[0]
+    text = export_svg(plot, impressionist)
     labels = [g.get(LABEL) for g in ElementTree.fromstring(text.encode()).findall(f"{SVG}g")]
     assert len(labels) > 3
     assert labels[0].startswith("1+S20+H35 ")
@@ -103,7 +105,7 @@ def test_axidraw_names_pause_before_every_pen_and_run_and_vpype_reads_the_number
 
 
 def test_axidraw_without_speed_or_height_names_only_the_pauses(impressionist):
-    text = export(impressionist, pens="2", axidraw=True).svg(impressionist)[0]
+    text = export_svg(export(impressionist, pens="2", axidraw=True), impressionist)
     labels = [g.get(LABEL) for g in ElementTree.fromstring(text.encode()).findall(f"{SVG}g")]
     assert labels == ["1 pen 1", "!2 pen 2"]
 
@@ -133,7 +135,7 @@ def test_more_layers_than_axidraw_numbers_are_refused(impressionist, monkeypatch
     monkeypatch.setattr(axidraw, "MAX_LAYER", 5)
     plot = export(impressionist, pens="2", refill="50mm", axidraw=True)
     with pytest.raises(OptionError, match="AxiDraw numbers at most 5 "):
-        plot.plot_groups(impressionist)
+        plot.build(impressionist)
 
 
 def test_too_many_runs_are_refused(impressionist, monkeypatch):
@@ -142,7 +144,7 @@ def test_too_many_runs_are_refused(impressionist, monkeypatch):
     monkeypatch.setattr(refill, "MAX_RUNS", 50)
     plot = export(impressionist, pens="1", refill="0.001mm")
     with pytest.raises(OptionError, match="runs; at most 50 "):
-        plot.plot_groups(impressionist)
+        plot.build(impressionist)
 
 
 def test_plot_order_without_pens_is_refused_on_one_line_saying_why(tmp_path, capsys,

@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.export import Export
+
+from .exporting import export_svg, make_export
 
 
 def tool(name: str) -> str:
@@ -48,8 +49,8 @@ def svgs(impressionist):
     made = {}
     for name, options in {"painting": {"size": "60mm"},
                           "pens": {"pens": "4", "plot_order": True, "fill_pen": "0.3mm"}}.items():
-        export = Export.from_options(impressionist.width, impressionist.height, **options)
-        made[name] = export.svg(impressionist)[0]
+        export = make_export(impressionist.width, impressionist.height, **options)
+        made[name] = export_svg(export, impressionist)
     # A coloured canvas showing between the finest strokes: the canvas layer must be drawn.
     made["canvas"] = canvas_painting(impressionist).to_svg()
     return made
@@ -121,9 +122,9 @@ def test_the_pdf_drawn_from_the_strokes_shows_what_the_svg_shows(impressionist, 
     centred, as the SVG's viewBox puts it)."""
     exe = tool("inkscape")
     w, h = impressionist.width, impressionist.height
-    export = Export.from_options(w, h, width=f"{2 * w}px", height=f"{h}px")  # a wide page
+    export = make_export(w, h, width=f"{2 * w}px", height=f"{h}px")  # a wide page
     pdf, out = tmp_path / "page.pdf", tmp_path / "page.png"
-    svg = export.write(impressionist, pdf=pdf)[0]
+    svg = export.write(export.build(impressionist), {"pdf": pdf})["svg"].decode()
     subprocess.run([exe, str(pdf), "--export-type=png", f"--export-filename={out}",
                     "--export-dpi=96", "--export-background=white",
                     "--export-background-opacity=1"], check=True, capture_output=True,

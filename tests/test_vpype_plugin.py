@@ -10,7 +10,8 @@ import vpype_cli
 from click.testing import CliRunner
 
 import painterly_vec as pv
-from painterly_vec.export import Export
+
+from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -22,8 +23,8 @@ def test_one_layer_per_pen_with_its_colour_width_and_name_on_the_page(small):
     document = vpype_cli.execute(f"painterly {path} --size 64mm --pens 3 --seed 2")
     # The same plot as our own SVG writes it.
     painting = pv.paint(crop, "impressionist", seed=2)
-    export = Export.from_options(64, 64, size="64mm", pens="3", seed=2)
-    root = ElementTree.fromstring(export.svg(painting)[0].encode())
+    export = make_export(64, 64, size="64mm", pens="3", seed=2)
+    root = ElementTree.fromstring(export_svg(export, painting).encode())
     groups = root.findall(f"{SVG}g")
     assert sorted(document.layers) == [1, 2, 3]
     for number, group in zip(sorted(document.layers), groups, strict=True):

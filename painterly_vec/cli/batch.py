@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..style import resolve_style
 from .common import (
     PROG,
     add_engine_options,
@@ -17,8 +18,8 @@ from .common import (
     add_work_size,
     duration,
     in_flags,
+    output_options,
     quiet_dask_logs,
-    resolve_style,
 )
 
 
@@ -45,28 +46,19 @@ def add_batch_parser(commands) -> None:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
-    from ..batch import BatchSettings, collect_images, paint_many
+    from ..batch import collect_images, paint_many
     from ..engine import Engine
-    from ..export import read_pens_option
 
     style = resolve_style(args.style, args.set)
     Engine.check(workers=args.workers, scheduler=args.scheduler)
-    # Check the print and plot options once, before any image is read.
-    pens = None if args.pens is None else read_pens_option(args.pens)
-    kinds = ("svg",) + tuple(k for k in ("png", "pdf", "json") if getattr(args, k))
-    settings = BatchSettings(style=style, seed=args.seed, outputs=kinds, size=args.size,
-                             width=args.width, height=args.height, dpi=args.dpi, pens=pens,
-                             plot_order=args.plot_order, fill_pen=args.fill_pen,
-                             speed=args.speed, visible_only=args.visible_only,
-                             max_pixels=args.max_pixels, work_size=args.work_size,
-                             refill=args.refill, well=args.well, axidraw=args.axidraw,
-                             pen_height=args.pen_height, emphasis=args.emphasis)
-    settings.export(100, 100)  # every print and plot option checked before an image is read
+    options = output_options(args)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
     if args.scheduler is not None:
         quiet_dask_logs()
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())
-    report = paint_many(sources, out_dir=args.output, settings=settings,
+    report = paint_many(sources, style, out_dir=args.output, seed=args.seed, png=args.png,
+                        pdf=args.pdf, json=args.json, options=options,
+                        work_size=args.work_size, emphasis=args.emphasis,
                         workers=args.workers, scheduler=args.scheduler, force=args.force,
                         on_image=progress)
     progress.done()

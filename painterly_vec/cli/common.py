@@ -118,6 +118,18 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
                           help="write one PNG per pen into DIR: what that pen draws")
 
 
+def output_options(args: argparse.Namespace):
+    """The print and plot options of a command line (see :func:`add_print_options` and
+    :func:`add_plot_options`), read and checked once."""
+    from ..options import OutputOptions
+
+    return OutputOptions.parse(
+        size=args.size, width=args.width, height=args.height, dpi=args.dpi, pens=args.pens,
+        plot_order=args.plot_order, fill_pen=args.fill_pen, speed=args.speed,
+        visible_only=args.visible_only, refill=args.refill, well=args.well,
+        axidraw=args.axidraw, pen_height=args.pen_height, max_pixels=args.max_pixels)
+
+
 def add_refill_options(plot) -> None:
     """Refills and AxiDraw layer names: the plot options of brushes and paint."""
     plot.add_argument("--refill", metavar="LENGTH",
@@ -231,16 +243,6 @@ def _seed(text: str) -> int:
         return parse_seed(text)
     except OptionError as error:  # argparse names the option and exits with 2
         raise argparse.ArgumentTypeError(str(error)) from None
-
-
-def resolve_style(name: str, assignments: Sequence[str]):
-    """The style named on the command line with its ``--set`` overrides applied."""
-    from ..style import load_style, parse_override
-
-    style = load_style(name)
-    if assignments:
-        style = style.with_overrides(dict(parse_override(a) for a in assignments))
-    return style
 
 
 def _check_parent(path: Path, option: str) -> None:

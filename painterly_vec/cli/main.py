@@ -14,6 +14,7 @@ from pathlib import Path
 from ..errors import OptionError, PainterlyError
 from ..files import real_path
 from ..images import EXAMPLES
+from ..style import resolve_style
 from .batch import add_batch_parser, cmd_batch
 from .common import (
     PROG,
@@ -28,7 +29,7 @@ from .common import (
     check_folder,
     check_output,
     error_text,
-    resolve_style,
+    output_options,
 )
 from .emphasis import (
     add_emphasis_options,
@@ -115,13 +116,6 @@ def _build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _plot_options(args: argparse.Namespace) -> dict:
-    return {"pens": args.pens, "plot_order": args.plot_order, "fill_pen": args.fill_pen,
-            "speed": args.speed, "visible_only": args.visible_only, "seed": args.seed,
-            "refill": args.refill, "well": args.well, "axidraw": args.axidraw,
-            "pen_height": args.pen_height}
-
-
 def _version() -> str:
     from .. import __version__
 
@@ -179,25 +173,22 @@ class _LayerReport:
 
 
 def _cmd_paint(args: argparse.Namespace) -> int:
-    from ..export import Export
+    from ..export import Export, Plot, pen_preview_paths
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
     if args.output == "-":
         _stdout()  # before the work, not after it
     style = resolve_style(args.style, args.set)
+    options = output_options(args)
     inputs = [args.input] if args.input is not None else []
     inputs += emphasis_inputs(args)
     outputs = _check_paint_outputs(args, style, inputs)
     image, name = _read_input(args)
     emphasis = read_emphasis(args, image)
-    export = Export.from_options(image.shape[1], image.shape[0], size=args.size,
-                                 width=args.width, height=args.height, dpi=args.dpi,
-                                 max_pixels=args.max_pixels, **_plot_options(args))
-    export.check_pen_previews(args.pen_previews)  # before painting, not after
-    if outputs["png"] or args.pen_previews is not None:
-        export.png_scale(image.shape[1], image.shape[0])  # before painting, not after
-    export.check_fill(image.shape[1], image.shape[0], style.radii)
+    export = Export.prepare(options, image.shape[1], image.shape[0], seed=args.seed,
+                            radii=style.radii, png=bool(outputs["png"]),
+                            pen_previews=args.pen_previews is not None)
     watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0],
                             [path for path in outputs.values() if path])
     report = _LayerReport(image.shape, style, len(style.radii),
@@ -205,24 +196,23 @@ def _cmd_paint(args: argparse.Namespace) -> int:
     painting, budget = _paint_or_budget(args, image, style, emphasis, report)
     report.done()
 
-    built = export.build(painting)
-    if args.pen_previews is not None:
-        from ..export import pen_preview_paths
-
-        for preview in pen_preview_paths(args.pen_previews, built.groups):
+    drawing = export.build(painting)
+    plot = drawing if isinstance(drawing, Plot) else None
+    if args.pen_previews is not None and plot is not None:
+        for preview in pen_preview_paths(args.pen_previews, plot.groups):
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     with watch.written(painting, quiet=args.quiet):
-        export.write(painting, built=built, pen_previews=args.pen_previews, **outputs)
+        written = export.write(drawing, outputs, pen_previews=args.pen_previews)
     write_emphasis(args, emphasis)  # once the painting's outputs are in place
     if outputs["svg"] is None:
-        _stdout().write(built.text)
+        _stdout().write(written["svg"].decode("utf-8"))
         sys.stdout.flush()
     if not args.quiet:
         scale = _scale_note(image.shape, args.work_size, budget)
         _print_summary(name, style, painting, time.perf_counter() - args.started, outputs,
-                       built.travel, scale)
-        _print_plot(built)
+                       plot and plot.travel, scale)
+        _print_plot(plot)
     return 0
 
 
@@ -279,9 +269,9 @@ def _scale_note(shape, work_size, budget) -> str:
     return f" ({'; '.join(notes)})" if notes else ""
 
 
-def _print_plot(built) -> None:
-    if built.stats is not None:
-        for line in built.stats.lines():
+def _print_plot(plot) -> None:
+    if plot is not None:
+        for line in plot.stats.lines():
             print(f"{PROG}: {line}", file=sys.stderr)
 
 
@@ -314,18 +304,17 @@ def _stdout():
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from ..convert import render_file
+    from ..export import Plot
 
     # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
-    built = render_file(args.input, target, size=args.size, width=args.width,
-                        height=args.height, dpi=args.dpi, pen_previews=args.pen_previews,
-                        max_pixels=args.max_pixels, max_points=args.max_points,
-                        **_plot_options(args))
-    if built is not None and not args.quiet:
-        _print_travel(built.travel)
-        _print_plot(built)
+    drawing = render_file(args.input, target, options=output_options(args), seed=args.seed,
+                          pen_previews=args.pen_previews, max_points=args.max_points)
+    if isinstance(drawing, Plot) and not args.quiet:
+        _print_travel(drawing.travel)
+        _print_plot(drawing)
     return 0
 
 

@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..style import resolve_style
 from .common import (
     PROG,
     add_engine_options,
@@ -17,7 +18,6 @@ from .common import (
     check_output,
     duration,
     quiet_dask_logs,
-    resolve_style,
 )
 from .emphasis import add_emphasis_option, check_emphasis_file, emphasis_inputs
 

@@ -17,6 +17,7 @@ a profile of that name already configured (``~/.vpype.toml``) is kept.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +30,6 @@ from ..errors import InputError, OptionError
 from ..worksize import WORK_SIZE
 from .common import error_text, work_size_value
 
-CSS_PX_PER_MM = 96 / 25.4
 GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
 
 
@@ -45,21 +45,6 @@ def add_gcode_profiles(path: Path = GCODE_PROFILES) -> None:
 
 
 add_gcode_profiles()
-
-
-def _lines(paths, scale: float) -> vp.LineCollection:
-    """Pen paths (source pixels) as vpype lines (CSS pixels); a dot as a line 0.01 long,
-    which plotter tools keep (they drop lines of no length), as the SVG has it."""
-    from ..plot.flatten import to_polylines
-
-    lines = to_polylines(paths)
-    points = (lines.points[:, 0] + 1j * lines.points[:, 1]) * scale
-    bounds = lines.offsets.tolist()
-    collection = vp.LineCollection()
-    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
-        line = points[start:stop]
-        collection.append(line if len(line) > 1 else np.array([line[0], line[0] + 0.01]))
-    return collection
 
 
 class WorkSize(click.ParamType):
@@ -95,34 +80,27 @@ def painterly_document(image: Path, *, style: str = "impressionist",
     """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
 
     ``emphasis`` is ``"auto"`` or an emphasis map's file (see :mod:`painterly_vec.emphasis`);
-    ``plot`` holds the print and plot options of :meth:`Export.from_options` (``size``,
-    ``pens``, ``fill_pen``, ...). Raises :class:`OptionError` for bad options and
-    :class:`InputError` for an unusable image.
+    ``plot`` holds the print and plot options as typed (those of
+    :meth:`~painterly_vec.options.OutputOptions.parse`: ``size``, ``pens``, ``fill_pen``, ...).
+    Raises :class:`OptionError` for bad options and :class:`InputError` for an unusable image.
     """
     from ..export import Export
     from ..images import convert_to_rgb8, read_image
+    from ..options import OutputOptions, PlotOptions
     from ..painter import paint
-    from .common import resolve_style
+    from ..style import resolve_style
+    from ..vpype_document import plot_document
 
     resolved = resolve_style(style, assignments)
+    options = OutputOptions.parse(**plot)
+    if options.plot is None:  # vpype takes lines: without pens, a layer a brush
+        options = replace(options, plot=PlotOptions())
     rgb, _ = convert_to_rgb8(read_image(Path(image)))
     height, width = rgb.shape[:2]
-    export = Export.from_options(width, height, seed=seed, **plot)
+    export = Export.prepare(options, width, height, seed=seed, radii=resolved.radii)
     painting = paint(rgb, resolved, seed=seed, work_size=work_size,
                      emphasis=_emphasis(emphasis, rgb))
-    groups, _ = export.plot_groups(painting)
-    scale = CSS_PX_PER_MM / export.units_per_mm(painting)
-    document = vp.Document()
-    document.page_size = (width * scale, height * scale)
-    for group in groups:
-        document.add(_lines(group.paths, scale), group.number, with_metadata=False)
-        layer = document.layers[group.number]
-        color = (group.color if group.color is not None
-                 else tuple(np.rint(group.paths.colors.mean(axis=0)).astype(int).tolist()))
-        layer.set_property(vp.METADATA_FIELD_COLOR, vp.Color(*color))
-        layer.set_property(vp.METADATA_FIELD_PEN_WIDTH, group.width * scale)
-        layer.set_property(vp.METADATA_FIELD_NAME, group.title)
-    return document
+    return plot_document(export.build(painting))
 
 
 class _OptionsAfterImage(click.Command):

@@ -7,8 +7,9 @@ import base64
 from collections.abc import Mapping
 
 from ..errors import OptionError
-from ..export import Export
+from ..export import Export, Plot
 from ..images import encode_png
+from ..options import OutputOptions
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.render import render_plot
 from .jobs import Done, Held
@@ -57,11 +58,10 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
             raise OptionError(f"speed = {speed!r} must be a number of mm/s",
                               options=("speed",)) from None
         options |= {"pens": pens, "plot_order": query.get("plot_order") == "on",
-                    "fill_pen": text("fill_pen"), "seed": done.settings.seed,
+                    "fill_pen": text("fill_pen"),
                     "visible_only": None if visible in (None, "auto") else visible == "on"}
-    export = Export.from_options(painting.width, painting.height, **options)
-    export.check_fill(painting.width, painting.height, done.settings.style.radii)
-    return export
+    return Export.prepare(OutputOptions.parse(**options), painting.width, painting.height,
+                          seed=done.settings.seed, radii=done.settings.style.radii)
 
 
 def download(done: Done, kind: str, query: Mapping[str, str],
@@ -72,30 +72,27 @@ def download(done: Done, kind: str, query: Mapping[str, str],
     if kind == "toml":
         return done.settings.style.to_toml().encode("utf-8"), name + suffix, media
     export = export_options(done, query, plot=kind == "plot", pen_files=pen_files)
-    if kind == "plot":
-        return export.build(done.painting).text.encode("utf-8"), name + suffix, media
-    outputs, _ = export.encode(done.painting, png=kind == "png", pdf=kind == "pdf",
-                               json=kind == "json")
-    return outputs[kind], name + suffix, media
+    output = "svg" if kind == "plot" else kind
+    return export.encode(export.build(done.painting), (output,))[output], name + suffix, media
 
 
 def plot_estimate(done: Done, query: Mapping[str, str], pen_files: Held | None = None) -> dict:
     """The plot's statistics (per pen and in all), pen-up travel, and a PNG preview of each
     pen as a data URI, for the options in ``query``."""
     export = export_options(done, query, plot=True, pen_files=pen_files)
-    built = export.build(done.painting)
-    travel = None if built.travel is None else {"before_mm": built.travel.before,
-                                                  "after_mm": built.travel.after}
-    if built.stats is None:
-        return {"lines": [], "travel": travel, "pens": []}
+    plot = export.build(done.painting)
+    if not isinstance(plot, Plot):
+        return {"lines": [], "travel": None, "pens": []}
+    travel = None if plot.travel is None else {"before_mm": plot.travel.before,
+                                                 "after_mm": plot.travel.after}
     painting = done.painting
     scale = PREVIEW_SIDE / max(painting.width, painting.height)
     pens = []
-    for group, pen in zip(built.groups, built.stats.pens, strict=True):
+    for group, pen in zip(plot.groups, plot.stats.pens, strict=True):
         png = encode_png(render_plot(painting, [group], scale=scale))
         pens.append({"number": pen.number, "name": pen.name, "color": pen.color,
                      "strokes": pen.strokes, "down_mm": pen.down_mm,
-                     "seconds": pen.seconds(built.stats.speed),
+                     "seconds": pen.seconds(plot.stats.speed),
                      "preview": "data:image/png;base64," + base64.b64encode(png).decode()})
-    return {"lines": built.stats.lines(), "down_mm": built.stats.down_mm,
-            "seconds": built.stats.seconds, "travel": travel, "pens": pens}
+    return {"lines": plot.stats.lines(), "down_mm": plot.stats.down_mm,
+            "seconds": plot.stats.seconds, "travel": travel, "pens": pens}

@@ -19,10 +19,17 @@ from .core import (
     parse_color,
 )
 from .fields import style_fields, style_values
-from .files import builtin_style_names, builtin_style_text, load_style, parse_override, parse_style
+from .files import (
+    builtin_style_names,
+    builtin_style_text,
+    load_style,
+    parse_override,
+    parse_style,
+    resolve_style,
+)
 from .mix import interpolate
 
 __all__ = ["DISTANCES", "JITTERS", "MAX_RADIUS", "READINGS", "SMOOTHINGS", "STROKE_SHAPES",
            "Style", "brush_parameters", "brush_radii", "builtin_style_names",
            "builtin_style_text", "interpolate", "load_style", "parse_color", "parse_override",
-           "parse_style", "style_fields", "style_values"]
+           "parse_style", "resolve_style", "style_fields", "style_values"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -77,6 +78,15 @@ def load_style(style: str | Path | Style) -> Style:
 def parse_style(text: str, source: str = "style") -> Style:
     """A style from TOML text; ``source`` names it in error messages."""
     return from_mapping(settings_table(text, source, StyleError), source)
+
+
+def resolve_style(style: str | Path | Style, assignments: Sequence[str] = ()) -> Style:
+    """A style (see :func:`load_style`) with overrides ``key=value`` as typed applied, e.g.
+    ``resolve_style("impressionist", ["threshold=50"])``."""
+    resolved = load_style(style)
+    if assignments:
+        resolved = resolved.with_overrides(dict(parse_override(a) for a in assignments))
+    return resolved
 
 
 def parse_override(assignment: str) -> tuple[str, Any]:
