@@ -81,6 +81,16 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
         image = as_rgb8(image)
         emphasis = emphasis_map(emphasis, image)[0]
     height, width = np.shape(image)[:2]
+    size = _search_size(height, width, style, strokes, work_size)
+    painting, threshold = _search_threshold(image, style, strokes, seed=seed, size=size,
+                                            emphasis=emphasis)
+    return painting, Budget(threshold=threshold, work_size=size, strokes=painting.stroke_count)
+
+
+def _search_size(height: int, width: int, style: Style, strokes: int,
+                 work_size: int | None) -> int:
+    """The working size every trial paints at: the largest allowed, shrunk where the first
+    layer (which covers the canvas whatever the threshold) would take over half the budget."""
     longer = max(height, width)
     size = min(longer, work_size or longer)
 
@@ -90,6 +100,13 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
 
     if first_layer(size) > strokes / 2:
         size = max(MIN_WORK_SIZE, math.floor(size * math.sqrt(strokes / 2 / first_layer(size))))
+    return size
+
+
+def _search_threshold(image: np.ndarray, style: Style, strokes: int, *, seed: int, size: int,
+                      emphasis: np.ndarray | None) -> tuple[Painting, float]:
+    """The painting nearest the budget, and its threshold, of a geometric search from the
+    style's own threshold: doubled or halved until the budget is bracketed, then bisected."""
     threshold = max(style.threshold, 1.0)
     low, high = 0.0, math.inf  # thresholds seen to paint too many / too few strokes
     best: tuple[float, Painting, float] | None = None
@@ -115,4 +132,4 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
                      else threshold / 2 if low == 0 else math.sqrt(low * high))
     assert best is not None
     _, painting, threshold = best
-    return painting, Budget(threshold=threshold, work_size=size, strokes=painting.stroke_count)
+    return painting, threshold
