@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .common import (
     PROG,
@@ -20,6 +22,10 @@ from .common import (
     resolve_style,
 )
 from .emphasis import add_emphasis_option, check_emphasis_file, emphasis_inputs
+
+if TYPE_CHECKING:  # the video modules import OpenCV when they run, not when the CLI starts
+    from ..video.frames import FrameSource
+    from ..video.job import VideoJob, VideoSettings
 
 
 def add_video_parser(commands) -> None:
@@ -54,18 +60,47 @@ def add_video_parser(commands) -> None:
 
 
 def cmd_video(args: argparse.Namespace) -> int:
+    """The video subcommand: checks every option and output, then paints the job with its
+    progress on a terminal and a summary line at the end."""
     from ..video.frames import FrameSource, check_video_path
-    from ..video.job import VideoJob, VideoSettings
+    from ..video.job import VideoJob
     from ..video.painter import check_at_least
 
     check_video_path(args.output)  # before the frames are opened
     check_at_least("frames", args.frames, 1)
-    settings = VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
-                             coherence=args.coherence, keyframe_every=args.keyframe_every,
-                             work_size=args.work_size,
-                             start=args.start, segment=args.segment,
-                             emphasis=args.emphasis)
+    settings = _settings(args)
     source = FrameSource(args.input, args.max_pixels)
+    _prepare_outputs(args, source)
+    if args.scheduler is not None:
+        quiet_dask_logs()
+    job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
+                   frames=args.frames, resume=args.resume, workers=args.workers,
+                   scheduler=args.scheduler)
+    show = not args.quiet and sys.stderr.isatty()
+    started = time.perf_counter()
+    _run(job, _progress(job, started, show), _skip_warning(args.quiet), show)
+    elapsed = time.perf_counter() - started
+    if show:
+        sys.stderr.write("\r\033[K")
+    if not args.quiet:
+        print(_summary(args, job, source.skipped, elapsed), file=sys.stderr)
+    return 0
+
+
+def _settings(args: argparse.Namespace) -> VideoSettings:
+    """The job's settings from the options (the style resolved and checked)."""
+    from ..video.job import VideoSettings
+
+    return VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
+                         coherence=args.coherence, keyframe_every=args.keyframe_every,
+                         work_size=args.work_size,
+                         start=args.start, segment=args.segment,
+                         emphasis=args.emphasis)
+
+
+def _prepare_outputs(args: argparse.Namespace, source: FrameSource) -> None:
+    """Checks the output video, the emphasis file and the frame folders, and makes the
+    folders: all are checked before any is made."""
     given = Path(args.input)
     check_output(args.output, args.output.suffix.lower(), "-o",
                  ([given] if given.exists() else []) + emphasis_inputs(args))
@@ -77,13 +112,11 @@ def cmd_video(args: argparse.Namespace) -> int:
         check_folder(folder, option, source.folders)
     for _, folder in folders:
         folder.mkdir(exist_ok=True)
-    if args.scheduler is not None:
-        quiet_dask_logs()
-    job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
-                   frames=args.frames, resume=args.resume, workers=args.workers,
-                   scheduler=args.scheduler)
-    show = not args.quiet and sys.stderr.isatty()
-    started = time.perf_counter()
+
+
+def _progress(job: VideoJob, started: float, show: bool) -> Callable[[int, int, int], None]:
+    """The job's ``on_segment``: the segment, frame, rate and time left on one terminal line
+    (when ``show``)."""
 
     def on_segment(finished: int, total: int, frames: int) -> None:
         if show:
@@ -93,14 +126,26 @@ def cmd_video(args: argparse.Namespace) -> int:
                              f" {rate:.2f} frames/s, {left} left\033[K")
             sys.stderr.flush()
 
+    return on_segment
+
+
+def _skip_warning(quiet: bool) -> Callable[[int, str], None]:
+    """The job's ``on_skip``: a warning naming where an unreadable frame was skipped."""
+
     def on_skip(readable_before: int, reason: str) -> None:
         # Counted from 1 as the frame files are: the unreadable frame follows frame N.
         where = (f"after input frame {readable_before}" if readable_before
                  else "before the first input frame")
-        if not args.quiet:
+        if not quiet:
             print(f"{PROG}: warning: skipped an unreadable frame {where}: {reason}",
                   file=sys.stderr)
 
+    return on_skip
+
+
+def _run(job: VideoJob, on_segment: Callable[[int, int, int], None],
+         on_skip: Callable[[int, str], None], show: bool) -> None:
+    """Runs the job; an interrupt is raised again saying how much is finished and kept."""
     try:
         job.run(on_segment, on_skip)
     except KeyboardInterrupt:
@@ -110,15 +155,9 @@ def cmd_video(args: argparse.Namespace) -> int:
             raise KeyboardInterrupt("interrupted before painting began") from None
         raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
                                 "finished; --resume goes on from there") from None
-    elapsed = time.perf_counter() - started
-    if show:
-        sys.stderr.write("\r\033[K")
-    if not args.quiet:
-        print(_summary(args, job, source.skipped, elapsed), file=sys.stderr)
-    return 0
 
 
-def _summary(args: argparse.Namespace, job, skipped: int, elapsed: float) -> str:
+def _summary(args: argparse.Namespace, job: VideoJob, skipped: int, elapsed: float) -> str:
     """The line a finished video job ends with: what it painted, how fast, where."""
     rate = job.painted / elapsed if elapsed > 0 else 0.0
     extras = "".join(f", {folder}" for folder in (args.svg_dir, args.png_dir) if folder)
