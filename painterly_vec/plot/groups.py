@@ -71,65 +71,90 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
     each pen's plot into runs (see :mod:`.refill`): with a well, in the pen's layer, each run
     after a dip; without, each run a layer, all then numbered in plotting order.
     """
-    first_ids = offsets_from_lengths([len(layer) for layer in painting.layers])
-    layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
-                                                           strict=False) if len(layer)]
-    if pens is None:
-        raw: list[tuple[str, tuple[int, int, int] | None, float, Paths]] = [
-               (f"brush {fmt(layer.radius)}px", None,
-                pen_width if fill else 2 * layer.radius, layer_paths(layer, first_id=first))
-               for layer, first in layers]
-    else:
-        choice = [assign_pens(layer.colors, pens) for layer, _ in layers]
-        raw = []
-        for number, pen in enumerate(pens):
-            parts = [layer_paths(layer, np.nonzero(c == number)[0], first_id=first)
-                     for (layer, first), c in zip(layers, choice, strict=True)]
-            width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
-            raw.append((pen.name, pen.color, width,
-                        Paths.concatenate(parts) if parts else Paths.empty(splines=True)))
+    raw = _pen_paths(painting, pens, pen_width, units_per_mm, fill)
     if fill:  # counted before any pass is made: a very thin pen would need gigabytes
         check_plot_points(sum(fill_point_count(p.radii, p.lengths, w)
                               for _, _, w, p in raw))
+    on_top = None
     if visible_only and raw:
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
-        labels = id_buffer(painting, labels_scale)
+        on_top = (id_buffer(painting, labels_scale), labels_scale)
     groups, before, after = [], 0.0, 0.0
     for number, (name, color, width, paths) in enumerate(raw, start=1):
         if not len(paths):
             continue
-        if fill:
-            paths = fill_passes(paths, width)
-        if visible_only:
-            assert paths.ids is not None  # layer_paths numbers every stroke
-            on_top = visible_test(labels, labels_scale, paths.ids)
-            paths = cut_polylines(to_polylines(paths), on_top, step=1 / labels_scale)
-        elif fill:
-            # A pass reaches up to a brush radius past the page; vpype would crop it there
-            # into many pieces, and a plotter would draw off the paper.
-            w, h = painting.width, painting.height
-            paths = cut_polylines(paths, inside_page(w, h, EDGE_MARGIN), step=np.inf)
-            # Within a stroke's diameter of each other, two cut ends on the edge are joined
-            # by a run along the edge that stays inside the stroke.
-            paths = join_along_edge(paths, w, h, gap=2 * paths.radii + width,
-                                    margin=EDGE_MARGIN)
+        paths = _drawn_paths(paths, width, painting, fill, on_top)
         if not len(paths):
             continue
         if order:
             before += _travel(paths, refill, units_per_mm)
             paths = plot_order(paths)
             after += _travel(paths, refill, units_per_mm)
-        if refill is None:
-            groups.append(PlotGroup(number, name, color, width, paths))
-            continue
-        pieces = runs(paths, refill, units_per_mm)
-        count = len(pieces)
-        groups += [PlotGroup(number, name, color, width, piece, pen=number,
-                             run=None if count == 1 else (k, count))
-                   for k, piece in enumerate(pieces, start=1)]
+        groups += _pen_groups(number, name, color, width, paths, refill, units_per_mm)
     if refill is not None and refill.well_mm is None:
         groups = [replace(group, number=n) for n, group in enumerate(groups, start=1)]
     return groups, Travel(before, after) if order else None
+
+
+# A pen's (or brush's) plot before it is cut: name, ink, width (source pixels), paths.
+_PenPaths = tuple[str, tuple[int, int, int] | None, float, Paths]
+
+
+def _pen_paths(painting: Painting, pens: tuple[Pen, ...] | None, pen_width: float,
+               units_per_mm: float, fill: bool) -> list[_PenPaths]:
+    """The strokes sorted into one entry per brush layer (``pens`` None) or per pen, each
+    stroke numbered by its place in the painting; a pen no stroke chose has no paths."""
+    first_ids = offsets_from_lengths([len(layer) for layer in painting.layers])
+    layers = [(layer, int(first)) for layer, first in zip(painting.layers, first_ids,
+                                                           strict=False) if len(layer)]
+    if pens is None:
+        return [(f"brush {fmt(layer.radius)}px", None,
+                 pen_width if fill else 2 * layer.radius, layer_paths(layer, first_id=first))
+                for layer, first in layers]
+    choice = [assign_pens(layer.colors, pens) for layer, _ in layers]
+    raw: list[_PenPaths] = []
+    for number, pen in enumerate(pens):
+        parts = [layer_paths(layer, np.nonzero(c == number)[0], first_id=first)
+                 for (layer, first), c in zip(layers, choice, strict=True)]
+        width = pen_width if pen.width_mm is None else pen.width_mm * units_per_mm
+        raw.append((pen.name, pen.color, width,
+                    Paths.concatenate(parts) if parts else Paths.empty(splines=True)))
+    return raw
+
+
+def _drawn_paths(paths: Paths, width: float, painting: Painting, fill: bool,
+                 on_top: tuple[np.ndarray, float] | None) -> Paths:
+    """A pen's paths as it draws them: filled with passes if asked, then cut to where their
+    strokes show (``on_top``: the id buffer and its scale) or, filled, to the page."""
+    if fill:
+        paths = fill_passes(paths, width)
+    if on_top is not None:
+        labels, labels_scale = on_top
+        assert paths.ids is not None  # layer_paths numbers every stroke
+        shows = visible_test(labels, labels_scale, paths.ids)
+        return cut_polylines(to_polylines(paths), shows, step=1 / labels_scale)
+    if fill:
+        # A pass reaches up to a brush radius past the page; vpype would crop it there
+        # into many pieces, and a plotter would draw off the paper.
+        w, h = painting.width, painting.height
+        paths = cut_polylines(paths, inside_page(w, h, EDGE_MARGIN), step=np.inf)
+        # Within a stroke's diameter of each other, two cut ends on the edge are joined
+        # by a run along the edge that stays inside the stroke.
+        paths = join_along_edge(paths, w, h, gap=2 * paths.radii + width,
+                                margin=EDGE_MARGIN)
+    return paths
+
+
+def _pen_groups(number: int, name: str, color: tuple[int, int, int] | None, width: float,
+                paths: Paths, refill: Refill | None, units_per_mm: float) -> list[PlotGroup]:
+    """A pen's layer, or with ``refill`` one layer per run between refills."""
+    if refill is None:
+        return [PlotGroup(number, name, color, width, paths)]
+    pieces = runs(paths, refill, units_per_mm)
+    count = len(pieces)
+    return [PlotGroup(number, name, color, width, piece, pen=number,
+                      run=None if count == 1 else (k, count))
+            for k, piece in enumerate(pieces, start=1)]
 
 
 def _travel(paths: Paths, refill: Refill | None, units_per_mm: float) -> float:
