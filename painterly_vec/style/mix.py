@@ -40,6 +40,16 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     True
     """
     check_range("t", t, 0.0, 1.0, True, options=("t",))
+    data = _mixed_fields(a, b, t)
+    data["name"] = f"{a.name} to {b.name} at {t:g}"
+    data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
+    style = _validated(data, a, b, t)
+    return replace(style, radii=tuple(round(r, 6) for r in style.radii))
+
+
+def _mixed_fields(a: Style, b: Style, t: float) -> dict[str, Any]:
+    """Every field of the style at ``t``, as a style file would give it: radii, or brush
+    parameters when the two have different numbers of brushes."""
 
     def mix(x: float, y: float) -> float:
         return (1 - t) * x + t * y
@@ -62,10 +72,14 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
             data[f.name] = round(mix(x, y))
         else:
             data[f.name] = round(mix(x, y), 6)
-    data["name"] = f"{a.name} to {b.name} at {t:g}"
-    data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
+    return data
+
+
+def _validated(data: dict[str, Any], a: Style, b: Style, t: float) -> Style:
+    """The mixed fields checked as a style file is; an error in mixed brush parameters says
+    how the two styles' radii became them."""
     try:
-        style = from_mapping(data, source="interpolate")
+        return from_mapping(data, source="interpolate")
     except StyleError as error:
         if "radii" in data:
             raise
@@ -74,4 +88,3 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
         raise StyleError(f"interpolate: radii {shown(list(a.radii))} and {shown(list(b.radii))} "
                          f"differ in number, so they are mixed as smallest_radius, brushes and "
                          f"size_ratio, and at t = {t:g} {inner}") from None
-    return replace(style, radii=tuple(round(r, 6) for r in style.radii))
