@@ -91,38 +91,75 @@ def _page(name: str) -> bytes:
 def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
                ) -> ASGIApp:
     """The studio's ASGI app: ``allowed`` judges each request's Host and Origin."""
-    styles = [{"key": key, "values": style_values(load_style(key))}
-              for key in builtin_style_names()]
-    first = None if initial is None else studio.photos.add(initial)
-    uploads = asyncio.Semaphore(UPLOADS)
+    api = _Api(studio, initial)
 
-    async def index(request: Request) -> Response:
+    @contextlib.asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        yield
+        studio.cancel_all()  # at shutdown: no painting goes on for nobody
+
+    app = Starlette(routes=api.routes(), lifespan=lifespan)
+    return SameOrigin(app, allowed)
+
+
+class _Api:
+    """The app's routes, one method each, over the studio's state: its photos, pen files and
+    paintings, the built-in styles described once, the photo it opened with, and the bound
+    on photos read at once."""
+
+    def __init__(self, studio: Studio, initial: Photo | None) -> None:
+        self.studio = studio
+        self.styles = [{"key": key, "values": style_values(load_style(key))}
+                       for key in builtin_style_names()]
+        self.first = None if initial is None else studio.photos.add(initial)
+        self.uploads = asyncio.Semaphore(UPLOADS)
+
+    def routes(self) -> list[Route]:
+        """Every route the page uses."""
+        return [Route("/", self.index), Route("/static/{name}", self.static),
+                Route("/api/setup", self.setup),
+                Route("/api/photo", self.upload_photo, methods=["POST"]),
+                Route("/api/example/{name}", self.open_example, methods=["POST"]),
+                Route("/api/photo/{photo}.png", self.photo_png),
+                Route("/api/style", self.upload_style, methods=["POST"]),
+                Route("/api/pens", self.upload_pens, methods=["POST"]),
+                Route("/api/paint", self.start_painting, methods=["POST"]),
+                Route("/api/plot/{painting}", self.plot),
+                Route("/api/download/{painting}/{kind}", self.take),
+                Route("/api/status", self.status)]
+
+    async def index(self, request: Request) -> Response:
+        """The page."""
         return Response(_page("index.html"), media_type="text/html", headers=HEADERS)
 
-    async def static(request: Request) -> Response:
+    async def static(self, request: Request) -> Response:
+        """The page's script or style sheet."""
         name = request.path_params["name"]
         if name not in STATIC:
             return Response("not found", status_code=404)
         return Response(_page(name), media_type=STATIC[name], headers=HEADERS)
 
-    async def setup(request: Request) -> Response:
-        held = None if first is None else studio.photos.get(first)
-        photo = None if held is None else {"id": first, **_photo_info(held)}
+    async def setup(self, request: Request) -> Response:
+        """What the page is built from: the style fields and built-in choices, the defaults
+        and limits, and the photo the studio opened with."""
+        held = None if self.first is None else self.studio.photos.get(self.first)
+        photo = None if held is None else {"id": self.first, **_photo_info(held)}
         return JSONResponse({
-            "fields": style_fields(), "styles": styles, "examples": list(EXAMPLES),
+            "fields": style_fields(), "styles": self.styles, "examples": list(EXAMPLES),
             "pen_sets": builtin_pen_set_names(),
             "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
             "plot": {"speed": DEFAULT_SPEED, "max_speed": MAX_SPEED, "pen_mm": DEFAULT_PEN_MM},
-            "photo": photo, "max_pixels": studio.max_pixels}, headers=HEADERS)
+            "photo": photo, "max_pixels": self.studio.max_pixels}, headers=HEADERS)
 
-    async def upload_photo(request: Request) -> Response:
+    async def upload_photo(self, request: Request) -> Response:
+        """An uploaded photo, bounded and decoded, held under a new id."""
         name = _file_name(request)
         try:
-            async with uploads:
-                data = await read_body(request, max_file_bytes(studio.max_pixels),
+            async with self.uploads:
+                data = await read_body(request, max_file_bytes(self.studio.max_pixels),
                                        f"input {name!r}")
                 image, note = await asyncio.to_thread(decode_photo, data, name,
-                                                      studio.max_pixels)
+                                                      self.studio.max_pixels)
         except TooLarge as error:
             return _error(error, 413)
         except PainterlyError as error:
@@ -130,25 +167,28 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         except MemoryError:
             return _error(InputError(f"input {name!r} needs more memory than is free"), 507)
         photo = Photo(image, name, note)
-        return JSONResponse({"id": studio.photos.add(photo), **_photo_info(photo)},
+        return JSONResponse({"id": self.studio.photos.add(photo), **_photo_info(photo)},
                             headers=HEADERS)
 
-    async def open_example(request: Request) -> Response:
+    async def open_example(self, request: Request) -> Response:
+        """One of the library's example photos, held under a new id."""
         name = request.path_params["name"]
         if name not in EXAMPLES:
             return _error(InputError(f"unknown example {name!r}"), 404)
         photo = Photo(await asyncio.to_thread(example_image, name), f"{name}.png")
-        return JSONResponse({"id": studio.photos.add(photo), **_photo_info(photo),
+        return JSONResponse({"id": self.studio.photos.add(photo), **_photo_info(photo),
                              "example": name}, headers=HEADERS)
 
-    async def photo_png(request: Request) -> Response:
-        photo = studio.photos.get(request.path_params["photo"])
+    async def photo_png(self, request: Request) -> Response:
+        """A held photo as PNG."""
+        photo = self.studio.photos.get(request.path_params["photo"])
         if photo is None:
             return _error(InputError("that photo is no longer held"), 404)
         return Response(await asyncio.to_thread(encode_png, photo.image),
                         media_type="image/png", headers=HEADERS)
 
-    async def upload_style(request: Request) -> Response:
+    async def upload_style(self, request: Request) -> Response:
+        """An uploaded style file's values, checked as the command line checks one."""
         name = _file_name(request)
         try:
             text = await read_text(request, f"style file {name!r}")
@@ -158,7 +198,8 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
         except PainterlyError as error:
             return _error(error)
 
-    async def upload_pens(request: Request) -> Response:
+    async def upload_pens(self, request: Request) -> Response:
+        """An uploaded pen file's pens, held under a new id."""
         name = _file_name(request)
         try:
             pens = pens_from_toml(await read_text(request, f"pen file {name!r}"),
@@ -167,66 +208,52 @@ def create_app(studio: Studio, allowed: HostRule, initial: Photo | None = None
             return _error(error, 413)
         except PainterlyError as error:
             return _error(error)
-        return JSONResponse({"id": studio.pen_files.add(pens), "name": name, "pens": [
+        return JSONResponse({"id": self.studio.pen_files.add(pens), "name": name, "pens": [
             {"name": pen.name, "color": hex_color(pen.color), "width_mm": pen.width_mm}
             for pen in pens]}, headers=HEADERS)
 
-    async def start_painting(request: Request) -> Response:
+    async def start_painting(self, request: Request) -> Response:
+        """A painting of the settings, started and streamed as lines of JSON."""
         try:
             data = json.loads(await read_body(request, TEXT_BYTES, "the settings"))
             settings = Settings.from_json(data)
-            job = studio.start(str(data.get("session", "")), settings)
+            job = self.studio.start(str(data.get("session", "")), settings)
         except TooLarge as error:
             return _error(error, 413)
         except (PainterlyError, ValueError, RecursionError) as error:
             return _error(error)
-        return StreamingResponse(_events(studio, job, request),
+        return StreamingResponse(_events(self.studio, job, request),
                                  media_type="application/x-ndjson", headers=HEADERS)
 
-    async def plot(request: Request) -> Response:
-        done = studio.paintings.get(request.path_params["painting"])
+    async def plot(self, request: Request) -> Response:
+        """A held painting's plot estimate for the pens and options asked."""
+        done = self.studio.paintings.get(request.path_params["painting"])
         if done is None:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
             estimate = await asyncio.to_thread(plot_estimate, done, request.query_params,
-                                               studio.pen_files)
+                                               self.studio.pen_files)
         except PainterlyError as error:
             return _error(error)
         return JSONResponse(estimate, headers=HEADERS)
 
-    async def take(request: Request) -> Response:
-        done = studio.paintings.get(request.path_params["painting"])
+    async def take(self, request: Request) -> Response:
+        """A held painting as a file of the kind asked, to download."""
+        done = self.studio.paintings.get(request.path_params["painting"])
         kind = request.path_params["kind"]
         if done is None or kind not in KINDS:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
-            data, name, media = await asyncio.to_thread(download, done, kind,
-                                                        request.query_params, studio.pen_files)
+            data, name, media = await asyncio.to_thread(
+                download, done, kind, request.query_params, self.studio.pen_files)
         except PainterlyError as error:
             return _error(error)
         return Response(data, media_type=media, headers={
             **HEADERS, "Content-Disposition": f'attachment; filename="{name}"'})
 
-    async def status(request: Request) -> Response:
-        return JSONResponse(studio.status(), headers=HEADERS)
-
-    routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
-              Route("/api/photo", upload_photo, methods=["POST"]),
-              Route("/api/example/{name}", open_example, methods=["POST"]),
-              Route("/api/photo/{photo}.png", photo_png),
-              Route("/api/style", upload_style, methods=["POST"]),
-              Route("/api/pens", upload_pens, methods=["POST"]),
-              Route("/api/paint", start_painting, methods=["POST"]),
-              Route("/api/plot/{painting}", plot),
-              Route("/api/download/{painting}/{kind}", take),
-              Route("/api/status", status)]
-    @contextlib.asynccontextmanager
-    async def lifespan(app: Starlette) -> AsyncIterator[None]:
-        yield
-        studio.cancel_all()  # at shutdown: no painting goes on for nobody
-
-    app = Starlette(routes=routes, lifespan=lifespan)
-    return SameOrigin(app, allowed)
+    async def status(self, request: Request) -> Response:
+        """How many paintings run now, and how the latest ended."""
+        return JSONResponse(self.studio.status(), headers=HEADERS)
 
 
 def _photo_info(photo: Photo) -> dict:
