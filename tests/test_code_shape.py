@@ -1,0 +1,158 @@
+"""The package's shape: no module over 400 lines, no function over 60 without a reason.
+
+A function may be longer when a comment starting ``# long:`` gives the reason, on the line
+just above its ``def`` (or its first decorator) or as the first line of its body. Lines are
+counted with ``ast`` from the ``def`` to the last line, docstring included.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).parents[1] / "painterly_vec"
+MAX_MODULE_LINES = 400
+MAX_FUNCTION_LINES = 60
+REASON = "# long:"
+
+# Over the limits now, being split by other changes: remove an entry once it is split.
+KNOWN_FUNCTIONS = {
+    "batch.py::paint_many",  # being split
+    "cli/main.py::_build_parser",  # being split
+    "svg.py::_strokes_bytes",  # being split
+}
+KNOWN_MODULES = {
+    "cli/main.py",  # being split
+}
+
+Function = ast.FunctionDef | ast.AsyncFunctionDef
+
+
+def modules() -> list[Path]:
+    return sorted(PACKAGE.rglob("*.py"))
+
+
+def module_name(path: Path) -> str:
+    return path.relative_to(PACKAGE).as_posix()
+
+
+def functions(tree: ast.AST, prefix: str = "") -> Iterator[tuple[str, Function]]:
+    """Every function and method under ``tree``, nested ones too, with its qualified name."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            yield prefix + node.name, node
+            yield from functions(node, f"{prefix}{node.name}.")
+        elif isinstance(node, ast.ClassDef):
+            yield from functions(node, f"{prefix}{node.name}.")
+        else:
+            yield from functions(node, prefix)
+
+
+def length(node: Function) -> int:
+    assert node.end_lineno is not None
+    return node.end_lineno - node.lineno + 1
+
+
+def has_reason(node: Function, lines: list[str]) -> bool:
+    """Whether a ``# long:`` comment with a reason sits above the function or opens its body."""
+    top = min([node.lineno] + [d.lineno for d in node.decorator_list])
+    candidates = [lines[line - 2] for line in {top, node.lineno} if line >= 2]
+    # The comment lines between the signature and the first statement; the first of them.
+    above_body = []
+    index = node.body[0].lineno - 2
+    while index >= node.lineno and lines[index].strip().startswith("#"):
+        above_body.insert(0, lines[index])
+        index -= 1
+    candidates += above_body[:1]
+    return any(line.strip().startswith(REASON) and line.strip()[len(REASON):].strip()
+               for line in candidates)
+
+
+def long_functions() -> dict[str, tuple[int, bool]]:
+    """Every function over the limit: its length and whether it gives a reason."""
+    found = {}
+    for path in modules():
+        text = path.read_text(encoding="utf-8")
+        lines = text.splitlines()
+        for name, node in functions(ast.parse(text)):
+            if length(node) > MAX_FUNCTION_LINES:
+                key = f"{module_name(path)}::{name}"
+                found[key] = (length(node), has_reason(node, lines))
+    return found
+
+
+def long_modules() -> dict[str, int]:
+    found = {}
+    for path in modules():
+        count = len(path.read_text(encoding="utf-8").splitlines())
+        if count > MAX_MODULE_LINES:
+            found[module_name(path)] = count
+    return found
+
+
+def test_no_function_is_long_without_a_reason():
+    unexplained = {key: count for key, (count, reason) in long_functions().items()
+                   if not reason and key not in KNOWN_FUNCTIONS}
+    assert not unexplained, (
+        f"over {MAX_FUNCTION_LINES} lines with no {REASON!r} comment: split them, or give "
+        f"the reason above the def: {unexplained}")
+
+
+def test_no_module_is_long():
+    unknown = {name: count for name, count in long_modules().items()
+               if name not in KNOWN_MODULES}
+    assert not unknown, f"over {MAX_MODULE_LINES} lines: {unknown}"
+
+
+def test_known_entries_are_still_long():
+    """An entry that was split leaves the lists, so the limits hold for it from then on."""
+    stale = (KNOWN_FUNCTIONS - set(long_functions())) | (KNOWN_MODULES - set(long_modules()))
+    assert not stale, f"no longer over the limit: remove from KNOWN_*: {sorted(stale)}"
+
+
+SAMPLE = '''\
+def short():
+    return 1
+
+
+# long: a table that reads best whole
+def above():
+{body}
+
+
+def first_line(a,
+               b):
+    # long: a table that reads best whole
+    """Docstring."""
+{body}
+
+
+# long: a table that reads best whole
+@decorated
+def decorated():
+{body}
+
+
+def bare():
+    # long:
+{body}
+
+
+def plain():
+{body}
+'''
+
+
+@pytest.mark.parametrize("name, expected", [
+    ("above", True), ("first_line", True), ("decorated", True), ("bare", False),
+    ("plain", False),
+])
+def test_reason_is_read_where_it_is_meant(name, expected):
+    text = SAMPLE.format(body="\n".join(["    x = 1"] * MAX_FUNCTION_LINES))
+    lines = text.splitlines()
+    nodes = dict(functions(ast.parse(text)))
+    assert length(nodes[name]) > MAX_FUNCTION_LINES
+    assert has_reason(nodes[name], lines) is expected
