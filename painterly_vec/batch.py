@@ -151,6 +151,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, An
             "strokes": painting.stroke_count, "note": note, "peak_mb": peak_memory_mb()}
 
 
+# long: its docstring is the batch's reference (some 55 lines); the body is some 30
 def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
                out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
                json: bool = False, options: OutputOptions | None = None,
@@ -224,13 +225,7 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
         if on_image is not None:
             on_image(result)
 
-    todo = []
-    for source in sources:
-        targets = output_paths(source, out_dir, settings.outputs)
-        if not force and all(p.is_file() for p in targets.values()):
-            record(ImageResult(source, "skipped", tuple(targets.values())))
-        else:
-            todo.append(source)
+    todo = _to_paint(sources, out_dir, settings.outputs, force, record)
     out_dir.mkdir(exist_ok=True)
     try:
         with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
@@ -241,6 +236,20 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
         report.unfinished = len(sources) - len(report.results)
     report.seconds = time.perf_counter() - started
     return report
+
+
+def _to_paint(sources: Sequence[Path], out_dir: Path, kinds: Sequence[str], force: bool,
+              record: Callable[[ImageResult], None]) -> list[Path]:
+    """The images to paint: unless ``force``, those with every output written are recorded
+    as skipped instead (a batch that was stopped goes on where it was)."""
+    todo = []
+    for source in sources:
+        targets = output_paths(source, out_dir, kinds)
+        if not force and all(p.is_file() for p in targets.values()):
+            record(ImageResult(source, "skipped", tuple(targets.values())))
+        else:
+            todo.append(source)
+    return todo
 
 
 def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str]) -> None:

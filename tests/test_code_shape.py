@@ -20,13 +20,9 @@ REASON = "# long:"
 
 # Over the limits now, being split by other changes: remove an entry once it is split.
 KNOWN_FUNCTIONS = {
-    "batch.py::paint_many",  # being split
-    "cli/main.py::_build_parser",  # being split
     "svg.py::_strokes_bytes",  # being split
 }
-KNOWN_MODULES = {
-    "cli/main.py",  # being split
-}
+KNOWN_MODULES: set[str] = set()
 
 Function = ast.FunctionDef | ast.AsyncFunctionDef
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
@@ -281,3 +282,10 @@ def check_folder(path: Path, option: str, inputs: Sequence[Path] = ()) -> Path:
             raise UsageError(f"{option} {str(path)!r} holds the input frames; "
                              "refusing to write into it")
     return path
+
+
+def stdout():
+    """Standard output, or a usage error when it is closed (Python then sets it to None)."""
+    if sys.stdout is None:
+        raise UsageError("standard output is closed, so the output cannot be written there")
+    return sys.stdout

@@ -1,0 +1,267 @@
+"""The paint and render subcommands: a photograph painted into its outputs, and a painting we
+wrote turned into another output."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ..files import real_path
+from ..images import EXAMPLES
+from ..style import resolve_style
+from .common import (
+    PROG,
+    UsageError,
+    add_max_pixels,
+    add_max_points,
+    add_plot_options,
+    add_print_options,
+    add_style_options,
+    add_work_size,
+    check_folder,
+    check_output,
+    output_options,
+    stdout,
+)
+from .emphasis import (
+    add_emphasis_options,
+    check_emphasis_options,
+    emphasis_inputs,
+    read_emphasis,
+    write_emphasis,
+)
+from .timelapse import Watch, add_timelapse_options
+
+
+def add_paint_parser(commands) -> None:
+    paint = commands.add_parser("paint", help="paint an image into an SVG")
+    paint.add_argument("input", nargs="?", type=Path, help="the photograph to paint")
+    paint.add_argument("--example", metavar="NAME", choices=EXAMPLES,
+                       help="paint a photograph bundled with scikit-image instead "
+                            f"({', '.join(EXAMPLES)})")
+    paint.add_argument("-o", "--output", required=True,
+                       help="the SVG file to write, or - for standard output")
+    add_style_options(paint)
+    paint.add_argument("--png", type=Path, metavar="FILE", help="also write a PNG preview")
+    paint.add_argument("--pdf", type=Path, metavar="FILE",
+                       help="also write a PDF of the SVG's printed size")
+    paint.add_argument("--json", type=Path, metavar="FILE",
+                       help="also write the strokes as data (render turns it into any output)")
+    paint.add_argument("--layers-dir", type=Path, metavar="DIR",
+                       help="write a PNG of the painting after each layer into DIR")
+    paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_print_options(paint)
+    add_plot_options(paint, previews=True)
+    add_work_size(paint)
+    paint.add_argument("--strokes", type=int, metavar="N",
+                       help="a stroke budget: paint about N strokes (within 10%%), choosing the "
+                            "threshold (and, if it must, a smaller working size)")
+    add_max_pixels(paint)
+    add_timelapse_options(paint)
+    add_emphasis_options(paint)
+
+
+def add_render_parser(commands) -> None:
+    render = commands.add_parser("render", help="turn a painting's .json into .svg, .png or "
+                                 ".pdf, or its .svg into .png or .pdf")
+    render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
+    render.add_argument("-o", "--output", required=True, type=Path,
+                        help="the .png, .pdf or .svg file to write")
+    render.add_argument("--seed", type=int, default=0,
+                        help="the seed of --pens N's colours, as given to paint (default 0)")
+    render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_print_options(render)
+    add_plot_options(render, previews=True)
+    add_max_pixels(render)
+    add_max_points(render)
+
+
+def _read_input(args: argparse.Namespace):
+    """The image to paint (8-bit RGB) and the name the summary gives it."""
+    from ..images import decode_photo, example_image, read_image_bytes
+
+    if args.input is None:
+        return example_image(args.example), args.example
+    # Read once: the frames are counted in these bytes, not in whatever the path is by then.
+    data = read_image_bytes(args.input, args.max_pixels)
+    image, note = decode_photo(data, str(args.input), args.max_pixels)
+    if note and not args.quiet:
+        print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
+    return image, args.input.name
+
+
+class _LayerReport:
+    """After each layer: progress on a terminal, and the painting so far as a PNG if asked."""
+
+    def __init__(self, image_shape, style, total: int, show: bool, folder: Path | None):
+        self.total, self.show, self.folder = total, show, folder
+        self.canvas = None
+        if folder is not None:
+            from ..raster import CairoCanvas
+
+            # One anti-aliased canvas, drawn on as the layers come, like the final render.
+            self.canvas = CairoCanvas(image_shape[1], image_shape[0], background=style.canvas)
+
+    def __call__(self, number: int, layer, reference) -> None:
+        if self.show:
+            sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
+                             f"{len(layer)} strokes   ")
+            sys.stderr.flush()
+        if self.canvas is not None and self.folder is not None:
+            from ..files import write_bytes_atomic
+            from ..images import encode_png
+
+            self.canvas.draw_layer(layer)
+            self.folder.mkdir(exist_ok=True)
+            write_bytes_atomic(self.folder / f"layer_{number}.png",
+                               encode_png(self.canvas.to_rgb()))
+
+    def replay(self, painting) -> None:
+        """Report a painting made without reports (a budget's search paints many)."""
+        for number, layer in enumerate(painting.layers, start=1):
+            self(number, layer, None)
+
+    def done(self) -> None:
+        if self.show:
+            sys.stderr.write("\r\033[K")
+
+
+def cmd_paint(args: argparse.Namespace) -> int:
+    from ..export import Export, Plot, pen_preview_paths
+
+    if (args.input is None) == (args.example is None):
+        raise UsageError("give an INPUT image or --example NAME (one of them)")
+    if args.output == "-":
+        stdout()  # before the work, not after it
+    style = resolve_style(args.style, args.set)
+    options = output_options(args)
+    inputs = [args.input] if args.input is not None else []
+    inputs += emphasis_inputs(args)
+    outputs = _check_paint_outputs(args, style, inputs)
+    image, name = _read_input(args)
+    emphasis = read_emphasis(args, image)
+    export = Export.prepare(options, image.shape[1], image.shape[0], seed=args.seed,
+                            radii=style.radii, png=bool(outputs["png"]),
+                            pen_previews=args.pen_previews is not None)
+    watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0],
+                            [path for path in outputs.values() if path])
+    report = _LayerReport(image.shape, style, len(style.radii),
+                          show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
+    painting, budget = _paint_or_budget(args, image, style, emphasis, report)
+    report.done()
+
+    drawing = export.build(painting)
+    plot = drawing if isinstance(drawing, Plot) else None
+    if args.pen_previews is not None and plot is not None:
+        for preview in pen_preview_paths(args.pen_previews, plot.groups):
+            if any(real_path(preview) == real_path(source) for source in inputs):
+                raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
+    with watch.written(painting, quiet=args.quiet):
+        written = export.write(drawing, outputs, pen_previews=args.pen_previews)
+    write_emphasis(args, emphasis)  # once the painting's outputs are in place
+    if outputs["svg"] is None:
+        stdout().write(written["svg"].decode("utf-8"))
+        sys.stdout.flush()
+    if not args.quiet:
+        scale = _scale_note(image.shape, args.work_size, budget)
+        _print_summary(name, style, painting, time.perf_counter() - args.started, outputs,
+                       plot and plot.travel, scale)
+        _print_plot(plot)
+    return 0
+
+
+def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) -> dict:
+    """Before any work: every output ``paint`` writes is a writable file of its kind that is no
+    input (and the emphasis map no other output); the outputs by kind (None: not asked)."""
+    outputs = {
+        "svg": None if args.output == "-" else check_output(Path(args.output), ".svg", "-o",
+                                                             inputs),
+        "png": args.png and check_output(args.png, ".png", "--png", inputs),
+        "pdf": args.pdf and check_output(args.pdf, ".pdf", "--pdf", inputs),
+        "json": args.json and check_output(args.json, ".json", "--json", inputs),
+    }
+    if args.layers_dir is not None:
+        check_folder(args.layers_dir, "--layers-dir")
+        for n in range(1, len(style.radii) + 1):
+            preview = args.layers_dir / f"layer_{n}.png"
+            if any(real_path(preview) == real_path(source) for source in inputs):
+                raise UsageError(f"--layers-dir would write {str(preview)!r}, the input")
+    if args.pen_previews is not None:
+        check_folder(args.pen_previews, "--pen-previews", inputs)
+    check_emphasis_options(args, inputs, [path for path in (*outputs.values(), args.timelapse,
+                                                            args.animated_svg) if path])
+    return outputs
+
+
+def _paint_or_budget(args: argparse.Namespace, image, style, emphasis, report):
+    """The painting, and the budget it was held to (None without ``--strokes``)."""
+    from ..painter import paint
+
+    if args.strokes is None:
+        return paint(image, style, seed=args.seed, work_size=args.work_size, on_layer=report,
+                     emphasis=emphasis), None
+    from ..budget import paint_to_budget
+
+    painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
+                                       work_size=args.work_size, emphasis=emphasis)
+    report.replay(painting)
+    return painting, budget
+
+
+def _scale_note(shape, work_size, budget) -> str:
+    """What the summary says of the size the photo was painted at and of a budget."""
+    from ..worksize import work_shape
+
+    height, width = shape[:2]
+    notes = []
+    if budget is not None:
+        notes.append(f"budget: threshold {budget.threshold:.4g}")
+        work_size = budget.work_size
+    painted = work_shape(height, width, work_size)
+    if painted is not None:
+        notes.append(f"painted at a working size of {painted[1]} x {painted[0]}")
+    return f" ({'; '.join(notes)})" if notes else ""
+
+
+def _print_plot(plot) -> None:
+    if plot is not None:
+        for line in plot.stats.lines():
+            print(f"{PROG}: {line}", file=sys.stderr)
+
+
+def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:
+    counts = " + ".join(str(len(layer)) for layer in painting.layers)
+    written = ", ".join(str(p) for p in outputs.values() if p) or "stdout"
+    print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
+          f"{counts} = {painting.stroke_count} strokes{scale} in {elapsed:.2f} s -> {written}",
+          file=sys.stderr)
+    _print_travel(travel)
+
+
+def _print_travel(travel) -> None:
+    if travel is not None:
+        cut = travel.before / travel.after if travel.after else float("inf")
+        print(f"{PROG}: pen-up travel {_distance(travel.before)} as painted -> "
+              f"{_distance(travel.after)} in plot order ({cut:.1f}x shorter)", file=sys.stderr)
+
+
+def _distance(mm: float) -> str:
+    return f"{mm / 1000:.1f} m" if mm >= 999.5 else f"{mm:.0f} mm"
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from ..convert import render_file
+    from ..export import Plot
+
+    # render_file refuses an output of another kind; here only the folder and the input.
+    target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
+    if args.pen_previews is not None:
+        check_folder(args.pen_previews, "--pen-previews", [args.input])
+    drawing = render_file(args.input, target, options=output_options(args), seed=args.seed,
+                          pen_previews=args.pen_previews, max_points=args.max_points)
+    if isinstance(drawing, Plot) and not args.quiet:
+        _print_travel(drawing.travel)
+        _print_plot(drawing)
+    return 0
