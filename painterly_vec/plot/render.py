@@ -42,8 +42,9 @@ def render_plot(painting: Painting, groups: list[PlotGroup], *, scale: float = 1
         colors = (paths.colors if group.color is None
                   else np.tile(np.array(group.color, np.uint8), (len(paths), 1)))
         if paths.splines:
+            ids = np.arange(len(paths)) if paths.ids is None else paths.ids  # kept, not renumbered
             canvas.draw_layer(Layer(radius=group.width / 2, opacity=1.0, points=paths.points,
-                                    offsets=paths.offsets, colors=colors))
+                                    offsets=paths.offsets, colors=colors, ids=ids))
         else:
             _draw_polylines(canvas, group, colors)
     return canvas.to_rgb()

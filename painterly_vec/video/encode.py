@@ -19,9 +19,10 @@ from typing import TYPE_CHECKING, Any
 import cv2
 import numpy as np
 
+from ..strokes_npz import load_painting
 from .frames import VideoError, VideoOutput
 from .parts import chunk_path, fade_path, kept_for_resume, write_frame
-from .segments import Segment, blend, fade_weight, faded_svg, load_painting
+from .segments import Segment, blend, fade_weight, faded_svg
 
 if TYPE_CHECKING:
     from .job import VideoJob

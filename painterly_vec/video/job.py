@@ -31,6 +31,7 @@ import numpy as np
 
 from ..engine import Engine, EngineLost, peak_memory_mb
 from ..files import write_text_atomic
+from ..strokes_npz import save_painting
 from ..style import Style
 from ..worksize import WORK_SIZE, check_work_size
 from .encode import Encoder
@@ -53,7 +54,6 @@ from .parts import (
 from .segments import (
     Segment,
     plan_segments,
-    save_painting,
     scan_cuts,
 )
 

@@ -9,15 +9,12 @@ process and a hundred workers paint the same segments and give the same bytes.
 
 from __future__ import annotations
 
-import io
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 
-from ..files import write_bytes_atomic
-from ..model import Layer, Painting
+from ..model import Painting
 from .painter import CUT_HISTORY, scene_change
 
 
@@ -101,31 +98,3 @@ def faded_svg(earlier: Painting, later: Painting, weight: float) -> str:
     group = f'<g id="fade" opacity="{opacity}">\n{body}\n</g>\n'
     at = later_text.rindex("</svg>")
     return later_text[:at] + group + later_text[at:]
-
-
-def save_painting(path: Path, painting: Painting) -> None:
-    """A painting's exact strokes, for the frame that fades it into the next segment."""
-    arrays: dict[str, np.ndarray] = {
-        "size": np.array([painting.width, painting.height]),
-        "canvas": np.array(painting.canvas, dtype=np.int64),
-        "radii": np.array([layer.radius for layer in painting.layers], dtype=np.float64),
-        "opacity": np.array([layer.opacity for layer in painting.layers], dtype=np.float64),
-    }
-    for i, layer in enumerate(painting.layers):
-        arrays |= {f"points_{i}": layer.points, f"offsets_{i}": layer.offsets,
-                   f"colors_{i}": layer.colors, f"ids_{i}": layer.ids}
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)  # type: ignore[arg-type]  # numpy's stub types its kwargs badly
-    write_bytes_atomic(path, buffer.getvalue())
-
-
-def load_painting(path: Path) -> Painting:
-    with np.load(path, allow_pickle=False) as data:
-        layers = tuple(
-            Layer(radius=float(radius), opacity=float(opacity), points=data[f"points_{i}"],
-                  offsets=data[f"offsets_{i}"], colors=data[f"colors_{i}"], ids=data[f"ids_{i}"])
-            for i, (radius, opacity) in enumerate(zip(data["radii"], data["opacity"],
-                                                      strict=True)))
-        width, height = (int(v) for v in data["size"])
-        red, green, blue = (int(v) for v in data["canvas"])
-    return Painting(width=width, height=height, canvas=(red, green, blue), layers=layers)
