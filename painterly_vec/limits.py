@@ -26,7 +26,7 @@ from typing import BinaryIO
 import numpy as np
 
 from .errors import InputError, OptionError
-from .spline import segment_counts
+from .shape import disc_mask, segment_counts
 from .style import MAX_RADIUS
 
 DEFAULT_MAX_PIXELS = 100_000_000
@@ -169,7 +169,7 @@ def fill_point_count(radii: np.ndarray, lengths: np.ndarray, pen_width: float,
     reach = np.maximum(radii - pen_width / 2, 0.0)
     rings = np.where(reach > 0, np.ceil(reach / pen_width - 1e-9), 0)
     discs = 25 * rings + 1
-    return int(np.where(lengths == 1, discs, curves).sum())
+    return int(np.where(disc_mask(lengths), discs, curves).sum())
 
 
 def check_plot_points(count: int) -> None:

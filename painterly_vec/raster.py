@@ -18,7 +18,8 @@ import numpy as np
 
 from .cairo_lib import ffi, lib
 from .errors import InputError
-from .spline import packed_beziers, segment_counts
+from .shape import disc_mask, segment_counts
+from .spline import packed_beziers
 
 if TYPE_CHECKING:  # value types only: model imports this module to draw itself
     from .model import Layer, Painting
@@ -37,8 +38,8 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
     beziers, bezier_starts = packed_beziers(layer.points[offsets[0] : offsets[-1]],
                                             offsets - offsets[0])
     lengths = np.diff(offsets)
-    k = segment_counts(lengths)
-    rows_per_stroke = np.where(lengths == 1, 4, 2 + 4 * k)
+    k, disc = segment_counts(lengths), disc_mask(lengths)
+    rows_per_stroke = np.where(disc, 4, 2 + 4 * k)
     starts = np.concatenate([[0], np.cumsum(rows_per_stroke)]).astype(np.int64)
     data = np.zeros((int(starts[-1]), 2), dtype=np.float64)
     headers = data.view(np.int32).reshape(-1, 4)
@@ -50,7 +51,7 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
     data[starts[stroke] + 1 + local + segment + (local > 0)] = beziers
     headers[starts[:-1], 0] = lib.CAIRO_PATH_MOVE_TO
     headers[starts[:-1], 1] = 2
-    discs = starts[:-1][lengths == 1]
+    discs = starts[:-1][disc]
     headers[discs + 2, 0] = lib.CAIRO_PATH_LINE_TO
     headers[discs + 2, 1] = 2
     data[discs + 3] = data[discs + 1]
@@ -121,7 +122,7 @@ class CairoDrawing:
             last = min(first + _CHUNK, stop)
             data, starts = _path_buffer(layer, first, last)
             self.stroke_paths(data, starts, colors[first:last], opacity,
-                              discs=(np.diff(layer.offsets[first : last + 1]) == 1,
+                              discs=(disc_mask(np.diff(layer.offsets[first : last + 1])),
                                      layer.radius))
 
     def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,

@@ -21,23 +21,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .packed import offsets_from_lengths
+from .shape import segment_counts
 
 if TYPE_CHECKING:
     from .model import Layer
 
 # Block ids: cubic segments 3 * min(s, 2) + min(k - s, 3) - 1 (k segments), then n = 2 and 3.
 _LINEAR, _QUADRATIC = 9, 10
-
-
-def segment_count(n_points: int) -> int:
-    """How many cubic Bezier segments a stroke of ``n_points`` control points becomes."""
-    return max(n_points - 3, 1) if n_points > 1 else 0
-
-
-def segment_counts(lengths: np.ndarray) -> np.ndarray:
-    """:func:`segment_count` of each control-point count in an integer array."""
-    lengths = np.asarray(lengths, dtype=np.int64)
-    return np.where(lengths > 1, np.maximum(lengths - 3, 1), 0)
 
 
 def clamped_knots(n_points: int) -> tuple[np.ndarray, int]:

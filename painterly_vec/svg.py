@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .hexcolors import hex_color
+from .shape import disc_mask, is_disc
 from .spline import layer_beziers, packed_beziers
 
 if TYPE_CHECKING:  # value types only: model imports this module to draw itself
@@ -65,7 +66,7 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
     colors = [hex_color(c) for c in layer.colors.tolist()]
     radius = fmt_size(layer.radius)
     for n, (index, beziers) in layer_beziers(layer).items():
-        if n == 1:
+        if is_disc(n):
             for i, (x, y) in zip(index.tolist(), rounded(beziers[:, 0]), strict=True):
                 elements[i] = (f'<circle id="s-{number}-{i}" cx="{fmt(x)}" cy="{fmt(y)}" '
                                f'r="{radius}" fill="{colors[i]}"/>')
@@ -145,7 +146,7 @@ def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | 
         return None
     hundredths = scaled.astype(np.int64)
     m, rows = stop - start, len(beziers)
-    disc = np.diff(offsets) == 1
+    disc = disc_mask(np.diff(offsets))
     any_disc = bool(disc.any())
     colors = _colors_bytes(layer.colors[start:stop])
     ids = _int_bytes(np.arange(start, stop, dtype=np.int64))

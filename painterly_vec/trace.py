@@ -25,6 +25,7 @@ import numpy as np
 
 from .packed import offsets_from_lengths
 from .reference import Reference
+from .shape import DISC_POINTS, disc_mask, disc_offsets
 from .style import Style
 
 
@@ -121,7 +122,7 @@ def trace_lines(starts: np.ndarray, reference: Reference,
     """Straight strokes 4 R long, centred on the start and normal to the gradient (Figure 3b).
 
     Each half is cut short where it would leave the image; where the gradient vanishes the
-    stroke is a single dab.
+    stroke is a single dab (a disc).
     """
     rows, cols = _pixels(starts, reference.shape)
     normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
@@ -130,8 +131,9 @@ def trace_lines(starts: np.ndarray, reference: Reference,
                      * sign * normals for sign in (-1.0, 1.0)], axis=1)
     # Rounding may put an end a hair outside the image: the ends stay within it.
     np.clip(ends, 0, (width, height), out=ends)
-    lengths = np.where(radius * magnitude >= 1.0, 2, 1)
-    ends[lengths == 1, 0] = starts[lengths == 1]
+    lengths = np.where(radius * magnitude >= 1.0, 2, DISC_POINTS)
+    disc = disc_mask(lengths)
+    ends[disc, 0] = starts[disc]
     return _pack(ends, lengths)
 
 
@@ -151,7 +153,7 @@ def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarr
                   radius: float, style: Style) -> tuple[np.ndarray, np.ndarray]:
     """Control points and offsets of one layer's strokes in the style's stroke shape."""
     if style.stroke == "circle":
-        return starts.astype(np.float64), np.arange(len(starts) + 1, dtype=np.int64)
+        return starts.astype(np.float64), disc_offsets(len(starts))
     if style.stroke == "line":
         return trace_lines(starts, reference, radius)
     return trace_splines(starts, reference, difference, radius, style)

@@ -7,13 +7,13 @@ import pytest
 from scipy.interpolate import BSpline
 
 from painterly_vec.model import Layer
+from painterly_vec.shape import segment_count
 from painterly_vec.spline import (
     bezier_matrix,
     clamped_knots,
     layer_beziers,
     packed_beziers,
     sample_beziers,
-    segment_count,
     to_beziers,
 )
 

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.spline import segment_count, to_beziers
+from painterly_vec.shape import segment_count
+from painterly_vec.spline import to_beziers
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"

@@ -13,6 +13,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..packed import offsets_from_lengths
+from ..shape import disc_mask
 from .paths import Paths
 
 # keep(points (n x 2), path index (n,)) -> bool (n,)
@@ -79,8 +80,7 @@ def cut_polylines(paths: Paths, keep: Test, step: float) -> Paths:
     all_points, all_runs = all_points[order], all_runs[order]
     run_owner = owner[start]
     sizes = np.bincount(all_runs, minlength=int(start.sum()))
-    single = paths.lengths[run_owner] == 1
-    good = (sizes >= 2) | single
+    good = (sizes >= 2) | disc_mask(paths.lengths[run_owner])
     # A run of one sample on a longer path is a bit shorter than the step: drop it.
     point_good = good[all_runs]
     all_points, all_runs = all_points[point_good], all_runs[point_good]

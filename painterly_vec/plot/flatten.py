@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..packed import offsets_from_lengths
+from ..shape import is_disc
 from ..spline import sample_beziers, to_beziers
 from .paths import Paths
 
@@ -20,7 +21,7 @@ def to_polylines(paths: Paths, *, samples: int = 8) -> Paths:
         index = np.nonzero(lengths == n)[0]
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         control = paths.points[rows]
-        blocks.append(control if n == 1 else sample_beziers(to_beziers(control), samples))
+        blocks.append(control if is_disc(n) else sample_beziers(to_beziers(control), samples))
         where.append(index)
     sizes = np.zeros(len(paths), np.int64)
     for index, block in zip(where, blocks, strict=True):

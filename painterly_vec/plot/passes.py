@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..packed import offsets_from_lengths
+from ..shape import is_disc
 from ..spline import sample_beziers, to_beziers
 from .paths import Paths
 
@@ -28,7 +29,7 @@ def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
             index = np.nonzero((paths.radii == radius) & (lengths == n))[0]
             rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
             control = paths.points[rows]
-            if n == 1:
+            if is_disc(n):
                 points = _disc_passes(control[:, 0], float(radius), pen_width)
             else:
                 points = _curve_passes(to_beziers(control), float(radius), pen_width, samples)

@@ -12,6 +12,7 @@ from ..cairo_lib import lib
 from ..model import Layer, Painting
 from ..packed import offsets_from_lengths
 from ..raster import CairoCanvas
+from ..shape import disc_mask
 from .groups import PlotGroup
 
 
@@ -21,7 +22,8 @@ def _draw_polylines(canvas: CairoCanvas, group: PlotGroup, colors: np.ndarray) -
     paths = group.paths
     # A one-point path is drawn twice, a zero-length line: a dot, as in the SVG.
     lengths = paths.lengths
-    points = np.repeat(paths.points, np.repeat(np.where(lengths == 1, 2, 1), lengths), axis=0)
+    points = np.repeat(paths.points, np.repeat(np.where(disc_mask(lengths), 2, 1), lengths),
+                       axis=0)
     lengths = np.maximum(lengths, 2)
     offsets = offsets_from_lengths(lengths)
     data = np.zeros((2 * len(points), 2), dtype=np.float64)

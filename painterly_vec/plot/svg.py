@@ -14,6 +14,7 @@ import numpy as np
 
 from ..hexcolors import hex_color
 from ..model import Painting
+from ..shape import is_disc
 from ..spline import to_beziers
 from ..svg import attributes_text, document_head, fmt, path_data, rounded
 from .groups import PlotGroup
@@ -58,7 +59,7 @@ def group_markup(group: PlotGroup, number: int) -> list[str]:
         index = np.nonzero(lengths == n)[0]
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         points = paths.points[rows]
-        if n == 1:
+        if is_disc(n):
             data = [f"M{fmt(x)} {fmt(y)}h0.01" for x, y in rounded(points[:, 0])]
         elif paths.splines:
             data = path_data(to_beziers(points))

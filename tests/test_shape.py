@@ -1,0 +1,56 @@
+"""What a stroke's shape is: one point a disc, two or more a curve, and the style's choice."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from painterly_vec.model import Layer
+from painterly_vec.raster import CairoCanvas
+from painterly_vec.shape import (
+    disc_mask,
+    disc_offsets,
+    is_disc,
+    segment_count,
+    segment_counts,
+)
+from painterly_vec.svg import layer_markup, layer_text
+
+
+def test_one_point_is_a_disc_and_two_are_a_curve():
+    assert is_disc(1) and not is_disc(2) and not is_disc(5)
+    assert disc_mask([1, 2, 1, 4]).tolist() == [True, False, True, False]
+    assert disc_mask(np.diff([0, 1, 3, 4])).tolist() == [True, False, True]
+    assert disc_offsets(3).tolist() == [0, 1, 2, 3]
+
+
+def test_segment_counts():
+    lengths = [1, 2, 3, 4, 5, 17]
+    assert [segment_count(n) for n in lengths] == [0, 1, 1, 1, 2, 14]
+    assert segment_counts(lengths).tolist() == [0, 1, 1, 1, 2, 14]
+    assert segment_counts(np.zeros(0, np.int64)).tolist() == []
+
+
+# A disc, a two-point stroke (a line, raised to one cubic) and a five-point curve.
+LAYER = Layer(radius=3.0, opacity=1.0,
+              points=[[10.0, 10.0], [20.0, 10.0], [30.0, 20.0], [5.0, 30.0], [15.0, 35.0],
+                      [25.0, 30.0], [35.0, 35.0], [40.0, 20.0]],
+              offsets=[0, 1, 3, 8], colors=[[255, 0, 0], [0, 128, 0], [0, 0, 255]])
+
+
+def test_a_disc_is_a_circle_and_a_two_point_stroke_a_path_in_the_svg():
+    elements = layer_markup(LAYER, 1)
+    assert elements == [
+        '<circle id="s-1-0" cx="10" cy="10" r="3" fill="#ff0000"/>',
+        '<path id="s-1-1" stroke="#008000" d="M20 10C23.33 13.33 26.67 16.67 30 20"/>',
+        '<path id="s-1-2" stroke="#0000ff" d="M5 30C15 35 20 32.5 25 32.5C30 32.5 35 35 40 20"/>']
+    assert layer_text(LAYER, 1) == "".join(e + "\n" for e in elements)
+
+
+def test_a_disc_is_drawn_filled_and_a_curve_stroked():
+    canvas = CairoCanvas(48, 48, background=(255, 255, 255))
+    canvas.draw_layer(LAYER)
+    rgb = canvas.to_rgb()
+    assert rgb[10, 10].tolist() == [255, 0, 0]  # the disc's centre
+    assert rgb[10, 11].tolist() == [255, 0, 0]  # within its radius of 3
+    assert rgb[10, 14].tolist() == [255, 255, 255]  # beyond it
+    assert rgb[15, 25].tolist() == [0, 128, 0]  # along the two-point stroke
