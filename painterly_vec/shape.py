@@ -5,14 +5,36 @@ brush radius R with round caps. A stroke of one control point has no curve: it i
 radius R (the SVG's ``<circle>``, cairo's arc, a plotter's dot, a fill's rings); two or more
 points are a curve of :func:`segment_counts` cubic Bezier segments. Writers, counters and
 tracers ask this module which a stroke is, one vectorized test for a whole layer.
+
+A style chooses how its strokes are traced, :class:`StrokeShape` (its ``stroke`` key).
 """
 
 from __future__ import annotations
+
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 DISC_POINTS = 1  # the control points of a disc
+
+
+class StrokeShape(StrEnum):
+    """A style's ``stroke``: what :mod:`.trace` makes of each start point. A ``str`` equal to
+    its TOML text ("spline", "circle", "line"), so a style file reads and writes as before."""
+
+    SPLINE = "spline"  # curves along the isocontours, control points R apart (the paper's)
+    CIRCLE = "circle"  # discs: each stroke its start point alone
+    LINE = "line"  # straight strokes 4 R long centred on the start; a disc where it is flat
+
+    @property
+    def spacing(self) -> float:
+        """How far apart consecutive control points are traced, in brush radii (a line's two
+        ends; a disc has none, and takes a curve's)."""
+        return 4.0 if self is StrokeShape.LINE else 1.0
+
+
+STROKE_SHAPES = tuple(shape.value for shape in StrokeShape)
 
 
 def is_disc(n_points: int) -> bool:

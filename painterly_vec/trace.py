@@ -21,11 +21,13 @@ weak, noisy gradients barely bend it.
 
 from __future__ import annotations
 
+from typing import assert_never
+
 import numpy as np
 
 from .packed import offsets_from_lengths
 from .reference import Reference
-from .shape import DISC_POINTS, disc_mask, disc_offsets
+from .shape import DISC_POINTS, StrokeShape, disc_mask, disc_offsets
 from .style import Style
 
 
@@ -78,6 +80,7 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
     active = np.arange(count)
     position = starts.astype(np.float64)
     last = np.zeros((count, 2))
+    spacing = StrokeShape.SPLINE.spacing * radius
     weighted = style.curve_filter == "author" and style.curvature != 1  # else the same path
     look_ahead = style.stop_test == "author"
     for step in range(1, style.max_length + 1):
@@ -100,7 +103,7 @@ def trace_splines(starts: np.ndarray, reference: Reference, difference: np.ndarr
         norm = np.hypot(direction[:, 0], direction[:, 1])
         growing &= norm > 1e-12
         unit = direction / np.where(norm > 0, norm, 1.0)[:, None]
-        nxt = position + radius * unit
+        nxt = position + spacing * unit
         growing &= (nxt[:, 0] >= 0) & (nxt[:, 0] < width) & (nxt[:, 1] >= 0) & (nxt[:, 1] < height)
         if look_ahead and step >= style.min_length:
             growing &= ~_canvas_is_closer(*_pixels(nxt, shape), stroke_colors[active],
@@ -127,7 +130,8 @@ def trace_lines(starts: np.ndarray, reference: Reference,
     rows, cols = _pixels(starts, reference.shape)
     normals, magnitude = _unit_normals(reference.gradient_at(rows, cols))
     height, width = reference.shape
-    ends = np.stack([starts + _reach(starts, sign * normals, 2 * radius, (width, height))[:, None]
+    half = StrokeShape.LINE.spacing * radius / 2
+    ends = np.stack([starts + _reach(starts, sign * normals, half, (width, height))[:, None]
                      * sign * normals for sign in (-1.0, 1.0)], axis=1)
     # Rounding may put an end a hair outside the image: the ends stay within it.
     np.clip(ends, 0, (width, height), out=ends)
@@ -152,8 +156,11 @@ def _reach(starts: np.ndarray, directions: np.ndarray, limit: float,
 def trace_strokes(starts: np.ndarray, reference: Reference, difference: np.ndarray,
                   radius: float, style: Style) -> tuple[np.ndarray, np.ndarray]:
     """Control points and offsets of one layer's strokes in the style's stroke shape."""
-    if style.stroke == "circle":
-        return starts.astype(np.float64), disc_offsets(len(starts))
-    if style.stroke == "line":
-        return trace_lines(starts, reference, radius)
-    return trace_splines(starts, reference, difference, radius, style)
+    match style.stroke:
+        case StrokeShape.CIRCLE:
+            return starts.astype(np.float64), disc_offsets(len(starts))
+        case StrokeShape.LINE:
+            return trace_lines(starts, reference, radius)
+        case StrokeShape.SPLINE:
+            return trace_splines(starts, reference, difference, radius, style)
+    assert_never(style.stroke)

@@ -2,17 +2,24 @@
 
 from __future__ import annotations
 
-import numpy as np
+import json
 
+import numpy as np
+import pytest
+
+from painterly_vec.errors import StyleError
 from painterly_vec.model import Layer
 from painterly_vec.raster import CairoCanvas
 from painterly_vec.shape import (
+    STROKE_SHAPES,
+    StrokeShape,
     disc_mask,
     disc_offsets,
     is_disc,
     segment_count,
     segment_counts,
 )
+from painterly_vec.style import Style, parse_style, style_fields, style_values
 from painterly_vec.svg import layer_markup, layer_text
 
 
@@ -54,3 +61,27 @@ def test_a_disc_is_drawn_filled_and_a_curve_stroked():
     assert rgb[10, 11].tolist() == [255, 0, 0]  # within its radius of 3
     assert rgb[10, 14].tolist() == [255, 255, 255]  # beyond it
     assert rgb[15, 25].tolist() == [0, 128, 0]  # along the two-point stroke
+
+
+def test_the_style_reads_its_stroke_shape_once_as_the_typed_choice():
+    style = parse_style('stroke = "circle"\n', source="test")
+    assert style.stroke is StrokeShape.CIRCLE
+    assert Style(stroke="line").stroke is StrokeShape.LINE
+    assert Style().stroke is StrokeShape.SPLINE
+    assert Style(stroke="line") == Style(stroke=StrokeShape.LINE)
+    # The TOML and JSON texts are those of before: plain strings.
+    assert 'stroke = "circle"\n' in style.to_toml()
+    assert parse_style(style.to_toml(), source="again") == style
+    assert type(style_values(style)["stroke"]) is str
+    assert json.dumps(style_values(style)["stroke"]) == '"circle"'
+    field = next(f for f in style_fields() if f["name"] == "stroke")
+    assert field["choices"] == ["spline", "circle", "line"] == list(STROKE_SHAPES)
+    assert type(field["default"]) is str
+    with pytest.raises(StyleError, match=r"stroke = 'dots' is not one of spline, circle, line"):
+        Style(stroke="dots")
+
+
+def test_the_spacing_of_traced_control_points():
+    assert StrokeShape.SPLINE.spacing == 1.0  # the paper's step, R
+    assert StrokeShape.LINE.spacing == 4.0  # two ends 2 R either side of the start
+    assert StrokeShape.CIRCLE.spacing == 1.0

@@ -9,8 +9,8 @@ from typing import Any
 
 from ..errors import StyleError, shown
 from ..hexcolors import hex_color, parse_hex, rgb
+from ..shape import STROKE_SHAPES, StrokeShape
 
-STROKE_SHAPES = ("spline", "circle", "line")
 SMOOTHINGS = ("gaussian", "diffusion")
 DISTANCES = ("rgb", "luv")
 # How the paper is read: as its author's program paints ("author") or as its text says ("text").
@@ -66,7 +66,7 @@ class Style:
     jitter_r: float = 0.0
     jitter_g: float = 0.0
     jitter_b: float = 0.0
-    stroke: str = "spline"
+    stroke: StrokeShape = StrokeShape.SPLINE  # given as its text, "spline", "circle" or "line"
     smoothing: str = "gaussian"
     distance: str = "rgb"
     blur_kernel: str = "author"
@@ -95,6 +95,7 @@ class Style:
             value = getattr(self, key)
             if value not in choices:
                 raise StyleError(f"{key} = {shown(value)} is not one of {', '.join(choices)}")
+        object.__setattr__(self, "stroke", StrokeShape(self.stroke))
         object.__setattr__(self, "radii", _parse_radii(self.radii))
         object.__setattr__(self, "canvas", parse_color(self.canvas, "canvas"))
 

@@ -48,4 +48,6 @@ def style_values(style: Style) -> dict[str, Any]:
 def _json_value(key: str, value: Any) -> Any:
     if key == "canvas":
         return hex_color(parse_color(value, key))
+    if isinstance(value, str):  # a choice such as the stroke shape: its text
+        return str(value)
     return list(value) if isinstance(value, tuple) else value

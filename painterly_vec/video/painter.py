@@ -298,7 +298,7 @@ class VideoPainter:
             moved = (distance(reference.features, before_features)
                      > CHANGE_SHARE * style.threshold)
             error = mismatch(layer, reference)
-            spacing = layer.radius * (4 if style.stroke == "line" else 1)
+            spacing = layer.radius * style.stroke.spacing
             keep = (in_frame(layer, source.shape[:2])
                     & (error <= born + PRUNE_MARGIN * style.threshold)
                     & ~start_moved(layer, moved)
