@@ -21,11 +21,11 @@ from .limits import (
     check_fill_passes,
     check_max_pixels,
     check_output_pixels,
-    fill_pass_counts,
 )
 from .model import Painting
 from .page import CSS_DPI, PrintSize, parse_length, print_size, raster_scale
 from .plot.axidraw import AxiDraw
+from .plot.passes import fill_pass_counts
 from .plot.paths import Travel
 from .plot.pen_sets import PenPick, parse_pens
 from .plot.pens import DEFAULT_PEN_MM, Pen, quantize_colors

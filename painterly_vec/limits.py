@@ -5,7 +5,8 @@
   from its header first, so a small file that claims a huge size costs nothing, and a file
   larger than such an image can be (:func:`max_file_bytes`) is not read.
 * Plot points: a plot (``fill_pen`` passes included) has at most :data:`MAX_PLOT_POINTS`
-  points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made.
+  points, and a stroke at most :data:`MAX_FILL_PASSES` passes, counted before any is made
+  (``plot.passes.fill_point_count``).
 * Stroke points: ``render`` takes stroke data of at most ``max_points`` points (10 million by
   default), counted in the file's text before it is parsed (:func:`count_json_points`).
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
@@ -26,7 +27,6 @@ from typing import BinaryIO
 import numpy as np
 
 from .errors import InputError, OptionError
-from .shape import disc_mask, segment_counts
 from .style import MAX_RADIUS
 
 DEFAULT_MAX_PIXELS = 100_000_000
@@ -143,33 +143,6 @@ def check_fill_passes(passes: int, radius: float) -> None:
         raise OptionError(f"filling brushes of radius {radius:g} px would take {passes:,} pen "
                           f"passes a stroke, more than the limit of {MAX_FILL_PASSES:,}; use a "
                           "wider fill_pen or a smaller size", options=("fill_pen", "size"))
-
-
-def fill_pass_counts(radii: np.ndarray, pen_width: float) -> np.ndarray:
-    """ceil(2 R / w) passes for each brush radius R, as ``plot.fill_passes`` makes them
-    (capped far above any limit, so that a pen of width 1e-300 still gives a number)."""
-    passes = np.ceil(2 * np.asarray(radii, dtype=np.float64) / pen_width - 1e-9)
-    return np.clip(np.nan_to_num(passes, posinf=2.0**62), 1, 2.0**62)
-
-
-def fill_point_count(radii: np.ndarray, lengths: np.ndarray, pen_width: float,
-                     samples: int = 4) -> int:
-    """How many points ``plot.fill_passes`` makes for paths of these radii and control-point
-    counts, with :func:`check_fill_passes` applied to each radius; counted, not made."""
-    radii = np.asarray(radii, dtype=np.float64)
-    lengths = np.asarray(lengths, dtype=np.int64)
-    if not pen_width > 0 or not len(radii):
-        return 0
-    passes = fill_pass_counts(radii, pen_width)
-    widest = int(np.argmax(passes))
-    check_fill_passes(int(passes[widest]), float(radii[widest]))
-    # A curve: each pass runs along samples points per segment plus the end, and two caps.
-    curves = passes * (samples * segment_counts(lengths) + 3)
-    # A disc: rings of 25 points each, joined inwards to its centre.
-    reach = np.maximum(radii - pen_width / 2, 0.0)
-    rings = np.where(reach > 0, np.ceil(reach / pen_width - 1e-9), 0)
-    discs = 25 * rings + 1
-    return int(np.where(disc_mask(lengths), discs, curves).sum())
 
 
 def check_plot_points(count: int) -> None:

@@ -9,6 +9,8 @@ import pytest
 
 from painterly_vec.errors import StyleError
 from painterly_vec.model import Layer
+from painterly_vec.plot.passes import fill_passes, fill_point_count
+from painterly_vec.plot.paths import layer_paths
 from painterly_vec.raster import CairoCanvas
 from painterly_vec.shape import (
     STROKE_SHAPES,
@@ -61,6 +63,16 @@ def test_a_disc_is_drawn_filled_and_a_curve_stroked():
     assert rgb[10, 11].tolist() == [255, 0, 0]  # within its radius of 3
     assert rgb[10, 14].tolist() == [255, 255, 255]  # beyond it
     assert rgb[15, 25].tolist() == [0, 128, 0]  # along the two-point stroke
+
+
+def test_fill_points_are_counted_as_fill_passes_makes_them():
+    paths = layer_paths(LAYER)
+    for width in (0.5, 1.0, 2.5, 7.0):
+        made = fill_passes(paths, width)
+        assert fill_point_count(paths.radii, paths.lengths, width) == len(made.points)
+        for i, n in enumerate(paths.lengths.tolist()):
+            one = fill_point_count(paths.radii[i : i + 1], [n], width)
+            assert one == made.lengths[i]
 
 
 def test_the_style_reads_its_stroke_shape_once_as_the_typed_choice():

@@ -7,13 +7,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..limits import check_plot_points, fill_point_count
+from ..limits import check_plot_points
 from ..model import Painting
 from ..packed import offsets_from_lengths
 from ..svg import fmt
 from .cut import cut_polylines, inside_page, join_along_edge
 from .flatten import to_polylines
-from .passes import fill_passes
+from .passes import fill_passes, fill_point_count
 from .paths import Paths, Travel, layer_paths, pen_up_travel
 from .pens import Pen, assign_pens
 from .refill import Refill, runs

@@ -1,13 +1,50 @@
-"""Fill passes: a brush stroke as parallel passes of a narrower pen."""
+"""Fill passes: a brush stroke as parallel passes of a narrower pen, and how many points they
+take, counted before any is made (a very thin pen would need gigabytes)."""
 
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ..limits import check_fill_passes
 from ..packed import offsets_from_lengths
-from ..shape import is_disc
+from ..shape import disc_mask, is_disc, segment_counts
 from ..spline import sample_beziers, to_beziers
 from .paths import Paths
+
+RING_POINTS = 25  # around each ring of a disc's passes, the first point repeated last
+
+
+def fill_pass_counts(radii: ArrayLike, pen_width: float) -> np.ndarray:
+    """ceil(2 R / w) passes of a pen of width w for each brush radius R (capped far above any
+    limit, so that a pen of width 1e-300 still gives a number)."""
+    passes = np.ceil(2 * np.asarray(radii, dtype=np.float64) / pen_width - 1e-9)
+    return np.clip(np.nan_to_num(passes, posinf=2.0**62), 1, 2.0**62)
+
+
+def disc_ring_counts(radii: ArrayLike, pen_width: float) -> np.ndarray:
+    """The rings that fill a disc of each radius: a pen width apart, inwards from where the
+    pen's edge runs along the disc's (none when the pen covers the disc)."""
+    reach = np.maximum(np.asarray(radii, dtype=np.float64) - pen_width / 2, 0.0)
+    return np.where(reach > 0, np.ceil(reach / pen_width - 1e-9), 0)
+
+
+def fill_point_count(radii: ArrayLike, lengths: ArrayLike, pen_width: float,
+                     samples: int = 4) -> int:
+    """How many points :func:`fill_passes` makes for paths of these radii and control-point
+    counts, with ``limits.check_fill_passes`` applied to each radius; counted, not made."""
+    radii = np.asarray(radii, dtype=np.float64)
+    lengths = np.asarray(lengths, dtype=np.int64)
+    if not pen_width > 0 or not len(radii):
+        return 0
+    passes = fill_pass_counts(radii, pen_width)
+    widest = int(np.argmax(passes))
+    check_fill_passes(int(passes[widest]), float(radii[widest]))
+    # A curve: each pass runs along samples points per segment plus the end, and two caps.
+    curves = passes * (samples * segment_counts(lengths) + 3)
+    # A disc: its rings, joined inwards to its centre.
+    discs = RING_POINTS * disc_ring_counts(radii, pen_width) + 1
+    return int(np.where(disc_mask(lengths), discs, curves).sum())
 
 
 def fill_passes(paths: Paths, pen_width: float, *, samples: int = 4) -> Paths:
@@ -51,7 +88,7 @@ def _curve_passes(beziers: np.ndarray, radius: float, width: float, samples: int
     tangent = np.gradient(line, axis=1)
     tangent /= np.maximum(np.linalg.norm(tangent, axis=2, keepdims=True), 1e-9)
     normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=2)
-    count = max(1, int(np.ceil(2 * radius / width - 1e-9)))
+    count = int(fill_pass_counts(radius, width))
     reach = max(radius - width / 2, 0.0)
     offsets = np.linspace(-reach, reach, count) if count > 1 else np.zeros(1)
     runs = []
@@ -67,8 +104,8 @@ def _curve_passes(beziers: np.ndarray, radius: float, width: float, samples: int
 
 def _disc_passes(centres: np.ndarray, radius: float, width: float) -> np.ndarray:
     reach = max(radius - width / 2, 0.0)
-    rings = int(np.ceil(reach / width - 1e-9)) if reach > 0 else 0
-    angle = np.linspace(0.0, 2 * np.pi, 25)
+    rings = int(disc_ring_counts(radius, width))
+    angle = np.linspace(0.0, 2 * np.pi, RING_POINTS)
     circle = np.stack([np.cos(angle), np.sin(angle)], axis=1)
     radii = np.linspace(reach, 0.0, rings + 1)[:-1]
     ring_points = np.concatenate([(radii[:, None, None] * circle[None]).reshape(-1, 2),
