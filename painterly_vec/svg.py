@@ -135,6 +135,41 @@ def _colors_bytes(colors: np.ndarray) -> np.ndarray:
     return np.concatenate([_const("#", len(colors)), _HEX[nibbles]], axis=1)
 
 
+def _openings(number: int, start: int, stop: int, colors: np.ndarray,
+              disc: np.ndarray) -> np.ndarray:
+    """Each stroke's text up to its first coordinate: ``<path id="s-L-N" stroke="#rrggbb"
+    d="M`` for a curve, ``<circle id="s-L-N" cx="`` for a disc."""
+    m = stop - start
+    ids = _int_bytes(np.arange(start, stop, dtype=np.int64))
+    path_end = np.concatenate([_const('" stroke="', m), colors, _const('" d="M', m)], axis=1)
+    kind, end = _pad(_const("path", m), 6), path_end
+    if disc.any():
+        kind = np.where(disc[:, None], _const("circle", m), kind)
+        end = np.where(disc[:, None], _pad(_const('" cx="', m), path_end.shape[1]), path_end)
+    return np.concatenate([_const("<", m), kind, _const(f' id="s-{number}-', m), ids, end],
+                          axis=1)
+
+
+def _point_texts(hundredths: np.ndarray, starts: np.ndarray, local: np.ndarray,
+                 disc: np.ndarray) -> np.ndarray:
+    """Each Bezier point's text: x, a space, y, then what follows it: "C" before a segment, a
+    space inside one, the closing after a path's last point; a disc's centre is x '" cy="' y
+    (its closing is a row of its own)."""
+    rows = len(hundredths)
+    x, y = _numbers_bytes(np.abs(hundredths[:, 0])), _numbers_bytes(np.abs(hundredths[:, 1]))
+    middle = _pad(_const(" ", rows), 6)
+    after = np.zeros((rows, 4), dtype=np.uint8)
+    after[:, 0] = ord(" ")
+    after[local % 3 == 0, 0] = ord("C")
+    after[starts[1:] - 1] = np.frombuffer(b'"/>\n', dtype=np.uint8)
+    centres = starts[:-1][disc]
+    middle[centres] = _const('" cy="', 1)
+    after[centres] = 0
+    return np.concatenate([np.where(hundredths[:, :1] < 0, ord("-"), 0).astype(np.uint8), x,
+                           middle, np.where(hundredths[:, 1:] < 0, ord("-"), 0).astype(np.uint8),
+                           y, after], axis=1)
+
+
 def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | None:
     """The text of strokes ``start:stop``, each element followed by a newline."""
     offsets = layer.offsets[start : stop + 1]
@@ -144,57 +179,25 @@ def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | 
     scaled = np.rint(beziers * 100)
     if not (np.isfinite(scaled).all() and np.abs(scaled).max(initial=0) < _MAX_HUNDREDTHS):
         return None
-    hundredths = scaled.astype(np.int64)
     m, rows = stop - start, len(beziers)
     disc = disc_mask(np.diff(offsets))
-    any_disc = bool(disc.any())
     colors = _colors_bytes(layer.colors[start:stop])
-    ids = _int_bytes(np.arange(start, stop, dtype=np.int64))
-    # A stroke's opening, up to its first coordinate.
-    path_end = np.concatenate([_const('" stroke="', m), colors, _const('" d="M', m)], axis=1)
-    kind, end = _pad(_const("path", m), 6), path_end
-    if any_disc:
-        kind = np.where(disc[:, None], _const("circle", m), kind)
-        end = np.where(disc[:, None], _pad(_const('" cx="', m), path_end.shape[1]), path_end)
-    heads = np.concatenate([_const("<", m), kind, _const(f' id="s-{number}-', m), ids, end],
-                           axis=1)
-    # Each Bezier point: x, a space (a disc's '" cy="'), y, then what follows the point:
-    # "C" before a segment, a space inside one, the closing after the last point.
-    x, y = _numbers_bytes(np.abs(hundredths[:, 0])), _numbers_bytes(np.abs(hundredths[:, 1]))
-    after = np.zeros((rows, 4), dtype=np.uint8)
-    after[:, 0] = ord(" ")
-    counts = np.diff(starts)
-    stroke = np.repeat(np.arange(m), counts)
-    local = np.arange(rows) - starts[stroke]
-    after[local % 3 == 0, 0] = ord("C")
-    after[starts[1:] - 1] = np.frombuffer(b'"/>\n', dtype=np.uint8)
-    middle = _pad(_const(" ", rows), 6)
-    widths = [1, x.shape[1], middle.shape[1], 1, y.shape[1], after.shape[1]]
-    edges = np.cumsum([0, *widths])
-    disc_tail = f'" r="{fmt_size(layer.radius)}" fill="'
+    stroke = np.repeat(np.arange(m), np.diff(starts))
+    heads = _openings(number, start, stop, colors, disc)
+    points = _point_texts(scaled.astype(np.int64), starts, np.arange(rows) - starts[stroke],
+                          disc)
+    closings = np.concatenate([_const(f'" r="{fmt_size(layer.radius)}" fill="', int(disc.sum())),
+                               colors[disc], _const('"/>\n', int(disc.sum()))], axis=1)
     # Per stroke: its opening in two rows (so the matrix stays about as narrow as a point's
     # text), its points, and a row for what closes a disc (empty for a path).
-    width = max(-(-heads.shape[1] // 2), int(edges[-1]), len(disc_tail) + 11)
+    width = max(-(-heads.shape[1] // 2), points.shape[1], closings.shape[1])
     text = np.zeros((3 * m + rows, width), dtype=np.uint8)
     opening = starts[:-1] + 3 * np.arange(m)
     heads = _pad(heads, 2 * width)
     text[opening] = heads[:, :width]
     text[opening + 1] = heads[:, width:]
-    points = np.zeros((rows, width), dtype=np.uint8)
-    points[:, 0] = np.where(hundredths[:, 0] < 0, ord("-"), 0)
-    points[:, edges[1] : edges[2]] = x
-    points[:, edges[2] : edges[3]] = middle
-    points[:, edges[3]] = np.where(hundredths[:, 1] < 0, ord("-"), 0)
-    points[:, edges[4] : edges[5]] = y
-    points[:, edges[5] : edges[6]] = after
-    if any_disc:
-        disc_rows = starts[:-1][disc]
-        points[disc_rows, edges[2] : edges[3]] = _const('" cy="', 1)
-        points[disc_rows, edges[5] : edges[6]] = 0
-        closing = np.concatenate([_const(disc_tail, len(disc_rows)),
-                                  colors[disc], _const('"/>\n', len(disc_rows))], axis=1)
-        text[(opening + 2 + np.diff(starts))[disc], : closing.shape[1]] = closing
-    text[np.arange(rows) + 3 * stroke + 2] = points
+    text[np.arange(rows) + 3 * stroke + 2, : points.shape[1]] = points
+    text[(opening + 2 + np.diff(starts))[disc], : closings.shape[1]] = closings
     return text[text != 0].tobytes()
 
 
