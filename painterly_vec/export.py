@@ -19,11 +19,12 @@ import numpy as np
 from .errors import OptionError
 from .files import write_all_atomic
 from .hexcolors import rgb
-from .limits import check_fill_passes, check_output_pixels, fill_pass_counts
+from .limits import check_fill_passes, check_output_pixels
 from .model import Painting
 from .options import OutputOptions, PlotOptions
 from .page import CSS_DPI, PrintSize, raster_scale
 from .plot.groups import PlotGroup
+from .plot.passes import fill_pass_counts
 from .plot.paths import Travel
 from .plot.pen_sets import PenPick
 from .plot.pens import DEFAULT_PEN_MM, Pen, quantize_colors

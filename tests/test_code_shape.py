@@ -18,12 +18,6 @@ MAX_MODULE_LINES = 400
 MAX_FUNCTION_LINES = 60
 REASON = "# long:"
 
-# Over the limits now, being split by other changes: remove an entry once it is split.
-KNOWN_FUNCTIONS = {
-    "svg.py::_strokes_bytes",  # being split
-}
-KNOWN_MODULES: set[str] = set()
-
 Function = ast.FunctionDef | ast.AsyncFunctionDef
 
 
@@ -91,22 +85,14 @@ def long_modules() -> dict[str, int]:
 
 def test_no_function_is_long_without_a_reason():
     unexplained = {key: count for key, (count, reason) in long_functions().items()
-                   if not reason and key not in KNOWN_FUNCTIONS}
+                   if not reason}
     assert not unexplained, (
         f"over {MAX_FUNCTION_LINES} lines with no {REASON!r} comment: split them, or give "
         f"the reason above the def: {unexplained}")
 
 
 def test_no_module_is_long():
-    unknown = {name: count for name, count in long_modules().items()
-               if name not in KNOWN_MODULES}
-    assert not unknown, f"over {MAX_MODULE_LINES} lines: {unknown}"
-
-
-def test_known_entries_are_still_long():
-    """An entry that was split leaves the lists, so the limits hold for it from then on."""
-    stale = (KNOWN_FUNCTIONS - set(long_functions())) | (KNOWN_MODULES - set(long_modules()))
-    assert not stale, f"no longer over the limit: remove from KNOWN_*: {sorted(stale)}"
+    assert not long_modules(), f"over {MAX_MODULE_LINES} lines: {long_modules()}"
 
 
 SAMPLE = '''\
