@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
-from .errors import InputError, OptionError, PainterlyError, shown
+from .errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from .export import Export
 from .files import real_path, write_bytes_atomic
 from .images import IMAGE_SUFFIXES, read_image_bytes
@@ -60,8 +60,8 @@ class BatchSettings:
 
     def __post_init__(self) -> None:
         if self.emphasis not in (None, "auto"):
-            raise OptionError(f"emphasis = {shown(self.emphasis)} must be None or 'auto' (a "
-                              "batch finds each image's map)", options=("emphasis",))
+            raise OptionError(Setting("emphasis", shown(self.emphasis)), " must be None or "
+                              "'auto' (a batch finds each image's map)")
 
     def export(self, width_px: int, height_px: int) -> Export:
         """The image's :class:`Export`: its printed size depends on its own shape."""
@@ -85,7 +85,8 @@ class ImageResult:
     note: str | None = None
     error: str | None = None
     peak_mb: float = 0.0  # the peak memory of the process that painted it
-    error_options: tuple[str, ...] = ()  # the settings ``error`` names (PainterlyError.options)
+    # ``error`` in parts (PainterlyError.parts), for a front end to name the settings it names.
+    error_parts: tuple[Part, ...] = ()
 
 
 @dataclass
@@ -285,7 +286,7 @@ def _tasks(sources: Sequence[Path], settings: BatchSettings,
         try:
             data = read_image_bytes(source, settings.max_pixels)
         except InputError as error:  # one image's problem does not stop the batch
-            record(ImageResult(source, "failed", error=str(error), error_options=error.options))
+            record(ImageResult(source, "failed", error=str(error), error_parts=error.parts))
             continue
         yield source, (str(source), data, settings)
 
@@ -294,11 +295,10 @@ def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageRe
     """Write a finished image's outputs, or say why it failed."""
     source = Path(str(outcome.key))
     if outcome.error is not None:
-        reason = _reason(outcome.error)
-        if str(source) not in reason:
-            reason = f"{source}: {reason}"
-        return ImageResult(source, "failed", error=reason,
-                           error_options=getattr(outcome.error, "options", ()))
+        parts = _reason(outcome.error)
+        if str(source) not in in_words(parts):
+            parts = (f"{source}: ", *parts)
+        return ImageResult(source, "failed", error=in_words(parts), error_parts=parts)
     targets = output_paths(source, out_dir, settings.outputs)
     try:
         for kind, path in targets.items():
@@ -311,9 +311,11 @@ def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageRe
                        peak_mb=outcome.result["peak_mb"])
 
 
-def _reason(error: BaseException) -> str:
-    if isinstance(error, PainterlyError | WorkerDied):
-        return str(error)
+def _reason(error: BaseException) -> tuple[Part, ...]:
+    if isinstance(error, PainterlyError):
+        return error.parts
+    if isinstance(error, WorkerDied):
+        return (str(error),)
     if isinstance(error, MemoryError):
-        return "out of memory"
-    return f"{type(error).__name__}: {error}"
+        return ("out of memory",)
+    return (f"{type(error).__name__}: {error}",)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .emphasis import emphasis_map
-from .errors import OptionError, shown
+from .errors import OptionError, Setting, shown
 from .images import as_rgb8
 from .model import Painting
 from .painter import paint
@@ -74,8 +74,8 @@ def paint_to_budget(image: np.ndarray, style: str | Path | Style, strokes: int, 
     True
     """
     if isinstance(strokes, bool) or not isinstance(strokes, int) or strokes < 1:
-        raise OptionError(f"strokes = {shown(strokes)} must be a whole number of at least 1",
-                          options=("strokes",))
+        raise OptionError(Setting("strokes", shown(strokes)),
+                          " must be a whole number of at least 1")
     style = load_style(style)
     if emphasis is not None and not isinstance(emphasis, np.ndarray):
         image = as_rgb8(image)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError, OptionError
+from .errors import InputError, OptionError, Setting
 from .export import Built, Export
 from .files import write_bytes_atomic
 from .input_files import check_regular_file
@@ -38,8 +38,7 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     source, target = Path(source), Path(target)
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
-        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
-                          options=("output",))
+        raise OptionError(Setting("output"), f" {str(target)!r} must end in .svg, .png or .pdf")
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -62,13 +61,14 @@ def render_file(source: Path, target: Path, *, size: str | None = None,
     given = [option for option, value in {**plot, "pen_previews": pen_previews}.items()
              if value is not None and value is not False]
     if given:
-        raise OptionError(f"{given[0]} needs the strokes: render the painting's stroke data "
-                          "(.json) rather than its SVG", options=(given[0],))
+        raise OptionError(Setting(given[0]), " needs the strokes: render the painting's stroke "
+                          "data (.json) rather than its SVG")
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if size or width or height:
-        raise OptionError("an SVG prints as large as it says; size, width and height apply "
-                          "to stroke data (.json)", options=("size", "width", "height"))
+        raise OptionError("an SVG prints as large as it says; ", Setting("size"), ", ",
+                          Setting("width"), " and ", Setting("height"), " apply to stroke data "
+                          "(.json)")
     render_svg_file(source, target, dpi=dpi, max_pixels=max_pixels)
     return None
 
@@ -100,7 +100,7 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
         sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
     if max(sizes) > MAX_SIDE:
         raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
-                          f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
+                          f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
     check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],

@@ -114,9 +114,9 @@ def load_map(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
         emphasis = as_map(decode_image(read_image_bytes(path, max_pixels), str(path),
                                        max_pixels))
     except InputError as error:  # "input 'x.png' is empty": say which input
-        message = str(error).replace(f"input {str(path)!r}", name)
-        raise InputError(message if name in message else f"{name}: {message}",
-                         options=error.options) from None
+        renamed = error.replaced(f"input {str(path)!r}", name)
+        parts = renamed.parts if name in str(renamed) else (f"{name}: ", *error.parts)
+        raise InputError(*parts) from None
     return emphasis
 
 

@@ -25,7 +25,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import OptionError, PainterlyError
+from .errors import OptionError, PainterlyError, Setting
 
 # Tries of a task whose worker process died before it is reported as failed.
 ATTEMPTS = 3
@@ -180,7 +180,7 @@ class Engine:
               executor: Any = None) -> None:
         """:class:`OptionError` unless the arguments name one engine; checks no connection."""
         if workers is not None and workers < 1:
-            raise OptionError(f"workers = {workers} must be at least 1", options=("workers",))
+            raise OptionError(Setting("workers", str(workers)), " must be at least 1")
         if sum(x is not None for x in (workers, scheduler, executor)) > 1:
             raise OptionError("give one of a number of workers, a scheduler address or an "
                               "executor")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import OptionError
+from .errors import OptionError, Setting
 from .files import write_all_atomic
 from .hexcolors import rgb
 from .limits import (
@@ -102,21 +102,21 @@ class Export:
         """
         page = print_size(width_px, height_px, size=size, width=width, height=height, dpi=dpi)
         pen_set = read_pens_option(pens) if isinstance(pens, str) else pens
-        fill = None if fill_pen is None else parse_length(fill_pen, what="fill_pen").mm
+        fill = None if fill_pen is None else parse_length(fill_pen, what=Setting("fill_pen")).mm
         if speed is not None and not 0 < speed <= MAX_SPEED:  # also refuses nan
-            raise OptionError(f"speed = {speed:g} must be in (0, {MAX_SPEED:g}] mm/s",
-                              options=("speed",))
+            raise OptionError(Setting("speed", f"{speed:g}"),
+                              f" must be in (0, {MAX_SPEED:g}] mm/s")
         plot = pen_set is not None or fill is not None
         for name, value in (("visible_only", visible_only), ("refill", refill),
                             ("axidraw", axidraw)):
             if value and not plot:
-                raise OptionError(f"{name} applies to plots: give pens or fill_pen",
-                                  options=(name, "pens", "fill_pen"))
+                raise OptionError(Setting(name), " applies to plots: give ", Setting("pens"),
+                                  " or ", Setting("fill_pen"))
         if plot_order and not plot:
             # Reordering a layer's strokes changes which colour ends on top where they overlap.
-            raise OptionError("plot_order applies to plots (give pens or fill_pen): reordering "
-                              "a painting's strokes would change which colour ends on top",
-                              options=("plot_order", "pens", "fill_pen"))
+            raise OptionError(Setting("plot_order"), " applies to plots (give ", Setting("pens"),
+                              " or ", Setting("fill_pen"), "): reordering a painting's strokes "
+                              "would change which colour ends on top")
         return cls(size=page, dpi=dpi, pens=pen_set, plot_order=plot_order, fill_pen_mm=fill,
                    seed=seed, speed=DEFAULT_SPEED if speed is None else float(speed),
                    visible_only=visible_only, max_pixels=check_max_pixels(max_pixels),
@@ -130,8 +130,8 @@ class Export:
     def check_pen_previews(self, pen_previews: Path | None) -> None:
         """:class:`OptionError` if pen previews are asked of an export that has no pens."""
         if pen_previews is not None and not self.is_plot:
-            raise OptionError("pen_previews applies to plots: give pens or fill_pen",
-                              options=("pen_previews", "pens", "fill_pen"))
+            raise OptionError(Setting("pen_previews"), " applies to plots: give ",
+                              Setting("pens"), " or ", Setting("fill_pen"))
 
     @property
     def cuts_hidden(self) -> bool:
@@ -202,7 +202,7 @@ class Export:
         side = round(max(width_px, height_px) * scale)
         if side > MAX_SIDE:
             raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
-                              f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
+                              f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
         # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
         check_output_pixels(max(1, round(width_px * scale)), max(1, round(height_px * scale)),
                             "the PNG", self.max_pixels)

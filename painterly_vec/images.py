@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, Setting
 from .input_files import open_regular_file
 from .limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size, max_file_bytes
 
@@ -106,8 +106,8 @@ def read_image_bytes(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> bytes:
 
 def _too_large(path: Path, size: int, most: int) -> InputError:
     return InputError(f"input {str(path)!r} is {size / 2**20:,.0f} MiB, more than an image of "
-                      f"the pixel budget needs ({most / 2**20:,.0f} MiB; max_pixels raises "
-                      "both)", options=("max_pixels",))
+                      f"the pixel budget needs ({most / 2**20:,.0f} MiB; ", Setting("max_pixels"),
+                      " raises both)")
 
 
 def decode_image(data: bytes | np.ndarray, name: str,
@@ -154,7 +154,7 @@ def decode_photo(data: bytes, name: str,
     try:
         image, note = convert_to_rgb8(stored)
     except InputError as error:
-        raise InputError(f"input {name!r}: {error}", options=error.options) from None
+        raise InputError(f"input {name!r}: ", *error.parts) from None
     return image, "; ".join([*header_notes(io.BytesIO(data)), *([note] if note else [])])
 
 

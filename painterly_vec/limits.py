@@ -25,7 +25,7 @@ from typing import BinaryIO
 
 import numpy as np
 
-from .errors import InputError, OptionError
+from .errors import InputError, OptionError, Setting
 from .spline import segment_counts
 from .style import MAX_RADIUS
 
@@ -48,8 +48,8 @@ def _megapixels(count: int) -> str:
 def check_max_pixels(value: int) -> int:
     """``max_pixels``: a whole number of pixels, at least 4 (a 2 x 2 image)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 4:
-        raise OptionError(f"max_pixels = {value!r} must be a whole number of pixels, 4 or more",
-                          options=("max_pixels",))
+        raise OptionError(Setting("max_pixels", repr(value)),
+                          " must be a whole number of pixels, 4 or more")
     return value
 
 
@@ -73,8 +73,8 @@ def check_input_pixels(width: int, height: int, what: str, max_pixels: int) -> N
     count = int(width) * int(height)
     if count > max_pixels:
         raise InputError(f"{what} is {width} x {height} pixels ({_megapixels(count)}), more "
-                         f"than the limit of {_megapixels(max_pixels)}; max_pixels = {count} "
-                         "allows it", options=("max_pixels",))
+                         f"than the limit of {_megapixels(max_pixels)}; ",
+                         Setting("max_pixels", str(count)), " allows it")
 
 
 def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> None:
@@ -82,8 +82,8 @@ def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> 
     count = int(width) * int(height)
     if count > max_pixels:
         raise OptionError(f"{what} would be {width} x {height} pixels ({_megapixels(count)}), "
-                          f"more than the limit of {_megapixels(max_pixels)}; lower dpi, or "
-                          f"max_pixels = {count} allows it", options=("dpi", "max_pixels"))
+                          f"more than the limit of {_megapixels(max_pixels)}; lower ",
+                          Setting("dpi"), ", or ", Setting("max_pixels", str(count)), " allows it")
 
 
 def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
@@ -142,7 +142,7 @@ def check_fill_passes(passes: int, radius: float) -> None:
     if passes > MAX_FILL_PASSES:
         raise OptionError(f"filling brushes of radius {radius:g} px would take {passes:,} pen "
                           f"passes a stroke, more than the limit of {MAX_FILL_PASSES:,}; use a "
-                          "wider fill_pen or a smaller size", options=("fill_pen", "size"))
+                          "wider ", Setting("fill_pen"), " or a smaller ", Setting("size"))
 
 
 def fill_pass_counts(radii: np.ndarray, pen_width: float) -> np.ndarray:
@@ -176,8 +176,8 @@ def check_plot_points(count: int) -> None:
     """:class:`OptionError` if a plot would have more than :data:`MAX_PLOT_POINTS` points."""
     if count > MAX_PLOT_POINTS:
         raise OptionError(f"the plot's pen passes would have {count:,} points, more than the "
-                          f"limit of {MAX_PLOT_POINTS:,}; use a wider fill_pen or a smaller "
-                          "size", options=("fill_pen", "size"))
+                          f"limit of {MAX_PLOT_POINTS:,}; use a wider ", Setting("fill_pen"),
+                          " or a smaller ", Setting("size"))
 
 
 def count_json_points(text: bytes) -> int:
@@ -191,15 +191,14 @@ def check_input_points(count: int, what: str, max_points: int) -> None:
     """:class:`InputError` if stroke data of ``count`` points is over the budget."""
     if count > max_points:
         raise InputError(f"{what} holds {count:,} points, more than the limit of "
-                         f"{max_points:,}; max_points = {count} allows it",
-                         options=("max_points",))
+                         f"{max_points:,}; ", Setting("max_points", str(count)), " allows it")
 
 
 def check_max_points(value: int) -> int:
     """``max_points``: a whole number of points, 1 or more."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise OptionError(f"max_points = {value!r} must be a whole number of points, 1 or "
-                          "more", options=("max_points",))
+        raise OptionError(Setting("max_points", repr(value)),
+                          " must be a whole number of points, 1 or more")
     return value
 
 

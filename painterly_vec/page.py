@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .errors import OptionError, shown
+from .errors import OptionError, Setting, shown
 
 # Millimetres per unit, as CSS defines the absolute units.
 MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6,
@@ -35,11 +35,12 @@ class Length:
         return f"{_number(self.value)}{self.unit}"
 
 
-def parse_length(text: str, *, what: str = "length", default_unit: str | None = None) -> Length:
+def parse_length(text: str, *, what: str | Setting = "length",
+                 default_unit: str | None = None) -> Length:
     """A length such as ``"200mm"``, ``"8in"`` or ``"21cm"`` (units: mm, cm, in, pt, pc, px).
 
     A bare number takes ``default_unit`` if one is given. Raises :class:`OptionError` with a
-    one-line message naming ``what`` (a setting's name, such as ``"size"``) otherwise.
+    one-line message naming ``what`` (a setting, such as ``Setting("size")``, or words) otherwise.
 
     Examples
     --------
@@ -48,19 +49,17 @@ def parse_length(text: str, *, what: str = "length", default_unit: str | None = 
     """
     match = _LENGTH.match(str(text))
     if match is None:
-        raise OptionError(f"{what} {shown(text)} is not a length such as 200mm or 8in",
-                          options=(what,))
+        raise OptionError(what, f" {shown(text)} is not a length such as 200mm or 8in")
     value, unit = float(match.group(1)), match.group(2).lower() or default_unit
     if unit is None:
-        raise OptionError(f"{what} {shown(text)} needs a unit: one of {', '.join(MM_PER_UNIT)}",
-                          options=(what,))
+        raise OptionError(what, f" {shown(text)} needs a unit: one of {', '.join(MM_PER_UNIT)}")
     if unit not in MM_PER_UNIT:
-        raise OptionError(f"{what} {shown(text)}: unknown unit {shown(unit)}; use one of "
-                          f"{', '.join(MM_PER_UNIT)}", options=(what,))
+        raise OptionError(what, f" {shown(text)}: unknown unit {shown(unit)}; use one of "
+                          f"{', '.join(MM_PER_UNIT)}")
     # Sizes are written with three decimals: smaller ones would be printed as 0.
     if not (0.001 <= value < 1e9):
-        raise OptionError(f"{what} {shown(text)} must be at least 0.001 {unit} and less than "
-                          f"1e9 {unit}", options=(what,))
+        raise OptionError(what, f" {shown(text)} must be at least 0.001 {unit} and less than "
+                          f"1e9 {unit}")
     return Length(value, unit)
 
 
@@ -108,22 +107,22 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
     pixels at that many per inch. None when nothing is asked (the size stays in pixels).
     """
     if size is not None and (width is not None or height is not None):
-        raise OptionError("give size or width/height, not both",
-                          options=("size", "width", "height"))
+        raise OptionError("give ", Setting("size"), " or ", Setting("width"), "/",
+                          Setting("height"), ", not both")
     check_dpi(dpi)
     if size is not None:
-        side = parse_length(size, what="size")
+        side = parse_length(size, what=Setting("size"))
         scale = side.value / max(width_px, height_px)
         return PrintSize(width_px * scale, height_px * scale, side.unit)
     if width is not None and height is not None:
-        w = parse_length(width, what="width")
-        h = parse_length(height, what="height")
+        w = parse_length(width, what=Setting("width"))
+        h = parse_length(height, what=Setting("height"))
         return PrintSize(w.value, h.mm / MM_PER_UNIT[w.unit], w.unit)
     if width is not None:
-        w = parse_length(width, what="width")
+        w = parse_length(width, what=Setting("width"))
         return PrintSize(w.value, w.value * height_px / width_px, w.unit)
     if height is not None:
-        h = parse_length(height, what="height")
+        h = parse_length(height, what=Setting("height"))
         return PrintSize(h.value * width_px / height_px, h.value, h.unit)
     if dpi is not None:
         return PrintSize(width_px / dpi, height_px / dpi, "in")
@@ -133,7 +132,7 @@ def print_size(width_px: int, height_px: int, *, size: str | None = None,
 def check_dpi(dpi: float | None) -> None:
     """Refuse a ``dpi`` that is not a positive, finite number."""
     if dpi is not None and not (0 < dpi < 1e9):
-        raise OptionError(f"dpi = {dpi:g} must be a positive number", options=("dpi",))
+        raise OptionError(Setting("dpi", f"{dpi:g}"), " must be a positive number")
 
 
 def raster_scale(width_px: int, height_px: int, size: PrintSize | None,

@@ -16,7 +16,7 @@ import struct
 import time
 from typing import Any
 
-from .errors import OptionError
+from .errors import OptionError, Setting
 
 # How long a scheduler may take to be reached and to say what it is.
 PROBE_SECONDS = 15.0
@@ -49,7 +49,7 @@ def check_scheduler(address: str, seconds: float | None = None) -> None:
 
 
 def _refusal(address: str, problem: str) -> OptionError:
-    return OptionError(f"scheduler {address} {problem}", options=("scheduler",))
+    return OptionError(Setting("scheduler"), f" {address} {problem}")
 
 
 def _parse(address: str) -> tuple[str, str, int]:

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .errors import OptionError
+from .errors import OptionError, Setting
 from .model import Layer, Painting
 from .svg import layer_text, painting_to_svg
 
@@ -51,8 +51,8 @@ def check_seconds(seconds: float) -> float:
     """The drawing's time: :class:`OptionError` unless in (0, :data:`MAX_SECONDS`]."""
     seconds = float(seconds)
     if not (math.isfinite(seconds) and 0 < seconds <= MAX_SECONDS):
-        raise OptionError(f"timelapse_seconds = {seconds:g} must be in (0, {MAX_SECONDS:g}] "
-                          "seconds", options=("timelapse_seconds",))
+        raise OptionError(Setting("timelapse_seconds", f"{seconds:g}"),
+                          f" must be in (0, {MAX_SECONDS:g}] seconds")
     return seconds
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import OptionError, shown
+from .errors import OptionError, Setting, shown
 from .model import Layer, Painting
 
 # The longer side a photo is painted at, by default: the size of the paper's photos and of
@@ -28,8 +28,8 @@ def check_work_size(work_size: int | None) -> None:
         return
     if (isinstance(work_size, bool) or not isinstance(work_size, int)
             or work_size < MIN_WORK_SIZE):
-        raise OptionError(f"work_size = {shown(work_size)} must be a whole number of pixels of at "
-                          f"least {MIN_WORK_SIZE}, or full", options=("work_size",))
+        raise OptionError(Setting("work_size", shown(work_size)), " must be a whole number of "
+                          f"pixels of at least {MIN_WORK_SIZE}, or full")
 
 
 def work_shape(height: int, width: int, work_size: int | None) -> tuple[int, int] | None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ast
+import inspect
 import pickle
 from pathlib import Path
 
@@ -9,9 +11,14 @@ import cv2
 import numpy as np
 import pytest
 
+import painterly_vec
+from painterly_vec.batch import ImageResult
 from painterly_vec.cli import main
-from painterly_vec.cli.common import in_flags
-from painterly_vec.errors import OptionError
+from painterly_vec.cli.batch import _Progress
+from painterly_vec.cli.common import FLAGS, error_text
+from painterly_vec.convert import render_file
+from painterly_vec.engine import EngineLost
+from painterly_vec.errors import InputError, OptionError, Setting, StyleError
 from painterly_vec.export import Export
 from painterly_vec.limits import check_output_pixels
 from painterly_vec.page import check_dpi, print_size
@@ -51,21 +58,89 @@ def test_a_library_error_names_the_setting_not_a_flag(call, words, options):
     assert caught.value.options == options
 
 
-def test_the_setting_names_survive_pickling_from_a_worker():
-    error = pickle.loads(pickle.dumps(OptionError("dpi = 0 is bad", options=("dpi",))))
-    assert type(error) is OptionError and error.options == ("dpi",)
+@pytest.mark.parametrize("error", [
+    OptionError(Setting("dpi", "0"), " is bad"),
+    InputError("input 'dpi.png' is big; ", Setting("max_pixels", "9"), " allows it"),
+    StyleError(Setting("overrides"), ": opacity = 7 is out of range"),
+    EngineLost("the scheduler went away; ", Setting("resume"), " goes on"),
+])
+def test_an_error_renders_the_same_after_pickling_from_a_worker(error):
+    back = pickle.loads(pickle.dumps(error))
+    assert type(back) is type(error) and back.parts == error.parts
+    assert back.options == error.options and str(back) == str(error)
+    assert error_text(back) == error_text(error) != str(error)
 
 
-def test_flags_replace_the_first_naming_and_never_a_quoted_path():
-    assert in_flags("lower dpi, or max_pixels = 9 allows it", ("dpi", "max_pixels")) == \
-        "lower --dpi, or --max-pixels 9 allows it"
-    assert in_flags("pens = 5: more pens than colours", ("pens",)) == \
-        "--pens 5: more pens than colours"
-    assert in_flags("job for '/tmp/start.mp4': start or segment", ("start",)) == \
-        "job for '/tmp/start.mp4': --start or segment"
-    assert in_flags("size is not a flag here", ()) == "size is not a flag here"
-    assert in_flags("use a smaller size.", ("size",)) == "use a smaller --size."
-    assert in_flags("size.png is big; lower size", ("size",)) == "size.png is big; lower --size"
+def test_settings_are_named_by_a_table_and_the_rest_of_the_text_is_left_alone():
+    error = InputError("input 'size.png' (a value \"dpi\", max_pixels = 3) is big; lower ",
+                       Setting("dpi"), ", or ", Setting("max_pixels", "9"), " allows it; size")
+    assert str(error) == ("input 'size.png' (a value \"dpi\", max_pixels = 3) is big; lower dpi, "
+                          "or max_pixels = 9 allows it; size")
+    assert error_text(error) == ("input 'size.png' (a value \"dpi\", max_pixels = 3) is big; "
+                                 "lower --dpi, or --max-pixels 9 allows it; size")
+    assert error.options == ("dpi", "max_pixels")
+    assert error.text({"dpi": "DPI"}) == error.text().replace("lower dpi", "lower DPI")
+    # A value is never read for a name, whatever it holds.
+    assert error_text(OptionError(Setting("size", "'{dpi} size'"), " is bad")) == \
+        "--size '{dpi} size' is bad"
+    assert error_text(OptionError(Setting("no_flag", "1"), " is bad")) == "no_flag = 1 is bad"
+
+
+def test_a_file_or_value_named_as_a_setting_keeps_its_name(tmp_path):
+    called = tmp_path / "size.png"
+    with pytest.raises(OptionError) as caught:
+        Export.from_options(4, 4, pens=str(called)[:-4] + ".toml:0", size="dpi")
+    assert "size.png" not in str(caught.value)  # the size is read first
+    assert error_text(caught.value) == "--size 'dpi' is not a length such as 200mm or 8in"
+    with pytest.raises(OptionError) as caught:
+        check_video_path(called)
+    assert error_text(caught.value) == f"-o {str(called)!r} must end in .mp4, .avi, .mkv, .webm"
+
+
+def test_a_failed_batch_image_is_shown_with_flags(capsys):
+    error = InputError("input 'max_pixels.png' is big; ", Setting("max_pixels", "9"), " allows it")
+    progress = _Progress(1, show=False)
+    progress(ImageResult(Path("max_pixels.png"), "failed", error=str(error),
+                         error_parts=error.parts))
+    progress(ImageResult(Path("b.png"), "failed", error="b.png: cannot write 'b.svg'"))
+    assert capsys.readouterr().err.splitlines() == [
+        "painterly-vec: error: input 'max_pixels.png' is big; --max-pixels 9 allows it",
+        "painterly-vec: error: b.png: cannot write 'b.svg'"]
+
+
+def _settings_named_by_the_library() -> set[str]:
+    """Every setting name a raise site writes as ``Setting("name", ...)``, and the names
+    passed through a variable (the callers' literal names, found the same way)."""
+    names = set()
+    for path in Path(painterly_vec.__file__).parent.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                    and node.func.id == "Setting" and node.args
+                    and isinstance(node.args[0], ast.Constant)):
+                names.add(node.args[0].value)
+    return names
+
+
+def _plot_keywords() -> set[str]:
+    """What render_file names in "... needs the strokes": its plot keywords and pen_previews."""
+    export = set(inspect.signature(Export.from_options).parameters)
+    return export - set(inspect.signature(render_file).parameters) - {"width_px", "height_px"} \
+        | {"pen_previews"}
+
+
+# Names given to Setting through a variable: check_at_least's (video), the timelapse's
+# seconds, check_range's with setting=True (interpolate's t), Export's "applies to plots".
+VARIABLE_NAMES = {"frames", "keyframe_every", "start", "segment", "timelapse_seconds",
+                  "timelapse_hold", "t", "visible_only", "refill", "axidraw"}
+# Library settings the command line has no flag for, shown in the library's words: none.
+SHOWN_AS_IS: set[str] = set()
+
+
+def test_every_setting_a_library_error_names_has_a_flag():
+    named = _settings_named_by_the_library() | VARIABLE_NAMES | _plot_keywords()
+    assert {"dpi", "overrides", "resume", "t"} <= named  # the walk finds them
+    assert named - SHOWN_AS_IS <= set(FLAGS), sorted(named - set(FLAGS))
+    assert not SHOWN_AS_IS & set(FLAGS)
 
 
 def test_the_command_line_shows_flags(capsys, tmp_path):

@@ -7,7 +7,9 @@ import sys
 import time
 from pathlib import Path
 
+from ..errors import in_words
 from .common import (
+    FLAGS,
     PROG,
     add_engine_options,
     add_max_pixels,
@@ -16,7 +18,6 @@ from .common import (
     add_style_options,
     add_work_size,
     duration,
-    in_flags,
     quiet_dask_logs,
     resolve_style,
 )
@@ -94,8 +95,9 @@ class _Progress:
         self.painted += result.status == "painted"
         if result.status == "failed":
             self._clear()
-            print(f"{PROG}: error: {in_flags(result.error, result.error_options)}",
-                  file=sys.stderr)
+            message = (in_words(result.error_parts, FLAGS) if result.error_parts
+                       else result.error)
+            print(f"{PROG}: error: {message}", file=sys.stderr)
         if self.show and result.status == "painted":
             rate = self.painted / (time.perf_counter() - self.started)
             left = duration((self.total - self.seen) / rate)

@@ -9,12 +9,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from ..errors import OptionError
+from ..errors import OptionError, PainterlyError
 from ..files import creation_error, real_path
 
 PROG = "painterly-vec"
 
-# The flag of each setting a library message may name (errors.PainterlyError.options).
+# The flag of each setting a library message may name (errors.Setting): a library error is
+# shown with these in place of the settings' own names.
 FLAGS = {
     "dpi": "--dpi", "size": "--size", "width": "--width", "height": "--height",
     "pens": "--pens", "plot_order": "--plot-order", "fill_pen": "--fill-pen",
@@ -28,37 +29,14 @@ FLAGS = {
     "timelapse_seconds": "--timelapse-seconds", "timelapse_hold": "--timelapse-hold",
     "timelapse_size": "--timelapse-size",
     "refill": "--refill", "well": "--well", "axidraw": "--axidraw", "pen_height": "--pen-height",
+    "emphasis": "--emphasis", "style": "--style", "seed": "--seed",
 }
 
 
-def in_flags(message: str, options: Sequence[str]) -> str:
-    """A library message with the settings it names written as flags: ``dpi = 0`` as
-    ``--dpi 0``, ``max_pixels`` as ``--max-pixels``.
-
-    Only the first place each setting is named changes, and never inside quotes, where paths
-    and values are (a file called ``size.png`` keeps its name).
-    """
-    parts = _QUOTED.split(message)  # odd items are quoted
-    for key in options:
-        flag = FLAGS.get(key)
-        if flag is None:
-            continue
-        # A whole word: not part of another name or of a file name (a full stop may end it).
-        pattern = re.compile(rf"(?<![\w.-]){re.escape(key)}(?![\w-]|\.\w)( = )?")
-        for i in range(0, len(parts), 2):
-            parts[i], found = pattern.subn(lambda m, flag=flag: flag + " " * bool(m.group(1)),
-                                           parts[i], count=1)
-            if found:
-                break
-    return "".join(parts)
-
-
-_QUOTED = re.compile(r"""('(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*")""")
-
-
 def error_text(error: BaseException) -> str:
-    """An error's one-line message as the command line shows it."""
-    return in_flags(str(error), getattr(error, "options", ()))
+    """An error's one-line message as the command line shows it: a library error's settings
+    as flags (``dpi = 0`` as ``--dpi 0``)."""
+    return error.text(FLAGS) if isinstance(error, PainterlyError) else str(error)
 
 
 class UsageError(OptionError):
@@ -67,7 +45,8 @@ class UsageError(OptionError):
 
 class Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line, exit 2, as argparse does
-        # argparse takes a value that starts with "-" (as "-3mm") for an option.
+        # argparse takes a value that starts with "-" (as "-3mm") for an option. Its own
+        # text, read here, is no library error (those name their settings as parts).
         missing = re.fullmatch(r"argument (--[\w-]+)(?:/\S+)?: expected one argument", message)
         if missing:
             message += f" (a value that starts with '-' is written {missing.group(1)}=VALUE)"

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from ..errors import OptionError
+from ..errors import OptionError, Setting
 
 # AxiDraw's top pen-down speed (its speed_lim_xy_hr, 8.6979 in/s) in mm/s.
 TOP_SPEED_MM_S = 8.6979 * 25.4
@@ -34,19 +34,20 @@ class AxiDraw:
         """``speed`` in mm/s (the plot's ``speed`` as given, or None), ``pen_height`` 0..100."""
         if not axidraw:
             if pen_height is not None:
-                raise OptionError("pen_height applies to AxiDraw layer names: give axidraw",
-                                  options=("pen_height", "axidraw"))
+                raise OptionError(Setting("pen_height"), " applies to AxiDraw layer names: "
+                                  "give ", Setting("axidraw"))
             return None
         if pen_height is not None and not 0 <= pen_height <= 100:  # also refuses nan
-            raise OptionError(f"pen_height = {pen_height:g} must be a percentage, 0 to 100",
-                              options=("pen_height",))
+            raise OptionError(Setting("pen_height", f"{pen_height:g}"),
+                              " must be a percentage, 0 to 100")
         percent = None
         if speed is not None:
             percent = round(speed / TOP_SPEED_MM_S * 100)
             if not 1 <= percent <= 100:  # +S takes 1 to 100
-                raise OptionError(f"speed = {speed:g} mm/s is {speed / TOP_SPEED_MM_S:.1%} of "
-                                  f"AxiDraw's top speed ({TOP_SPEED_MM_S:.0f} mm/s); its "
-                                  "layer names take 1% to 100%", options=("speed",))
+                raise OptionError(Setting("speed", f"{speed:g}"), " mm/s is "
+                                  f"{speed / TOP_SPEED_MM_S:.1%} of AxiDraw's top speed "
+                                  f"({TOP_SPEED_MM_S:.0f} mm/s); its layer names take 1% to "
+                                  "100%")
         return cls(percent, None if pen_height is None else round(pen_height))
 
     def label(self, number: int, name: str, *, pause: bool) -> str:
@@ -66,8 +67,8 @@ class AxiDraw:
         """The plot's groups (:class:`~.groups.PlotGroup`) with their AxiDraw labels;
         :class:`OptionError` if there are more than AxiDraw numbers."""
         if groups and max(group.number for group in groups) > MAX_LAYER:
-            raise OptionError(f"axidraw: the plot has {len(groups):,} layers, and AxiDraw "
-                              f"numbers at most {MAX_LAYER} (give a longer refill)",
-                              options=("axidraw", "refill"))
+            raise OptionError(Setting("axidraw"), f": the plot has {len(groups):,} layers, and "
+                              f"AxiDraw numbers at most {MAX_LAYER} (give a longer ",
+                              Setting("refill"), ")")
         return [replace(group, label=self.label(group.number, group.layer_name, pause=i > 0))
                 for i, group in enumerate(groups)]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from ..errors import OptionError, shown
+from ..errors import OptionError, Setting, shown
 from .pens import Pen, load_pens
 
 
@@ -59,7 +59,7 @@ def pen_set_path(name: str) -> Path:
     key = _key(name)
     if key not in builtin_pen_set_names():
         raise OptionError(f"unknown pen set {shown(name)}; built-in sets: "
-                          f"{', '.join(builtin_pen_set_names())}", options=("pens",))
+                          f"{', '.join(builtin_pen_set_names())}")
     return Path(str(_sets_folder() / f"{key}.toml"))
 
 
@@ -111,19 +111,18 @@ def parse_pens(text: str) -> int | tuple[Pen, ...] | PenPick:
     elif re.fullmatch(r"[A-Za-z][A-Za-z0-9 _.-]*", source):
         pens, label = load_pen_set(source).pens, _key(source)
     else:
-        raise OptionError(f"pens = {text!r} must be a number of pens, a built-in pen set, or "
-                          "a .toml pen file (either optionally followed by :K)",
-                          options=("pens",))
+        raise OptionError(Setting("pens", repr(text)), " must be a number of pens, a built-in "
+                          "pen set, or a .toml pen file (either optionally followed by :K)")
     if count is None or count >= len(pens):
         return pens
     if count < 1:
-        raise OptionError(f"pens = {text!r}: choose at least one pen", options=("pens",))
+        raise OptionError(Setting("pens", repr(text)), ": choose at least one pen")
     return PenPick(pens, count, label)
 
 
 def _count(text: str) -> int:
     count = int(text.strip())
     if count < 1:
-        raise OptionError(f"pens = {text!r} must be a number of pens (1 or more), a "
-                          "built-in pen set or a .toml pen file", options=("pens",))
+        raise OptionError(Setting("pens", repr(text)), " must be a number of pens (1 or more), "
+                          "a built-in pen set or a .toml pen file")
     return count

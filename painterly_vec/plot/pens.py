@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, OptionError, shown
+from ..errors import InputError, OptionError, Setting, shown
 from ..hexcolors import parse_hex
 from ..input_files import read_settings_file, settings_table
 from ..page import parse_length
@@ -116,10 +116,10 @@ def quantize_colors(colors: np.ndarray, count: int, *, seed: int = 0,
     unique, weights = np.unique(np.asarray(colors, np.uint8).reshape(-1, 3), axis=0,
                                 return_counts=True)
     if count < 1:
-        raise OptionError(f"pens = {count}: a plot needs at least one pen", options=("pens",))
+        raise OptionError(Setting("pens", str(count)), ": a plot needs at least one pen")
     if count > len(unique):
-        raise OptionError(f"pens = {count}: more pens than the {len(unique)} distinct stroke "
-                          "colours of the painting", options=("pens",))
+        raise OptionError(Setting("pens", str(count)), f": more pens than the {len(unique)} "
+                          "distinct stroke colours of the painting")
     lab, weights = to_lab(unique), weights.astype(np.float64)
     rng = np.random.default_rng(seed)
     chosen = [lab[rng.choice(len(lab), p=weights / weights.sum())]]

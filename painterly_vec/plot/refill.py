@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, Setting
 from ..page import MM_PER_UNIT, parse_length
 from .flatten import pen_down_lengths
 from .paths import Paths
@@ -40,10 +40,11 @@ class Refill:
         negative: a well beside the paper); :class:`OptionError` if either is wrong."""
         if refill is None:
             if well is not None:
-                raise OptionError("well applies to refills: give refill, the pen-down length "
-                                  "between visits to the well", options=("well", "refill"))
+                raise OptionError(Setting("well"), " applies to refills: give ",
+                                  Setting("refill"), ", the pen-down length between visits to "
+                                  "the well")
             return None
-        length = parse_length(refill, what="refill").mm
+        length = parse_length(refill, what=Setting("refill")).mm
         return cls(length, None if well is None else parse_point(well))
 
 
@@ -61,21 +62,20 @@ def parse_point(text: str) -> tuple[float, float]:
     (-15.0, 20.0)
     """
     parts = str(text).split(",")
+    well = Setting("well", repr(text))
     if len(parts) != 2:
-        raise OptionError(f"well = {text!r} must be X,Y, e.g. 10mm,20mm", options=("well",))
+        raise OptionError(well, " must be X,Y, e.g. 10mm,20mm")
     values = []
     for part in parts:
         match = _COORDINATE.fullmatch(part)
         unit = (match.group(2) or "mm").lower() if match else ""
         if not match or unit not in MM_PER_UNIT:
-            raise OptionError(f"well = {text!r}: {part.strip()!r} is not a length such as "
-                              f"-20mm or 1.5in (units: {', '.join(MM_PER_UNIT)})",
-                              options=("well",))
+            raise OptionError(well, f": {part.strip()!r} is not a length such as -20mm or "
+                              f"1.5in (units: {', '.join(MM_PER_UNIT)})")
         mm = float(match.group(1)) * MM_PER_UNIT[unit]
         if not abs(mm) <= WELL_REACH_MM:  # also nan
-            raise OptionError(f"well = {text!r}: {part.strip()!r} is more than "
-                              f"{WELL_REACH_MM / 1000:g} m from the page's corner",
-                              options=("well",))
+            raise OptionError(well, f": {part.strip()!r} is more than "
+                              f"{WELL_REACH_MM / 1000:g} m from the page's corner")
         values.append(mm + 0.0)  # -0.0 as 0.0
     return values[0], values[1]
 
@@ -111,9 +111,9 @@ def runs(paths: Paths, refill: Refill, units_per_mm: float) -> list[Paths]:
     run = split_runs(pen_down_lengths(paths), refill.length_mm * units_per_mm)
     count = int(run[-1]) + 1
     if count > MAX_RUNS:
-        raise OptionError(f"refill = {refill.length_mm:g} mm would cut a pen's plot into "
-                          f"{count:,} runs; at most {MAX_RUNS:,} (give a longer refill)",
-                          options=("refill",))
+        raise OptionError(Setting("refill", f"{refill.length_mm:g}"), " mm would cut a pen's "
+                          f"plot into {count:,} runs; at most {MAX_RUNS:,} (give a longer "
+                          "refill)")
     starts = np.searchsorted(run, np.arange(count + 1))
     parts = [paths.take(np.arange(starts[k], starts[k + 1])) for k in range(count)]
     if refill.well_mm is None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import base64
 from collections.abc import Mapping
 
-from ..errors import OptionError
+from ..errors import OptionError, Setting
 from ..export import Export
 from ..images import encode_png
 from ..plot.pen_sets import builtin_pen_set_names
@@ -42,8 +42,8 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
     if plot:
         count = text("pens")
         if count is not None and not (count.isdigit() or _builtin_set(count)):
-            raise OptionError(f"pens = {count!r} must be a number of pens (1 or more) or a "
-                              "built-in pen set, NAME or NAME:K", options=("pens",))
+            raise OptionError(Setting("pens", repr(count)), " must be a number of pens (1 or "
+                              "more) or a built-in pen set, NAME or NAME:K")
         pens: str | tuple | None = count
         if text("pen_file") is not None:
             pens = None if pen_files is None else pen_files.get(query["pen_file"])
@@ -54,8 +54,8 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
         try:
             options["speed"] = None if speed is None else float(speed)
         except ValueError:
-            raise OptionError(f"speed = {speed!r} must be a number of mm/s",
-                              options=("speed",)) from None
+            raise OptionError(Setting("speed", repr(speed)),
+                              " must be a number of mm/s") from None
         options |= {"pens": pens, "plot_order": query.get("plot_order") == "on",
                     "fill_pen": text("fill_pen"), "seed": done.settings.seed,
                     "visible_only": None if visible in (None, "auto") else visible == "on"}

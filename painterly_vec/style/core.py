@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
-from ..errors import StyleError, shown
+from ..errors import Setting, StyleError, shown
 from ..hexcolors import hex_color, parse_hex, rgb
 
 STROKE_SHAPES = ("spline", "circle", "line")
@@ -108,12 +108,12 @@ class Style:
         One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
         this style's radii; ``radii`` with any of them is refused (two answers to one question).
         """
+        source = Setting("overrides")  # a setting, so that a command line can give its flag
         try:
-            _check_one_brush_form(overrides, "overrides")
-            return from_mapping({**as_mapping(self), **overrides}, source="overrides",
-                                 radii_given=False)
-        except StyleError as error:  # named, so that a command line can give its flag
-            raise StyleError(str(error), options=("overrides",)) from None
+            _check_one_brush_form(overrides)
+        except StyleError as error:
+            raise _from(source, error) from None
+        return from_mapping({**as_mapping(self), **overrides}, source, radii_given=False)
 
     def to_toml(self) -> str:
         """The style as a TOML document that :func:`load_style` reads back unchanged."""
@@ -130,15 +130,16 @@ def _is_number(value: Any) -> bool:
 
 
 def check_range(key: str, value: Any, low: float, high: float, low_inclusive: bool,
-                 options: tuple[str, ...] = ()) -> None:
+                setting: bool = False) -> None:
+    """:class:`StyleError` unless ``value`` is a number in the range; ``setting`` when ``key``
+    is a setting (of a function, as ``t``) rather than a style key."""
     allowed = f"{'[' if low_inclusive else '('}{low:g}, {high:g}]"
+    named = Setting(key, shown(value)) if setting else f"{key} = {shown(value)}"
     if not _is_number(value) or math.isnan(value):
-        raise StyleError(f"{key} = {shown(value)} must be a number in {allowed}",
-                         options=options)
+        raise StyleError(named, f" must be a number in {allowed}")
     inside = (value >= low if low_inclusive else value > low) and value <= high
     if not inside:
-        raise StyleError(f"{key} = {shown(value)} is out of range; allowed: {allowed}",
-                         options=options)
+        raise StyleError(named, f" is out of range; allowed: {allowed}")
 
 
 def _parse_radii(radii: Any) -> tuple[float, ...]:
@@ -182,24 +183,40 @@ def as_mapping(style: Style) -> dict[str, Any]:
     return {f.name: getattr(style, f.name) for f in fields(style)}
 
 
-def _check_one_brush_form(data: dict[str, Any], source: str) -> None:
+def _check_one_brush_form(data: dict[str, Any]) -> None:
     given = [k for k in _BRUSH_KEYS if k in data]
     if "radii" in data and given:
-        raise StyleError(f"{source}: radii and {', '.join(given)} both set the brushes; give "
+        raise StyleError(f"radii and {', '.join(given)} both set the brushes; give "
                          f"either radii or {', '.join(_BRUSH_KEYS)}")
 
 
-def from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) -> Style:
-    """A style from keys and values; ``radii_given`` False when ``radii`` is the base style's
+def _from(source: str | Setting, error: StyleError) -> StyleError:
+    """``error`` said of ``source``: ``source: message``."""
+    return StyleError(source, ": ", *error.parts)
+
+
+def from_mapping(data: dict[str, Any], source: str | Setting | None,
+                 radii_given: bool = True) -> Style:
+    """A style from keys and values, its errors said of ``source`` (a file's name, the
+    overrides; None: as they are); ``radii_given`` False when ``radii`` is the base style's
     (under overrides) rather than the file's own."""
+    try:
+        return _from_mapping(data, radii_given)
+    except StyleError as error:
+        if source is None:
+            raise
+        raise _from(source, error) from None
+
+
+def _from_mapping(data: dict[str, Any], radii_given: bool) -> Style:
     if radii_given:
-        _check_one_brush_form(data, source)
+        _check_one_brush_form(data)
     data = dict(data)
     known = {f.name for f in fields(Style)}
     unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
     if unknown:
         raise StyleError(
-            f"{source}: unknown key {shown(unknown[0])}; known keys: {', '.join(sorted(known))}, "
+            f"unknown key {shown(unknown[0])}; known keys: {', '.join(sorted(known))}, "
             f"{', '.join(_BRUSH_KEYS)}"
         )
     brush_keys = [k for k in _BRUSH_KEYS if k in data]
@@ -209,21 +226,16 @@ def from_mapping(data: dict[str, Any], source: str, radii_given: bool = True) ->
             data.update({k: v for k, v in brush_parameters(data["radii"]).items() if k not in data})
         missing = [k for k in _BRUSH_KEYS if k not in data]
         if missing:
-            raise StyleError(f"{source}: {', '.join(missing)} missing; give all of "
+            raise StyleError(f"{', '.join(missing)} missing; give all of "
                              f"{', '.join(_BRUSH_KEYS)} or a radii list")
-        try:
-            data["radii"] = brush_radii(*(data.pop(k) for k in _BRUSH_KEYS))
-        except StyleError as error:
-            raise StyleError(f"{source}: {error}") from None
+        data["radii"] = brush_radii(*(data.pop(k) for k in _BRUSH_KEYS))
     for key in FLOAT_KEYS:  # TOML's 100 means 100.0 here
         if _is_number(data.get(key)):
             data[key] = float(data[key])
     try:
         return Style(**data)
-    except StyleError as error:
-        raise StyleError(f"{source}: {error}") from None
     except TypeError as error:
-        raise StyleError(f"{source}: {error}") from None
+        raise StyleError(str(error)) from None
 
 
 def brush_parameters(radii: Any) -> dict[str, Any]:

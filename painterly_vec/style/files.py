@@ -7,7 +7,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError, StyleError, shown
+from ..errors import InputError, Setting, StyleError, shown
 from ..input_files import read_settings_file, settings_table
 from .core import Style, from_mapping
 
@@ -85,8 +85,8 @@ def parse_override(assignment: str) -> tuple[str, Any]:
     key, sep, text = assignment.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise StyleError(f"override {shown(assignment)} is not of the form key=value",
-                         options=("override",))
+        raise StyleError(Setting("override"), f" {shown(assignment)} is not of the form "
+                         "key=value")
     text = text.strip()
     for candidate in (text, f"[{text}]"):
         try:
@@ -94,6 +94,6 @@ def parse_override(assignment: str) -> tuple[str, Any]:
         except tomllib.TOMLDecodeError:
             continue
         except RecursionError:
-            raise StyleError(f"override {key}: the value is nested too deeply to read",
-                             options=("override",)) from None
+            raise StyleError(Setting("override"), f" {key}: the value is nested too deeply "
+                             "to read") from None
     return key, text

@@ -39,7 +39,7 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     >>> interpolate(a, b, 0.5).threshold == (a.threshold + b.threshold) / 2
     True
     """
-    check_range("t", t, 0.0, 1.0, True, options=("t",))
+    check_range("t", t, 0.0, 1.0, True, setting=True)
 
     def mix(x: float, y: float) -> float:
         return (1 - t) * x + t * y
@@ -65,13 +65,12 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     data["name"] = f"{a.name} to {b.name} at {t:g}"
     data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
     try:
-        style = from_mapping(data, source="interpolate")
+        style = from_mapping(data, source=None)
     except StyleError as error:
         if "radii" in data:
-            raise
+            raise StyleError("interpolate: ", *error.parts) from None
         # The user gave radii: say how they became the brush parameters the error names.
-        inner = str(error).removeprefix("interpolate: ")
         raise StyleError(f"interpolate: radii {shown(list(a.radii))} and {shown(list(b.radii))} "
                          f"differ in number, so they are mixed as smallest_radius, brushes and "
-                         f"size_ratio, and at t = {t:g} {inner}") from None
+                         f"size_ratio, and at t = {t:g} ", *error.parts) from None
     return replace(style, radii=tuple(round(r, 6) for r in style.radii))

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import cv2
 import numpy as np
 
+from ..errors import Setting
 from .frames import VideoError, VideoOutput
 from .parts import chunk_path, fade_path, kept_for_resume, write_frame
 from .segments import Segment, blend, fade_weight, faded_svg, load_painting
@@ -96,7 +97,7 @@ class Encoder:
             ok, bgr = capture.read()
             if not ok:
                 raise VideoError(f"segment {segment.index + 1} of the job is damaged; paint it "
-                                 "again without resume", options=("resume",))
+                                 "again without ", Setting("resume"))
             block.append(bgr[: self.height, : self.width, ::-1])
         if first + count == segment.stop - segment.start:
             self._close_chunk()

@@ -15,7 +15,7 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
-from ..errors import OptionError, PainterlyError
+from ..errors import OptionError, PainterlyError, Setting
 from ..images import IMAGE_SUFFIXES
 from ..input_files import check_regular_file
 from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
@@ -213,8 +213,7 @@ def check_video_path(path: Path) -> str:
     suffix with none."""
     suffix = Path(path).suffix.lower()
     if suffix not in FOURCC:
-        raise OptionError(f"output {str(path)!r} must end in {', '.join(FOURCC)}",
-                          options=("output",))
+        raise OptionError(Setting("output"), f" {str(path)!r} must end in {', '.join(FOURCC)}")
     return FOURCC[suffix]
 
 

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..engine import Engine, EngineLost, peak_memory_mb
+from ..errors import Setting
 from ..files import write_text_atomic
 from ..style import Style
 from ..worksize import WORK_SIZE, check_work_size
@@ -266,8 +267,9 @@ class VideoJob:
                         on_segment(finished, len(self.segments), self.done)
             encoder.finish()
         except EngineLost as lost:
-            raise EngineLost(f"{lost}; {finished} of {len(self.segments)} segments are finished "
-                             "and kept (resume goes on from them)", options=("resume",)) from None
+            raise EngineLost(*lost.parts, f"; {finished} of {len(self.segments)} segments are "
+                             "finished and kept (", Setting("resume"), " goes on from them)"
+                             ) from None
         except OSError as error:  # a frame's outputs, here or in a worker
             raise unwritten(error) from None
         finally:
@@ -361,13 +363,13 @@ class VideoJob:
                              f"input ({plan['input'].split(' ')[0]}); resume with that one")
         if not same[0]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
-                             "other settings (style, seed, coherence, keyframe_every, "
-                             "start or segment); resume with those",
-                             options=("keyframe_every", "start", "segment"))
+                             "other settings (", Setting("style"), ", ", Setting("seed"), ", ",
+                             Setting("coherence"), ", ", Setting("keyframe_every"), ", ",
+                             Setting("start"), " or ", Setting("segment"), "); resume with those")
         if not same[2]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was asked for "
-                             "other outputs (frames, svg_dir, png_dir); resume with those",
-                             options=("frames", "svg_dir", "png_dir"))
+                             "other outputs (", Setting("frames"), ", ", Setting("svg_dir"), ", ",
+                             Setting("png_dir"), "); resume with those")
         self.segments, self.cuts = segments, len(cuts)
         self.size, self.items, self.seekable = (width, height), items, seekable
         # A new id for the resumed job: workers of the stopped one, if any still run, stop.

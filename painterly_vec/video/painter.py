@@ -46,7 +46,7 @@ import cv2
 import numpy as np
 
 from ..emphasis import Detector, emphasis_map, threshold_scale
-from ..errors import InputError, OptionError, shown
+from ..errors import InputError, OptionError, Setting, shown
 from ..flow import grey, occluded, optical_flow, warp
 from ..images import as_rgb8
 from ..model import Layer, Painting
@@ -69,14 +69,14 @@ COHERENCE_MODES = ("independent", "paint-over", "flow")
 def check_at_least(name: str, value: int | None, low: int) -> None:
     """:class:`OptionError` if the setting ``name`` is given and below ``low``."""
     if value is not None and value < low:
-        raise OptionError(f"{name} = {value} must be at least {low}", options=(name,))
+        raise OptionError(Setting(name, str(value)), f" must be at least {low}")
 
 
 def check_coherence(coherence: str) -> None:
     """:class:`OptionError` unless ``coherence`` is one of :data:`COHERENCE_MODES`."""
     if coherence not in COHERENCE_MODES:
-        raise OptionError(f"coherence = {shown(coherence)} must be one of "
-                          f"{', '.join(COHERENCE_MODES)}", options=("coherence",))
+        raise OptionError(Setting("coherence", shown(coherence)),
+                          f" must be one of {', '.join(COHERENCE_MODES)}")
 # A pixel of a layer's steady reference "changed" when it moved by more than this share of T,
 # and a kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
 # Both were measured on bench/bench_video.py (640 x 360): at half of T, the flow mode's warping

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import Setting
 from ..files import write_bytes_atomic, write_text_atomic
 from ..images import encode_png
 from .frames import VideoError, os_reason
@@ -24,8 +25,8 @@ def chunk_path(parts: Path, segment: Segment) -> Path:
 def kept_for_resume(error: VideoError) -> VideoError:
     """``error`` (a segment or the video not written whole) telling that the finished
     segments are kept for a resume once the cause, a full disk say, is put right."""
-    return VideoError(f"{error}; the finished segments are kept: free space, then resume",
-                      options=("resume",))
+    return VideoError(*error.parts, "; the finished segments are kept: free space, then ",
+                      Setting("resume"))
 
 
 def unwritten(error: OSError) -> VideoError:

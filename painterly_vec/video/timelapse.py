@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import OptionError, PainterlyError
+from ..errors import OptionError, PainterlyError, Setting
 
 if TYPE_CHECKING:  # the writers import OpenCV, Pillow and cairo when they run, not the CLI
     from ..model import Painting
@@ -57,8 +57,7 @@ def _seconds(value: float, name: str, *, positive: bool) -> float:
     value = float(value)
     if not (math.isfinite(value) and (value > 0 if positive else value >= 0)):
         kind = "positive" if positive else "non-negative"
-        raise OptionError(f"{name} = {value:g} must be a {kind} number of seconds",
-                          options=(name,))
+        raise OptionError(Setting(name, f"{value:g}"), f" must be a {kind} number of seconds")
     return value
 
 
@@ -76,8 +75,8 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
     if side is None:
         side = min(longest, MAX_SIDE)
     elif isinstance(side, bool) or not isinstance(side, int) or not 2 <= side <= MAX_SIDE:
-        raise OptionError(f"timelapse_size = {side!r} must be a whole number of pixels from 2 "
-                          f"to {MAX_SIDE}", options=("timelapse_size",))
+        raise OptionError(Setting("timelapse_size", repr(side)),
+                          f" must be a whole number of pixels from 2 to {MAX_SIDE}")
     sides = [max(1, round(n * side / longest)) for n in (width, height)]
     if suffix == ".mp4":  # the encoder's 4:2:0 colour needs even sides
         sides = [max(2, 2 * round(n / 2)) for n in sides]
@@ -86,10 +85,10 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
     # budget counts the hold alike: two minutes in all (a GIF's delay stops at 655.35 s).
     held = round(hold * FPS)
     if drawing + held > MAX_FRAMES:
-        raise OptionError(f"timelapse_seconds {seconds:g} + timelapse_hold {hold:g} make "
-                          f"{drawing + held:,} frames at {FPS} a second; a timelapse has at "
-                          f"most {MAX_FRAMES:,} ({MAX_FRAMES // FPS} s)",
-                          options=("timelapse_seconds", "timelapse_hold"))
+        raise OptionError(Setting("timelapse_seconds"), f" {seconds:g} + ",
+                          Setting("timelapse_hold"), f" {hold:g} make {drawing + held:,} frames "
+                          f"at {FPS} a second; a timelapse has at most {MAX_FRAMES:,} "
+                          f"({MAX_FRAMES // FPS} s)")
     return TimelapsePlan(sides[0], sides[1], drawing, held if suffix == ".mp4" else 0)
 
 
@@ -151,7 +150,7 @@ def named_for(error: OSError | PainterlyError, temporary: Path,
     """The error of writing ``temporary``, naming ``path`` instead (what the user asked for)."""
     if isinstance(error, OSError):
         return OSError(error.errno, error.strerror, str(path))
-    return type(error)(str(error).replace(str(temporary), str(path)), options=error.options)
+    return error.replaced(str(temporary), str(path))
 
 
 def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
