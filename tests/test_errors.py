@@ -169,3 +169,16 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
         code = main([str(a) for a in argv])
         err = capsys.readouterr().err
         assert code == 2 and err.count("\n") == 1 and words in err, (argv, err)
+
+
+def test_the_studio_names_settings_by_its_page_labels():
+    from painterly_vec.studio.jobs import error_message
+    from painterly_vec.worksize import check_work_size
+
+    with pytest.raises(OptionError) as caught:
+        Export.from_options(4, 4, visible_only=True)
+    assert error_message(caught.value) == "visible only applies to plots: give pens or fill pen"
+    with pytest.raises(OptionError) as caught:
+        check_work_size(3)
+    assert error_message(caught.value).startswith("work size 3 must be a whole number")
+    assert error_message(ValueError("plain")) == "plain"

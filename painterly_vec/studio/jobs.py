@@ -30,6 +30,15 @@ from ..worksize import WORK_SIZE, check_work_size
 
 PAINTERS = 2  # paintings made at once (each uses a core)
 KEPT = 6  # photos, and paintings, held at once: the oldest is let go first
+# The page's label of each setting a library error may name (errors.Setting), where the label
+# is not the setting's own name.
+FIELDS = {"fill_pen": "fill pen", "plot_order": "plot order", "visible_only": "visible only",
+          "work_size": "work size"}
+
+
+def error_message(error: BaseException) -> str:
+    """An error's message as the page shows it: a library error's settings by their labels."""
+    return error.text(FIELDS) if isinstance(error, PainterlyError) else str(error)
 
 
 class Cancelled(Exception):
@@ -206,7 +215,7 @@ class Studio:
             put({"type": "cancelled", "job": job.id})
         except PainterlyError as error:
             self._end(job, "error", layers)
-            put({"type": "error", "job": job.id, "message": str(error)})
+            put({"type": "error", "job": job.id, "message": error_message(error)})
         except MemoryError:
             self._end(job, "error", layers)
             put({"type": "error", "job": job.id,

@@ -32,7 +32,7 @@ from ..plot.pens import DEFAULT_PEN_MM, pens_from_toml
 from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
 from ..worksize import MIN_WORK_SIZE, WORK_SIZE
-from .jobs import Photo, Settings, Studio
+from .jobs import Photo, Settings, Studio, error_message
 from .outputs import KINDS, download, plot_estimate
 from .safety import HostRule, SameOrigin
 
@@ -51,7 +51,7 @@ class TooLarge(InputError):
 
 
 def _error(error: BaseException, status: int = 400) -> JSONResponse:
-    return JSONResponse({"error": str(error)}, status_code=status, headers=HEADERS)
+    return JSONResponse({"error": error_message(error)}, status_code=status, headers=HEADERS)
 
 
 async def read_body(request: Request, most: int, what: str) -> bytes:
