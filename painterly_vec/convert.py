@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from .errors import InputError, OptionError
+from .errors import InputError, OptionError, Setting
 from .export import Drawing, Export
 from .files import write_bytes_atomic
 from .input_files import check_regular_file
@@ -37,8 +37,7 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
     options = options or OutputOptions()
     kind = target.suffix.lower()
     if kind not in (".svg", ".png", ".pdf"):
-        raise OptionError(f"output {str(target)!r} must end in .svg, .png or .pdf",
-                          options=("output",))
+        raise OptionError(Setting("output"), f" {str(target)!r} must end in .svg, .png or .pdf")
     if source.suffix.lower() == ".json":
         from .strokes_json import read_strokes
 
@@ -59,13 +58,14 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
     if plot is not None or pen_previews is not None:
         given = ("pen_previews" if plot is None
                  else "pens" if plot.pens is not None else "fill_pen")
-        raise OptionError(f"{given} needs the strokes: render the painting's stroke data "
-                          "(.json) rather than its SVG", options=(given,))
+        raise OptionError(Setting(given), " needs the strokes: render the painting's stroke "
+                          "data (.json) rather than its SVG")
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if options.page.given:
-        raise OptionError("an SVG prints as large as it says; size, width and height apply "
-                          "to stroke data (.json)", options=("size", "width", "height"))
+        raise OptionError("an SVG prints as large as it says; ", Setting("size"), ", ",
+                          Setting("width"), " and ", Setting("height"), " apply to stroke data "
+                          "(.json)")
     render_svg_file(source, target, dpi=options.page.dpi, max_pixels=options.max_pixels)
     return None
 
@@ -97,7 +97,7 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
         sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
     if max(sizes) > MAX_SIDE:
         raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
-                          f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
+                          f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
     check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
     write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
                                                 output_width=sizes[0], output_height=sizes[1],

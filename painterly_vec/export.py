@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import OptionError
+from .errors import OptionError, Setting
 from .files import write_all_atomic
 from .hexcolors import rgb
 from .limits import check_fill_passes, check_output_pixels
@@ -89,8 +89,7 @@ class Export:
         thin for the style's brushes ``radii``."""
         export = cls(options, width, height, seed)
         if pen_previews and options.plot is None:
-            raise OptionError("pen_previews applies to plots: give pens or fill_pen",
-                              options=("pen_previews", "pens", "fill_pen"))
+            raise _previews_need_a_plot()
         if png or pen_previews:
             export.png_scale  # noqa: B018  (it raises if cairo cannot draw so large)
         export._check_fill(radii)
@@ -116,7 +115,7 @@ class Export:
         side = round(max(self.width, self.height) * scale)
         if side > MAX_SIDE:
             raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
-                              f"{MAX_SIDE} pixels a side (lower dpi)", options=("dpi",))
+                              f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
         # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
         check_output_pixels(max(1, round(self.width * scale)),
                             max(1, round(self.height * scale)), "the PNG",
@@ -219,8 +218,7 @@ class Export:
         files = [(path, outputs[kind]) for kind, path in wanted.items()]
         if pen_previews is not None:
             if not isinstance(drawing, Plot):
-                raise OptionError("pen_previews applies to plots: give pens or fill_pen",
-                                  options=("pen_previews", "pens", "fill_pen"))
+                raise _previews_need_a_plot()
             files += self._pen_previews(drawing, Path(pen_previews))
             Path(pen_previews).mkdir(exist_ok=True)
         write_all_atomic(files)
@@ -241,6 +239,11 @@ class Export:
         return [(path, encode_png(render_plot(plot.painting, [group], scale=scale)))
                 for path, group in zip(pen_preview_paths(folder, plot.groups), plot.groups,
                                        strict=True)]
+
+
+def _previews_need_a_plot() -> OptionError:
+    return OptionError(Setting("pen_previews"), " applies to plots: give ", Setting("pens"),
+                       " or ", Setting("fill_pen"))
 
 
 def pen_preview_paths(folder: Path, groups: Sequence[PlotGroup]) -> list[Path]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import OptionError
+from .errors import OptionError, Setting
 from .limits import DEFAULT_MAX_PIXELS, check_max_pixels
 from .page import Length, PrintSize, check_dpi, parse_length, print_size
 from .plot.axidraw import AxiDraw
@@ -37,15 +37,15 @@ class PageOptions:
 
     def __post_init__(self) -> None:
         if self.size is not None and (self.width is not None or self.height is not None):
-            raise OptionError("give size or width/height, not both",
-                              options=("size", "width", "height"))
+            raise OptionError("give ", Setting("size"), " or ", Setting("width"), "/",
+                              Setting("height"), ", not both")
         check_dpi(self.dpi)
 
     @classmethod
     def parse(cls, *, size: str | None = None, width: str | None = None,
               height: str | None = None, dpi: float | None = None) -> PageOptions:
         """Lengths as typed ("200mm", "8in"); :class:`OptionError` naming the one that is not."""
-        lengths = {name: None if text is None else parse_length(text, what=name)
+        lengths = {name: None if text is None else parse_length(text, what=Setting(name))
                    for name, text in (("size", size), ("width", width), ("height", height))}
         return cls(**lengths, dpi=dpi)
 
@@ -125,20 +125,20 @@ class OutputOptions:
         """
         page = PageOptions.parse(size=size, width=width, height=height, dpi=dpi)
         pen_set = parse_pens(pens) if isinstance(pens, str) else pens
-        fill = None if fill_pen is None else parse_length(fill_pen, what="fill_pen").mm
+        fill = None if fill_pen is None else parse_length(fill_pen, what=Setting("fill_pen")).mm
         if speed is not None:
             check_speed(speed)
         plot = pen_set is not None or fill is not None
         for name, value in (("visible_only", visible_only), ("speed", speed),
                             ("refill", refill), ("axidraw", axidraw)):
             if value is not None and value is not False and not plot:
-                raise OptionError(f"{name} applies to plots: give pens or fill_pen",
-                                  options=(name, "pens", "fill_pen"))
+                raise OptionError(Setting(name), " applies to plots: give ", Setting("pens"),
+                                  " or ", Setting("fill_pen"))
         if plot_order and not plot:
             # Reordering a layer's strokes changes which colour ends on top where they overlap.
-            raise OptionError("plot_order applies to plots (give pens or fill_pen): reordering "
-                              "a painting's strokes would change which colour ends on top",
-                              options=("plot_order", "pens", "fill_pen"))
+            raise OptionError(Setting("plot_order"), " applies to plots (give ", Setting("pens"),
+                              " or ", Setting("fill_pen"), "): reordering a painting's strokes "
+                              "would change which colour ends on top")
         plotting = None
         if plot:
             plotting = PlotOptions(
@@ -155,5 +155,4 @@ class OutputOptions:
 def check_speed(speed: float) -> None:
     """:class:`OptionError` unless ``speed`` is in (0, MAX_SPEED] mm/s."""
     if not 0 < speed <= MAX_SPEED:  # also refuses nan
-        raise OptionError(f"speed = {speed:g} must be in (0, {MAX_SPEED:g}] mm/s",
-                          options=("speed",))
+        raise OptionError(Setting("speed", f"{speed:g}"), f" must be in (0, {MAX_SPEED:g}] mm/s")

@@ -39,7 +39,7 @@ def interpolate(a: Style, b: Style, t: float) -> Style:
     >>> interpolate(a, b, 0.5).threshold == (a.threshold + b.threshold) / 2
     True
     """
-    check_range("t", t, 0.0, 1.0, True, options=("t",))
+    check_range("t", t, 0.0, 1.0, True, setting=True)
     data = _mixed_fields(a, b, t)
     data["name"] = f"{a.name} to {b.name} at {t:g}"
     data["description"] = f"Interpolated: {t:g} of the way from {a.name} to {b.name}."
@@ -79,12 +79,11 @@ def _validated(data: dict[str, Any], a: Style, b: Style, t: float) -> Style:
     """The mixed fields checked as a style file is; an error in mixed brush parameters says
     how the two styles' radii became them."""
     try:
-        return from_mapping(data, source="interpolate")
+        return from_mapping(data, source=None)
     except StyleError as error:
         if "radii" in data:
-            raise
+            raise StyleError("interpolate: ", *error.parts) from None
         # The user gave radii: say how they became the brush parameters the error names.
-        inner = str(error).removeprefix("interpolate: ")
         raise StyleError(f"interpolate: radii {shown(list(a.radii))} and {shown(list(b.radii))} "
                          f"differ in number, so they are mixed as smallest_radius, brushes and "
-                         f"size_ratio, and at t = {t:g} {inner}") from None
+                         f"size_ratio, and at t = {t:g} ", *error.parts) from None
