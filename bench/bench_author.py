@@ -34,7 +34,7 @@ import skimage.data
 from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
-from painterly_vec.raster import render_painting
+from painterly_vec.strokes.raster import render_painting
 
 # The author's presets in the order Batch.java paints them, with the suffix of each output.
 PRESETS = (("impressionist", "imp"), ("expressionist", "exp"), ("colorist-wash", "col"),

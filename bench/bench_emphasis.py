@@ -30,7 +30,7 @@ import skimage.data
 from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
-from painterly_vec.emphasis import Detector, emphasis_map
+from painterly_vec.algorithm.emphasis import Detector, emphasis_map
 
 
 def lfw_grid() -> np.ndarray:
@@ -89,7 +89,7 @@ def write_figure(path: Path, style: str) -> None:
 def video_rows(style: str, frames: int) -> None:
     from bench_video import VIDEOS
 
-    from painterly_vec.metrics import errors_to_source, warping_error
+    from painterly_vec.video.metrics import errors_to_source, warping_error
     from painterly_vec.video.painter import VideoPainter
 
     print(f"{'video (flow)':<16}{'warp err':>9}{'with':>9}{'ratio':>7}{'err src':>8}"

@@ -16,9 +16,9 @@ import time
 from skimage import data
 
 import painterly_vec as pv
-from painterly_vec.export import Export
-from painterly_vec.options import OutputOptions
-from painterly_vec.pdf import svg_to_pdf
+from painterly_vec.export.options import OutputOptions
+from painterly_vec.export.outputs import Export
+from painterly_vec.formats.pdf import svg_to_pdf
 
 
 def best_of(repeat: int, work) -> tuple[float, int]:

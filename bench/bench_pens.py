@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 import painterly_vec as pv
-from painterly_vec.export import Export
-from painterly_vec.images import encode_png, example_image
-from painterly_vec.options import OutputOptions
+from painterly_vec.export.options import OutputOptions
+from painterly_vec.export.outputs import Export
+from painterly_vec.formats.images import encode_png, example_image
 from painterly_vec.plot.pen_sets import builtin_pen_set_names, load_pen_set
 from painterly_vec.plot.pick import choose_pens, mean_difference, preview, snapped_kmeans
 

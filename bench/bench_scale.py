@@ -33,7 +33,7 @@ PHOTOS = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left", "astron
 def make_photos(folder: Path, count: int, width: int) -> None:
     """``count`` photographs, scaled to ``width`` pixels wide (mirrored where repeated, so
     that no two are the same painting)."""
-    from painterly_vec.images import example_image
+    from painterly_vec.formats.images import example_image
 
     for n in range(count):
         name = PHOTOS[n % len(PHOTOS)]
@@ -50,7 +50,7 @@ def run(call: str) -> dict:
     the largest worker (as the workers measured themselves), in MB."""
     code = ("import json, resource, sys, time\n"
             "from pathlib import Path\n"
-            "from painterly_vec.batch import paint_many\n"
+            "from painterly_vec.batch.many import paint_many\n"
             "from painterly_vec.style import load_style\n"
             "from painterly_vec.video.frames import FrameSource\n"
             "from painterly_vec.video.job import VideoJob, VideoSettings\n"
@@ -115,7 +115,7 @@ def report(title: str, results: list[tuple[str, dict, str]]) -> None:
 
 
 def warping(frames: list[np.ndarray], folder: Path) -> tuple[float, float]:
-    from painterly_vec.metrics import errors_to_source, warping_error
+    from painterly_vec.video.metrics import errors_to_source, warping_error
 
     outputs = [cv2.imread(str(p))[..., ::-1] for p in sorted(folder.glob("frame_*.png"))]
     return warping_error(frames, outputs), float(np.mean(errors_to_source(frames, outputs)))

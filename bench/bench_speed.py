@@ -33,10 +33,10 @@ import numpy as np
 import skimage.data
 
 import painterly_vec as pv
-from painterly_vec.hexcolors import hex_color
-from painterly_vec.painter import guide_canvas
-from painterly_vec.spline import layer_beziers
-from painterly_vec.svg import (
+from painterly_vec.algorithm.painter import guide_canvas
+from painterly_vec.base.hexcolors import hex_color
+from painterly_vec.strokes.spline import layer_beziers
+from painterly_vec.strokes.svg import (
     fmt,
     fmt_size,
     layer_attributes,

@@ -21,7 +21,7 @@ import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 import skimage.data  # noqa: E402
 
-from painterly_vec.metrics import errors_to_source, warping_error  # noqa: E402
+from painterly_vec.video.metrics import errors_to_source, warping_error  # noqa: E402
 from painterly_vec.video.painter import COHERENCE_MODES, VideoPainter  # noqa: E402
 
 

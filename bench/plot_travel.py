@@ -18,9 +18,9 @@ import tempfile
 import time
 
 import painterly_vec as pv
-from painterly_vec.export import Export
-from painterly_vec.images import example_image
-from painterly_vec.options import OutputOptions
+from painterly_vec.export.options import OutputOptions
+from painterly_vec.export.outputs import Export
+from painterly_vec.formats.images import example_image
 
 
 def main() -> None:

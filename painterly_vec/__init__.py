@@ -11,11 +11,11 @@ from typing import TYPE_CHECKING
 _EXPORTS = {
     "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
     "StyleError": "errors",
-    "Layer": "model", "Painting": "model", "Stroke": "model",
-    "paint": "painter", "paint_many": "batch",
+    "Layer": "strokes.model", "Painting": "strokes.model", "Stroke": "strokes.model",
+    "paint": "algorithm.painter", "paint_many": "batch.many",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
-    "write_timelapse": "video.timelapse", "animated_svg": "svg_animation",
+    "write_timelapse": "video.timelapse", "animated_svg": "formats.svg_animation",
 }
 __all__ = [
     "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
@@ -26,12 +26,12 @@ __all__ = [
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from .batch import paint_many
+    from .algorithm.painter import paint
+    from .batch.many import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
-    from .model import Layer, Painting, Stroke
-    from .painter import paint
+    from .formats.svg_animation import animated_svg
+    from .strokes.model import Layer, Painting, Stroke
     from .style import Style, interpolate, load_style
-    from .svg_animation import animated_svg
     from .video.painter import paint_video
     from .video.timelapse import write_timelapse
 

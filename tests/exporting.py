@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from painterly_vec.export import Export
-from painterly_vec.model import Painting
-from painterly_vec.options import OutputOptions
+from painterly_vec.export.options import OutputOptions
+from painterly_vec.export.outputs import Export
+from painterly_vec.strokes.model import Painting
 
 
 def make_export(width_px: int, height_px: int, /, *, seed: int = 0, **options) -> Export:

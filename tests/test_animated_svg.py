@@ -18,7 +18,7 @@ from PIL import Image
 import painterly_vec as pv
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.svg_animation import MAX_STEPS, animated_svg, stroke_delays
+from painterly_vec.formats.svg_animation import MAX_STEPS, animated_svg, stroke_delays
 
 from .conftest import small_photo
 

@@ -17,7 +17,7 @@ def test_every_public_name_resolves():
 def test_listing_styles_does_not_import_opencv_or_cairo():
     code = ("import sys; from painterly_vec.cli import main; main(['styles']); "
             "print('cv2' in sys.modules, 'cairocffi' in sys.modules "
-            "or 'painterly_vec.cairo_lib' in sys.modules)")
+            "or 'painterly_vec.strokes.cairo_lib' in sys.modules)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip().splitlines()[-1] == "False False"

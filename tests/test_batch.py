@@ -12,11 +12,11 @@ from pathlib import Path
 import pytest
 import skimage.io
 
-from painterly_vec.batch import collect_images, paint_many
+from painterly_vec.batch.many import collect_images, paint_many
 from painterly_vec.cli import main
-from painterly_vec.engine import Engine, WorkerDied
 from painterly_vec.errors import OptionError
-from painterly_vec.options import OutputOptions
+from painterly_vec.export.options import OutputOptions
+from painterly_vec.run.engine import Engine, WorkerDied
 
 from .conftest import small_photo
 from .limited import assert_one_line_error, run_limited

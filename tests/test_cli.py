@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 import pytest
 
-import painterly_vec.files
+import painterly_vec.base.files
 from painterly_vec.cli import main
 from painterly_vec.style import builtin_style_names, interpolate, load_style, parse_style
 
@@ -116,9 +116,9 @@ def test_failed_write_keeps_the_old_file_and_leaves_no_temporary(tmp_path, monke
     def broken_replace(src, dst):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(painterly_vec.files.os, "replace", broken_replace)
+    monkeypatch.setattr(painterly_vec.base.files.os, "replace", broken_replace)
     with pytest.raises(OSError):
-        painterly_vec.files.write_bytes_atomic(target, b"new")
+        painterly_vec.base.files.write_bytes_atomic(target, b"new")
     assert target.read_bytes() == b"old"
     assert files_in(tmp_path) == {"keep.svg"}
 

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
+from painterly_vec.algorithm.emphasis import Detector, emphasis_map, fit_map, threshold_scale
+from painterly_vec.algorithm.planner import cell_count, plan_starts
 from painterly_vec.cli import main
-from painterly_vec.emphasis import Detector, emphasis_map, fit_map, threshold_scale
 from painterly_vec.errors import InputError
-from painterly_vec.metrics import coverage
-from painterly_vec.planner import cell_count, plan_starts
+from painterly_vec.video.metrics import coverage
 from painterly_vec.video.painter import VideoPainter
 
 from .limited import assert_one_line_error, run_limited
@@ -249,7 +249,7 @@ def test_the_video_command_takes_a_map_and_refuses_a_bad_one_in_one_line(tmp_pat
 
 
 def test_a_stroke_budget_is_met_with_the_strokes_where_the_map_is(astronaut):
-    from painterly_vec.budget import paint_to_budget
+    from painterly_vec.algorithm.budget import paint_to_budget
 
     painting, _ = paint_to_budget(astronaut, "impressionist", 1500, emphasis=MASK)
     assert abs(painting.stroke_count / 1500 - 1) <= 0.1

@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 
 import painterly_vec
-from painterly_vec.batch import ImageResult
+from painterly_vec.base.limits import check_output_pixels
+from painterly_vec.batch.many import ImageResult
 from painterly_vec.cli import main
 from painterly_vec.cli.batch import _Progress
 from painterly_vec.cli.common import FLAGS, error_text
-from painterly_vec.engine import EngineLost
 from painterly_vec.errors import InputError, OptionError, Setting, StyleError
-from painterly_vec.limits import check_output_pixels
-from painterly_vec.options import OutputOptions, PageOptions
-from painterly_vec.page import check_dpi
+from painterly_vec.export.options import OutputOptions, PageOptions
+from painterly_vec.formats.page import check_dpi
+from painterly_vec.run.engine import EngineLost
 from painterly_vec.style import load_style, parse_override
 from painterly_vec.video.frames import check_video_path
 from painterly_vec.video.job import VideoSettings
@@ -169,8 +169,8 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
 
 
 def test_the_studio_names_settings_by_its_page_labels():
+    from painterly_vec.algorithm.worksize import check_work_size
     from painterly_vec.studio.jobs import error_message
-    from painterly_vec.worksize import check_work_size
 
     with pytest.raises(OptionError) as caught:
         OutputOptions.parse(visible_only=True)

@@ -14,7 +14,7 @@ import pytest
 import skimage.data
 
 import painterly_vec as pv
-from painterly_vec.strokes_json import painting_to_json
+from painterly_vec.formats.strokes_json import painting_to_json
 from painterly_vec.style import builtin_style_names
 
 from .exporting import export_svg, make_export

@@ -16,14 +16,14 @@ import numpy as np
 import pytest
 from PIL import Image
 
-import painterly_vec.files
-import painterly_vec.input_files
-import painterly_vec.limits
-from painterly_vec.batch import paint_many
+import painterly_vec.base.files
+import painterly_vec.base.input_files
+import painterly_vec.base.limits
+from painterly_vec.base.limits import image_header_size
+from painterly_vec.batch.many import paint_many
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
-from painterly_vec.images import read_image_bytes
-from painterly_vec.limits import image_header_size
+from painterly_vec.formats.images import read_image_bytes
 
 from .limited import assert_one_line_error, run_limited
 
@@ -134,7 +134,7 @@ def test_fill_passes_and_plot_points_are_bounded_before_the_work(small_png, tmp_
     out = tmp_path / "a.svg"
     code = main(["paint", str(small_png), "-o", str(out), "--fill-pen", "0.001mm"])
     one_line(capsys, code, 2, "pen passes a stroke", "limit of 1,000", "wider --fill-pen")
-    monkeypatch.setattr(painterly_vec.limits, "MAX_PLOT_POINTS", 1000)
+    monkeypatch.setattr(painterly_vec.base.limits, "MAX_PLOT_POINTS", 1000)
     code = main(["paint", str(small_png), "-o", str(out), "--fill-pen", "0.5mm"])
     one_line(capsys, code, 2, "points, more than the limit of 1,000")
     assert not out.exists()
@@ -257,14 +257,14 @@ def test_a_failing_second_output_leaves_every_output_as_it_was(small_png, tmp_pa
                                                                monkeypatch, capsys):
     svg, png = tmp_path / "a.svg", tmp_path / "a.png"
     svg.write_text("old")
-    real_open = painterly_vec.files.os.open
+    real_open = painterly_vec.base.files.os.open
 
     def failing_open(name, *args, **kwargs):
         if ".a.png." in str(name):
             raise OSError(28, "No space left on device")
         return real_open(name, *args, **kwargs)
 
-    monkeypatch.setattr(painterly_vec.files.os, "open", failing_open)
+    monkeypatch.setattr(painterly_vec.base.files.os, "open", failing_open)
     code = main(["paint", str(small_png), "-o", str(svg), "--png", str(png)])
     one_line(capsys, code, 1, "a.png", "No space left on device")
     assert svg.read_text() == "old" and not png.exists()
@@ -395,7 +395,7 @@ def test_a_fifo_swapped_in_after_the_check_is_refused_not_waited_on(tmp_path, mo
     fifo = tmp_path / "late.png"
     os.mkfifo(fifo)
     # As though the check of the path had seen the regular file that was there before.
-    monkeypatch.setattr(painterly_vec.input_files, "check_regular_file", lambda path: None)
+    monkeypatch.setattr(painterly_vec.base.input_files, "check_regular_file", lambda path: None)
     with alarm(5), pytest.raises(InputError, match=r"is a FIFO \(named pipe\), not a regular"):
         read_image_bytes(fifo)
 
@@ -489,7 +489,7 @@ def test_render_refuses_stroke_data_over_the_points_budget_before_parsing(tmp_pa
     assert over["seconds"] < 2  # counted in the text, not parsed
     assert at["code"] == 0 and (tmp_path / "200000.png").is_file()
     assert not (tmp_path / "199999.png").exists()
-    from painterly_vec.limits import DEFAULT_MAX_POINTS, count_json_points
+    from painterly_vec.base.limits import DEFAULT_MAX_POINTS, count_json_points
 
     assert DEFAULT_MAX_POINTS == 10_000_000
     assert count_json_points(source.read_bytes()) == 200_000

@@ -82,7 +82,7 @@ def photo(tmp_path_factory) -> Path:
 def start_batch(photo: Path, out: Path, scheduler: str) -> subprocess.Popen:
     """The batch command in a child whose check waits :data:`PROBE_SECONDS`; a child, so
     that what prints at its exit (a client's ``__del__``) is seen too."""
-    script = ("import sys, painterly_vec.scheduler as s; from painterly_vec.cli import main; "
+    script = ("import sys, painterly_vec.run.scheduler as s; from painterly_vec.cli import main; "
               f"s.PROBE_SECONDS = {PROBE_SECONDS}; sys.exit(main(['batch', {str(photo)!r}, "
               f"'-o', {str(out)!r}, '-q', '--scheduler', {scheduler!r}]))")
     env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])}
@@ -127,9 +127,9 @@ def test_scheduler_addresses_that_are_not_schedulers_are_one_line(photo, tmp_pat
 
 
 def test_a_scheduler_address_is_checked_before_a_client_is_made():
-    from painterly_vec.engine import Engine
     from painterly_vec.errors import OptionError
-    from painterly_vec.scheduler import check_scheduler
+    from painterly_vec.run.engine import Engine
+    from painterly_vec.run.scheduler import check_scheduler
 
     with serving(silent) as address:
         started = time.monotonic()
@@ -202,7 +202,7 @@ def test_a_scheduler_closed_mid_batch_is_one_line_and_a_summary(photos, tmp_path
 def test_an_executor_that_cancels_its_tasks_is_reported_as_lost():
     from concurrent.futures import ThreadPoolExecutor
 
-    from painterly_vec.engine import Engine, EngineLost
+    from painterly_vec.run.engine import Engine, EngineLost
 
     with ThreadPoolExecutor(1) as pool:
         def shut(value: int) -> int:  # the caller's pool shut down while tasks wait

@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from painterly_vec.images import EXAMPLES, example_image, read_image
+from painterly_vec.formats.images import EXAMPLES, example_image, read_image
 
 
 def _jpeg_with_orientation(image: np.ndarray, orientation: int) -> bytes:
@@ -35,7 +35,7 @@ def test_jpeg_exif_orientation_is_applied(tmp_path):
 
 
 def test_sample_types_are_brought_to_8_bit_rgb():
-    from painterly_vec.images import convert_to_rgb8
+    from painterly_vec.formats.images import convert_to_rgb8
 
     white = np.ones((4, 4), bool)
     rgb, note = convert_to_rgb8(white)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.jitter import jitter_colors
+from painterly_vec.algorithm.jitter import jitter_colors
 from painterly_vec.style import Style
 
 COLOURS = np.random.default_rng(0).integers(40, 216, size=(500, 3)).astype(np.float32)

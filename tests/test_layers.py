@@ -1,5 +1,5 @@
-"""The package's imports only go down: cli -> batch / convert / studio -> export -> plot /
-video -> the core.
+"""The package's imports only go down the rooms' ranks: cli -> studio -> batch -> export and
+video -> algorithm and plot -> formats and style -> strokes and run -> base and errors.
 
 Read from the source with ``ast``, so a new upward import fails here before it makes a cycle.
 """
@@ -12,10 +12,10 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).parents[1] / "painterly_vec"
-# Higher ranks may import lower ones; plot and video share a rank and never import each other.
-# Every other module (the core) has rank 0 and imports only the core.
-RANKS = {"cli": 4, "batch": 3, "convert": 3, "studio": 3, "vpype_document": 3, "export": 2,
-         "options": 1.5, "plot": 1, "video": 1}
+# Higher ranks may import lower ones; rooms of one rank never import each other. The rest
+# (base/, errors, pens/) has rank 0: every room may import it, and it imports only itself.
+RANKS = {"cli": 7, "studio": 6, "batch": 5, "export": 4, "video": 4, "algorithm": 3,
+         "plot": 3, "formats": 2, "style": 2, "strokes": 1, "run": 1}
 
 
 def room(module: str) -> str:
@@ -65,10 +65,10 @@ def test_imports_only_go_down(path):
 
 
 @pytest.mark.parametrize(("module", "source"), [
-    ("painterly_vec.model", "from .plot.pens import Pen"),
-    ("painterly_vec.model", "from . import export"),
+    ("painterly_vec.strokes.model", "from ..plot.pens import Pen"),
+    ("painterly_vec.strokes.model", "from .. import export"),
     ("painterly_vec.plot.svg", "from ..video import painter"),
-    ("painterly_vec.export", "    from .cli.common import UsageError"),
+    ("painterly_vec.export.outputs", "    from ..cli.common import UsageError"),
     ("painterly_vec.video.job", "import painterly_vec.cli.main"),
 ])
 def test_the_check_sees_an_upward_import(module, source):
@@ -77,7 +77,7 @@ def test_the_check_sees_an_upward_import(module, source):
 
 def test_downward_imports_pass():
     assert not upward_imports("painterly_vec.cli.main", "from ..export import Export")
-    source = "from ..svg import fmt\nfrom .groups import PlotGroup"
+    source = "from ..strokes.svg import fmt\nfrom .groups import PlotGroup"
     assert not upward_imports("painterly_vec.plot.svg", source)
 
 

@@ -14,9 +14,9 @@ import sys
 CHILD = """
 import json, time
 import numpy as np
-from painterly_vec.export import Export
-from painterly_vec.model import Layer, Painting
-from painterly_vec.options import OutputOptions
+from painterly_vec.export.outputs import Export
+from painterly_vec.strokes.model import Layer, Painting
+from painterly_vec.export.options import OutputOptions
 
 n = 10_000
 t = np.linspace(0, 20 * np.pi, n)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.images import as_rgb8
+from painterly_vec.formats.images import as_rgb8
 
 
 def strokes() -> list[pv.Stroke]:

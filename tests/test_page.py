@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import OptionError
-from painterly_vec.options import PageOptions
-from painterly_vec.page import parse_length, raster_scale
+from painterly_vec.export.options import PageOptions
+from painterly_vec.formats.page import parse_length, raster_scale
 
 from .exporting import export_svg, make_export
 

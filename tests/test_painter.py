@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.metrics import coverage, error_to_source
 from painterly_vec.style import builtin_style_names
+from painterly_vec.video.metrics import coverage, error_to_source
 
 
 @pytest.mark.parametrize("style", ["impressionist", "expressionist", "colorist-wash",
@@ -111,7 +111,7 @@ def test_stroke_lengths_respect_max_length(painted):
 def test_each_layers_reference_is_freed_before_the_next_is_made(astronaut, monkeypatch):
     import weakref
 
-    import painterly_vec.painter as painter
+    import painterly_vec.algorithm.painter as painter
 
     made: list[weakref.ref] = []
 
@@ -128,7 +128,7 @@ def test_each_layers_reference_is_freed_before_the_next_is_made(astronaut, monke
 
 
 def test_chunks_of_a_layer_join_in_order_and_the_list_is_emptied():
-    from painterly_vec.painter import _joined
+    from painterly_vec.algorithm.painter import _joined
 
     parts = [pv.Layer(radius=2.0, opacity=1.0, points=np.arange(2 * n, dtype=float).reshape(n, 2)
                       + 100 * i, offsets=[0, n], colors=[[i, i, i]], ids=[i])
@@ -144,8 +144,8 @@ def test_chunks_of_a_layer_join_in_order_and_the_list_is_emptied():
 def test_chunks_of_strokes_change_nothing(monkeypatch):
     import skimage.data
 
-    import painterly_vec.painter as painter
-    import painterly_vec.planner as planner
+    import painterly_vec.algorithm.painter as painter
+    import painterly_vec.algorithm.planner as planner
 
     crop = skimage.data.astronaut()[:256, :256]
     chunked = pv.paint(crop, "pointillist", seed=3)  # over 16,000 strokes a layer

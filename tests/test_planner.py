@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from painterly_vec.planner import Grid, area_errors, plan_starts
+from painterly_vec.algorithm.planner import Grid, area_errors, plan_starts
 
 
 def window(image: np.ndarray, centre_x: float, centre_y: float, step: int) -> np.ndarray:

@@ -20,7 +20,7 @@ from painterly_vec.plot.paths import Paths, layer_paths, pen_up_travel
 from painterly_vec.plot.pens import Pen, assign_pens, load_pens, quantize_colors, to_lab
 from painterly_vec.plot.route import plot_order
 from painterly_vec.plot.visible import id_buffer, id_scale, visible_test
-from painterly_vec.raster import CairoCanvas
+from painterly_vec.strokes.raster import CairoCanvas
 
 from .exporting import export_svg, make_export
 

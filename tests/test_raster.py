@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.metrics import error_to_source
+from painterly_vec.video.metrics import error_to_source
 
 TOLERANCE = 1.0  # mean absolute difference, grey levels
 STYLES = ["impressionist", "expressionist", "colorist-wash", "pointillist", "circles",
@@ -139,7 +139,7 @@ def test_background_shows_only_where_strokes_are_translucent(painted):
 def test_own_cairo_bindings_agree_with_cairocffi():
     import cairocffi
 
-    from painterly_vec.cairo_lib import ffi, lib
+    from painterly_vec.strokes.cairo_lib import ffi, lib
 
     names = [name for name in dir(lib) if name.startswith("CAIRO_")]
     assert names and all(getattr(lib, n) == getattr(cairocffi.cairo, n) for n in names)
@@ -151,7 +151,7 @@ def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
     import cairocffi
     import cffi
 
-    from painterly_vec import _cairo_decls, cairo_lib
+    from painterly_vec.strokes import _cairo_decls, cairo_lib
 
     if cairo_lib.ffi is cairocffi.ffi:
         pytest.skip("cairo is found here only by cairocffi, whose declarations are used")
@@ -159,7 +159,7 @@ def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
     shipped = Path(_cairo_decls.__file__).read_text()
     assert cairo_lib.write_compiled(tmp_path).read_text() == shipped, (
         f"cffi {cffi.__version__} compiles the declarations otherwise: run "
-        "python -m painterly_vec.cairo_lib")
+        "python -m painterly_vec.strokes.cairo_lib")
 
 
 def test_discs_are_drawn_as_svg_renderers_draw_their_circles(painted):

@@ -9,7 +9,7 @@ from scipy.stats import norm
 from skimage.color import rgb2luv
 from skimage.filters import gaussian
 
-from painterly_vec.reference import (
+from painterly_vec.algorithm.reference import (
     author_taps,
     blur_sigma,
     build_reference,
@@ -172,7 +172,7 @@ def test_diffusion_stays_close_to_the_photo(astronaut):
 
 def test_luv_distance_paints_and_plans_differently(astronaut):
     import painterly_vec as pv
-    from painterly_vec.metrics import coverage
+    from painterly_vec.video.metrics import coverage
 
     style = pv.load_style("impressionist")
     luv = pv.paint(astronaut, style.with_overrides({"distance": "luv"}))

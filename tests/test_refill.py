@@ -166,9 +166,9 @@ def test_reordering_a_painting_would_change_it(impressionist):
     they are, paint another picture."""
     from dataclasses import replace
 
-    from painterly_vec.model import Layer, Painting
     from painterly_vec.plot.paths import layer_paths
     from painterly_vec.plot.route import plot_order
+    from painterly_vec.strokes.model import Layer, Painting
 
     layers = []
     for layer in impressionist.layers:

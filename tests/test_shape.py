@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import StyleError
-from painterly_vec.model import Layer
 from painterly_vec.plot.passes import fill_passes, fill_point_count
 from painterly_vec.plot.paths import layer_paths
-from painterly_vec.raster import CairoCanvas
-from painterly_vec.shape import (
+from painterly_vec.strokes.model import Layer
+from painterly_vec.strokes.raster import CairoCanvas
+from painterly_vec.strokes.shape import (
     STROKE_SHAPES,
     StrokeShape,
     disc_mask,
@@ -21,8 +21,8 @@ from painterly_vec.shape import (
     segment_count,
     segment_counts,
 )
+from painterly_vec.strokes.svg import layer_markup, layer_text
 from painterly_vec.style import Style, parse_style, style_fields, style_values
-from painterly_vec.svg import layer_markup, layer_text
 
 
 def test_one_point_is_a_disc_and_two_are_a_curve():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.interpolate import BSpline
 
-from painterly_vec.model import Layer
-from painterly_vec.shape import segment_count
-from painterly_vec.spline import (
+from painterly_vec.strokes.model import Layer
+from painterly_vec.strokes.shape import segment_count
+from painterly_vec.strokes.spline import (
     bezier_matrix,
     clamped_knots,
     layer_beziers,

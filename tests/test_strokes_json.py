@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from painterly_vec.errors import InputError
-from painterly_vec.model import Painting
-from painterly_vec.strokes_json import (
+from painterly_vec.formats.strokes_json import (
     FORMAT,
     painting_from_dict,
     painting_to_json,
@@ -17,6 +16,7 @@ from painterly_vec.strokes_json import (
     read_painting,
     read_strokes,
 )
+from painterly_vec.strokes.model import Painting
 
 
 def test_json_holds_the_strokes_the_svg_shows(impressionist):
@@ -112,7 +112,7 @@ def test_stroke_data_is_parsed_without_the_cyclic_collector(tmp_path, monkeypatc
     import gc
     import json
 
-    import painterly_vec.strokes_json as strokes_json
+    import painterly_vec.formats.strokes_json as strokes_json
 
     seen = []
     loads = json.loads

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.shape import segment_count
-from painterly_vec.spline import to_beziers
+from painterly_vec.strokes.shape import segment_count
+from painterly_vec.strokes.spline import to_beziers
 
 SVG = "{http://www.w3.org/2000/svg}"
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -185,7 +185,7 @@ def test_to_svg_writes_a_file_or_a_text_stream(impressionist, tmp_path):
 def test_attribute_values_are_quoted_as_the_standard_library_quotes_them(value):
     from xml.sax.saxutils import quoteattr
 
-    from painterly_vec.svg import quote_attribute
+    from painterly_vec.strokes.svg import quote_attribute
 
     assert quote_attribute(value) == quoteattr(value)
     element = ET.fromstring(f"<g name={quote_attribute(value)}/>")

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from painterly_vec.reference import LUMINANCE, Reference, luminance_gradient
+from painterly_vec.algorithm.reference import LUMINANCE, Reference, luminance_gradient
+from painterly_vec.algorithm.trace import trace_lines, trace_splines, trace_strokes
 from painterly_vec.style import Style
-from painterly_vec.trace import trace_lines, trace_splines, trace_strokes
 
 SIZE = 64
 
@@ -218,7 +218,7 @@ def test_circle_strokes_have_one_point_at_the_start():
 
 
 def test_a_large_layer_painted_in_chunks_equals_one_pass(monkeypatch):
-    import painterly_vec.painter as painter
+    import painterly_vec.algorithm.painter as painter
 
     rng = np.random.default_rng(0)
     style = Style(min_length=2, max_length=10, grid=0.5, jitter_v=0.4)

@@ -8,12 +8,10 @@ import pytest
 import skimage.data
 
 import painterly_vec as pv
+from painterly_vec.algorithm.reference import build_reference
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
-from painterly_vec.flow import sample
-from painterly_vec.metrics import coverage, error_to_source, warping_error
-from painterly_vec.model import Layer
-from painterly_vec.reference import build_reference
+from painterly_vec.strokes.model import Layer
 from painterly_vec.style import load_style
 from painterly_vec.video.coherence import (
     MIN_FLOW,
@@ -24,6 +22,8 @@ from painterly_vec.video.coherence import (
     revealed,
     visible,
 )
+from painterly_vec.video.flow import sample
+from painterly_vec.video.metrics import coverage, error_to_source, warping_error
 from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video, steadied
 
 SPEED = 2  # pixels per frame of the synthetic pan

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.budget import paint_to_budget
+from painterly_vec.algorithm.budget import paint_to_budget
+from painterly_vec.algorithm.worksize import work_shape
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.metrics import coverage
-from painterly_vec.worksize import work_shape
+from painterly_vec.video.metrics import coverage
 
 from .conftest import small_photo
 

@@ -47,8 +47,8 @@ def add_batch_parser(commands) -> None:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
-    from ..batch import collect_images, paint_many
-    from ..engine import Engine
+    from ..batch.many import collect_images, paint_many
+    from ..run.engine import Engine
 
     style = resolve_style(args.style, args.set)
     Engine.check(workers=args.workers, scheduler=args.scheduler)

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
+from ..base.files import creation_error, real_path
 from ..errors import OptionError, PainterlyError
-from ..files import creation_error, real_path
 
 PROG = "painterly-vec"
 
@@ -99,15 +99,15 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
 
 
 def output_options(args: argparse.Namespace):
-    """The print and plot options of a command line (see :func:`add_print_options` and
-    :func:`add_plot_options`), read and checked once."""
-    from ..options import OutputOptions
+    """The print and plot options of a command line (see :func:`add_print_options`,
+    :func:`add_plot_options` and :func:`add_max_pixels`), read and checked once: each flag's
+    value goes to the keyword of ``OutputOptions.parse`` of its name."""
+    import inspect
 
-    return OutputOptions.parse(
-        size=args.size, width=args.width, height=args.height, dpi=args.dpi, pens=args.pens,
-        plot_order=args.plot_order, fill_pen=args.fill_pen, speed=args.speed,
-        visible_only=args.visible_only, refill=args.refill, well=args.well,
-        axidraw=args.axidraw, pen_height=args.pen_height, max_pixels=args.max_pixels)
+    from ..export.options import OutputOptions
+
+    keywords = inspect.signature(OutputOptions.parse).parameters
+    return OutputOptions.parse(**{key: getattr(args, key) for key in keywords})
 
 
 def add_refill_options(plot) -> None:
@@ -128,7 +128,7 @@ def add_refill_options(plot) -> None:
 def work_size_value(text: str) -> int | None:
     """``--work-size``'s value: a number of pixels (checked as the library checks it) or
     ``full`` (None); ValueError with the sentence to show otherwise."""
-    from ..worksize import MIN_WORK_SIZE, check_work_size
+    from ..algorithm.worksize import MIN_WORK_SIZE, check_work_size
 
     if text.strip().lower() == "full":
         return None
@@ -142,7 +142,7 @@ def work_size_value(text: str) -> int | None:
 
 
 def add_work_size(parser: argparse.ArgumentParser) -> None:
-    from ..worksize import WORK_SIZE
+    from ..algorithm.worksize import WORK_SIZE
 
     def work_size(text: str) -> int | None:
         try:
@@ -157,7 +157,7 @@ def add_work_size(parser: argparse.ArgumentParser) -> None:
 
 
 def add_max_points(parser: argparse.ArgumentParser) -> None:
-    from ..limits import DEFAULT_MAX_POINTS
+    from ..base.limits import DEFAULT_MAX_POINTS
 
     def max_points(text: str) -> int:
         cleaned = text.strip().replace("_", "").replace(",", "")
@@ -172,7 +172,7 @@ def add_max_points(parser: argparse.ArgumentParser) -> None:
 
 
 def add_max_pixels(parser: argparse.ArgumentParser) -> None:
-    from ..limits import DEFAULT_MAX_PIXELS, parse_max_pixels
+    from ..base.limits import DEFAULT_MAX_PIXELS, parse_max_pixels
 
     def max_pixels(text: str) -> int:
         try:
@@ -217,7 +217,7 @@ def duration(seconds: float) -> str:
 
 
 def _seed(text: str) -> int:
-    from ..seeding import parse_seed
+    from ..base.seeding import parse_seed
 
     try:
         return parse_seed(text)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..files import real_path
+from ..base.files import real_path
 from .common import PROG, UsageError, check_output
 
 
@@ -53,7 +53,7 @@ def check_emphasis_options(args: argparse.Namespace, inputs: list[Path],
 def check_emphasis_file(args: argparse.Namespace) -> None:
     """A map file that cannot be used fails now, in one line, not in every worker."""
     if args.emphasis not in (None, "auto"):
-        from ..emphasis import load_map
+        from ..algorithm.emphasis import load_map
 
         load_map(Path(args.emphasis), args.max_pixels)
 
@@ -62,7 +62,7 @@ def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | N
     """The emphasis map (the photo's size, 8-bit grey) the options name, its notes printed."""
     if args.emphasis is None:
         return None
-    from ..emphasis import emphasis_map
+    from ..algorithm.emphasis import emphasis_map
 
     spec = "auto" if args.emphasis == "auto" else Path(args.emphasis)
     emphasis, notes = emphasis_map(spec, image, max_pixels=args.max_pixels)
@@ -74,7 +74,7 @@ def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | N
 
 def write_emphasis(args: argparse.Namespace, emphasis: np.ndarray | None) -> None:
     if args.emphasis_out is not None and emphasis is not None:
-        from ..emphasis import encode_map
-        from ..files import write_bytes_atomic
+        from ..algorithm.emphasis import encode_map
+        from ..base.files import write_bytes_atomic
 
         write_bytes_atomic(args.emphasis_out, encode_map(emphasis))

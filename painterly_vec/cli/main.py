@@ -98,7 +98,7 @@ def _cmd_style_show(args: argparse.Namespace) -> int:
 
 
 def _cmd_interpolate(args: argparse.Namespace) -> int:
-    from ..files import write_text_atomic
+    from ..base.files import write_text_atomic
     from ..style import interpolate, load_style
 
     text = interpolate(load_style(args.first), load_style(args.second), args.t).to_toml()

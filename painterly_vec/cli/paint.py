@@ -8,8 +8,8 @@ import sys
 import time
 from pathlib import Path
 
-from ..files import real_path
-from ..images import EXAMPLES
+from ..base.files import real_path
+from ..formats.images import EXAMPLES
 from ..style import resolve_style
 from .common import (
     PROG,
@@ -80,7 +80,7 @@ def add_render_parser(commands) -> None:
 
 def _read_input(args: argparse.Namespace):
     """The image to paint (8-bit RGB) and the name the summary gives it."""
-    from ..images import decode_photo, example_image, read_image_bytes
+    from ..formats.images import decode_photo, example_image, read_image_bytes
 
     if args.input is None:
         return example_image(args.example), args.example
@@ -99,7 +99,7 @@ class _LayerReport:
         self.total, self.show, self.folder = total, show, folder
         self.canvas = None
         if folder is not None:
-            from ..raster import CairoCanvas
+            from ..strokes.raster import CairoCanvas
 
             # One anti-aliased canvas, drawn on as the layers come, like the final render.
             self.canvas = CairoCanvas(image_shape[1], image_shape[0], background=style.canvas)
@@ -110,8 +110,8 @@ class _LayerReport:
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
         if self.canvas is not None and self.folder is not None:
-            from ..files import write_bytes_atomic
-            from ..images import encode_png
+            from ..base.files import write_bytes_atomic
+            from ..formats.images import encode_png
 
             self.canvas.draw_layer(layer)
             self.folder.mkdir(exist_ok=True)
@@ -129,7 +129,7 @@ class _LayerReport:
 
 
 def cmd_paint(args: argparse.Namespace) -> int:
-    from ..export import Export, Plot, pen_preview_paths
+    from ..export.outputs import Export, Plot, pen_preview_paths
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
@@ -197,12 +197,12 @@ def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) ->
 
 def _paint_or_budget(args: argparse.Namespace, image, style, emphasis, report):
     """The painting, and the budget it was held to (None without ``--strokes``)."""
-    from ..painter import paint
+    from ..algorithm.painter import paint
 
     if args.strokes is None:
         return paint(image, style, seed=args.seed, work_size=args.work_size, on_layer=report,
                      emphasis=emphasis), None
-    from ..budget import paint_to_budget
+    from ..algorithm.budget import paint_to_budget
 
     painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
                                        work_size=args.work_size, emphasis=emphasis)
@@ -212,7 +212,7 @@ def _paint_or_budget(args: argparse.Namespace, image, style, emphasis, report):
 
 def _scale_note(shape, work_size, budget) -> str:
     """What the summary says of the size the photo was painted at and of a budget."""
-    from ..worksize import work_shape
+    from ..algorithm.worksize import work_shape
 
     height, width = shape[:2]
     notes = []
@@ -252,8 +252,8 @@ def _distance(mm: float) -> str:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from ..convert import render_file
-    from ..export import Plot
+    from ..export.convert import render_file
+    from ..export.outputs import Plot
 
     # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])

@@ -32,7 +32,7 @@ def cmd_studio(args: argparse.Namespace) -> int:
         import uvicorn  # noqa: F401
     except ImportError:
         raise PainterlyError(INSTALL) from None
-    from ..images import decode_photo, read_image_bytes
+    from ..formats.images import decode_photo, read_image_bytes
     from ..studio import is_loopback, serve
     from ..studio.jobs import Photo
 

@@ -11,8 +11,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..base.files import real_path
 from ..errors import PainterlyError
-from ..files import real_path
 from .common import PROG, UsageError, check_output
 
 
@@ -50,7 +50,7 @@ class Watch:
                   height: int, outputs: Sequence[Path] = ()) -> Watch:
         """:class:`OptionError` (or :class:`UsageError`) now, not after the painting; the
         animated SVG may not be one of the run's other ``outputs``."""
-        from ..svg_animation import check_seconds
+        from ..formats.svg_animation import check_seconds
         from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
 
         timelapse, animated = args.timelapse, args.animated_svg
@@ -104,8 +104,8 @@ class Watch:
                 notes.append(f"timelapse: {plan.drawing}{held} {frames} of {plan.width} x "
                              f"{plan.height} at {FPS} a second -> {self.timelapse}")
             if self.animated_svg is not None:
-                from ..files import write_text_atomic
-                from ..svg_animation import animated_svg
+                from ..base.files import write_text_atomic
+                from ..formats.svg_animation import animated_svg
 
                 made.append((_temporary(self.animated_svg), self.animated_svg))
                 write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds))

@@ -26,8 +26,8 @@ import numpy as np
 import vpype as vp
 import vpype_cli
 
+from ..algorithm.worksize import WORK_SIZE
 from ..errors import InputError, OptionError
-from ..worksize import WORK_SIZE
 from .common import error_text, work_size_value
 
 GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
@@ -65,7 +65,7 @@ def _emphasis(spec: str | None, rgb: np.ndarray) -> np.ndarray | None:
     """The emphasis map ``spec`` names, its notes (a map stretched to fit) said on stderr."""
     if spec is None:
         return None
-    from ..emphasis import emphasis_map
+    from ..algorithm.emphasis import emphasis_map
 
     found, notes = emphasis_map("auto" if spec == "auto" else Path(spec), rgb)
     for note in notes:
@@ -79,17 +79,18 @@ def painterly_document(image: Path, *, style: str = "impressionist",
                        **plot: Any) -> vp.Document:
     """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
 
-    ``emphasis`` is ``"auto"`` or an emphasis map's file (see :mod:`painterly_vec.emphasis`);
-    ``plot`` holds the print and plot options as typed (those of
-    :meth:`~painterly_vec.options.OutputOptions.parse`: ``size``, ``pens``, ``fill_pen``, ...).
-    Raises :class:`OptionError` for bad options and :class:`InputError` for an unusable image.
+    ``emphasis`` is ``"auto"`` or an emphasis map's file (see
+    :mod:`painterly_vec.algorithm.emphasis`); ``plot`` holds the print and plot options as typed
+    (those of :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
+    ``fill_pen``, ...). Raises :class:`OptionError` for bad options and :class:`InputError` for an
+    unusable image.
     """
-    from ..export import Export
-    from ..images import convert_to_rgb8, read_image
-    from ..options import OutputOptions, PlotOptions
-    from ..painter import paint
+    from ..algorithm.painter import paint
+    from ..export.options import OutputOptions, PlotOptions
+    from ..export.outputs import Export
+    from ..export.vpype_document import plot_document
+    from ..formats.images import convert_to_rgb8, read_image
     from ..style import resolve_style
-    from ..vpype_document import plot_document
 
     resolved = resolve_style(style, assignments)
     options = OutputOptions.parse(**plot)

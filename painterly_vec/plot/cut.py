@@ -12,8 +12,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..packed import offsets_from_lengths
-from ..shape import disc_mask
+from ..strokes.packed import offsets_from_lengths
+from ..strokes.shape import disc_mask
 from .paths import Paths
 
 # keep(points (n x 2), path index (n,)) -> bool (n,)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..packed import offsets_from_lengths
-from ..shape import is_disc
-from ..spline import sample_beziers, to_beziers
+from ..strokes.packed import offsets_from_lengths
+from ..strokes.shape import is_disc
+from ..strokes.spline import sample_beziers, to_beziers
 from .paths import Paths
 
 

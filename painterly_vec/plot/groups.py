@@ -7,10 +7,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..limits import check_plot_points
-from ..model import Painting
-from ..packed import offsets_from_lengths
-from ..svg import fmt
+from ..base.limits import check_plot_points
+from ..strokes.model import Painting
+from ..strokes.packed import offsets_from_lengths
+from ..strokes.svg import fmt
 from .cut import cut_polylines, inside_page, join_along_edge
 from .flatten import to_polylines
 from .passes import fill_passes, fill_point_count

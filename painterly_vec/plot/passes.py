@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..limits import check_fill_passes
-from ..packed import offsets_from_lengths
-from ..shape import disc_mask, is_disc, segment_counts
-from ..spline import sample_beziers, to_beziers
+from ..base.limits import check_fill_passes
+from ..strokes.packed import offsets_from_lengths
+from ..strokes.shape import disc_mask, is_disc, segment_counts
+from ..strokes.spline import sample_beziers, to_beziers
 from .paths import Paths
 
 RING_POINTS = 25  # around each ring of a disc's passes, the first point repeated last

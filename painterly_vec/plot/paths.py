@@ -6,14 +6,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import Layer
-from ..packed import Packed
+from ..strokes.model import Layer
+from ..strokes.packed import Packed
 
 
 @dataclass(frozen=True)
 class Travel:
     """Pen-up travel in the order as painted and as plotted (in source pixels from
-    :func:`plot_groups`, in millimetres from :class:`~painterly_vec.export.Export`)."""
+    :func:`plot_groups`, in millimetres from :class:`~painterly_vec.export.outputs.Export`)."""
 
     before: float
     after: float

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..base.hexcolors import parse_hex
+from ..base.input_files import read_settings_file, settings_table
 from ..errors import InputError, OptionError, Setting, shown
-from ..hexcolors import parse_hex
-from ..input_files import read_settings_file, settings_table
-from ..page import parse_length
+from ..formats.page import parse_length
 
 DEFAULT_PEN_MM = 0.5
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import Painting
+from ..strokes.model import Painting
 from .pens import Pen, quantize_colors, to_lab
 
 PICK_SIDE = 256
@@ -50,7 +50,7 @@ class _Terms:
     def __init__(self, painting: Painting, pens: tuple[Pen, ...], side: int):
         from skimage.color import deltaE_ciede2000, rgb2lab
 
-        from ..raster import label_buffer
+        from ..strokes.raster import label_buffer
 
         scale = min(1.0, side / max(painting.width, painting.height))
         target = rgb2lab(painting.render(scale=scale)).reshape(-1, 3)
@@ -199,7 +199,7 @@ def choose_pens(painting: Painting, pens: tuple[Pen, ...], count: int, *, seed: 
 def preview(painting: Painting, pens: tuple[Pen, ...], *, scale: float = 1.0) -> np.ndarray:
     """The preview the choice is measured on: each place in the ink of the pen (of ``pens``,
     nearest in CIE Lab) of the stroke on top there, white paper elsewhere. H x W x 3 uint8."""
-    from ..raster import label_buffer
+    from ..strokes.raster import label_buffer
     from .pens import assign_pens
 
     labels = label_buffer(painting.layers, painting.width, painting.height, scale=scale)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import OptionError, Setting
-from ..page import MM_PER_UNIT, parse_length
+from ..formats.page import MM_PER_UNIT, parse_length
 from .flatten import pen_down_lengths
 from .paths import Paths
 

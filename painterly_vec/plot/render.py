@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..cairo_lib import lib
-from ..model import Layer, Painting
-from ..packed import offsets_from_lengths
-from ..raster import CairoCanvas
-from ..shape import disc_mask
+from ..strokes.cairo_lib import lib
+from ..strokes.model import Layer, Painting
+from ..strokes.packed import offsets_from_lengths
+from ..strokes.raster import CairoCanvas
+from ..strokes.shape import disc_mask
 from .groups import PlotGroup
 
 

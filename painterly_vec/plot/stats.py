@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..hexcolors import hex_color
-from ..svg import attributes_text
+from ..base.hexcolors import hex_color
+from ..strokes.svg import attributes_text
 from .flatten import pen_down_lengths
 from .groups import PlotGroup
 from .paths import pen_up_travel

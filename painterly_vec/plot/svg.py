@@ -12,11 +12,11 @@ import re
 
 import numpy as np
 
-from ..hexcolors import hex_color
-from ..model import Painting
-from ..shape import is_disc
-from ..spline import to_beziers
-from ..svg import attributes_text, document_head, fmt, path_data, rounded
+from ..base.hexcolors import hex_color
+from ..strokes.model import Painting
+from ..strokes.shape import is_disc
+from ..strokes.spline import to_beziers
+from ..strokes.svg import attributes_text, document_head, fmt, path_data, rounded
 from .groups import PlotGroup
 
 

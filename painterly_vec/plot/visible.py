@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import Painting
-from ..raster import label_buffer
+from ..strokes.model import Painting
+from ..strokes.raster import label_buffer
 from .cut import Test
 
 # The id buffer's cells are at most half the pen's width, and at most a source pixel, across.

@@ -13,8 +13,8 @@ import threading
 import webbrowser
 from collections.abc import Callable
 
+from ..base.limits import DEFAULT_MAX_PIXELS
 from ..errors import InputError
-from ..limits import DEFAULT_MAX_PIXELS
 from .jobs import Photo
 
 __all__ = ["is_loopback", "serve"]

@@ -19,14 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from ..algorithm.painter import paint
+from ..algorithm.worksize import WORK_SIZE, check_work_size
+from ..base.seeding import parse_seed
 from ..errors import OptionError, PainterlyError, shown
-from ..model import Layer, Painting
-from ..painter import paint
 from ..plot.svg import slug
-from ..seeding import parse_seed
+from ..strokes.model import Layer, Painting
+from ..strokes.svg import canvas_markup, document_head, layer_group
 from ..style import Style
-from ..svg import canvas_markup, document_head, layer_group
-from ..worksize import WORK_SIZE, check_work_size
 
 PAINTERS = 2  # paintings made at once (each uses a core)
 KEPT = 6  # photos, and paintings, held at once: the oldest is let go first

@@ -7,9 +7,9 @@ import base64
 from collections.abc import Mapping
 
 from ..errors import OptionError, Setting
-from ..export import Export, Plot
-from ..images import encode_png
-from ..options import OutputOptions
+from ..export.options import OutputOptions
+from ..export.outputs import Export, Plot
+from ..formats.images import encode_png
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.render import render_plot
 from .jobs import Done, Held

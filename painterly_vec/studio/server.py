@@ -4,7 +4,7 @@ painting streamed a layer at a time, the plot estimate and the downloads.
 The page never names a file of this machine: photos and paintings are held in memory under
 random ids, examples and built-in styles are chosen by name from the library's own lists.
 Uploads are bounded before they are read: a photo by the command line's budgets (bytes from
-:func:`~painterly_vec.limits.max_file_bytes`, pixels from the header, before decoding;
+:func:`~painterly_vec.base.limits.max_file_bytes`, pixels from the header, before decoding;
 :data:`UPLOADS` at once), a style file and the settings by :data:`TEXT_BYTES`.
 """
 
@@ -23,15 +23,15 @@ from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 from starlette.types import ASGIApp
 
+from ..algorithm.worksize import MIN_WORK_SIZE, WORK_SIZE
+from ..base.hexcolors import hex_color
+from ..base.limits import max_file_bytes
 from ..errors import InputError, OptionError, PainterlyError
-from ..hexcolors import hex_color
-from ..images import EXAMPLES, decode_photo, encode_png, example_image
-from ..limits import max_file_bytes
+from ..formats.images import EXAMPLES, decode_photo, encode_png, example_image
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.pens import DEFAULT_PEN_MM, pens_from_toml
 from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
-from ..worksize import MIN_WORK_SIZE, WORK_SIZE
 from .jobs import Photo, Settings, Studio, error_message
 from .outputs import KINDS, download, plot_estimate
 from .safety import HostRule, SameOrigin

@@ -7,10 +7,10 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+from ..base.hexcolors import hex_color, parse_hex, rgb
+from ..base.limits import MAX_RADIUS
 from ..errors import Setting, StyleError, shown
-from ..hexcolors import hex_color, parse_hex, rgb
-from ..limits import MAX_RADIUS
-from ..shape import STROKE_SHAPES, StrokeShape
+from ..strokes.shape import STROKE_SHAPES, StrokeShape
 
 SMOOTHINGS = ("gaussian", "diffusion")
 DISTANCES = ("rgb", "luv")
@@ -45,8 +45,8 @@ class Style:
     first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
     ``blur_kernel``, ``cell_test``, ``curve_filter`` and ``stop_test`` choose between the
     author's program ("author", the look of the paper's figures) and the paper's text ("text");
-    see :mod:`painterly_vec.reference`, :mod:`painterly_vec.planner` and
-    :mod:`painterly_vec.trace`.
+    see :mod:`painterly_vec.algorithm.reference`, :mod:`painterly_vec.algorithm.planner` and
+    :mod:`painterly_vec.algorithm.trace`.
     The canvas starts as the author's warm off-white.
     """
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import fields
 from typing import Any
 
-from ..hexcolors import hex_color
+from ..base.hexcolors import hex_color
 from .core import CHOICES, FLOAT_KEYS, MAX_RADIUS, RANGES, Style, as_mapping, parse_color
 
 

@@ -8,8 +8,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from ..base.input_files import read_settings_file, settings_table
 from ..errors import InputError, Setting, StyleError, shown
-from ..input_files import read_settings_file, settings_table
 from .core import Style, from_mapping
 
 

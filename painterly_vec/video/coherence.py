@@ -1,10 +1,10 @@
 """Whole-layer operations that carry strokes from one video frame to the next.
 
-Each works on a :class:`~painterly_vec.model.Layer`'s packed arrays in a few numpy steps: moving
-control points with the optical flow, measuring how far a stroke's colour is from the reference
-along it, finding the strokes that left the frame, and finding the strokes that no pixel shows
-any more (from an id buffer: every stroke drawn opaque on the planner's guide canvas, which has
-no antialiasing, in a colour that encodes its number).
+Each works on a :class:`~painterly_vec.strokes.model.Layer`'s packed arrays in a few numpy steps:
+moving control points with the optical flow, measuring how far a stroke's colour is from the
+reference along it, finding the strokes that left the frame, and finding the strokes that no pixel
+shows any more (from an id buffer: every stroke drawn opaque on the planner's guide canvas, which
+has no antialiasing, in a colour that encodes its number).
 """
 
 from __future__ import annotations
@@ -13,11 +13,11 @@ import math
 
 import numpy as np
 
-from ..flow import sample
-from ..model import Layer
-from ..painter import GUIDE_TOLERANCE
-from ..raster import label_buffer
-from ..reference import Reference, to_features
+from ..algorithm.painter import GUIDE_TOLERANCE
+from ..algorithm.reference import Reference, to_features
+from ..strokes.model import Layer
+from ..strokes.raster import label_buffer
+from .flow import sample
 
 # A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
 # (under half a grey level) would keep translucent strokes 5 to 8 deep: their count doubled in

@@ -20,7 +20,7 @@ import cv2
 import numpy as np
 
 from ..errors import Setting
-from ..strokes_npz import load_painting
+from ..formats.strokes_npz import load_painting
 from .frames import VideoError, VideoOutput
 from .parts import chunk_path, fade_path, kept_for_resume, write_frame
 from .segments import Segment, blend, fade_weight, faded_svg

@@ -15,10 +15,10 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads FFmpeg)
 import numpy as np
 
+from ..base.input_files import check_regular_file
+from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
 from ..errors import OptionError, PainterlyError, Setting
-from ..images import IMAGE_SUFFIXES
-from ..input_files import check_regular_file
-from ..limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
+from ..formats.images import IMAGE_SUFFIXES
 
 # An unreadable frame is our one-line warning; OpenCV's own would add lines.
 cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)

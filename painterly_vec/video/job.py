@@ -29,12 +29,12 @@ from typing import Any
 
 import numpy as np
 
-from ..engine import Engine, EngineLost, peak_memory_mb
+from ..algorithm.worksize import WORK_SIZE, check_work_size
+from ..base.files import write_text_atomic
 from ..errors import Setting
-from ..files import write_text_atomic
-from ..strokes_npz import save_painting
+from ..formats.strokes_npz import save_painting
+from ..run.engine import Engine, EngineLost, peak_memory_mb
 from ..style import Style
-from ..worksize import WORK_SIZE, check_work_size
 from .encode import Encoder
 from .frames import (
     FrameSource,
@@ -205,7 +205,7 @@ class VideoJob:
     """Paints ``source`` into ``output`` (and optional SVG and PNG folders).
 
     ``workers`` (default: every core), ``scheduler`` or ``executor`` choose the engine as for
-    :class:`painterly_vec.engine.Engine`; every engine gives the same bytes.
+    :class:`painterly_vec.run.engine.Engine`; every engine gives the same bytes.
     """
 
     def __init__(self, source: FrameSource, output: Path, settings: VideoSettings, *,

@@ -26,7 +26,7 @@ keeps moved strokes from drifting away from the video over hundreds of frames.
 A scene cut (a frame-to-frame change far above the recent median) or ``keyframe_every`` frames
 start a fresh painting.
 
-An emphasis map (see :mod:`painterly_vec.emphasis`) is either one map for every frame or
+An emphasis map (see :mod:`painterly_vec.algorithm.emphasis`) is either one map for every frame or
 ``"auto"``: found in each frame and averaged over time (an exponential average, weight
 :data:`EMPHASIS_WEIGHT` for the new frame), so that a face found in one frame and missed in the
 next does not make its strokes come and go. A scene cut starts the average anew.
@@ -45,15 +45,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..emphasis import Detector, emphasis_map, threshold_scale
+from ..algorithm.emphasis import Detector, emphasis_map, threshold_scale
+from ..algorithm.painter import paint_layers
+from ..algorithm.reference import Reference, build_reference, distance
+from ..algorithm.worksize import WORK_SIZE, check_work_size, to_photo, work_shape
 from ..errors import InputError, OptionError, Setting, shown
-from ..flow import grey, occluded, optical_flow, warp
-from ..images import as_rgb8
-from ..model import Layer, Painting
-from ..painter import paint_layers
-from ..reference import Reference, build_reference, distance
+from ..formats.images import as_rgb8
+from ..strokes.model import Layer, Painting
 from ..style import Style, load_style
-from ..worksize import WORK_SIZE, check_work_size, to_photo, work_shape
 from .coherence import (
     advect,
     in_frame,
@@ -62,6 +61,7 @@ from .coherence import (
     revealed,
     visible,
 )
+from .flow import grey, occluded, optical_flow, warp
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..base.files import write_bytes_atomic, write_text_atomic
 from ..errors import Setting
-from ..files import write_bytes_atomic, write_text_atomic
-from ..images import encode_png
+from ..formats.images import encode_png
 from .frames import VideoError, os_reason
 from .segments import Segment
 

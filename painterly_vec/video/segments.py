@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..model import Painting
+from ..strokes.model import Painting
 from .painter import CUT_HISTORY, scene_change
 
 

@@ -2,7 +2,7 @@
 
 The frames come from one cairo canvas that each frame draws its next strokes onto, so a frame
 costs its own strokes, not the whole painting's; the last drawing frame is the painting as
-:meth:`~painterly_vec.model.Painting.render` draws it. An MP4 goes through the video mode's
+:meth:`~painterly_vec.strokes.model.Painting.render` draws it. An MP4 goes through the video mode's
 encoder (OpenCV's FFmpeg, MPEG-4 part 2); a GIF through :class:`~.gif.GifWriter`.
 
 Budgets: at most :data:`MAX_FRAMES` frames (two minutes at :data:`FPS` frames a second) and
@@ -25,8 +25,8 @@ import numpy as np
 from ..errors import OptionError, PainterlyError, Setting
 
 if TYPE_CHECKING:  # the writers import OpenCV, Pillow and cairo when they run, not the CLI
-    from ..model import Painting
-    from ..raster import CairoCanvas
+    from ..strokes.model import Painting
+    from ..strokes.raster import CairoCanvas
 
 FPS = 25
 MAX_FRAMES = 3000
@@ -168,7 +168,7 @@ def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
 
 
 def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float) -> None:
-    from ..raster import CairoCanvas
+    from ..strokes.raster import CairoCanvas
     from .gif import GifWriter
 
     # The palette: the painting's colours (from its render, at most PALETTE_SIDE pixels
@@ -190,7 +190,7 @@ def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: floa
 
 def _canvas(painting: Painting, plan: TimelapsePlan) -> CairoCanvas:
     """A canvas of the frames' size: the painting's own (as its PNG is drawn) or stretched."""
-    from ..raster import CairoCanvas
+    from ..strokes.raster import CairoCanvas
 
     size = (plan.width, plan.height)
     return CairoCanvas(painting.width, painting.height, background=painting.canvas,

@@ -1,0 +1,3 @@
+"""The paper's algorithm: references, the grid of start points, strokes along isocontours, a layer
+per brush; budgets, working sizes and emphasis.
+"""

@@ -1,0 +1,2 @@
+"""Many photographs painted as one task each, on any engine; outputs written by the caller.
+"""

@@ -1,0 +1,310 @@
+"""Painting many photographs: one task per image, on any engine, the same bytes on all.
+
+A task gets the image's bytes and returns its outputs' bytes; only the caller reads and writes
+files. So workers need no shared folder (a Dask worker on another machine sees neither the
+inputs nor the output folder), every output is written whole by one process (temporary file,
+then rename), and a batch stopped at any point keeps every image it finished. A still and its
+outputs are a few megabytes: shipping them costs far less than painting them.
+"""
+
+from __future__ import annotations
+
+import glob
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..algorithm.worksize import WORK_SIZE, check_work_size
+from ..base.files import real_path, write_bytes_atomic
+from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
+from ..export.options import OutputOptions
+from ..export.outputs import KINDS, Export
+from ..formats.images import IMAGE_SUFFIXES, read_image_bytes
+from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
+from ..style import Style, load_style
+
+
+@dataclass(frozen=True)
+class BatchSettings:
+    """How every image of a batch is painted and written: the task's settings.
+
+    ``outputs`` holds "svg" and any of "png", "pdf", "json"; ``options`` the print and plot
+    options of every image (each image's printed size follows its own shape); ``emphasis`` is
+    None or "auto" (each image's own emphasis map, see :mod:`painterly_vec.algorithm.emphasis`).
+    """
+
+    style: Style
+    seed: int = 0
+    outputs: tuple[str, ...] = ("svg",)
+    options: OutputOptions = OutputOptions()
+    work_size: int | None = WORK_SIZE
+    emphasis: str | None = None
+
+    def __post_init__(self) -> None:
+        if set(self.outputs) - set(KINDS) or "svg" not in self.outputs:
+            raise OptionError(f"outputs {self.outputs} must hold 'svg' and only "
+                              f"{', '.join(KINDS)}")
+        if self.emphasis not in (None, "auto"):
+            raise OptionError(Setting("emphasis", shown(self.emphasis)), " must be None or "
+                              "'auto' (a batch finds each image's map)")
+        check_work_size(self.work_size)
+
+
+@dataclass(frozen=True)
+class ImageResult:
+    """One image of a batch: ``status`` is "painted", "skipped" or "failed"."""
+
+    source: Path
+    status: str
+    outputs: tuple[Path, ...] = ()
+    strokes: int = 0
+    note: str | None = None
+    error: str | None = None
+    peak_mb: float = 0.0  # the peak memory of the process that painted it
+    # ``error`` in parts (PainterlyError.parts), for a front end to name the settings it names.
+    error_parts: tuple[Part, ...] = ()
+
+
+@dataclass
+class BatchReport:
+    """What a batch did, image by image, and how long it took.
+
+    ``stopped`` says why the batch ended before every image was painted (its engine was lost:
+    a Dask scheduler went away); ``unfinished`` images then have no result.
+    """
+
+    results: list[ImageResult] = field(default_factory=list)
+    seconds: float = 0.0
+    stopped: str | None = None
+    unfinished: int = 0
+
+    @property
+    def peak_worker_mb(self) -> float:
+        """The most memory any process that painted held, in megabytes."""
+        return max((result.peak_mb for result in self.results), default=0.0)
+
+    def count(self, status: str) -> int:
+        return sum(result.status == status for result in self.results)
+
+    @property
+    def failed(self) -> int:
+        return self.count("failed")
+
+
+def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
+    """The images that files, folders (their images, not sub-folders) and globs name, in the
+    order given, each once. An :class:`InputError` for a name that matches nothing, an
+    :class:`OptionError` for two images of one stem (they would write the same outputs)."""
+    found: list[Path] = []
+    for given in inputs:
+        path = Path(given)
+        if path.is_dir():
+            matches = sorted(p for p in path.iterdir()
+                             if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+            if not matches:
+                raise InputError(f"folder {str(path)!r} holds no images")
+        elif path.exists() or path.is_symlink():
+            matches = [path]  # whatever it is: it is refused by its kind when it is read
+        elif any(c in str(given) for c in "*?["):
+            matches = sorted(Path(p) for p in glob.glob(str(given))
+                             if Path(p).suffix.lower() in IMAGE_SUFFIXES and Path(p).is_file())
+            if not matches:
+                raise InputError(f"no images match {str(given)!r}")
+        else:
+            raise InputError(f"input {str(given)!r} does not exist")
+        found += matches
+    # One file named twice (or through a link) is painted once, under the name first given.
+    by_file: dict[Path, Path] = {}
+    for path in found:
+        by_file.setdefault(real_path(path), path.absolute())
+    unique = list(by_file.values())
+    stems: dict[str, Path] = {}
+    for path in unique:
+        other = stems.setdefault(path.stem, path)
+        if other != path:
+            raise OptionError(f"{str(other)!r} and {str(path)!r} have the same name; their "
+                             "outputs would be the same files (rename one, or paint them apart)")
+    return unique
+
+
+def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str, Path]:
+    return {kind: out_dir / f"{source.stem}.{kind}" for kind in kinds}
+
+
+def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, Any]:
+    """The task: an image's bytes in, its outputs' bytes out (and its stroke count and note).
+
+    The output is the same, byte for byte, in any process on any machine.
+    """
+    from ..algorithm.painter import paint
+    from ..formats.images import convert_to_rgb8, decode_image
+
+    image, note = convert_to_rgb8(decode_image(data, name, settings.options.max_pixels))
+    export = Export.prepare(settings.options, image.shape[1], image.shape[0],
+                            seed=settings.seed, radii=settings.style.radii,
+                            png="png" in settings.outputs)
+    painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size,
+                     emphasis=settings.emphasis)
+    files = export.encode(export.build(painting), settings.outputs)
+    return {"files": files,
+            "strokes": painting.stroke_count, "note": note, "peak_mb": peak_memory_mb()}
+
+
+# long: its docstring is the batch's reference (some 55 lines); the body is some 30
+def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
+               out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
+               json: bool = False, options: OutputOptions | None = None,
+               work_size: int | None = WORK_SIZE, emphasis: str | None = None,
+               workers: int | None = None, scheduler: str | None = None,
+               executor: Any = None, force: bool = False,
+               on_image: Callable[[ImageResult], None] | None = None) -> BatchReport:
+    """Paint every image that ``inputs`` names into ``out_dir/<stem>.svg`` (and .png, .pdf,
+    .json when asked).
+
+    Parameters
+    ----------
+    inputs : sequence of str or Path
+        Image files, folders of images and glob patterns.
+    style : str, Path or Style
+        The style of every image.
+    out_dir : str or Path
+        Where the outputs go; made if it does not exist (its parent must).
+    seed : int
+        The random seed of every image.
+    png, pdf, json : bool
+        Also write these outputs.
+    options : OutputOptions, optional
+        The print and plot options (see :class:`~painterly_vec.export.options.OutputOptions`).
+    work_size : int or None
+        Paint an image whose longer side is larger as if scaled to this many pixels (None:
+        every pixel).
+    emphasis : "auto", optional
+        Fine strokes on each image's faces and salient regions.
+    workers : int, optional
+        Local worker processes (default: every core; 1 paints in this process).
+    scheduler : str, optional
+        The address of a running Dask scheduler, e.g. ``"tcp://10.0.0.5:8786"``.
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Run the tasks there instead; the caller keeps it open and shuts it down.
+    force : bool
+        Paint images whose outputs all exist too (by default they are skipped, so a batch that
+        was stopped goes on where it was).
+    on_image : callable, optional
+        Called with each :class:`ImageResult` as it is known.
+
+    Returns
+    -------
+    BatchReport
+        Every image's result; ``report.failed`` counts the images that could not be painted,
+        ``report.stopped`` says why a batch ended early (its Dask scheduler went away).
+
+    Examples
+    --------
+    >>> import tempfile, numpy as np, skimage.io
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> skimage.io.imsave(folder / "grey.png", np.full((24, 32, 3), 90, np.uint8),
+    ...                   check_contrast=False)
+    >>> report = paint_many([folder / "grey.png"], out_dir=folder / "out", workers=1)
+    >>> [r.status for r in report.results], sorted(p.name for p in (folder / "out").iterdir())
+    (['painted'], ['grey.svg'])
+    """
+    started = time.perf_counter()
+    Engine.check(workers=workers, scheduler=scheduler, executor=executor)
+    kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
+    settings = BatchSettings(style=load_style(style),
+                             seed=seed, outputs=kinds, options=options or OutputOptions(),
+                             work_size=work_size, emphasis=emphasis)
+    sources = collect_images(inputs)
+    out_dir = Path(out_dir)
+    _check_out_dir(out_dir, sources, settings.outputs)
+    report = BatchReport()
+
+    def record(result: ImageResult) -> None:
+        report.results.append(result)
+        if on_image is not None:
+            on_image(result)
+
+    todo = _to_paint(sources, out_dir, settings.outputs, force, record)
+    out_dir.mkdir(exist_ok=True)
+    try:
+        with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
+            for outcome in engine.run(paint_image, _tasks(todo, settings, record)):
+                record(_finish(outcome, out_dir, settings))
+    except EngineLost as lost:  # what was finished is written; the rest waits for a rerun
+        report.stopped = str(lost)
+        report.unfinished = len(sources) - len(report.results)
+    report.seconds = time.perf_counter() - started
+    return report
+
+
+def _to_paint(sources: Sequence[Path], out_dir: Path, kinds: Sequence[str], force: bool,
+              record: Callable[[ImageResult], None]) -> list[Path]:
+    """The images to paint: unless ``force``, those with every output written are recorded
+    as skipped instead (a batch that was stopped goes on where it was)."""
+    todo = []
+    for source in sources:
+        targets = output_paths(source, out_dir, kinds)
+        if not force and all(p.is_file() for p in targets.values()):
+            record(ImageResult(source, "skipped", tuple(targets.values())))
+        else:
+            todo.append(source)
+    return todo
+
+
+def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str]) -> None:
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OptionError(f"output folder {str(out_dir)!r} is a file")
+    if not out_dir.parent.is_dir():
+        what = "is a file, not a folder" if out_dir.parent.exists() else "does not exist"
+        raise OptionError(f"output folder {str(out_dir)!r}: {str(out_dir.parent)!r} {what}")
+    inputs = {real_path(source) for source in sources}
+    for source in sources:
+        for path in output_paths(source, out_dir, kinds).values():
+            if real_path(path) in inputs:
+                raise OptionError(f"{str(path)!r} would be written over an input; choose "
+                                  "another output folder")
+
+
+def _tasks(sources: Sequence[Path], settings: BatchSettings,
+           record: Callable[[ImageResult], None]
+           ) -> Iterator[tuple[Path, tuple[str, bytes, BatchSettings]]]:
+    """Each image's task, its file read only when a worker is free for it."""
+    for source in sources:
+        try:
+            data = read_image_bytes(source, settings.options.max_pixels)
+        except InputError as error:  # one image's problem does not stop the batch
+            record(ImageResult(source, "failed", error=str(error), error_parts=error.parts))
+            continue
+        yield source, (str(source), data, settings)
+
+
+def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageResult:
+    """Write a finished image's outputs, or say why it failed."""
+    source = Path(str(outcome.key))
+    if outcome.error is not None:
+        parts = _reason(outcome.error)
+        if str(source) not in in_words(parts):
+            parts = (f"{source}: ", *parts)
+        return ImageResult(source, "failed", error=in_words(parts), error_parts=parts)
+    targets = output_paths(source, out_dir, settings.outputs)
+    try:
+        for kind, path in targets.items():
+            write_bytes_atomic(path, outcome.result["files"][kind])
+    except OSError as error:
+        return ImageResult(source, "failed", error=f"{source}: cannot write "
+                           f"{error.filename!r}: {error.strerror or error}")
+    return ImageResult(source, "painted", tuple(targets.values()),
+                       strokes=outcome.result["strokes"], note=outcome.result["note"],
+                       peak_mb=outcome.result["peak_mb"])
+
+
+def _reason(error: BaseException) -> tuple[Part, ...]:
+    if isinstance(error, PainterlyError):
+        return error.parts
+    if isinstance(error, WorkerDied):
+        return (str(error),)
+    if isinstance(error, MemoryError):
+        return ("out of memory",)
+    return (f"{type(error).__name__}: {error}",)

@@ -1,0 +1,104 @@
+"""``render``: a painting we wrote, as stroke data or SVG, converted to SVG, PNG or PDF."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from ..base.files import write_bytes_atomic
+from ..base.input_files import check_regular_file
+from ..base.limits import (
+    DEFAULT_MAX_PIXELS,
+    DEFAULT_MAX_POINTS,
+    check_max_pixels,
+    check_max_points,
+    check_output_pixels,
+)
+from ..errors import InputError, OptionError, Setting
+from ..formats.page import CSS_DPI, check_dpi, parse_length
+from ..strokes.raster import MAX_SIDE
+from .options import OutputOptions, PageOptions
+from .outputs import Drawing, Export
+
+
+def render_file(source: Path, target: Path, *, options: OutputOptions | None = None,
+                seed: int = 0, pen_previews: Path | None = None,
+                max_points: int = DEFAULT_MAX_POINTS) -> Drawing | None:
+    """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
+
+    The output's kind follows its suffix. Stroke data keeps the printed size it records unless
+    ``options`` give another, and takes every option ``paint`` takes (the same options and
+    seed give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be
+    drawn as it is. ``options.page.dpi`` sets the resolution of a PNG, which may have at most
+    ``options.max_pixels`` pixels. Stroke data of more than ``max_points`` points is refused
+    before it is parsed. Returns what was drawn from stroke data (the painting or its plot).
+    """
+    source, target = Path(source), Path(target)
+    options = options or OutputOptions()
+    kind = target.suffix.lower()
+    if kind not in (".svg", ".png", ".pdf"):
+        raise OptionError(Setting("output"), f" {str(target)!r} must end in .svg, .png or .pdf")
+    if source.suffix.lower() == ".json":
+        from ..formats.strokes_json import read_strokes
+
+        painting, recorded = read_strokes(source, check_max_points(max_points))
+        if recorded and not options.page.given:
+            width, height = recorded
+            page = PageOptions.parse(width=width, height=height, dpi=options.page.dpi)
+            options = replace(options, page=page)
+        export = Export.prepare(options, painting.width, painting.height, seed=seed,
+                                pen_previews=pen_previews is not None)
+        drawing = export.build(painting)
+        export.write(drawing, {kind[1:]: target}, pen_previews=pen_previews)
+        return drawing
+    if source.suffix.lower() != ".svg":
+        raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
+    check_regular_file(source)
+    plot = options.plot
+    if plot is not None or pen_previews is not None:
+        given = ("pen_previews" if plot is None
+                 else "pens" if plot.pens is not None else "fill_pen")
+        raise OptionError(Setting(given), " needs the strokes: render the painting's stroke "
+                          "data (.json) rather than its SVG")
+    if kind == ".svg":
+        raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
+    if options.page.given:
+        raise OptionError("an SVG prints as large as it says; ", Setting("size"), ", ",
+                          Setting("width"), " and ", Setting("height"), " apply to stroke data "
+                          "(.json)")
+    render_svg_file(source, target, dpi=options.page.dpi, max_pixels=options.max_pixels)
+    return None
+
+
+def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
+                    max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
+    """Convert an SVG to PNG (at ``dpi`` of its printed size, 96 by default, on white paper,
+    at most ``max_pixels`` pixels) or PDF."""
+    check_dpi(dpi)
+    check_max_pixels(max_pixels)
+    from ..formats.svg_read import read_our_svg
+
+    text, root = read_our_svg(Path(source))
+    suffix = Path(target).suffix.lower()
+    if suffix == ".pdf":
+        from ..formats.pdf import svg_to_pdf
+
+        write_bytes_atomic(target, svg_to_pdf(text))
+        return
+    import cairosvg
+
+    sizes = []
+    for key in ("width", "height"):
+        value = root.get(key)
+        try:
+            length = parse_length(value or "", what=key, default_unit="px")
+        except OptionError:
+            raise InputError(f"{str(source)!r} has no usable {key} ({value!r})") from None
+        sizes.append(max(1, round(length.mm / 25.4 * (dpi or CSS_DPI))))
+    if max(sizes) > MAX_SIDE:
+        raise OptionError(f"a {sizes[0]} x {sizes[1]} PNG is too large; cairo draws at most "
+                          f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
+    check_output_pixels(sizes[0], sizes[1], "the PNG", max_pixels)
+    write_bytes_atomic(target, cairosvg.svg2png(bytestring=text.encode("utf-8"),
+                                                output_width=sizes[0], output_height=sizes[1],
+                                                background_color="white"))

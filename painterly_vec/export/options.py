@@ -1,0 +1,158 @@
+"""What a painting's outputs are asked to be: the printed page, the plot, the PNG's budget.
+
+:meth:`OutputOptions.parse` reads the options as a person types them ("200mm", "stabilo:6"),
+once, where they come in (the command line, the vpype plugin, the studio); the library takes
+the typed value whole. Every check that needs no image is made when the value is made; the
+checks against an image's size are :meth:`painterly_vec.export.outputs.Export.prepare`'s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..base.limits import DEFAULT_MAX_PIXELS, check_max_pixels
+from ..errors import OptionError, Setting
+from ..formats.page import Length, PrintSize, check_dpi, parse_length, print_size
+from ..plot.axidraw import AxiDraw
+from ..plot.pen_sets import PenPick, parse_pens
+from ..plot.pens import Pen
+from ..plot.refill import Refill
+from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
+
+__all__ = ["OutputOptions", "PageOptions", "PlotOptions"]
+
+Pens = int | tuple[Pen, ...] | PenPick
+
+
+@dataclass(frozen=True)
+class PageOptions:
+    """The printed size asked for: ``size`` the longer side, or ``width`` and/or ``height``
+    (see :func:`~painterly_vec.formats.page.print_size`); ``dpi`` the PNG's dots per printed
+    inch (and alone, the printed size: a source pixel a dot)."""
+
+    size: Length | None = None
+    width: Length | None = None
+    height: Length | None = None
+    dpi: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.size is not None and (self.width is not None or self.height is not None):
+            raise OptionError("give ", Setting("size"), " or ", Setting("width"), "/",
+                              Setting("height"), ", not both")
+        check_dpi(self.dpi)
+
+    @classmethod
+    def parse(cls, *, size: str | None = None, width: str | None = None,
+              height: str | None = None, dpi: float | None = None) -> PageOptions:
+        """Lengths as typed ("200mm", "8in"); :class:`OptionError` naming the one that is not."""
+        lengths = {name: None if text is None else parse_length(text, what=Setting(name))
+                   for name, text in (("size", size), ("width", width), ("height", height))}
+        return cls(**lengths, dpi=dpi)
+
+    @property
+    def given(self) -> bool:
+        """Whether a printed size is asked for (``dpi`` alone only sets a PNG's resolution
+        when the size comes from elsewhere, as a stroke file's recorded size)."""
+        return any(side is not None for side in (self.size, self.width, self.height))
+
+    def print_size(self, width_px: int, height_px: int) -> PrintSize | None:
+        """The printed size of a ``width_px`` x ``height_px`` painting (None: in pixels)."""
+        return print_size(width_px, height_px, size=self.size, width=self.width,
+                          height=self.height, dpi=self.dpi)
+
+
+@dataclass(frozen=True)
+class PlotOptions:
+    """How a painting becomes a pen plot.
+
+    ``pens`` is a pen count (colours found by k-means), pens of a set or file, a
+    :class:`PenPick` (K pens of a set, chosen for the painting), or None (a layer a brush,
+    each stroke in its own colour);
+    ``fill_pen_mm`` the width of the pen that fills each stroke with passes (None: strokes
+    drawn as centre lines); ``speed`` the pen-down speed (mm/s) the plot's time is estimated
+    at; ``visible_only`` cuts the paths to what later strokes leave visible (None: on for fill
+    passes only, see :attr:`cuts_hidden`); ``refill`` cuts each pen's plot into runs;
+    ``axidraw`` names the layers in AxiDraw's syntax.
+    """
+
+    pens: Pens | None = None
+    fill_pen_mm: float | None = None
+    plot_order: bool = False
+    speed: float = DEFAULT_SPEED
+    visible_only: bool | None = None
+    refill: Refill | None = None
+    axidraw: AxiDraw | None = None
+
+    def __post_init__(self) -> None:
+        check_speed(self.speed)
+
+    @property
+    def cuts_hidden(self) -> bool:
+        """Whether the plot keeps only what later strokes leave visible: as asked, or by
+        default for fill passes (which otherwise ink a place once per layer that covers it)."""
+        return self.fill_pen_mm is not None if self.visible_only is None else self.visible_only
+
+
+@dataclass(frozen=True)
+class OutputOptions:
+    """Everything about a painting's outputs but their file names: the printed page, the plot
+    (None: the painting is written as it is) and the most pixels a PNG may have."""
+
+    page: PageOptions = PageOptions()
+    plot: PlotOptions | None = None
+    max_pixels: int = DEFAULT_MAX_PIXELS
+
+    def __post_init__(self) -> None:
+        check_max_pixels(self.max_pixels)
+
+    @classmethod
+    def parse(cls, *, size: str | None = None, width: str | None = None,
+              height: str | None = None, dpi: float | None = None,
+              pens: str | Pens | None = None, plot_order: bool = False,
+              fill_pen: str | None = None, speed: float | None = None,
+              visible_only: bool | None = None, refill: str | None = None,
+              well: str | None = None, axidraw: bool = False, pen_height: float | None = None,
+              max_pixels: int = DEFAULT_MAX_PIXELS) -> OutputOptions:
+        """The options as the command line gives them, read and checked; :class:`OptionError`
+        naming the first that cannot be used.
+
+        ``pens`` is a count ("6"), a built-in pen set or a TOML pen file, either optionally
+        with ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already
+        read; ``fill_pen`` a length such as "0.5mm"; ``speed`` in mm/s, in (0, 10000];
+        ``refill`` a length of pen-down a run, ``well`` "X,Y" (see
+        :class:`~painterly_vec.plot.refill.Refill`); ``axidraw`` and ``pen_height`` (percent)
+        name layers for AxiDraw; ``max_pixels`` bounds the PNG's pixels.
+        """
+        page = PageOptions.parse(size=size, width=width, height=height, dpi=dpi)
+        pen_set = parse_pens(pens) if isinstance(pens, str) else pens
+        fill = None if fill_pen is None else parse_length(fill_pen, what=Setting("fill_pen")).mm
+        if speed is not None:
+            check_speed(speed)
+        plot = pen_set is not None or fill is not None
+        for name, value in (("visible_only", visible_only), ("speed", speed),
+                            ("refill", refill), ("axidraw", axidraw)):
+            if value is not None and value is not False and not plot:
+                raise OptionError(Setting(name), " applies to plots: give ", Setting("pens"),
+                                  " or ", Setting("fill_pen"))
+        if plot_order and not plot:
+            # Reordering a layer's strokes changes which colour ends on top where they overlap.
+            raise OptionError(Setting("plot_order"), " applies to plots (give ", Setting("pens"),
+                              " or ", Setting("fill_pen"), "): reordering a painting's strokes "
+                              "would change which colour ends on top")
+        plotting = None
+        if plot:
+            plotting = PlotOptions(
+                pens=pen_set, fill_pen_mm=fill, plot_order=plot_order,
+                speed=DEFAULT_SPEED if speed is None else float(speed),
+                visible_only=visible_only, refill=Refill.from_options(refill, well),
+                axidraw=AxiDraw.from_options(axidraw, speed, pen_height))
+        else:  # their own checks, so that a wrong value is named even when it does nothing
+            Refill.from_options(refill, well)
+            AxiDraw.from_options(axidraw, speed, pen_height)
+        return cls(page=page, plot=plotting, max_pixels=max_pixels)
+
+
+def check_speed(speed: float) -> None:
+    """:class:`OptionError` unless ``speed`` is in (0, MAX_SPEED] mm/s."""
+    if not 0 < speed <= MAX_SPEED:  # also refuses nan
+        raise OptionError(Setting("speed", f"{speed:g}"), f" must be in (0, {MAX_SPEED:g}] mm/s")

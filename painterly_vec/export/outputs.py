@@ -1,0 +1,254 @@
+"""A painting's outputs: SVG (for print, for a plotter or as it is), PNG, PDF and stroke data.
+
+:meth:`Export.prepare` checks a painting's :class:`~painterly_vec.export.options.OutputOptions`
+against the image's size, every problem before any painting starts; :meth:`Export.build` makes
+what the outputs draw, the painting itself or a :class:`Plot`; :meth:`Export.encode` and
+:meth:`Export.write` make the outputs' bytes from it, so that the PNG and PDF show what the SVG
+shows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from ..base.files import write_all_atomic
+from ..base.hexcolors import rgb
+from ..base.limits import check_fill_passes, check_output_pixels
+from ..errors import OptionError, Setting
+from ..formats.page import CSS_DPI, PrintSize, raster_scale
+from ..plot.groups import PlotGroup
+from ..plot.passes import fill_pass_counts
+from ..plot.paths import Travel
+from ..plot.pen_sets import PenPick
+from ..plot.pens import DEFAULT_PEN_MM, Pen, quantize_colors
+from ..plot.stats import PlotStats
+from ..strokes.model import Painting
+from ..strokes.raster import MAX_SIDE
+from .options import OutputOptions, PlotOptions
+
+__all__ = ["KINDS", "Export", "Plot"]
+
+KINDS = ("svg", "png", "pdf", "json")  # the outputs a painting has, by suffix
+PREVIEW_PIXELS_PER_PEN = 4.0
+PREVIEW_SIDE = 4096
+
+
+@dataclass(frozen=True, eq=False)
+class Plot:
+    """A painting as a pen plot: its plotter layers (in source pixels, in plotting order), the
+    printed page, the pen-up travel in millimetres (None without plot order) and what the plot
+    costs."""
+
+    painting: Painting
+    groups: tuple[PlotGroup, ...]
+    page: PrintSize | None
+    units_per_mm: float
+    travel: Travel | None
+    stats: PlotStats
+
+    def to_svg(self) -> str:
+        """The plot's SVG: one layer per pen (or run), its statistics in the metadata."""
+        from ..plot.svg import plot_to_svg
+
+        width, height = self.page.attributes() if self.page else (None, None)
+        return plot_to_svg(self.painting, list(self.groups), width=width, height=height,
+                           metadata=self.stats.metadata())
+
+    def render(self, scale: float = 1.0) -> np.ndarray:
+        """The plot drawn in its pens on white paper: H x W x 3 uint8 RGB."""
+        from ..plot.render import render_plot
+
+        return render_plot(self.painting, list(self.groups), scale=scale)
+
+
+Drawing = Painting | Plot
+
+
+@dataclass(frozen=True, eq=False)
+class Export:
+    """The outputs of one ``width`` x ``height`` painting under ``options``; ``seed`` chooses
+    the colours of ``pens = N`` and the swaps of ``pens = SET:K``. Made by :meth:`prepare`."""
+
+    options: OutputOptions
+    width: int
+    height: int
+    seed: int = 0
+
+    @classmethod
+    def prepare(cls, options: OutputOptions, width: int, height: int, *, seed: int = 0,
+                radii: Sequence[float] = (), png: bool = False,
+                pen_previews: bool = False) -> Export:
+        """The export of a ``width`` x ``height`` image, checked before it is painted:
+        :class:`OptionError` if pen previews are asked of a painting that is no plot, if the
+        PNG (when ``png`` or ``pen_previews``) would be too large, or if the fill pen is too
+        thin for the style's brushes ``radii``."""
+        export = cls(options, width, height, seed)
+        if pen_previews and options.plot is None:
+            raise _previews_need_a_plot()
+        if png or pen_previews:
+            export.png_scale  # noqa: B018  (it raises if cairo cannot draw so large)
+        export._check_fill(radii)
+        return export
+
+    @cached_property
+    def page(self) -> PrintSize | None:
+        """The printed size (None: a source pixel is a CSS pixel)."""
+        return self.options.page.print_size(self.width, self.height)
+
+    @property
+    def units_per_mm(self) -> float:
+        """Source pixels per printed millimetre (a source pixel is 1/96 inch by default)."""
+        if self.page is None:
+            return CSS_DPI / 25.4
+        return self.page.units_per_mm(self.width, self.height)
+
+    @cached_property
+    def png_scale(self) -> float:
+        """PNG pixels per source pixel; :class:`OptionError` if cairo cannot draw that big or
+        the PNG would have more than ``max_pixels`` pixels."""
+        scale = raster_scale(self.width, self.height, self.page, self.options.page.dpi)
+        side = round(max(self.width, self.height) * scale)
+        if side > MAX_SIDE:
+            raise OptionError(f"a PNG {side} pixels across is too large; cairo draws at most "
+                              f"{MAX_SIDE} pixels a side (lower ", Setting("dpi"), ")")
+        # The size CairoCanvas will make (it rounds each side and keeps at least one pixel).
+        check_output_pixels(max(1, round(self.width * scale)),
+                            max(1, round(self.height * scale)), "the PNG",
+                            self.options.max_pixels)
+        return scale
+
+    def _check_fill(self, radii: Sequence[float]) -> None:
+        """:class:`OptionError` if the fill pen is too thin for the brushes (more than
+        ``limits.MAX_FILL_PASSES`` passes a stroke). Pens of a pen file that give their own
+        width are checked when the plot is made."""
+        plot = self.options.plot
+        if plot is None or plot.fill_pen_mm is None or not radii:
+            return
+        widest = max(radii)
+        passes = fill_pass_counts(np.array([widest]), plot.fill_pen_mm * self.units_per_mm)
+        check_fill_passes(int(passes[0]), widest)
+
+    def build(self, painting: Painting) -> Drawing:
+        """What the outputs draw: the painting itself, or its :class:`Plot`."""
+        if (painting.width, painting.height) != (self.width, self.height):
+            raise ValueError(f"a {painting.width} x {painting.height} painting given to the "
+                             f"export of a {self.width} x {self.height} image")
+        plot = self.options.plot
+        if plot is None:
+            return painting
+        from ..plot.groups import plot_groups
+        from ..plot.stats import plot_stats
+
+        per_mm = self.units_per_mm
+        pen_width = (plot.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
+        groups, travel = plot_groups(painting, pens=self._pens(painting, plot),
+                                     pen_width=pen_width, units_per_mm=per_mm,
+                                     fill=plot.fill_pen_mm is not None, order=plot.plot_order,
+                                     visible_only=plot.cuts_hidden, refill=plot.refill)
+        if plot.axidraw is not None:
+            groups = plot.axidraw.name_groups(groups)
+        if travel is not None:
+            travel = Travel(travel.before / per_mm, travel.after / per_mm)
+        return Plot(painting, tuple(groups), self.page, per_mm, travel,
+                    plot_stats(groups, per_mm, plot.speed))
+
+    def _pens(self, painting: Painting, plot: PlotOptions) -> tuple[Pen, ...] | None:
+        """The plot's pens: found in the strokes' colours, chosen from a set, or as given."""
+        if isinstance(plot.pens, int):
+            colors = [layer.colors for layer in painting.layers]
+            found = quantize_colors(np.concatenate(colors) if colors else np.zeros((0, 3)),
+                                    plot.pens, seed=self.seed)
+            return tuple(Pen(f"pen {i + 1}", rgb(color)) for i, color in enumerate(found.tolist()))
+        if isinstance(plot.pens, PenPick):
+            from ..plot.pick import choose_pens
+
+            return choose_pens(painting, plot.pens.pens, plot.pens.count, seed=self.seed).pens
+        return plot.pens
+
+    def svg_text(self, drawing: Drawing) -> str:
+        """The SVG of a painting at the printed size, or of a plot."""
+        if isinstance(drawing, Plot):
+            return drawing.to_svg()
+        width, height = self.page.attributes() if self.page else (None, None)
+        return drawing.to_svg(width=width, height=height)
+
+    def encode(self, drawing: Drawing, kinds: Sequence[str] = ("svg",)) -> dict[str, bytes]:
+        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
+        from ..formats.images import encode_png
+
+        unknown = set(kinds) - set(KINDS)
+        if unknown:
+            raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
+        painting = drawing.painting if isinstance(drawing, Plot) else drawing
+        outputs: dict[str, bytes] = {}
+        svg = self.svg_text(drawing) if "svg" in kinds or isinstance(drawing, Plot) else ""
+        if "svg" in kinds:
+            outputs["svg"] = svg.encode("utf-8")
+        if "json" in kinds:
+            from ..formats.strokes_json import painting_to_json
+
+            size = self.page.attributes() if self.page else None
+            outputs["json"] = painting_to_json(painting, size=size).encode("utf-8")
+        if "png" in kinds:
+            outputs["png"] = encode_png(drawing.render(scale=self.png_scale))
+        if "pdf" in kinds:
+            from ..formats.pdf import painting_pdf, svg_to_pdf
+
+            # A painting is drawn from its strokes; a plot (millions of pass points) from its SVG.
+            outputs["pdf"] = (svg_to_pdf(svg) if isinstance(drawing, Plot)
+                              else painting_pdf(drawing, self.page))
+        return outputs
+
+    def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
+              pen_previews: Path | None = None) -> dict[str, bytes]:
+        """Write the outputs that ``targets`` names by kind (None: not asked), and with a plot
+        one PNG per pen into the folder ``pen_previews`` (made if missing); returns the bytes
+        written by kind, the SVG's always.
+
+        Every output is made, then written to a temporary file, before any is renamed into
+        place: a failure to make or write one leaves every old output as it was.
+        """
+        wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
+        outputs = self.encode(drawing, ("svg", *(kind for kind in wanted if kind != "svg")))
+        files = [(path, outputs[kind]) for kind, path in wanted.items()]
+        if pen_previews is not None:
+            if not isinstance(drawing, Plot):
+                raise _previews_need_a_plot()
+            files += self._pen_previews(drawing, Path(pen_previews))
+            Path(pen_previews).mkdir(exist_ok=True)
+        write_all_atomic(files)
+        return outputs
+
+    def _pen_previews(self, plot: Plot, folder: Path) -> list[tuple[Path, bytes]]:
+        """``pen_<n>_<name>.png`` per pen: what that pen draws, in its ink, at its width, on
+        white paper, at ``dpi``; without it, at least 4 pixels to a pen's width (up to 4096
+        pixels a side), so that lines show as drawn rather than as a tint."""
+        from ..formats.images import encode_png
+        from ..plot.render import render_plot
+
+        scale = self.png_scale
+        if self.options.page.dpi is None and plot.groups:
+            finest = min(group.width for group in plot.groups)
+            side = max(self.width, self.height)
+            scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side))
+        return [(path, encode_png(render_plot(plot.painting, [group], scale=scale)))
+                for path, group in zip(pen_preview_paths(folder, plot.groups), plot.groups,
+                                       strict=True)]
+
+
+def _previews_need_a_plot() -> OptionError:
+    return OptionError(Setting("pen_previews"), " applies to plots: give ", Setting("pens"),
+                       " or ", Setting("fill_pen"))
+
+
+def pen_preview_paths(folder: Path, groups: Sequence[PlotGroup]) -> list[Path]:
+    """Where ``pen_previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
+    from ..plot.svg import slug
+
+    return [Path(folder) / f"pen_{group.number}_{slug(group.layer_name)}.png"
+            for group in groups]

@@ -1,0 +1,50 @@
+"""A painting's plot as a vpype Document: one vpype layer per pen (or brush), in plot order.
+
+The layers are numbered as in our plot SVG, with the pen's colour, width and name as the
+layer's ``vp_color``, ``vp_pen_width`` and ``vp_name``; the page is the painting's printed
+size. Brush layers, whose strokes keep their own colours, get their strokes' mean colour.
+vpype is an optional dependency (``pip install "painterly-vec[vpype]"``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import vpype as vp
+
+from ..plot.paths import Paths
+from .outputs import Drawing, Plot
+
+CSS_PX_PER_MM = 96 / 25.4
+
+
+def plot_document(drawing: Drawing) -> vp.Document:
+    """The plot's groups as vpype layers, in CSS pixels (vpype's unit) at the printed size."""
+    if not isinstance(drawing, Plot):
+        raise TypeError("plot_document needs a Plot: an export with pens or fill_pen")
+    scale = CSS_PX_PER_MM / drawing.units_per_mm
+    document = vp.Document()
+    document.page_size = (drawing.painting.width * scale, drawing.painting.height * scale)
+    for group in drawing.groups:
+        document.add(_lines(group.paths, scale), group.number, with_metadata=False)
+        layer = document.layers[group.number]
+        color = (group.color if group.color is not None
+                 else tuple(np.rint(group.paths.colors.mean(axis=0)).astype(int).tolist()))
+        layer.set_property(vp.METADATA_FIELD_COLOR, vp.Color(*color))
+        layer.set_property(vp.METADATA_FIELD_PEN_WIDTH, group.width * scale)
+        layer.set_property(vp.METADATA_FIELD_NAME, group.title)
+    return document
+
+
+def _lines(paths: Paths, scale: float) -> vp.LineCollection:
+    """Pen paths (source pixels) as vpype lines (CSS pixels); a dot as a line 0.01 long,
+    which plotter tools keep (they drop lines of no length), as the SVG has it."""
+    from ..plot.flatten import to_polylines
+
+    lines = to_polylines(paths)
+    points = (lines.points[:, 0] + 1j * lines.points[:, 1]) * scale
+    bounds = lines.offsets.tolist()
+    collection = vp.LineCollection()
+    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+        line = points[start:stop]
+        collection.append(line if len(line) > 1 else np.array([line[0], line[0] + 0.01]))
+    return collection

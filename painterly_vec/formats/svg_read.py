@@ -1,0 +1,209 @@
+"""Reading back an SVG that painterly-vec wrote, and refusing any other.
+
+``render`` hands an SVG to cairosvg, which follows ``<use>`` references, nested groups,
+entities, styles and images wherever a file leads it. Our SVGs (paintings and plots, see
+:mod:`painterly_vec.strokes.svg` and :mod:`painterly_vec.plot.svg`) use none of that: a root with a
+size and a viewBox, an optional ``sodipodi:namedview``, a plot's ``<metadata>``, then layer
+groups of paths and circles, the canvas layer (its rectangle as an embedded SVG image of
+exactly our form) and, in a video's fade frames, one group of layers at an opacity. Checking
+that shape first, in one pass over at most four levels, bounds the work of any file to its
+size and turns every other SVG into a one-line refusal.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+import re
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+from ..base.input_files import read_regular_file
+from ..base.limits import largest_visible_radius, nested_too_deeply
+from ..errors import InputError
+from .page import MM_PER_UNIT
+
+_SVG = "{http://www.w3.org/2000/svg}"
+_INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+_SODIPODI = "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}"
+
+_ROOT = {"version", "width", "height", "viewBox"}
+_XLINK = "{http://www.w3.org/1999/xlink}"
+_PLOT = "{urn:painterly-vec:plot-statistics}"
+
+_GROUP = {"id", f"{_INKSCAPE}groupmode", f"{_INKSCAPE}label", "fill", "stroke", "stroke-width",
+          "stroke-linecap", "stroke-linejoin", "stroke-opacity", "fill-opacity",
+          f"{_SODIPODI}insensitive"}
+_FADE = {"id", "opacity"}
+_SHAPES = {"path": {"id", "stroke", "d"}, "circle": {"id", "cx", "cy", "r", "fill"},
+           "rect": {"width", "height", "fill"},
+           "image": {"width", "height", "preserveAspectRatio", f"{_XLINK}href"}}
+# The canvas image: a data URI of one rectangle, as svg.canvas_markup writes it.
+_CANVAS_URI = re.compile(r"data:image/svg\+xml;base64,([A-Za-z0-9+/=]{1,400})")
+_CANVAS_SVG = re.compile(r'<svg xmlns="http://www.w3.org/2000/svg" width="\d+" height="\d+" '
+                         r'viewBox="0 0 \d+ \d+"><rect width="\d+" height="\d+" '
+                         r'fill="#[0-9a-f]{6}"/></svg>')
+_NAMEDVIEW = {"id", f"{_INKSCAPE}document-units", "units"}
+_LENGTH = re.compile(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(mm|cm|in|pt|pc|px)?\s*")
+# Our d attributes hold M, C, L and h commands and numbers, nothing else.
+_PATH_DATA = re.compile(r"[MCLh0-9.eE+\- ]*")
+
+
+def _local(tag: str) -> str:
+    return tag[len(_SVG):] if tag.startswith(_SVG) else tag
+
+
+def _not_ours(source: str, what: str) -> InputError:
+    return InputError(f"{source} is not an SVG painterly-vec wrote ({what})")
+
+
+# What a page and its viewBox may measure: far past any print or plot, and inside what cairo
+# can scale by (a page of 1e300 mm, or a viewBox of 1e-300, is a matrix it cannot invert).
+PAGE_MM = (0.001, 1e6)
+VIEW_BOX = 1e9  # the largest size and offset of a side, in user units; the least is 1e-3
+
+
+def _check_size(root: ElementTree.Element, source: str) -> float:
+    """Check the root's size and viewBox; the largest brush radius its page can show."""
+    for key in ("width", "height"):
+        value = root.get(key)
+        match = _LENGTH.fullmatch(value or "")
+        mm = float(match.group(1)) * MM_PER_UNIT[match.group(2) or "px"] if match else math.nan
+        if not PAGE_MM[0] <= mm <= PAGE_MM[1]:
+            raise _not_ours(source, f"it has no {key}" if value is None
+                            else f"its {key} is {value!r}, not a length from "
+                                 f"{PAGE_MM[0]:g} mm to {PAGE_MM[1]:g} mm")
+    box = (root.get("viewBox") or "").split()
+    try:
+        numbers = [float(v) for v in box]
+    except ValueError:
+        numbers = []
+    if len(numbers) != 4 or not all(abs(v) <= VIEW_BOX for v in numbers) or \
+            not (numbers[2] >= 1e-3 and numbers[3] >= 1e-3):
+        box_text = root.get("viewBox")
+        raise _not_ours(source, "it has no viewBox" if box_text is None
+                        else f"its viewBox is {box_text!r}, not four numbers of at most "
+                             f"{VIEW_BOX:g} with a size of at least 0.001")
+    return largest_visible_radius(abs(numbers[0]) + numbers[2], abs(numbers[1]) + numbers[3])
+
+
+def _check_radius(element: ElementTree.Element, key: str, halved: bool, largest: float,
+                  source: str) -> None:
+    """A circle's r or a layer's stroke-width: a number that reaches no further than the page
+    needs (cairo's time grows with it; a radius of 1e300 never finishes drawing)."""
+    value = element.get(key)
+    if value is None:
+        return
+    try:
+        number = float(value) / (2 if halved else 1)
+    except ValueError:
+        number = math.nan
+    if not 0 <= number <= largest:  # also nan and inf
+        raise _not_ours(source, f"a <{_local(element.tag)}> has {key} {value!r}, not a number "
+                        f"from 0 to {(2 if halved else 1) * largest:.2g}, the most its page shows")
+
+
+def _check_attributes(element: ElementTree.Element, allowed: set[str], source: str) -> None:
+    for key in element.attrib:
+        if key not in allowed:
+            raise _not_ours(source, f"<{_local(element.tag)}> has an attribute {key!r}")
+
+
+def _parse(text: str) -> ElementTree.Element:
+    """Parse with no document type at all: ours have none, and a document type can declare
+    entities (billion laughs) and external files."""
+    data = text.encode("utf-8")
+    try:
+        from defusedxml.ElementTree import fromstring
+    except ImportError:  # cairosvg brings defusedxml; without it, refuse by the text
+        if "<!DOCTYPE" in text or "<!ENTITY" in text:
+            raise ValueError("a document type") from None
+        return ElementTree.fromstring(data)
+    return fromstring(data, forbid_dtd=True)
+
+
+def check_our_svg(text: str, source: str) -> ElementTree.Element:
+    """The root of SVG text laid out as painterly-vec writes it; :class:`InputError` if not.
+
+    ``source`` names the file in messages.
+    """
+    try:
+        root = _parse(text)
+    except ElementTree.ParseError as error:
+        raise InputError(f"{source} is not an SVG file ({error})") from None
+    except RecursionError:
+        raise nested_too_deeply(source) from None
+    except ValueError:  # defusedxml: a document type, entities, external references
+        raise _not_ours(source, "it has a document type or entity declarations") from None
+    if root.tag != f"{_SVG}svg":
+        raise InputError(f"{source} is XML but not SVG (its root is {root.tag!r})")
+    _check_attributes(root, _ROOT, source)
+    largest = _check_size(root, source)
+    for child in root:
+        if child.tag == f"{_SODIPODI}namedview":
+            _check_attributes(child, _NAMEDVIEW, source)
+            if len(child):
+                raise _not_ours(source, "its namedview has children")
+        elif child.tag == f"{_SVG}metadata":
+            _check_metadata(child, source)
+        elif child.tag == f"{_SVG}g" and child.get("id") == "fade":
+            _check_attributes(child, _FADE, source)
+            for layer in child:
+                if layer.tag != f"{_SVG}g":
+                    raise _not_ours(source, f"its fade group holds <{_local(layer.tag)}>")
+                _check_layer(layer, source, largest)
+        elif child.tag == f"{_SVG}g":
+            _check_layer(child, source, largest)
+        else:
+            raise _not_ours(source, f"it has <{_local(child.tag)}> outside a layer")
+    return root
+
+
+def _check_layer(group: ElementTree.Element, source: str, largest: float) -> None:
+    _check_attributes(group, _GROUP, source)
+    _check_radius(group, "stroke-width", True, largest, source)
+    for shape in group:
+        name = _local(shape.tag)
+        if name not in _SHAPES or not shape.tag.startswith(_SVG):
+            raise _not_ours(source, f"a layer holds <{name}>")
+        _check_attributes(shape, _SHAPES[name], source)
+        if len(shape):
+            raise _not_ours(source, f"a <{name}> has children")
+        if name == "circle":
+            _check_radius(shape, "r", False, largest, source)
+        if name == "path" and not _PATH_DATA.fullmatch(shape.get("d", "")):
+            raise _not_ours(source, "a path has commands it never writes")
+        if name == "image" and not _is_canvas_image(shape.get(f"{_XLINK}href", "")):
+            raise _not_ours(source, "an image is not its canvas rectangle")
+
+
+def _is_canvas_image(uri: str) -> bool:
+    """Whether an image's data is the canvas rectangle we embed, and so refers to nothing."""
+    match = _CANVAS_URI.fullmatch(uri)
+    if match is None:
+        return False
+    try:
+        inner = base64.b64decode(match.group(1), validate=True).decode("ascii")
+    except (ValueError, UnicodeDecodeError):
+        return False
+    return _CANVAS_SVG.fullmatch(inner) is not None
+
+
+def _check_metadata(metadata: ElementTree.Element, source: str) -> None:
+    """A plot's statistics: plot elements two deep, with attributes and no text."""
+    for element in metadata:
+        if not element.tag.startswith(_PLOT):
+            raise _not_ours(source, f"its metadata holds <{_local(element.tag)}>")
+        for entry in element:
+            if not entry.tag.startswith(_PLOT) or len(entry):
+                raise _not_ours(source, "its metadata nests deeper than a plot's statistics")
+
+
+def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
+    """The text and root of an SVG file painterly-vec wrote; :class:`InputError` if not."""
+    source = repr(str(path))
+    try:
+        text = read_regular_file(Path(path)).decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"{source} is not an SVG file ({error})") from None
+    return text, check_our_svg(text, source)
