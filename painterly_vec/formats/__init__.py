@@ -1,3 +1,4 @@
-"""Files a painting is read from or written to: photographs, printed sizes, PDF, stroke data, our
-own SVG read back, and the SVG that paints itself.
+"""Files a painting is read from or written to: photographs read within budgets, printed sizes,
+PDF, stroke data, a painting's exact arrays, our own SVG read back, and the SVG that paints
+itself.
 """
