@@ -20,8 +20,8 @@ import numpy as np
 import skimage.data
 
 import painterly_vec as pv
+from painterly_vec.algorithm.quality import error_to_source, psnr
 from painterly_vec.style import builtin_style_names
-from painterly_vec.video.metrics import error_to_source, psnr
 
 
 def full_hd() -> np.ndarray:

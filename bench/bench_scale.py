@@ -50,7 +50,7 @@ def run(call: str) -> dict:
     the largest worker (as the workers measured themselves), in MB."""
     code = ("import json, resource, sys, time\n"
             "from pathlib import Path\n"
-            "from painterly_vec.batch.many import paint_many\n"
+            "from painterly_vec.batch.tasks import paint_many\n"
             "from painterly_vec.style import load_style\n"
             "from painterly_vec.video.frames import FrameSource\n"
             "from painterly_vec.video.job import VideoJob, VideoSettings\n"

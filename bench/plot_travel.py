@@ -74,11 +74,12 @@ def _vpype_read(text: str) -> tuple[float, float, int]:
     return float(out[0]), float(out[1]), int(out[2])
 
 
-if __name__ == "__main__":
-    main()
-
-
 def _export(painting, **options) -> Export:
     """The export of a plot printed 200 mm wide with these options, as typed."""
     return Export.prepare(OutputOptions.parse(size="200mm", **options), painting.width,
                           painting.height)
+
+
+if __name__ == "__main__":
+    main()
+

@@ -12,7 +12,7 @@ _EXPORTS = {
     "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
     "StyleError": "errors",
     "Layer": "strokes.model", "Painting": "strokes.model", "Stroke": "strokes.model",
-    "paint": "algorithm.painter", "paint_many": "batch.many",
+    "paint": "algorithm.painter", "paint_many": "batch.tasks",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
     "write_timelapse": "video.timelapse", "animated_svg": "formats.svg_animation",
@@ -27,7 +27,7 @@ __version__ = "0.1.0"
 
 if TYPE_CHECKING:
     from .algorithm.painter import paint
-    from .batch.many import paint_many
+    from .batch.tasks import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
     from .formats.svg_animation import animated_svg
     from .strokes.model import Layer, Painting, Stroke

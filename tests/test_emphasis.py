@@ -13,9 +13,9 @@ import pytest
 import painterly_vec as pv
 from painterly_vec.algorithm.emphasis import Detector, emphasis_map, fit_map, threshold_scale
 from painterly_vec.algorithm.planner import cell_count, plan_starts
+from painterly_vec.algorithm.quality import coverage
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
-from painterly_vec.video.metrics import coverage
 from painterly_vec.video.painter import VideoPainter
 
 from .limited import assert_one_line_error, run_limited

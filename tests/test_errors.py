@@ -13,13 +13,13 @@ import pytest
 
 import painterly_vec
 from painterly_vec.base.limits import check_output_pixels
-from painterly_vec.batch.many import ImageResult
+from painterly_vec.base.page import check_dpi
+from painterly_vec.batch.tasks import ImageResult
 from painterly_vec.cli import main
 from painterly_vec.cli.batch import _Progress
 from painterly_vec.cli.common import FLAGS, error_text
 from painterly_vec.errors import InputError, OptionError, Setting, StyleError
 from painterly_vec.export.options import OutputOptions, PageOptions
-from painterly_vec.formats.page import check_dpi
 from painterly_vec.run.engine import EngineLost
 from painterly_vec.style import load_style, parse_override
 from painterly_vec.video.frames import check_video_path

@@ -20,7 +20,7 @@ import painterly_vec.base.files
 import painterly_vec.base.input_files
 import painterly_vec.base.limits
 from painterly_vec.base.limits import image_header_size
-from painterly_vec.batch.many import paint_many
+from painterly_vec.batch.tasks import paint_many
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
 from painterly_vec.formats.images import read_image_bytes

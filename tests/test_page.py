@@ -10,9 +10,9 @@ import cv2
 import numpy as np
 import pytest
 
+from painterly_vec.base.page import parse_length, raster_scale
 from painterly_vec.errors import OptionError
 from painterly_vec.export.options import PageOptions
-from painterly_vec.formats.page import parse_length, raster_scale
 
 from .exporting import export_svg, make_export
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
+from painterly_vec.algorithm.quality import coverage, error_to_source
 from painterly_vec.style import builtin_style_names
-from painterly_vec.video.metrics import coverage, error_to_source
 
 
 @pytest.mark.parametrize("style", ["impressionist", "expressionist", "colorist-wash",

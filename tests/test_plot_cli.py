@@ -99,11 +99,16 @@ def test_bad_plot_options_are_one_line_usage_errors(small, tmp_path, capsys, opt
     assert not (tmp_path / "out.svg").exists()
 
 
-def test_render_of_an_svg_refuses_plot_options(small, tmp_path, capsys):
+@pytest.mark.parametrize("options", [["--pens", "3"], ["--plot-order"], ["--speed", "30"],
+                                     ["--refill", "100mm"], ["--axidraw"],
+                                     ["--visible-only"], ["--pen-previews", "{dir}"]])
+def test_render_of_an_svg_refuses_plot_options(small, tmp_path, capsys, options):
     svg = tmp_path / "a.svg"
     assert run(capsys, "paint", small, "-o", svg, "-q")[0] == 0
-    code, err = run(capsys, "render", svg, "-o", tmp_path / "a.png", "--pens", "3")
-    assert code == 2 and err.count("\n") == 1 and "needs the strokes" in err
+    options = [o.format(dir=tmp_path / "previews") for o in options]
+    code, err = run(capsys, "render", svg, "-o", tmp_path / "a.png", *options)
+    assert code == 2 and err.count("\n") == 1 and not (tmp_path / "previews").exists()
+    assert f"{options[0]} needs the strokes: render the painting's stroke data" in err
 
 
 def test_pen_previews_never_overwrite_the_input(small, tmp_path, capsys):

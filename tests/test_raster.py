@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.video.metrics import error_to_source
+from painterly_vec.algorithm.quality import error_to_source
 
 TOLERANCE = 1.0  # mean absolute difference, grey levels
 STYLES = ["impressionist", "expressionist", "colorist-wash", "pointillist", "circles",

@@ -172,7 +172,7 @@ def test_diffusion_stays_close_to_the_photo(astronaut):
 
 def test_luv_distance_paints_and_plans_differently(astronaut):
     import painterly_vec as pv
-    from painterly_vec.video.metrics import coverage
+    from painterly_vec.algorithm.quality import coverage
 
     style = pv.load_style("impressionist")
     luv = pv.paint(astronaut, style.with_overrides({"distance": "luv"}))

@@ -8,6 +8,7 @@ import pytest
 import skimage.data
 
 import painterly_vec as pv
+from painterly_vec.algorithm.quality import coverage, error_to_source
 from painterly_vec.algorithm.reference import build_reference
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
@@ -23,7 +24,7 @@ from painterly_vec.video.coherence import (
     visible,
 )
 from painterly_vec.video.flow import sample
-from painterly_vec.video.metrics import coverage, error_to_source, warping_error
+from painterly_vec.video.metrics import warping_error
 from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video, steadied
 
 SPEED = 2  # pixels per frame of the synthetic pan

@@ -10,10 +10,10 @@ import pytest
 
 import painterly_vec as pv
 from painterly_vec.algorithm.budget import paint_to_budget
+from painterly_vec.algorithm.quality import coverage
 from painterly_vec.algorithm.worksize import work_shape
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.video.metrics import coverage
 
 from .conftest import small_photo
 

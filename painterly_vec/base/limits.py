@@ -154,9 +154,8 @@ def check_plot_points(count: int) -> None:
 
 
 def count_json_points(text: bytes) -> int:
-    """The [x, y] points of stroke data's JSON text, counted without parsing it: its lists
-    that start with a number (exact for any file
-    :mod:`painterly_vec.formats.strokes_json` reads)."""
+    """The [x, y] points of stroke data's JSON text, counted without parsing it: its lists that
+    start with a number (exact for any file :mod:`~painterly_vec.formats.strokes_json` reads)."""
     compact = text.translate(None, b" \t\r\n")
     return compact.count(b"[") - sum(compact.count(pair) for pair in _NOT_A_POINT)
 

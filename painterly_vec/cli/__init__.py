@@ -1,7 +1,9 @@
 """The painterly-vec command: argument parsing and calls into the library, nothing more.
 
-:mod:`.main` holds the parser and the still-image commands, :mod:`.video` the video
-subcommand, :mod:`.common` what they share (the usage error, style options, output checks).
+:mod:`.main` holds the parser, the small commands and the exit codes; :mod:`.paint` the paint
+and render commands, :mod:`.batch`, :mod:`.video` and :mod:`.studio` theirs, :mod:`.common`
+what they share (the usage error, style, print and plot options, output checks, each setting's
+flag); :mod:`.vpype_plugin` is ``vpype painterly``.
 """
 
 from .main import main

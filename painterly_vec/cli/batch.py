@@ -47,7 +47,7 @@ def add_batch_parser(commands) -> None:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
-    from ..batch.many import collect_images, paint_many
+    from ..batch.tasks import collect_images, paint_many
     from ..run.engine import Engine
 
     style = resolve_style(args.style, args.set)

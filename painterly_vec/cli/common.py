@@ -8,10 +8,13 @@ import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 from ..base.files import creation_error, real_path
 from ..errors import OptionError, PainterlyError
+
+if TYPE_CHECKING:
+    from ..export.options import OutputOptions
 
 PROG = "painterly-vec"
 
@@ -98,7 +101,7 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
                           help="write one PNG per pen into DIR: what that pen draws")
 
 
-def output_options(args: argparse.Namespace):
+def output_options(args: argparse.Namespace) -> OutputOptions:
     """The print and plot options of a command line (see :func:`add_print_options`,
     :func:`add_plot_options` and :func:`add_max_pixels`), read and checked once: each flag's
     value goes to the keyword of ``OutputOptions.parse`` of its name."""
@@ -106,6 +109,7 @@ def output_options(args: argparse.Namespace):
 
     from ..export.options import OutputOptions
 
+    # Every command that calls this has all of parse's flags, under parse's names.
     keywords = inspect.signature(OutputOptions.parse).parameters
     return OutputOptions.parse(**{key: getattr(args, key) for key in keywords})
 

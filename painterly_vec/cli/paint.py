@@ -252,13 +252,17 @@ def _distance(mm: float) -> str:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from ..export.convert import render_file
+    from ..export.convert import PLOT_KEYWORDS, needs_the_strokes, render_file
     from ..export.outputs import Plot
 
     # render_file refuses an output of another kind; here only the folder and the input.
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
+    if args.input.suffix.lower() == ".svg":  # before the plot options are read as a plot's
+        given = [key for key in PLOT_KEYWORDS if getattr(args, key) not in (None, False)]
+        if given:
+            raise needs_the_strokes(given[0])
     drawing = render_file(args.input, target, options=output_options(args), seed=args.seed,
                           pen_previews=args.pen_previews, max_points=args.max_points)
     if isinstance(drawing, Plot) and not args.quiet:

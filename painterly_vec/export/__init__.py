@@ -1,3 +1,24 @@
 """A painting's outputs: the options for them, the painting or its pen plot as the outputs draw it,
 the files, and conversions of what we wrote.
+
+``Export``, ``Plot``, ``OutputOptions``, ``PageOptions``, ``PlotOptions`` and ``render_file``
+are importable from here; they load on first use.
 """
+
+from importlib import import_module
+from typing import TYPE_CHECKING
+
+_EXPORTS = {"Export": "outputs", "Plot": "outputs", "OutputOptions": "options",
+            "PageOptions": "options", "PlotOptions": "options", "render_file": "convert"}
+__all__ = ["Export", "OutputOptions", "PageOptions", "Plot", "PlotOptions", "render_file"]
+
+if TYPE_CHECKING:
+    from .convert import render_file
+    from .options import OutputOptions, PageOptions, PlotOptions
+    from .outputs import Export, Plot
+
+
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{_EXPORTS[name]}", __name__), name)

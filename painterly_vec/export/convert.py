@@ -14,8 +14,8 @@ from ..base.limits import (
     check_max_points,
     check_output_pixels,
 )
+from ..base.page import CSS_DPI, check_dpi, parse_length
 from ..errors import InputError, OptionError, Setting
-from ..formats.page import CSS_DPI, check_dpi, parse_length
 from ..strokes.raster import MAX_SIDE
 from .options import OutputOptions, PageOptions
 from .outputs import Drawing, Export
@@ -56,10 +56,8 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
     check_regular_file(source)
     plot = options.plot
     if plot is not None or pen_previews is not None:
-        given = ("pen_previews" if plot is None
-                 else "pens" if plot.pens is not None else "fill_pen")
-        raise OptionError(Setting(given), " needs the strokes: render the painting's stroke "
-                          "data (.json) rather than its SVG")
+        raise needs_the_strokes("pen_previews" if plot is None
+                                else "fill_pen" if plot.fill_pen_mm is not None else "pens")
     if kind == ".svg":
         raise OptionError(f"{str(source)!r} is an SVG already; render it to .png or .pdf")
     if options.page.given:
@@ -68,6 +66,17 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
                           "(.json)")
     render_svg_file(source, target, dpi=options.page.dpi, max_pixels=options.max_pixels)
     return None
+
+
+# The options of stroke data only: a plot's, in the order an error names the first given.
+PLOT_KEYWORDS = ("pens", "plot_order", "fill_pen", "speed", "visible_only", "refill", "well",
+                 "axidraw", "pen_height", "pen_previews")
+
+
+def needs_the_strokes(name: str) -> OptionError:
+    """The error for a plot option ``name`` given with an SVG to render."""
+    return OptionError(Setting(name), " needs the strokes: render the painting's stroke data "
+                       "(.json) rather than its SVG")
 
 
 def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,

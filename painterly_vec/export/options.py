@@ -11,8 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..base.limits import DEFAULT_MAX_PIXELS, check_max_pixels
+from ..base.page import Length, PrintSize, check_dpi, parse_length, print_size
 from ..errors import OptionError, Setting
-from ..formats.page import Length, PrintSize, check_dpi, parse_length, print_size
 from ..plot.axidraw import AxiDraw
 from ..plot.pen_sets import PenPick, parse_pens
 from ..plot.pens import Pen
@@ -27,7 +27,7 @@ Pens = int | tuple[Pen, ...] | PenPick
 @dataclass(frozen=True)
 class PageOptions:
     """The printed size asked for: ``size`` the longer side, or ``width`` and/or ``height``
-    (see :func:`~painterly_vec.formats.page.print_size`); ``dpi`` the PNG's dots per printed
+    (see :func:`~painterly_vec.base.page.print_size`); ``dpi`` the PNG's dots per printed
     inch (and alone, the printed size: a source pixel a dot)."""
 
     size: Length | None = None
@@ -139,16 +139,13 @@ class OutputOptions:
             raise OptionError(Setting("plot_order"), " applies to plots (give ", Setting("pens"),
                               " or ", Setting("fill_pen"), "): reordering a painting's strokes "
                               "would change which colour ends on top")
-        plotting = None
-        if plot:
-            plotting = PlotOptions(
-                pens=pen_set, fill_pen_mm=fill, plot_order=plot_order,
-                speed=DEFAULT_SPEED if speed is None else float(speed),
-                visible_only=visible_only, refill=Refill.from_options(refill, well),
-                axidraw=AxiDraw.from_options(axidraw, speed, pen_height))
-        else:  # their own checks, so that a wrong value is named even when it does nothing
-            Refill.from_options(refill, well)
-            AxiDraw.from_options(axidraw, speed, pen_height)
+        # Without a plot, these refuse a well without refill and a pen height without axidraw.
+        runs = Refill.from_options(refill, well)
+        names = AxiDraw.from_options(axidraw, speed, pen_height)
+        plotting = None if not plot else PlotOptions(
+            pens=pen_set, fill_pen_mm=fill, plot_order=plot_order,
+            speed=DEFAULT_SPEED if speed is None else float(speed), visible_only=visible_only,
+            refill=runs, axidraw=names)
         return cls(page=page, plot=plotting, max_pixels=max_pixels)
 
 

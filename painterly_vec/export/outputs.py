@@ -19,8 +19,8 @@ import numpy as np
 from ..base.files import write_all_atomic
 from ..base.hexcolors import rgb
 from ..base.limits import check_fill_passes, check_output_pixels
+from ..base.page import CSS_DPI, PrintSize, raster_scale
 from ..errors import OptionError, Setting
-from ..formats.page import CSS_DPI, PrintSize, raster_scale
 from ..plot.groups import PlotGroup
 from ..plot.passes import fill_pass_counts
 from ..plot.paths import Travel
@@ -91,7 +91,7 @@ class Export:
         if pen_previews and options.plot is None:
             raise _previews_need_a_plot()
         if png or pen_previews:
-            export.png_scale  # noqa: B018  (it raises if cairo cannot draw so large)
+            _ = export.png_scale  # raises if cairo cannot draw so large
         export._check_fill(radii)
         return export
 
@@ -186,7 +186,8 @@ class Export:
             raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
         painting = drawing.painting if isinstance(drawing, Plot) else drawing
         outputs: dict[str, bytes] = {}
-        svg = self.svg_text(drawing) if "svg" in kinds or isinstance(drawing, Plot) else ""
+        plot_pdf = "pdf" in kinds and isinstance(drawing, Plot)
+        svg = self.svg_text(drawing) if "svg" in kinds or plot_pdf else ""
         if "svg" in kinds:
             outputs["svg"] = svg.encode("utf-8")
         if "json" in kinds:

@@ -11,16 +11,17 @@ from __future__ import annotations
 import numpy as np
 import vpype as vp
 
+from ..base.page import CSS_DPI
 from ..plot.paths import Paths
 from .outputs import Drawing, Plot
 
-CSS_PX_PER_MM = 96 / 25.4
+CSS_PX_PER_MM = CSS_DPI / 25.4  # vpype's unit is the CSS pixel
 
 
 def plot_document(drawing: Drawing) -> vp.Document:
     """The plot's groups as vpype layers, in CSS pixels (vpype's unit) at the printed size."""
     if not isinstance(drawing, Plot):
-        raise TypeError("plot_document needs a Plot: an export with pens or fill_pen")
+        raise TypeError("plot_document needs a Plot: an export whose options have a plot")
     scale = CSS_PX_PER_MM / drawing.units_per_mm
     document = vp.Document()
     document.page_size = (drawing.painting.width * scale, drawing.painting.height * scale)

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import re
 
+from ..base.page import PrintSize
 from ..strokes.cairo_lib import ffi, lib
 from ..strokes.model import Painting
 from ..strokes.raster import CairoDrawing
-from .page import PrintSize
 
 PT_PER_MM = 72 / 25.4
 PT_PER_CSS_PX = 0.75  # an SVG without a printed size: 96 pixels to the inch

@@ -36,10 +36,10 @@ from ..base.limits import (
     nested_too_deeply,
     visible_radius,
 )
+from ..base.page import parse_length
 from ..errors import InputError, OptionError, shown
 from ..strokes.model import Layer, Painting
 from ..strokes.packed import offsets_from_lengths
-from .page import parse_length
 
 FORMAT = "painterly-vec-strokes"
 VERSION = 1

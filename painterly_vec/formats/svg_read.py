@@ -20,8 +20,8 @@ from pathlib import Path
 
 from ..base.input_files import read_regular_file
 from ..base.limits import largest_visible_radius, nested_too_deeply
+from ..base.page import MM_PER_UNIT
 from ..errors import InputError
-from .page import MM_PER_UNIT
 
 _SVG = "{http://www.w3.org/2000/svg}"
 _INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"

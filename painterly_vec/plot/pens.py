@@ -9,8 +9,8 @@ import numpy as np
 
 from ..base.hexcolors import parse_hex
 from ..base.input_files import read_settings_file, settings_table
+from ..base.page import parse_length
 from ..errors import InputError, OptionError, Setting, shown
-from ..formats.page import parse_length
 
 DEFAULT_PEN_MM = 0.5
 

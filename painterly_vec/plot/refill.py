@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..base.page import MM_PER_UNIT, parse_length
 from ..errors import OptionError, Setting
-from ..formats.page import MM_PER_UNIT, parse_length
 from .flatten import pen_down_lengths
 from .paths import Paths
 

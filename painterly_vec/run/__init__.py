@@ -1,2 +1,2 @@
-"""Where tasks run: this process, local worker processes or a Dask cluster, the same bytes on each.
-"""
+"""Where tasks run: this process, local worker processes or a Dask cluster, the same bytes on
+each."""

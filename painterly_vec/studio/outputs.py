@@ -15,7 +15,7 @@ from ..plot.render import render_plot
 from .jobs import Done, Held
 
 # Download kinds: (suffix, media type).
-KINDS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
+DOWNLOADS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
          "png": (".png", "image/png"), "json": (".json", "application/json"),
          "plot": ("-plot.svg", "image/svg+xml"), "toml": (".toml", "application/toml")}
 PREVIEW_SIDE = 480  # pixels across a pen's preview in the page
@@ -57,6 +57,8 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
         except ValueError:
             raise OptionError(Setting("speed", repr(speed)),
                               " must be a number of mm/s") from None
+        if pens is None and text("fill_pen") is None:
+            options["speed"] = None  # the page keeps a speed for when pens are chosen
         options |= {"pens": pens, "plot_order": query.get("plot_order") == "on",
                     "fill_pen": text("fill_pen"),
                     "visible_only": None if visible in (None, "auto") else visible == "on"}
@@ -67,7 +69,7 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
 def download(done: Done, kind: str, query: Mapping[str, str],
              pen_files: Held | None = None) -> tuple[bytes, str, str]:
     """A download's bytes, file name and media type."""
-    suffix, media = KINDS[kind]
+    suffix, media = DOWNLOADS[kind]
     name = done.stem
     if kind == "toml":
         return done.settings.style.to_toml().encode("utf-8"), name + suffix, media

@@ -33,7 +33,7 @@ from ..plot.pens import DEFAULT_PEN_MM, pens_from_toml
 from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
 from .jobs import Photo, Settings, Studio, error_message
-from .outputs import KINDS, download, plot_estimate
+from .outputs import DOWNLOADS, download, plot_estimate
 from .safety import HostRule, SameOrigin
 
 TEXT_BYTES = 256 * 1024  # a style file, or the settings of a painting
@@ -241,7 +241,7 @@ class _Api:
         """A held painting as a file of the kind asked, to download."""
         done = self.studio.paintings.get(request.path_params["painting"])
         kind = request.path_params["kind"]
-        if done is None or kind not in KINDS:
+        if done is None or kind not in DOWNLOADS:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
             data, name, media = await asyncio.to_thread(

@@ -45,9 +45,8 @@ class Style:
     first), ``curvature`` is f_c, ``blur`` is f_sigma, ``opacity`` is alpha, ``grid`` is f_g.
     ``blur_kernel``, ``cell_test``, ``curve_filter`` and ``stop_test`` choose between the
     author's program ("author", the look of the paper's figures) and the paper's text ("text");
-    see :mod:`painterly_vec.algorithm.reference`, :mod:`painterly_vec.algorithm.planner` and
-    :mod:`painterly_vec.algorithm.trace`.
-    The canvas starts as the author's warm off-white.
+    see :mod:`painterly_vec.algorithm.reference`, :mod:`~painterly_vec.algorithm.planner` and
+    :mod:`~painterly_vec.algorithm.trace`. The canvas starts as the author's warm off-white.
     """
 
     name: str = "Custom"
