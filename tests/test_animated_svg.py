@@ -156,6 +156,19 @@ def test_cli_writes_the_animated_svg(tmp_path, capsys, painting):
     assert "--animated-svg" in capsys.readouterr().err
 
 
+def test_the_animated_svg_prints_at_the_size_asked_as_the_painting_does(tmp_path, painting):
+    photo = tmp_path / "in.png"
+    Image.fromarray(small_photo("astronaut", 96)[16:80]).save(photo)
+    target, still = tmp_path / "anim.svg", tmp_path / "a.svg"
+    assert main(["paint", str(photo), "-o", str(still), "--animated-svg", str(target),
+                 "--size", "80mm", "-q"]) == 0
+    root = re.search(r"<svg [^>]*>", target.read_text()).group(0)
+    assert 'width="80mm"' in root and 'height="53.333mm"' in root  # 96 x 64 px
+    assert root == re.search(r"<svg [^>]*>", still.read_text()).group(0)
+    assert target.read_text() == animated_svg(painting, seconds=6, width="80mm",
+                                                height="53.333mm")
+
+
 def test_a_painting_without_strokes_has_no_step(tmp_path):
     bare = pv.Painting(40, 30, (10, 200, 60), (pv.Layer.empty(8.0, 1.0),))
     text = animated_svg(bare, seconds=1)

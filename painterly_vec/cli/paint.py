@@ -158,7 +158,8 @@ def cmd_paint(args: argparse.Namespace) -> int:
         for preview in pen_preview_paths(args.pen_previews, plot.groups):
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
-    with watch.written(painting, quiet=args.quiet):
+    page = export.page.attributes() if export.page else None
+    with watch.written(painting, quiet=args.quiet, page=page):
         written = export.write(drawing, outputs, pen_previews=args.pen_previews)
     write_emphasis(args, emphasis)  # once the painting's outputs are in place
     if outputs["svg"] is None:

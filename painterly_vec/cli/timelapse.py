@@ -83,10 +83,12 @@ class Watch:
         return watch
 
     @contextmanager
-    def written(self, painting, *, quiet: bool) -> Iterator[None]:
-        """Make the timelapse and the animated SVG in temporary files, then run the block (the
-        run's other outputs) and rename them into place only if it ends well: like the other
-        outputs, none is replaced unless all could be written."""
+    def written(self, painting, *, quiet: bool,
+                page: tuple[str, str] | None = None) -> Iterator[None]:
+        """Make the timelapse and the animated SVG (at the printed size ``page``, the SVG's
+        width and height, if given) in temporary files, then run the block (the run's other
+        outputs) and rename them into place only if it ends well: like the other outputs, none
+        is replaced unless all could be written."""
         made: list[tuple[Path, Path]] = []
         notes = []
         try:
@@ -108,7 +110,9 @@ class Watch:
                 from ..formats.svg_animation import animated_svg
 
                 made.append((_temporary(self.animated_svg), self.animated_svg))
-                write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds))
+                width, height = page or (None, None)
+                write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds,
+                                                            width=width, height=height))
                 notes.append(f"animated SVG, {self.seconds:g} s -> {self.animated_svg}")
             yield
             for temporary, target in made:
