@@ -9,6 +9,7 @@ from PIL import Image
 
 import painterly_vec as pv
 from painterly_vec.cli import main
+from painterly_vec.cli.common import error_text
 from painterly_vec.errors import OptionError
 from painterly_vec.video.timelapse import (
     FPS,
@@ -126,6 +127,17 @@ def test_frame_size_is_bounded_and_even_for_mp4():
     assert (big.width, big.height) == (MAX_SIDE, 960)
     small = plan_timelapse(4000, 3000, ".gif", side=256)
     assert (small.width, small.height) == (256, 192)
+
+
+def test_frames_too_small_for_a_thin_painting_are_refused_not_stretched():
+    with pytest.raises(OptionError) as caught:
+        plan_timelapse(500, 3, ".gif", side=2)
+    assert error_text(caught.value) == ("--timelapse-size 2 would draw a 500 x 3 painting "
+                                        "0.012 pixels across; give at least 167")
+    thin = plan_timelapse(500, 3, ".gif", side=167)
+    assert (thin.width, thin.height) == (167, 1)
+    with pytest.raises(OptionError, match="a painting this thin has no timelapse"):
+        plan_timelapse(3000, 1, ".mp4")
 
 
 def test_a_smaller_frame_is_the_painting_scaled(painting, tmp_path):

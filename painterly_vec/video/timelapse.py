@@ -77,6 +77,7 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
     elif isinstance(side, bool) or not isinstance(side, int) or not 2 <= side <= MAX_SIDE:
         raise OptionError(Setting("timelapse_size", repr(side)),
                           f" must be a whole number of pixels from 2 to {MAX_SIDE}")
+    _check_shorter_side(width, height, side)
     sides = [max(1, round(n * side / longest)) for n in (width, height)]
     if suffix == ".mp4":  # the encoder's 4:2:0 colour needs even sides
         sides = [max(2, 2 * round(n / 2)) for n in sides]
@@ -90,6 +91,19 @@ def plan_timelapse(width: int, height: int, suffix: str, *, seconds: float = DEF
                           f"at {FPS} a second; a timelapse has at most {MAX_FRAMES:,} "
                           f"({MAX_FRAMES // FPS} s)")
     return TimelapsePlan(sides[0], sides[1], drawing, held if suffix == ".mp4" else 0)
+
+
+def _check_shorter_side(width: int, height: int, side: int) -> None:
+    """:class:`OptionError` if frames ``side`` pixels long would make the painting's shorter
+    side less than a pixel: it would be stretched to one, and the picture distorted."""
+    longest, shortest = max(width, height), min(width, height)
+    if shortest * side >= longest:
+        return
+    needed = math.ceil(longest / shortest)
+    what = (f"give at least {needed}" if needed <= MAX_SIDE
+            else f"a painting this thin has no timelapse (frames are at most {MAX_SIDE} long)")
+    raise OptionError(Setting("timelapse_size", str(side)), f" would draw a {width} x {height} "
+                      f"painting {shortest * side / longest:.2g} pixels across; {what}")
 
 
 def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.ndarray]:
