@@ -2,8 +2,10 @@
 
 Per portrait, painted without a map and with the automatic one: the strokes, the grey SSIM to
 the photo of each detected face's box (mean over the faces), the seconds of the automatic map
-alone against those of paint(), and the seconds of paint() given the map (best of
-``--repeat``, the timings interleaved).
+alone against those of paint(): as a single run pays them, its cascades loaded first ("map s"),
+and with them already loaded, as a video's later frames or a batch worker's later photos pay
+them ("warm s"); and the seconds of paint() given the map (best of ``--repeat``, the timings
+interleaved).
 Portraits: scikit-image's astronaut; the astronaut scaled to 1536 px (painted at the 1,000 px
 working size, the map resized to it); six faces of scikit-image's LFW subset in a 3 x 2 grid.
 Run:
@@ -30,7 +32,14 @@ import skimage.data
 from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
+from painterly_vec.algorithm import emphasis as emphasis_module
 from painterly_vec.algorithm.emphasis import Detector, emphasis_map
+
+
+def cold_map(photo: np.ndarray) -> np.ndarray:
+    """The automatic map as a single run makes it: the cascades loaded first."""
+    emphasis_module._CASCADES.clear()  # the cascades the process has read
+    return emphasis_map("auto", photo)[0]
 
 
 def lfw_grid() -> np.ndarray:
@@ -121,14 +130,15 @@ def main() -> None:
           f"{args.repeat}, OpenCV with {cv2.getNumThreads()} threads")
     print(f"{'portrait':<22}{'faces':>6}{'strokes':>9}{'with':>8}{'ratio':>7}"
           f"{'SSIM':>7}{'with':>7}{'gain':>7}{'paint s':>9}{'map s':>7}{'share':>7}"
-          f"{'given s':>8}")
+          f"{'warm s':>7}{'share':>7}{'given s':>8}")
     for name, photo in portraits().items():
         boxes = Detector().face_boxes(photo)
         emphasis, _ = emphasis_map("auto", photo)
         without = pv.paint(photo, args.style, seed=0)
         with_map = pv.paint(photo, args.style, seed=0, emphasis=emphasis)
-        paint_s, map_s, given_s = best_seconds(
+        paint_s, map_s, warm_s, given_s = best_seconds(
             [lambda p=photo: pv.paint(p, args.style, seed=0),
+             lambda p=photo: cold_map(p),
              lambda p=photo: emphasis_map("auto", p),
              lambda p=photo, e=emphasis: pv.paint(p, args.style, seed=0, emphasis=e)],
             args.repeat)
@@ -137,7 +147,7 @@ def main() -> None:
         print(f"{name:<22}{len(boxes):>6}{without.stroke_count:>9}{with_map.stroke_count:>8}"
               f"{with_map.stroke_count / without.stroke_count:>7.3f}{plain:>7.3f}{sharp:>7.3f}"
               f"{sharp - plain:>+7.3f}{paint_s:>9.3f}{map_s:>7.3f}{map_s / paint_s:>7.1%}"
-              f"{given_s:>8.3f}")
+              f"{warm_s:>7.3f}{warm_s / paint_s:>7.1%}{given_s:>8.3f}")
     if args.video:
         video_rows(args.style, args.frames)
     if args.figure is not None:

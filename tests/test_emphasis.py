@@ -108,6 +108,19 @@ def test_auto_finds_astronauts_face_and_is_deterministic():
     assert middle.min() > 200 and np.median(first) < 64
 
 
+def test_maps_made_in_threads_at_once_are_those_made_one_by_one(chelsea):
+    from concurrent.futures import ThreadPoolExecutor
+
+    import skimage.data
+
+    # A face found by the frontal cascade; none, so that the profile one searches too.
+    photos = [skimage.data.astronaut(), chelsea] * 4
+    alone = [emphasis_map("auto", photo)[0] for photo in photos]
+    with ThreadPoolExecutor(3) as pool:
+        together = list(pool.map(lambda photo: emphasis_map("auto", photo)[0], photos))
+    assert all(np.array_equal(a, b) for a, b in zip(alone, together, strict=True))
+
+
 def test_auto_on_a_photo_without_faces_is_saliency_alone(chelsea):
     emphasis, _ = emphasis_map("auto", chelsea)
     assert not len(Detector().face_boxes(chelsea))

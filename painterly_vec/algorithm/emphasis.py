@@ -14,13 +14,15 @@ reference.
 
 A map is held as 8-bit grey at the photo's size, so that the map written out
 (``--emphasis-out``) paints the same strokes when it is read back. ``auto`` finds it in the
-photo: faces from the Haar cascades inside OpenCV's wheel (frontal and profile, both ways
-round) and spectral-residual saliency from opencv-contrib, combined and smoothed, on a copy of
-at most :data:`ANALYSIS_SIDE` pixels (so its time does not grow with the photo).
+photo: faces from the Haar cascades inside OpenCV's wheel (frontal, or where it finds none,
+profile both ways round) and spectral-residual saliency from opencv-contrib, combined and
+smoothed, on a copy of at most :data:`ANALYSIS_SIDE` pixels (so its time does not grow with the
+photo).
 """
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
 import cv2
@@ -39,8 +41,9 @@ SHARPEN = 4.0
 # The analysis copy's longer side: its smallest face sought (below) is the cascades' 20-pixel
 # window, and the cascades' time grows with its pixels.
 ANALYSIS_SIDE = 200
-# Faces: the frontal and profile cascades OpenCV ships; a face smaller than this share of the
-# analysis copy's shorter side is not looked for (smaller ones take most of the time).
+# Faces: the frontal and profile cascades OpenCV ships (alt2 is the smallest frontal one, and
+# the quickest to load); a face smaller than this share of the analysis copy's shorter side is
+# not looked for (smaller ones take most of the time).
 FRONTAL = "haarcascade_frontalface_alt2.xml"
 PROFILE = "haarcascade_profileface.xml"
 FACE_SCALE_STEP = 1.3
@@ -120,29 +123,51 @@ def load_map(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
     return emphasis
 
 
-class Detector:
-    """The face cascades, loaded once (a video's frames share them)."""
+# The cascades as read (their XML takes longer to read than a search of a small photo), kept
+# for every later map of the process: a video's frames, a batch worker's photos, the studio's
+# paintings (each in a thread of its own). A CascadeClassifier keeps its working buffers in
+# itself, so a search holds its cascade's lock.
+_CASCADES: dict[str, tuple[cv2.CascadeClassifier, threading.Lock]] = {}
+_READING = threading.Lock()
 
-    def __init__(self) -> None:
-        folder = cv2.data.haarcascades  # type: ignore[attr-defined]  # not in OpenCV's stubs
-        self.cascades = [cv2.CascadeClassifier(folder + name)
-                         for name in (FRONTAL, PROFILE)]
-        if any(cascade.empty() for cascade in self.cascades):
-            raise InputError("OpenCV's face cascades are missing from its installation")
+
+def _cascade(name: str) -> tuple[cv2.CascadeClassifier, threading.Lock]:
+    """OpenCV's bundled cascade ``name``, read once per process, and the lock of its use."""
+    with _READING:
+        if name not in _CASCADES:
+            folder = cv2.data.haarcascades  # type: ignore[attr-defined]  # not in OpenCV's stubs
+            cascade = cv2.CascadeClassifier(folder + name)
+            if cascade.empty():
+                raise InputError("OpenCV's face cascades are missing from its installation")
+            _CASCADES[name] = cascade, threading.Lock()
+        return _CASCADES[name]
+
+
+def _search(name: str, grey: np.ndarray, side: int,
+            flipped: bool = False) -> list[tuple[int, int, int, int]]:
+    """The boxes (x, y, w, h) the cascade ``name`` finds in a grey image, at least ``side``
+    pixels; ``flipped``: in its mirror image, given in the image's own pixels."""
+    view = np.ascontiguousarray(grey[:, ::-1]) if flipped else grey
+    cascade, lock = _cascade(name)
+    with lock:
+        boxes = cascade.detectMultiScale(view, FACE_SCALE_STEP, FACE_NEIGHBOURS,
+                                         minSize=(side, side))
+    width = grey.shape[1]
+    return [(width - x - w if flipped else x, y, w, h)
+            for x, y, w, h in np.reshape(boxes, (-1, 4)).tolist()]
+
+
+class Detector:
+    """Faces and the automatic map; the cascades are read once per process (see
+    :func:`_cascade`)."""
 
     def faces(self, grey: np.ndarray) -> np.ndarray:
-        """Face boxes (x, y, w, h) found in a grey image, sorted: frontal, and profile
-        facing either way."""
+        """Face boxes (x, y, w, h) found in a grey image, sorted: frontal ones, or where there
+        are none, profiles facing either way (two more searches, the costlier cascade)."""
         side = max(8, round(min(grey.shape) * MIN_FACE_SHARE))
-        width = grey.shape[1]
-        found = []
-        frontal, profile = self.cascades
-        for cascade, flipped in ((frontal, False), (profile, False), (profile, True)):
-            view = np.ascontiguousarray(grey[:, ::-1]) if flipped else grey
-            boxes = cascade.detectMultiScale(view, FACE_SCALE_STEP, FACE_NEIGHBOURS,
-                                             minSize=(side, side))
-            for x, y, w, h in np.reshape(boxes, (-1, 4)).tolist():
-                found.append((width - x - w if flipped else x, y, w, h))
+        found = _search(FRONTAL, grey, side)
+        if not found:
+            found = _search(PROFILE, grey, side) + _search(PROFILE, grey, side, flipped=True)
         return np.array(sorted(found), dtype=np.int64).reshape(-1, 4)
 
     def face_boxes(self, image: np.ndarray) -> np.ndarray:
