@@ -11,7 +11,13 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.algorithm.emphasis import Detector, emphasis_map, fit_map, threshold_scale
+from painterly_vec.algorithm.emphasis import (
+    STROKE_SLOPE,
+    Detector,
+    emphasis_map,
+    fit_map,
+    threshold_scale,
+)
 from painterly_vec.algorithm.planner import cell_count, plan_starts
 from painterly_vec.algorithm.quality import coverage
 from painterly_vec.cli import main
@@ -78,13 +84,18 @@ def test_the_threshold_scale_acts_per_cell(reading):
 
 
 def test_the_scale_runs_from_twice_t_on_black_to_a_sixteenth_on_white():
-    levels = np.array([[0] * 4 + [51] * 5 + [255]], dtype=np.uint8)  # mean exponent 0
-    assert np.allclose(threshold_scale(levels, 1.0, (1, 10)), [[2.0] * 4 + [1.0] * 5 + [1 / 16]])
-    assert np.allclose(threshold_scale(levels, 0.0, (1, 10)), 1.0)
-    # A map brighter on average moves strokes rather than adding them: all white is no map.
-    assert np.allclose(threshold_scale(np.full((2, 2), 255, np.uint8), 1.0, (2, 2)), 1.0)
-    bright = threshold_scale(np.array([[0, 255, 255, 255]], np.uint8), 1.0, (1, 4))
-    assert np.isclose(np.log2(bright).mean(), 0) and np.isclose(bright[0, 0] / bright[0, 1], 32)
+    # Dark enough that the strokes estimated, mean(scale^-STROKE_SLOPE), are under 1: as it is.
+    levels = np.array([[0] * 16 + [51] + [255]], dtype=np.uint8)
+    assert np.allclose(threshold_scale(levels, 1.0, (1, 18)), [[2.0] * 16 + [1.0] + [1 / 16]])
+    assert np.allclose(threshold_scale(levels, 0.0, (1, 18)), 1.0)
+    # A brighter map moves strokes rather than adding them: raised evenly until the estimate
+    # is 1 (all white is no map), black still 32 times white.
+    assert np.array_equal(threshold_scale(np.full((2, 2), 255, np.uint8), 1.0, (2, 2)),
+                          np.ones((2, 2)))
+    for row in ([0] * 4 + [51] * 5 + [255], [0, 255, 255, 255]):
+        bright = threshold_scale(np.array([row], np.uint8), 1.0, (1, len(row)))
+        assert np.isclose(np.mean(bright ** -STROKE_SLOPE), 1)
+        assert np.isclose(bright[0, 0] / bright[0, -1], 32)
 
 
 def test_a_map_follows_the_photo_to_the_working_size(astronaut):

@@ -6,10 +6,10 @@ image over the photo, white where detail matters most. It scales the threshold o
 cell (see :mod:`.planner`): the style's ``emphasis`` strength s makes a cell of
 emphasis e (0 black .. 1 white) paint at T * 2^(s (LOOSEN (1 - e) - SHARPEN e)): at s = 1, twice
 T on black and T / 16 on white, T itself at e = 0.2. The background, which is most of a photo,
-loosens a little and pays for the few cells that sharpen much. A map brighter on average than
-that (faces filling the frame) would sharpen nearly everything: its thresholds are raised
-evenly until their geometric mean is T, so that emphasis moves strokes rather than adds them.
-The first layer still covers every pixel, as bare canvas is infinitely far from any
+loosens a little and pays for the few cells that sharpen much. Where that would add strokes
+(faces filling the frame), the thresholds are raised evenly until the strokes estimated as
+T^-STROKE_SLOPE per cell are those without a map, so that emphasis moves strokes rather than
+adds them. The first layer still covers every pixel, as bare canvas is infinitely far from any
 reference.
 
 A map is held as 8-bit grey at the photo's size, so that the map written out
@@ -34,10 +34,17 @@ from ..formats.images import convert_to_rgb8, decode_image, read_image_bytes
 
 # log2 of the threshold's factor on black, and of its inverse on white, at strength 1. Measured
 # on astronaut in Impressionist (bench/bench_emphasis.py): 1 and 4 paint the face's features
-# with 2% fewer strokes than no map; at 1 and 3 the face is coarser, and less than 1 costs
-# strokes over the whole background.
+# with fewer strokes than no map (2% before the raising below, 7% with it); at 1 and 3 the face
+# is coarser, and less than 1 costs strokes over the whole background.
 LOOSEN = 1.0
 SHARPEN = 4.0
+# Strokes fall about as T^-STROKE_SLOPE: painted at 2^(+-1/2) T, astronaut has 0.79 and 1.21
+# times the strokes (a slope of 0.6), the LFW grid 0.72 and 1.39 (0.95). A map's thresholds are
+# raised until that estimate is the count without a map. A geometric mean of T (a slope of 0)
+# let the LFW grid, faces nearly everywhere, paint 31% more strokes: a cell loosened gives back
+# fewer strokes than one sharpened as much takes. At 0.5 it paints 13% more, at 1 the face
+# detail gained falls by a third.
+STROKE_SLOPE = 0.7
 # The analysis copy's longer side: its smallest face sought (below) is the cascades' 20-pixel
 # window, and the cascades' time grows with its pixels.
 ANALYSIS_SIDE = 200
@@ -64,7 +71,11 @@ def threshold_scale(emphasis: np.ndarray, strength: float,
         emphasis = cv2.resize(emphasis, (width, height), interpolation=cv2.INTER_AREA)
     level = emphasis.astype(np.float32) * np.float32(1 / 255)
     exponent = np.float32(strength) * (LOOSEN - (LOOSEN + SHARPEN) * level)
-    exponent -= min(0.0, float(exponent.mean()))  # a geometric mean of thresholds below T
+    # Raised evenly until mean(scale^-STROKE_SLOPE) is at most 1: strokes held at about the
+    # count without a map. Measured from the lowest exponent, so that a uniform map is 1 exactly.
+    lowest = float(exponent.min())
+    spread = np.exp2(np.float64(-STROKE_SLOPE) * (exponent - np.float32(lowest)))
+    exponent += np.float32(max(0.0, np.log2(spread.mean()) / STROKE_SLOPE - lowest))
     return np.exp2(exponent)
 
 
