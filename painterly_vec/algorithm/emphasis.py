@@ -23,6 +23,8 @@ photo).
 from __future__ import annotations
 
 import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import cv2
@@ -123,15 +125,33 @@ def read_map(path: Path, height: int, width: int,
 
 def load_map(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
     """The emphasis map in an image file, at its own size (see :func:`read_map`)."""
-    name = f"emphasis map {str(path)!r}"
+    return decode_map(read_map_bytes(path, max_pixels), str(path), max_pixels)
+
+
+def read_map_bytes(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> bytes:
+    """A map file's bytes, refused as a photo's would be (beyond the budget, not a file) before
+    it is read whole; for a batch, whose caller reads the maps and its workers decode them."""
+    with _named_map(str(path)):
+        return read_image_bytes(path, max_pixels)
+
+
+def decode_map(data: bytes, name: str, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """The emphasis map in the bytes of the image file ``name``, at its own size: what
+    :func:`load_map` gives for that file."""
+    with _named_map(name):
+        return as_map(decode_image(data, name, max_pixels))
+
+
+@contextmanager
+def _named_map(name: str) -> Iterator[None]:
+    """An :class:`InputError` about ``name`` says it is the emphasis map."""
+    said = f"emphasis map {name!r}"
     try:
-        emphasis = as_map(decode_image(read_image_bytes(path, max_pixels), str(path),
-                                       max_pixels))
+        yield
     except InputError as error:  # "input 'x.png' is empty": say which input
-        renamed = error.replaced(f"input {str(path)!r}", name)
-        parts = renamed.parts if name in str(renamed) else (f"{name}: ", *error.parts)
+        renamed = error.replaced(f"input {name!r}", said)
+        parts = renamed.parts if said in str(renamed) else (f"{said}: ", *error.parts)
         raise InputError(*parts) from None
-    return emphasis
 
 
 # The cascades as read (their XML takes longer to read than a search of a small photo), kept
