@@ -239,3 +239,88 @@ def test_an_executor_of_the_callers_is_kept_busy_and_its_broken_pool_reported(tm
         outcomes = list(Engine(executor=pool).run(always_die, [(n, (n,)) for n in range(4)]))
     assert len(outcomes) == 4
     assert all(isinstance(o.error, WorkerDied) for o in outcomes)
+
+
+@pytest.fixture(scope="module")
+def masks(photos, tmp_path_factory) -> Path:
+    """Hand-painted maps of three of the photos, of two types and one of another shape; rocket
+    has none."""
+    import cv2
+    import numpy as np
+
+    folder = tmp_path_factory.mktemp("masks")
+    face = cv2.imread(str(Path(__file__).parent / "data" / "emphasis-mask.png"),
+                      cv2.IMREAD_GRAYSCALE)
+    cv2.imwrite(str(folder / "astronaut.png"), cv2.resize(face, (64, 64)))
+    ramp = np.tile(np.linspace(0, 255, 40).astype(np.uint8), (30, 1))
+    cv2.imwrite(str(folder / "chelsea.jpg"), ramp)  # another shape: stretched, as paint does
+    cv2.imwrite(str(folder / "coffee.png"), np.dstack([ramp] * 3 + [255 - ramp]))
+    return folder
+
+
+@pytest.fixture(scope="module")
+def painted_one_by_one(photos, masks, tmp_path_factory) -> dict[str, bytes]:
+    """What paint --emphasis MAP writes for each photo that has a map."""
+    out = tmp_path_factory.mktemp("paint")
+    for name, suffix in (("astronaut", "png"), ("chelsea", "jpg"), ("coffee", "png")):
+        assert main(["paint", str(photos / f"{name}.png"), "-o", str(out / f"{name}.svg"),
+                     "--json", str(out / f"{name}.json"), "--seed", "3", "-q",
+                     "--emphasis", str(masks / f"{name}.{suffix}")]) == 0
+    return outputs(out)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_folder_of_maps_paints_each_image_as_paint_does(photos, masks, painted_one_by_one,
+                                                          workers, tmp_path, capsys):
+    out = tmp_path / "out"
+    code = main(["batch", str(photos), "-o", str(out), "--json", "--seed", "3", "-q",
+                 "--workers", workers, "--emphasis", str(masks)])
+    err = capsys.readouterr().err
+    assert outputs(out) == painted_one_by_one
+    assert code == 1 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert "rocket.png: no emphasis map " in err and repr(str(masks / "rocket.*")) in err
+    assert "--emphasis folder" in err
+
+
+def test_a_folder_of_maps_that_cannot_be_used_is_refused_up_front(photos, masks, tmp_path,
+                                                                   capsys):
+    out = tmp_path / "out"
+    cases = [(tmp_path / "nowhere", "does not exist"), (masks / "chelsea.jpg", "is a file"),
+             (photos, "holds the input")]
+    for given, words in cases:
+        assert run(str(photos), "-o", str(out), "--emphasis", str(given)) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"--emphasis {str(given)!r}" in err, err
+        assert words in err, err
+    twice = tmp_path / "twice"
+    twice.mkdir()
+    for name in ("coffee.png", "coffee.jpg"):
+        (twice / name).write_bytes((masks / "coffee.png").read_bytes())
+    assert run(str(photos / "coffee.png"), "-o", str(out), "--emphasis", str(twice)) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "are both maps of" in err and "coffee.jpg" in err, err
+    with pytest.raises(OptionError, match=r"emphasis = 'map.png' must be 'auto' or a folder "
+                                          r"of emphasis maps .*; it does not exist"):
+        paint_many([], out_dir=tmp_path / "never", emphasis="map.png")
+    with pytest.raises(OptionError, match=r"emphasis = 3 must be 'auto' or a folder"):
+        paint_many([], out_dir=tmp_path / "never", emphasis=3)  # type: ignore[arg-type]
+    assert not out.exists()
+
+
+def test_a_map_over_the_budget_fails_its_image_alone_within_the_memory_limit(photos,
+                                                                              tmp_path):
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "astronaut.png").write_bytes(png_claiming(30000, 30000))  # refused by its header
+    with (maps / "coffee.png").open("wb") as file:  # sparse: no disk, over the byte budget
+        file.truncate(8 * 5000 + (16 << 20) + 1)
+    out = tmp_path / "out"
+    [result] = run_limited([["batch", str(photos / "astronaut.png"), str(photos / "coffee.png"),
+                             "-o", str(out), "--workers", "1", "-q", "--max-pixels", "5000",
+                             "--emphasis", str(maps)]], tmp_path)
+    lines = result["stderr"].strip().splitlines()
+    assert result["code"] == 1 and len(lines) == 2 and "Traceback" not in result["stderr"]
+    assert "emphasis map" in lines[0] and "30000 x 30000" in lines[0], lines
+    assert "emphasis map" in lines[1] and "coffee.png' is 16 MiB" in lines[1], lines
+    assert not out.exists() or not any(out.iterdir())
+    assert result["seconds"] < 10

@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..algorithm.worksize import WORK_SIZE, check_work_size
 from ..base.files import real_path, write_bytes_atomic
@@ -24,6 +24,10 @@ from ..export.outputs import KINDS, Export
 from ..formats.images import IMAGE_SUFFIXES, read_image_bytes
 from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
 from ..style import Style, load_style
+from .maps import check_emphasis, find_maps, missing_map
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 @dataclass(frozen=True)
@@ -32,7 +36,8 @@ class BatchSettings:
 
     ``outputs`` holds "svg" and any of "png", "pdf", "json"; ``options`` the print and plot
     options of every image (each image's printed size follows its own shape); ``emphasis`` is
-    None or "auto" (each image's own emphasis map, see :mod:`painterly_vec.algorithm.emphasis`).
+    None or "auto" (each image's own emphasis map, see :mod:`painterly_vec.algorithm.emphasis`);
+    a folder of maps is read by :func:`paint_many`, which gives each task its image's map.
     """
 
     style: Style
@@ -48,7 +53,7 @@ class BatchSettings:
                               f"{', '.join(KINDS)}")
         if self.emphasis not in (None, "auto"):
             raise OptionError(Setting("emphasis", shown(self.emphasis)), " must be None or "
-                              "'auto' (a batch finds each image's map)")
+                              "'auto' (paint_many gives each task its map from a folder)")
         check_work_size(self.work_size)
 
 
@@ -133,23 +138,35 @@ def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str,
     return {kind: out_dir / f"{source.stem}.{kind}" for kind in kinds}
 
 
-def paint_image(name: str, data: bytes, settings: BatchSettings) -> dict[str, Any]:
+def paint_image(name: str, data: bytes, settings: BatchSettings,
+                emphasis_file: tuple[str, bytes] | None = None) -> dict[str, Any]:
     """The task: an image's bytes in, its outputs' bytes out (and its stroke count and note).
 
+    ``emphasis_file`` is the name and bytes of the image's emphasis map file, if it has one.
     The output is the same, byte for byte, in any process on any machine.
     """
+    from ..algorithm.emphasis import decode_map, fit_map
     from ..algorithm.painter import paint
     from ..formats.images import convert_to_rgb8, decode_image
 
-    image, note = convert_to_rgb8(decode_image(data, name, settings.options.max_pixels))
+    max_pixels = settings.options.max_pixels
+    image, note = convert_to_rgb8(decode_image(data, name, max_pixels))
     export = Export.prepare(settings.options, image.shape[1], image.shape[0],
                             seed=settings.seed, radii=settings.style.radii,
                             png="png" in settings.outputs)
+    emphasis: str | np.ndarray | None = settings.emphasis
+    notes = [note] if note else []
+    if emphasis_file is not None:  # as paint --emphasis FILE reads it
+        map_name, map_data = emphasis_file
+        emphasis, map_notes = fit_map(decode_map(map_data, map_name, max_pixels),
+                                      image.shape[0], image.shape[1],
+                                      f"emphasis map {map_name!r}")
+        notes += map_notes
     painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size,
-                     emphasis=settings.emphasis)
+                     emphasis=emphasis)
     files = export.encode(export.build(painting), settings.outputs)
-    return {"files": files,
-            "strokes": painting.stroke_count, "note": note, "peak_mb": peak_memory_mb()}
+    return {"files": files, "strokes": painting.stroke_count,
+            "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 
 # long: its docstring is the batch's reference (some 55 lines); the body is some 30
@@ -180,8 +197,10 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     work_size : int or None
         Paint an image whose longer side is larger as if scaled to this many pixels (None:
         every pixel).
-    emphasis : "auto", optional
-        Fine strokes on each image's faces and salient regions.
+    emphasis : "auto", str or Path, optional
+        Fine strokes on each image's faces and salient regions ("auto"), or where a folder's
+        map of the image's name (``<folder>/<stem>.png`` or another image type) is white, as
+        ``paint --emphasis`` paints with that file; an image without one fails alone.
     workers : int, optional
         Local worker processes (default: every core; 1 paints in this process).
     scheduler : str, optional
@@ -212,13 +231,16 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     """
     started = time.perf_counter()
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
+    check_emphasis(emphasis)
     kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
     settings = BatchSettings(style=load_style(style),
                              seed=seed, outputs=kinds, options=options or OutputOptions(),
-                             work_size=work_size, emphasis=emphasis)
+                             work_size=work_size, emphasis="auto" if emphasis == "auto" else None)
     sources = collect_images(inputs)
     out_dir = Path(out_dir)
     _check_out_dir(out_dir, sources, settings.outputs)
+    folder = None if emphasis in (None, "auto") else Path(emphasis)
+    maps = None if folder is None else find_maps(folder, sources)
     report = BatchReport()
 
     def record(result: ImageResult) -> None:
@@ -230,7 +252,7 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     out_dir.mkdir(exist_ok=True)
     try:
         with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
-            for outcome in engine.run(paint_image, _tasks(todo, settings, record)):
+            for outcome in engine.run(paint_image, _tasks(todo, settings, record, folder, maps)):
                 record(_finish(outcome, out_dir, settings))
     except EngineLost as lost:  # what was finished is written; the rest waits for a rerun
         report.stopped = str(lost)
@@ -268,16 +290,33 @@ def _check_out_dir(out_dir: Path, sources: Sequence[Path], kinds: Sequence[str])
 
 
 def _tasks(sources: Sequence[Path], settings: BatchSettings,
-           record: Callable[[ImageResult], None]
-           ) -> Iterator[tuple[Path, tuple[str, bytes, BatchSettings]]]:
-    """Each image's task, its file read only when a worker is free for it."""
+           record: Callable[[ImageResult], None], folder: Path | None = None,
+           maps: dict[Path, Path] | None = None) -> Iterator[tuple[Path, tuple]]:
+    """Each image's task, its file (and its map's, from ``maps`` of ``folder``) read only when
+    a worker is free for it."""
     for source in sources:
         try:
-            data = read_image_bytes(source, settings.options.max_pixels)
+            task = _task(source, settings, folder, maps)
         except InputError as error:  # one image's problem does not stop the batch
             record(ImageResult(source, "failed", error=str(error), error_parts=error.parts))
             continue
-        yield source, (str(source), data, settings)
+        yield source, task
+
+
+def _task(source: Path, settings: BatchSettings, folder: Path | None,
+          maps: dict[Path, Path] | None) -> tuple:
+    """:func:`paint_image`'s arguments for an image: its bytes, and its map's if there is a
+    folder of maps (each bound by the pixel budget before it is read)."""
+    max_pixels = settings.options.max_pixels
+    data = read_image_bytes(source, max_pixels)
+    if folder is None or maps is None:
+        return str(source), data, settings
+    if source not in maps:
+        raise missing_map(source, folder)
+    from ..algorithm.emphasis import read_map_bytes
+
+    return str(source), data, settings, (str(maps[source]), read_map_bytes(maps[source],
+                                                                            max_pixels))
 
 
 def _finish(outcome: Outcome, out_dir: Path, settings: BatchSettings) -> ImageResult:

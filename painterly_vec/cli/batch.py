@@ -22,6 +22,7 @@ from .common import (
     output_options,
     quiet_dask_logs,
 )
+from .emphasis import emphasis_value
 
 
 def add_batch_parser(commands) -> None:
@@ -42,8 +43,10 @@ def add_batch_parser(commands) -> None:
     add_work_size(batch)
     add_max_pixels(batch)
     add_engine_options(batch)
-    batch.add_argument("--emphasis", choices=["auto"],
-                       help="auto: fine strokes on each image's faces and salient regions")
+    batch.add_argument("--emphasis", metavar="auto|DIR", type=emphasis_value,
+                       help="where to spend fine strokes: auto for each image's faces and "
+                            "salient regions, or a folder of grey maps, DIR/<name>.png (or "
+                            "another image type) over each image <name>.* (white: most detail)")
 
 
 def cmd_batch(args: argparse.Namespace) -> int:

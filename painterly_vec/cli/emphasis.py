@@ -12,14 +12,14 @@ from ..base.files import real_path
 from .common import PROG, UsageError, check_output
 
 
-def _emphasis_value(text: str) -> str:
+def emphasis_value(text: str) -> str:
     if not text.strip():  # Path("") would be the current folder
         raise argparse.ArgumentTypeError("an empty value names no map: give a file or auto")
     return text
 
 
 def add_emphasis_option(parser: argparse.ArgumentParser, over: str = "the photo") -> None:
-    parser.add_argument("--emphasis", metavar="FILE|auto", type=_emphasis_value,
+    parser.add_argument("--emphasis", metavar="FILE|auto", type=emphasis_value,
                         help=f"where to spend fine strokes: a grey image over {over} (white: "
                              "most detail), or auto for faces and salient regions; the style's "
                              "emphasis setting (0..1, default 1) says how strongly")
