@@ -324,3 +324,16 @@ def test_a_map_over_the_budget_fails_its_image_alone_within_the_memory_limit(pho
     assert "emphasis map" in lines[1] and "coffee.png' is 16 MiB" in lines[1], lines
     assert not out.exists() or not any(out.iterdir())
     assert result["seconds"] < 10
+
+
+def test_what_was_done_to_a_photo_is_a_note_as_paint_says_it(tmp_path, capsys):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    skimage.io.imsave(folder / "grey.png", small_photo("camera", 48), check_contrast=False)
+    skimage.io.imsave(folder / "colour.png", small_photo("astronaut", 48), check_contrast=False)
+    assert main(["batch", str(folder), "-o", str(tmp_path / "out"), "--workers", "1"]) == 0
+    notes = [line for line in capsys.readouterr().err.splitlines() if ": note: " in line]
+    assert notes == [f"painterly-vec: note: {folder / 'grey.png'}: grey, painted as RGB"]
+    assert main(["batch", str(folder), "-o", str(tmp_path / "again"), "--workers", "1",
+                 "-q"]) == 0
+    assert capsys.readouterr().err == ""

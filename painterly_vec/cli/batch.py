@@ -59,7 +59,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
     sources = collect_images(args.inputs)
     if args.scheduler is not None:
         quiet_dask_logs()
-    progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty())
+    progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty(),
+                         notes=not args.quiet)
     report = paint_many(sources, style, out_dir=args.output, seed=args.seed, png=args.png,
                         pdf=args.pdf, json=args.json, options=options,
                         work_size=args.work_size, emphasis=args.emphasis,
@@ -79,10 +80,11 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
 
 class _Progress:
-    """A line per failed image; on a terminal, images done, images per second, time left."""
+    """A line per failed image, and per note on a painted one (what was done to the photo or
+    its map, as ``paint`` says it); on a terminal, images done, images per second, time left."""
 
-    def __init__(self, total: int, show: bool) -> None:
-        self.total, self.show = total, show
+    def __init__(self, total: int, show: bool, notes: bool = False) -> None:
+        self.total, self.show, self.notes = total, show, notes
         self.started, self.seen, self.painted = time.perf_counter(), 0, 0
 
     def __call__(self, result) -> None:
@@ -93,6 +95,9 @@ class _Progress:
             message = (in_words(result.error_parts, FLAGS) if result.error_parts
                        else result.error)
             print(f"{PROG}: error: {message}", file=sys.stderr)
+        if self.notes and result.status == "painted" and result.note:
+            self._clear()
+            print(f"{PROG}: note: {result.source}: {result.note}", file=sys.stderr)
         if self.show and result.status == "painted":
             rate = self.painted / (time.perf_counter() - self.started)
             left = duration((self.total - self.seen) / rate)
