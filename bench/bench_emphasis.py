@@ -33,7 +33,7 @@ from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
 from painterly_vec.algorithm import emphasis as emphasis_module
-from painterly_vec.algorithm.emphasis import Detector, emphasis_map
+from painterly_vec.algorithm.emphasis import emphasis_map, face_boxes
 
 
 def cold_map(photo: np.ndarray) -> np.ndarray:
@@ -132,7 +132,7 @@ def main() -> None:
           f"{'SSIM':>7}{'with':>7}{'gain':>7}{'paint s':>9}{'map s':>7}{'share':>7}"
           f"{'warm s':>7}{'share':>7}{'given s':>8}")
     for name, photo in portraits().items():
-        boxes = Detector().face_boxes(photo)
+        boxes = face_boxes(photo)
         emphasis, _ = emphasis_map("auto", photo)
         without = pv.paint(photo, args.style, seed=0)
         with_map = pv.paint(photo, args.style, seed=0, emphasis=emphasis)

@@ -13,8 +13,8 @@ import pytest
 import painterly_vec as pv
 from painterly_vec.algorithm.emphasis import (
     STROKE_SLOPE,
-    Detector,
     emphasis_map,
+    face_boxes,
     fit_map,
     threshold_scale,
 )
@@ -110,7 +110,7 @@ def test_auto_finds_astronauts_face_and_is_deterministic():
     import skimage.data
 
     photo = skimage.data.astronaut()
-    [(x, y, w, h)] = Detector().face_boxes(photo).tolist()
+    [(x, y, w, h)] = face_boxes(photo).tolist()
     assert 170 < x + w / 2 < 280 and 60 < y + h / 2 < 170  # her face, in the photo's pixels
     first, notes = emphasis_map("auto", photo)
     assert notes == [] and first.shape == photo.shape[:2] and first.dtype == np.uint8
@@ -134,7 +134,7 @@ def test_maps_made_in_threads_at_once_are_those_made_one_by_one(chelsea):
 
 def test_auto_on_a_photo_without_faces_is_saliency_alone(chelsea):
     emphasis, _ = emphasis_map("auto", chelsea)
-    assert not len(Detector().face_boxes(chelsea))
+    assert not len(face_boxes(chelsea))
     assert 0 < emphasis.max() <= round(0.6 * 255) + 1
 
 
@@ -240,7 +240,7 @@ def test_a_face_missed_for_a_frame_fades_rather_than_vanishes():
     import skimage.data
 
     photo = cv2.resize(skimage.data.astronaut(), (256, 256), interpolation=cv2.INTER_AREA)
-    [(x, y, w, h)] = Detector().face_boxes(photo).tolist()
+    [(x, y, w, h)] = face_boxes(photo).tolist()
     hidden = photo.copy()
     hidden[y : y + h, x : x + w] = np.median(photo, axis=(0, 1))  # no face to find
     painter = VideoPainter("impressionist", coherence="independent", emphasis="auto")

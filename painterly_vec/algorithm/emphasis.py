@@ -188,34 +188,32 @@ def _search(name: str, grey: np.ndarray, side: int,
             for x, y, w, h in np.reshape(boxes, (-1, 4)).tolist()]
 
 
-class Detector:
-    """Faces and the automatic map; the cascades are read once per process (see
-    :func:`_cascade`)."""
+def find_faces(grey: np.ndarray) -> np.ndarray:
+    """Face boxes (x, y, w, h) found in a grey image, sorted: frontal ones, or where there are
+    none, profiles facing either way (two more searches, the costlier cascade)."""
+    side = max(8, round(min(grey.shape) * MIN_FACE_SHARE))
+    found = _search(FRONTAL, grey, side)
+    if not found:
+        found = _search(PROFILE, grey, side) + _search(PROFILE, grey, side, flipped=True)
+    return np.array(sorted(found), dtype=np.int64).reshape(-1, 4)
 
-    def faces(self, grey: np.ndarray) -> np.ndarray:
-        """Face boxes (x, y, w, h) found in a grey image, sorted: frontal ones, or where there
-        are none, profiles facing either way (two more searches, the costlier cascade)."""
-        side = max(8, round(min(grey.shape) * MIN_FACE_SHARE))
-        found = _search(FRONTAL, grey, side)
-        if not found:
-            found = _search(PROFILE, grey, side) + _search(PROFILE, grey, side, flipped=True)
-        return np.array(sorted(found), dtype=np.int64).reshape(-1, 4)
 
-    def face_boxes(self, image: np.ndarray) -> np.ndarray:
-        """The faces found in an RGB uint8 image, as boxes (x, y, w, h) in its pixels."""
-        _, grey, factor = _analysis_copy(image)
-        return np.rint(self.faces(grey) / factor).astype(np.int64)
+def face_boxes(image: np.ndarray) -> np.ndarray:
+    """The faces found in an RGB uint8 image, as boxes (x, y, w, h) in its pixels."""
+    _, grey, factor = _analysis_copy(image)
+    return np.rint(find_faces(grey) / factor).astype(np.int64)
 
-    def emphasis(self, image: np.ndarray) -> np.ndarray:
-        """The automatic emphasis map of an RGB uint8 image, at the image's size."""
-        height, width = image.shape[:2]
-        small, grey, _ = _analysis_copy(image)
-        level = np.maximum(face_map(self.faces(grey), grey.shape),
-                           SALIENCY_WEIGHT * saliency(small))
-        sigma = SMOOTHING * max(grey.shape)
-        level = cv2.GaussianBlur(level, (0, 0), sigma, borderType=cv2.BORDER_REFLECT)
-        level = cv2.resize(level, (width, height), interpolation=cv2.INTER_LINEAR)
-        return np.clip(np.rint(level * 255), 0, 255).astype(np.uint8)
+
+def auto_emphasis(image: np.ndarray) -> np.ndarray:
+    """The automatic emphasis map of an RGB uint8 image, at the image's size."""
+    height, width = image.shape[:2]
+    small, grey, _ = _analysis_copy(image)
+    level = np.maximum(face_map(find_faces(grey), grey.shape),
+                       SALIENCY_WEIGHT * saliency(small))
+    sigma = SMOOTHING * max(grey.shape)
+    level = cv2.GaussianBlur(level, (0, 0), sigma, borderType=cv2.BORDER_REFLECT)
+    level = cv2.resize(level, (width, height), interpolation=cv2.INTER_LINEAR)
+    return np.clip(np.rint(level * 255), 0, 255).astype(np.uint8)
 
 
 def _analysis_copy(image: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
@@ -265,7 +263,7 @@ def emphasis_map(spec: str | Path | np.ndarray, image: np.ndarray, *,
     if isinstance(spec, np.ndarray):
         return fit_map(as_map(spec), height, width)
     if isinstance(spec, str) and spec == "auto":
-        return Detector().emphasis(image), []
+        return auto_emphasis(image), []
     return read_map(Path(spec), height, width, max_pixels)
 
 

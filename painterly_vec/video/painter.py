@@ -45,7 +45,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..algorithm.emphasis import Detector, emphasis_map, threshold_scale
+from ..algorithm.emphasis import auto_emphasis, emphasis_map, threshold_scale
 from ..algorithm.painter import paint_layers
 from ..algorithm.reference import Reference, build_reference, distance
 from ..algorithm.worksize import WORK_SIZE, check_work_size, to_photo, work_shape
@@ -177,7 +177,6 @@ class VideoPainter:
         self.state = state or VideoState()
         self._previous_steady: list[Reference] | None = None
         self.emphasis = emphasis
-        self._detector: Detector | None = None
         self._fixed_map: np.ndarray | None = None
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
@@ -256,9 +255,7 @@ class VideoPainter:
             if self._fixed_map is None or self._fixed_map.shape != source.shape[:2]:
                 self._fixed_map = emphasis_map(self.emphasis, source)[0].astype(np.float32)
             return self._fixed_map
-        if self._detector is None:
-            self._detector = Detector()
-        found = self._detector.emphasis(source).astype(np.float32)
+        found = auto_emphasis(source).astype(np.float32)
         before = self.state.emphasis
         if new_shot or before is None or before.shape != found.shape:
             return found
