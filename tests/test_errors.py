@@ -22,7 +22,7 @@ from painterly_vec.errors import InputError, OptionError, Setting, StyleError
 from painterly_vec.export.options import OutputOptions, PageOptions
 from painterly_vec.run.engine import EngineLost
 from painterly_vec.style import load_style, parse_override
-from painterly_vec.video.frames import check_video_path
+from painterly_vec.video.codecs import container_for
 from painterly_vec.video.job import VideoSettings
 
 
@@ -46,7 +46,7 @@ from painterly_vec.video.job import VideoSettings
      "coherence = 'still' must be one of", ("coherence",)),
     (lambda: VideoSettings(style=load_style("impressionist"), start=-1),
      "start = -1 must be at least 0", ("start",)),
-    (lambda: check_video_path(Path("clip.gif")), "output 'clip.gif' must end in .mp4",
+    (lambda: container_for(Path("clip.gif")), "output 'clip.gif' must end in .mp4",
      ("output",)),
 ])
 def test_a_library_error_names_the_setting_not_a_flag(call, words, options):
@@ -92,8 +92,9 @@ def test_a_file_or_value_named_as_a_setting_keeps_its_name(tmp_path):
     assert "size.png" not in str(caught.value)  # the size is read first
     assert error_text(caught.value) == "--size 'dpi' is not a length such as 200mm or 8in"
     with pytest.raises(OptionError) as caught:
-        check_video_path(called)
-    assert error_text(caught.value) == f"-o {str(called)!r} must end in .mp4, .avi, .mkv, .webm"
+        container_for(called)
+    assert error_text(caught.value) == (f"-o {str(called)!r} must end in .mp4, .webm, .mov, "
+                                        ".mkv, .avi")
 
 
 def test_a_failed_batch_image_is_shown_with_flags(capsys):

@@ -127,7 +127,7 @@ def test_kill_9_then_resume_gives_the_same_bytes(clip, one_process, tmp_path):
     parts = out / ".v.mkv.parts"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and child.poll() is None:
-        if parts.is_dir() and any(p.name.startswith("segment_") and p.suffix == ".mkv"
+        if parts.is_dir() and any(p.name.startswith("segment_") and p.suffix == ".nut"
                                   for p in parts.iterdir()):
             break
         time.sleep(0.01)
@@ -135,7 +135,7 @@ def test_kill_9_then_resume_gives_the_same_bytes(clip, one_process, tmp_path):
     child.wait()
     # Stopped after its first segment: the old video is whole, the finished segment kept.
     assert (out / "v.mkv").read_bytes() == b"an older video"
-    assert (parts / "segment_00000.mkv").is_file()
+    assert (parts / "segment_00000.nut").is_file()
     assert main(["video", *args, "--resume"]) == 0
     assert paint_job_files(out) == one_process
     assert sorted(p.name for p in out.iterdir()) == ["png", "svg", "v.mkv"]  # nothing left
@@ -387,7 +387,7 @@ def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys
     args = ["video", str(clip), "-o", str(out), "--segment", "8", "--workers", "1", "-q"]
     assert main(args) == 130
     monkeypatch.undo()
-    chunk = tmp_path / ".v.mkv.parts" / "segment_00000.mkv"
+    chunk = tmp_path / ".v.mkv.parts" / "segment_00000.nut"
     chunk.write_bytes(chunk.read_bytes()[: chunk.stat().st_size // 2])
     capsys.readouterr()
     assert main([*args, "--resume"]) == 1
@@ -399,9 +399,9 @@ def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys
 
 @pytest.mark.parametrize(("size", "svg", "chunks", "cut_short"), [
     # Room for the first segment's chunk (16 frames, 40 KB), not the second's.
-    ("60k", False, ["segment_00000.mkv"], ".segment_00001."),
+    ("60k", False, ["segment_00000.nut"], ".segment_00001."),
     # Room for every chunk and fade painting, not for the video made from them.
-    ("400k", True, [f"segment_0000{n}.mkv" for n in range(3)], "video.mkv"),
+    ("400k", True, [f"segment_0000{n}.nut" for n in range(3)], "video.mkv"),
 ])
 def test_a_full_disk_is_named_and_resume_after_freeing_space_gives_the_same_bytes(
         clip, one_process, tmp_path, capsys, size, svg, chunks, cut_short):
@@ -420,9 +420,9 @@ def test_a_full_disk_is_named_and_resume_after_freeing_space_gives_the_same_byte
         assert "no space left on device" in err and str(parts / cut_short) in err, err
         assert "--resume" in err
         # Only whole segments are kept: one cut short is not renamed into place.
-        kept = sorted(p.name for p in parts.iterdir() if p.suffix == ".mkv")
+        kept = sorted(p.name for p in parts.iterdir() if p.suffix == ".nut")
         assert kept == chunks and not any(p.name.startswith(".") for p in parts.iterdir())
-        assert len(video_frames(parts / "segment_00000.mkv")) == 16
+        assert len(video_frames(parts / "segment_00000.nut")) == 16
         assert not (disk / "v.mkv").exists()
         resize_disk(disk, "4m")
         assert main([*args, "--resume"]) == 0

@@ -34,6 +34,7 @@ FLAGS = {
     "timelapse_size": "--timelapse-size",
     "refill": "--refill", "well": "--well", "axidraw": "--axidraw", "pen_height": "--pen-height",
     "emphasis": "--emphasis", "style": "--style", "seed": "--seed",
+    "codec": "--codec", "crf": "--crf", "preset": "--preset",
 }
 
 

@@ -32,8 +32,22 @@ def add_video_parser(commands) -> None:
     video = commands.add_parser("video", help="paint every frame of a video, coherent in time")
     video.add_argument("input", help="a video file, a folder of numbered images or a glob of them")
     video.add_argument("-o", "--output", required=True, type=Path,
-                       help="the video to write: .mp4 (mp4v), .avi (MJPG), .mkv (FFV1, "
-                            "lossless) or .webm (VP8)")
+                       help="the video to write: .mp4 (H.264), .webm (VP9), .mov (ProRes "
+                            "422), .mkv (FFV1, lossless) or .avi (MJPEG), with the input's "
+                            "sound")
+    encoding = video.add_argument_group("encoding")
+    encoding.add_argument("--codec", help="another codec the container holds: h264, hevc or "
+                                          "av1 in .mp4; vp9 or av1 in .webm; prores, h264 or "
+                                          "hevc in .mov; ffv1, h264, hevc, vp9 or av1 in .mkv")
+    encoding.add_argument("--crf", type=int, metavar="N",
+                          help="constant quality, lower is better (default: h264 20, hevc 22, "
+                               "vp9 and av1 30)")
+    encoding.add_argument("--preset", help="the encoder's speed (h264, hevc: ultrafast ... "
+                                           "veryslow, default medium; vp9: 0-8, default 4; "
+                                           "av1: 0-13, default 8) or ProRes's profile "
+                                           "(proxy, lt, standard, hq)")
+    encoding.add_argument("--no-audio", action="store_true",
+                          help="leave the input's sound out")
     add_style_options(video)
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
                        help="write frame_000001.svg ... into DIR")
@@ -62,20 +76,23 @@ def add_video_parser(commands) -> None:
 def cmd_video(args: argparse.Namespace) -> int:
     """The video subcommand: checks every option and output, then paints the job with its
     progress on a terminal and a summary line at the end."""
-    from ..video.frames import FrameSource, check_video_path
+    from ..video.codecs import Encoding
+    from ..video.frames import FrameSource
     from ..video.job import VideoJob
     from ..video.painter import check_at_least
 
-    check_video_path(args.output)  # before the frames are opened
+    encoding = Encoding(codec=args.codec, crf=args.crf, preset=args.preset,
+                        audio=not args.no_audio)
+    encoding.codec_for(args.output)  # before the frames are opened
     check_at_least("frames", args.frames, 1)
     settings = _settings(args)
     source = FrameSource(args.input, args.max_pixels)
     _prepare_outputs(args, source)
     if args.scheduler is not None:
         quiet_dask_logs()
-    job = VideoJob(source, args.output, settings, svg_dir=args.svg_dir, png_dir=args.png_dir,
-                   frames=args.frames, resume=args.resume, workers=args.workers,
-                   scheduler=args.scheduler)
+    job = VideoJob(source, args.output, settings, encoding=encoding, svg_dir=args.svg_dir,
+                   png_dir=args.png_dir, frames=args.frames, resume=args.resume,
+                   workers=args.workers, scheduler=args.scheduler)
     show = not args.quiet and sys.stderr.isatty()
     started = time.perf_counter()
     _run(job, _progress(job, started, show), _skip_warning(args.quiet), show)
@@ -83,6 +100,8 @@ def cmd_video(args: argparse.Namespace) -> int:
     if show:
         sys.stderr.write("\r\033[K")
     if not args.quiet:
+        for note in dict.fromkeys(job.notes):
+            print(f"{PROG}: warning: {note}", file=sys.stderr)
         print(_summary(args, job, source.skipped, elapsed), file=sys.stderr)
     return 0
 

@@ -1,10 +1,9 @@
 """The video of a job, encoded by the client from the segments' chunks as they finish.
 
-Decoding a lossless chunk costs more than encoding its frames does (HuffYUV decodes 1080p at
-about 55 frames a second here, mp4v encodes about 130), so a thread decodes the next blocks
-of frames while the encoder writes the current one. One thread, reading each chunk straight through:
-OpenCV starts a seek 16 frames early, so threads reading blocks of a chunk side by side
-decode far more than they save.
+A thread decodes the next blocks of a lossless chunk (HuffYUV decodes 1080p at about 50
+frames a second here) while the encoder writes the current one: one thread, reading each
+chunk straight through. Each frame keeps its time from the input, and the input's sound over
+the painted span is muxed beside the frames (:mod:`.sound`).
 """
 
 from __future__ import annotations
@@ -16,14 +15,15 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import cv2
 import numpy as np
 
 from ..errors import Setting
 from ..formats.strokes_npz import load_painting
-from .frames import VideoError, VideoOutput
+from .frames import VideoError
+from .output import VideoOutput, chunk_frames, read_frames
 from .parts import chunk_path, fade_path, kept_for_resume, write_frame
 from .segments import Segment, blend, fade_weight, faded_svg
+from .sound import Soundtrack
 
 if TYPE_CHECKING:
     from .job import VideoJob
@@ -46,12 +46,14 @@ class Encoder:
         # the rename stays within one file system.
         self.target = job.parts / f"video{job.output.suffix}"
         self.width, self.height = job.size
+        assert job.timeline is not None  # the job is planned
+        self.timeline = job.timeline
         self.video: VideoOutput | None = None
         self.next = 0  # the first segment not yet encoded
         self.held: dict[int, np.ndarray] = {}  # the last segment's frames past its end
         # One thread, so that a chunk's blocks are read in order from one open capture.
         self._decoder = ThreadPoolExecutor(1, thread_name_prefix="decode")
-        self._reading: tuple[Segment, Any] | None = None  # the decoder thread's own
+        self._reading: tuple[Segment, Any, Any] | None = None  # the decoder thread's own
 
     def add_finished(self) -> None:
         segments = self.job.segments
@@ -88,25 +90,25 @@ class Encoder:
         RGB, without the chunk's padding. In the decoder thread, block after block."""
         if first == 0:
             self._close_chunk()
-            self._reading = (segment, cv2.VideoCapture(str(chunk_path(self.job.parts,
-                                                                          segment))))
+            container = read_frames(chunk_path(self.job.parts, segment))
+            self._reading = (segment, container, chunk_frames(container))
         assert self._reading is not None and self._reading[0] == segment
-        capture = self._reading[1]
+        frames = self._reading[2]
         count = min(BLOCK_FRAMES, segment.stop - segment.start - first)
         block = []
         for _ in range(count):
-            ok, bgr = capture.read()
-            if not ok:
+            rgb = next(frames, None)
+            if rgb is None or rgb.shape[:2] != (self.height, self.width):
                 raise VideoError(f"segment {segment.index + 1} of the job is damaged; paint it "
                                  "again without ", Setting("resume"))
-            block.append(bgr[: self.height, : self.width, ::-1])
+            block.append(rgb)
         if first + count == segment.stop - segment.start:
             self._close_chunk()
         return block
 
     def _close_chunk(self) -> None:
         if self._reading is not None:
-            self._reading[1].release()
+            self._reading[1].close()
             self._reading = None
 
     def _add(self, segment: Segment, frame: int, image: np.ndarray) -> None:
@@ -116,9 +118,17 @@ class Encoder:
         if frame < segment.start + segment.fade_in:
             image = self._fade(segment, frame, self.held.pop(frame), image)
         if self.video is None:
-            self.video = VideoOutput(self.target, self.job.source.fps,
-                                     (image.shape[1], image.shape[0]))
-        self.video.write(image)
+            self.video = self._open(image)
+        self.video.write(image, self.timeline.times[frame])
+
+    def _open(self, image: np.ndarray) -> VideoOutput:
+        """The output video, its sound the input's over the frames painted (if asked for)."""
+        job, timeline = self.job, self.timeline
+        sound = None
+        if job.encoding.audio and not job.source.images:
+            sound = Soundtrack(job.source.location, timeline.start, timeline.end, job.notes)
+        return VideoOutput(self.target, timeline.rate, (image.shape[1], image.shape[0]),
+                           encoding=job.encoding, time_base=timeline.time_base, sound=sound)
 
     def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
               later_image: np.ndarray) -> np.ndarray:

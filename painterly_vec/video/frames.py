@@ -1,4 +1,4 @@
-"""Reading frames from videos or numbered images, and writing painted frames to a video file."""
+"""Reading frames from videos or numbered images, each with its time."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import os
 import re
 import secrets
 from collections.abc import Callable, Iterator
+from fractions import Fraction
 from pathlib import Path
 
 # FFmpeg's own log lines ("moov atom not found") would add to our one-line errors.
@@ -17,15 +18,13 @@ import numpy as np
 
 from ..base.input_files import check_regular_file
 from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
-from ..errors import OptionError, PainterlyError, Setting
+from ..errors import PainterlyError
 from ..formats.images import IMAGE_SUFFIXES
 
 # An unreadable frame is our one-line warning; OpenCV's own would add lines.
 cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
 
-# Codecs by output suffix: OpenCV's FFmpeg back end writes these without extra libraries.
-FOURCC = {".mp4": "mp4v", ".avi": "MJPG", ".mkv": "FFV1", ".webm": "VP80"}
-FOLDER_FPS = 25.0
+FOLDER_FPS = 25
 # Failed reads in a row after which a video file is taken to have ended.
 MAX_FAILED_READS = 25
 # What a probe writes to learn why a video could not be written: more than FFmpeg's 32 KB
@@ -53,6 +52,12 @@ class FrameSource:
     before it is decoded. ``evenly_timed`` tells, once a video file has been read from its
     first frame, whether every frame read decoded and sat at time (number / fps): then a seek
     by frame number lands exactly on the frame of that number.
+
+    Times: ``rate`` is the frames a second (exact, as the container states it),
+    ``time_base`` the unit of the frames' timestamps and ``start_time`` the seconds the
+    video's timeline starts at (its sound's times count from the same origin);
+    ``last_time`` is the time of the frame last given, in ``time_base`` from ``start_time``.
+    A folder's frames are :data:`FOLDER_FPS` a second.
     """
 
     def __init__(self, location: str | Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> None:
@@ -63,7 +68,11 @@ class FrameSource:
         self.last_item = -1
         self.evenly_timed = False
         self._images: list[str] | None = None
-        self.fps = FOLDER_FPS
+        self.fps: float = FOLDER_FPS
+        self.rate = Fraction(FOLDER_FPS)
+        self.time_base = 1 / self.rate
+        self.start_time = 0.0
+        self.last_time = -1
         self.frame_count: int | None = None
         if path.is_dir():
             self._images = sorted((str(p) for p in path.iterdir()
@@ -90,6 +99,7 @@ class FrameSource:
                 capture.release()
             self.fps = fps if np.isfinite(fps) and 0 < fps < 1000 else FOLDER_FPS
             self.frame_count = count if count > 0 else None
+            self.rate, self.time_base, self.start_time = _timing(text, self.fps)
         if self._images is not None:
             self.frame_count = len(self._images)
         self.location = text
@@ -152,6 +162,7 @@ class FrameSource:
             if image is None:
                 yield index, f"{name!r} is not a readable image"
             else:
+                self.last_time = index
                 yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
 
     def _read_video(self, skip: int, seek: bool) -> Iterator[tuple[int, np.ndarray | str]]:
@@ -178,6 +189,8 @@ class FrameSource:
                 for back in range(failed, 0, -1):
                     yield index - back, "a frame could not be decoded"
                 failed = 0
+                self.last_time = round(capture.get(cv2.CAP_PROP_POS_MSEC) / 1000
+                                       / self.time_base)
                 yield index, cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
         finally:
             capture.release()
@@ -208,26 +221,22 @@ class FrameSource:
         return abs(time - 1000.0 * index / self.fps) < 250.0 / self.fps
 
 
-def check_video_path(path: Path) -> str:
-    """The codec of a video file named ``path`` (from its suffix); :class:`OptionError` for a
-    suffix with none."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in FOURCC:
-        raise OptionError(Setting("output"), f" {str(path)!r} must end in {', '.join(FOURCC)}")
-    return FOURCC[suffix]
+def _timing(location: str, fps: float) -> tuple[Fraction, Fraction, float]:
+    """A video file's frame rate, its frames' time base and the seconds its timeline starts
+    at, as FFmpeg reads them from the container (OpenCV's float rate if it cannot)."""
+    import av
 
-
-def decodable_frames(path: Path) -> int:
-    """The frames of a video that decode, counted by decoding them: a file cut short keeps the
-    frame count its header promised."""
-    capture = cv2.VideoCapture(str(path))
-    count = 0
     try:
-        while capture.read()[0]:
-            count += 1
-    finally:
-        capture.release()
-    return count
+        with av.open(location) as container:
+            stream = container.streams.video[0]
+            rate = stream.average_rate or stream.guessed_rate
+            start = stream.start_time or 0
+            if rate and stream.time_base:
+                return Fraction(rate), Fraction(stream.time_base), float(start * stream.time_base)
+    except (av.FFmpegError, OSError, IndexError):
+        pass
+    rate = Fraction(fps).limit_denominator(1001)
+    return rate, Fraction(1, 1000), 0.0
 
 
 def os_reason(error: OSError) -> str:
@@ -251,51 +260,3 @@ def write_failure(folder: Path) -> str | None:
     finally:
         probe.unlink(missing_ok=True)
     return None
-
-
-class VideoOutput:
-    """A video file that RGB frames are appended to, at a fixed frame rate and size."""
-
-    def __init__(self, path: Path, fps: float, size: tuple[int, int], *,
-                 codec: str | None = None) -> None:
-        codec = codec or check_video_path(path)
-        self.path = path
-        self.size = size
-        try:
-            self._writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*codec),
-                                           float(fps), size)
-            opened = self._writer.isOpened()
-        except cv2.error:
-            opened = False
-        if not opened:
-            cause = write_failure(Path(path).parent)
-            raise VideoError(f"cannot encode {str(path)!r} ({codec} at "
-                             f"{size[0]} x {size[1]}){'' if cause is None else ': ' + cause}")
-        self.written = 0
-
-    def write(self, rgb: np.ndarray) -> None:
-        if (rgb.shape[1], rgb.shape[0]) != self.size:
-            raise VideoError(f"frame of {rgb.shape[1]} x {rgb.shape[0]} pixels does not fit "
-                             f"the {self.size[0]} x {self.size[1]} video")
-        self._writer.write(np.ascontiguousarray(rgb[..., ::-1]))
-        self.written += 1
-
-    def close(self) -> None:
-        """Release the file, whole or not (again: nothing)."""
-        self._writer.release()
-
-    def finish(self) -> None:
-        """Close the file and check that it holds every frame written: OpenCV drops FFmpeg's
-        write errors, so a full disk shows only as a short (or unreadable) file."""
-        self.close()
-        count = decodable_frames(self.path)
-        if count != self.written:
-            cause = write_failure(Path(self.path).parent)
-            raise VideoError(f"cannot write {str(self.path)!r}: {cause or 'it holds '}"
-                             f"{'' if cause else f'{count} of its {self.written} frames'}")
-
-    def __enter__(self) -> VideoOutput:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()

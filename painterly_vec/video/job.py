@@ -35,17 +35,12 @@ from ..errors import Setting
 from ..formats.strokes_npz import save_painting
 from ..run.engine import Engine, EngineLost, peak_memory_mb
 from ..style import Style
+from .codecs import Encoding
 from .encode import Encoder
-from .frames import (
-    FrameSource,
-    VideoError,
-    VideoOutput,
-    check_video_path,
-    write_failure,
-)
+from .frames import FrameSource, VideoError, write_failure
+from .output import VideoOutput
 from .painter import VideoPainter, check_at_least, check_coherence
 from .parts import (
-    CHUNK_CODEC,
     chunk_path,
     fade_path,
     kept_for_resume,
@@ -57,19 +52,13 @@ from .segments import (
     plan_segments,
     scan_cuts,
 )
+from .timeline import Timeline
 
 PLAN_NAME = "plan.json"
 # Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
 SEGMENT_SECONDS = 10
 FADE_FRAMES = 8
 SegmentCallback = Callable[[int, int, int], None]
-
-
-def even(image: np.ndarray) -> np.ndarray:
-    """The frame padded to an even width and height (its edge repeated): OpenCV's encoders
-    keep only even sizes, and the chunks must give every pixel back."""
-    height, width = image.shape[:2]
-    return np.pad(image, ((0, height % 2), (0, width % 2), (0, 0)), mode="edge")
 
 
 @dataclass(frozen=True)
@@ -150,7 +139,7 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     frames = islice(source.frames(0, skip_items=task.first_item, seek=task.seek),
                     segment.stop - segment.start)
     chunk = chunk_path(parts, segment)
-    partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}.mkv")
+    partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}{chunk.suffix}")
     strokes = painted = 0
     video = None
     try:
@@ -158,11 +147,10 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
             _check_still_ours(parts, task.job_id)
             result = painter.step(frame, render=False)
             image = result.painting.render()
-            padded = even(image)
             if video is None:
-                video = VideoOutput(partial, task.fps, (padded.shape[1], padded.shape[0]),
-                                    codec=CHUNK_CODEC)
-            video.write(padded)
+                video = VideoOutput(partial, task.fps, (image.shape[1], image.shape[0]),
+                                    chunk=True)
+            video.write(image)
             painted += 1
             strokes += result.painting.stroke_count
             fades = (frame_number < segment.start + segment.fade_in
@@ -209,10 +197,12 @@ class VideoJob:
     """
 
     def __init__(self, source: FrameSource, output: Path, settings: VideoSettings, *,
+                 encoding: Encoding | None = None,
                  svg_dir: Path | None = None, png_dir: Path | None = None,
                  frames: int | None = None, resume: bool = False, workers: int | None = None,
                  scheduler: str | None = None, executor: Any = None) -> None:
-        check_video_path(output)  # before any work, not when the video is written
+        self.encoding = encoding or Encoding()
+        self.encoding.codec_for(output)  # before any work, not when the video is written
         check_at_least("frames", frames, 1)
         Engine.check(workers=workers, scheduler=scheduler, executor=executor)
         self.source, self.output, self.settings = source, output, settings
@@ -229,6 +219,8 @@ class VideoJob:
         self.job_id = secrets.token_hex(8)  # names this job's plan, read by its workers
         self.items: list[int] = []  # per segment, the input number of its first frame
         self.seekable = False  # whether segments seek to their first frame (see FrameSource)
+        self.timeline: Timeline | None = None  # each frame's time, known once planned
+        self.notes: list[str] = []  # what a person should hear of the outputs (sound dropped)
 
     @property
     def frame_count(self) -> int:
@@ -293,7 +285,9 @@ class VideoJob:
         if self.resume:
             self._read_plan(plan_file, fingerprint, identity)
             return
-        count, cuts, size, items = self._scan(on_skip)
+        count, cuts, size, items, times = self._scan(on_skip)
+        source = self.source
+        self.timeline = Timeline.of(source.rate, source.time_base, source.start_time, times)
         self._probe_encoders(size)
         self.segments = plan_segments(count, cuts, length, settings.fade)
         self.items = [items[segment.start] for segment in self.segments]
@@ -304,19 +298,21 @@ class VideoJob:
         self.size = size
         plan = {"fingerprint": fingerprint, "input": identity, "outputs": self._outputs(),
                 "job": self.job_id, "size": list(size), "cuts": cuts, "items": self.items,
-                "seekable": self.seekable,
+                "seekable": self.seekable, "timeline": self.timeline.as_dict(),
                 "segments": [s.as_dict() for s in self.segments]}
         write_text_atomic(plan_file, json.dumps(plan, indent=1) + "\n")
 
     def _scan(self, on_skip: Callable[[int, str], None] | None
-              ) -> tuple[int, list[int], tuple[int, int], list[int]]:
+              ) -> tuple[int, list[int], tuple[int, int], list[int], list[int]]:
         """The frames' count, shot cuts and size, and each frame's file (or video frame)
-        number, from one pass over the input."""
+        number and time, from one pass over the input."""
         items: list[int] = []
+        times: list[int] = []
 
         def numbered(frames):
             for frame in frames:
                 items.append(self.source.last_item)
+                times.append(self.source.last_time)
                 yield frame
 
         frames = self.source.frames(self.settings.start, on_skip)
@@ -326,16 +322,19 @@ class VideoJob:
         if count == 0:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
                              f"{self.settings.start}")
-        return count, cuts, size, items
+        return count, cuts, size, items, times
 
     def _probe_encoders(self, size: tuple[int, int]) -> None:
-        """Fail now, not after painting, if the video or its chunks cannot be encoded."""
-        even_size = (size[0] + size[0] % 2, size[1] + size[1] % 2)
-        for suffix, codec, what in ((self.output.suffix, None, ""),
-                                    (".mkv", CHUNK_CODEC, " (its lossless segments)")):
+        """Fail now, not after painting, if the video or its chunks cannot be encoded: a
+        frame of each is written and read back."""
+        for suffix, chunk, what in ((self.output.suffix, False, ""),
+                                    (".nut", True, " (its lossless segments)")):
             probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
             try:
-                VideoOutput(probe, self.source.fps, even_size, codec=codec).close()
+                with VideoOutput(probe, self.source.rate, size, encoding=self.encoding,
+                                 chunk=chunk) as video:
+                    video.write(np.zeros((size[1], size[0], 3), np.uint8))
+                    video.finish()
             except VideoError:
                 cause = write_failure(self.output.parent)
                 raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
@@ -354,6 +353,7 @@ class VideoJob:
             width, height = (int(v) for v in plan["size"])
             items = [int(v) for v in plan["items"]]
             seekable = plan.get("seekable") is True
+            timeline = Timeline.from_dict(plan["timeline"])
             same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
                     plan["outputs"] == self._outputs())
         except (OSError, ValueError, KeyError, TypeError) as error:
@@ -372,6 +372,7 @@ class VideoJob:
                              Setting("png_dir"), "); resume with those")
         self.segments, self.cuts = segments, len(cuts)
         self.size, self.items, self.seekable = (width, height), items, seekable
+        self.timeline = timeline
         # A new id for the resumed job: workers of the stopped one, if any still run, stop.
         write_text_atomic(plan_file, json.dumps(plan | {"job": self.job_id}, indent=1) + "\n")
 

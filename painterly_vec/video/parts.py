@@ -13,13 +13,10 @@ from ..formats.images import encode_png
 from .frames import VideoError, os_reason
 from .segments import Segment
 
-# Segments are kept losslessly: HuffYUV encodes and decodes 1080p frames at about 80 and 55 a
-# second here (FFV1 at about 13), at about 2 MB a frame.
-CHUNK_CODEC = "HFYU"
-
 
 def chunk_path(parts: Path, segment: Segment) -> Path:
-    return parts / f"segment_{segment.index:05d}.mkv"
+    """A segment's frames, lossless (see :data:`.output.CHUNK_CODEC`)."""
+    return parts / f"segment_{segment.index:05d}.nut"
 
 
 def kept_for_resume(error: VideoError) -> VideoError:

@@ -168,7 +168,7 @@ def named_for(error: OSError | PainterlyError, temporary: Path,
 
 
 def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
-    from .frames import VideoOutput
+    from .output import VideoOutput
 
     video = VideoOutput(target, FPS, (plan.width, plan.height))
     try:

@@ -1,0 +1,149 @@
+"""Which codecs a video file holds, by its suffix, and the encoding a person asks for.
+
+Each output container has a default video codec that plays where people watch it (H.264 in
+MP4 for browsers and phones, VP9 in WebM, ProRes 422 in MOV for editors, FFV1 in MKV,
+lossless) and the others ``--codec`` may pick; its audio is copied when the container takes
+the input's codec, else encoded with the container's own (AAC, Opus, PCM). The encoders are
+FFmpeg's, through PyAV; each runs on a fixed number of threads so that the bytes of a video
+never depend on the machine's core count.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import OptionError, Setting
+
+# Threads of every encoder, whatever the machine: an encoder's bytes may depend on them.
+ENCODER_THREADS = 2
+
+
+@dataclass(frozen=True)
+class Codec:
+    """A video codec as ``--codec`` names it, with FFmpeg's encoder and its settings.
+
+    ``crf`` is the range of its constant-quality scale (lower is better) and its default, or
+    None for a codec with no such scale (lossless FFV1, ProRes's profiles); ``presets`` are the
+    speed (or profile) names ``--preset`` takes, the first the default.
+    """
+
+    name: str
+    encoder: str
+    pixel_format: str
+    crf: tuple[int, int, int] | None = None  # lowest, highest, default
+    presets: tuple[str, ...] = ()
+    options: Mapping[str, str] = field(default_factory=dict)
+    preset_option: str = "preset"
+    crf_option: str = "crf"
+
+    def encoder_options(self, crf: int | None, preset: str | None) -> dict[str, str]:
+        """FFmpeg's options for this codec at ``crf`` and ``preset`` (None: the defaults)."""
+        chosen = dict(self.options)
+        if self.crf is not None:
+            chosen[self.crf_option] = str(self.crf[2] if crf is None else crf)
+        if self.presets:
+            chosen[self.preset_option] = PRESET_VALUES.get((self.name, preset or self.presets[0]),
+                                                           preset or self.presets[0])
+        return chosen
+
+
+_X26X_PRESETS = ("medium", "ultrafast", "superfast", "veryfast", "faster", "fast", "slow",
+                 "slower", "veryslow")
+
+CODECS = {codec.name: codec for codec in (
+    # x264's "medium" keeps up with the painting by far (bench/bench_encode.py); crf 20 holds
+    # a painted 320 x 240 clip within 2 grey levels of its PNG frames.
+    Codec("h264", "libx264", "yuv420p", (0, 51, 20), _X26X_PRESETS,
+          {"profile": "high"}),
+    Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS,
+          {"x265-params": "log-level=error", "tag": "hvc1"}),
+    Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), tuple(str(n) for n in range(8, 14))
+          + tuple(str(n) for n in range(8))),
+    Codec("vp9", "libvpx-vp9", "yuv420p", (0, 63, 30), tuple(str(n) for n in range(4, 9))
+          + tuple(str(n) for n in range(4)), {"b": "0", "row-mt": "1", "deadline": "good"},
+          preset_option="cpu-used"),
+    Codec("prores", "prores_ks", "yuv422p10le", None, ("standard", "proxy", "lt", "hq"),
+          preset_option="profile"),
+    Codec("ffv1", "ffv1", "bgr0", None, (), {"level": "3", "g": "1"}),
+    Codec("mjpeg", "mjpeg", "yuvj420p", (2, 31, 3), (), crf_option="q:v"),
+)}
+
+# ProRes's profiles by name.
+PRESET_VALUES = {("prores", "proxy"): "0", ("prores", "lt"): "1", ("prores", "standard"): "2",
+                 ("prores", "hq"): "3"}
+
+
+@dataclass(frozen=True)
+class Container:
+    """An output suffix's container: FFmpeg's format, its video codecs (the first the
+    default), the audio codecs it takes as they are (None: any) and the one it encodes to."""
+
+    format: str
+    codecs: tuple[str, ...]
+    audio_copied: tuple[str, ...] | None
+    audio_encoder: str
+    options: Mapping[str, str] = field(default_factory=dict)
+
+
+CONTAINERS = {
+    # +faststart: the index first, so that a browser plays the file while it downloads.
+    ".mp4": Container("mp4", ("h264", "hevc", "av1"), ("aac", "mp3", "opus", "flac", "alac"),
+                      "aac", {"movflags": "+faststart"}),
+    ".webm": Container("webm", ("vp9", "av1"), ("opus", "vorbis"), "libopus"),
+    ".mov": Container("mov", ("prores", "h264", "hevc"), ("aac", "alac", "pcm_s16le",
+                                                          "pcm_s24le"), "aac",
+                      {"movflags": "+faststart"}),
+    ".mkv": Container("matroska", ("ffv1", "h264", "hevc", "vp9", "av1"), None, "flac"),
+    ".avi": Container("avi", ("mjpeg",), ("mp3", "pcm_s16le"), "pcm_s16le"),
+}
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """How a video is encoded: a codec its container holds (None: the container's default),
+    a constant-quality ``crf`` in the codec's range and a ``preset``, each None for the
+    codec's default; ``audio`` False drops the input's sound."""
+
+    codec: str | None = None
+    crf: int | None = None
+    preset: str | None = None
+    audio: bool = True
+
+    def codec_for(self, path: Path) -> Codec:
+        """The codec of a video written to ``path``, checked against its container and the
+        codec's quality and preset settings (:class:`OptionError` naming the setting)."""
+        container = container_for(path)
+        name = container.codecs[0] if self.codec is None else self.codec
+        if name not in container.codecs:
+            known = "" if name in CODECS else f"; the codecs are {', '.join(CODECS)}"
+            raise OptionError(Setting("codec", name), f" cannot be written to a {path.suffix} "
+                              f"file, which holds {', '.join(container.codecs)}{known}")
+        codec = CODECS[name]
+        if self.crf is not None:
+            if codec.crf is None:
+                raise OptionError(Setting("crf", str(self.crf)), f" does not apply to {name}, "
+                                  "which has no quality scale")
+            low, high, _ = codec.crf
+            if not low <= self.crf <= high:
+                raise OptionError(Setting("crf", str(self.crf)), f" must be from {low} to "
+                                  f"{high} for {name} (lower is better)")
+        if self.preset is not None and self.preset not in codec.presets:
+            choices = f"one of {', '.join(codec.presets)}" if codec.presets else "not given"
+            raise OptionError(Setting("preset", self.preset), f" must be {choices} for {name}")
+        return codec
+
+    def options(self, path: Path) -> dict[str, str]:
+        """FFmpeg's encoder options for a video written to ``path``."""
+        return self.codec_for(path).encoder_options(self.crf, self.preset)
+
+
+def container_for(path: Path) -> Container:
+    """The container of a video file named ``path``; :class:`OptionError` for a suffix with
+    none."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in CONTAINERS:
+        raise OptionError(Setting("output"), f" {str(path)!r} must end in "
+                          f"{', '.join(CONTAINERS)}")
+    return CONTAINERS[suffix]

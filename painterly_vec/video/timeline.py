@@ -1,0 +1,44 @@
+"""When each painted frame of a job shows, and the span of the input's sound it covers."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """The painted frames' times: ``times[i]`` is frame i's time in ``time_base`` units from
+    the first painted frame (the input's own timestamps, so a variable frame rate is kept);
+    ``start`` the first painted frame's time in the input's timeline, in seconds."""
+
+    rate: Fraction
+    time_base: Fraction
+    times: tuple[int, ...]
+    start: float
+
+    @classmethod
+    def of(cls, rate: Fraction, time_base: Fraction, origin: float,
+           times: Sequence[int]) -> Timeline:
+        """The timeline of frames at input ``times`` (in ``time_base`` from ``origin``, the
+        seconds the input's timeline starts at)."""
+        first = times[0] if times else 0
+        return cls(rate, time_base, tuple(t - first for t in times),
+                   origin + float(first * time_base))
+
+    @property
+    def end(self) -> float:
+        """The input time the last painted frame ends at: its start plus one frame."""
+        last = self.times[-1] if self.times else 0
+        return self.start + float(last * self.time_base + 1 / self.rate)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"rate": str(self.rate), "time_base": str(self.time_base),
+                "times": list(self.times), "start": self.start}
+
+    @classmethod
+    def from_dict(cls, plan: dict[str, Any]) -> Timeline:
+        return cls(Fraction(plan["rate"]), Fraction(plan["time_base"]),
+                   tuple(int(t) for t in plan["times"]), float(plan["start"]))
