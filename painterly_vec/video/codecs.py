@@ -53,10 +53,9 @@ _X26X_PRESETS = ("medium", "ultrafast", "superfast", "veryfast", "faster", "fast
                  "slower", "veryslow")
 
 CODECS = {codec.name: codec for codec in (
-    # x264's "medium" keeps up with the painting by far (bench/bench_encode.py); crf 20 holds
-    # a painted 320 x 240 clip within 2 grey levels of its PNG frames.
-    Codec("h264", "libx264", "yuv420p", (0, 51, 20), _X26X_PRESETS,
-          {"profile": "high"}),
+    # x264's "medium" keeps up with the painting by far (bench/bench_encode.py); at crf 16 a
+    # painted 320 x 240 clip's grey levels are within 1.8 of its PNG frames at 0.3 bits a pixel.
+    Codec("h264", "libx264", "yuv420p", (0, 51, 16), _X26X_PRESETS),
     Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS,
           {"x265-params": "log-level=error", "tag": "hvc1"}),
     Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), tuple(str(n) for n in range(8, 14))

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import av
 import numpy as np
+from av.video.reformatter import Interpolation
 
 from .codecs import ENCODER_THREADS, Codec, Container, Encoding, container_for
 from .frames import VideoError, write_failure
@@ -34,6 +35,9 @@ CHUNK_CONTAINER = Container("nut", ("huffyuv",), None, "pcm_s16le")
 CHUNK_CODEC = Codec("huffyuv", "huffyuv", "rgb24")
 
 _BT709 = 1  # FFmpeg's code for BT.709 primaries, transfer and matrix
+# Chroma at half resolution, each sample the mean of its four (and rounded exactly): 0.1 grey
+# levels closer to the painted frames than FFmpeg's default bilinear filter.
+_CHROMA_FILTER = Interpolation.AREA | Interpolation.ACCURATE_RND
 _LIMITED_RANGE = 1
 
 
@@ -107,7 +111,8 @@ class VideoOutput:
         if self.codec.pixel_format != "rgb24":
             full = self.codec.pixel_format.startswith("yuvj")
             frame = frame.reformat(format=self.codec.pixel_format, dst_colorspace="ITU709",
-                                   dst_color_range="JPEG" if full else "MPEG")
+                                   dst_color_range="JPEG" if full else "MPEG",
+                                   interpolation=_CHROMA_FILTER)
         frame.pts = self.written * round(1 / (self.rate * self.time_base)) if time is None \
             else time
         frame.time_base = self.time_base
