@@ -22,9 +22,13 @@ def chirp(seconds: float) -> np.ndarray:
 
 
 def make_clip(path: Path, frames: int = 30, size: tuple[int, int] = (96, 64), *,
-              durations_ms: tuple[int, ...] = (40,), sound: bool = True) -> Path:
+              durations_ms: tuple[int, ...] = (40,), sound: bool = True,
+              audio: tuple[str, int, str] = ("aac", SAMPLE_RATE, "stereo"),
+              sound_seconds: float | None = None) -> Path:
     """A pan over the astronaut, ``frames`` long, each frame lasting the next of
-    ``durations_ms`` in turn (one value: a constant rate), with the chirp as stereo AAC."""
+    ``durations_ms`` in turn (one value: a constant rate), with the chirp as sound: stereo
+    AAC unless ``audio`` (codec, rate, layout) says otherwise, as long as the picture unless
+    ``sound_seconds`` does."""
     width, height = size
     photo = cv2.resize(skimage.data.astronaut(), (width + frames, height + 8),
                        interpolation=cv2.INTER_AREA)
@@ -33,7 +37,8 @@ def make_clip(path: Path, frames: int = 30, size: tuple[int, int] = (96, 64), *,
                                      options={"crf": "16"})
         video.width, video.height, video.pix_fmt = width, height, "yuv420p"
         video.codec_context.time_base = Fraction(1, 1000)
-        audio = container.add_stream("aac", rate=SAMPLE_RATE, layout="stereo") if sound else None
+        codec, rate, layout = audio
+        stream = container.add_stream(codec, rate=rate, layout=layout) if sound else None
         time = 0
         for n in range(frames):
             rgb = np.ascontiguousarray(photo[4 : 4 + height, n : n + width])
@@ -42,19 +47,27 @@ def make_clip(path: Path, frames: int = 30, size: tuple[int, int] = (96, 64), *,
             container.mux(video.encode(frame))
             time += durations_ms[n % len(durations_ms)]
         container.mux(video.encode(None))
-        if audio is not None:
-            _add_sound(container, audio, chirp(time / 1000))
+        if stream is not None:
+            _add_sound(container, stream, chirp(sound_seconds or time / 1000))
     return path
 
 
-def _add_sound(container, audio, samples: np.ndarray) -> None:
+def _add_sound(container, stream, samples: np.ndarray) -> None:
+    """The samples (at :data:`SAMPLE_RATE`) on every channel, converted to the stream's own
+    rate and format."""
+    channels = len(stream.layout.channels)
+    resampler = av.AudioResampler(format=stream.format.name, layout=stream.layout.name,
+                                  rate=stream.rate, frame_size=stream.frame_size or 1024)
     for start in range(0, len(samples), 1024):
         block = samples[start : start + 1024]
-        frame = av.AudioFrame.from_ndarray(np.stack([block, block]), format="fltp",
-                                           layout="stereo")
+        frame = av.AudioFrame.from_ndarray(np.stack([block] * channels), format="fltp",
+                                           layout=stream.layout.name)
         frame.sample_rate, frame.pts = SAMPLE_RATE, start
-        container.mux(audio.encode(frame))
-    container.mux(audio.encode(None))
+        for ready in resampler.resample(frame):
+            container.mux(stream.encode(ready))
+    for ready in resampler.resample(None):
+        container.mux(stream.encode(ready))
+    container.mux(stream.encode(None))
 
 
 def streams(path: Path) -> list[tuple[str, str]]:

@@ -269,3 +269,28 @@ def test_chromium_refuses_mpeg4_part_2_as_the_check_of_the_check(browser, tmp_pa
         writer.write(np.full((64, 96, 3), 128, np.uint8))
     writer.release()
     assert played(browser, old)["error"] == 4  # MEDIA_ERR_SRC_NOT_SUPPORTED
+
+
+def test_a_long_soundtrack_is_cut_to_the_span_within_the_memory_limit(tmp_path):
+    clip = make_clip(tmp_path / "long.mp4", frames=10, size=(48, 32), sound_seconds=120)
+    out = tmp_path / "out.webm"  # transcoded: every packet read is decoded
+    [result] = run_limited([["video", str(clip), "-o", str(out), "--frames", "6",
+                             "--workers", "1", "-q"]], tmp_path)
+    assert result["code"] == 0 and result["stderr"] == "", result
+    assert abs(len(sound(out)) / SAMPLE_RATE - 6 / FPS) < 1 / FPS
+
+
+@pytest.mark.parametrize(("audio", "suffix", "expected"), [
+    (("pcm_s16le", 192000, "5.1"), ".mp4", ("aac", 48000, 2)),  # AAC takes neither
+    (("flac", 44100, "mono"), ".webm", ("opus", 48000, 1)),
+])
+def test_sound_an_encoder_cannot_take_as_it_is_is_converted(tmp_path, audio, suffix, expected):
+    clip = make_clip(tmp_path / "clip.mkv", frames=8, size=(48, 32), audio=audio)
+    out = tmp_path / f"out{suffix}"
+    assert main(["video", str(clip), "-o", str(out), "--workers", "1", "-q"]) == 0
+    with av.open(str(out)) as container:
+        context = container.streams.audio[0].codec_context
+        found = (context.name, context.sample_rate, len(context.layout.channels))
+    assert found == expected
+    span = 8 * SAMPLE_RATE // FPS
+    assert_same_sound(sound(out)[:span], sound(clip)[:span])

@@ -36,13 +36,14 @@ class Codec:
     presets: tuple[str, ...] = ()
     options: Mapping[str, str] = field(default_factory=dict)
     preset_option: str = "preset"
-    crf_option: str = "crf"
+    crf_option: str = "crf"  # the options the quality sets, comma-separated
 
     def encoder_options(self, crf: int | None, preset: str | None) -> dict[str, str]:
         """FFmpeg's options for this codec at ``crf`` and ``preset`` (None: the defaults)."""
         chosen = dict(self.options)
         if self.crf is not None:
-            chosen[self.crf_option] = str(self.crf[2] if crf is None else crf)
+            for option in self.crf_option.split(","):
+                chosen[option] = str(self.crf[2] if crf is None else crf)
         if self.presets:
             chosen[self.preset_option] = PRESET_VALUES.get((self.name, preset or self.presets[0]),
                                                            preset or self.presets[0])
@@ -66,7 +67,8 @@ CODECS = {codec.name: codec for codec in (
     Codec("prores", "prores_ks", "yuv422p10le", None, ("standard", "proxy", "lt", "hq"),
           preset_option="profile"),
     Codec("ffv1", "ffv1", "bgr0", None, (), {"level": "3", "g": "1"}),
-    Codec("mjpeg", "mjpeg", "yuvj420p", (2, 31, 3), (), crf_option="q:v"),
+    # MJPEG's quantizer, held fixed (its lowest and highest the same): a constant quality.
+    Codec("mjpeg", "mjpeg", "yuvj420p", (2, 31, 3), (), crf_option="qmin,qmax"),
 )}
 
 # ProRes's profiles by name.

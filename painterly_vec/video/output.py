@@ -82,11 +82,10 @@ class VideoOutput:
         stream.thread_count = ENCODER_THREADS
         stream.codec_context.flags |= av.codec.context.Flags.bitexact
         stream.codec_context.time_base = self.time_base
-        if codec.pixel_format.startswith("yuv"):
+        if codec.pixel_format.startswith("yuv") and not _is_jpeg(codec):
             context = stream.codec_context
             context.color_primaries = context.color_trc = context.colorspace = _BT709
-            if not codec.pixel_format.startswith("yuvj"):
-                context.color_range = _LIMITED_RANGE
+            context.color_range = _LIMITED_RANGE
         return stream
 
     def _coded_size(self, codec: Codec) -> tuple[int, int]:
@@ -109,22 +108,24 @@ class VideoOutput:
                          mode="edge")
         frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(rgb), format="rgb24")
         if self.codec.pixel_format != "rgb24":
-            full = self.codec.pixel_format.startswith("yuvj")
-            frame = frame.reformat(format=self.codec.pixel_format, dst_colorspace="ITU709",
-                                   dst_color_range="JPEG" if full else "MPEG",
+            jpeg = _is_jpeg(self.codec)  # JPEG's own matrix and range: BT.601, full
+            frame = frame.reformat(format=self.codec.pixel_format,
+                                   dst_colorspace="ITU601" if jpeg else "ITU709",
+                                   dst_color_range="JPEG" if jpeg else "MPEG",
                                    interpolation=_CHROMA_FILTER)
-        frame.pts = self.written * round(1 / (self.rate * self.time_base)) if time is None \
-            else time
-        frame.time_base = self.time_base
-        self._encode(frame)
+        if time is None:
+            time = self.written * round(1 / (self.rate * self.time_base))
+        frame.pts, frame.time_base = time, self.time_base
+        self._encode(frame, time)
         self.written += 1
-        if self.sound is not None:
-            self.sound.mux_until(float(frame.pts * self.time_base), self._output)
 
-    def _encode(self, frame: av.VideoFrame | None) -> None:
-        """Encode a frame (None: flush the encoder) and mux what comes out."""
+    def _encode(self, frame: av.VideoFrame | None, time: int = 0) -> None:
+        """Encode a frame (None: flush the encoder) and mux what comes out, with the sound up
+        to the frame's ``time``."""
         try:
             self._output.mux(self._stream.encode(frame))
+            if self.sound is not None and frame is not None:
+                self.sound.mux_until(float(time * self.time_base), self._output)
         except (av.FFmpegError, OSError) as error:
             raise self._failure(error) from None
 
@@ -141,6 +142,8 @@ class VideoOutput:
     def close(self) -> None:
         """Release the file, whole or not (again: nothing)."""
         output, self._output = self._output, None
+        if self.sound is not None:
+            self.sound.close()
         if output is not None:
             with contextlib.suppress(av.FFmpegError, OSError):  # a file given up
                 output.close()
@@ -168,6 +171,10 @@ class VideoOutput:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _is_jpeg(codec: Codec) -> bool:
+    return codec.pixel_format.startswith("yuvj")
 
 
 def decodable_frames(path: Path) -> int:

@@ -23,6 +23,11 @@ from .codecs import ENCODER_THREADS, Container
 ENCODER_RATES = {"libopus": 48000}
 # Channel layouts an encoder takes; other layouts are mixed down to stereo.
 PLAIN_LAYOUTS = ("mono", "stereo")
+# The rate sound is encoded at where the encoder refuses the input's (AAC at 192 kHz, say).
+FALLBACK_RATE = 48000
+# A packet that ends this long before the span is passed over undecoded (a decoder needs
+# only the packet before the first it gives out).
+LEAD_SECONDS = 0.1
 
 
 @dataclass
@@ -61,10 +66,6 @@ class Soundtrack:
                 continue
             self._tracks.append(_Track(stream))
 
-    @property
-    def empty(self) -> bool:
-        return not self._tracks
-
     def attach(self, output: av.container.OutputContainer, container: Container) -> None:
         """Add an output stream for each audio stream (before any packet is muxed)."""
         for track in self._tracks:
@@ -72,16 +73,22 @@ class Soundtrack:
             if container.audio_copied is None or name in container.audio_copied:
                 track.output = output.add_stream_from_template(track.source)
                 track.offset = round(self.start / track.source.time_base)
-            else:
-                self._add_encoder(track, output, container.audio_encoder)
+            elif not self._add_encoder(track, output, container.audio_encoder):
+                self.notes.append(f"audio stream {track.source.index} ({name}) cannot be "
+                                  f"encoded as {container.audio_encoder}; it is left out")
+        self._tracks = [t for t in self._tracks if t.output is not None]
         if self._tracks:
             self._packets = self._input.demux(*(t.source for t in self._tracks))
 
     def _add_encoder(self, track: _Track, output: av.container.OutputContainer,
-                     encoder: str) -> None:
+                     encoder: str) -> bool:
+        """Add a stream that encodes the track with ``encoder``; False if it cannot."""
         source = track.source.codec_context
-        rate = ENCODER_RATES.get(encoder, source.sample_rate)
         layout = source.layout.name if source.layout.name in PLAIN_LAYOUTS else "stereo"
+        rates = (ENCODER_RATES.get(encoder, source.sample_rate), FALLBACK_RATE)
+        rate = next((r for r in rates if _opens(encoder, r, layout)), None)
+        if rate is None:
+            return False
         stream: Any = output.add_stream(encoder, rate=rate, layout=layout)
         stream.codec_context.thread_count = ENCODER_THREADS
         stream.time_base = stream.codec_context.time_base = Fraction(1, rate)
@@ -90,6 +97,7 @@ class Soundtrack:
         track.resampler = av.AudioResampler(format=stream.codec_context.format.name,
                                             layout=layout, rate=rate,
                                             frame_size=stream.codec_context.frame_size or None)
+        return True
 
     def mux_until(self, seconds: float, output: av.container.OutputContainer) -> None:
         """Mux the sound up to ``seconds`` of the output's time."""
@@ -135,6 +143,9 @@ class Soundtrack:
             packet.stream = track.output
             output.mux(packet)
             return
+        if packet.duration and (packet.pts + packet.duration) * packet.time_base \
+                < self.start - LEAD_SECONDS:
+            return
         try:
             frames = packet.decode()
         except av.FFmpegError:
@@ -179,3 +190,16 @@ class Soundtrack:
             output.mux(track.output.encode(ready))
         if frame is None:
             output.mux(track.output.encode(None))
+
+
+def _opens(encoder: str, rate: int, layout: str) -> bool:
+    """Whether ``encoder`` takes sound at ``rate`` in ``layout``, tried on a codec of its own."""
+    try:
+        context: Any = av.CodecContext.create(encoder, "w")
+        context.sample_rate, context.layout = rate, layout
+        context.format = context.codec.audio_formats[0]
+        context.time_base = Fraction(1, rate)
+        context.open()
+    except (av.FFmpegError, ValueError):
+        return False
+    return True
