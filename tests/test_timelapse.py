@@ -24,11 +24,11 @@ from .conftest import small_photo
 
 # Lossy encoders, stated: mean |difference| (0..255) of the last frame to the painting's PNG.
 # A GIF maps the painting to 254 of its colours (and its canvas exactly): about 2.3 here. An
-# MP4 is MPEG-4 with 4:2:0 colour (a stroke's edge shares its chroma with its neighbours):
-# about 7 on the last drawing frame of this small painting, 4.6 once held; the frame before
-# the last drawing frame is 16 away.
+# MP4 is H.264 with 4:2:0 colour (a stroke's edge shares its chroma with its neighbours):
+# about 3.7 on the last drawing frame of this small painting; the frame before the last
+# drawing frame is 14.5 away.
 GIF_TOLERANCE = 4.0
-MP4_TOLERANCE = 8.0
+MP4_TOLERANCE = 5.0
 
 
 @pytest.fixture(scope="module")

@@ -191,7 +191,7 @@ def test_sound_that_cannot_be_decoded_is_left_out_and_said_so(clip, tmp_path):
                          "hevc, av1"),
     (["--codec", "theora"], "the codecs are h264"),
     (["--crf", "99"], "--crf 99 must be from 0 to 51 for h264"),
-    (["--preset", "turbo"], "--preset turbo must be one of medium"),
+    (["--preset", "turbo"], "--preset turbo must be one of ultrafast, superfast"),
 ])
 def test_bad_encoding_options_are_one_line_before_any_work(clip, tmp_path, extra, words):
     [result] = run_limited([["video", str(clip), "-o", str(tmp_path / "out.mp4"), *extra]],

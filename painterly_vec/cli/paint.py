@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from ..base.files import real_path
+from ..base.text import printable
 from ..formats.images import EXAMPLES
 from ..style import resolve_style
 from .common import (
@@ -235,7 +236,7 @@ def _print_plot(plot) -> None:
 def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:
     counts = " + ".join(str(len(layer)) for layer in painting.layers)
     written = ", ".join(str(p) for p in outputs.values() if p) or "stdout"
-    print(f"{PROG}: painted {name} ({style.name}): {len(painting.layers)} layers, "
+    print(f"{PROG}: painted {name} ({printable(style.name)}): {len(painting.layers)} layers, "
           f"{counts} = {painting.stroke_count} strokes{scale} in {elapsed:.2f} s -> {written}",
           file=sys.stderr)
     _print_travel(travel)

@@ -9,6 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..base.text import printable
 from ..style import resolve_style
 from .common import (
     PROG,
@@ -40,12 +41,12 @@ def add_video_parser(commands) -> None:
                                           "av1 in .mp4; vp9 or av1 in .webm; prores, h264 or "
                                           "hevc in .mov; ffv1, h264, hevc, vp9 or av1 in .mkv")
     encoding.add_argument("--crf", type=int, metavar="N",
-                          help="constant quality, lower is better (default: h264 20, hevc 22, "
+                          help="constant quality, lower is better (default: h264 15, hevc 22, "
                                "vp9 and av1 30)")
-    encoding.add_argument("--preset", help="the encoder's speed (h264, hevc: ultrafast ... "
-                                           "veryslow, default medium; vp9: 0-8, default 4; "
-                                           "av1: 0-13, default 8) or ProRes's profile "
-                                           "(proxy, lt, standard, hq)")
+    encoding.add_argument("--preset", help="the encoder's speed (h264: ultrafast ... veryslow, "
+                                           "default veryfast; hevc: the same, default medium; "
+                                           "vp9: 0-8, default 4; av1: 0-13, default 8) or "
+                                           "ProRes's profile (proxy, lt, standard, hq)")
     encoding.add_argument("--no-audio", action="store_true",
                           help="leave the input's sound out")
     add_style_options(video)
@@ -185,6 +186,6 @@ def _summary(args: argparse.Namespace, job: VideoJob, skipped: int, elapsed: flo
     notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
     mean = job.strokes / job.painted if job.painted else 0
     segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
-    return (f"{PROG}: painted {job.painted} frames in {segments} "
-            f"({job.settings.style.name}, {args.coherence}): {mean:.0f} strokes per frame, "
-            f"{rate:.2f} frames/s{notes} -> {args.output}{extras}")
+    style = printable(job.settings.style.name)
+    return (f"{PROG}: painted {job.painted} frames in {segments} ({style}, {args.coherence}): "
+            f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> {args.output}{extras}")

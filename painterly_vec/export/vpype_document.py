@@ -1,7 +1,8 @@
 """A painting's plot as a vpype Document: one vpype layer per pen (or brush), in plot order.
 
 The layers are numbered as in our plot SVG, with the pen's colour, width and name as the
-layer's ``vp_color``, ``vp_pen_width`` and ``vp_name``; the page is the painting's printed
+layer's ``vp_color``, ``vp_pen_width`` and ``vp_name`` (and the name as a G-code comment may
+hold it as ``painterly_gcode_name``); the page is the painting's printed
 size. Brush layers, whose strokes keep their own colours, get their strokes' mean colour.
 vpype is an optional dependency (``pip install "painterly-vec[vpype]"``).
 """
@@ -12,10 +13,13 @@ import numpy as np
 import vpype as vp
 
 from ..base.page import CSS_DPI
+from ..base.text import gcode_comment
 from ..plot.paths import Paths
 from .outputs import Drawing, Plot
 
 CSS_PX_PER_MM = CSS_DPI / 25.4  # vpype's unit is the CSS pixel
+# The layer's name as our G-code profile writes it in its comments (see cli/gcode.toml).
+GCODE_NAME = "painterly_gcode_name"
 
 
 def plot_document(drawing: Drawing) -> vp.Document:
@@ -33,6 +37,7 @@ def plot_document(drawing: Drawing) -> vp.Document:
         layer.set_property(vp.METADATA_FIELD_COLOR, vp.Color(*color))
         layer.set_property(vp.METADATA_FIELD_PEN_WIDTH, group.width * scale)
         layer.set_property(vp.METADATA_FIELD_NAME, group.title)
+        layer.set_property(GCODE_NAME, gcode_comment(group.title))
     return document
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from ..base.hexcolors import parse_hex
 from ..base.input_files import read_settings_file, settings_table
 from ..base.page import parse_length
+from ..base.text import check_name
 from ..errors import InputError, OptionError, Setting, shown
 
 DEFAULT_PEN_MM = 0.5
@@ -25,6 +26,9 @@ class Pen:
     name: str
     color: tuple[int, int, int]
     width_mm: float | None = None
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "pen name")  # whoever made it: an SVG or G-code names it
 
 
 def parse_color(text, where: str) -> tuple[int, int, int]:
@@ -79,6 +83,7 @@ def pens_from_toml(text: str, source: str = "pen file") -> tuple[Pen, ...]:
         name = table.get("name", f"pen {number}")
         if not isinstance(name, str) or not name.strip():
             raise OptionError(f"{where}: name must be a non-empty string")
+        name = check_name(name, f"{where}: name")
         color = parse_color(table.get("color"), f"{where} ({name})" if "name" in table else where)
         width = table.get("width")
         if width is not None:
@@ -86,7 +91,7 @@ def pens_from_toml(text: str, source: str = "pen file") -> tuple[Pen, ...]:
                 raise OptionError(f"{where} ({name}): width {shown(width)} is not a length")
             width = parse_length(str(width), what=f"{where} ({name}) width",
                                  default_unit="mm").mm
-        pens.append(Pen(name=name.strip(), color=color, width_mm=width))
+        pens.append(Pen(name=name, color=color, width_mm=width))
     return tuple(pens)
 
 

@@ -26,7 +26,8 @@ class Codec:
 
     ``crf`` is the range of its constant-quality scale (lower is better) and its default, or
     None for a codec with no such scale (lossless FFV1, ProRes's profiles); ``presets`` are the
-    speed (or profile) names ``--preset`` takes, the first the default.
+    speed (or profile) names ``--preset`` takes, ``preset`` the default, and ``preset_values``
+    what a name means to the encoder where it is not the name itself.
     """
 
     name: str
@@ -34,8 +35,10 @@ class Codec:
     pixel_format: str
     crf: tuple[int, int, int] | None = None  # lowest, highest, default
     presets: tuple[str, ...] = ()
+    preset: str | None = None
     options: Mapping[str, str] = field(default_factory=dict)
     preset_option: str = "preset"
+    preset_values: Mapping[str, str] = field(default_factory=dict)
     crf_option: str = "crf"  # the options the quality sets, comma-separated
 
     def encoder_options(self, crf: int | None, preset: str | None) -> dict[str, str]:
@@ -44,36 +47,37 @@ class Codec:
         if self.crf is not None:
             for option in self.crf_option.split(","):
                 chosen[option] = str(self.crf[2] if crf is None else crf)
-        if self.presets:
-            chosen[self.preset_option] = PRESET_VALUES.get((self.name, preset or self.presets[0]),
-                                                           preset or self.presets[0])
+        preset = preset or self.preset
+        if preset is not None:
+            chosen[self.preset_option] = self.preset_values.get(preset, preset)
         return chosen
 
 
-_X26X_PRESETS = ("medium", "ultrafast", "superfast", "veryfast", "faster", "fast", "slow",
+def _numbers(low: int, high: int) -> tuple[str, ...]:
+    return tuple(str(n) for n in range(low, high + 1))
+
+
+_X26X_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
                  "slower", "veryslow")
 
 CODECS = {codec.name: codec for codec in (
-    # x264's "medium" keeps up with the painting by far (bench/bench_encode.py); at crf 16 a
-    # painted 320 x 240 clip's grey levels are within 1.8 of its PNG frames at 0.3 bits a pixel.
-    Codec("h264", "libx264", "yuv420p", (0, 51, 16), _X26X_PRESETS),
-    Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS,
+    # On painted frames x264's "veryfast" makes files no larger than "medium" at the same
+    # quality, twice as fast (27 frames a second at 1080p here: bench/bench_encode.py); at
+    # crf 15 a painted 320 x 240 clip's grey levels are 1.7 from its PNG frames at 0.3 bits a
+    # pixel.
+    Codec("h264", "libx264", "yuv420p", (0, 51, 15), _X26X_PRESETS, "veryfast"),
+    Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS, "medium",
           {"x265-params": "log-level=error", "tag": "hvc1"}),
-    Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), tuple(str(n) for n in range(8, 14))
-          + tuple(str(n) for n in range(8))),
-    Codec("vp9", "libvpx-vp9", "yuv420p", (0, 63, 30), tuple(str(n) for n in range(4, 9))
-          + tuple(str(n) for n in range(4)), {"b": "0", "row-mt": "1", "deadline": "good"},
-          preset_option="cpu-used"),
-    Codec("prores", "prores_ks", "yuv422p10le", None, ("standard", "proxy", "lt", "hq"),
-          preset_option="profile"),
-    Codec("ffv1", "ffv1", "bgr0", None, (), {"level": "3", "g": "1"}),
+    Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), _numbers(0, 13), "8"),
+    Codec("vp9", "libvpx-vp9", "yuv420p", (0, 63, 30), _numbers(0, 8), "4",
+          {"b": "0", "row-mt": "1", "deadline": "good"}, preset_option="cpu-used"),
+    Codec("prores", "prores_ks", "yuv422p10le", None, ("proxy", "lt", "standard", "hq"),
+          "standard", preset_option="profile",
+          preset_values={"proxy": "0", "lt": "1", "standard": "2", "hq": "3"}),
+    Codec("ffv1", "ffv1", "bgr0", None, options={"level": "3", "g": "1"}),
     # MJPEG's quantizer, held fixed (its lowest and highest the same): a constant quality.
-    Codec("mjpeg", "mjpeg", "yuvj420p", (2, 31, 3), (), crf_option="qmin,qmax"),
+    Codec("mjpeg", "mjpeg", "yuvj420p", (2, 31, 3), crf_option="qmin,qmax"),
 )}
-
-# ProRes's profiles by name.
-PRESET_VALUES = {("prores", "proxy"): "0", ("prores", "lt"): "1", ("prores", "standard"): "2",
-                 ("prores", "hq"): "3"}
 
 
 @dataclass(frozen=True)

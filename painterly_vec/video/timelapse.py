@@ -3,7 +3,7 @@
 The frames come from one cairo canvas that each frame draws its next strokes onto, so a frame
 costs its own strokes, not the whole painting's; the last drawing frame is the painting as
 :meth:`~painterly_vec.strokes.model.Painting.render` draws it. An MP4 goes through the video mode's
-encoder (OpenCV's FFmpeg, MPEG-4 part 2); a GIF through :class:`~.gif.GifWriter`.
+encoder (:mod:`.output`: H.264 at its defaults); a GIF through :class:`~.gif.GifWriter`.
 
 Budgets: at most :data:`MAX_FRAMES` frames (two minutes at :data:`FPS` frames a second) and
 :data:`MAX_SIDE` pixels on a frame's longer side; one frame is held at a time, so memory does
