@@ -64,7 +64,7 @@ CODECS = {codec.name: codec for codec in (
     # On painted frames x264's "veryfast" makes files no larger than "medium" at the same
     # quality, twice as fast (27 frames a second at 1080p here: bench/bench_encode.py); at
     # crf 15 a painted 320 x 240 clip's grey levels are 1.7 from its PNG frames at 0.3 bits a
-    # pixel.
+    # pixel (docs/video.md).
     Codec("h264", "libx264", "yuv420p", (0, 51, 15), _X26X_PRESETS, "veryfast"),
     Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS, "medium",
           {"x265-params": "log-level=error", "tag": "hvc1"}),
