@@ -10,7 +10,7 @@ import shutil
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -28,13 +28,15 @@ def child_env() -> dict[str, str]:
 
 
 @contextmanager
-def studio_server(*args: str, limited: bool = True) -> Iterator[tuple[str, subprocess.Popen]]:
-    """The studio's address while it runs (``args`` added to its command line); stopped
+def studio_server(*args: str, limited: bool = True, limits: Callable[[], None] | None = None
+                  ) -> Iterator[tuple[str, subprocess.Popen]]:
+    """The studio's address while it runs (``args`` added to its command line), under the
+    limits of :mod:`tests.limited` (or ``limits``, a function the child runs first); stopped
     with SIGTERM after, as Ctrl-C stops it."""
     process = subprocess.Popen(
         [sys.executable, "-m", "painterly_vec", "studio", "--port", "0", "--no-browser",
          *args], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL,
-        text=True, env=child_env(), preexec_fn=_limits if limited else None)
+        text=True, env=child_env(), preexec_fn=limits or (_limits if limited else None))
     try:
         assert process.stderr is not None
         said = []  # what it says before its address (a warning)

@@ -195,7 +195,7 @@ def test_a_closed_tab_cancels_its_painting(browser, server):
 
 def download(page, kind: str) -> tuple[str, bytes]:
     with page.expect_download() as info:
-        page.click(f"[data-kind={kind}]")
+        page.click(f"button[data-download={kind}]")
     done = info.value
     return done.suggested_filename, Path(done.path()).read_bytes()
 
@@ -332,8 +332,8 @@ def test_a_bad_upload_shows_a_message_and_the_next_one_works(page, photo, tmp_pa
     page.set_input_files("#photo-file", str(photo))
     painted(page)
     assert page.is_hidden("#message")
-    set_field(page, "threshold", "-5")  # a value out of range: the library's message
-    wait_until(lambda: "threshold = -5.0 is out of range" in page.inner_text("#message"))
+    set_field(page, "min_length", "20")  # each value in range, the two at odds: the library's
+    wait_until(lambda: "min_length = 20 is larger than max_length" in page.inner_text("#message"))
     assert page.get_attribute("#painting", "data-state") == "error"
 
 
@@ -423,3 +423,106 @@ def test_a_speed_without_pens_waits_for_them_and_then_counts(impressionist):
     assert plot_estimate(done, {"speed": "25"}) == {"lines": [], "travel": None, "pens": []}
     slow, fast = (plot_estimate(done, {"speed": speed, "pens": "2"}) for speed in ("25", "50"))
     assert slow["seconds"] > fast["seconds"] > 0
+
+
+# ---- The page as a person uses it ----
+
+
+def open_photo(page, photo) -> None:
+    page.set_input_files("#photo-file", str(photo))
+    painted(page)
+
+
+def requests_to(page, part: str) -> list[str]:
+    asked: list[str] = []
+    page.on("request", lambda request: asked.append(request.url) if part in request.url
+            else None)
+    return asked
+
+
+def test_clicking_each_kind_of_control_after_a_painting_shows_no_message(page, photo,
+                                                                       tmp_path):
+    open_photo(page, photo)
+    downloads = requests_to(page, "/api/download/")
+    for selector in ("#field-threshold", "#field-opacity", "#field-stroke", "#field-canvas",
+                     "#field-radii", "#seed", "#work-size", "#emphasis", "#size", "#pens",
+                     "#field-opacity ~ input[type=range], .field input[type=range]"):
+        page.click(selector)
+        page.keyboard.press("Escape")
+        page.wait_for_timeout(150)
+        assert page.is_hidden("#message"), (selector, page.inner_text("#message"))
+    assert downloads == []
+    page.screenshot(path=str(tmp_path / "clicked.png"))
+
+
+def test_a_bad_value_is_told_beside_its_control_and_correcting_it_paints(page, photo,
+                                                                        tmp_path):
+    open_photo(page, photo)
+    first = page.evaluate("studio.job")
+    page.fill("#field-threshold", "-5")
+    page.press("#field-threshold", "Enter")
+    page.dispatch_event("#field-threshold", "change")
+    problem = page.locator("#field-threshold ~ .field-error")
+    wait_until(lambda: problem.is_visible())
+    assert problem.inner_text() == "threshold must be between 0 and 1,000,000; you typed -5"
+    assert page.get_attribute("#field-threshold", "aria-invalid") == "true"
+    assert page.is_hidden("#message") and page.evaluate("studio.job") == first  # not sent
+    page.screenshot(path=str(tmp_path / "bad-value.png"))
+    disabled = page.evaluate("Array.from(document.querySelectorAll('#controls input, "
+                             "#controls select')).filter(e => e.disabled).length")
+    assert disabled == 0
+    page.fill("#field-threshold", "50")
+    page.dispatch_event("#field-threshold", "change")
+    wait_until(lambda: page.evaluate("studio.job") != first)
+    painted(page)
+    assert problem.is_hidden() and page.inner_text("#status").startswith("done: ")
+
+
+def test_the_controls_stay_open_while_painting_and_a_change_paints_anew(page):
+    page.select_option("#example", "astronaut")
+    page.fill("#work-size", "full")
+    for name, value in LONG.items():
+        set_field(page, name, value)
+    page.click("#open-example")
+    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+    status = page.inner_text("#status")
+    assert status.startswith("painting layer ") and status.endswith(" of 225…"), status
+    assert not page.is_disabled("#field-threshold") and not page.is_disabled("#field-stroke")
+    first = page.evaluate("studio.job")
+    set_field(page, "radii", "16, 8")
+    wait_until(lambda: page.evaluate("studio.job") != first)
+    painted(page, 60_000)
+    assert page.evaluate("studio.arrived") == [1, 2]
+
+
+def test_the_menus_and_buttons_say_what_is_open(page, photo):
+    open_photo(page, photo)
+    assert page.evaluate("document.querySelector('#example').selectedOptions[0].text") \
+        == "cat.png"
+    assert page.is_disabled("button[data-download=plot]")
+    assert page.is_enabled("button[data-download=svg]")
+    assert page.inner_text("#command").count("painterly-vec paint") == 1
+    page.fill("#pens", "2")
+    page.dispatch_event("#pens", "change")
+    wait_until(lambda: page.is_enabled("button[data-download=plot]"))
+    assert page.inner_text("#command").count("painterly-vec paint") == 2
+    labels = page.evaluate("Array.from(document.querySelectorAll('label')).map(l => "
+                           "l.textContent.trim())")
+    assert "emphasis map" in labels and "emphasis strength" in labels
+    assert labels.count("emphasis") == 0
+
+
+def test_a_phone_sees_the_painting_in_its_first_screen(browser, server, photo, tmp_path):
+    context = browser.new_context(viewport={"width": 390, "height": 844})
+    phone = context.new_page()
+    try:
+        phone.goto(server)
+        phone.wait_for_selector("#fields .field", state="attached")
+        phone.set_input_files("#photo-file", str(photo))
+        painted(phone)
+        stage = phone.locator("#stage").bounding_box()
+        assert stage is not None and stage["y"] < 200 and stage["y"] + stage["height"] < 844
+        assert stage["width"] > 300
+        phone.screenshot(path=str(tmp_path / "phone.png"))
+    finally:
+        context.close()

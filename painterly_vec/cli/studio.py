@@ -35,11 +35,13 @@ def cmd_studio(args: argparse.Namespace) -> int:
     from ..formats.images import decode_photo, read_image_bytes
     from ..studio import is_loopback, serve
     from ..studio.jobs import Photo
+    from .common import UsageError
 
     if not 0 <= args.port <= 65535:
-        from .common import UsageError
-
         raise UsageError(f"--port {args.port} must be in 0..65535")
+    if not args.host.strip():  # uvicorn would listen on every address
+        raise UsageError("--host '' names no address; give 127.0.0.1 (this machine), or "
+                         "0.0.0.0 to listen on every address")
     photo = None
     if args.photo is not None:
         data = read_image_bytes(args.photo, args.max_pixels)

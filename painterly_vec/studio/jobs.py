@@ -8,6 +8,8 @@ A session (one page) has one painting at a time: a new one cancels the old. At m
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import secrets
 import threading
 import time
@@ -39,6 +41,14 @@ FIELDS = {"fill_pen": "fill pen", "plot_order": "plot order", "visible_only": "v
 def error_message(error: BaseException) -> str:
     """An error's message as the page shows it: a library error's settings by their labels."""
     return error.text(FIELDS) if isinstance(error, PainterlyError) else str(error)
+
+
+def release_freed_memory() -> None:
+    """Hand the memory a painting freed back to the system: glibc keeps what a thread freed
+    in that thread's arena, so a server that painted in many threads would hold the peak of
+    each for good. Nothing where the C library is not glibc."""
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
 
 
 class Cancelled(Exception):
@@ -203,6 +213,7 @@ class Studio:
                                  emphasis=settings.emphasis)
             finally:
                 self.painters.release()
+                release_freed_memory()
             done = Done(painting, settings, job.photo, self.max_pixels)
             painting_id = self.paintings.add(done)
             self._end(job, "done", layers)

@@ -14,11 +14,12 @@ import asyncio
 import contextlib
 import json
 import threading
+import time
 from collections.abc import AsyncIterator
 from importlib import resources
 
 from starlette.applications import Starlette
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 from starlette.types import ASGIApp
@@ -38,6 +39,15 @@ from .safety import HostRule, SameOrigin
 
 TEXT_BYTES = 256 * 1024  # a style file, or the settings of a painting
 UPLOADS = 2  # photos read at once: each may hold max_file_bytes while it is decoded
+PLOTS = 2  # plot estimates and plot downloads made at once: one may take a gigabyte
+# A body must keep coming: within UPLOAD_GRACE seconds, then at MIN_UPLOAD_RATE bytes a second
+# on average, or it is refused (408) and its slot freed.
+UPLOAD_GRACE = 10.0
+MIN_UPLOAD_RATE = 32 * 1024
+# A painting's events waiting for a page that does not read them: past this many bytes, or
+# once one has waited STREAM_SECONDS, the painting is cancelled and its events dropped.
+STREAM_BYTES = 8 * 1024 * 1024
+STREAM_SECONDS = 60.0
 STATIC = {"studio.js": "text/javascript", "studio.css": "text/css"}
 # The page loads nothing from elsewhere, runs no inline script and is shown in no frame.
 HEADERS = {"Content-Security-Policy": "default-src 'self'; img-src 'self' data: blob:; "
@@ -50,18 +60,54 @@ class TooLarge(InputError):
     """An upload larger than its budget."""
 
 
+class TooSlow(InputError):
+    """An upload whose body stalled or came too slowly."""
+
+
+class Busy(InputError):
+    """Every slot for this kind of work is taken: try again in a moment (503)."""
+
+
+def _failure(error: BaseException) -> JSONResponse:
+    """The response to a request whose work failed in a way the page should hear of."""
+    if isinstance(error, TooLarge):
+        return _error(error, 413)
+    if isinstance(error, TooSlow):
+        return _error(error, 408)
+    if isinstance(error, Busy):
+        return _error(error, 503)
+    if isinstance(error, MemoryError):
+        return _error(InputError("the studio has not the memory for that now; try a smaller "
+                                 "photo or working size"), 507)
+    return _error(error)
+
+
 def _error(error: BaseException, status: int = 400) -> JSONResponse:
     return JSONResponse({"error": error_message(error)}, status_code=status, headers=HEADERS)
 
 
 async def read_body(request: Request, most: int, what: str) -> bytes:
-    """The request's body, refused by its declared length before any of it is read, and
-    counted as it comes (a body sent in chunks declares none)."""
+    """The request's body, refused by its declared length before any of it is read, counted
+    as it comes (a body sent in chunks declares none), and given up (:class:`TooSlow`) once
+    it falls behind :data:`MIN_UPLOAD_RATE` after :data:`UPLOAD_GRACE` seconds."""
     declared = request.headers.get("content-length", "")
     if declared.isdigit() and int(declared) > most:
         raise TooLarge(f"{what} is {int(declared):,} bytes, more than the limit of {most:,}")
+    loop = asyncio.get_running_loop()
+    started = loop.time()
     chunks, size = [], 0
-    async for chunk in request.stream():
+    stream = request.stream().__aiter__()
+    while True:
+        due = started + UPLOAD_GRACE + size / MIN_UPLOAD_RATE
+        try:
+            chunk = await asyncio.wait_for(anext(stream), max(due - loop.time(), 0.0))
+        except StopAsyncIteration:
+            break
+        except ClientDisconnect:  # nobody hears the answer; the server says nothing
+            raise TooSlow(f"{what} was broken off by the page") from None
+        except TimeoutError:
+            raise TooSlow(f"{what} came too slowly ({size:,} bytes in "
+                          f"{loop.time() - started:.0f} s); send it again") from None
         size += len(chunk)
         if size > most:
             raise TooLarge(f"{what} is more than the limit of {most:,} bytes")
@@ -113,6 +159,7 @@ class _Api:
                        for key in builtin_style_names()]
         self.first = None if initial is None else studio.photos.add(initial)
         self.uploads = asyncio.Semaphore(UPLOADS)
+        self.plots = asyncio.Semaphore(PLOTS)
 
     def routes(self) -> list[Route]:
         """Every route the page uses."""
@@ -155,17 +202,13 @@ class _Api:
         """An uploaded photo, bounded and decoded, held under a new id."""
         name = _file_name(request)
         try:
-            async with self.uploads:
+            async with _slot(self.uploads, f"the studio is reading {UPLOADS} photos"):
                 data = await read_body(request, max_file_bytes(self.studio.max_pixels),
                                        f"input {name!r}")
                 image, note = await asyncio.to_thread(decode_photo, data, name,
                                                       self.studio.max_pixels)
-        except TooLarge as error:
-            return _error(error, 413)
-        except PainterlyError as error:
-            return _error(error)
-        except MemoryError:
-            return _error(InputError(f"input {name!r} needs more memory than is free"), 507)
+        except (PainterlyError, MemoryError) as error:
+            return _failure(error)
         photo = Photo(image, name, note)
         return JSONResponse({"id": self.studio.photos.add(photo), **_photo_info(photo)},
                             headers=HEADERS)
@@ -193,21 +236,17 @@ class _Api:
         try:
             text = await read_text(request, f"style file {name!r}")
             return JSONResponse(style_values(parse_style(text, source=name)), headers=HEADERS)
-        except TooLarge as error:
-            return _error(error, 413)
         except PainterlyError as error:
-            return _error(error)
+            return _failure(error)
 
     async def upload_pens(self, request: Request) -> Response:
         """An uploaded pen file's pens, held under a new id."""
         name = _file_name(request)
         try:
             pens = pens_from_toml(await read_text(request, f"pen file {name!r}"),
-                              f"pen file {name!r}")
-        except TooLarge as error:
-            return _error(error, 413)
+                                  f"pen file {name!r}")
         except PainterlyError as error:
-            return _error(error)
+            return _failure(error)
         return JSONResponse({"id": self.studio.pen_files.add(pens), "name": name, "pens": [
             {"name": pen.name, "color": hex_color(pen.color), "width_mm": pen.width_mm}
             for pen in pens]}, headers=HEADERS)
@@ -218,10 +257,8 @@ class _Api:
             data = json.loads(await read_body(request, TEXT_BYTES, "the settings"))
             settings = Settings.from_json(data)
             job = self.studio.start(str(data.get("session", "")), settings)
-        except TooLarge as error:
-            return _error(error, 413)
         except (PainterlyError, ValueError, RecursionError) as error:
-            return _error(error)
+            return _failure(error)
         return StreamingResponse(_events(self.studio, job, request),
                                  media_type="application/x-ndjson", headers=HEADERS)
 
@@ -231,10 +268,11 @@ class _Api:
         if done is None:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
-            estimate = await asyncio.to_thread(plot_estimate, done, request.query_params,
-                                               self.studio.pen_files)
-        except PainterlyError as error:
-            return _error(error)
+            async with _slot(self.plots, f"the studio is making {PLOTS} plots"):
+                estimate = await asyncio.to_thread(plot_estimate, done, request.query_params,
+                                                   self.studio.pen_files)
+        except (PainterlyError, MemoryError) as error:
+            return _failure(error)
         return JSONResponse(estimate, headers=HEADERS)
 
     async def take(self, request: Request) -> Response:
@@ -244,16 +282,27 @@ class _Api:
         if done is None or kind not in DOWNLOADS:
             return _error(InputError("that painting is no longer held; paint it again"), 404)
         try:
-            data, name, media = await asyncio.to_thread(
-                download, done, kind, request.query_params, self.studio.pen_files)
-        except PainterlyError as error:
-            return _error(error)
+            async with _slot(self.plots, f"the studio is making {PLOTS} files"):
+                data, name, media = await asyncio.to_thread(
+                    download, done, kind, request.query_params, self.studio.pen_files)
+        except (PainterlyError, MemoryError) as error:
+            return _failure(error)
         return Response(data, media_type=media, headers={
             **HEADERS, "Content-Disposition": f'attachment; filename="{name}"'})
 
     async def status(self, request: Request) -> Response:
         """How many paintings run now, and how the latest ended."""
         return JSONResponse(self.studio.status(), headers=HEADERS)
+
+
+@contextlib.asynccontextmanager
+async def _slot(slots: asyncio.Semaphore, busy: str) -> AsyncIterator[None]:
+    """One of ``slots`` for the work, or :class:`Busy` at once when all are taken: a request
+    is answered promptly, never left to wait behind others."""
+    if slots.locked():
+        raise Busy(f"{busy} now; try again in a moment")
+    async with slots:
+        yield
 
 
 def _photo_info(photo: Photo) -> dict:
@@ -266,8 +315,13 @@ async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
     away (a closed tab, a newer painting) cancels the job."""
     loop = asyncio.get_running_loop()
     queue: asyncio.Queue[dict] = asyncio.Queue()
+    waiting = _Backlog(job)
 
     def put(event: dict) -> None:
+        if not waiting.add(event):  # the page does not read: its painting is cancelled
+            with contextlib.suppress(RuntimeError):
+                loop.call_soon_threadsafe(_empty, queue)
+            return
         with contextlib.suppress(RuntimeError):  # the loop closed: the server is stopping
             loop.call_soon_threadsafe(queue.put_nowait, event)
 
@@ -281,8 +335,57 @@ async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
                 if await request.is_disconnected():
                     return
                 continue
-            yield json.dumps(event) + "\n"
-            if event["type"] in ("done", "cancelled", "error"):
+            last = event["type"] in ("done", "cancelled", "error")
+            line = json.dumps(event) + "\n"
+            del event  # the markup is held once, in the line
+            waiting.sent(len(line))
+            yield line
+            if last:
                 return
     finally:
         job.cancel.set()
+        waiting.drop()
+
+
+def _empty(queue: asyncio.Queue) -> None:
+    """Drop the events a page that does not read has not taken."""
+    while not queue.empty():
+        queue.get_nowait()
+
+
+class _Backlog:
+    """A painting's events not yet taken by its page, in bytes: once more than
+    :data:`STREAM_BYTES` would wait (one event of any size may), or the oldest has waited
+    :data:`STREAM_SECONDS`, the page is taken not to read: its painting is cancelled and
+    its events dropped."""
+
+    def __init__(self, job) -> None:
+        self.job = job
+        self.lock = threading.Lock()
+        self.bytes = 0
+        self.since: float | None = None  # when the events waiting last moved
+        self.given_up = False
+
+    def add(self, event: dict) -> bool:
+        """Whether the event is to be queued; False once the page is given up."""
+        size = len(event.get("markup", "")) + 256
+        now = time.monotonic()
+        with self.lock:
+            stalled = self.since is not None and now - self.since > STREAM_SECONDS
+            if self.bytes and (self.bytes + size > STREAM_BYTES or stalled):
+                self.given_up = True
+                self.job.cancel.set()
+            if self.given_up:
+                return False
+            self.bytes += size
+            self.since = now if self.since is None else self.since
+            return True
+
+    def sent(self, size: int) -> None:
+        with self.lock:
+            self.bytes = max(0, self.bytes - size)
+            self.since = None if self.bytes == 0 else time.monotonic()
+
+    def drop(self) -> None:
+        with self.lock:
+            self.given_up = True

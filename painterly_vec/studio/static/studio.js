@@ -47,10 +47,15 @@ function element(tag, attributes = {}, text = "") {
   return node;
 }
 
+// A field's label where its name alone would say too little or say it twice.
+const LABELS = { emphasis: "emphasis strength" };
+
+function label(field) { return LABELS[field.name] || field.name.replaceAll("_", " "); }
+
 function control(field) {
   const id = `field-${field.name}`;
   const row = element("div", { class: "field" });
-  row.append(element("label", { for: id }, field.name.replaceAll("_", " ")));
+  row.append(element("label", { for: id }, label(field)));
   let input;
   if (field.kind === "choice") {
     input = element("select", { id });
@@ -73,12 +78,59 @@ function control(field) {
     input = element("input", { id, type: "text" });
   }
   input.dataset.field = field.name;
-  input.dataset.kind = field.kind;
+  input.dataset.fieldKind = field.kind;
+  input.field = field;
   row.append(input);
   const range = field.kind === "number" || field.kind === "integer" || field.kind === "radii"
     ? `${field.low_inclusive ? "[" : "("}${field.low}, ${field.high}]` : "";
   if (range) input.title = `${field.name} in ${range}`;
+  input.problem = element("p", { class: "field-error", role: "alert" });
+  input.problem.hidden = true;
+  row.append(input.problem);
   return row;
+}
+
+function number(value) { return Number(value).toLocaleString("en"); }
+
+// What is wrong with a field's value, in the person's words ("" if nothing).
+function problem(input) {
+  const field = input.field;
+  const text = input.value.trim();
+  const kind = field.kind;
+  if (kind !== "number" && kind !== "integer" && kind !== "radii") return "";
+  const parts = kind === "radii" ? text.split(/[\s,]+/).filter(Boolean) : [text];
+  const what = label(field);
+  const range = field.low_inclusive
+    ? `between ${number(field.low)} and ${number(field.high)}`
+    : `over ${number(field.low)} and at most ${number(field.high)}`;
+  if (!parts.length || parts.some((part) => part === "" || isNaN(Number(part)))) {
+    return `${what} must be ${kind === "radii" ? "brush radii, each" : "a number"} ${range};` +
+      ` you typed "${text}"`;
+  }
+  for (const part of parts) {
+    const value = Number(part);
+    const below = field.low_inclusive ? value < field.low : value <= field.low;
+    if (below || value > field.high) {
+      return `${what} must be ${kind === "radii" ? "radii " : ""}${range}; you typed ${part}`;
+    }
+    if (kind === "integer" && !Number.isInteger(value)) {
+      return `${what} must be a whole number ${range}; you typed ${part}`;
+    }
+  }
+  return "";
+}
+
+// Each field's problem shown beside it; true if every field is fine.
+function checkFields() {
+  let fine = true;
+  for (const input of document.querySelectorAll("[data-field]")) {
+    const text = problem(input);
+    input.problem.textContent = text;
+    input.problem.hidden = !text;
+    input.setAttribute("aria-invalid", text ? "true" : "false");
+    fine &&= !text;
+  }
+  return fine;
 }
 
 function setStyle(values) {
@@ -95,7 +147,7 @@ function readStyle() {
   const values = { ...studio.about };
   for (const input of document.querySelectorAll("[data-field]")) {
     const text = input.value.trim();
-    const kind = input.dataset.kind;
+    const kind = input.dataset.fieldKind;
     let value = text;
     if ((kind === "number" || kind === "integer") && text !== "" && !isNaN(Number(text))) {
       value = Number(text);
@@ -140,6 +192,14 @@ function uploadPhoto(file) {
 
 function setPhoto(info) {
   studio.photo = info;
+  const menu = $("#example");
+  menu.querySelector("option.uploaded")?.remove();
+  if (info.example) {
+    menu.value = info.example;
+  } else {  // the menu says what is open: the person's own photo
+    menu.prepend(element("option", { class: "uploaded", value: "", disabled: "" }, info.name));
+    menu.value = "";
+  }
   $("#source").src = `/api/photo/${info.id}.png`;
   $("#placeholder").hidden = true;
   $("#stage").style.aspectRatio = `${info.width} / ${info.height}`;
@@ -166,6 +226,10 @@ function parseSvg(markup) {
 
 async function paint() {
   if (!studio.photo) return;
+  if (!checkFields()) {
+    status("a value needs fixing");
+    return;
+  }
   stopPlaying();
   if (studio.controller) studio.controller.abort();
   const controller = new AbortController();
@@ -177,6 +241,7 @@ async function paint() {
   $("#painting").dataset.state = "painting";
   message("");
   status("painting…");
+  studio.layerCount = null;
   const settings = { session: studio.session, photo: studio.photo.id, style: readStyle(),
     seed: readSeed(), work_size: readWorkSize(), emphasis: $("#emphasis").value || null };
   try {
@@ -205,8 +270,10 @@ function take(event, settings) {
   const painting = $("#painting");
   if (event.type === "start") {
     studio.job = event.job;
+    studio.layerCount = event.layers;
     painting.dataset.job = event.job;
     painting.replaceChildren(parseSvg(event.markup));
+    status(`painting layer 1 of ${event.layers}…`);
   } else if (event.type === "layer") {
     const group = parseSvg(`<svg ${NS}>${event.markup}</svg>`).firstElementChild;
     painting.firstElementChild.append(group);
@@ -215,14 +282,17 @@ function take(event, settings) {
     for (const cell of [event.number, `${event.radius}px`, event.strokes.toLocaleString(),
       `${event.seconds.toFixed(2)} s`]) row.append(element("td", {}, String(cell)));
     $("#layers tbody").append(row);
-    status(`painting… layer ${event.number}`);
+    if (event.number < studio.layerCount) {
+      status(`painting layer ${event.number + 1} of ${studio.layerCount}…`);
+    }
   } else if (event.type === "done") {
     studio.painting = event.painting;
     studio.settings = settings;
     studio.stem = event.stem;
     painting.dataset.state = "done";
     painting.dataset.painting = event.painting;
-    status(`${event.strokes.toLocaleString()} strokes in ${event.seconds.toFixed(2)} s`);
+    const seconds = event.seconds.toFixed(event.seconds < 10 ? 2 : 1);
+    status(`done: ${number(event.strokes)} strokes in ${seconds} s`);
     setDownloads(true);
     showCommand();
     estimate();
@@ -246,8 +316,15 @@ function plotQuery() {
   return query.toString();
 }
 
+function hasPlot() {
+  return Boolean($("#pens").value.trim() || studio.penFile || $("#fill-pen").value.trim());
+}
+
+// The download buttons (and play) are there once a painting is; the plot's only with a plot.
 function setDownloads(ready) {
-  for (const button of document.querySelectorAll("[data-kind]")) button.disabled = !ready;
+  for (const button of document.querySelectorAll("button[data-download]")) {
+    button.disabled = !ready || (button.dataset.download === "plot" && !hasPlot());
+  }
   $("#play").disabled = !ready;
 }
 
@@ -331,8 +408,8 @@ function showCommand() {
       ($("#visible-only").value === "on" ? "--visible-only" : "--no-visible-only"),
     $("#speed").value && `--speed ${shellWord($("#speed").value)}`].filter(Boolean).join(" ");
   $("#command").textContent = `${common} -o ${file(".svg")} --png ${file(".png")} ` +
-    `--pdf ${file(".pdf")} --json ${file(".json")}\n` +
-    `${common} -o ${file("-plot.svg")} ${plot}`;
+    `--pdf ${file(".pdf")} --json ${file(".json")}` +
+    (hasPlot() ? `\n${common} -o ${file("-plot.svg")} ${plot}` : "");
 }
 
 // ---- Play: the strokes drawn again in their painted order ----
@@ -443,7 +520,10 @@ async function start() {
   }
   $("#open-example").addEventListener("click", () =>
     openPhoto([`/api/example/${encodeURIComponent($("#example").value)}`, { method: "POST" }]));
-  const replot = debounce(() => { estimate(); if (studio.painting) showCommand(); }, 200);
+  const replot = debounce(() => {
+    estimate();
+    if (studio.painting) { showCommand(); setDownloads(true); }
+  }, 200);
   for (const input of document.querySelectorAll("[data-plot]")) {
     input.addEventListener("change", replot);
   }
@@ -470,8 +550,8 @@ async function start() {
   });
   $("#pen-file-clear").addEventListener("click", () => setPenFile(null));
   $("#pens").addEventListener("input", () => { if (studio.penFile) setPenFile(null); });
-  for (const button of document.querySelectorAll("[data-kind]")) {
-    button.addEventListener("click", () => download(button.dataset.kind));
+  for (const button of document.querySelectorAll("button[data-download]")) {
+    button.addEventListener("click", () => download(button.dataset.download));
   }
   $("#split").addEventListener("input", split);
   $("#play").addEventListener("click", play);

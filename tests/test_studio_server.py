@@ -1,0 +1,139 @@
+"""The studio's server against clients that stall, abort, never read or ask too much at once,
+with raw sockets: every resource a client controls is bounded, and nothing prints a
+traceback."""
+
+from __future__ import annotations
+
+import json
+import resource
+import socket
+import time
+import urllib.error
+import urllib.request
+from concurrent.futures import ThreadPoolExecutor
+
+import cv2
+import numpy as np
+import pytest
+import skimage.data
+
+from .studio_harness import studio_server, wait_until
+
+pytest.importorskip("uvicorn")
+
+
+def address(url: str) -> tuple[str, int]:
+    host, port = url.split("//")[1].rstrip("/").split(":")
+    return host, int(port)
+
+
+def request(url: str, data: bytes | None = None, timeout: float = 30) -> tuple[int, dict]:
+    try:
+        with urllib.request.urlopen(urllib.request.Request(url, data=data),
+                                    timeout=timeout) as response:
+            return response.status, json.loads(response.read() or b"{}")
+    except urllib.error.HTTPError as error:
+        return error.code, json.loads(error.read() or b"{}")
+
+
+def raw(url: str, head: str, body: bytes = b"") -> socket.socket:
+    """A connection that has sent ``head`` (and ``body``), left open."""
+    host, port = address(url)
+    sock = socket.create_connection((host, port), timeout=30)
+    sock.sendall(head.encode() + body)
+    return sock
+
+
+def post_head(url: str, path: str, length: int) -> str:
+    host, port = address(url)
+    return (f"POST {path} HTTP/1.1\r\nHost: {host}:{port}\r\nContent-Length: {length}\r\n"
+            "Content-Type: application/octet-stream\r\n\r\n")
+
+
+def png(image: np.ndarray) -> bytes:
+    return cv2.imencode(".png", image[..., ::-1])[1].tobytes()
+
+
+def rss_mb(process) -> float:
+    with open(f"/proc/{process.pid}/status") as status:
+        line = next(line for line in status if line.startswith("VmRSS:"))
+    return int(line.split()[1]) / 1024
+
+
+def no_traceback(process) -> str:
+    process.terminate()
+    process.wait(timeout=10)
+    rest = process.stderr.read()
+    assert "Traceback" not in rest and "Error" not in rest.replace("Errno", ""), rest[-3000:]
+    return rest
+
+
+def test_stalled_uploads_free_their_slots_and_others_are_answered_at_once():
+    with studio_server() as (url, process):
+        photo = png(skimage.data.chelsea()[::4, ::4])
+        stalled = [raw(url, post_head(url, "/api/photo?name=slow.png", len(photo)),
+                       photo[:100]) for _ in range(2)]
+        time.sleep(0.5)
+        started = time.monotonic()
+        code, answer = request(url + "api/photo?name=cat.png", photo)
+        assert code == 503 and "try again in a moment" in answer["error"], answer
+        assert time.monotonic() - started < 2
+        for sock in stalled:  # given up after the grace period, each with its own answer
+            sock.settimeout(20)
+            assert sock.recv(100).startswith(b"HTTP/1.1 408")
+            sock.close()
+        code, answer = request(url + "api/photo?name=cat.png", photo)
+        assert code == 200 and answer["width"] == 113, answer
+        aborted = raw(url, post_head(url, "/api/photo?name=gone.png", len(photo)), photo[:50])
+        aborted.close()  # the page went away in the middle of its upload
+        time.sleep(0.5)
+        assert request(url + "api/status")[0] == 200
+        no_traceback(process)
+
+
+def test_unread_paint_streams_are_bounded_and_their_memory_returned():
+    photo = cv2.resize(skimage.data.astronaut(), (2000, 2000), interpolation=cv2.INTER_CUBIC)
+    with studio_server(limited=False) as (url, process):
+        code, held = request(url + "api/photo?name=big.png", png(photo))
+        assert code == 200, held
+        settings = json.dumps({"photo": held["id"], "style": {}, "seed": 0}).encode()
+        before = rss_mb(process)
+        streams = []
+        for n in range(24):
+            body = json.dumps({**json.loads(settings), "session": f"s{n}"}).encode()
+            sock = raw(url, post_head(url, "/api/paint", len(body)), body)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+            streams.append(sock)  # and never read
+        wait_until(lambda: len(request(url + "api/status")[1]["recent"]) >= 24
+                   and request(url + "api/status")[1]["running"] == 0, timeout=240, step=1)
+        peak = rss_mb(process)
+        for sock in streams:
+            sock.close()
+        time.sleep(1)
+        after = rss_mb(process)
+        assert peak - before < 400, (before, peak, after)
+        assert after - before < 400, (before, peak, after)
+        no_traceback(process)
+
+
+def four_gigabytes() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+
+
+def test_plot_estimates_at_once_are_bounded_and_never_a_500():
+    with studio_server(limits=four_gigabytes) as (url, process):
+        code, held = request(url + "api/example/astronaut", b"")
+        assert code == 200
+        settings = json.dumps({"photo": held["id"], "style": {}, "seed": 0}).encode()
+        with urllib.request.urlopen(urllib.request.Request(url + "api/paint", data=settings),
+                                    timeout=60) as response:
+            events = [json.loads(line) for line in response.read().splitlines()]
+        painting = events[-1]["painting"]
+        query = "?pens=stabilo-point-88:4&size=200mm&fill_pen=0.8mm&plot_order=on"
+        with ThreadPoolExecutor(4) as pool:
+            answers = list(pool.map(lambda _: request(f"{url}api/plot/{painting}{query}",
+                                                      timeout=120), range(4)))
+        codes = sorted(code for code, _ in answers)
+        assert set(codes) == {200, 503}, answers  # two made at once, the others told to wait
+        assert all("try again" in answer["error"] for code, answer in answers if code == 503)
+        no_traceback(process)
