@@ -137,3 +137,11 @@ def test_plot_estimates_at_once_are_bounded_and_never_a_500():
         assert set(codes) == {200, 503}, answers  # two made at once, the others told to wait
         assert all("try again" in answer["error"] for code, answer in answers if code == 503)
         no_traceback(process)
+
+
+def test_an_empty_host_is_refused_in_one_line(capsys):
+    from painterly_vec.cli import main
+
+    assert main(["studio", "--host", "", "--no-browser", "--port", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--host '' names no address" in err and "0.0.0.0" in err
