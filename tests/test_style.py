@@ -115,7 +115,7 @@ def test_interpolated_style_round_trips_through_a_file(tmp_path):
     ("opacity = 1.5", ["opacity", "1.5", "(0, 1]"]),
     ("opacity = 0", ["opacity", "0", "(0, 1]"]),
     ("curvature = 3", ["curvature", "3", "(0, 2]"]),
-    ("radii = [8, -4]", ["radii", "-4", "(0, 1024]"]),
+    ("radii = [8, -4]", ["radii", "-4", "[0.25, 1024]"]),
     ("jitter_h = 2", ["jitter_h", "2", "[0, 1]"]),
     ("threshold = 'high'", ["threshold", "high", "[0, 1e+06]"]),
     ("opacity = true", ["opacity", "True", "(0, 1]"]),

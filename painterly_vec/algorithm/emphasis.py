@@ -86,6 +86,8 @@ def as_map(image: np.ndarray) -> np.ndarray:
     :func:`~painterly_vec.formats.images.convert_to_rgb8` takes (floats as 0..1). Transparent is no
     emphasis: a mask painted on a transparent layer emphasizes where it was painted."""
     array = np.asarray(image)
+    if array.dtype in (np.uint8, np.uint16) and (array.ndim == 2 or array.shape[2] in (3, 4)):
+        return _decoded_as_map(array)
     if array.ndim == 3 and array.shape[2] in (2, 4):  # grey or RGB with alpha: over black
         colour, alpha = array[..., :-1], array[..., -1]
         grey = as_map(colour).astype(np.float32)
@@ -93,6 +95,26 @@ def as_map(image: np.ndarray) -> np.ndarray:
         return np.rint(grey * opaque).astype(np.uint8)
     rgb, _ = convert_to_rgb8(array)
     return cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+
+
+def _decoded_as_map(array: np.ndarray) -> np.ndarray:
+    """:func:`as_map` of an image as files decode (8 or 16 bits, grey, RGB or RGBA), with no
+    copy larger than a grey one: a 100-megapixel map costs about what its decoded pixels do.
+    Each channel is brought to 8 bits before the grey is taken, as the general path does."""
+
+    def eight_bits(channel: np.ndarray) -> np.ndarray:  # x / 257, rounded: as convert_to_rgb8
+        return channel if channel.dtype == np.uint8 else cv2.convertScaleAbs(channel,
+                                                                              alpha=1 / 257)
+
+    if array.ndim == 2:
+        return np.ascontiguousarray(eight_bits(array))
+    colour = cv2.merge([eight_bits(np.ascontiguousarray(array[..., c])) for c in range(3)])
+    grey = cv2.cvtColor(colour, cv2.COLOR_RGB2GRAY)
+    del colour
+    if array.shape[2] == 4:  # over black: transparent is no emphasis
+        alpha = eight_bits(np.ascontiguousarray(array[..., 3]))
+        grey = cv2.multiply(grey, alpha, scale=1 / 255)
+    return grey
 
 
 def fit_map(emphasis: np.ndarray, height: int, width: int,

@@ -75,11 +75,12 @@ def open_regular_file(path: Path) -> BinaryIO:
     return os.fdopen(handle, "rb")
 
 
-def read_regular_file(path: Path) -> bytes:
-    """The bytes of a regular file (see :func:`open_regular_file`)."""
+def read_regular_file(path: Path, most: int | None = None) -> bytes:
+    """The bytes of a regular file (see :func:`open_regular_file`); with ``most``, at most
+    that many plus one are read (the caller refuses a file that long)."""
     with open_regular_file(path) as file:
         try:
-            return file.read()
+            return file.read() if most is None else file.read(most + 1)
         except OSError as error:
             raise _unopenable(Path(path), error) from None
 

@@ -33,6 +33,9 @@ DEFAULT_MAX_PIXELS = 100_000_000
 # gives "Minf" in the SVG), and no canvas is a billion pixels across.
 MAX_COORDINATE = 1e9
 MAX_RADIUS = 1024.0  # a style's largest brush, in pixels
+# A style's smallest brush: a stroke half a pixel wide. Below, a layer paints a stroke on every
+# pixel and shows nothing finer, and its blur and grid divide by (nearly) nothing.
+MIN_RADIUS = 0.25
 MAX_FILL_PASSES = 1000
 MAX_PLOT_POINTS = 20_000_000
 # Stroke data: about 9 s and 0.6 GB a million points to PNG here (README, "Limits").
@@ -165,6 +168,22 @@ def check_input_points(count: int, what: str, max_points: int) -> None:
     if count > max_points:
         raise InputError(f"{what} holds {count:,} points, more than the limit of "
                          f"{max_points:,}; ", Setting("max_points", str(count)), " allows it")
+
+
+# The most control points one stroke of stroke data may have: a style's longest stroke
+# (max_length = 10,000 steps from its first point). A longer one, one random walk of two
+# million points, took cairo over a minute to fill.
+MAX_STROKE_POINTS = 10_001
+# Stroke data's bytes a point may take: ours writes a point in at most 40 (two coordinates of
+# 17 digits within 1e9, "[-999999999.9999999,-999999999.9999999],"), a one-point stroke in 80
+# with its colour and brackets; a file longer for its points budget is refused unread.
+JSON_BYTES_A_POINT = 96
+JSON_BYTES_BASE = 1 << 20
+
+
+def max_json_bytes(max_points: int) -> int:
+    """The most bytes of stroke data read for a budget of ``max_points`` points."""
+    return JSON_BYTES_BASE + JSON_BYTES_A_POINT * max_points
 
 
 def check_max_points(value: int) -> int:

@@ -31,13 +31,15 @@ from ..base.input_files import read_regular_file
 from ..base.limits import (
     DEFAULT_MAX_POINTS,
     MAX_COORDINATE,
+    MAX_STROKE_POINTS,
     check_input_points,
     count_json_points,
+    max_json_bytes,
     nested_too_deeply,
     visible_radius,
 )
 from ..base.page import parse_length
-from ..errors import InputError, OptionError, shown
+from ..errors import InputError, OptionError, Setting, shown
 from ..strokes.model import Layer, Painting
 from ..strokes.packed import offsets_from_lengths
 
@@ -143,6 +145,10 @@ def _layer(strokes: list, radius: float, opacity: float, where: str) -> Layer:
         points = points.astype(np.float64)
     except (TypeError, ValueError, KeyError, OverflowError):
         valid = False
+    if valid and max(lengths, default=0) > MAX_STROKE_POINTS:
+        longest = int(np.argmax(lengths))
+        raise InputError(f"{where} stroke {longest} has {lengths[longest]:,} points, more than "
+                         f"the {MAX_STROKE_POINTS:,} of a style's longest stroke")
     if valid:
         return Layer(radius=radius, opacity=opacity, points=points,
                      offsets=offsets_from_lengths(lengths),
@@ -181,6 +187,9 @@ def _layer_one_by_one(strokes: list, radius: float, opacity: float, where: str) 
         if not np.all(np.abs(array) <= MAX_COORDINATE):
             raise InputError(f"{at}: points must be finite and within {MAX_COORDINATE:g} "
                              "pixels of the origin")
+        if len(array) > MAX_STROKE_POINTS:
+            raise InputError(f"{at} has {len(array):,} points, more than the "
+                             f"{MAX_STROKE_POINTS:,} of a style's longest stroke")
         points.append(array)
         lengths.append(len(array))
         colors.append(_color(stroke.get("color"), at))
@@ -228,7 +237,12 @@ def read_strokes(path: Path, max_points: int = DEFAULT_MAX_POINTS
     """The painting in a stroke file written by :func:`painting_to_json`, and its printed size
     (None if it has none). A file of more than ``max_points`` points is refused unparsed."""
     path = Path(path)
-    text = read_regular_file(path)
+    most = max_json_bytes(max_points)
+    text = read_regular_file(path, most)
+    if len(text) > most:
+        raise InputError(f"{str(path)!r} is more than {most:,} bytes, more than stroke data of "
+                         f"{max_points:,} points takes; ", Setting("max_points"),
+                         " raises the limit")
     check_input_points(count_json_points(text), repr(str(path)), max_points)
     with _collector_paused():
         try:

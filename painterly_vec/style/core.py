@@ -8,7 +8,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from ..base.hexcolors import hex_color, parse_hex, rgb
-from ..base.limits import MAX_RADIUS
+from ..base.limits import MAX_RADIUS, MIN_RADIUS
 from ..errors import Setting, StyleError, shown
 from ..strokes.shape import STROKE_SHAPES, StrokeShape
 
@@ -148,7 +148,7 @@ def _parse_radii(radii: Any) -> tuple[float, ...]:
     if not isinstance(radii, list | tuple) or not radii:
         raise StyleError(f"radii = {shown(radii)} must be a non-empty list of brush radii")
     for radius in radii:
-        check_range("radii", radius, 0.0, MAX_RADIUS, False)
+        check_range("radii", radius, MIN_RADIUS, MAX_RADIUS, True)
     return tuple(sorted({float(r) for r in radii}, reverse=True))
 
 
@@ -171,7 +171,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
 
 def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
     """The paper's brush sizes from the smallest radius R1, their number n and R(i+1)/R(i)."""
-    check_range("smallest_radius", smallest_radius, 0.0, MAX_RADIUS, False)
+    check_range("smallest_radius", smallest_radius, MIN_RADIUS, MAX_RADIUS, True)
     if isinstance(brushes, bool) or not isinstance(brushes, int) or not 1 <= brushes <= 16:
         raise StyleError(f"brushes = {shown(brushes)} is out of range; allowed: whole number "
                          "in [1, 16]")

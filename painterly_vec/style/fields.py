@@ -7,7 +7,16 @@ from dataclasses import fields
 from typing import Any
 
 from ..base.hexcolors import hex_color
-from .core import CHOICES, FLOAT_KEYS, MAX_RADIUS, RANGES, Style, as_mapping, parse_color
+from .core import (
+    CHOICES,
+    FLOAT_KEYS,
+    MAX_RADIUS,
+    MIN_RADIUS,
+    RANGES,
+    Style,
+    as_mapping,
+    parse_color,
+)
 
 
 def style_fields() -> list[dict[str, Any]]:
@@ -30,7 +39,8 @@ def style_fields() -> list[dict[str, Any]]:
         elif f.name in CHOICES:
             entry |= {"kind": "choice", "choices": list(CHOICES[f.name])}
         elif f.name == "radii":
-            entry |= {"kind": "radii", "low": 0.0, "high": MAX_RADIUS, "low_inclusive": False}
+            entry |= {"kind": "radii", "low": MIN_RADIUS, "high": MAX_RADIUS,
+                      "low_inclusive": True}
         elif f.name == "canvas":
             entry["kind"] = "color"
         else:

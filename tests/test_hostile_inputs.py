@@ -1,0 +1,90 @@
+"""What a small input may cost: maps decoded at the size they are used at, stroke data held
+to a byte cap and a point cap per stroke, PNGs drawn from strokes, degenerate radii refused."""
+
+from __future__ import annotations
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from painterly_vec.base.limits import MAX_STROKE_POINTS, max_json_bytes
+from painterly_vec.cli import main
+
+from .limited import assert_one_line_error, run_limited
+
+
+@pytest.mark.parametrize("channels", [1, 4])
+def test_a_100_megapixel_map_for_a_small_photo_stays_within_the_memory_limit(small, tmp_path,
+                                                                               channels):
+    photo, _ = small
+    side = 10_000
+    mask = np.zeros((side, side), np.uint8)
+    mask[side // 4 : side // 2, side // 4 : side // 2] = 255
+    image = mask if channels == 1 else np.dstack([mask, mask, mask, np.full_like(mask, 255)])
+    cv2.imwrite(str(tmp_path / "map.png"), image)
+    del mask, image
+    [result] = run_limited([["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--emphasis",
+                             str(tmp_path / "map.png"), "-q"]], tmp_path)
+    assert result["code"] == 0, result  # under the 2 GB address space of tests/limited.py
+
+
+def stroke_data(strokes: list[list[list[float]]], padding: int = 0) -> str:
+    data = {"format": "painterly-vec-strokes", "version": 1, "width": 64, "height": 64,
+            "canvas": "#ffffff", "layers": [{"radius": 2.0, "opacity": 1.0, "strokes": [
+                {"points": points, "color": "#204080"} for points in strokes]}]}
+    return json.dumps(data) + " " * padding
+
+
+def test_stroke_data_longer_than_its_points_could_take_is_refused_unread(tmp_path):
+    padded = tmp_path / "padded.json"
+    padded.write_text(stroke_data([[[1, 1], [9, 9]]], padding=max_json_bytes(100)))
+    [result] = run_limited([["render", str(padded), "-o", str(tmp_path / "a.png"),
+                             "--max-points", "100"]], tmp_path)
+    assert_one_line_error(result, 1, f"is more than {max_json_bytes(100):,} bytes",
+                          "--max-points raises the limit")
+    assert not (tmp_path / "a.png").exists()
+    [result] = run_limited([["render", str(padded), "-o", str(tmp_path / "a.png"),
+                             "--max-points", "1000"]], tmp_path)
+    assert result["code"] == 0, result  # the budget raised: the same file renders
+
+
+def test_one_stroke_of_two_million_points_is_refused_in_one_line(tmp_path):
+    long = [[float(i % 60), float(i % 50)] for i in range(2_000_000)]
+    data = tmp_path / "long.json"
+    data.write_text(stroke_data([[[1, 1]], long]))
+    [result] = run_limited([["render", str(data), "-o", str(tmp_path / "a.png")]], tmp_path)
+    assert_one_line_error(result, 1, "stroke 1 has 2,000,000 points",
+                          f"the {MAX_STROKE_POINTS:,} of a style's longest stroke")
+    assert result["seconds"] < 30
+
+
+def test_a_png_from_stroke_data_is_drawn_from_the_strokes_not_from_svg_text(tmp_path,
+                                                                          monkeypatch):
+    from painterly_vec.export.outputs import Export
+
+    data = tmp_path / "a.json"
+    data.write_text(stroke_data([[[5, 5], [30, 40], [60, 10]]]))
+
+    def no_svg(*_):
+        raise AssertionError("the SVG text was built")
+
+    monkeypatch.setattr(Export, "svg_text", no_svg)
+    assert main(["render", str(data), "-o", str(tmp_path / "a.png")]) == 0
+    assert cv2.imread(str(tmp_path / "a.png")).shape == (64, 64, 3)
+
+
+@pytest.mark.parametrize("radii", ["[1e-300]", "[0.1]", "0", "[8, 1e-9]"])
+def test_a_radius_under_a_quarter_pixel_is_refused_in_one_line(small, tmp_path, capsys, radii):
+    photo, _ = small
+    code = main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--set", f"radii={radii}"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "allowed: [0.25, 1024]" in err, err
+    assert "Warning" not in err
+
+
+def test_the_smallest_radius_paints_without_a_warning(small, tmp_path):
+    photo, _ = small
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--set", "radii=[0.25]",
+                 "-q"]) == 0
