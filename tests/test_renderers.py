@@ -124,7 +124,7 @@ def test_the_pdf_drawn_from_the_strokes_shows_what_the_svg_shows(impressionist, 
     w, h = impressionist.width, impressionist.height
     export = make_export(w, h, width=f"{2 * w}px", height=f"{h}px")  # a wide page
     pdf, out = tmp_path / "page.pdf", tmp_path / "page.png"
-    svg = export.write(export.build(impressionist), {"pdf": pdf, "svg": None})["svg"].decode()
+    svg = export.write(export.build(impressionist), {"pdf": pdf}, keep=("svg",))["svg"].decode()
     subprocess.run([exe, str(pdf), "--export-type=png", f"--export-filename={out}",
                     "--export-dpi=96", "--export-background=white",
                     "--export-background-opacity=1"], check=True, capture_output=True,

@@ -161,7 +161,8 @@ def cmd_paint(args: argparse.Namespace) -> int:
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     page = export.page.attributes() if export.page else None
     with watch.written(painting, quiet=args.quiet, page=page):
-        written = export.write(drawing, outputs, pen_previews=args.pen_previews)
+        written = export.write(drawing, outputs, pen_previews=args.pen_previews,
+                               keep=("svg",) if outputs["svg"] is None else ())
     write_emphasis(args, emphasis)  # once the painting's outputs are in place
     if outputs["svg"] is None:
         stdout().write(written["svg"].decode("utf-8"))
