@@ -122,6 +122,25 @@ def write_figure(path: Path, work: Path) -> None:
     cv2.imwrite(str(path), cv2.cvtColor(np.hstack(panels), cv2.COLOR_RGB2BGR))
 
 
+def paint_counting_starts(photo: np.ndarray, style: str) -> tuple[pv.Painting, list[int]]:
+    """The painting, and per layer the starts its cells chose before each start pixel was
+    kept once: what the author's program, which draws a repeated start again, paints."""
+    from painterly_vec.algorithm import painter
+
+    planned: list[int] = []
+    once = painter._last_at_each_start
+
+    def counted(starts: np.ndarray, width: int) -> np.ndarray:
+        planned.append(len(starts))
+        return once(starts, width)
+
+    painter._last_at_each_start = counted
+    try:
+        return pv.paint(photo, style, seed=0), planned
+    finally:
+        painter._last_at_each_start = once
+
+
 def fmt(counts: list[int]) -> str:
     return " + ".join(f"{c:,}" for c in counts)
 
@@ -146,23 +165,27 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         build_java(args.java_repo, work / "classes")
-        print("| photo | style | painterly_vec strokes | author's strokes | fine layers, ours / "
-              "author's | SSIM ours | SSIM author's |")
-        print("| --- | --- | --- | --- | --- | --- | --- |")
+        print("| photo | style | painterly_vec strokes | its cells' starts, repeats too | "
+              "author's strokes | fine layers, starts / author's | SSIM ours | "
+              "SSIM author's |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for name in args.photos.split(","):
             photo = getattr(skimage.data, name)()
             path = work / f"{name}.png"
             cv2.imwrite(str(path), cv2.cvtColor(photo, cv2.COLOR_RGB2BGR))
             counts, _ = run_java(work / "classes", path)
             for style, suffix in PRESETS:
-                painting = pv.paint(photo, style, seed=0)
+                painting, planned = paint_counting_starts(photo, style)
                 ours = [len(layer) for layer in painting.layers]
                 rendered = render_painting(painting)
                 theirs_image = cv2.cvtColor(cv2.imread(str(work / f"{name}-{suffix}.ppm")),
                                             cv2.COLOR_BGR2RGB)
+                # Like with like: the author's program draws every start its cells choose,
+                # repeats too; ours draws each start once.
                 ratios = ", ".join(f"{a / b:.2f}" for a, b in
-                                   zip(ours[1:], counts[suffix][1:], strict=True))
-                print(f"| {name} | {style} | {fmt(ours)} | {fmt(counts[suffix])} | {ratios} | "
+                                   zip(planned[1:], counts[suffix][1:], strict=True))
+                print(f"| {name} | {style} | {fmt(ours)} | {fmt(planned)} | "
+                      f"{fmt(counts[suffix])} | {ratios} | "
                       f"{grey_ssim(rendered, photo):.3f} | "
                       f"{grey_ssim(theirs_image, photo):.3f} |")
                 if args.save_dir:

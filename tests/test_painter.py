@@ -9,6 +9,8 @@ import painterly_vec as pv
 from painterly_vec.algorithm.quality import coverage, error_to_source
 from painterly_vec.style import builtin_style_names
 
+from .conftest import small_photo
+
 
 @pytest.mark.parametrize("style", ["impressionist", "expressionist", "colorist-wash",
                                    "pointillist", "circles", "short-lines", "soft-edges"])
@@ -153,3 +155,22 @@ def test_chunks_of_strokes_change_nothing(monkeypatch):
     monkeypatch.setattr(painter, "_CHUNK", 10**9)
     monkeypatch.setattr(planner, "_CHUNK", 10**9)
     assert pv.paint(crop, "pointillist", seed=3).to_svg() == chunked.to_svg()
+
+
+@pytest.mark.parametrize("style", builtin_style_names())
+def test_no_layer_draws_a_start_twice(style):
+    """Neighbouring cells of the author's grid may choose the same pixel: one stroke from it."""
+    for name in ("astronaut", "chelsea", "coffee"):
+        painting = pv.paint(small_photo(name, 160), style, seed=0)
+        for layer in painting.layers:
+            firsts = layer.points[layer.offsets[:-1]]
+            strokes = {layer.points[a:b].tobytes() for a, b in
+                       zip(layer.offsets[:-1], layer.offsets[1:], strict=True)}
+            assert len(np.unique(firsts, axis=0)) == len(layer) == len(strokes), (name, style)
+
+
+def test_the_start_kept_is_the_one_drawn_last(monkeypatch):
+    from painterly_vec.algorithm import painter
+
+    starts = np.array([[0.5, 0.5], [3.5, 1.5], [0.5, 0.5], [2.5, 2.5], [3.5, 1.5]])
+    assert painter._last_at_each_start(starts, 8).tolist() == [2, 3, 4]

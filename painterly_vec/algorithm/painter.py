@@ -215,7 +215,9 @@ def paint_layer(reference: Reference, difference: np.ndarray, radius: float, sty
     # Put the starts in drawing order first, so the traced strokes need no reordering.
     order = keyed_order(seed, number, ids)
     starts, ids = starts[order], ids[order]
-    del order
+    keep = _last_at_each_start(starts, difference.shape[1])
+    starts, ids = starts[keep], ids[keep]
+    del order, keep
     # In chunks, so that the working arrays of strokes in flight stay small. Each chunk's ids
     # are its own, not a view that would keep the whole array alive.
     chunks = [_strokes(starts[i : i + _CHUNK], ids[i : i + _CHUNK].copy(), reference,
@@ -223,6 +225,19 @@ def paint_layer(reference: Reference, difference: np.ndarray, radius: float, sty
               for i in range(0, max(len(starts), 1), _CHUNK)]
     del starts, ids  # a start and an id are the size of a disc stroke: free them first
     return _joined(chunks)
+
+
+def _last_at_each_start(starts: np.ndarray, width: int) -> np.ndarray:
+    """Which starts (in drawing order) to trace: one per start pixel, the last drawn.
+
+    Neighbouring cells of the author's grid overlap, and two or four of them may choose the
+    same pixel of largest error; each would trace the same stroke from it, the later hiding
+    the earlier. The last is the one that shows, so it is the one kept.
+    """
+    pixels = np.floor(starts).astype(np.int64)
+    keys = pixels[:, 1] * width + pixels[:, 0]
+    _, first_from_end = np.unique(keys[::-1], return_index=True)
+    return np.sort(len(keys) - 1 - first_from_end)
 
 
 def _joined(chunks: list[Layer]) -> Layer:

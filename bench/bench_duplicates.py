@@ -1,0 +1,75 @@
+"""Strokes that repeat another of their layer (the same points and colour), and what each style
+costs and looks like: strokes, repeats, SVG bytes, a 4-pen plot's pen-down length at 200 mm and
+SSIM to the photo, on three of scikit-image's photos. Run:
+
+    python bench/bench_duplicates.py [--photos astronaut,chelsea,coffee] [--styles all]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from skimage.metrics import structural_similarity
+
+sys.path.insert(0, str(Path(__file__).parents[1]))
+
+import painterly_vec as pv  # noqa: E402
+from painterly_vec.export.options import OutputOptions  # noqa: E402
+from painterly_vec.export.outputs import Export  # noqa: E402
+from painterly_vec.formats.images import example_image  # noqa: E402
+from painterly_vec.style import builtin_style_names  # noqa: E402
+
+
+def repeats(layer: pv.Layer) -> int:
+    """The strokes of a layer that another of it has drawn already: the same points and
+    colour."""
+    seen: set[bytes] = set()
+    count = 0
+    for start, stop, color in zip(layer.offsets[:-1], layer.offsets[1:], layer.colors,
+                                  strict=True):
+        key = layer.points[start:stop].tobytes() + color.tobytes()
+        count += key in seen
+        seen.add(key)
+    return count
+
+
+def measure(photo: np.ndarray, style: str) -> dict[str, float]:
+    started = time.perf_counter()
+    painting = pv.paint(photo, style, seed=0)
+    seconds = time.perf_counter() - started
+    height, width = photo.shape[:2]
+    export = Export.prepare(OutputOptions.parse(size="200mm", pens="4"), width, height, seed=0)
+    plot = export.build(painting)
+    image = painting.render()
+    return {"strokes": painting.stroke_count,
+            "repeats": sum(repeats(layer) for layer in painting.layers),
+            "svg_bytes": len(painting.to_svg().encode()),
+            "down_m": plot.stats.down_mm / 1000,
+            "ssim": structural_similarity(photo, image, channel_axis=2, data_range=255),
+            "seconds": seconds}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--photos", default="astronaut,chelsea,coffee")
+    parser.add_argument("--styles", default="all")
+    args = parser.parse_args()
+    styles = builtin_style_names() if args.styles == "all" else args.styles.split(",")
+    print("| photo | style | strokes | repeats | SVG bytes | pen-down m (4 pens, 200 mm) | "
+          "SSIM to photo | paint() s |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for name in args.photos.split(","):
+        photo = example_image(name)
+        for style in styles:
+            found = measure(photo, style)
+            print(f"| {name} | {style} | {found['strokes']:,} | {found['repeats']:,} | "
+                  f"{found['svg_bytes']:,} | {found['down_m']:.1f} | {found['ssim']:.4f} | "
+                  f"{found['seconds']:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
