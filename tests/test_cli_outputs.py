@@ -163,3 +163,21 @@ def test_layer_previews_never_overwrite_the_input(tmp_path, capsys):
                  str(folder)])
     assert code == 2 and "the input" in capsys.readouterr().err
     assert source.read_bytes() == before
+
+
+@pytest.mark.parametrize(("options", "dpi"), [
+    (["--dpi", "300"], 300.0), (["--size", "100mm", "--dpi", "150"], 150.0),
+    (["--size", "64mm"], 25.4), ([], None)])  # 64 pixels on 64 mm: 25.4 a printed inch
+def test_the_png_records_its_printed_resolution(small, tmp_path, options, dpi):
+    from PIL import Image
+
+    photo, _ = small
+    png = tmp_path / "a.png"
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--png", str(png), "-q",
+                 *options]) == 0
+    with Image.open(png) as image:
+        found = image.info.get("dpi")
+    if dpi is None:
+        assert found is None
+    else:
+        assert found is not None and abs(found[0] - dpi) < 0.01 and found[0] == found[1]

@@ -122,6 +122,13 @@ class Export:
                             self.options.max_pixels)
         return scale
 
+    @property
+    def png_dpi(self) -> float | None:
+        """The PNG's pixels a printed inch, when a printed size or resolution is given."""
+        if self.page is None and self.options.page.dpi is None:
+            return None
+        return self.png_scale * self.units_per_mm * 25.4
+
     def _check_fill(self, radii: Sequence[float]) -> None:
         """:class:`OptionError` if the fill pen is too thin for the brushes (more than
         ``limits.MAX_FILL_PASSES`` passes a stroke). Pens of a pen file that give their own
@@ -196,7 +203,7 @@ class Export:
             size = self.page.attributes() if self.page else None
             outputs["json"] = painting_to_json(painting, size=size).encode("utf-8")
         if "png" in kinds:
-            outputs["png"] = encode_png(drawing.render(scale=self.png_scale))
+            outputs["png"] = encode_png(drawing.render(scale=self.png_scale), self.png_dpi)
         if "pdf" in kinds:
             from ..formats.pdf import painting_pdf, svg_to_pdf
 

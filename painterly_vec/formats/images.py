@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import io
 import os
+import struct
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -179,11 +181,19 @@ def example_image(name: str) -> np.ndarray:
     return as_rgb8(getattr(skimage.data, name)())
 
 
-def encode_png(rgb: np.ndarray) -> bytes:
-    """PNG bytes of an H x W x 3 RGB uint8 image."""
+def encode_png(rgb: np.ndarray, dpi: float | None = None) -> bytes:
+    """PNG bytes of an H x W x 3 RGB uint8 image; with ``dpi``, its resolution recorded (a
+    ``pHYs`` chunk, in pixels a metre), so that it prints at its size."""
     import cv2
 
     ok, data = cv2.imencode(".png", np.ascontiguousarray(rgb[..., ::-1]))
     if not ok:
         raise InputError("could not encode the PNG")
-    return data.tobytes()
+    png = data.tobytes()
+    if dpi is None:
+        return png
+    per_metre = round(dpi / 0.0254)
+    body = b"pHYs" + struct.pack(">IIB", per_metre, per_metre, 1)  # unit 1: the metre
+    chunk = struct.pack(">I", 9) + body + struct.pack(">I", zlib.crc32(body))
+    after_header = 8 + 25  # the signature, then IHDR (length, type, 13 bytes, CRC)
+    return png[:after_header] + chunk + png[after_header:]
