@@ -180,4 +180,5 @@ def test_the_png_records_its_printed_resolution(small, tmp_path, options, dpi):
     if dpi is None:
         assert found is None
     else:
-        assert found is not None and abs(found[0] - dpi) < 0.01 and found[0] == found[1]
+        # PNG counts whole pixels a metre: within half of one, 0.0127 a printed inch.
+        assert found is not None and abs(found[0] - dpi) < 0.013 and found[0] == found[1]
