@@ -182,3 +182,27 @@ def test_the_png_records_its_printed_resolution(small, tmp_path, options, dpi):
     else:
         # PNG counts whole pixels a metre: within half of one, 0.0127 a printed inch.
         assert found is not None and abs(found[0] - dpi) < 0.013 and found[0] == found[1]
+
+
+def test_the_summary_names_every_output_and_says_each_pen_once(small, tmp_path, capsys):
+    photo, _ = small
+    outputs = {"-o": tmp_path / "a.svg", "--png": tmp_path / "a.png",
+               "--emphasis-out": tmp_path / "map.png", "--timelapse": tmp_path / "t.gif",
+               "--animated-svg": tmp_path / "animated.svg"}
+    args = [item for flag, path in outputs.items() for item in (flag, str(path))]
+    assert main(["paint", str(photo), *args, "--emphasis", "auto", "--size", "50mm",
+                 "--pens", "2", "--timelapse-seconds", "1"]) == 0
+    err = capsys.readouterr().err
+    summary = next(line for line in err.splitlines() if " strokes in " in line)
+    assert all(str(path) in summary for path in outputs.values()), summary
+    assert "pen 1 pen 1" not in err and "  pen 1 (#" in err
+
+
+def test_a_batch_with_nothing_to_paint_gives_no_rate(small, tmp_path, capsys):
+    photo, _ = small
+    out = tmp_path / "out"
+    assert main(["batch", str(photo), "-o", str(out), "--workers", "1"]) == 0
+    assert "images/s" in capsys.readouterr().err
+    assert main(["batch", str(photo), "-o", str(out), "--workers", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "0 painted, 1 skipped" in err and "images/s" not in err

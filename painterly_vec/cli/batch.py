@@ -71,10 +71,14 @@ def cmd_batch(args: argparse.Namespace) -> int:
         print(f"{PROG}: error: {report.stopped}; {report.unfinished} images not painted (run "
               "it again: finished images are skipped)", file=sys.stderr)
     if not args.quiet:
-        rate = report.count("painted") / report.seconds if report.seconds > 0 else 0.0
-        print(f"{PROG}: batch: {report.count('painted')} painted, {report.count('skipped')} "
-              f"skipped (outputs exist), {report.failed} failed in {report.seconds:.1f} s "
-              f"({rate:.2f} images/s, at most {report.peak_worker_mb:.0f} MB a worker) -> "
+        painted = report.count("painted")
+        rate = painted / report.seconds if report.seconds > 0 else 0.0
+        # A rate and a worker's memory only where something was painted.
+        work = (f" ({rate:.2f} images/s, at most {report.peak_worker_mb:.0f} MB a worker)"
+                if painted else "")
+        print(f"{PROG}: batch: {painted} painted, {report.count('skipped')} "
+              f"skipped (outputs exist), {report.failed} failed in {report.seconds:.1f} s"
+              f"{work} -> "
               f"{args.output}", file=sys.stderr)
     return 1 if report.failed or report.stopped is not None else 0
 

@@ -169,8 +169,10 @@ def cmd_paint(args: argparse.Namespace) -> int:
         sys.stdout.flush()
     if not args.quiet:
         scale = _scale_note(image.shape, args.work_size, budget)
-        _print_summary(name, style, painting, time.perf_counter() - args.started, outputs,
-                       plot and plot.travel, scale)
+        extras = (args.timelapse, args.animated_svg, args.emphasis_out, args.layers_dir,
+                  args.pen_previews if plot is not None else None)
+        _print_summary(name, style, painting, time.perf_counter() - args.started,
+                       [*outputs.values(), *extras], plot and plot.travel, scale)
         _print_plot(plot)
     return 0
 
@@ -235,8 +237,10 @@ def _print_plot(plot) -> None:
 
 
 def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:
+    """The line a painting ends with, naming every file and folder written (``outputs``, None
+    for those not asked)."""
     counts = " + ".join(str(len(layer)) for layer in painting.layers)
-    written = ", ".join(str(p) for p in outputs.values() if p) or "stdout"
+    written = ", ".join(str(p) for p in outputs if p) or "stdout"
     print(f"{PROG}: painted {name} ({printable(style.name)}): {len(painting.layers)} layers, "
           f"{counts} = {painting.stroke_count} strokes{scale} in {elapsed:.2f} s -> {written}",
           file=sys.stderr)

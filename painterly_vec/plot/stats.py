@@ -84,7 +84,10 @@ class PlotStats:
         for pen in self.pens:
             refills = (f", {pen.dips} dips at the well" if pen.dips else
                        f", {pen.runs} runs" if pen.runs > 1 else "")
-            out.append(f"  pen {pen.number} {pen.name} ({pen.color or 'stroke colours'}, "
+            # A pen found in the colours is named "pen N" already: say it once.
+            named = f"pen {pen.number}" if pen.name == f"pen {pen.number}" else \
+                f"pen {pen.number} {pen.name}"
+            out.append(f"  {named} ({pen.color or 'stroke colours'}, "
                        f"{pen.width_mm:.2f} mm): {pen.strokes} strokes, {pen.lifts} lifts, "
                        f"down {_distance(pen.down_mm)}, up {_distance(pen.up_mm)}, "
                        f"{_duration(pen.seconds(self.speed))}{refills}")
