@@ -88,3 +88,26 @@ def test_the_smallest_radius_paints_without_a_warning(small, tmp_path):
     photo, _ = small
     assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--set", "radii=[0.25]",
                  "-q"]) == 0
+
+
+def test_render_reads_an_svgz_as_its_svg_and_refuses_a_gzip_bomb(small, tmp_path):
+    import gzip
+
+    from painterly_vec.formats.svg_read import MAX_SVGZ_BYTES
+
+    photo, _ = small
+    svg = tmp_path / "a.svg"
+    assert main(["paint", str(photo), "-o", str(svg), "-q"]) == 0
+    packed = tmp_path / "a.svgz"
+    packed.write_bytes(gzip.compress(svg.read_bytes()))
+    assert main(["render", str(svg), "-o", str(tmp_path / "plain.png")]) == 0
+    assert main(["render", str(packed), "-o", str(tmp_path / "packed.png")]) == 0
+    plain, unpacked = (cv2.imread(str(tmp_path / f"{n}.png")) for n in ("plain", "packed"))
+    assert np.array_equal(plain, unpacked)
+    bomb = tmp_path / "bomb.svgz"
+    with gzip.open(bomb, "wb", compresslevel=9) as file:
+        for _ in range(MAX_SVGZ_BYTES // (1 << 20) + 1):
+            file.write(b" " * (1 << 20))
+    assert bomb.stat().st_size < 2 << 20
+    [result] = run_limited([["render", str(bomb), "-o", str(tmp_path / "bomb.png")]], tmp_path)
+    assert_one_line_error(result, 1, "unpacks to more than 512 MB")

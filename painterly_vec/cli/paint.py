@@ -266,7 +266,8 @@ def cmd_render(args: argparse.Namespace) -> int:
     target = check_output(args.output, args.output.suffix.lower(), "-o", [args.input])
     if args.pen_previews is not None:
         check_folder(args.pen_previews, "--pen-previews", [args.input])
-    if args.input.suffix.lower() == ".svg":  # before the plot options are read as a plot's
+    # An SVG, before its plot options are read as a plot's.
+    if args.input.suffix.lower() in (".svg", ".svgz"):
         given = [key for key in PLOT_KEYWORDS if getattr(args, key) not in (None, False)]
         if given:
             raise needs_the_strokes(given[0])

@@ -51,8 +51,8 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
         drawing = export.build(painting)
         export.write(drawing, {kind[1:]: target}, pen_previews=pen_previews)
         return drawing
-    if source.suffix.lower() != ".svg":
-        raise InputError(f"input {str(source)!r} must be a painting's .svg or .json")
+    if source.suffix.lower() not in (".svg", ".svgz"):
+        raise InputError(f"input {str(source)!r} must be a painting's .svg, .svgz or .json")
     check_regular_file(source)
     plot = options.plot
     if plot is not None or pen_previews is not None:

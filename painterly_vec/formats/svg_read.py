@@ -13,9 +13,12 @@ size and turns every other SVG into a one-line refusal.
 from __future__ import annotations
 
 import base64
+import gzip
+import io
 import math
 import re
 import xml.etree.ElementTree as ElementTree
+import zlib
 from pathlib import Path
 
 from ..base.input_files import read_regular_file
@@ -199,11 +202,33 @@ def _check_metadata(metadata: ElementTree.Element, source: str) -> None:
                 raise _not_ours(source, "its metadata nests deeper than a plot's statistics")
 
 
-def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
-    """The text and root of an SVG file painterly-vec wrote; :class:`InputError` if not."""
-    source = repr(str(path))
+# The most an .svgz may hold once unpacked: more than any painting's SVG (the Expressionist
+# astronaut is 22 MB), far less than a gzip bomb would make of a small file.
+MAX_SVGZ_BYTES = 512 << 20
+
+
+def _unpacked(data: bytes, source: str) -> bytes:
+    """The SVG in a gzipped file, read up to :data:`MAX_SVGZ_BYTES`."""
     try:
-        text = read_regular_file(Path(path)).decode("utf-8")
+        with gzip.GzipFile(fileobj=io.BytesIO(data)) as packed:
+            text = packed.read(MAX_SVGZ_BYTES + 1)
+    except (OSError, EOFError, zlib.error) as error:
+        raise InputError(f"{source} is not a gzipped SVG ({error})") from None
+    if len(text) > MAX_SVGZ_BYTES:
+        raise InputError(f"{source} unpacks to more than {MAX_SVGZ_BYTES >> 20} MB, more than "
+                         "any painting's SVG")
+    return text
+
+
+def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
+    """The text and root of an SVG file painterly-vec wrote, as it is or gzipped (``.svgz``);
+    :class:`InputError` if not."""
+    source = repr(str(path))
+    data = read_regular_file(Path(path))
+    if Path(path).suffix.lower() == ".svgz":
+        data = _unpacked(data, source)
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as error:
         raise InputError(f"{source} is not an SVG file ({error})") from None
     return text, check_our_svg(text, source)
