@@ -138,3 +138,21 @@ def test_the_pdf_drawn_from_the_strokes_shows_what_the_svg_shows(impressionist, 
     margin = w // 2  # the page's middle holds the painting, not its left edge
     assert np.abs(page[:, margin : margin + w, ::-1].mean(axis=(0, 1)) -
                   impressionist.render().mean(axis=(0, 1))).max() < 2.0
+
+
+def test_outputs_made_together_are_those_made_one_by_one(impressionist, monkeypatch):
+    """The PNG renders in a thread beside the other outputs: the same bytes, its errors the
+    caller's."""
+    export = make_export(impressionist.width, impressionist.height, size="80mm")
+    kinds = ("svg", "png", "pdf", "json")
+    together = export.encode(impressionist, kinds)
+    assert list(together) == list(kinds)
+    for kind in kinds:
+        assert export.encode(impressionist, (kind,))[kind] == together[kind], kind
+
+    def broken(*_args, **_options):
+        raise MemoryError("no room for the PNG")
+
+    monkeypatch.setattr(type(impressionist), "render", broken)
+    with pytest.raises(MemoryError, match="no room for the PNG"):
+        export.encode(impressionist, kinds)

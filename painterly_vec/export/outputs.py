@@ -9,7 +9,8 @@ shows.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import threading
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -67,6 +68,31 @@ class Plot:
 
 
 Drawing = Painting | Plot
+
+
+class _Background:
+    """A function's result made in a thread of its own, started at once; its error, if it
+    raised one, raised again by :meth:`result`."""
+
+    def __init__(self, work: Callable[[], bytes]) -> None:
+        self._result: bytes | None = None
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, args=(work,), daemon=True,
+                                        name="png render")
+        self._thread.start()
+
+    def _run(self, work: Callable[[], bytes]) -> None:
+        try:
+            self._result = work()
+        except BaseException as error:  # raised again in the caller's thread
+            self._error = error
+
+    def result(self) -> bytes:
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        assert self._result is not None
+        return self._result
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,6 +219,12 @@ class Export:
             raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
         painting = drawing.painting if isinstance(drawing, Plot) else drawing
         outputs: dict[str, bytes] = {}
+        # The PNG's render (cairo, which lets go of the GIL as it draws) on the other core
+        # while the SVG text, the stroke data and the PDF are made here: the same bytes.
+        png = None
+        if "png" in kinds:
+            scale, dpi = self.png_scale, self.png_dpi  # here: an error is the caller's
+            png = _Background(lambda: encode_png(drawing.render(scale=scale), dpi))
         plot_pdf = "pdf" in kinds and isinstance(drawing, Plot)
         svg = self.svg_text(drawing) if "svg" in kinds or plot_pdf else ""
         if "svg" in kinds:
@@ -202,15 +234,15 @@ class Export:
 
             size = self.page.attributes() if self.page else None
             outputs["json"] = painting_to_json(painting, size=size).encode("utf-8")
-        if "png" in kinds:
-            outputs["png"] = encode_png(drawing.render(scale=self.png_scale), self.png_dpi)
         if "pdf" in kinds:
             from ..formats.pdf import painting_pdf, svg_to_pdf
 
             # A painting is drawn from its strokes; a plot (millions of pass points) from its SVG.
             outputs["pdf"] = (svg_to_pdf(svg) if isinstance(drawing, Plot)
                               else painting_pdf(drawing, self.page))
-        return outputs
+        if png is not None:
+            outputs["png"] = png.result()
+        return {kind: outputs[kind] for kind in kinds}
 
     def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
               pen_previews: Path | None = None, keep: Sequence[str] = ()) -> dict[str, bytes]:
