@@ -135,7 +135,7 @@ def test_missing_inputs_and_bad_engine_options_are_one_line(tmp_path, capsys):
     assert run(str(tmp_path / "nothing*.png"), "-o", str(tmp_path / "o")) == 1
     assert "no images match" in capsys.readouterr().err
     assert run(str(tmp_path), "-o", str(tmp_path / "o"), "--workers", "0") == 2
-    assert "at least 1" in capsys.readouterr().err
+    assert "--workers 0 must be from 1 to 4,096" in capsys.readouterr().err
     assert run(str(tmp_path), "-o", str(tmp_path / "o"), "--workers", "2", "--scheduler",
                "tcp://127.0.0.1:1") == 2
 

@@ -31,7 +31,7 @@ from painterly_vec.video.job import VideoSettings
     (lambda: PageOptions.parse(size="1mm", width="2mm"), "give size or width/height",
      ("size", "width", "height")),
     (lambda: PageOptions.parse(size="7"), "size '7' needs a unit", ("size",)),
-    (lambda: OutputOptions.parse(speed=-1), "speed = -1 must be in", ("speed",)),
+    (lambda: OutputOptions.parse(speed=-1), "speed = -1 must be from 0.1 to", ("speed",)),
     (lambda: OutputOptions.parse(pens="0"), "pens = '0' must be a number of pens",
      ("pens",)),
     (lambda: OutputOptions.parse(visible_only=True), "visible_only applies to plots",
@@ -158,7 +158,7 @@ def test_the_command_line_shows_flags(capsys, tmp_path):
          "--frames 0 must be at least 1"),
         (["video", str(image), "-o", tmp_path / "o.gif"], "o.gif' must end in .mp4"),
         (["batch", image, "-o", tmp_path / "out", "--workers", "0"],
-         "--workers 0 must be at least 1"),
+         "--workers 0 must be from 1 to 4,096"),
         (["paint", image, "-o", tmp_path / "o.svg", "--pen-previews", tmp_path],
          "--pen-previews applies to plots: give --pens or --fill-pen"),
     ]

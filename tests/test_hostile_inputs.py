@@ -111,3 +111,86 @@ def test_render_reads_an_svgz_as_its_svg_and_refuses_a_gzip_bomb(small, tmp_path
     assert bomb.stat().st_size < 2 << 20
     [result] = run_limited([["render", str(bomb), "-o", str(tmp_path / "bomb.png")]], tmp_path)
     assert_one_line_error(result, 1, "unpacks to more than 512 MB")
+
+
+# ---- A round of extremes: each case once gave a traceback or a wrong answer ----
+
+
+def test_a_video_too_small_for_optical_flow_is_painted_without_it(tmp_path):
+    folder = tmp_path / "tiny"
+    folder.mkdir()
+    rng = np.random.default_rng(0)
+    for n in range(3):
+        cv2.imwrite(str(folder / f"f_{n}.png"), rng.integers(0, 255, (11, 11, 3), np.uint8))
+    assert main(["video", str(folder), "-o", str(tmp_path / "v.mkv"), "--workers", "1",
+                 "-q"]) == 0
+    assert (tmp_path / "v.mkv").stat().st_size > 0
+
+
+@pytest.mark.parametrize(("args", "code", "words"), [
+    (["batch", "{photo}", "-o", "{out}", "--workers", "2147483647"], 2,
+     "--workers 2147483647 must be from 1 to 4,096"),
+    (["paint", "{photo}", "-o", "{out}/a.svg", "--size", "50mm", "--pens", "2", "--speed",
+      "5e-324"], 2, "--speed 4.94066e-324 must be from 0.1 to 10000 mm/s"),
+    (["video", "{photo}", "-o", "{out}/v.mp4", "--codec", "h\x1b[31m264"], 2,
+     "--codec h\\x1b[31m264 cannot be written"),
+])
+def test_extreme_options_are_one_line(small, tmp_path, args, code, words):
+    photo, _ = small
+    out = tmp_path / "out"
+    out.mkdir()
+    argv = [a.format(photo=photo, out=out) for a in args]
+    [result] = run_limited([argv], tmp_path)
+    assert_one_line_error(result, code, words)
+    assert "\x1b" not in result["stderr"]
+
+
+def test_budgets_raised_past_any_file_read_only_what_the_file_holds(small, tmp_path):
+    photo, _ = small
+    data = tmp_path / "a.json"
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--json", str(data),
+                 "-q"]) == 0
+    results = run_limited([
+        ["paint", str(photo), "-o", str(tmp_path / "b.svg"), "--max-pixels", str(10**20), "-q"],
+        ["render", str(data), "-o", str(tmp_path / "b.png"), "--max-points", str(10**12)]],
+        tmp_path)
+    assert [r["code"] for r in results] == [0, 0], results
+
+
+def test_a_video_of_every_frame_asked_for_with_a_huge_frame_count(tmp_path):
+    from .clips import make_clip
+
+    clip = make_clip(tmp_path / "clip.mp4", frames=4, size=(32, 24))
+    assert main(["video", str(clip), "-o", str(tmp_path / "v.mp4"), "--frames", str(2**63),
+                 "--workers", "1", "-q"]) == 0
+
+
+@pytest.mark.parametrize("change", [
+    {"width": 10**400}, {"version": True}, {"layers": [{"radius": 10**400, "strokes": []}]}])
+def test_stroke_data_with_numbers_no_float_holds_is_one_line(tmp_path, change):
+    data = json.loads(stroke_data([[[1, 1], [9, 9]]])) | change
+    path = tmp_path / "a.json"
+    path.write_text(json.dumps(data))
+    [result] = run_limited([["render", str(path), "-o", str(tmp_path / "a.png")]], tmp_path)
+    assert result["code"] == 1 and result["stderr"].count("\n") == 1, result
+    assert "Traceback" not in result["stderr"]
+
+
+@pytest.mark.parametrize("attribute", ['stroke-opacity="abc"', 'fill-opacity="50%"'])
+def test_an_svg_with_an_opacity_that_is_no_number_is_not_ours(tmp_path, attribute):
+    svg = tmp_path / "m.svg"
+    svg.write_text('<?xml version="1.0" encoding="UTF-8"?>\n<svg xmlns="http://www.w3.org/2000/'
+                   'svg" version="1.1" width="64" height="64" viewBox="0 0 64 64">\n'
+                   f'<g id="layer-1" stroke-width="4" {attribute}>\n<path id="a" '
+                   'stroke="#ff0000" d="M1 1L30 30"/>\n</g>\n</svg>\n')
+    [result] = run_limited([["render", str(svg), "-o", str(tmp_path / "m.png")]], tmp_path)
+    assert_one_line_error(result, 1, "is not an SVG painterly-vec wrote", "not a number from 0")
+
+
+def test_a_batch_names_a_file_with_escapes_in_its_name_escaped(small, tmp_path, capsys):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    (folder / "x\x1b]0;T\x07\x1b[2Jy.png").write_text("not an image")
+    main(["batch", str(folder), "-o", str(tmp_path / "out"), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert "\x1b" not in err and "\x07" not in err and "x\\x1b]0;T\\x07" in err

@@ -83,8 +83,8 @@ def test_pen_previews_show_each_pen_alone(small, tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("options", "message"), [
-    (["--speed", "0"], "--speed 0 must be in (0, 10000] mm/s"),
-    (["--speed", "nan"], "must be in (0, 10000] mm/s"),
+    (["--speed", "0"], "--speed 0 must be from 0.1 to 10000 mm/s"),
+    (["--speed", "nan"], "must be from 0.1 to 10000 mm/s"),
     (["--speed", "fast"], "invalid float value"),
     (["--visible-only"], "--visible-only applies to plots"),
     (["--pen-previews", "{dir}"], "--pen-previews applies to plots"),

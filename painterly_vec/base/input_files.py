@@ -80,9 +80,17 @@ def read_regular_file(path: Path, most: int | None = None) -> bytes:
     that many plus one are read (the caller refuses a file that long)."""
     with open_regular_file(path) as file:
         try:
-            return file.read() if most is None else file.read(most + 1)
+            return file.read() if most is None else read_at_most(file, most)
         except OSError as error:
             raise _unopenable(Path(path), error) from None
+
+
+def read_at_most(file: BinaryIO, most: int) -> bytes:
+    """At most ``most`` + 1 bytes of an open regular file: no more than the file holds is
+    asked for (a read of n bytes sets n aside first, and a raised budget may be terabytes),
+    and one byte more tells a file that grew past ``most`` while it was read."""
+    size = os.fstat(file.fileno()).st_size
+    return file.read(min(most, size) + 1)
 
 
 def settings_table(text: str, source: str, error: type[PainterlyError]) -> dict[str, Any]:

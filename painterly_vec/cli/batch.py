@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..base.text import printable
 from ..errors import in_words
 from ..style import resolve_style
 from .common import (
@@ -98,10 +99,11 @@ class _Progress:
             self._clear()
             message = (in_words(result.error_parts, FLAGS) if result.error_parts
                        else result.error)
-            print(f"{PROG}: error: {message}", file=sys.stderr)
+            print(f"{PROG}: error: {printable(message)}", file=sys.stderr)
         if self.notes and result.status == "painted" and result.note:
             self._clear()
-            print(f"{PROG}: note: {result.source}: {result.note}", file=sys.stderr)
+            print(f"{PROG}: note: {printable(f'{result.source}: {result.note}')}",
+                  file=sys.stderr)
         if self.show and result.status == "painted":
             rate = self.painted / (time.perf_counter() - self.started)
             left = duration((self.total - self.seen) / rate)

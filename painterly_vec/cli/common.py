@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from ..base.files import creation_error, real_path
+from ..base.text import printable
 from ..errors import OptionError, PainterlyError
 
 if TYPE_CHECKING:
@@ -40,8 +41,9 @@ FLAGS = {
 
 def error_text(error: BaseException) -> str:
     """An error's one-line message as the command line shows it: a library error's settings
-    as flags (``dpi = 0`` as ``--dpi 0``)."""
-    return error.text(FLAGS) if isinstance(error, PainterlyError) else str(error)
+    as flags (``dpi = 0`` as ``--dpi 0``), and whatever it quotes from a file or the command
+    line with its control characters shown escaped."""
+    return printable(error.text(FLAGS) if isinstance(error, PainterlyError) else str(error))
 
 
 class UsageError(OptionError):

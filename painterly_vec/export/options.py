@@ -17,7 +17,7 @@ from ..plot.axidraw import AxiDraw
 from ..plot.pen_sets import PenPick, parse_pens
 from ..plot.pens import Pen
 from ..plot.refill import Refill
-from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
+from ..plot.stats import DEFAULT_SPEED, MAX_SPEED, MIN_SPEED
 
 __all__ = ["OutputOptions", "PageOptions", "PlotOptions"]
 
@@ -118,7 +118,7 @@ class OutputOptions:
 
         ``pens`` is a count ("6"), a built-in pen set or a TOML pen file, either optionally
         with ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already
-        read; ``fill_pen`` a length such as "0.5mm"; ``speed`` in mm/s, in (0, 10000];
+        read; ``fill_pen`` a length such as "0.5mm"; ``speed`` in mm/s, from 0.1 to 10000;
         ``refill`` a length of pen-down a run, ``well`` "X,Y" (see
         :class:`~painterly_vec.plot.refill.Refill`); ``axidraw`` and ``pen_height`` (percent)
         name layers for AxiDraw; ``max_pixels`` bounds the PNG's pixels.
@@ -150,6 +150,7 @@ class OutputOptions:
 
 
 def check_speed(speed: float) -> None:
-    """:class:`OptionError` unless ``speed`` is in (0, MAX_SPEED] mm/s."""
-    if not 0 < speed <= MAX_SPEED:  # also refuses nan
-        raise OptionError(Setting("speed", f"{speed:g}"), f" must be in (0, {MAX_SPEED:g}] mm/s")
+    """:class:`OptionError` unless ``speed`` is in [MIN_SPEED, MAX_SPEED] mm/s."""
+    if not MIN_SPEED <= speed <= MAX_SPEED:  # also refuses nan
+        raise OptionError(Setting("speed", f"{speed:g}"),
+                          f" must be from {MIN_SPEED:g} to {MAX_SPEED:g} mm/s")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..base.input_files import open_regular_file
+from ..base.input_files import open_regular_file, read_at_most
 from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size, max_file_bytes
 from ..errors import InputError, Setting
 
@@ -98,7 +98,7 @@ def read_image_bytes(path: Path, max_pixels: int = DEFAULT_MAX_PIXELS) -> bytes:
         if size > most:
             raise _too_large(path, size, most)
         try:
-            data = file.read(most + 1)  # no more, should the file grow while it is read
+            data = read_at_most(file, most)  # no more, should the file grow while it is read
         except OSError as error:
             raise InputError(f"cannot read {str(path)!r}: {error.strerror or error}") from None
     if len(data) > most:

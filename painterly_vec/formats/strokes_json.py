@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import gc
 import json
+import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from itertools import chain
@@ -89,11 +90,20 @@ def _color(value, where: str) -> tuple[int, int, int]:
 
 
 def _number(value, where: str, *, positive: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, int | float) or \
+            not math.isfinite(_as_float(value)):
         raise InputError(f"{where} must be a number, not {shown(value)}")
     if positive and not value > 0:
         raise InputError(f"{where} must be positive, not {shown(value)}")
     return float(value)
+
+
+def _as_float(value: int | float) -> float:
+    """A JSON number as a float: an integer of hundreds of digits is infinite."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
 
 
 def painting_from_dict(data, source: str = "the stroke data") -> Painting:
@@ -104,15 +114,16 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise InputError(f"{source} is not a painterly-vec stroke file "
                          f'(no "format": "{FORMAT}")')
-    if data.get("version") != VERSION:
+    if type(data.get("version")) is not int or data["version"] != VERSION:
         raise InputError(f"{source} has version {shown(data.get('version'))}; this painterly-vec "
                          f"reads version {VERSION}")
     size = []
     for key in ("width", "height"):
         value = data.get(key)
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise InputError(f"{source}: {key} must be a whole number of pixels, "
-                             f"not {shown(value)}")
+        if isinstance(value, bool) or not isinstance(value, int) or \
+                not 1 <= value <= MAX_COORDINATE:
+            raise InputError(f"{source}: {key} must be a whole number of pixels from 1 to "
+                             f"{MAX_COORDINATE:,.0f}, not {shown(value)}")
         size.append(value)
     canvas = _color(data.get("canvas"), f"{source}: canvas")
     if not isinstance(data.get("layers"), list):

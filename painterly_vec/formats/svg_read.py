@@ -106,10 +106,18 @@ def _check_radius(element: ElementTree.Element, key: str, halved: bool, largest:
                         f"from 0 to {(2 if halved else 1) * largest:.2g}, the most its page shows")
 
 
+# Attributes whose value is a number from 0 to 1, as ours write them (0.7, 1).
+_FRACTIONS = {"opacity", "stroke-opacity", "fill-opacity"}
+_FRACTION = re.compile(r"(?:0|1|0?\.[0-9]+|1\.0*)")
+
+
 def _check_attributes(element: ElementTree.Element, allowed: set[str], source: str) -> None:
-    for key in element.attrib:
+    for key, value in element.attrib.items():
         if key not in allowed:
             raise _not_ours(source, f"<{_local(element.tag)}> has an attribute {key!r}")
+        if key in _FRACTIONS and not _FRACTION.fullmatch(value):
+            raise _not_ours(source, f"<{_local(element.tag)}> has {key}={value!r}, not a "
+                            "number from 0 to 1")
 
 
 def _parse(text: str) -> ElementTree.Element:

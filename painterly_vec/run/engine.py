@@ -43,6 +43,10 @@ def peak_memory_mb() -> float:
     return peak / (1024 * 1024) if sys.platform == "darwin" else peak / 1024
 
 
+# Local worker processes: far past any machine's cores, inside what a process pool can count.
+MAX_WORKERS = 4096
+
+
 def default_workers() -> int:
     """The cores this process may run on."""
     if hasattr(os, "sched_getaffinity"):
@@ -180,8 +184,9 @@ class Engine:
     def check(*, workers: int | None = None, scheduler: str | None = None,
               executor: Any = None) -> None:
         """:class:`OptionError` unless the arguments name one engine; checks no connection."""
-        if workers is not None and workers < 1:
-            raise OptionError(Setting("workers", str(workers)), " must be at least 1")
+        if workers is not None and not 1 <= workers <= MAX_WORKERS:
+            raise OptionError(Setting("workers", str(workers)),
+                              f" must be from 1 to {MAX_WORKERS:,}")
         if sum(x is not None for x in (workers, scheduler, executor)) > 1:
             raise OptionError("give one of a number of workers, a scheduler address or an "
                               "executor")

@@ -27,8 +27,15 @@ def grey(frame: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(np.ascontiguousarray(frame), cv2.COLOR_RGB2GRAY)
 
 
+# DIS needs a frame at least this long on one side; a smaller one is taken not to move.
+MIN_FLOW_SIDE = 12
+
+
 def optical_flow(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """DIS optical flow from ``first`` to ``second`` (RGB uint8 or grey uint8), H x W x 2."""
+    """DIS optical flow from ``first`` to ``second`` (RGB uint8 or grey uint8), H x W x 2;
+    none (zero) in frames under :data:`MIN_FLOW_SIDE` pixels on both sides."""
+    if max(first.shape[:2]) < MIN_FLOW_SIDE:
+        return np.zeros((*first.shape[:2], 2), np.float32)
     a = first if first.ndim == 2 else grey(first)
     b = second if second.ndim == 2 else grey(second)
     # OpenCV's stubs lack this factory, and calc's None (make the output) is what it documents.

@@ -21,6 +21,7 @@ import json
 import os
 import secrets
 import shutil
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import islice
@@ -317,7 +318,7 @@ class VideoJob:
 
         frames = self.source.frames(self.settings.start, on_skip)
         if self.limit is not None:
-            frames = islice(frames, self.limit)
+            frames = islice(frames, min(self.limit, sys.maxsize))  # more: every frame
         count, cuts, size = scan_cuts(numbered(frames))
         if count == 0:
             raise VideoError(f"input {self.source.location!r} has no frames after frame "
