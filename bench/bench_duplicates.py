@@ -1,6 +1,8 @@
-"""Strokes that repeat another of their layer (the same points and colour), and what each style
-costs and looks like: strokes, repeats, SVG bytes, a 4-pen plot's pen-down length at 200 mm and
-SSIM to the photo, on three of scikit-image's photos. Run:
+"""Strokes that earn their place, per style on three of scikit-image's photos: strokes, those
+that repeat another of their layer (the same points and colour), SVG bytes, a 4-pen plot's
+pen-down length at 200 mm and SSIM to the photo; then ``--visible-only``: the strokes kept,
+SVG bytes, the antialiased render's seconds and its mean difference to the whole painting's.
+Run:
 
     python bench/bench_duplicates.py [--photos astronaut,chelsea,coffee] [--styles all]
 """
@@ -21,6 +23,7 @@ import painterly_vec as pv  # noqa: E402
 from painterly_vec.export.options import OutputOptions  # noqa: E402
 from painterly_vec.export.outputs import Export  # noqa: E402
 from painterly_vec.formats.images import example_image  # noqa: E402
+from painterly_vec.strokes.visible import visible_painting  # noqa: E402
 from painterly_vec.style import builtin_style_names  # noqa: E402
 
 
@@ -53,6 +56,22 @@ def measure(photo: np.ndarray, style: str) -> dict[str, float]:
             "seconds": seconds}
 
 
+def pruned(photo: np.ndarray, style: str) -> dict[str, float]:
+    painting = pv.paint(photo, style, seed=0)
+    started = time.perf_counter()
+    kept = visible_painting(painting)
+    prune_seconds = time.perf_counter() - started
+    timings, images = [], []
+    for drawing in (painting, kept):
+        started = time.perf_counter()
+        images.append(drawing.render().astype(np.int16))
+        timings.append(time.perf_counter() - started)
+    return {"strokes": painting.stroke_count, "kept": kept.stroke_count,
+            "svg": len(painting.to_svg().encode()), "svg_kept": len(kept.to_svg().encode()),
+            "render": timings[0], "render_kept": timings[1], "prune": prune_seconds,
+            "difference": float(np.abs(images[0] - images[1]).mean())}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--photos", default="astronaut,chelsea,coffee")
@@ -69,6 +88,18 @@ def main() -> None:
             print(f"| {name} | {style} | {found['strokes']:,} | {found['repeats']:,} | "
                   f"{found['svg_bytes']:,} | {found['down_m']:.1f} | {found['ssim']:.4f} | "
                   f"{found['seconds']:.2f} |", flush=True)
+    print("\n--visible-only:\n")
+    print("| photo | style | strokes | kept | SVG MB | kept | render s | kept | leaving out s | "
+          "mean difference, 0..255 |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for name in args.photos.split(","):
+        photo = example_image(name)
+        for style in styles:
+            r = pruned(photo, style)
+            print(f"| {name} | {style} | {r['strokes']:,} | {r['kept']:,} | "
+                  f"{r['svg'] / 1e6:.1f} | {r['svg_kept'] / 1e6:.1f} | {r['render']:.2f} | "
+                  f"{r['render_kept']:.2f} | {r['prune']:.2f} | {r['difference']:.2f} |",
+                  flush=True)
 
 
 if __name__ == "__main__":

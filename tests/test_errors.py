@@ -34,8 +34,8 @@ from painterly_vec.video.job import VideoSettings
     (lambda: OutputOptions.parse(speed=-1), "speed = -1 must be from 0.1 to", ("speed",)),
     (lambda: OutputOptions.parse(pens="0"), "pens = '0' must be a number of pens",
      ("pens",)),
-    (lambda: OutputOptions.parse(visible_only=True), "visible_only applies to plots",
-     ("visible_only", "pens", "fill_pen")),
+    (lambda: OutputOptions.parse(speed=10), "speed applies to plots",
+     ("speed", "pens", "fill_pen")),
     (lambda: check_output_pixels(10, 10, "the PNG", 50), "lower dpi, or max_pixels = 100",
      ("dpi", "max_pixels")),
     (lambda: load_style("impressionist").with_overrides({"opacity": 7}), "overrides: opacity",
@@ -174,8 +174,8 @@ def test_the_studio_names_settings_by_its_page_labels():
     from painterly_vec.studio.jobs import error_message
 
     with pytest.raises(OptionError) as caught:
-        OutputOptions.parse(visible_only=True)
-    assert error_message(caught.value) == "visible only applies to plots: give pens or fill pen"
+        OutputOptions.parse(speed=10)
+    assert error_message(caught.value) == "speed applies to plots: give pens or fill pen"
     with pytest.raises(OptionError) as caught:
         check_work_size(3)
     assert error_message(caught.value).startswith("work size 3 must be a whole number")

@@ -86,7 +86,6 @@ def test_pen_previews_show_each_pen_alone(small, tmp_path, capsys):
     (["--speed", "0"], "--speed 0 must be from 0.1 to 10000 mm/s"),
     (["--speed", "nan"], "must be from 0.1 to 10000 mm/s"),
     (["--speed", "fast"], "invalid float value"),
-    (["--visible-only"], "--visible-only applies to plots"),
     (["--pen-previews", "{dir}"], "--pen-previews applies to plots"),
     (["--pens", "2", "--pen-previews", "{file}"], "is a file, not a folder"),
 ])

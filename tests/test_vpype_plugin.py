@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ElementTree
 
 import pytest
@@ -88,7 +89,6 @@ def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     (["--pens", "0"], 2, "--pens '0' must be a number of pens"),
     (["--size", "20ft"], 2, "unknown unit"),
     (["--set", "threshold=-3"], 2, "threshold"),
-    (["--visible-only"], 2, "--visible-only applies to plots"),
     (["--work-size", "8"], 2, "'8' is not a number of pixels of at least 16, nor full"),
     (["--emphasis", "no-such-map.png"], 1, "no-such-map.png' does not exist"),
 ])
@@ -104,3 +104,14 @@ def test_an_unreadable_image_fails_with_exit_1(tmp_path):
     broken.write_bytes(b"not a png")
     result = CliRunner().invoke(vpype_cli.cli, ["painterly", str(broken), "stat"])
     assert result.exit_code == 1 and "is not an image" in result.output
+
+
+def test_visible_only_without_pens_plots_the_brush_layers_cut_to_what_shows(small):
+    path, _ = small
+    counts = []
+    for extra in ([], ["--visible-only"]):
+        result = CliRunner().invoke(vpype_cli.cli, ["painterly", str(path), *extra, "stat"])
+        assert result.exit_code == 0, result.output
+        totals = result.output[result.output.index("Totals"):]
+        counts.append(int(re.search(r"Path count: (\d+)", totals).group(1)))
+    assert counts[1] < counts[0]

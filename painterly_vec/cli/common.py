@@ -94,7 +94,8 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
                       help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
     plot.add_argument("--visible-only", action=argparse.BooleanOptionalAction, default=None,
                       help="plot only what later strokes leave visible (default: on with "
-                           "--fill-pen, off for centre lines)")
+                           "--fill-pen, off for centre lines); without a plot, write the "
+                           "painting without the strokes later ones hide wholly")
     plot.add_argument("--speed", type=float, metavar="MM_PER_S",
                       help="pen-down speed the plot time is estimated at (default 50, "
                            "AxiDraw's default)")

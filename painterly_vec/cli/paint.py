@@ -171,6 +171,9 @@ def cmd_paint(args: argparse.Namespace) -> int:
         scale = _scale_note(image.shape, args.work_size, budget)
         extras = (args.timelapse, args.animated_svg, args.emphasis_out, args.layers_dir,
                   args.pen_previews if plot is not None else None)
+        if not isinstance(drawing, Plot) and drawing is not painting:  # --visible-only
+            hidden = f"{painting.stroke_count - drawing.stroke_count} hidden left out"
+            scale = f"{scale[:-1]}; {hidden})" if scale else f" ({hidden})"
         _print_summary(name, style, painting, time.perf_counter() - args.started,
                        [*outputs.values(), *extras], plot and plot.travel, scale)
         _print_plot(plot)

@@ -95,7 +95,8 @@ def painterly_document(image: Path, *, style: str = "impressionist",
     resolved = resolve_style(style, assignments)
     options = OutputOptions.parse(**plot)
     if options.plot is None:  # vpype takes lines: without pens, a layer a brush
-        options = replace(options, plot=PlotOptions())
+        options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
+                          visible_only=False)
     rgb, _ = convert_to_rgb8(read_image(Path(image)))
     height, width = rgb.shape[:2]
     export = Export.prepare(options, width, height, seed=seed, radii=resolved.radii)

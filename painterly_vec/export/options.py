@@ -96,11 +96,14 @@ class PlotOptions:
 @dataclass(frozen=True)
 class OutputOptions:
     """Everything about a painting's outputs but their file names: the printed page, the plot
-    (None: the painting is written as it is) and the most pixels a PNG may have."""
+    (None: the painting is written as it is), whether a painting that is no plot leaves out
+    the strokes later ones hide wholly (``visible_only``, see
+    :mod:`painterly_vec.strokes.visible`) and the most pixels a PNG may have."""
 
     page: PageOptions = PageOptions()
     plot: PlotOptions | None = None
     max_pixels: int = DEFAULT_MAX_PIXELS
+    visible_only: bool = False
 
     def __post_init__(self) -> None:
         check_max_pixels(self.max_pixels)
@@ -129,8 +132,7 @@ class OutputOptions:
         if speed is not None:
             check_speed(speed)
         plot = pen_set is not None or fill is not None
-        for name, value in (("visible_only", visible_only), ("speed", speed),
-                            ("refill", refill), ("axidraw", axidraw)):
+        for name, value in (("speed", speed), ("refill", refill), ("axidraw", axidraw)):
             if value is not None and value is not False and not plot:
                 raise OptionError(Setting(name), " applies to plots: give ", Setting("pens"),
                                   " or ", Setting("fill_pen"))
@@ -146,7 +148,8 @@ class OutputOptions:
             pens=pen_set, fill_pen_mm=fill, plot_order=plot_order,
             speed=DEFAULT_SPEED if speed is None else float(speed), visible_only=visible_only,
             refill=runs, axidraw=names)
-        return cls(page=page, plot=plotting, max_pixels=max_pixels)
+        return cls(page=page, plot=plotting, max_pixels=max_pixels,
+                   visible_only=bool(visible_only) and not plot)
 
 
 def check_speed(speed: float) -> None:

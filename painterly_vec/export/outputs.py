@@ -173,6 +173,10 @@ class Export:
                              f"export of a {self.width} x {self.height} image")
         plot = self.options.plot
         if plot is None:
+            if self.options.visible_only:
+                from ..strokes.visible import visible_painting
+
+                return visible_painting(painting)
             return painting
         from ..plot.groups import plot_groups
         from ..plot.stats import plot_stats
