@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ElementTree
 import numpy as np
 import pytest
 
+import painterly_vec as pv
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
 from painterly_vec.plot.pen_sets import (
@@ -20,6 +21,7 @@ from painterly_vec.plot.pen_sets import (
 from painterly_vec.plot.pens import load_pens, to_lab
 from painterly_vec.plot.pick import choose_pens, mean_difference, preview
 
+from .conftest import small_photo
 from .exporting import export_svg, make_export
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -146,3 +148,18 @@ def test_paint_with_a_set_colon_k(tmp_path, capsys, astronaut):
     names = {p.name for p in load_pen_set("tombow-dual-brush").pens}
     assert 1 <= len(labels) <= 3 and all(label.split(" ", 1)[1] in names for label in labels)
     assert "2.00 mm" in err  # the set's width
+
+
+@pytest.mark.parametrize("name", builtin_pen_set_names())
+def test_k_pens_of_a_set_are_numbered_from_1_without_a_gap_and_the_idle_ones_named(name):
+    from painterly_vec.export.options import OutputOptions
+    from painterly_vec.export.outputs import Export
+
+    for photo in ("chelsea", "coffee"):
+        painting = pv.paint(small_photo(photo, 160), "impressionist", seed=0)
+        options = OutputOptions.parse(size="100mm", pens=f"{name}:6", axidraw=True)
+        plot = Export.prepare(options, painting.width, painting.height).build(painting)
+        numbers = [group.number for group in plot.groups]
+        assert numbers == list(range(1, len(numbers) + 1)), (photo, numbers)
+        assert len(numbers) + len(plot.idle) == 6
+        assert plot.groups[0].title.startswith("1 ")  # AxiDraw's layer numbers too

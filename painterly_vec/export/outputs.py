@@ -42,8 +42,9 @@ PREVIEW_SIDE = 4096
 @dataclass(frozen=True, eq=False)
 class Plot:
     """A painting as a pen plot: its plotter layers (in source pixels, in plotting order), the
-    printed page, the pen-up travel in millimetres (None without plot order) and what the plot
-    costs."""
+    printed page, the pen-up travel in millimetres (None without plot order), what the plot
+    costs and the pens given or chosen that no stroke takes (``idle``: no other pen of theirs
+    is farther from every stroke's colour)."""
 
     painting: Painting
     groups: tuple[PlotGroup, ...]
@@ -51,6 +52,7 @@ class Plot:
     units_per_mm: float
     travel: Travel | None
     stats: PlotStats
+    idle: tuple[Pen, ...] = ()
 
     def to_svg(self) -> str:
         """The plot's SVG: one layer per pen (or run), its statistics in the metadata."""
@@ -183,7 +185,8 @@ class Export:
 
         per_mm = self.units_per_mm
         pen_width = (plot.fill_pen_mm or DEFAULT_PEN_MM) * per_mm
-        groups, travel = plot_groups(painting, pens=self._pens(painting, plot),
+        pens = self._pens(painting, plot)
+        groups, travel = plot_groups(painting, pens=pens,
                                      pen_width=pen_width, units_per_mm=per_mm,
                                      fill=plot.fill_pen_mm is not None, order=plot.plot_order,
                                      visible_only=plot.cuts_hidden, refill=plot.refill)
@@ -191,8 +194,10 @@ class Export:
             groups = plot.axidraw.name_groups(groups)
         if travel is not None:
             travel = Travel(travel.before / per_mm, travel.after / per_mm)
+        drawn = {group.name for group in groups}
+        idle = tuple(pen for pen in pens or () if pen.name not in drawn)
         return Plot(painting, tuple(groups), self.page, per_mm, travel,
-                    plot_stats(groups, per_mm, plot.speed))
+                    plot_stats(groups, per_mm, plot.speed), idle)
 
     def _pens(self, painting: Painting, plot: PlotOptions) -> tuple[Pen, ...] | None:
         """The plot's pens: found in the strokes' colours, chosen from a set, or as given."""

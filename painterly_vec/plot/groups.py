@@ -65,7 +65,8 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
 
     ``pens`` None keeps one group per brush layer in the strokes' own colours. ``pen_width``
     (source pixels) is the width of pens that do not give their own; ``units_per_mm`` converts
-    theirs. A pen that no stroke chose gets no group, the others keep their numbers. Fill
+    theirs. A pen that no stroke chose gets no group, and the others are numbered from 1 in
+    their order without a gap (the plot of "6 pens" where one takes nothing has pens 1 to 5). Fill
     passes are cut to the page; ``visible_only`` cuts every path to where its stroke is on top
     in the painting (see :mod:`.visible`), which also keeps it on the page. ``refill`` cuts
     each pen's plot into runs (see :mod:`.refill`): with a well, in the pen's layer, each run
@@ -80,12 +81,14 @@ def plot_groups(painting: Painting, *, pens: tuple[Pen, ...] | None, pen_width: 
         labels_scale = id_scale(painting, min(width for _, _, width, _ in raw))
         on_top = (id_buffer(painting, labels_scale), labels_scale)
     groups, before, after = [], 0.0, 0.0
-    for number, (name, color, width, paths) in enumerate(raw, start=1):
+    number = 0  # the pens (or brushes) that draw something, counted
+    for name, color, width, paths in raw:
         if not len(paths):
             continue
         paths = _drawn_paths(paths, width, painting, fill, on_top)
         if not len(paths):
             continue
+        number += 1
         if order:
             before += _travel(paths, refill, units_per_mm)
             paths = plot_order(paths)
