@@ -72,34 +72,41 @@ def pruned(photo: np.ndarray, style: str) -> dict[str, float]:
             "difference": float(np.abs(images[0] - images[1]).mean())}
 
 
+def measured_cells(photo: np.ndarray, style: str) -> list[str]:
+    found = measure(photo, style)
+    return [f"{found['strokes']:,}", f"{found['repeats']:,}", f"{found['svg_bytes']:,}",
+            f"{found['down_m']:.1f}", f"{found['ssim']:.4f}", f"{found['seconds']:.2f}"]
+
+
+def pruned_cells(photo: np.ndarray, style: str) -> list[str]:
+    r = pruned(photo, style)
+    return [f"{r['strokes']:,}", f"{r['kept']:,}", f"{r['svg'] / 1e6:.1f}",
+            f"{r['svg_kept'] / 1e6:.1f}", f"{r['render']:.2f}", f"{r['render_kept']:.2f}",
+            f"{r['prune']:.2f}", f"{r['difference']:.2f}"]
+
+
+def table(columns: list[str], photos: list[str], styles: list[str], cells) -> None:
+    """A Markdown table, a row per photo and style, its cells from ``cells(photo, style)``."""
+    print("| photo | style | " + " | ".join(columns) + " |")
+    print("|" + " --- |" * (len(columns) + 2))
+    for name in photos:
+        photo = example_image(name)
+        for style in styles:
+            print(f"| {name} | {style} | " + " | ".join(cells(photo, style)) + " |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--photos", default="astronaut,chelsea,coffee")
     parser.add_argument("--styles", default="all")
     args = parser.parse_args()
+    photos = args.photos.split(",")
     styles = builtin_style_names() if args.styles == "all" else args.styles.split(",")
-    print("| photo | style | strokes | repeats | SVG bytes | pen-down m (4 pens, 200 mm) | "
-          "SSIM to photo | paint() s |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    for name in args.photos.split(","):
-        photo = example_image(name)
-        for style in styles:
-            found = measure(photo, style)
-            print(f"| {name} | {style} | {found['strokes']:,} | {found['repeats']:,} | "
-                  f"{found['svg_bytes']:,} | {found['down_m']:.1f} | {found['ssim']:.4f} | "
-                  f"{found['seconds']:.2f} |", flush=True)
+    table(["strokes", "repeats", "SVG bytes", "pen-down m (4 pens, 200 mm)", "SSIM to photo",
+           "paint() s"], photos, styles, measured_cells)
     print("\n--visible-only:\n")
-    print("| photo | style | strokes | kept | SVG MB | kept | render s | kept | leaving out s | "
-          "mean difference, 0..255 |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for name in args.photos.split(","):
-        photo = example_image(name)
-        for style in styles:
-            r = pruned(photo, style)
-            print(f"| {name} | {style} | {r['strokes']:,} | {r['kept']:,} | "
-                  f"{r['svg'] / 1e6:.1f} | {r['svg_kept'] / 1e6:.1f} | {r['render']:.2f} | "
-                  f"{r['render_kept']:.2f} | {r['prune']:.2f} | {r['difference']:.2f} |",
-                  flush=True)
+    table(["strokes", "kept", "SVG MB", "kept", "render s", "kept", "leaving out s",
+           "mean difference, 0..255"], photos, styles, pruned_cells)
 
 
 if __name__ == "__main__":

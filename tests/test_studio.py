@@ -479,12 +479,7 @@ def test_a_bad_value_is_told_beside_its_control_and_correcting_it_paints(page, p
 
 
 def test_the_controls_stay_open_while_painting_and_a_change_paints_anew(page):
-    page.select_option("#example", "astronaut")
-    page.fill("#work-size", "full")
-    for name, value in LONG.items():
-        set_field(page, name, value)
-    page.click("#open-example")
-    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
+    start_a_long_painting(page)
     status = page.inner_text("#status")
     assert status.startswith("painting layer ") and status.endswith(" of 225…"), status
     assert not page.is_disabled("#field-threshold") and not page.is_disabled("#field-stroke")
