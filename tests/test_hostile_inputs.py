@@ -194,3 +194,23 @@ def test_a_batch_names_a_file_with_escapes_in_its_name_escaped(small, tmp_path, 
     main(["batch", str(folder), "-o", str(tmp_path / "out"), "--workers", "1"])
     err = capsys.readouterr().err
     assert "\x1b" not in err and "\x07" not in err and "x\\x1b]0;T\\x07" in err
+
+
+def test_files_of_too_many_pens_layers_or_brushes_are_one_line(small, tmp_path):
+    photo, _ = small
+    pens = tmp_path / "pens.toml"
+    pens.write_text("".join(f'[[pen]]\nname = "p{n}"\ncolor = "#{n % 256:02x}2040"\n'
+                            for n in range(300)))
+    layers = tmp_path / "layers.json"
+    data = json.loads(stroke_data([[[1, 1], [9, 9]]]))
+    layers.write_text(json.dumps(data | {"layers": data["layers"] * 300}))
+    style = tmp_path / "brushes.toml"
+    style.write_text("radii = [" + ", ".join(str(1 + n / 10) for n in range(300)) + "]\n")
+    results = run_limited([
+        ["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--size", "50mm", "--pens",
+         f"{pens}:6"],
+        ["render", str(layers), "-o", str(tmp_path / "a.png")],
+        ["paint", str(photo), "-o", str(tmp_path / "b.svg"), "--style", str(style)]], tmp_path)
+    assert_one_line_error(results[0], 2, "defines 300 pens, more than the 256")
+    assert_one_line_error(results[1], 1, "has 300 layers, more than the 256 of a painting")
+    assert_one_line_error(results[2], 2, "radii holds 300 brushes, more than the 256")

@@ -33,6 +33,11 @@ DEFAULT_MAX_PIXELS = 100_000_000
 # gives "Minf" in the SVG), and no canvas is a billion pixels across.
 MAX_COORDINATE = 1e9
 MAX_RADIUS = 1024.0  # a style's largest brush, in pixels
+# Brushes of a style given as radii, and layers of stroke data: a layer is a pass over the
+# image, and a few are a painting (the paper's have 2 or 3).
+MAX_LAYERS = 256
+# Pens of a pen file: every real set has tens; the choice of K compares each with each.
+MAX_PENS = 256
 # A style's smallest brush: a stroke half a pixel wide. Below, a layer paints a stroke on every
 # pixel and shows nothing finer, and its blur and grid divide by (nearly) nothing.
 MIN_RADIUS = 0.25

@@ -32,6 +32,7 @@ from ..base.input_files import read_regular_file
 from ..base.limits import (
     DEFAULT_MAX_POINTS,
     MAX_COORDINATE,
+    MAX_LAYERS,
     MAX_STROKE_POINTS,
     check_input_points,
     count_json_points,
@@ -128,6 +129,9 @@ def painting_from_dict(data, source: str = "the stroke data") -> Painting:
     canvas = _color(data.get("canvas"), f"{source}: canvas")
     if not isinstance(data.get("layers"), list):
         raise InputError(f"{source}: layers must be a list")
+    if len(data["layers"]) > MAX_LAYERS:
+        raise InputError(f"{source} has {len(data['layers']):,} layers, more than the "
+                         f"{MAX_LAYERS} of a painting")
     layers = []
     for n, entry in enumerate(data["layers"], start=1):
         where = f"{source}: layer {n}"

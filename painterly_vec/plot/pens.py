@@ -9,6 +9,7 @@ import numpy as np
 
 from ..base.hexcolors import parse_hex
 from ..base.input_files import read_settings_file, settings_table
+from ..base.limits import MAX_PENS
 from ..base.page import parse_length
 from ..base.text import check_name
 from ..errors import InputError, OptionError, Setting, shown
@@ -71,6 +72,9 @@ def pens_from_toml(text: str, source: str = "pen file") -> tuple[Pen, ...]:
     tables = settings_table(text, source, OptionError).get("pen")
     if not isinstance(tables, list) or not tables:
         raise OptionError(f"{source} defines no pens (it needs [[pen]] tables)")
+    if len(tables) > MAX_PENS:
+        raise OptionError(f"{source} defines {len(tables):,} pens, more than the {MAX_PENS} a "
+                          "pen file may hold")
     pens = []
     for number, table in enumerate(tables, start=1):
         where = f"{source}, pen {number}"

@@ -8,7 +8,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from ..base.hexcolors import hex_color, parse_hex, rgb
-from ..base.limits import MAX_RADIUS, MIN_RADIUS
+from ..base.limits import MAX_LAYERS, MAX_RADIUS, MIN_RADIUS
 from ..errors import Setting, StyleError, shown
 from ..strokes.shape import STROKE_SHAPES, StrokeShape
 
@@ -147,6 +147,9 @@ def _parse_radii(radii: Any) -> tuple[float, ...]:
         radii = [radii]
     if not isinstance(radii, list | tuple) or not radii:
         raise StyleError(f"radii = {shown(radii)} must be a non-empty list of brush radii")
+    if len(radii) > MAX_LAYERS:
+        raise StyleError(f"radii holds {len(radii):,} brushes, more than the {MAX_LAYERS} a style "
+                         "may have")
     for radius in radii:
         check_range("radii", radius, MIN_RADIUS, MAX_RADIUS, True)
     return tuple(sorted({float(r) for r in radii}, reverse=True))
