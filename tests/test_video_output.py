@@ -294,3 +294,9 @@ def test_sound_an_encoder_cannot_take_as_it_is_is_converted(tmp_path, audio, suf
     assert found == expected
     span = 8 * SAMPLE_RATE // FPS
     assert_same_sound(sound(out)[:span], sound(clip)[:span])
+
+
+def test_a_preset_on_a_codec_without_presets_is_refused(clip, tmp_path):
+    [result] = run_limited([["video", str(clip), "-o", str(tmp_path / "out.mkv"), "--preset",
+                             "fast"]], tmp_path)
+    assert_one_line_error(result, 2, "--preset fast does not apply to ffv1, which has no presets")

@@ -134,9 +134,12 @@ class Encoding:
             if not low <= self.crf <= high:
                 raise OptionError(Setting("crf", str(self.crf)), f" must be from {low} to "
                                   f"{high} for {name} (lower is better)")
+        if self.preset is not None and not codec.presets:
+            raise OptionError(Setting("preset", self.preset), f" does not apply to {name}, "
+                              "which has no presets")
         if self.preset is not None and self.preset not in codec.presets:
-            choices = f"one of {', '.join(codec.presets)}" if codec.presets else "not given"
-            raise OptionError(Setting("preset", self.preset), f" must be {choices} for {name}")
+            raise OptionError(Setting("preset", self.preset),
+                              f" must be one of {', '.join(codec.presets)} for {name}")
         return codec
 
     def options(self, path: Path) -> dict[str, str]:
