@@ -214,3 +214,26 @@ def test_files_of_too_many_pens_layers_or_brushes_are_one_line(small, tmp_path):
     assert_one_line_error(results[0], 2, "defines 300 pens, more than the 256")
     assert_one_line_error(results[1], 1, "has 300 layers, more than the 256 of a painting")
     assert_one_line_error(results[2], 2, "radii holds 300 brushes, more than the 256")
+
+
+@pytest.mark.parametrize(("shape", "options", "words"), [
+    ((64, 64), ["--dpi", "200000"], "--dpi would print the painting 0.00032 x 0.00032 in"),
+    ((64, 64), ["--dpi", "1e-300"], "--dpi would print the painting 6.4e+301"),
+    ((64, 64), ["--size", "100000000mm"], "--size would print the painting 1e+08 x 1e+08 mm"),
+    ((2, 4000), ["--size", "0.01mm"], "x 5e-06 mm; each side must be from 0.001 mm"),
+])
+def test_a_page_render_could_not_read_back_is_refused(tmp_path, shape, options, words):
+    height, width = shape
+    photo = tmp_path / "thin.png"
+    cv2.imwrite(str(photo), np.full((height, width, 3), 128, np.uint8))
+    [result] = run_limited([["paint", str(photo), "-o", str(tmp_path / "a.svg"), *options]],
+                           tmp_path)
+    assert_one_line_error(result, 2, words, "to 1 km")
+    assert not (tmp_path / "a.svg").exists()
+
+
+def test_the_largest_page_paint_writes_render_reads_back(small, tmp_path):
+    photo, _ = small
+    assert main(["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--size", "1000000mm",
+                 "-q"]) == 0
+    assert main(["render", str(tmp_path / "a.svg"), "-o", str(tmp_path / "a.pdf")]) == 0

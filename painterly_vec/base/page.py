@@ -113,16 +113,37 @@ def print_size(width_px: int, height_px: int, *, size: Length | None = None,
     """
     if size is not None:
         scale = size.value / max(width_px, height_px)
-        return PrintSize(width_px * scale, height_px * scale, size.unit)
-    if width is not None and height is not None:
-        return PrintSize(width.value, height.mm / MM_PER_UNIT[width.unit], width.unit)
-    if width is not None:
-        return PrintSize(width.value, width.value * height_px / width_px, width.unit)
-    if height is not None:
-        return PrintSize(height.value * width_px / height_px, height.value, height.unit)
-    if dpi is not None:
-        return PrintSize(width_px / dpi, height_px / dpi, "in")
-    return None
+        found, given = PrintSize(width_px * scale, height_px * scale, size.unit), "size"
+    elif width is not None and height is not None:
+        found = PrintSize(width.value, height.mm / MM_PER_UNIT[width.unit], width.unit)
+        given = "width"
+    elif width is not None:
+        found = PrintSize(width.value, width.value * height_px / width_px, width.unit)
+        given = "width"
+    elif height is not None:
+        found = PrintSize(height.value * width_px / height_px, height.value, height.unit)
+        given = "height"
+    elif dpi is not None:
+        found, given = PrintSize(width_px / dpi, height_px / dpi, "in"), "dpi"
+    else:
+        return None
+    _check_page(found, given)
+    return found
+
+
+# What a printed side may measure: as written, at least 0.001 of its unit (the SVG keeps three
+# decimals), and at most PAGE_MM[1]; ``render`` reads back exactly these pages.
+PAGE_MM = (0.001, 1e6)
+
+
+def _check_page(page: PrintSize, given: str) -> None:
+    """:class:`OptionError` naming the setting ``given`` if a side of ``page`` would be written
+    as nothing or is larger than any page."""
+    for side in (page.width, page.height):
+        if side < 0.001 or side * MM_PER_UNIT[page.unit] > PAGE_MM[1]:
+            raise OptionError(Setting(given), f" would print the painting {page.width:.4g} x "
+                              f"{page.height:.4g} {page.unit}; each side must be from 0.001 "
+                              f"{page.unit} to {PAGE_MM[1] / 1e6:g} km")
 
 
 def check_dpi(dpi: float | None) -> None:

@@ -116,6 +116,7 @@ class Export:
         PNG (when ``png`` or ``pen_previews``) would be too large, or if the fill pen is too
         thin for the style's brushes ``radii``."""
         export = cls(options, width, height, seed)
+        _ = export.page  # raises if the printed page cannot be written
         if pen_previews and options.plot is None:
             raise _previews_need_a_plot()
         if png or pen_previews:

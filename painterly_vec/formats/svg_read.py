@@ -23,7 +23,7 @@ from pathlib import Path
 
 from ..base.input_files import read_regular_file
 from ..base.limits import largest_visible_radius, nested_too_deeply
-from ..base.page import MM_PER_UNIT
+from ..base.page import MM_PER_UNIT, PAGE_MM
 from ..errors import InputError
 
 _SVG = "{http://www.w3.org/2000/svg}"
@@ -60,9 +60,9 @@ def _not_ours(source: str, what: str) -> InputError:
     return InputError(f"{source} is not an SVG painterly-vec wrote ({what})")
 
 
-# What a page and its viewBox may measure: far past any print or plot, and inside what cairo
-# can scale by (a page of 1e300 mm, or a viewBox of 1e-300, is a matrix it cannot invert).
-PAGE_MM = (0.001, 1e6)
+# What a page (PAGE_MM, the pages paint writes) and its viewBox may measure: far past any
+# print or plot, and inside what cairo can scale by (a page of 1e300 mm, or a viewBox of
+# 1e-300, is a matrix it cannot invert).
 VIEW_BOX = 1e9  # the largest size and offset of a side, in user units; the least is 1e-3
 
 
