@@ -128,3 +128,12 @@ def test_the_text_functions():
     assert check_name("  plain name ", "name") == "plain name"
     with pytest.raises(OptionError, match=r"name 'a\\x00' holds a control character"):
         check_name("a\x00", "name")
+
+
+def test_style_show_prints_a_layout_character_escaped(tmp_path, capsys):
+    style = tmp_path / "odd.toml"
+    style.write_text('description = "left \\u202e right \\u0085"\n', encoding="utf-8")
+    assert main(["style", "show", str(style)]) == 0
+    out = capsys.readouterr().out
+    assert "\u202e" not in out and "\x85" not in out
+    assert 'description = "left \\u202e right \\u0085"' in out

@@ -20,20 +20,22 @@ _LAYOUT = frozenset("\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069\u202
 _GCODE_COMMENT = {"(": "[", ")": "]", ";": ","}
 
 
-def _unsafe(character: str) -> bool:
+def unsafe(character: str) -> bool:
+    """Whether ``character`` is a control or layout character, shown escaped wherever a file's
+    text is printed."""
     return unicodedata.category(character) == "Cc" or character in _LAYOUT
 
 
 def printable(text: str) -> str:
     """``text`` with every control or layout character shown as its escape (``\\x1b``,
     ``\\n``, ``\\u202e``), as a terminal should see what a file holds."""
-    return "".join(repr(c)[1:-1] if _unsafe(c) else c for c in text)
+    return "".join(repr(c)[1:-1] if unsafe(c) else c for c in text)
 
 
 def check_name(text: str, what: str, error: type[OptionError] = OptionError) -> str:
     """``text`` stripped, or ``error`` naming ``what`` it is ("pen file 'p.toml', pen 2: name")
     if it holds a control or layout character."""
-    bad = [c for c in text if _unsafe(c)]
+    bad = [c for c in text if unsafe(c)]
     if bad:
         raise error(f"{what} '{printable(text)}' holds a control character "
                     f"(U+{ord(bad[0]):04X}); it must be plain text")
@@ -44,4 +46,4 @@ def gcode_comment(text: str) -> str:
     """``text`` as it may stand inside a G-code comment: nothing in it can close the comment
     or open another (parentheses become brackets, ``;`` a comma), and no control or layout
     character is left (each becomes a space)."""
-    return "".join(" " if _unsafe(c) else _GCODE_COMMENT.get(c, c) for c in text)
+    return "".join(" " if unsafe(c) else _GCODE_COMMENT.get(c, c) for c in text)

@@ -9,6 +9,7 @@ from typing import Any
 
 from ..base.hexcolors import hex_color, parse_hex, rgb
 from ..base.limits import MAX_LAYERS, MAX_RADIUS, MIN_RADIUS
+from ..base.text import unsafe
 from ..errors import Setting, StyleError, shown
 from ..strokes.shape import STROKE_SHAPES, StrokeShape
 
@@ -253,10 +254,10 @@ _TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r"
 
 
 def _toml_string(text: str) -> str:
-    """A TOML basic string: quotes, backslashes and control characters escaped."""
+    """A TOML basic string: quotes, backslashes, control and layout characters (a bidi
+    override would reorder the line it is shown on) escaped."""
     return '"' + "".join(
-        _TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F else c)
-        for c in text) + '"'
+        _TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if unsafe(c) else c) for c in text) + '"'
 
 
 def _toml_value(value: Any) -> str:
