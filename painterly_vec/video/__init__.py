@@ -2,6 +2,8 @@
 
 :mod:`.painter` carries strokes from frame to frame, moved by the optical flow of
 :mod:`.flow`; :mod:`.coherence` decides which stay; :mod:`.frames` reads input
-frames and writes the video; :mod:`.job` runs a whole resumable job with its SVG, PNG and
-state files.
+frames and their times; :mod:`.output` writes the video through FFmpeg's libraries (the
+codecs by container in :mod:`.codecs`), with the input's sound (:mod:`.sound`) over the
+frames' times (:mod:`.timeline`); :mod:`.job` runs a whole resumable job with its SVG, PNG
+and state files.
 """
