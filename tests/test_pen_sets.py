@@ -151,7 +151,7 @@ def test_paint_with_a_set_colon_k(tmp_path, capsys, astronaut):
 
 
 @pytest.mark.parametrize("name", builtin_pen_set_names())
-def test_k_pens_of_a_set_are_numbered_from_1_without_a_gap_and_the_idle_ones_named(name):
+def test_k_pens_of_a_set_are_k_pens_numbered_from_1_without_a_gap_or_fewer_said_why(name):
     from painterly_vec.export.options import OutputOptions
     from painterly_vec.export.outputs import Export
 
@@ -161,5 +161,39 @@ def test_k_pens_of_a_set_are_numbered_from_1_without_a_gap_and_the_idle_ones_nam
         plot = Export.prepare(options, painting.width, painting.height).build(painting)
         numbers = [group.number for group in plot.groups]
         assert numbers == list(range(1, len(numbers) + 1)), (photo, numbers)
-        assert len(numbers) + len(plot.idle) == 6
+        assert not plot.idle
+        drawn = {group.name for group in plot.groups}
+        notes = plot.pen_notes()
+        if len(drawn) < 6:  # only when no other pen of the set is nearest any colour on top
+            assert notes == [f"{len(drawn)} of the 6 pens asked for draw: any other pen of the "
+                             f"set would take no stroke (one of these {len(drawn)} is nearer "
+                             "every visible stroke's colour)"]
+        else:
+            assert len(drawn) == 6 and notes == []
         assert plot.groups[0].title.startswith("1 ")  # AxiDraw's layer numbers too
+
+
+def test_fewer_pens_draw_only_when_no_other_pen_of_the_set_is_nearest_a_colour(tmp_path):
+    from painterly_vec.export.options import OutputOptions
+    from painterly_vec.export.outputs import Export
+
+    # Strokes of three colours; a set of a red, a green, a blue and three pens each farther
+    # from every one of those colours than one of the first three.
+    colors = [(250, 10, 10), (10, 240, 10), (10, 10, 250)]
+    strokes = [pv.Stroke(np.array([[10.0 + 30 * i, 20.0], [25.0 + 30 * i, 60.0]]), color,
+                         radius=6.0, opacity=1.0) for i, color in enumerate(colors)]
+    painting = pv.Painting(100, 80, (255, 255, 255), (pv.Layer.from_strokes(strokes),))
+    inks = {"red": "#ff0000", "grey": "#808080", "green": "#00ff00", "blue": "#0000ff",
+            "white": "#ffffff", "black": "#000000"}
+    path = tmp_path / "six.toml"
+    path.write_text("".join(f'[[pen]]\nname = "{name}"\ncolor = "{ink}"\n'
+                            for name, ink in inks.items()))
+    pens = load_pens(path)
+    assert [pen.name for pen in choose_pens(painting, pens, 5).pens] == ["red", "green", "blue"]
+    assert len(choose_pens(painting, pens, 2).pens) == 2
+    options = OutputOptions.parse(size="50mm", pens=f"{path}:5")
+    plot = Export.prepare(options, painting.width, painting.height).build(painting)
+    assert [group.name for group in plot.groups] == ["red", "green", "blue"]
+    assert plot.pen_notes() == ["3 of the 5 pens asked for draw: any other pen of the set "
+                                "would take no stroke (one of these 3 is nearer every visible "
+                                "stroke's colour)"]

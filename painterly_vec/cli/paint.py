@@ -237,11 +237,8 @@ def _print_plot(plot) -> None:
     if plot is not None:
         for line in plot.stats.lines():
             print(f"{PROG}: {line}", file=sys.stderr)
-        if plot.idle:  # asked for K pens, fewer draw: say which and why
-            names = ", ".join(printable(pen.name) for pen in plot.idle)
-            takes = "takes" if len(plot.idle) == 1 else "take"
-            print(f"{PROG}: note: {len(plot.idle)} of the pens {takes} no stroke ({names}): "
-                  "another pen is nearer every stroke's colour", file=sys.stderr)
+        for note in plot.pen_notes():
+            print(f"{PROG}: note: {note}", file=sys.stderr)
 
 
 def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:

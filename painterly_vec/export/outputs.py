@@ -43,8 +43,8 @@ PREVIEW_SIDE = 4096
 class Plot:
     """A painting as a pen plot: its plotter layers (in source pixels, in plotting order), the
     printed page, the pen-up travel in millimetres (None without plot order), what the plot
-    costs and the pens given or chosen that no stroke takes (``idle``: no other pen of theirs
-    is farther from every stroke's colour)."""
+    costs, the pens given that no stroke takes (``idle``: another pen of theirs is nearer
+    every stroke's colour) and, for ``SET:K``, the K asked for (``asked``)."""
 
     painting: Painting
     groups: tuple[PlotGroup, ...]
@@ -53,6 +53,25 @@ class Plot:
     travel: Travel | None
     stats: PlotStats
     idle: tuple[Pen, ...] = ()
+    asked: int | None = None
+
+    def pen_notes(self) -> list[str]:
+        """What a person who named the pens should hear: those that draw nothing, or why fewer
+        than the K asked for draw."""
+        from ..base.text import printable
+
+        notes = []
+        if self.idle:
+            names = ", ".join(printable(pen.name) for pen in self.idle)
+            takes = "takes" if len(self.idle) == 1 else "take"
+            notes.append(f"{len(self.idle)} of the pens {takes} no stroke ({names}): "
+                         "another pen is nearer every stroke's colour")
+        drawn = len({group.name for group in self.groups})
+        if self.asked is not None and drawn < self.asked:
+            notes.append(f"{drawn} of the {self.asked} pens asked for draw: any other pen of "
+                         f"the set would take no stroke (one of these {drawn} is nearer every "
+                         "visible stroke's colour)")
+        return notes
 
     def to_svg(self) -> str:
         """The plot's SVG: one layer per pen (or run), its statistics in the metadata."""
@@ -197,8 +216,9 @@ class Export:
             travel = Travel(travel.before / per_mm, travel.after / per_mm)
         drawn = {group.name for group in groups}
         idle = tuple(pen for pen in pens or () if pen.name not in drawn)
+        asked = plot.pens.count if isinstance(plot.pens, PenPick) else None
         return Plot(painting, tuple(groups), self.page, per_mm, travel,
-                    plot_stats(groups, per_mm, plot.speed), idle)
+                    plot_stats(groups, per_mm, plot.speed), idle, asked)
 
     def _pens(self, painting: Painting, plot: PlotOptions) -> tuple[Pen, ...] | None:
         """The plot's pens: found in the strokes' colours, chosen from a set, or as given."""

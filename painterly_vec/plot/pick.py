@@ -14,7 +14,11 @@ none helps) runs from the greedy choice, the set's first K pens, the k-means col
 strokes snapped to the set, and ``RANDOM_STARTS`` random choices drawn from
 ``np.random.default_rng(seed)``; the best end wins. It never ends worse than where it
 started, so the choice is at least as good as the first K pens and as k-means snapped to the
-set. Everything is deterministic for a seed.
+set. A pen of the best end that no colour on top would take (another chosen pen is nearer
+every one) is then traded for the outside pen that costs least among those that take a colour,
+so K pens asked for are K pens drawn (at a small cost to the difference, where a pen had
+none); fewer only when no pen of the set is left to take one.
+Everything is deterministic for a seed.
 """
 
 from __future__ import annotations
@@ -79,6 +83,11 @@ class _Terms:
         lab, ink = to_lab(self.unique), to_lab(inks)
         self.near = ((lab[:, None] - ink[None]) ** 2).sum(-1)
         self.rows = np.arange(len(used))
+
+    def taken(self, chosen: np.ndarray) -> np.ndarray:
+        """The pens of ``chosen`` nearest to at least one colour on top."""
+        chosen = np.sort(chosen)
+        return np.unique(chosen[np.argmin(self.near[:, chosen], axis=1)])
 
     def difference(self, chosen: np.ndarray) -> float:
         """The mean CIEDE2000 of the preview to the painting for the pens at ``chosen``."""
@@ -147,6 +156,22 @@ def _greedy(terms: _Terms, count: int) -> np.ndarray:
     return np.array(chosen)
 
 
+def _every_pen_drawn(terms: _Terms, chosen: np.ndarray, count: int) -> np.ndarray:
+    """``chosen`` with the pens no colour takes traded, one at a time, for the outside pen that
+    lowers the difference most among those that leave every chosen pen a colour."""
+    chosen = terms.taken(chosen)
+    outside = [j for j in range(terms.near.shape[1]) if j not in set(chosen.tolist())]
+    while len(chosen) < count:
+        trials = ((j, np.sort(np.append(chosen, j))) for j in outside)
+        fits = [(terms.difference(trial), j, trial) for j, trial in trials
+                if len(terms.taken(trial)) == len(trial)]
+        if not fits:
+            break
+        _, j, chosen = min(fits, key=lambda fit: (fit[0], fit[1]))
+        outside.remove(j)
+    return chosen
+
+
 def snapped_kmeans(colors: np.ndarray, pens: tuple[Pen, ...], count: int,
                    seed: int) -> np.ndarray | None:
     """The indices of the set's pens nearest (CIE Lab) to ``count`` k-means colours of the
@@ -191,6 +216,9 @@ def choose_pens(painting: Painting, pens: tuple[Pen, ...], count: int, *, seed: 
         if value < best_value - 1e-9:
             best, best_value = chosen, value
     assert best is not None
+    if len(terms.unique):
+        best = _every_pen_drawn(terms, best, count)
+        best_value = terms.difference(best)
     index = tuple(int(i) for i in best)
     return Choice(tuple(pens[i] for i in index), index, best_value, terms.difference(first),
                   None if kmeans is None else terms.difference(kmeans))
