@@ -450,7 +450,7 @@ def test_render_draws_a_huge_radius_as_the_page_shows_it(tmp_path):
         assert (enough == [0, 0, 255]).all()  # all red
         for tag in ("huge", "large"):
             assert np.array_equal(cv2.imread(str(tmp_path / f"{name}-{tag}.png")), enough)
-    assert 'r="1024"' in (tmp_path / "disc-huge.svg").read_text()
+    assert 'stroke-width="2048"' in (tmp_path / "disc-huge.svg").read_text()
     # The SVG written is one render takes back.
     assert main(["render", str(tmp_path / "disc-huge.svg"), "-o", str(tmp_path / "d.png")]) == 0
 

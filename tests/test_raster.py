@@ -162,9 +162,9 @@ def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
         "python -m painterly_vec.strokes.cairo_lib")
 
 
-def test_discs_are_drawn_as_svg_renderers_draw_their_circles(painted):
-    """A one-point stroke is the SVG's <circle>: cairosvg fills cairo's own circle, and so do
-    the guide canvas and the render, to the pixel."""
+def test_discs_are_drawn_as_svg_renderers_draw_them(painted):
+    """A one-point stroke is the SVG's line 0.01 long in round caps: cairosvg strokes it, and
+    so do the guide canvas and the render, to the pixel."""
     painting = painted("pointillist")
     assert all((np.diff(layer.offsets) == 1).all() for layer in painting.layers)
     ok, mad = compare(svg_to_rgb(painting.to_svg()), painting.render(), tolerance=0.01)

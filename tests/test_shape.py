@@ -46,16 +46,16 @@ LAYER = Layer(radius=3.0, opacity=1.0,
               offsets=[0, 1, 3, 8], colors=[[255, 0, 0], [0, 128, 0], [0, 0, 255]])
 
 
-def test_a_disc_is_a_circle_and_a_two_point_stroke_a_path_in_the_svg():
+def test_a_disc_is_a_line_0_01_long_and_a_two_point_stroke_a_curve_in_the_svg():
     elements = layer_markup(LAYER, 1)
     assert elements == [
-        '<circle id="s-1-0" cx="10" cy="10" r="3" fill="#ff0000"/>',
+        '<path id="s-1-0" stroke="#ff0000" d="M10 10h0.01"/>',
         '<path id="s-1-1" stroke="#008000" d="M20 10C23.33 13.33 26.67 16.67 30 20"/>',
         '<path id="s-1-2" stroke="#0000ff" d="M5 30C15 35 20 32.5 25 32.5C30 32.5 35 35 40 20"/>']
     assert layer_text(LAYER, 1) == "".join(e + "\n" for e in elements)
 
 
-def test_a_disc_is_drawn_filled_and_a_curve_stroked():
+def test_a_disc_and_a_curve_are_drawn_with_round_caps():
     canvas = CairoCanvas(48, 48, background=(255, 255, 255))
     canvas.draw_layer(LAYER)
     rgb = canvas.to_rgb()

@@ -20,6 +20,7 @@ SODIPODI = "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}"
 XLINK = "{http://www.w3.org/1999/xlink}"
 NUMBER = r"-?\d+(?:\.\d+)?"
 PATH_D = re.compile(rf"M{NUMBER} {NUMBER}(?:C{NUMBER}(?: {NUMBER}){{5}})+")
+DISC_D = re.compile(rf"M{NUMBER} {NUMBER}h0\.01")
 STYLES = ["impressionist", "colorist-wash", "pointillist", "short-lines", "circles"]
 
 
@@ -84,21 +85,25 @@ def test_background_is_a_locked_canvas_coloured_image_in_its_own_first_group(pai
 
 
 @pytest.mark.parametrize("style", ["impressionist", "circles"])
-def test_vpype_reads_exactly_the_brush_layers(painted, style):
+@pytest.mark.parametrize("crop", [True, False])
+def test_vpype_reads_exactly_the_brush_layers_a_path_a_stroke(painted, style, crop):
     import vpype
 
     painting = painted(style)
     text = painting.to_svg(width="100mm", height="100mm")
-    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=1.0, crop=False)
+    # A disc is a dot (a ring would be cut in two by the page crop at the edge).
+    document = vpype.read_multilayer_svg(io.StringIO(text), quantization=1.0, crop=crop)
     assert sorted(document.layers) == list(range(1, len(painting.layers) + 1))
     px_per_unit = 100 / 25.4 * 96 / painting.width
     for number, layer in enumerate(painting.layers, start=1):
         lines = document.layers[number]
         assert len(lines) == len(layer)  # every stroke, and no canvas outline
         assert lines.property("vp_name") == f"{number} brush {layer.radius:g}px"
-        if style == "impressionist":  # circles are filled discs: they have no stroke width
-            assert lines.property("vp_pen_width") == pytest.approx(
-                2 * layer.radius * px_per_unit, rel=1e-3)
+        assert lines.property("vp_pen_width") == pytest.approx(
+            2 * layer.radius * px_per_unit, rel=1e-3)
+        dots = np.diff(layer.offsets) == 1
+        lengths = np.array([np.abs(np.diff(line)).sum() for line in lines])
+        assert (lengths[dots] < 0.02 * px_per_unit).all()
 
 
 def test_shared_attributes_are_on_the_group(painting):
@@ -109,27 +114,25 @@ def test_shared_attributes_are_on_the_group(painting):
         assert group.get("fill") == "none"
         if layer.opacity < 1:
             assert float(group.get("stroke-opacity")) == pytest.approx(layer.opacity)
-            assert float(group.get("fill-opacity")) == pytest.approx(layer.opacity)
+            assert group.get("fill-opacity") is None  # no stroke is filled
         else:
             assert group.get("stroke-opacity") is None
         for element in group:
             assert element.get("stroke-width") is None and element.get("opacity") is None
 
 
-def test_one_element_per_stroke_paths_of_m_and_c_discs_as_circles(painting):
+def test_one_path_per_stroke_of_m_and_c_a_disc_a_line_0_01_long(painting):
     for layer, group in zip(painting.layers, layer_groups(parse(painting)), strict=True):
         elements = list(group)
         assert len(elements) == len(layer)
         for stroke, element in zip(layer.strokes, elements, strict=True):
-            if len(stroke.points) == 1:
-                assert element.tag == f"{SVG}circle"
-                assert float(element.get("r")) == pytest.approx(layer.radius, abs=0.005)
-                assert element.get("fill") == "#{:02x}{:02x}{:02x}".format(*stroke.color)
+            assert element.tag == f"{SVG}path"
+            assert element.get("stroke") == "#{:02x}{:02x}{:02x}".format(*stroke.color)
+            if len(stroke.points) == 1:  # round caps of the group's width 2 R: its disc
+                assert DISC_D.fullmatch(element.get("d")), element.get("d")
             else:
-                assert element.tag == f"{SVG}path"
                 assert PATH_D.fullmatch(element.get("d")), element.get("d")
                 assert element.get("d").count("C") == segment_count(len(stroke.points))
-                assert element.get("stroke") == "#{:02x}{:02x}{:02x}".format(*stroke.color)
 
 
 def test_path_data_is_the_exact_bezier_form_to_two_decimals(impressionist):
@@ -143,16 +146,16 @@ def test_path_data_is_the_exact_bezier_form_to_two_decimals(impressionist):
 def test_discs_sit_on_their_points():
     painting = pv.paint(np.full((24, 24, 3), 90, np.uint8), "pointillist")
     group = layer_groups(parse(painting))[0]
-    for stroke, circle in zip(painting.layers[0].strokes, group, strict=True):
-        centre = float(circle.get("cx")), float(circle.get("cy"))
-        np.testing.assert_allclose(centre, stroke.points[0], atol=0.0051)
+    for stroke, dot in zip(painting.layers[0].strokes, group, strict=True):
+        x, y, length = numbers(dot.get("d"))
+        np.testing.assert_allclose((x, y), stroke.points[0], atol=0.0051)
+        assert length == 0.01
 
 
 def test_strokes_are_written_in_drawing_order(impressionist):
     layer = impressionist.layers[0]
     group = layer_groups(parse(impressionist))[0]
-    starts = [numbers(element.get("d"))[:2] if element.tag == f"{SVG}path"
-              else [float(element.get("cx")), float(element.get("cy"))] for element in group]
+    starts = [numbers(element.get("d"))[:2] for element in group]
     np.testing.assert_allclose(starts, layer.points[layer.offsets[:-1]], atol=0.0051)
 
 

@@ -52,6 +52,5 @@ def test_paint_visible_only_writes_the_pruned_painting_everywhere_and_says_so(sm
     assert f"({whole.stroke_count - kept.stroke_count} hidden left out)" in err
     data = json.loads(out["json"].read_text())
     assert sum(len(layer["strokes"]) for layer in data["layers"]) == kept.stroke_count
-    assert out["svg"].read_text().count("<path ") + out["svg"].read_text().count(
-        "<circle ") == kept.stroke_count
+    assert out["svg"].read_text().count("<path ") == kept.stroke_count
     assert out["pdf"].read_bytes().startswith(b"%PDF")

@@ -94,8 +94,7 @@ def animated_svg(painting: Painting, *, seconds: float = DEFAULT_SECONDS,
     >>> import numpy as np, painterly_vec as pv
     >>> painting = pv.paint(np.full((32, 48, 3), 90, np.uint8), "impressionist", seed=0)
     >>> text = animated_svg(painting, seconds=2)
-    >>> strokes = text.count("<path") + text.count("<circle")
-    >>> strokes == painting.stroke_count and text.count('class="painterly-step"') <= 250
+    >>> text.count("<path") == painting.stroke_count and text.count('class="painterly-step"') <= 250
     True
     """
     return painting_to_svg(painting, width=width, height=height,

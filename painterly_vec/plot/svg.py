@@ -16,7 +16,7 @@ from ..base.hexcolors import hex_color
 from ..strokes.model import Painting
 from ..strokes.shape import is_disc
 from ..strokes.spline import to_beziers
-from ..strokes.svg import attributes_text, document_head, fmt, path_data, rounded
+from ..strokes.svg import DOT, attributes_text, document_head, fmt, path_data, rounded
 from .groups import PlotGroup
 
 
@@ -60,7 +60,7 @@ def group_markup(group: PlotGroup, number: int) -> list[str]:
         rows = paths.offsets[index][:, None] + np.arange(n)[None, :]
         points = paths.points[rows]
         if is_disc(n):
-            data = [f"M{fmt(x)} {fmt(y)}h0.01" for x, y in rounded(points[:, 0])]
+            data = [f"M{fmt(x)} {fmt(y)}{DOT}" for x, y in rounded(points[:, 0])]
         elif paths.splines:
             data = path_data(to_beziers(points))
         else:

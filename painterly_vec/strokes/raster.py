@@ -2,15 +2,13 @@
 
 Strokes are drawn exactly as the SVG describes them: each one is its B-spline's Bezier chain,
 stroked with width 2 R, round caps and joins, in its colour at the layer's opacity; a one-point
-stroke, the SVG's ``<circle>`` of radius R, is filled as cairo's own circle (``cairo_arc``), as
-SVG renderers on cairo draw it. A whole layer's path data is built in one numpy buffer laid out
-as cairo's ``cairo_path_data_t`` array, so each stroke costs three calls into cairo (append its
-slice, set its colour, stroke; a disc: its circle, its colour, fill).
+stroke is the SVG's line 0.01 long, whose round caps make its disc. A whole layer's path data is
+built in one numpy buffer laid out as cairo's ``cairo_path_data_t`` array, so each stroke costs
+three calls into cairo (append its slice, set its colour, stroke).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -24,13 +22,15 @@ from .spline import packed_beziers
 if TYPE_CHECKING:  # value types only: model imports this module to draw itself
     from .model import Layer, Painting
 
+DOT_LENGTH = 0.01  # a one-point stroke's line, as the SVG writes it (M x y h0.01)
+
 
 def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
     """cairo path data for strokes ``start:stop`` of a layer, and each one's first row.
 
     A stroke of k Bezier segments takes 2 + 4 k rows of 16 bytes (a MOVE_TO header and point,
-    then a CURVE_TO header and three points per segment); a disc takes a MOVE_TO and a LINE_TO
-    to the same point (its centre, where :meth:`CairoCanvas.stroke_paths` fills a circle).
+    then a CURVE_TO header and three points per segment); a disc takes a MOVE_TO its centre and
+    a LINE_TO 0.01 to the right, as the SVG writes it.
     Built from the packed Bezier points in a few array operations, so the cost is linear in
     the number of points whatever the strokes' lengths.
     """
@@ -54,7 +54,7 @@ def _path_buffer(layer: Layer, start: int, stop: int) -> tuple[np.ndarray, np.nd
     discs = starts[:-1][disc]
     headers[discs + 2, 0] = lib.CAIRO_PATH_LINE_TO
     headers[discs + 2, 1] = 2
-    data[discs + 3] = data[discs + 1]
+    data[discs + 3] = data[discs + 1] + (DOT_LENGTH, 0.0)
     curve = np.repeat(np.arange(len(lengths)), k)
     j = np.arange(int(k.sum())) - (np.cumsum(k) - k)[curve]
     headers[starts[curve] + 2 + 4 * j, 0] = lib.CAIRO_PATH_CURVE_TO
@@ -121,18 +121,14 @@ class CairoDrawing:
         for first in range(start, stop, _CHUNK):
             last = min(first + _CHUNK, stop)
             data, starts = _path_buffer(layer, first, last)
-            self.stroke_paths(data, starts, colors[first:last], opacity,
-                              discs=(disc_mask(np.diff(layer.offsets[first : last + 1])),
-                                     layer.radius))
+            self.stroke_paths(data, starts, colors[first:last], opacity)
 
     def stroke_paths(self, data: np.ndarray, starts: np.ndarray, colors: np.ndarray,
-                     opacity: float = 1.0, width: float | None = None,
-                     discs: tuple[np.ndarray, float] | None = None) -> None:
+                     opacity: float = 1.0, width: float | None = None) -> None:
         """Stroke paths given as cairo path data, one after the other, each in its colour.
 
         ``data`` is a (rows x 2) float64 array laid out as ``cairo_path_data_t``; path i is
         rows ``starts[i]:starts[i + 1]``. ``width`` (source pixels) replaces the line width.
-        ``discs``, (which paths, radius), fills those paths' circles around their first points.
         """
         cr = self._context
         count = len(starts) - 1
@@ -146,17 +142,11 @@ class CairoDrawing:
         fields[:, 2] = np.diff(starts)
         red, green, blue = (np.asarray(colors) / 255.0).T.tolist()
         append, set_rgba = lib.cairo_append_path, lib.cairo_set_source_rgba
-        stroke, arc, fill = lib.cairo_stroke, lib.cairo_arc, lib.cairo_fill
-        flags, radius = discs if discs is not None else (np.zeros(count, bool), 0.0)
-        is_disc = flags.tolist()
-        x, y = data[starts[:-1] + 1].T.tolist()  # each path's first point: a disc's centre
+        stroke = lib.cairo_stroke
         for i in range(count):
-            if is_disc[i]:
-                arc(cr, x[i], y[i], radius, 0.0, math.tau)
-            else:
-                append(cr, paths + i)
+            append(cr, paths + i)
             set_rgba(cr, red[i], green[i], blue[i], opacity)
-            (fill if is_disc[i] else stroke)(cr)
+            stroke(cr)
 
 
 class CairoCanvas(CairoDrawing):

@@ -3,9 +3,11 @@
 The root has width/height and a viewBox in source pixels. Each brush layer is one ``<g>``
 directly under ``<svg>``: an Inkscape layer labelled with its number first ("1 brush 8px"), with a
 unique id, carrying what its strokes share (stroke width 2 R, round caps and joins, no fill, the
-layer's opacity as stroke-opacity and fill-opacity so that strokes blend one by one, as painted).
+layer's opacity as stroke-opacity so that strokes blend one by one, as painted).
 Each stroke is a ``<path>`` of M and C commands (its B-spline's exact Bezier form) with its
-colour; a one-point stroke is a ``<circle>`` of radius R. Coordinates have at most two decimals.
+colour; a one-point stroke is a path 0.01 long, which round caps draw as a disc of radius R and
+vpype reads as a dot (a ``<circle>`` it reads as a ring, and its page crop cuts rings at the
+edge). Coordinates have at most two decimals.
 
 The markup is built as text: a painting has up to hundreds of thousands of elements, and an
 element tree costs about twenty times as much time for the same bytes.
@@ -29,6 +31,9 @@ if TYPE_CHECKING:  # value types only: model imports this module to draw itself
 SVG_NS = "http://www.w3.org/2000/svg"
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 SODIPODI_NS = "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"
+
+
+DOT = "h0.01"  # what follows a one-point stroke's M: a line round caps draw as its disc
 
 
 def fmt_size(value: float) -> str:
@@ -64,15 +69,11 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
     """
     elements = [""] * len(layer)
     colors = [hex_color(c) for c in layer.colors.tolist()]
-    radius = fmt_size(layer.radius)
     for n, (index, beziers) in layer_beziers(layer).items():
-        if is_disc(n):
-            for i, (x, y) in zip(index.tolist(), rounded(beziers[:, 0]), strict=True):
-                elements[i] = (f'<circle id="s-{number}-{i}" cx="{fmt(x)}" cy="{fmt(y)}" '
-                               f'r="{radius}" fill="{colors[i]}"/>')
-        else:
-            for i, d in zip(index.tolist(), path_data(beziers), strict=True):
-                elements[i] = f'<path id="s-{number}-{i}" stroke="{colors[i]}" d="{d}"/>'
+        data = ([f"M{fmt(x)} {fmt(y)}{DOT}" for x, y in rounded(beziers[:, 0])] if is_disc(n)
+                else path_data(beziers))
+        for i, d in zip(index.tolist(), data, strict=True):
+            elements[i] = f'<path id="s-{number}-{i}" stroke="{colors[i]}" d="{d}"/>'
     return elements
 
 
@@ -135,36 +136,28 @@ def _colors_bytes(colors: np.ndarray) -> np.ndarray:
     return np.concatenate([_const("#", len(colors)), _HEX[nibbles]], axis=1)
 
 
-def _openings(number: int, start: int, stop: int, colors: np.ndarray,
-              disc: np.ndarray) -> np.ndarray:
+def _openings(number: int, start: int, stop: int, colors: np.ndarray) -> np.ndarray:
     """Each stroke's text up to its first coordinate: ``<path id="s-L-N" stroke="#rrggbb"
-    d="M`` for a curve, ``<circle id="s-L-N" cx="`` for a disc."""
+    d="M``."""
     m = stop - start
     ids = _int_bytes(np.arange(start, stop, dtype=np.int64))
-    path_end = np.concatenate([_const('" stroke="', m), colors, _const('" d="M', m)], axis=1)
-    kind, end = _pad(_const("path", m), 6), path_end
-    if disc.any():
-        kind = np.where(disc[:, None], _const("circle", m), kind)
-        end = np.where(disc[:, None], _pad(_const('" cx="', m), path_end.shape[1]), path_end)
-    return np.concatenate([_const("<", m), kind, _const(f' id="s-{number}-', m), ids, end],
-                          axis=1)
+    return np.concatenate([_const(f'<path id="s-{number}-', m), ids, _const('" stroke="', m),
+                           colors, _const('" d="M', m)], axis=1)
 
 
 def _point_texts(hundredths: np.ndarray, starts: np.ndarray, local: np.ndarray,
                  disc: np.ndarray) -> np.ndarray:
     """Each Bezier point's text: x, a space, y, then what follows it: "C" before a segment, a
-    space inside one, the closing after a path's last point; a disc's centre is x '" cy="' y
-    (its closing is a row of its own)."""
+    space inside one, the closing after a path's last point; a disc's centre has nothing after
+    it (its line and closing are a row of their own)."""
     rows = len(hundredths)
     x, y = _numbers_bytes(np.abs(hundredths[:, 0])), _numbers_bytes(np.abs(hundredths[:, 1]))
-    middle = _pad(_const(" ", rows), 6)
+    middle = _const(" ", rows)
     after = np.zeros((rows, 4), dtype=np.uint8)
     after[:, 0] = ord(" ")
     after[local % 3 == 0, 0] = ord("C")
     after[starts[1:] - 1] = np.frombuffer(b'"/>\n', dtype=np.uint8)
-    centres = starts[:-1][disc]
-    middle[centres] = _const('" cy="', 1)
-    after[centres] = 0
+    after[starts[:-1][disc]] = 0
     return np.concatenate([np.where(hundredths[:, :1] < 0, ord("-"), 0).astype(np.uint8), x,
                            middle, np.where(hundredths[:, 1:] < 0, ord("-"), 0).astype(np.uint8),
                            y, after], axis=1)
@@ -183,11 +176,10 @@ def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | 
     disc = disc_mask(np.diff(offsets))
     colors = _colors_bytes(layer.colors[start:stop])
     stroke = np.repeat(np.arange(m), np.diff(starts))
-    heads = _openings(number, start, stop, colors, disc)
+    heads = _openings(number, start, stop, colors)
     points = _point_texts(scaled.astype(np.int64), starts, np.arange(rows) - starts[stroke],
                           disc)
-    closings = np.concatenate([_const(f'" r="{fmt_size(layer.radius)}" fill="', int(disc.sum())),
-                               colors[disc], _const('"/>\n', int(disc.sum()))], axis=1)
+    closings = _const(f'{DOT}"/>\n', int(disc.sum()))
     # Per stroke: its opening in two rows (so the matrix stays about as narrow as a point's
     # text), its points, and a row for what closes a disc (empty for a path).
     width = max(-(-heads.shape[1] // 2), points.shape[1], closings.shape[1])
@@ -246,7 +238,7 @@ def layer_attributes(layer: Layer, number: int) -> dict[str, str]:
     }
     if layer.opacity < 1:
         opacity = f"{layer.opacity:.4g}"
-        attributes |= {"stroke-opacity": opacity, "fill-opacity": opacity}
+        attributes["stroke-opacity"] = opacity
     return attributes
 
 
