@@ -173,3 +173,29 @@ def test_a_painting_without_strokes_has_no_step(tmp_path):
     bare = pv.Painting(40, 30, (10, 200, 60), (pv.Layer.empty(8.0, 1.0),))
     text = animated_svg(bare, seconds=1)
     assert "painterly-step\"" not in text and text.count("<style>") == 1
+
+
+def test_render_draws_its_end_state_the_painting(tmp_path, painting, capsys):
+    import cv2
+
+    animated, plain = tmp_path / "anim.svg", tmp_path / "plain.svg"
+    animated.write_text(animated_svg(painting, seconds=3))
+    painting.to_svg(plain)
+    for source in (animated, plain):
+        assert main(["render", str(source), "-o", str(source.with_suffix(".png"))]) == 0
+    drawn = cv2.imread(str(animated.with_suffix(".png")))[..., ::-1]
+    assert np.array_equal(drawn, cv2.imread(str(plain.with_suffix(".png")))[..., ::-1])
+    assert np.abs(drawn.astype(int) - painting.render()).mean() < RENDERER_TOLERANCE
+
+
+@pytest.mark.parametrize(("change", "words"), [
+    (("linear both}", "linear both}\n@import url(x.css);"), "<style> is not the self-drawing"),
+    (('class="painterly-step"', 'class="painterly-step" onload="x()"'), "a layer holds <g>"),
+    (('animation-delay:0ms', 'animation-delay:0ms;fill:url(#a)'), "a layer holds <g>"),
+])
+def test_render_refuses_a_style_or_step_it_never_writes(tmp_path, painting, capsys, change,
+                                                       words):
+    source = tmp_path / "anim.svg"
+    source.write_text(animated_svg(painting, seconds=3).replace(*change, 1))
+    assert main(["render", str(source), "-o", str(tmp_path / "a.png")]) == 1
+    assert words in capsys.readouterr().err

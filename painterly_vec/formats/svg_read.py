@@ -5,7 +5,9 @@ entities, styles and images wherever a file leads it. Our SVGs (paintings and pl
 :mod:`painterly_vec.strokes.svg` and :mod:`painterly_vec.plot.svg`) use none of that: a root with a
 size and a viewBox, an optional ``sodipodi:namedview``, a plot's ``<metadata>``, then layer
 groups of paths and circles, the canvas layer (its rectangle as an embedded SVG image of
-exactly our form) and, in a video's fade frames, one group of layers at an opacity. Checking
+exactly our form), in a video's fade frames one group of layers at an opacity, and in a
+self-drawing SVG its style sheet and each layer's strokes in timed step groups (rendered in
+their end state, the painting). Checking
 that shape first, in one pass over at most four levels, bounds the work of any file to its
 size and turns every other SVG into a one-line refusal.
 """
@@ -46,6 +48,12 @@ _CANVAS_URI = re.compile(r"data:image/svg\+xml;base64,([A-Za-z0-9+/=]{1,400})")
 _CANVAS_SVG = re.compile(r'<svg xmlns="http://www.w3.org/2000/svg" width="\d+" height="\d+" '
                          r'viewBox="0 0 \d+ \d+"><rect width="\d+" height="\d+" '
                          r'fill="#[0-9a-f]{6}"/></svg>')
+# The self-drawing SVG's style sheet and step groups, as formats.svg_animation writes them.
+_ANIMATION_CSS = re.compile(
+    r"@keyframes painterly-stroke\{from\{opacity:0\}\}\n"
+    r"\.painterly-step\{animation:painterly-stroke \d{1,10}ms linear both\}")
+_STEP = {"class": re.compile("painterly-step"),
+         "style": re.compile(r"animation-delay:\d{1,10}ms")}
 _NAMEDVIEW = {"id", f"{_INKSCAPE}document-units", "units"}
 _LENGTH = re.compile(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(mm|cm|in|pt|pc|px)?\s*")
 # Our d attributes hold M, C, L and h commands and numbers, nothing else.
@@ -157,6 +165,9 @@ def check_our_svg(text: str, source: str) -> ElementTree.Element:
                 raise _not_ours(source, "its namedview has children")
         elif child.tag == f"{_SVG}metadata":
             _check_metadata(child, source)
+        elif child.tag == f"{_SVG}style":
+            if child.attrib or len(child) or not _ANIMATION_CSS.fullmatch(child.text or ""):
+                raise _not_ours(source, "its <style> is not the self-drawing SVG's timing")
         elif child.tag == f"{_SVG}g" and child.get("id") == "fade":
             _check_attributes(child, _FADE, source)
             for layer in child:
@@ -174,18 +185,33 @@ def _check_layer(group: ElementTree.Element, source: str, largest: float) -> Non
     _check_attributes(group, _GROUP, source)
     _check_radius(group, "stroke-width", True, largest, source)
     for shape in group:
-        name = _local(shape.tag)
-        if name not in _SHAPES or not shape.tag.startswith(_SVG):
-            raise _not_ours(source, f"a layer holds <{name}>")
-        _check_attributes(shape, _SHAPES[name], source)
-        if len(shape):
-            raise _not_ours(source, f"a <{name}> has children")
-        if name == "circle":
-            _check_radius(shape, "r", False, largest, source)
-        if name == "path" and not _PATH_DATA.fullmatch(shape.get("d", "")):
-            raise _not_ours(source, "a path has commands it never writes")
-        if name == "image" and not _is_canvas_image(shape.get(f"{_XLINK}href", "")):
-            raise _not_ours(source, "an image is not its canvas rectangle")
+        if shape.tag == f"{_SVG}g" and _is_step(shape):
+            for inner in shape:
+                _check_shape(inner, source, largest)
+        else:
+            _check_shape(shape, source, largest)
+
+
+def _is_step(group: ElementTree.Element) -> bool:
+    """Whether a group inside a layer is one of the self-drawing SVG's timed steps."""
+    return (set(group.attrib) == set(_STEP)
+            and all(_STEP[key].fullmatch(value) for key, value in group.attrib.items()))
+
+
+def _check_shape(shape: ElementTree.Element, source: str, largest: float) -> None:
+    """One stroke, or the canvas image, as our writers make it."""
+    name = _local(shape.tag)
+    if name not in _SHAPES or not shape.tag.startswith(_SVG):
+        raise _not_ours(source, f"a layer holds <{name}>")
+    _check_attributes(shape, _SHAPES[name], source)
+    if len(shape):
+        raise _not_ours(source, f"a <{name}> has children")
+    if name == "circle":
+        _check_radius(shape, "r", False, largest, source)
+    if name == "path" and not _PATH_DATA.fullmatch(shape.get("d", "")):
+        raise _not_ours(source, "a path has commands it never writes")
+    if name == "image" and not _is_canvas_image(shape.get(f"{_XLINK}href", "")):
+        raise _not_ours(source, "an image is not its canvas rectangle")
 
 
 def _is_canvas_image(uri: str) -> bool:
