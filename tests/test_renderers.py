@@ -141,8 +141,8 @@ def test_the_pdf_drawn_from_the_strokes_shows_what_the_svg_shows(impressionist, 
 
 
 def test_outputs_made_together_are_those_made_one_by_one(impressionist, monkeypatch):
-    """The PNG renders in a thread beside the other outputs: the same bytes, its errors the
-    caller's."""
+    """The PNG's bottom band renders in a child process beside the other outputs: the same
+    bytes, its errors the caller's."""
     export = make_export(impressionist.width, impressionist.height, size="80mm")
     kinds = ("svg", "png", "pdf", "json")
     together = export.encode(impressionist, kinds)
@@ -153,6 +153,8 @@ def test_outputs_made_together_are_those_made_one_by_one(impressionist, monkeypa
     def broken(*_args, **_options):
         raise MemoryError("no room for the PNG")
 
-    monkeypatch.setattr(type(impressionist), "render", broken)
+    import painterly_vec.strokes.raster as raster
+
+    monkeypatch.setattr(raster, "render_rows", broken)
     with pytest.raises(MemoryError, match="no room for the PNG"):
         export.encode(impressionist, kinds)

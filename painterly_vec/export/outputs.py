@@ -39,6 +39,31 @@ PREVIEW_PIXELS_PER_PEN = 4.0
 PREVIEW_SIDE = 4096
 
 
+class _Bands:
+    """A painting's PNG drawn in its two bands of rows (see :func:`~..strokes.raster.band_rows`):
+    the bottom one in a forked child started at once, the top one here when the PNG is asked
+    for, after the SVG; one process draws both where no child can."""
+
+    def __init__(self, painting: Painting, scale: float, dpi: float | None) -> None:
+        from ..base.forked import Forked
+        from ..strokes.raster import band_rows, render_rows
+
+        self._painting, self._scale, self._dpi = painting, scale, dpi
+        self._top, bottom = band_rows(max(1, round(painting.height * scale)))
+        self._bottom = Forked(lambda: render_rows(painting, bottom, scale=scale).tobytes())
+
+    def result(self) -> bytes:
+        from ..formats.images import encode_png
+        from ..strokes.raster import render_rows
+
+        top = render_rows(self._painting, self._top, scale=self._scale)
+        bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
+        return encode_png(np.concatenate([top, bottom]), self._dpi)
+
+    def cancel(self) -> None:
+        self._bottom.cancel()
+
+
 @dataclass(frozen=True, eq=False)
 class Plot:
     """A painting as a pen plot: its plotter layers (in source pixels, in plotting order), the
@@ -247,14 +272,26 @@ class Export:
         unknown = set(kinds) - set(KINDS)
         if unknown:
             raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
-        painting = drawing.painting if isinstance(drawing, Plot) else drawing
         outputs: dict[str, bytes] = {}
-        # The PNG's render (cairo, which lets go of the GIL as it draws) on the other core
-        # while the SVG text, the stroke data and the PDF are made here: the same bytes.
-        png = None
+        png: _Background | _Bands | None = None
         if "png" in kinds:
             scale, dpi = self.png_scale, self.png_dpi  # here: an error is the caller's
-            png = _Background(lambda: encode_png(drawing.render(scale=scale), dpi))
+            png = (_Bands(drawing, scale, dpi) if isinstance(drawing, Painting) else
+                   _Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
+        try:
+            outputs |= self._encode_text(drawing, kinds)
+        except BaseException:
+            if isinstance(png, _Bands):
+                png.cancel()
+            raise
+        if png is not None:
+            outputs["png"] = png.result()
+        return {kind: outputs[kind] for kind in kinds}
+
+    def _encode_text(self, drawing: Drawing, kinds: Sequence[str]) -> dict[str, bytes]:
+        """The SVG, stroke data and PDF among ``kinds``."""
+        painting = drawing.painting if isinstance(drawing, Plot) else drawing
+        outputs: dict[str, bytes] = {}
         plot_pdf = "pdf" in kinds and isinstance(drawing, Plot)
         svg = self.svg_text(drawing) if "svg" in kinds or plot_pdf else ""
         if "svg" in kinds:
@@ -270,9 +307,7 @@ class Export:
             # A painting is drawn from its strokes; a plot (millions of pass points) from its SVG.
             outputs["pdf"] = (svg_to_pdf(svg) if isinstance(drawing, Plot)
                               else painting_pdf(drawing, self.page))
-        if png is not None:
-            outputs["png"] = png.result()
-        return {kind: outputs[kind] for kind in kinds}
+        return outputs
 
     def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
               pen_previews: Path | None = None, keep: Sequence[str] = ()) -> dict[str, bytes]:

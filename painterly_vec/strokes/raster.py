@@ -153,22 +153,27 @@ class CairoCanvas(CairoDrawing):
     """A cairo ARGB image that layers are painted onto, read back as numpy arrays.
 
     A ``width`` x ``height`` source is drawn at ``scale``, or stretched to ``size`` (pixels
-    across, down), as a video's even sides need.
+    across, down), as a video's even sides need; ``rows`` (start, stop) keeps only those rows
+    of that image.
     """
 
     def __init__(self, width: int, height: int, *, scale: float = 1.0,
                  background: tuple[int, int, int] | None = None,
                  antialias: str = "default", tolerance: float = 0.1,
-                 size: tuple[int, int] | None = None) -> None:
-        self.width, self.height = size or (max(1, round(width * scale)),
+                 size: tuple[int, int] | None = None,
+                 rows: tuple[int, int] | None = None) -> None:
+        self.width, full_height = size or (max(1, round(width * scale)),
                                            max(1, round(height * scale)))
-        if max(self.width, self.height) > MAX_SIDE:
+        if max(self.width, full_height) > MAX_SIDE:
             raise InputError(f"cairo draws images of at most {MAX_SIDE} pixels a side, not "
-                             f"{self.width} x {self.height}")
+                             f"{self.width} x {full_height}")
+        start, stop = rows or (0, full_height)
+        self.height = stop - start
         surface = lib.cairo_image_surface_create(lib.CAIRO_FORMAT_ARGB32, self.width, self.height)
         try:
-            super().__init__(surface, (self.width / width, self.height / height),
-                             background=background, antialias=antialias, tolerance=tolerance)
+            super().__init__(surface, (self.width / width, full_height / height),
+                             offset=(0.0, -float(start)), background=background,
+                             antialias=antialias, tolerance=tolerance)
         except MemoryError:
             raise MemoryError(f"cairo cannot make a {self.width} x {self.height} image") from None
 
@@ -231,14 +236,51 @@ def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.nd
     return rgb, alpha > 0
 
 
+# The render is drawn in two bands of fixed rows, each drawing only the strokes that reach
+# it (its time about halves), so that the bands can be drawn in two processes at once: cairo
+# does not scale on threads (its calls are a Python loop under the GIL). The rows split at the
+# same place however the bands are drawn, so the bytes are the same on any number of cores.
+TOP_BAND = 0.375  # of the rows; the other process draws the rest while this one writes the SVG
+
+
+def band_rows(height: int) -> tuple[tuple[int, int], tuple[int, int]]:
+    """The rows of the top and the bottom band of an image ``height`` pixels high."""
+    split = max(0, min(height, round(height * TOP_BAND)))
+    return (0, split), (split, height)
+
+
+def _reaching(layer: Layer, low: float, high: float) -> Layer:
+    """The strokes of a layer that come within rows ``low`` to ``high`` (source pixels), in
+    their order: a B-spline keeps within its control points, the brush within R of them."""
+    if not len(layer):
+        return layer
+    ys = layer.points[:, 1]
+    top = np.minimum.reduceat(ys, layer.offsets[:-1])
+    bottom = np.maximum.reduceat(ys, layer.offsets[:-1])
+    reach = layer.radius + 1.0
+    return layer.take(np.flatnonzero((bottom + reach >= low) & (top - reach <= high)))
+
+
+def render_rows(painting: Painting, rows: tuple[int, int], *, scale: float = 1.0,
+                background: tuple[int, int, int] | None = None,
+                layers: int | None = None) -> np.ndarray:
+    """Rows ``rows`` (start, stop) of the painting's render at ``scale``: R x W x 3 uint8."""
+    if rows[1] <= rows[0]:  # cairo makes no surface without rows
+        return np.zeros((0, max(1, round(painting.width * scale)), 3), np.uint8)
+    canvas = CairoCanvas(painting.width, painting.height, scale=scale, rows=rows,
+                         background=painting.canvas if background is None else background)
+    y_scale = max(1, round(painting.height * scale)) / painting.height
+    for layer in painting.layers[:layers]:
+        canvas.draw_layer(_reaching(layer, rows[0] / y_scale, rows[1] / y_scale))
+    return canvas.to_rgb()
+
+
 def render_painting(painting: Painting, *, scale: float = 1.0,
                     background: tuple[int, int, int] | None = None,
                     layers: int | None = None) -> np.ndarray:
     """A painting (optionally its first ``layers`` layers) as H x W x 3 uint8 RGB."""
     if scale <= 0:
         raise ValueError(f"scale = {scale!r} must be positive")
-    canvas = CairoCanvas(painting.width, painting.height, scale=scale,
-                         background=painting.canvas if background is None else background)
-    for layer in painting.layers[:layers]:
-        canvas.draw_layer(layer)
-    return canvas.to_rgb()
+    height = max(1, round(painting.height * scale))
+    return np.concatenate([render_rows(painting, rows, scale=scale, background=background,
+                                       layers=layers) for rows in band_rows(height)])
