@@ -4,8 +4,8 @@ An implementation of Hertzmann, "Painterly Rendering with Curved Brush Strokes o
 Sizes" (SIGGRAPH 1998), keeping every stroke as geometry and writing it as SVG.
 """
 
-from importlib import import_module
-from typing import TYPE_CHECKING
+import typing as _typing
+from importlib import import_module as _import_module
 
 # Names are imported on first use, so that commands which never paint skip OpenCV and cairo.
 _EXPORTS = {
@@ -25,7 +25,7 @@ __all__ = [
 ]
 __version__ = "0.1.0"
 
-if TYPE_CHECKING:
+if _typing.TYPE_CHECKING:
     from .algorithm.painter import paint
     from .batch.tasks import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
@@ -39,10 +39,11 @@ if TYPE_CHECKING:
 def __getattr__(name: str):
     if name not in _EXPORTS:
         raise AttributeError(f"module 'painterly_vec' has no attribute {name!r}")
-    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    value = getattr(_import_module(f".{_EXPORTS[name]}", __name__), name)
     globals()[name] = value
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *__all__])
+    """The public names once each, loaded or not, and the module's own dunders."""
+    return sorted({*__all__, *(name for name in globals() if name.startswith("__"))})

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 import numpy as np
 import pytest
 import skimage.data
@@ -48,6 +50,25 @@ def painted(astronaut):
 def pytest_addoption(parser):
     parser.addoption("--update-golden", action="store_true",
                      help="rewrite tests/data/golden/ from the current outputs")
+
+
+# The slow outside programs a test starts, each a marker (pyproject.toml registers them), so
+# that a developer can leave them out (pytest -m "not browser and not inkscape and not dask");
+# CI runs every test. Found in each test's own source and fixtures, so no test is missed.
+_BROWSER_FIXTURES = {"browser", "page", "chromium"}
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        function = getattr(item, "function", None)
+        source = inspect.getsource(function) if function is not None else ""
+        params = str(getattr(getattr(item, "callspec", None), "params", ""))
+        if _BROWSER_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.browser)
+        if '"inkscape"' in source or "inkscape" in params:
+            item.add_marker(pytest.mark.inkscape)
+        if "LocalCluster" in source:
+            item.add_marker(pytest.mark.dask)
 
 
 @pytest.fixture(scope="module")

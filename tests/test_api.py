@@ -14,6 +14,12 @@ def test_every_public_name_resolves():
     assert callable(painterly_vec.paint)
 
 
+def test_dir_lists_each_public_name_once_and_no_helper():
+    public = [name for name in dir(painterly_vec) if not name.startswith("_")]
+    assert public == sorted(painterly_vec.__all__)  # loaded above, listed once
+    assert "__version__" in dir(painterly_vec)
+
+
 def test_listing_styles_does_not_import_opencv_or_cairo():
     code = ("import sys; from painterly_vec.cli import main; main(['styles']); "
             "print('cv2' in sys.modules, 'cairocffi' in sys.modules "

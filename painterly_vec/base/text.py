@@ -4,11 +4,13 @@ A name is checked where it is read: control characters (a newline, ESC, NUL, BEL
 range) and the characters that reorder or break lines (bidirectional overrides, line and
 paragraph separators) have no place in a name, and would break an SVG, end a G-code comment
 or drive a terminal. What is printed from a file goes through :func:`printable`; what is
-written into a G-code comment through :func:`gcode_comment`.
+written into a G-code comment through :func:`gcode_comment`; what names a file or an id
+through :func:`slug`.
 """
 
 from __future__ import annotations
 
+import re
 import unicodedata
 
 from ..errors import OptionError
@@ -47,3 +49,9 @@ def gcode_comment(text: str) -> str:
     or open another (parentheses become brackets, ``;`` a comma), and no control or layout
     character is left (each becomes a space)."""
     return "".join(" " if unsafe(c) else _GCODE_COMMENT.get(c, c) for c in text)
+
+
+def slug(name: str) -> str:
+    """A name as an id or file name part: lower case letters, digits and dashes ("pen" if
+    nothing is left)."""
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "pen"

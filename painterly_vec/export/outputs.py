@@ -354,7 +354,7 @@ def _previews_need_a_plot() -> OptionError:
 
 def pen_preview_paths(folder: Path, groups: Sequence[PlotGroup]) -> list[Path]:
     """Where ``pen_previews`` puts each pen's PNG: ``pen_<number>_<name>.png``."""
-    from ..plot.svg import slug
+    from ..base.text import slug
 
     return [Path(folder) / f"pen_{group.number}_{slug(group.layer_name)}.png"
             for group in groups]

@@ -8,21 +8,15 @@ its outline.
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 
 from ..base.hexcolors import hex_color
+from ..base.text import slug
 from ..strokes.model import Painting
 from ..strokes.shape import is_disc
 from ..strokes.spline import to_beziers
 from ..strokes.svg import DOT, attributes_text, document_head, fmt, path_data, rounded
 from .groups import PlotGroup
-
-
-def slug(name: str) -> str:
-    """A pen's name as an id or file name part: lower case letters, digits and dashes."""
-    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "pen"
 
 
 def _group_attributes(group: PlotGroup, number: int) -> dict[str, str]:

@@ -24,8 +24,8 @@ import numpy as np
 from ..algorithm.painter import paint
 from ..algorithm.worksize import WORK_SIZE, check_work_size
 from ..base.seeding import parse_seed
+from ..base.text import slug
 from ..errors import OptionError, PainterlyError, shown
-from ..plot.svg import slug
 from ..strokes.model import Layer, Painting
 from ..strokes.svg import canvas_markup, document_head, layer_group
 from ..style import Style
