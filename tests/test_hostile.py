@@ -19,11 +19,10 @@ from PIL import Image
 import painterly_vec.base.files
 import painterly_vec.base.input_files
 import painterly_vec.base.limits
-from painterly_vec.base.limits import image_header_size
 from painterly_vec.batch.tasks import paint_many
 from painterly_vec.cli import main
 from painterly_vec.errors import InputError
-from painterly_vec.formats.images import read_image_bytes
+from painterly_vec.formats.images import image_header_size, read_image_bytes
 
 from .limited import assert_one_line_error, run_limited
 

@@ -20,9 +20,6 @@
 from __future__ import annotations
 
 import math
-import warnings
-from pathlib import Path
-from typing import BinaryIO
 
 import numpy as np
 
@@ -92,57 +89,6 @@ def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> 
         raise OptionError(f"{what} would be {width} x {height} pixels ({_megapixels(count)}), "
                           f"more than the limit of {_megapixels(max_pixels)}; lower ",
                           Setting("dpi"), ", or ", Setting("max_pixels", str(count)), " allows it")
-
-
-def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
-    """An image file's (or in-memory file's) width and height from its header, without
-    decoding its pixels.
-
-    None when Pillow does not know the format (OpenCV may still read it; it is then decoded
-    under OpenCV's own limit of 2^30 pixels).
-    """
-    try:
-        from PIL import Image
-    except ImportError:  # Pillow comes with scikit-image; without it, no header check
-        return None
-    saved = Image.MAX_IMAGE_PIXELS
-    try:
-        # Pillow's own bomb check raises before telling the size; ours names the size.
-        Image.MAX_IMAGE_PIXELS = None
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            with Image.open(path) as image:
-                width, height = image.size
-    except Exception:  # any header Pillow cannot make sense of: let the decoder judge it
-        return None
-    finally:
-        Image.MAX_IMAGE_PIXELS = saved
-    return int(width), int(height)
-
-
-def header_notes(path: Path | BinaryIO) -> list[str]:
-    """What an image file's header says that painting it changes: several frames or pages (an
-    animated GIF, PNG or WebP, a multi-page TIFF: the first is painted), or CMYK colours
-    (converted to RGB). Empty when Pillow cannot read the header."""
-    try:
-        from PIL import Image
-
-        saved = Image.MAX_IMAGE_PIXELS
-        Image.MAX_IMAGE_PIXELS = None  # the size was checked already
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                with Image.open(path) as image:
-                    notes = []
-                    if image.mode == "CMYK":
-                        notes.append("CMYK, converted to RGB")
-                    if getattr(image, "is_animated", False):
-                        notes.append("animated (or of several pages): painting its first frame")
-                    return notes
-        finally:
-            Image.MAX_IMAGE_PIXELS = saved
-    except Exception:  # a header Pillow cannot read says nothing
-        return []
 
 
 def check_fill_passes(passes: int, radius: float) -> None:

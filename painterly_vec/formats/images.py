@@ -2,21 +2,76 @@
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import struct
+import warnings
 import zlib
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from ..base.input_files import open_regular_file, read_at_most
-from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size, max_file_bytes
+from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, max_file_bytes
 from ..errors import InputError, Setting
 
 EXAMPLES = ("astronaut", "chelsea", "coffee", "rocket", "motorcycle_left")
 # The file types taken from folders and globs of images.
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
+
+
+@contextlib.contextmanager
+def _header(path: Path | BinaryIO) -> Iterator[Any]:
+    """Pillow's reading of an image file's header, pixels not decoded (None if Pillow is
+    missing or cannot make sense of it: OpenCV may still read the file, under its own limit of
+    2^30 pixels). Pillow's own bomb check is off: ours names the size."""
+    try:
+        from PIL import Image
+    except ImportError:  # Pillow comes with scikit-image; without it, no header check
+        yield None
+        return
+    saved = Image.MAX_IMAGE_PIXELS
+    Image.MAX_IMAGE_PIXELS = None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                opened = Image.open(path)
+            except Exception:  # any header Pillow cannot read: let the decoder judge it
+                opened = None
+            if opened is None:
+                yield None
+            else:
+                with opened:
+                    yield opened
+    finally:
+        Image.MAX_IMAGE_PIXELS = saved
+
+
+def image_header_size(path: Path | BinaryIO) -> tuple[int, int] | None:
+    """An image file's (or in-memory file's) width and height from its header, without
+    decoding its pixels; None when Pillow does not know the format."""
+    with _header(path) as image:
+        return None if image is None else (int(image.size[0]), int(image.size[1]))
+
+
+def header_notes(path: Path | BinaryIO) -> list[str]:
+    """What an image file's header says that painting it changes: several frames or pages (an
+    animated GIF, PNG or WebP, a multi-page TIFF: the first is painted), or CMYK colours
+    (converted to RGB). Empty when Pillow cannot read the header."""
+    with _header(path) as image:
+        notes = []
+        try:
+            if image is not None and image.mode == "CMYK":
+                notes.append("CMYK, converted to RGB")
+            if getattr(image, "is_animated", False):  # reads on into the file: may fail
+                notes.append("animated (or of several pages): painting its first frame")
+        except Exception:  # a header Pillow cannot read says nothing
+            return []
+        return notes
 
 
 def as_rgb8(image: np.ndarray) -> np.ndarray:
@@ -150,8 +205,6 @@ def decode_photo(data: bytes, name: str,
     """The photograph in an image file's ``data`` as 8-bit RGB, ready to paint, and a note on
     what was done to it on the way ("" if nothing): :func:`decode_image`, then
     :func:`convert_to_rgb8`, with what the header says (several frames, CMYK)."""
-    from ..base.limits import header_notes
-
     stored = decode_image(data, name, max_pixels)
     try:
         image, note = convert_to_rgb8(stored)

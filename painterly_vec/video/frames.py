@@ -17,9 +17,9 @@ import cv2  # noqa: E402  (after the log level, which OpenCV reads as it loads F
 import numpy as np
 
 from ..base.input_files import check_regular_file
-from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels, image_header_size
+from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels
 from ..errors import PainterlyError
-from ..formats.images import IMAGE_SUFFIXES
+from ..formats.images import IMAGE_SUFFIXES, image_header_size
 
 # An unreadable frame is our one-line warning; OpenCV's own would add lines.
 cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
