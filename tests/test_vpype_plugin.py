@@ -11,6 +11,7 @@ import vpype_cli
 from click.testing import CliRunner
 
 import painterly_vec as pv
+from painterly_vec.cli import main
 
 from .exporting import export_svg, make_export
 
@@ -115,3 +116,20 @@ def test_visible_only_without_pens_plots_the_brush_layers_cut_to_what_shows(smal
         totals = result.output[result.output.index("Totals"):]
         counts.append(int(re.search(r"Path count: (\d+)", totals).group(1)))
     assert counts[1] < counts[0]
+
+
+def test_it_says_what_paint_says_of_the_photo(small, tmp_path, capsys):
+    from PIL import Image
+
+    _, crop = small
+    frames = [Image.fromarray(crop), Image.fromarray(crop[::-1].copy())]
+    animated = tmp_path / "two.gif"
+    frames[0].save(animated, save_all=True, append_images=frames[1:], duration=100)
+    result = CliRunner().invoke(vpype_cli.cli, ["painterly", str(animated), "--style",
+                                                "short-lines", "stat"])
+    assert result.exit_code == 0, result.output
+    assert main(["paint", str(animated), "-o", str(tmp_path / "a.svg"), "--style",
+                 "short-lines"]) == 0
+    said = capsys.readouterr().err
+    assert "painting its first frame" in said  # paint says it, and so does the plugin
+    assert "painterly: note:" in result.stderr and "painting its first frame" in result.stderr

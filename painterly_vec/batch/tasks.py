@@ -147,10 +147,10 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
     """
     from ..algorithm.emphasis import decode_map, fit_map
     from ..algorithm.painter import paint
-    from ..formats.images import convert_to_rgb8, decode_image
+    from ..formats.images import decode_photo
 
     max_pixels = settings.options.max_pixels
-    image, note = convert_to_rgb8(decode_image(data, name, max_pixels))
+    image, note = decode_photo(data, name, max_pixels)
     export = Export.prepare(settings.options, image.shape[1], image.shape[0],
                             seed=settings.seed, radii=settings.style.radii,
                             png="png" in settings.outputs)

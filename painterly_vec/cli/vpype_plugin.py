@@ -17,12 +17,10 @@ a profile of that name already configured (``~/.vpype.toml``) is kept.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 import vpype as vp
 import vpype_cli
 
@@ -59,50 +57,6 @@ class WorkSize(click.ParamType):
             return work_size_value(str(value))
         except ValueError as error:
             self.fail(str(error), param, ctx)
-
-
-def _emphasis(spec: str | None, rgb: np.ndarray) -> np.ndarray | None:
-    """The emphasis map ``spec`` names, its notes (a map stretched to fit) said on stderr."""
-    if spec is None:
-        return None
-    from ..algorithm.emphasis import emphasis_map
-
-    found, notes = emphasis_map("auto" if spec == "auto" else Path(spec), rgb)
-    for note in notes:
-        click.echo(f"painterly: note: {note}", err=True)
-    return found
-
-
-def painterly_document(image: Path, *, style: str = "impressionist",
-                       assignments: tuple[str, ...] = (), seed: int = 0,
-                       work_size: int | None = WORK_SIZE, emphasis: str | None = None,
-                       **plot: Any) -> vp.Document:
-    """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
-
-    ``emphasis`` is ``"auto"`` or an emphasis map's file (see
-    :mod:`painterly_vec.algorithm.emphasis`); ``plot`` holds the print and plot options as typed
-    (those of :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
-    ``fill_pen``, ...). Raises :class:`OptionError` for bad options and :class:`InputError` for an
-    unusable image.
-    """
-    from ..algorithm.painter import paint
-    from ..export.options import OutputOptions, PlotOptions
-    from ..export.outputs import Export
-    from ..export.vpype_document import plot_document
-    from ..formats.images import convert_to_rgb8, read_image
-    from ..style import resolve_style
-
-    resolved = resolve_style(style, assignments)
-    options = OutputOptions.parse(**plot)
-    if options.plot is None:  # vpype takes lines: without pens, a layer a brush
-        options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
-                          visible_only=False)
-    rgb, _ = convert_to_rgb8(read_image(Path(image)))
-    height, width = rgb.shape[:2]
-    export = Export.prepare(options, width, height, seed=seed, radii=resolved.radii)
-    painting = paint(rgb, resolved, seed=seed, work_size=work_size,
-                     emphasis=_emphasis(emphasis, rgb))
-    return plot_document(export.build(painting))
 
 
 class _OptionsAfterImage(click.Command):
@@ -179,9 +133,15 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
               seed: int, work_size: int | None, emphasis: str | None,
               **plot: Any) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
+    from ..export.vpype_document import painterly_document
+
+    def note(text: str) -> None:
+        click.echo(f"painterly: note: {text}", err=True)
+
     try:
         painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
-                                     work_size=work_size, emphasis=emphasis, **plot)
+                                     work_size=work_size, emphasis=emphasis, on_note=note,
+                                     **plot)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:

@@ -9,9 +9,15 @@ vpype is an optional dependency (``pip install "painterly-vec[vpype]"``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
 import numpy as np
 import vpype as vp
 
+from ..algorithm.worksize import WORK_SIZE
 from ..base.page import CSS_DPI
 from ..base.text import gcode_comment
 from ..plot.paths import Paths
@@ -54,3 +60,45 @@ def _lines(paths: Paths, scale: float) -> vp.LineCollection:
         line = points[start:stop]
         collection.append(line if len(line) > 1 else np.array([line[0], line[0] + 0.01]))
     return collection
+
+
+def painterly_document(image: Path, *, style: str = "impressionist",
+                       assignments: tuple[str, ...] = (), seed: int = 0,
+                       work_size: int | None = WORK_SIZE, emphasis: str | None = None,
+                       on_note: Callable[[str], None] | None = None,
+                       **plot: Any) -> vp.Document:
+    """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
+
+    ``emphasis`` is ``"auto"`` or an emphasis map's file (see
+    :mod:`painterly_vec.algorithm.emphasis`); ``plot`` holds the print and plot options as typed
+    (those of :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
+    ``fill_pen``, ...); ``on_note(text)`` hears what was done to the photo and the map on the
+    way, as ``paint`` says it. Raises :class:`OptionError` for bad options and
+    :class:`InputError` for an unusable image.
+    """
+    from ..algorithm.emphasis import emphasis_map
+    from ..algorithm.painter import paint
+    from ..formats.images import decode_photo, read_image_bytes
+    from ..style import resolve_style
+    from .options import OutputOptions, PlotOptions
+    from .outputs import Export
+
+    resolved = resolve_style(style, assignments)
+    options = OutputOptions.parse(**plot)
+    if options.plot is None:  # vpype takes lines: without pens, a layer a brush
+        options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
+                          visible_only=False)
+    rgb, note = decode_photo(read_image_bytes(Path(image), options.max_pixels), str(image),
+                             options.max_pixels)
+    notes = [note] if note else []
+    height, width = rgb.shape[:2]
+    export = Export.prepare(options, width, height, seed=seed, radii=resolved.radii)
+    found = None
+    if emphasis is not None:
+        found, map_notes = emphasis_map("auto" if emphasis == "auto" else Path(emphasis), rgb)
+        notes += map_notes
+    for text in notes:
+        if on_note is not None:
+            on_note(text)
+    painting = paint(rgb, resolved, seed=seed, work_size=work_size, emphasis=found)
+    return plot_document(export.build(painting))
