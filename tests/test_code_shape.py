@@ -1,8 +1,9 @@
 """The package's shape: no module over 400 lines, no function over 60 without a reason.
 
 A function may be longer when a comment starting ``# long:`` gives the reason, on the line
-just above its ``def`` (or its first decorator) or as the first line of its body. Lines are
-counted with ``ast`` from the ``def`` to the last line, docstring included.
+just above its ``def`` (or its first decorator) or as the first line of its body. A function's
+lines are its body's, counted with ``ast`` from the first statement after the docstring to
+the last line: a long docstring (a reference, with examples) is no reason to split code.
 """
 
 from __future__ import annotations
@@ -42,8 +43,13 @@ def functions(tree: ast.AST, prefix: str = "") -> Iterator[tuple[str, Function]]
 
 
 def length(node: Function) -> int:
+    """The lines of a function's body, its docstring left out."""
     assert node.end_lineno is not None
-    return node.end_lineno - node.lineno + 1
+    body = node.body
+    if isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+            and isinstance(body[0].value.value, str):
+        body = body[1:]
+    return node.end_lineno - body[0].lineno + 1 if body else 0
 
 
 def has_reason(node: Function, lines: list[str]) -> bool:
@@ -133,8 +139,17 @@ def plain():
     ("plain", False),
 ])
 def test_reason_is_read_where_it_is_meant(name, expected):
-    text = SAMPLE.format(body="\n".join(["    x = 1"] * MAX_FUNCTION_LINES))
+    text = SAMPLE.format(body="\n".join(["    x = 1"] * (MAX_FUNCTION_LINES + 1)))
     lines = text.splitlines()
     nodes = dict(functions(ast.parse(text)))
     assert length(nodes[name]) > MAX_FUNCTION_LINES
     assert has_reason(nodes[name], lines) is expected
+
+
+def test_a_docstring_is_not_counted_and_the_code_is():
+    docstring = '    """' + "\n".join(["    A reference line."] * 80) + '"""'
+    text = f"def documented():\n{docstring}\n    return 1\n\n\ndef bare():\n    return 1\n"
+    nodes = dict(functions(ast.parse(text)))
+    assert length(nodes["documented"]) == 1 == length(nodes["bare"])
+    code = "def coded():\n" + "\n".join(["    x = 1"] * 61) + "\n"
+    assert length(dict(functions(ast.parse(code)))["coded"]) == 61

@@ -35,7 +35,6 @@ GUIDE_TOLERANCE = 0.25
 LayerCallback = Callable[[int, Layer, Reference], None]
 
 
-# long: mostly its docstring (the public reference); the body is some 20 lines
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
           work_size: int | None = WORK_SIZE, on_layer: LayerCallback | None = None,
           timings: dict[str, float] | None = None,

@@ -169,7 +169,6 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 
-# long: its docstring is the batch's reference (some 55 lines); the body is some 30
 def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
                out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
                json: bool = False, options: OutputOptions | None = None,
