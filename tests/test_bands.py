@@ -124,3 +124,17 @@ def test_an_error_before_the_png_leaves_no_child(painting, monkeypatch):
         export.encode(painting, ("svg", "png"))
     with pytest.raises(ChildProcessError):
         os.waitpid(-1, os.WNOHANG)  # no child left, finished or not
+
+
+def test_an_interrupted_wait_ends_the_child():
+    if not can_fork():
+        pytest.skip("this process cannot fork here (one core, or other threads)")
+    import time
+
+    from .limited import within
+
+    forked = Forked(lambda: (time.sleep(30), b"late")[1])
+    with pytest.raises(AssertionError, match="longer than"), within(0.3):
+        forked.result()
+    with pytest.raises(ChildProcessError):
+        os.waitpid(-1, os.WNOHANG)  # killed and reaped

@@ -199,12 +199,11 @@ def test_a_huge_declared_image_fails_alone_within_the_memory_limit(photos, tmp_p
     out = tmp_path / "out"
     results = run_limited([["batch", str(folder), "-o", str(out), "--workers", "1", "-q"],
                            ["batch", str(folder), "-o", str(tmp_path / "small"), "--workers",
-                            "1", "-q", "--max-pixels", "1000"]], tmp_path)
+                            "1", "-q", "--max-pixels", "1000"]], tmp_path, budget=10)
     assert_one_line_error(results[0], 1, "bomb.png", "30000 x 30000", "--max-pixels")
     assert sorted(p.name for p in out.iterdir()) == ["coffee.svg"]
     # A smaller budget holds the photo back too (64 x 43 pixels), before it is decoded.
     assert results[1]["code"] == 1 and "coffee.png" in results[1]["stderr"]
-    assert max(r["seconds"] for r in results) < 10
 
 
 def test_a_file_too_large_for_the_budget_is_not_read(tmp_path):
@@ -317,13 +316,12 @@ def test_a_map_over_the_budget_fails_its_image_alone_within_the_memory_limit(pho
     out = tmp_path / "out"
     [result] = run_limited([["batch", str(photos / "astronaut.png"), str(photos / "coffee.png"),
                              "-o", str(out), "--workers", "1", "-q", "--max-pixels", "5000",
-                             "--emphasis", str(maps)]], tmp_path)
+                             "--emphasis", str(maps)]], tmp_path, budget=10)
     lines = result["stderr"].strip().splitlines()
     assert result["code"] == 1 and len(lines) == 2 and "Traceback" not in result["stderr"]
     assert "emphasis map" in lines[0] and "30000 x 30000" in lines[0], lines
     assert "emphasis map" in lines[1] and "coffee.png' is 16 MiB" in lines[1], lines
     assert not out.exists() or not any(out.iterdir())
-    assert result["seconds"] < 10
 
 
 def test_what_was_done_to_a_photo_is_a_note_as_paint_says_it(tmp_path, capsys):

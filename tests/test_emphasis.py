@@ -218,12 +218,12 @@ def test_hostile_maps_are_refused_within_the_input_budget(tmp_path):
     os.mkfifo(fifo)
     paint = ["paint", "--example", "astronaut", "-o", str(tmp_path / "a.svg"), "--emphasis"]
     results = run_limited([[*paint, str(huge)], [*paint, str(fifo)],
-                           [*paint, str(huge), "--max-pixels", "1000"]], tmp_path, timeout=30)
+                           [*paint, str(huge), "--max-pixels", "1000"]], tmp_path,
+                          timeout=30, budget=5)
     assert_one_line_error(results[0], 1, "emphasis map", "30000 x 30000",
                           "limit of 100 megapixels")
     assert_one_line_error(results[1], 1, "emphasis map", "is a FIFO (named pipe)")
     assert_one_line_error(results[2], 1, "emphasis map", "limit of 1,000 pixels")
-    assert all(r["seconds"] < 5 for r in results)
     assert not (tmp_path / "a.svg").exists()
 
 

@@ -160,7 +160,8 @@ def test_every_reader_survives_hostile_files(tmp_path, originals):
                  for i, p in enumerate(json_cases(tmp_path, rng, originals["json"]))]
     commands += [["render", str(p), "-o", f"{out}{'.png' if i % 2 else '.pdf'}"]
                  for i, p in enumerate(svg_cases(tmp_path, rng, originals["svg"]))]
-    results = run_limited(commands, tmp_path)
+    # Each reading within 5 s, and all of them within the child's 40 (its imports too).
+    results = run_limited(commands, tmp_path, timeout=40, budget=5)
     codes = {}
     for command, result in zip(commands, results, strict=True):
         err = result["stderr"]
@@ -170,8 +171,6 @@ def test_every_reader_survives_hostile_files(tmp_path, originals):
             assert err.count("\n") == 1 and err.startswith("painterly-vec: error: "), \
                 (command, err)
             assert len(err) < 600, (command, err)  # quoted values are cut short
-        assert result["seconds"] < 5, (command, result["seconds"])
         codes[result["code"]] = codes.get(result["code"], 0) + 1
     # The mutations reach both refusals and files that are still fine.
     assert codes.get(1, 0) > 10 and codes.get(2, 0) > 10 and codes.get(0, 0) > 5, codes
-    assert sum(r["seconds"] for r in results) < 20

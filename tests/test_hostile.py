@@ -70,11 +70,11 @@ def test_huge_declared_images_are_refused_from_their_header(tmp_path):
     jpg.write_bytes(jpeg_claiming(20000, 10000))
     assert len(png.read_bytes()) < 200
     results = run_limited([["paint", str(png), "-o", str(tmp_path / "a.svg")],
-                           ["paint", str(jpg), "-o", str(tmp_path / "b.svg")]], tmp_path)
+                           ["paint", str(jpg), "-o", str(tmp_path / "b.svg")]], tmp_path,
+                          budget=2)
     assert_one_line_error(results[0], 1, "30000 x 30000", "900 megapixels",
                           "limit of 100 megapixels", "--max-pixels 900000000")
     assert_one_line_error(results[1], 1, "20000 x 10000", "--max-pixels 200000000")
-    assert all(r["seconds"] < 2 for r in results)
     assert not list(tmp_path.glob("*.svg"))
 
 
@@ -119,12 +119,11 @@ def test_declared_sizes_of_svg_json_and_png_output_are_budgeted(small_png, tmp_p
         ["render", str(data), "-o", str(tmp_path / "b.png")],
         ["paint", str(small_png), "-o", str(tmp_path / "c.svg"), "--png",
          str(tmp_path / "c.png"), "--size", "250mm", "--dpi", "2540"],
-    ], tmp_path)
+    ], tmp_path, budget=2)
     for result in results[:2]:
         assert_one_line_error(result, 2, "the PNG would be 30000 x 30000", "lower --dpi",
                               "--max-pixels 900000000")
     assert_one_line_error(results[2], 2, "the PNG would be 25000 x 25000")
-    assert all(r["seconds"] < 2 for r in results)
     assert not any((tmp_path / name).exists() for name in ("a.png", "b.png", "c.png", "c.svg"))
 
 
@@ -319,10 +318,9 @@ def test_paint_refuses_inputs_that_are_not_regular_files_by_their_kind(tmp_path,
     # Each would read without end or block for ever: the child is killed after 30 s.
     given = {"/dev/zero": Path("/dev/zero"), **unreadable_inputs}
     commands = [["paint", str(path), "-o", str(tmp_path / "a.svg")] for path in given.values()]
-    results = run_limited(commands, tmp_path, timeout=30)
+    results = run_limited(commands, tmp_path, timeout=30, budget=2)
     for name, result in zip(given, results, strict=True):
         assert_one_line_error(result, 1, KIND_WORDS[name])
-        assert result["seconds"] < 2
     assert not (tmp_path / "a.svg").exists()
 
 
@@ -360,10 +358,9 @@ def test_settings_files_and_videos_are_refused_by_their_kind_and_size(tmp_path, 
         (["video", str(fifo), "-o", str(tmp_path / "v.mp4")], 1, "is a FIFO (named pipe)"),
         (["video", "/dev/zero", "-o", str(tmp_path / "v.mp4")], 1, "is a character device"),
     ]
-    results = run_limited([case[0] for case in cases], tmp_path, timeout=60)
+    results = run_limited([case[0] for case in cases], tmp_path, timeout=60, budget=5)
     for (_, code, *words), result in zip(cases, results, strict=True):
         assert_one_line_error(result, code, *words)
-        assert result["seconds"] < 5
     assert not (tmp_path / "a.svg").exists() and not (tmp_path / "v.mp4").exists()
 
 
@@ -442,8 +439,8 @@ def test_render_draws_a_huge_radius_as_the_page_shows_it(tmp_path):
             source.write_text(json.dumps(_strokes(radius, points)))
             commands += [["render", str(source), "-o", str(source.with_suffix(suffix))]
                          for suffix in (".png", ".pdf", ".svg")]
-    results = run_limited(commands, tmp_path, timeout=60)
-    assert all(r["code"] == 0 and r["seconds"] < 5 for r in results), results
+    results = run_limited(commands, tmp_path, timeout=60, budget=5)
+    assert all(r["code"] == 0 for r in results), results
     for name in shapes:
         enough = cv2.imread(str(tmp_path / f"{name}-enough.png"))
         assert (enough == [0, 0, 255]).all()  # all red
@@ -464,9 +461,9 @@ def test_render_refuses_an_svg_radius_beyond_what_its_page_shows(tmp_path, body,
     source = tmp_path / "wide.svg"
     source.write_text(_svg(body))
     [result] = run_limited([["render", str(source), "-o", str(tmp_path / "o.png")]], tmp_path,
-                           timeout=30)
+                           timeout=30, budget=2)
     assert_one_line_error(result, 1, words, "the most its page shows")
-    assert result["seconds"] < 2 and not (tmp_path / "o.png").exists()
+    assert not (tmp_path / "o.png").exists()
 
 
 def strokes_of(points: int, per_stroke: int = 10) -> str:
@@ -483,9 +480,8 @@ def test_render_refuses_stroke_data_over_the_points_budget_before_parsing(tmp_pa
     source.write_text(strokes_of(200_000))
     commands = [["render", str(source), "-o", str(tmp_path / f"{n}.png"), "--max-points", n]
                 for n in ("199999", "200000")]
-    over, at = run_limited(commands, tmp_path, timeout=60)
+    over, at = run_limited(commands, tmp_path, timeout=60, budget=[2, 60])  # counted, not parsed
     assert_one_line_error(over, 1, "200,000 points", "limit of 199,999", "--max-points 200000")
-    assert over["seconds"] < 2  # counted in the text, not parsed
     assert at["code"] == 0 and (tmp_path / "200000.png").is_file()
     assert not (tmp_path / "199999.png").exists()
     from painterly_vec.base.limits import DEFAULT_MAX_POINTS, count_json_points
@@ -506,3 +502,12 @@ def test_small_messages_say_what_they_mean(capsys, tmp_path):
     pens.write_text('[[pen]]\ncolor = "#zz0000"\n', encoding="utf-8")
     assert main(["paint", str(photo), "-o", str(tmp_path / "c.svg"), "--pens", str(pens)]) == 2
     assert f"pen file {str(pens)!r}, pen 1: colour '#zz0000'" in capsys.readouterr().err
+
+
+def test_a_command_over_its_time_budget_is_stopped_and_reported(tmp_path):
+    # What the budgets above stand on: the child's alarm stops a command that runs long.
+    slow, quick = run_limited([["paint", "--example", "astronaut", "-o", str(tmp_path / "a.svg")],
+                               ["styles"]], tmp_path, budget=[0.05, 30])
+    assert slow["code"] == "over its budget of 0.05 s"
+    assert quick["code"] == 0
+    assert not (tmp_path / "a.svg").exists()  # stopped before its output was committed

@@ -19,6 +19,7 @@ import pytest
 import skimage.io
 
 from .conftest import small_photo
+from .limited import within
 
 pytest.importorskip("distributed")
 
@@ -100,17 +101,16 @@ def test_scheduler_addresses_that_are_not_schedulers_are_one_line(photo, tmp_pat
         }
         addresses |= {"tls": addresses["silent"].replace("tcp://", "tls://"),
                       "foo": "foo", "scheme": "http://127.0.0.1:1/"}
-        started = time.monotonic()
-        children = {name: start_batch(photo, tmp_path / name, address)
-                    for name, address in addresses.items()}
         errors = {}
-        for name, child in children.items():
-            try:
-                errors[name] = child.communicate(timeout=60)[1]
-            finally:
-                child.kill()
-            assert child.returncode == 2, (name, errors[name])
-        seconds = time.monotonic() - started
+        with within(30):  # all seven, side by side
+            children = {name: start_batch(photo, tmp_path / name, address)
+                        for name, address in addresses.items()}
+            for name, child in children.items():
+                try:
+                    errors[name] = child.communicate(timeout=60)[1]
+                finally:
+                    child.kill()
+                assert child.returncode == 2, (name, errors[name])
     expected = {"silent": "did not answer as a Dask scheduler within 1 s",
                 "http": "did not answer as a Dask scheduler within 1 s",
                 "random": "answered, but not as a Dask scheduler",
@@ -123,7 +123,6 @@ def test_scheduler_addresses_that_are_not_schedulers_are_one_line(photo, tmp_pat
         assert err.count("\n") == 1 and "Traceback" not in err, (name, err)
         assert err.startswith(f"painterly-vec: error: --scheduler {addresses[name]} "), err
         assert words in err, (name, err)
-    assert seconds < 30
 
 
 def test_a_scheduler_address_is_checked_before_a_client_is_made():
@@ -132,10 +131,8 @@ def test_a_scheduler_address_is_checked_before_a_client_is_made():
     from painterly_vec.run.scheduler import check_scheduler
 
     with serving(silent) as address:
-        started = time.monotonic()
-        with pytest.raises(OptionError, match="within 0.5 s") as caught:
+        with within(3), pytest.raises(OptionError, match="within 0.5 s") as caught:
             check_scheduler(address, seconds=0.5)
-        assert time.monotonic() - started < 3
         assert caught.value.options == ("scheduler",)
     with serving(random_bytes) as address, pytest.raises(OptionError, match="answered, but"):
         Engine(scheduler=address)

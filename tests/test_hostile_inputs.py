@@ -54,10 +54,10 @@ def test_one_stroke_of_two_million_points_is_refused_in_one_line(tmp_path):
     long = [[float(i % 60), float(i % 50)] for i in range(2_000_000)]
     data = tmp_path / "long.json"
     data.write_text(stroke_data([[[1, 1]], long]))
-    [result] = run_limited([["render", str(data), "-o", str(tmp_path / "a.png")]], tmp_path)
+    [result] = run_limited([["render", str(data), "-o", str(tmp_path / "a.png")]], tmp_path,
+                           budget=30)
     assert_one_line_error(result, 1, "stroke 1 has 2,000,000 points",
                           f"the {MAX_STROKE_POINTS:,} of a style's longest stroke")
-    assert result["seconds"] < 30
 
 
 def test_a_png_from_stroke_data_is_drawn_from_the_strokes_not_from_svg_text(tmp_path,

@@ -12,7 +12,7 @@ import subprocess
 import sys
 
 CHILD = """
-import json, time
+import json, signal
 import numpy as np
 from painterly_vec.export.outputs import Export
 from painterly_vec.strokes.model import Layer, Painting
@@ -23,13 +23,13 @@ t = np.linspace(0, 20 * np.pi, n)
 spiral = 100 + 80 * t[:, None] / t[-1] * np.stack([np.cos(t), np.sin(t)], axis=1)
 layer = Layer(radius=2.0, opacity=1.0, points=spiral, offsets=[0, n], colors=[[10, 20, 30]])
 painting = Painting(width=200, height=200, canvas=(255, 255, 255), layers=(layer,))
-started = time.perf_counter()
+signal.setitimer(signal.ITIMER_REAL, 5.0)  # the work's budget: over it, SIGALRM ends the child
 svg = painting.to_svg()
 image = painting.render()
 options = OutputOptions.parse(size="100mm", pens="1", plot_order=True, fill_pen="0.5mm")
 plot = Export.prepare(options, 200, 200).build(painting).to_svg()
 curves = svg.split(' d="')[1].count("C")  # in the stroke's path, not the canvas image
-print(json.dumps({"seconds": time.perf_counter() - started, "curves": curves,
+print(json.dumps({"curves": curves,
                   "inked": int((image.min(axis=2) < 128).sum()), "plot": len(plot)}))
 """
 
@@ -48,7 +48,6 @@ def test_a_10000_point_stroke_converts_renders_and_plots_within_limits():
     assert result["curves"] == 10_000 - 3  # one cubic segment per control point past three
     assert result["inked"] > 2000  # the spiral was drawn
     assert result["plot"] > 100_000
-    assert result["seconds"] < 5.0
 
 
 def test_max_length_10000_paints_in_a_bounded_time(tmp_path):
@@ -66,7 +65,6 @@ def test_max_length_10000_paints_in_a_bounded_time(tmp_path):
     command = ["paint", str(tmp_path / "rings.png"), "-o", str(svg), "--png",
                str(tmp_path / "a.png"), "-q", "--set", "min_length=10000",
                "--set", "max_length=10000"]
-    (result,) = run_limited([command], tmp_path)
+    (result,) = run_limited([command], tmp_path, budget=3.0)
     assert result["code"] == 0, result
-    assert result["seconds"] < 3.0
     assert max(line.count("C") for line in svg.read_text().splitlines()) > 200

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import skimage.data
 
+from .limited import within
 from .studio_harness import studio_server, wait_until
 
 pytest.importorskip("uvicorn")
@@ -74,10 +75,9 @@ def test_stalled_uploads_free_their_slots_and_others_are_answered_at_once():
         stalled = [raw(url, post_head(url, "/api/photo?name=slow.png", len(photo)),
                        photo[:100]) for _ in range(2)]
         time.sleep(0.5)
-        started = time.monotonic()
-        code, answer = request(url + "api/photo?name=cat.png", photo)
+        with within(2):  # at once, not after the stalled ones
+            code, answer = request(url + "api/photo?name=cat.png", photo)
         assert code == 503 and "try again in a moment" in answer["error"], answer
-        assert time.monotonic() - started < 2
         for sock in stalled:  # given up after the grace period, each with its own answer
             sock.settimeout(20)
             assert sock.recv(100).startswith(b"HTTP/1.1 408")

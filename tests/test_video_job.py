@@ -175,9 +175,8 @@ def test_frames_over_the_pixel_budget_are_refused_before_decoding(tmp_path):
     for n in range(3):
         (folder / f"f_{n}.png").write_bytes(png_claiming(30000, 30000))
     results = run_limited([["video", str(folder), "-o", str(tmp_path / "v.mkv"), "-q",
-                            "--workers", "1"]], tmp_path)
+                            "--workers", "1"]], tmp_path, budget=10)
     assert_one_line_error(results[0], 1, "30000 x 30000", "--max-pixels")
-    assert results[0]["seconds"] < 10
     assert not (tmp_path / "v.mkv").exists()
 
 

@@ -65,9 +65,14 @@ class Forked:
         if self._child is None:
             return self._work()
         pid, read = self._child
+        try:
+            with os.fdopen(read, "rb", closefd=False) as pipe:
+                data = pipe.read()
+        except BaseException:  # interrupted while waiting: the child goes too
+            self.cancel()
+            raise
         self._child = None
-        with os.fdopen(read, "rb") as pipe:
-            data = pipe.read()
+        os.close(read)
         _, status = os.waitpid(pid, 0)
         return data if status == 0 else self._work()
 

@@ -1,0 +1,98 @@
+"""How a photograph is painted, as one value: the style, the seed, the working size, where the
+fine strokes go and a stroke budget.
+
+Each front end (the command line, the vpype plugin, the studio's page) parses its text into a
+:class:`PaintSettings` once, where the text comes in; batch, video and the studio hold one in
+their own settings, and :meth:`PaintSettings.paint` paints with it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..base.seeding import parse_seed
+from ..errors import OptionError, Setting, shown
+from ..style import Style, resolve_style
+from .worksize import WORK_SIZE, check_work_size
+
+if TYPE_CHECKING:
+    from ..strokes.model import Layer, Painting
+    from .budget import Budget
+
+LayerCallback = Callable[[int, "Layer", object], None]
+
+
+@dataclass(frozen=True)
+class PaintSettings:
+    """How a photograph is painted.
+
+    Parameters
+    ----------
+    style : Style
+        The style, resolved (see :func:`~painterly_vec.style.resolve_style`).
+    seed : int
+        Keys every random choice.
+    work_size : int or None
+        The longer side a larger photo is painted at (None: every pixel).
+    emphasis : "auto", Path or None
+        Where the fine strokes go: found in the photo ("auto") or read from a map's file.
+    strokes : int or None
+        A stroke budget: paint about this many strokes, choosing the threshold and working
+        size (see :mod:`.budget`).
+    """
+
+    style: Style = field(default_factory=Style)
+    seed: int = 0
+    work_size: int | None = WORK_SIZE
+    emphasis: str | Path | None = None
+    strokes: int | None = None
+
+    def __post_init__(self) -> None:
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int):
+            raise OptionError(Setting("seed", shown(self.seed)), " must be a whole number")
+        check_work_size(self.work_size)
+        if isinstance(self.emphasis, str) and self.emphasis != "auto":
+            object.__setattr__(self, "emphasis", Path(self.emphasis))
+        if self.emphasis is not None and not isinstance(self.emphasis, str | Path):
+            raise OptionError(Setting("emphasis", shown(self.emphasis)),
+                              " must be auto or a map's file")
+        if self.strokes is not None and (isinstance(self.strokes, bool)
+                                         or not isinstance(self.strokes, int)
+                                         or self.strokes < 1):
+            raise OptionError(Setting("strokes", shown(self.strokes)),
+                              " must be a whole number of at least 1")
+
+    @classmethod
+    def parse(cls, style: str | Path | Style = "impressionist", assignments: tuple[str, ...] = (),
+              *, seed: int | str = 0, work_size: int | None = WORK_SIZE,
+              emphasis: str | Path | None = None, strokes: int | None = None) -> PaintSettings:
+        """Settings from what a person typed: a style name or file with its ``--set``
+        assignments, a seed as text or a number, and the rest as the options give them."""
+        return cls(resolve_style(style, assignments), parse_seed(str(seed)), work_size,
+                   emphasis, strokes)
+
+    def paint(self, image: np.ndarray, *, emphasis: np.ndarray | None = None,
+              on_layer: LayerCallback | None = None,
+              timings: dict[str, float] | None = None) -> tuple[Painting, Budget | None]:
+        """The painting of ``image`` and, with a stroke budget, what the budget chose (None
+        without one). ``emphasis`` is the map already made from these settings' emphasis (as
+        ``paint`` does it, with its notes said), to use instead of making it again."""
+        from .painter import paint
+
+        where = self.emphasis if emphasis is None else emphasis
+        if self.strokes is None:
+            return paint(image, self.style, seed=self.seed, work_size=self.work_size,
+                         on_layer=on_layer, timings=timings, emphasis=where), None
+        from .budget import paint_to_budget
+
+        painting, budget = paint_to_budget(image, self.style, self.strokes, seed=self.seed,
+                                           work_size=self.work_size, emphasis=where)
+        if on_layer is not None:  # the budget paints several times: the kept layers, after
+            for number, layer in enumerate(painting.layers, start=1):
+                on_layer(number, layer, None)
+        return painting, budget
