@@ -13,12 +13,14 @@ _EXPORTS = {
     "StyleError": "errors",
     "Layer": "strokes.model", "Painting": "strokes.model", "Stroke": "strokes.model",
     "paint": "algorithm.painter", "paint_many": "batch.tasks",
+    "PaintSettings": "algorithm.settings",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
     "write_timelapse": "video.timelapse", "animated_svg": "formats.svg_animation",
 }
 __all__ = [
-    "InputError", "Layer", "OptionError", "Painting", "PainterlyError", "Stroke", "Style",
+    "InputError", "Layer", "OptionError", "PaintSettings", "Painting", "PainterlyError",
+    "Stroke", "Style",
     "StyleError",
     "animated_svg", "interpolate", "load_style", "paint", "paint_many", "paint_video",
     "write_timelapse",
@@ -27,6 +29,7 @@ __version__ = "0.1.0"
 
 if _typing.TYPE_CHECKING:
     from .algorithm.painter import paint
+    from .algorithm.settings import PaintSettings
     from .batch.tasks import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
     from .formats.svg_animation import animated_svg

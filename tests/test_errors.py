@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import painterly_vec
+from painterly_vec.algorithm.settings import PaintSettings
 from painterly_vec.base.limits import check_output_pixels
 from painterly_vec.base.page import check_dpi
 from painterly_vec.batch.tasks import ImageResult
@@ -42,9 +43,9 @@ from painterly_vec.video.job import VideoSettings
      ("overrides",)),
     (lambda: parse_override("radii"), "override 'radii' is not of the form key=value",
      ("override",)),
-    (lambda: VideoSettings(style=load_style("impressionist"), coherence="still"),
+    (lambda: VideoSettings(PaintSettings(load_style("impressionist")), coherence="still"),
      "coherence = 'still' must be one of", ("coherence",)),
-    (lambda: VideoSettings(style=load_style("impressionist"), start=-1),
+    (lambda: VideoSettings(PaintSettings(load_style("impressionist")), start=-1),
      "start = -1 must be at least 0", ("start",)),
     (lambda: container_for(Path("clip.gif")), "output 'clip.gif' must end in .mp4",
      ("output",)),

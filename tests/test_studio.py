@@ -415,11 +415,12 @@ def test_studio_errors_are_one_line(capsys, tmp_path, monkeypatch):
 
 
 def test_a_speed_without_pens_waits_for_them_and_then_counts(impressionist):
+    from painterly_vec.algorithm.settings import PaintSettings
     from painterly_vec.studio.jobs import Done, Photo, Settings
     from painterly_vec.studio.outputs import plot_estimate
 
     photo = Photo(image=impressionist.render(), name="photo.png")
-    done = Done(impressionist, Settings("id", style=Style()), photo, max_pixels=10**8)
+    done = Done(impressionist, Settings("id", PaintSettings(Style())), photo, max_pixels=10**8)
     assert plot_estimate(done, {"speed": "25"}) == {"lines": [], "travel": None, "pens": []}
     slow, fast = (plot_estimate(done, {"speed": speed, "pens": "2"}) for speed in ("25", "50"))
     assert slow["seconds"] > fast["seconds"] > 0

@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..algorithm.worksize import WORK_SIZE, check_work_size
+from ..algorithm.settings import PaintSettings
+from ..algorithm.worksize import WORK_SIZE
 from ..base.files import real_path, write_bytes_atomic
 from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from ..export.options import OutputOptions
@@ -40,21 +41,17 @@ class BatchSettings:
     a folder of maps is read by :func:`paint_many`, which gives each task its image's map.
     """
 
-    style: Style
-    seed: int = 0
+    paint: PaintSettings = PaintSettings()
     outputs: tuple[str, ...] = ("svg",)
     options: OutputOptions = OutputOptions()
-    work_size: int | None = WORK_SIZE
-    emphasis: str | None = None
 
     def __post_init__(self) -> None:
         if set(self.outputs) - set(KINDS) or "svg" not in self.outputs:
             raise OptionError(f"outputs {self.outputs} must hold 'svg' and only "
                               f"{', '.join(KINDS)}")
-        if self.emphasis not in (None, "auto"):
-            raise OptionError(Setting("emphasis", shown(self.emphasis)), " must be None or "
-                              "'auto' (paint_many gives each task its map from a folder)")
-        check_work_size(self.work_size)
+        if self.paint.emphasis not in (None, "auto"):
+            raise OptionError(Setting("emphasis", shown(self.paint.emphasis)), " must be None "
+                              "or 'auto' (paint_many gives each task its map from a folder)")
 
 
 @dataclass(frozen=True)
@@ -146,15 +143,14 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
     The output is the same, byte for byte, in any process on any machine.
     """
     from ..algorithm.emphasis import decode_map, fit_map
-    from ..algorithm.painter import paint
     from ..formats.images import decode_photo
 
     max_pixels = settings.options.max_pixels
     image, note = decode_photo(data, name, max_pixels)
     export = Export.prepare(settings.options, image.shape[1], image.shape[0],
-                            seed=settings.seed, radii=settings.style.radii,
+                            seed=settings.paint.seed, radii=settings.paint.style.radii,
                             png="png" in settings.outputs)
-    emphasis: str | np.ndarray | None = settings.emphasis
+    emphasis: np.ndarray | None = None
     notes = [note] if note else []
     if emphasis_file is not None:  # as paint --emphasis FILE reads it
         map_name, map_data = emphasis_file
@@ -162,8 +158,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
                                       image.shape[0], image.shape[1],
                                       f"emphasis map {map_name!r}")
         notes += map_notes
-    painting = paint(image, settings.style, seed=settings.seed, work_size=settings.work_size,
-                     emphasis=emphasis)
+    painting, _ = settings.paint.paint(image, emphasis=emphasis)
     files = export.encode(export.build(painting), settings.outputs)
     return {"files": files, "strokes": painting.stroke_count,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
@@ -232,9 +227,9 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
     check_emphasis(emphasis)
     kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
-    settings = BatchSettings(style=load_style(style),
-                             seed=seed, outputs=kinds, options=options or OutputOptions(),
-                             work_size=work_size, emphasis="auto" if emphasis == "auto" else None)
+    painted = PaintSettings(load_style(style), seed, work_size,
+                            "auto" if emphasis == "auto" else None)
+    settings = BatchSettings(painted, outputs=kinds, options=options or OutputOptions())
     sources = collect_images(inputs)
     out_dir = Path(out_dir)
     _check_out_dir(out_dir, sources, settings.outputs)

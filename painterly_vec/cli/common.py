@@ -15,6 +15,7 @@ from ..base.text import printable
 from ..errors import OptionError, PainterlyError
 
 if TYPE_CHECKING:
+    from ..algorithm.settings import PaintSettings
     from ..export.options import OutputOptions
 
 PROG = "painterly-vec"
@@ -103,6 +104,16 @@ def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False)
     if previews:
         plot.add_argument("--pen-previews", type=Path, metavar="DIR",
                           help="write one PNG per pen into DIR: what that pen draws")
+
+
+def paint_settings(args: argparse.Namespace) -> PaintSettings:
+    """How a command's photo or frames are painted (``--style``, ``--set``, ``--seed``,
+    ``--work-size``, and ``--emphasis`` and ``--strokes`` where it has them), read once."""
+    from ..algorithm.settings import PaintSettings
+    from ..style import resolve_style
+
+    return PaintSettings(resolve_style(args.style, args.set), args.seed, args.work_size,
+                         getattr(args, "emphasis", None), getattr(args, "strokes", None))
 
 
 def output_options(args: argparse.Namespace) -> OutputOptions:

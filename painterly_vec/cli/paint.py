@@ -11,7 +11,6 @@ from pathlib import Path
 from ..base.files import real_path
 from ..base.text import printable
 from ..formats.images import EXAMPLES
-from ..style import resolve_style
 from .common import (
     PROG,
     UsageError,
@@ -24,6 +23,7 @@ from .common import (
     check_folder,
     check_output,
     output_options,
+    paint_settings,
     stdout,
 )
 from .emphasis import (
@@ -136,7 +136,8 @@ def cmd_paint(args: argparse.Namespace) -> int:
         raise UsageError("give an INPUT image or --example NAME (one of them)")
     if args.output == "-":
         stdout()  # before the work, not after it
-    style = resolve_style(args.style, args.set)
+    settings = paint_settings(args)
+    style = settings.style
     options = output_options(args)
     inputs = [args.input] if args.input is not None else []
     inputs += emphasis_inputs(args)
@@ -150,7 +151,7 @@ def cmd_paint(args: argparse.Namespace) -> int:
                             [path for path in outputs.values() if path])
     report = _LayerReport(image.shape, style, len(style.radii),
                           show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
-    painting, budget = _paint_or_budget(args, image, style, emphasis, report)
+    painting, budget = settings.paint(image, emphasis=emphasis, on_layer=report)
     report.done()
 
     drawing = export.build(painting)
@@ -201,21 +202,6 @@ def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) ->
     check_emphasis_options(args, inputs, [path for path in (*outputs.values(), args.timelapse,
                                                             args.animated_svg) if path])
     return outputs
-
-
-def _paint_or_budget(args: argparse.Namespace, image, style, emphasis, report):
-    """The painting, and the budget it was held to (None without ``--strokes``)."""
-    from ..algorithm.painter import paint
-
-    if args.strokes is None:
-        return paint(image, style, seed=args.seed, work_size=args.work_size, on_layer=report,
-                     emphasis=emphasis), None
-    from ..algorithm.budget import paint_to_budget
-
-    painting, budget = paint_to_budget(image, style, args.strokes, seed=args.seed,
-                                       work_size=args.work_size, emphasis=emphasis)
-    report.replay(painting)
-    return painting, budget
 
 
 def _scale_note(shape, work_size, budget) -> str:

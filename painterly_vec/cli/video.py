@@ -10,7 +10,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..base.text import printable
-from ..style import resolve_style
 from .common import (
     PROG,
     add_engine_options,
@@ -20,6 +19,7 @@ from .common import (
     check_folder,
     check_output,
     duration,
+    paint_settings,
     quiet_dask_logs,
 )
 from .emphasis import add_emphasis_option, check_emphasis_file, emphasis_inputs
@@ -111,11 +111,9 @@ def _settings(args: argparse.Namespace) -> VideoSettings:
     """The job's settings from the options (the style resolved and checked)."""
     from ..video.job import VideoSettings
 
-    return VideoSettings(style=resolve_style(args.style, args.set), seed=args.seed,
-                         coherence=args.coherence, keyframe_every=args.keyframe_every,
-                         work_size=args.work_size,
-                         start=args.start, segment=args.segment,
-                         emphasis=args.emphasis)
+    return VideoSettings(paint_settings(args), coherence=args.coherence,
+                         keyframe_every=args.keyframe_every, start=args.start,
+                         segment=args.segment)
 
 
 def _prepare_outputs(args: argparse.Namespace, source: FrameSource) -> None:
@@ -186,6 +184,6 @@ def _summary(args: argparse.Namespace, job: VideoJob, skipped: int, elapsed: flo
     notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
     mean = job.strokes / job.painted if job.painted else 0
     segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
-    style = printable(job.settings.style.name)
+    style = printable(job.settings.paint.style.name)
     return (f"{PROG}: painted {job.painted} frames in {segments} ({style}, {args.coherence}): "
             f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> {args.output}{extras}")

@@ -133,15 +133,16 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
               seed: int, work_size: int | None, emphasis: str | None,
               **plot: Any) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
+    from ..algorithm.settings import PaintSettings
     from ..export.vpype_document import painterly_document
 
     def note(text: str) -> None:
         click.echo(f"painterly: note: {text}", err=True)
 
     try:
-        painted = painterly_document(image, style=style, assignments=assignments, seed=seed,
-                                     work_size=work_size, emphasis=emphasis, on_note=note,
-                                     **plot)
+        settings = PaintSettings.parse(style, assignments, seed=seed, work_size=work_size,
+                                       emphasis=emphasis)
+        painted = painterly_document(image, settings, on_note=note, **plot)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import vpype as vp
 
-from ..algorithm.worksize import WORK_SIZE
+from ..algorithm.settings import PaintSettings
 from ..base.page import CSS_DPI
 from ..base.text import gcode_comment
 from ..plot.paths import Paths
@@ -62,28 +62,24 @@ def _lines(paths: Paths, scale: float) -> vp.LineCollection:
     return collection
 
 
-def painterly_document(image: Path, *, style: str = "impressionist",
-                       assignments: tuple[str, ...] = (), seed: int = 0,
-                       work_size: int | None = WORK_SIZE, emphasis: str | None = None,
+def painterly_document(image: Path, settings: PaintSettings, *,
                        on_note: Callable[[str], None] | None = None,
                        **plot: Any) -> vp.Document:
-    """The painting of ``image`` as a vpype Document of plotter layers, in plotting order.
+    """The painting of ``image`` with ``settings`` as a vpype Document of plotter layers, in
+    plotting order.
 
-    ``emphasis`` is ``"auto"`` or an emphasis map's file (see
-    :mod:`painterly_vec.algorithm.emphasis`); ``plot`` holds the print and plot options as typed
-    (those of :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
+    ``plot`` holds the print and plot options as typed (those of
+    :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
     ``fill_pen``, ...); ``on_note(text)`` hears what was done to the photo and the map on the
     way, as ``paint`` says it. Raises :class:`OptionError` for bad options and
     :class:`InputError` for an unusable image.
     """
     from ..algorithm.emphasis import emphasis_map
-    from ..algorithm.painter import paint
     from ..formats.images import decode_photo, read_image_bytes
-    from ..style import resolve_style
     from .options import OutputOptions, PlotOptions
     from .outputs import Export
 
-    resolved = resolve_style(style, assignments)
+    resolved = settings.style
     options = OutputOptions.parse(**plot)
     if options.plot is None:  # vpype takes lines: without pens, a layer a brush
         options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
@@ -92,13 +88,13 @@ def painterly_document(image: Path, *, style: str = "impressionist",
                              options.max_pixels)
     notes = [note] if note else []
     height, width = rgb.shape[:2]
-    export = Export.prepare(options, width, height, seed=seed, radii=resolved.radii)
+    export = Export.prepare(options, width, height, seed=settings.seed, radii=resolved.radii)
     found = None
-    if emphasis is not None:
-        found, map_notes = emphasis_map("auto" if emphasis == "auto" else Path(emphasis), rgb)
+    if settings.emphasis is not None:
+        found, map_notes = emphasis_map(settings.emphasis, rgb)
         notes += map_notes
     for text in notes:
         if on_note is not None:
             on_note(text)
-    painting = paint(rgb, resolved, seed=seed, work_size=work_size, emphasis=found)
+    painting, _ = settings.paint(rgb, emphasis=found)
     return plot_document(export.build(painting))

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from ..algorithm.painter import paint
+from ..algorithm.settings import PaintSettings
 from ..algorithm.worksize import WORK_SIZE, check_work_size
 from ..base.seeding import parse_seed
 from ..base.text import slug
@@ -79,10 +79,7 @@ class Settings:
     ("auto" or None: the page holds no map of its own)."""
 
     photo_id: str
-    style: Style
-    seed: int = 0
-    work_size: int | None = WORK_SIZE
-    emphasis: str | None = None
+    paint: PaintSettings = PaintSettings()
 
     @classmethod
     def from_json(cls, data: Any) -> Settings:
@@ -100,7 +97,7 @@ class Settings:
         emphasis = data.get("emphasis")
         if emphasis not in (None, "auto"):
             raise OptionError(f"emphasis = {shown(emphasis)} must be null or 'auto'")
-        return cls(str(data.get("photo", "")), style, seed, work_size, emphasis)
+        return cls(str(data.get("photo", "")), PaintSettings(style, seed, work_size, emphasis))
 
 
 @dataclass(eq=False)
@@ -116,7 +113,7 @@ class Done:
     def stem(self) -> str:
         """The downloads' file name without its suffix: the photo's and the style's names."""
         photo = slug(self.photo.name.rsplit(".", 1)[0]) or "photo"
-        return f"{photo}-{slug(self.settings.style.name) or 'style'}"
+        return f"{photo}-{slug(self.settings.paint.style.name) or 'style'}"
 
 
 class Held:
@@ -208,9 +205,7 @@ class Studio:
                          "markup": layer_group(layer, number)})
 
                 settings = job.settings
-                painting = paint(job.photo.image, settings.style, seed=settings.seed,
-                                 work_size=settings.work_size, on_layer=on_layer,
-                                 emphasis=settings.emphasis)
+                painting, _ = settings.paint.paint(job.photo.image, on_layer=on_layer)
             finally:
                 self.painters.release()
                 release_freed_memory()
@@ -239,7 +234,7 @@ class Studio:
 
     def _head(self, job: Job) -> dict:
         """The SVG's root and canvas, which the layers go into as they come."""
-        photo, style = job.photo, job.settings.style
+        photo, style = job.photo, job.settings.paint.style
         markup = [*document_head(photo.width, photo.height)[1:],
                   *canvas_markup(photo.width, photo.height, style.canvas), "</svg>"]
         return {"type": "start", "job": job.id, "width": photo.width, "height": photo.height,
@@ -250,7 +245,7 @@ class Studio:
             if self.running.get(job.session) is job:
                 del self.running[job.session]
             self.outcomes.append({"job": job.id, "outcome": outcome, "layers": layers,
-                                  "of": len(job.settings.style.radii)})
+                                  "of": len(job.settings.paint.style.radii)})
 
     def status(self) -> dict:
         with self.lock:

@@ -63,7 +63,8 @@ def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
                     "fill_pen": text("fill_pen"),
                     "visible_only": None if visible in (None, "auto") else visible == "on"}
     return Export.prepare(OutputOptions.parse(**options), painting.width, painting.height,
-                          seed=done.settings.seed, radii=done.settings.style.radii)
+                          seed=done.settings.paint.seed,
+                          radii=done.settings.paint.style.radii)
 
 
 def download(done: Done, kind: str, query: Mapping[str, str],
@@ -72,7 +73,7 @@ def download(done: Done, kind: str, query: Mapping[str, str],
     suffix, media = DOWNLOADS[kind]
     name = done.stem
     if kind == "toml":
-        return done.settings.style.to_toml().encode("utf-8"), name + suffix, media
+        return done.settings.paint.style.to_toml().encode("utf-8"), name + suffix, media
     export = export_options(done, query, plot=kind == "plot", pen_files=pen_files)
     output = "svg" if kind == "plot" else kind
     return export.encode(export.build(done.painting), (output,))[output], name + suffix, media

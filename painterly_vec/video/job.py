@@ -30,12 +30,11 @@ from typing import Any
 
 import numpy as np
 
-from ..algorithm.worksize import WORK_SIZE, check_work_size
+from ..algorithm.settings import PaintSettings
 from ..base.files import write_text_atomic
 from ..errors import Setting
 from ..formats.strokes_npz import save_painting
 from ..run.engine import Engine, EngineLost, peak_memory_mb
-from ..style import Style
 from .codecs import Encoding
 from .encode import Encoder
 from .frames import FrameSource, VideoError, write_failure
@@ -70,30 +69,27 @@ class VideoSettings:
     :data:`SEGMENT_SECONDS` of the video); ``fade`` the frames of each cross-fade between two.
     """
 
-    style: Style
-    seed: int = 0
+    paint: PaintSettings
     coherence: str = "flow"
     keyframe_every: int | None = None
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
-    work_size: int | None = WORK_SIZE
-    emphasis: str | None = None  # "auto" or an emphasis map's path
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
-        check_work_size(self.work_size)
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
         # Emphasis only when given, so that the plans of jobs without it read as before.
-        emphasis = "" if self.emphasis is None else f"emphasis={self.emphasis}\n"
-        return (f"seed={self.seed}\ncoherence={self.coherence}\nkeyframe_every="
+        paint = self.paint
+        emphasis = "" if paint.emphasis is None else f"emphasis={paint.emphasis}\n"
+        return (f"seed={paint.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\nwork_size={self.work_size}\n{emphasis}"
-                f"{self.style.to_toml()}")
+                f"fade={self.fade}\nwork_size={paint.work_size}\n{emphasis}"
+                f"{paint.style.to_toml()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -131,9 +127,10 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     """Paint one segment (in a worker): its frames into a chunk, its SVG and PNG frames, and
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
-    painter = VideoPainter(settings.style, seed=settings.seed, coherence=settings.coherence,
+    paint = settings.paint
+    painter = VideoPainter(paint.style, seed=paint.seed, coherence=settings.coherence,
                            keyframe_every=settings.keyframe_every, detect_cuts=False,
-                           work_size=settings.work_size, emphasis=settings.emphasis)
+                           work_size=paint.work_size, emphasis=paint.emphasis)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).
