@@ -147,3 +147,13 @@ def revealed(layers: list[Layer], leaving: list[np.ndarray], width: int,
             total = total | np.concatenate([[False], gone])[top]
         masks.append(total)
     return masks
+
+
+def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
+    """Per stroke: whether the reference changed under its first point, where its colour came
+    from (a stroke born matching badly along its path would otherwise outlive any change)."""
+    height, width = moved.shape
+    starts = layer.points[layer.offsets[:-1]]
+    cols = np.clip(starts[:, 0].astype(np.int64), 0, width - 1)
+    rows = np.clip(starts[:, 1].astype(np.int64), 0, height - 1)
+    return moved[rows, cols]

@@ -59,9 +59,11 @@ from .coherence import (
     longest_segment,
     mismatch,
     revealed,
+    start_moved,
     visible,
 )
-from .flow import grey, occluded, optical_flow, warp
+from .cuts import CUT_HISTORY, scene_change
+from .flow import occluded, optical_flow, warp
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
 
@@ -88,23 +90,8 @@ PRUNE_MARGIN = 0.5
 # A kept stroke leaves once the flow stretched a gap between its control points past this many
 # times the gap it was traced with (R, or 4 R for straight lines).
 STRETCH_LIMIT = 2.0
-# Scene cuts: mean grey-level change above CUT_FACTOR times the median of the last CUT_HISTORY
-# changes, and above CUT_FLOOR.
-CUT_FACTOR = 4.0
-CUT_FLOOR = 30.0
-CUT_HISTORY = 30
 # The weight of a frame's own automatic emphasis map in the running average.
 EMPHASIS_WEIGHT = 0.25
-
-
-def scene_change(previous: np.ndarray, source: np.ndarray,
-                 recent: tuple[float, ...]) -> tuple[float, bool]:
-    """The mean grey-level change between two frames, and whether it is a scene cut after
-    the ``recent`` changes (the last :data:`CUT_HISTORY` of them)."""
-    change = float(np.mean(np.abs(grey(source).astype(np.int16)
-                                  - grey(previous).astype(np.int16))))
-    typical = float(np.median(recent)) if recent else 0.0
-    return change, change > max(CUT_FLOOR, CUT_FACTOR * typical)
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,36 +172,58 @@ class VideoPainter:
         ``render=False`` leaves the frame's ``image`` None, for callers that want strokes only.
         """
         source = self._at_work_size(as_rgb8(frame))
-        state, style = self.state, self.style
-        previous = state.previous
+        style = self.style
         references = [build_reference(source, radius, style) for radius in style.radii]
         steady = [steadied(reference, radius, style)
                   for reference, radius in zip(references, style.radii, strict=True)]
         change, cut = self._scene_change(source)
-        fresh = (previous is None or cut or self.coherence == "independent"
-                 or (self.keyframe_every is not None
-                     and state.since_fresh >= self.keyframe_every))
-        changed: list[np.ndarray | None]
-        if fresh:
-            kept = [Layer.empty(r, style.opacity) for r in style.radii]
-            births = [np.zeros(0) for _ in style.radii]
-            changed = [None] * len(style.radii)
-        else:
-            kept, births, changed = self._carry(source, steady)
-        emphasis = self._emphasis(source, previous is None or cut)
+        fresh = self._starts_fresh(cut)
+        kept, births, changed = self._bare() if fresh else self._carry(source, steady)
+        emphasis = self._emphasis(source, self.state.previous is None or cut)
+        layers, births = self._painted(references, steady, kept, births, changed, emphasis)
+        height, width = source.shape[:2]
+        painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
+        counts = self._advance(painting, births, source, steady, change, fresh, emphasis)
+        return self._finished(painting, fresh, cut, counts, render)
+
+    def _starts_fresh(self, cut: bool) -> bool:
+        """Whether this frame is painted anew: the first, one after a cut, one every
+        ``keyframe_every`` frames, and every frame of independent coherence."""
+        state = self.state
+        return (state.previous is None or cut or self.coherence == "independent"
+                or (self.keyframe_every is not None
+                    and state.since_fresh >= self.keyframe_every))
+
+    def _bare(self) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray | None]]:
+        """A fresh frame's start: no stroke carried, and no part judged unchanged."""
+        radii, opacity = self.style.radii, self.style.opacity
+        return ([Layer.empty(r, opacity) for r in radii], [np.zeros(0) for _ in radii],
+                [None] * len(radii))
+
+    def _painted(self, references: list[Reference], steady: list[Reference],
+                 kept: list[Layer], births: list[np.ndarray], changed: list[np.ndarray | None],
+                 emphasis: np.ndarray | None) -> tuple[list[Layer], list[np.ndarray]]:
+        """Each layer's kept and new strokes, and their birth mismatches."""
+        height, width = references[0].shape
         scale = None if emphasis is None else threshold_scale(
-            np.rint(emphasis).astype(np.uint8), style.emphasis, source.shape[:2])
+            np.rint(emphasis).astype(np.uint8), self.style.emphasis, (height, width))
         layers, new_births = self._paint_layers(references, steady, kept, changed, scale)
         births = [np.concatenate([b, n]) for b, n in zip(births, new_births, strict=True)]
-        height, width = source.shape[:2]
         if self.coherence != "independent":
             # Strokes that later strokes of their layer cover wholly leave now: the layer still
             # covers the same pixels of the guide canvas, and the output barely changes.
             shown = [visible(layer, width, height) for layer in layers]
             layers = [layer.take(keep) for layer, keep in zip(layers, shown, strict=True)]
             births = [born[keep] for born, keep in zip(births, shown, strict=True)]
-        painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
-        carried = sum(int(np.sum(layer.ids >> 32 < state.frame)) for layer in layers)
+        return layers, births
+
+    def _advance(self, painting: Painting, births: list[np.ndarray], source: np.ndarray,
+                 steady: list[Reference], change: float | None, fresh: bool,
+                 emphasis: np.ndarray | None) -> dict[str, int]:
+        """Carry this frame into the state the next one starts from; the strokes it kept,
+        added and pruned."""
+        state = self.state
+        carried = sum(int(np.sum(layer.ids >> 32 < state.frame)) for layer in painting.layers)
         before = sum(len(layer) for layer in state.layers)
         changes = state.changes if change is None else (*state.changes, change)[-CUT_HISTORY:]
         self.state = VideoState(
@@ -224,10 +233,14 @@ class VideoPainter:
             emphasis=emphasis if isinstance(self.emphasis, str) and self.emphasis == "auto"
             else None)
         self._previous_steady = steady
-        counts = {"kept": carried, "added": painting.stroke_count - carried,
-                  "pruned": before - carried}
-        frame_width, frame_height = self._frame_size or (width, height)
-        if (frame_width, frame_height) != (width, height):
+        return {"kept": carried, "added": painting.stroke_count - carried,
+                "pruned": before - carried}
+
+    def _finished(self, painting: Painting, fresh: bool, cut: bool, counts: dict[str, int],
+                  render: bool) -> PaintedFrame:
+        """The frame as given back: at the frames' own size, rendered if asked."""
+        frame_width, frame_height = self._frame_size or (painting.width, painting.height)
+        if (frame_width, frame_height) != (painting.width, painting.height):
             painting = to_photo(painting, frame_width, frame_height)
         image = painting.render() if render else None
         return PaintedFrame(painting=painting, image=image, fresh=fresh, cut=cut,
@@ -342,16 +355,6 @@ def steadied(reference: Reference, radius: float, style: Style) -> Reference:
     features = cv2.GaussianBlur(np.asarray(reference.features, dtype=np.float32), (0, 0), sigma,
                                 borderType=cv2.BORDER_REFLECT)
     return replace(reference, features=features)
-
-
-def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
-    """Per stroke: whether the reference changed under its first point, where its colour came
-    from (a stroke born matching badly along its path would otherwise outlive any change)."""
-    height, width = moved.shape
-    starts = layer.points[layer.offsets[:-1]]
-    cols = np.clip(starts[:, 0].astype(np.int64), 0, width - 1)
-    rows = np.clip(starts[:, 1].astype(np.int64), 0, height - 1)
-    return moved[rows, cols]
 
 
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,

@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..strokes.model import Painting
-from .painter import CUT_HISTORY, scene_change
+from .cuts import CUT_HISTORY, scene_change
 
 
 @dataclass(frozen=True)
