@@ -432,3 +432,22 @@ def test_a_full_disk_is_named_and_resume_after_freeing_space_gives_the_same_byte
     expected = one_process if svg else {k: v for k, v in one_process.items()
                                         if not k.startswith("svg/")}
     assert files | frames == expected
+
+
+def test_a_fade_frame_is_both_paintings_with_every_id_once():
+    import xml.etree.ElementTree as ElementTree
+
+    import painterly_vec as pv
+    from painterly_vec.video.segments import faded_svg
+
+    photo = np.full((24, 32, 3), 90, np.uint8)
+    photo[:, 16:] = (200, 40, 40)
+    earlier, later = pv.paint(photo, "impressionist", seed=1), pv.paint(photo, "pointillist")
+    root = ElementTree.fromstring(faded_svg(earlier, later, 0.25))
+    ids = [element.get("id") for element in root.iter() if element.get("id")]
+    assert len(ids) == len(set(ids))
+    fade = root.find("{http://www.w3.org/2000/svg}g[@id='fade']")
+    assert fade is not None and fade.get("opacity") == "0.75"
+    paths = "{http://www.w3.org/2000/svg}path"
+    assert len(fade.findall(f".//{paths}")) == earlier.stroke_count
+    assert len(root.findall(f".//{paths}")) == earlier.stroke_count + later.stroke_count

@@ -61,8 +61,9 @@ def path_data(beziers: np.ndarray) -> list[str]:
             for numbers in rounded(beziers.reshape(len(beziers), -1))]
 
 
-def layer_markup(layer: Layer, number: int) -> list[str]:
-    """The elements of a layer's strokes, in drawing order, with ids ``s-<layer>-<n>``.
+def layer_markup(layer: Layer, number: int, prefix: str = "") -> list[str]:
+    """The elements of a layer's strokes, in drawing order, with ids ``s-<layer>-<n>`` (after
+    ``prefix``).
 
     One ``str.format`` per stroke: the reference form of :func:`layer_text`, which writes the
     same text and falls back to this for coordinates it does not format (not finite, huge).
@@ -73,7 +74,7 @@ def layer_markup(layer: Layer, number: int) -> list[str]:
         data = ([f"M{fmt(x)} {fmt(y)}{DOT}" for x, y in rounded(beziers[:, 0])] if is_disc(n)
                 else path_data(beziers))
         for i, d in zip(index.tolist(), data, strict=True):
-            elements[i] = f'<path id="s-{number}-{i}" stroke="{colors[i]}" d="{d}"/>'
+            elements[i] = f'<path id="{prefix}s-{number}-{i}" stroke="{colors[i]}" d="{d}"/>'
     return elements
 
 
@@ -136,13 +137,14 @@ def _colors_bytes(colors: np.ndarray) -> np.ndarray:
     return np.concatenate([_const("#", len(colors)), _HEX[nibbles]], axis=1)
 
 
-def _openings(number: int, start: int, stop: int, colors: np.ndarray) -> np.ndarray:
+def _openings(number: int, start: int, stop: int, colors: np.ndarray,
+              prefix: str) -> np.ndarray:
     """Each stroke's text up to its first coordinate: ``<path id="s-L-N" stroke="#rrggbb"
     d="M``."""
     m = stop - start
     ids = _int_bytes(np.arange(start, stop, dtype=np.int64))
-    return np.concatenate([_const(f'<path id="s-{number}-', m), ids, _const('" stroke="', m),
-                           colors, _const('" d="M', m)], axis=1)
+    return np.concatenate([_const(f'<path id="{prefix}s-{number}-', m), ids,
+                           _const('" stroke="', m), colors, _const('" d="M', m)], axis=1)
 
 
 def _point_texts(hundredths: np.ndarray, starts: np.ndarray, local: np.ndarray,
@@ -163,7 +165,8 @@ def _point_texts(hundredths: np.ndarray, starts: np.ndarray, local: np.ndarray,
                            y, after], axis=1)
 
 
-def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | None:
+def _strokes_bytes(layer: Layer, number: int, start: int, stop: int,
+                   prefix: str) -> bytes | None:
     """The text of strokes ``start:stop``, each element followed by a newline."""
     offsets = layer.offsets[start : stop + 1]
     beziers, starts = packed_beziers(layer.points[offsets[0] : offsets[-1]],
@@ -176,7 +179,7 @@ def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | 
     disc = disc_mask(np.diff(offsets))
     colors = _colors_bytes(layer.colors[start:stop])
     stroke = np.repeat(np.arange(m), np.diff(starts))
-    heads = _openings(number, start, stop, colors)
+    heads = _openings(number, start, stop, colors, prefix)
     points = _point_texts(scaled.astype(np.int64), starts, np.arange(rows) - starts[stroke],
                           disc)
     closings = _const(f'{DOT}"/>\n', int(disc.sum()))
@@ -193,14 +196,15 @@ def _strokes_bytes(layer: Layer, number: int, start: int, stop: int) -> bytes | 
     return text[text != 0].tobytes()
 
 
-def layer_text(layer: Layer, number: int) -> str:
+def layer_text(layer: Layer, number: int, prefix: str = "") -> str:
     """The elements of a layer's strokes as :func:`layer_markup` gives them, each followed by
     a newline, formatted with a few array operations per block of strokes."""
     blocks = []
     for start in range(0, len(layer), _TEXT_CHUNK):
-        block = _strokes_bytes(layer, number, start, min(start + _TEXT_CHUNK, len(layer)))
+        block = _strokes_bytes(layer, number, start, min(start + _TEXT_CHUNK, len(layer)),
+                               prefix)
         if block is None:
-            return "".join(element + "\n" for element in layer_markup(layer, number))
+            return "".join(element + "\n" for element in layer_markup(layer, number, prefix))
         blocks.append(block)
     return b"".join(blocks).decode("ascii")
 
@@ -224,11 +228,11 @@ def attributes_text(attributes: dict[str, str]) -> str:
     return " ".join(f"{key}={quote_attribute(str(value))}" for key, value in attributes.items())
 
 
-def layer_attributes(layer: Layer, number: int) -> dict[str, str]:
-    """What a layer's strokes share, set once on its group."""
+def layer_attributes(layer: Layer, number: int, prefix: str = "") -> dict[str, str]:
+    """What a layer's strokes share, set once on its group (its id after ``prefix``)."""
     radius = fmt_size(layer.radius)
     attributes = {
-        "id": f"layer-{number}-brush-{radius.replace('.', '_')}",
+        "id": f"{prefix}layer-{number}-brush-{radius.replace('.', '_')}",
         "inkscape:groupmode": "layer",
         "inkscape:label": f"{number} brush {radius}px",
         "fill": "none",
@@ -267,8 +271,10 @@ def document_head(width_px: int, height_px: int, *, width: str | None = None,
 XLINK_NS = "http://www.w3.org/1999/xlink"
 
 
-def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[str]:
-    """The canvas: a locked Inkscape layer showing a rectangle of the canvas colour.
+def canvas_markup(width: int, height: int, color: tuple[int, int, int],
+                  prefix: str = "") -> list[str]:
+    """The canvas: a locked Inkscape layer showing a rectangle of the canvas colour (its id
+    after ``prefix``).
 
     The rectangle is an SVG image (a data URI) rather than a ``<rect>``: plotter tools read
     every shape of a layer as lines to draw (vpype took it into layer 1, merging away that
@@ -279,19 +285,21 @@ def canvas_markup(width: int, height: int, color: tuple[int, int, int]) -> list[
              f'viewBox="0 0 {width} {height}"><rect width="{width}" height="{height}" '
              f'fill="{hex_color(color)}"/></svg>')
     uri = "data:image/svg+xml;base64," + base64.b64encode(inner.encode("ascii")).decode("ascii")
-    return ['<g id="canvas" inkscape:groupmode="layer" inkscape:label="canvas" '
+    return [f'<g id="{prefix}canvas" inkscape:groupmode="layer" inkscape:label="canvas" '
             'sodipodi:insensitive="true">',
             f'<image xmlns:xlink="{XLINK_NS}" width="{width}" height="{height}" '
             f'preserveAspectRatio="none" xlink:href="{uri}"/>', "</g>"]
 
 
 def layer_group(layer: Layer, number: int,
-                strokes: Callable[[Layer, int], str] | None = None) -> str:
+                strokes: Callable[[Layer, int], str] | None = None, prefix: str = "") -> str:
     """A layer's ``<g>`` element with its strokes (their text by ``strokes``, by default
-    :func:`layer_text`), as :func:`painting_to_svg` writes it."""
-    parts = [f"<g {attributes_text(layer_attributes(layer, number))}>"]
+    :func:`layer_text`), as :func:`painting_to_svg` writes it; every id after ``prefix``."""
+    parts = [f"<g {attributes_text(layer_attributes(layer, number, prefix))}>"]
     if len(layer):
-        parts.append((strokes or layer_text)(layer, number)[:-1])  # the last newline: the join's
+        text = (strokes(layer, number) if strokes is not None
+                else layer_text(layer, number, prefix))
+        parts.append(text[:-1])  # the last newline: the join's
     parts.append("</g>")
     return "\n".join(parts)
 
@@ -307,15 +315,22 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
     ``strokes(layer, number)`` the markup inside a layer's group (by default
     :func:`layer_text`: its strokes, each followed by a newline).
     """
-    w, h = painting.width, painting.height
-    parts = document_head(w, h, width=width, height=height)
+    parts = document_head(painting.width, painting.height, width=width, height=height)
     if css is not None:
         if "<" in css or "&" in css:
             raise ValueError("a style sheet in SVG may not hold '<' or '&'")
         parts.append(f"<style>{css}</style>")
-    if background:
-        parts += canvas_markup(w, h, painting.canvas)
-    parts += [layer_group(layer, number, strokes)
-              for number, layer in enumerate(painting.layers, start=1)]
+    parts += painting_groups(painting, background=background, strokes=strokes)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def painting_groups(painting: Painting, *, background: bool = True,
+                    strokes: Callable[[Layer, int], str] | None = None,
+                    prefix: str = "") -> list[str]:
+    """The lines of a painting's groups under the root: the canvas (if ``background``), then
+    a group per layer; every id after ``prefix``."""
+    parts = (canvas_markup(painting.width, painting.height, painting.canvas, prefix)
+             if background else [])
+    return parts + [layer_group(layer, number, strokes, prefix)
+                    for number, layer in enumerate(painting.layers, start=1)]

@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..strokes.model import Painting
+from ..strokes.svg import document_head, painting_groups
 from .cuts import CUT_HISTORY, scene_change
 
 
@@ -90,11 +91,7 @@ def faded_svg(earlier: Painting, later: Painting, weight: float) -> str:
     """The SVG of a fade frame: the later painting, and over it the earlier one in a group of
     opacity 1 - ``weight``. Both paint every pixel (their canvas rectangles), so this renders
     as the blend of the two renderings. The earlier painting's ids get a ``fade-`` prefix."""
-    later_text = later.to_svg()
-    lines = earlier.to_svg().splitlines()
-    first = next(i for i, line in enumerate(lines) if line.startswith("<g"))
-    body = "\n".join(lines[first:-1]).replace(' id="', ' id="fade-')
-    opacity = f"{1.0 - weight:.4g}"
-    group = f'<g id="fade" opacity="{opacity}">\n{body}\n</g>\n'
-    at = later_text.rindex("</svg>")
-    return later_text[:at] + group + later_text[at:]
+    lines = [*document_head(later.width, later.height), *painting_groups(later),
+             f'<g id="fade" opacity="{1.0 - weight:.4g}">',
+             *painting_groups(earlier, prefix="fade-"), "</g>", "</svg>"]
+    return "\n".join(lines) + "\n"
