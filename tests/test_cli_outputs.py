@@ -206,3 +206,27 @@ def test_a_batch_with_nothing_to_paint_gives_no_rate(small, tmp_path, capsys):
     assert main(["batch", str(photo), "-o", str(out), "--workers", "1"]) == 0
     err = capsys.readouterr().err
     assert "0 painted, 1 skipped" in err and "images/s" not in err
+
+
+def test_layer_previews_and_the_emphasis_map_are_written_with_the_outputs_or_not_at_all(
+        small, tmp_path, capsys, monkeypatch):
+    import painterly_vec.export.outputs as outputs
+
+    photo, _ = small
+    layers, emphasis = tmp_path / "layers", tmp_path / "map.png"
+    command = ["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--layers-dir", str(layers),
+               "--emphasis", "auto", "--emphasis-out", str(emphasis), "-q"]
+
+    def full_disk(files):
+        raise OSError(28, "No space left on device", str(files[0][0]))
+
+    with monkeypatch.context() as patched:
+        patched.setattr(outputs, "write_all_atomic", full_disk)
+        assert main(command) == 1
+    assert "No space left" in capsys.readouterr().err
+    assert not list(layers.glob("*.png")) and not emphasis.exists()
+    assert not (tmp_path / "a.svg").exists()
+    assert main(command) == 0  # and with room, all of them
+    assert sorted(p.name for p in layers.iterdir()) == ["layer_1.png", "layer_2.png",
+                                                        "layer_3.png"]
+    assert emphasis.is_file() and (tmp_path / "a.svg").is_file()

@@ -72,9 +72,12 @@ def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | N
     return emphasis
 
 
-def write_emphasis(args: argparse.Namespace, emphasis: np.ndarray | None) -> None:
-    if args.emphasis_out is not None and emphasis is not None:
-        from ..algorithm.emphasis import encode_map
-        from ..base.files import write_bytes_atomic
+def emphasis_file(args: argparse.Namespace,
+                  emphasis: np.ndarray | None) -> list[tuple[Path, bytes]]:
+    """``--emphasis-out``'s file and its bytes (none if not asked), written with the other
+    outputs."""
+    if args.emphasis_out is None or emphasis is None:
+        return []
+    from ..algorithm.emphasis import encode_map
 
-        write_bytes_atomic(args.emphasis_out, encode_map(emphasis))
+    return [(Path(args.emphasis_out), encode_map(emphasis))]

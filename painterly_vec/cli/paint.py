@@ -29,9 +29,9 @@ from .common import (
 from .emphasis import (
     add_emphasis_options,
     check_emphasis_options,
+    emphasis_file,
     emphasis_inputs,
     read_emphasis,
-    write_emphasis,
 )
 from .timelapse import Watch, add_timelapse_options
 
@@ -94,10 +94,12 @@ def _read_input(args: argparse.Namespace):
 
 
 class _LayerReport:
-    """After each layer: progress on a terminal, and the painting so far as a PNG if asked."""
+    """After each layer: progress on a terminal, and the painting so far as a PNG if asked,
+    kept in ``files`` to be written with the other outputs (all of them or none)."""
 
     def __init__(self, image_shape, style, total: int, show: bool, folder: Path | None):
         self.total, self.show, self.folder = total, show, folder
+        self.files: list[tuple[Path, bytes]] = []
         self.canvas = None
         if folder is not None:
             from ..strokes.raster import CairoCanvas
@@ -111,13 +113,11 @@ class _LayerReport:
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
         if self.canvas is not None and self.folder is not None:
-            from ..base.files import write_bytes_atomic
             from ..formats.images import encode_png
 
             self.canvas.draw_layer(layer)
-            self.folder.mkdir(exist_ok=True)
-            write_bytes_atomic(self.folder / f"layer_{number}.png",
-                               encode_png(self.canvas.to_rgb()))
+            self.files.append((self.folder / f"layer_{number}.png",
+                               encode_png(self.canvas.to_rgb())))
 
     def replay(self, painting) -> None:
         """Report a painting made without reports (a budget's search paints many)."""
@@ -161,10 +161,12 @@ def cmd_paint(args: argparse.Namespace) -> int:
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     page = export.page.attributes() if export.page else None
+    if args.layers_dir is not None:
+        args.layers_dir.mkdir(exist_ok=True)
     with watch.written(painting, quiet=args.quiet, page=page):
         written = export.write(drawing, outputs, pen_previews=args.pen_previews,
-                               keep=("svg",) if outputs["svg"] is None else ())
-    write_emphasis(args, emphasis)  # once the painting's outputs are in place
+                               keep=("svg",) if outputs["svg"] is None else (),
+                               also=[*report.files, *emphasis_file(args, emphasis)])
     if outputs["svg"] is None:
         stdout().write(written["svg"].decode("utf-8"))
         sys.stdout.flush()

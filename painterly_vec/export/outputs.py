@@ -310,18 +310,20 @@ class Export:
         return outputs
 
     def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
-              pen_previews: Path | None = None, keep: Sequence[str] = ()) -> dict[str, bytes]:
-        """Write the outputs that ``targets`` names by kind (None: not asked), and with a plot
-        one PNG per pen into the folder ``pen_previews`` (made if missing); returns the bytes
-        of each output written and of the kinds in ``keep``, made but not written (the SVG
-        for standard output). Nothing else is made: a PNG from stroke data builds no SVG text.
+              pen_previews: Path | None = None, keep: Sequence[str] = (),
+              also: Sequence[tuple[Path, bytes]] = ()) -> dict[str, bytes]:
+        """Write the outputs that ``targets`` names by kind (None: not asked), with a plot
+        one PNG per pen into the folder ``pen_previews`` (made if missing), and the files of
+        ``also`` (path, bytes: the layer previews, the emphasis map); returns the bytes of
+        each output written and of the kinds in ``keep``, made but not written (the SVG for
+        standard output). Nothing else is made: a PNG from stroke data builds no SVG text.
 
         Every output is made, then written to a temporary file, before any is renamed into
         place: a failure to make or write one leaves every old output as it was.
         """
         wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
         outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])))
-        files = [(path, outputs[kind]) for kind, path in wanted.items()]
+        files = [(path, outputs[kind]) for kind, path in wanted.items()] + list(also)
         if pen_previews is not None:
             if not isinstance(drawing, Plot):
                 raise _previews_need_a_plot()
