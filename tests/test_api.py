@@ -27,3 +27,16 @@ def test_listing_styles_does_not_import_opencv_or_cairo():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip().splitlines()[-1] == "False False"
+
+
+def test_every_public_function_and_value_class_has_its_numpydoc_sections():
+    import inspect
+
+    for name in painterly_vec.__all__:
+        value = getattr(painterly_vec, name)
+        if isinstance(value, type) and issubclass(value, Exception):
+            continue  # errors: their message is their documentation
+        doc = inspect.getdoc(value) or ""
+        sections = ["Parameters", "Examples"] + ([] if isinstance(value, type) else ["Returns"])
+        missing = [section for section in sections if f"{section}\n---" not in doc]
+        assert not missing, (name, missing)

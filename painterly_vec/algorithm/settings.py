@@ -44,6 +44,16 @@ class PaintSettings:
     strokes : int or None
         A stroke budget: paint about this many strokes, choosing the threshold and working
         size (see :mod:`.budget`).
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv
+    >>> settings = pv.PaintSettings.parse("pointillist", ("radii=4",), seed="7")
+    >>> settings.style.radii, settings.seed
+    ((4.0,), 7)
+    >>> painting, budget = settings.paint(np.full((24, 32, 3), 90, np.uint8))
+    >>> painting.stroke_count > 0, budget is None
+    (True, True)
     """
 
     style: Style = field(default_factory=Style)

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, NoReturn
 from ..base.files import creation_error, real_path
 from ..base.text import printable
 from ..errors import OptionError, PainterlyError
+from ..export.option_table import FLAGS as OUTPUT_FLAGS
 
 if TYPE_CHECKING:
     from ..algorithm.settings import PaintSettings
@@ -23,9 +24,7 @@ PROG = "painterly-vec"
 # The flag of each setting a library message may name (errors.Setting): a library error is
 # shown with these in place of the settings' own names.
 FLAGS = {
-    "dpi": "--dpi", "size": "--size", "width": "--width", "height": "--height",
-    "pens": "--pens", "plot_order": "--plot-order", "fill_pen": "--fill-pen",
-    "speed": "--speed", "visible_only": "--visible-only", "pen_previews": "--pen-previews",
+    **OUTPUT_FLAGS, "pen_previews": "--pen-previews",
     "max_pixels": "--max-pixels", "max_points": "--max-points",
     "overrides": "--set", "override": "--set", "output": "-o",
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
@@ -34,7 +33,6 @@ FLAGS = {
     "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
     "timelapse_seconds": "--timelapse-seconds", "timelapse_hold": "--timelapse-hold",
     "timelapse_size": "--timelapse-size",
-    "refill": "--refill", "well": "--well", "axidraw": "--axidraw", "pen_height": "--pen-height",
     "emphasis": "--emphasis", "style": "--style", "seed": "--seed",
     "codec": "--codec", "crf": "--crf", "preset": "--preset",
 }
@@ -70,37 +68,29 @@ def add_style_options(parser: argparse.ArgumentParser) -> None:
                         help="the random seed for stroke order and jitter (default 0)")
 
 
+def _add_table_options(group, table_group: str) -> None:
+    """The options of one group of :mod:`~painterly_vec.export.option_table`, as argparse
+    options under their own names."""
+    from ..export.option_table import options
+
+    for option in options(table_group):
+        if option.kind == "flag":
+            group.add_argument(option.flag, action="store_true", help=option.help)
+        elif option.kind == "toggle":
+            group.add_argument(option.flag, action=argparse.BooleanOptionalAction, default=None,
+                               help=option.help)
+        else:
+            group.add_argument(option.flag, metavar=option.metavar, help=option.help,
+                               type=float if option.kind == "number" else None)
+
+
 def add_print_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("printed size")
-    group.add_argument("--size", metavar="LENGTH",
-                       help="print the longer side this long, e.g. 200mm or 8in")
-    group.add_argument("--width", metavar="LENGTH",
-                       help="print this wide (alone, keeps the aspect; with --height, the page)")
-    group.add_argument("--height", metavar="LENGTH",
-                       help="print this high (alone, keeps the aspect)")
-    group.add_argument("--dpi", type=float, metavar="N",
-                       help="dots per printed inch: the PNG's resolution; alone, it also sets "
-                            "the printed size (a source pixel per dot)")
+    _add_table_options(parser.add_argument_group("printed size"), "print")
 
 
 def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False) -> None:
     plot = parser.add_argument_group("pen plotters")
-    plot.add_argument("--pens", metavar="N|SET[:K]|FILE[:K]",
-                      help="one layer per pen: N pen colours found in the strokes, a built-in "
-                           "pen set (painterly-vec pens) or a TOML file of [[pen]] tables; "
-                           "SET:K plots the K pens of the set that paint the image best")
-    plot.add_argument("--plot-order", action="store_true",
-                      help="order each layer's strokes to shorten pen-up travel")
-    plot.add_argument("--fill-pen", metavar="WIDTH",
-                      help="draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)")
-    plot.add_argument("--visible-only", action=argparse.BooleanOptionalAction, default=None,
-                      help="plot only what later strokes leave visible (default: on with "
-                           "--fill-pen, off for centre lines); without a plot, write the "
-                           "painting without the strokes later ones hide wholly")
-    plot.add_argument("--speed", type=float, metavar="MM_PER_S",
-                      help="pen-down speed the plot time is estimated at (default 50, "
-                           "AxiDraw's default)")
-    add_refill_options(plot)
+    _add_table_options(plot, "plot")
     if previews:
         plot.add_argument("--pen-previews", type=Path, metavar="DIR",
                           help="write one PNG per pen into DIR: what that pen draws")

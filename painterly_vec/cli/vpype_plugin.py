@@ -93,6 +93,25 @@ class _OptionsAfterImage(click.Command):
         return super().parse_args(ctx, front + image + args[i:])
 
 
+def _output_options(command: Any) -> Any:
+    """The print and plot options of :mod:`~painterly_vec.export.option_table` as click
+    options (all but ``--width``, ``--height`` and ``--dpi``: vpype sets its own page)."""
+    from ..export.option_table import options
+
+    for option in reversed(options(leave_out=("width", "height", "dpi"))):
+        text = option.help[0].upper() + option.help[1:] + "."
+        if option.kind == "flag":
+            made = click.option(option.flag, is_flag=True, help=text)
+        elif option.kind == "toggle":
+            made = click.option(f"{option.flag}/--no-{option.flag[2:]}", default=None,
+                                help=text)
+        else:
+            made = click.option(option.flag, metavar=option.metavar, help=text,
+                                type=float if option.kind == "number" else None)
+        command = made(command)
+    return command
+
+
 @click.command(cls=_OptionsAfterImage)
 @click.argument("image", type=click.Path(path_type=Path))
 @click.option("-s", "--style", default="impressionist", show_default=True,
@@ -106,28 +125,7 @@ class _OptionsAfterImage(click.Command):
               help="Paint a larger image as if scaled to PX pixels; full paints every pixel.")
 @click.option("--emphasis", metavar="FILE|auto",
               help="Fine strokes where a grey map is white, or on faces and salient regions.")
-@click.option("--size", metavar="LENGTH",
-              help="Print the longer side this long, e.g. 200mm (default: a pixel a px).")
-@click.option("--pens", metavar="N|SET[:K]|FILE[:K]",
-              help="One layer per pen: N colours found in the strokes, a built-in pen set "
-                   "(painterly-vec pens) or a TOML pen file; SET:K the K pens that paint "
-                   "the image best.")
-@click.option("--fill-pen", metavar="WIDTH",
-              help="Draw each stroke as parallel passes of a pen this wide, e.g. 0.5mm.")
-@click.option("--visible-only/--no-visible-only", default=None,
-              help="Keep only what later strokes leave visible (default: with --fill-pen).")
-@click.option("--plot-order", is_flag=True,
-              help="Order each layer's strokes to shorten pen-up travel (before --refill).")
-@click.option("--refill", metavar="LENGTH",
-              help="Cut each pen's plot into runs of at most this much pen-down, e.g. 300mm.")
-@click.option("--well", metavar="X,Y",
-              help="With --refill: dip at a paint well here (mm) before each run.")
-@click.option("--axidraw", is_flag=True,
-              help="Name layers in AxiDraw's syntax (a pause before each pen or run).")
-@click.option("--speed", type=float, metavar="MM_PER_S",
-              help="With --axidraw: the pen-down speed, as +S.")
-@click.option("--pen-height", type=float, metavar="PERCENT",
-              help="With --axidraw: the pen-down height, 0 to 100, as +H.")
+@_output_options
 @vpype_cli.global_processor
 def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
               seed: int, work_size: int | None, emphasis: str | None,

@@ -86,8 +86,23 @@ def _stepped(delays: list[np.ndarray]) -> Callable[[Layer, int], str]:
 
 def animated_svg(painting: Painting, *, seconds: float = DEFAULT_SECONDS,
                  width: str | None = None, height: str | None = None) -> str:
-    """The painting's SVG (as :func:`~painterly_vec.strokes.svg.painting_to_svg` writes it, printed
-    size ``width`` x ``height`` if given) drawing itself in ``seconds`` when a browser opens it.
+    """The painting's SVG drawing itself when a browser opens it (CSS animations, no script).
+
+    Parameters
+    ----------
+    painting : Painting
+        What is drawn, stroke by stroke in painted order.
+    seconds : float
+        How long the drawing takes (at most an hour); then the painting stays.
+    width, height : str, optional
+        The printed size (``"200mm"``), as :func:`~painterly_vec.strokes.svg.painting_to_svg`
+        takes it; by default the painting's size in pixels.
+
+    Returns
+    -------
+    str
+        The SVG text: the painting's own SVG, its strokes in at most :data:`MAX_STEPS` timed
+        groups.
 
     Examples
     --------

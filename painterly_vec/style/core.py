@@ -48,6 +48,22 @@ class Style:
     author's program ("author", the look of the paper's figures) and the paper's text ("text");
     see :mod:`painterly_vec.algorithm.reference`, :mod:`~painterly_vec.algorithm.planner` and
     :mod:`~painterly_vec.algorithm.trace`. The canvas starts as the author's warm off-white.
+
+    Parameters
+    ----------
+    name, description : str
+        What the style is called and what it is for.
+    threshold, radii, curvature, blur, opacity, grid, ...
+        One field per style key, each with its meaning, range and default in
+        ``docs/styles.md`` (and ``painterly-vec style show NAME``).
+
+    Examples
+    --------
+    >>> from painterly_vec import Style, load_style
+    >>> load_style("expressionist").with_overrides({"threshold": 60}).threshold
+    60.0
+    >>> Style().radii
+    (8.0, 4.0, 2.0)
     """
 
     name: str = "Custom"

@@ -128,10 +128,27 @@ def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.nda
 
 def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DEFAULT_SECONDS,
                     hold: float = DEFAULT_HOLD, side: int | None = None) -> TimelapsePlan:
-    """Write a timelapse of ``painting`` being painted to ``path`` (.mp4 or .gif), whole (a
-    temporary file renamed over it): ``seconds`` of drawing at :data:`FPS` frames a second,
-    then the painting held ``hold`` seconds. ``side`` is the frames' longer side in pixels.
-    Returns the plan it followed.
+    """Write a timelapse of ``painting`` being painted, its strokes appearing in painted order.
+
+    Parameters
+    ----------
+    painting : Painting
+        What is painted.
+    path : str or Path
+        An ``.mp4`` (H.264, as ``video`` writes it) or a ``.gif``, written whole (a temporary
+        file renamed over it).
+    seconds : float
+        The drawing's length, at :data:`FPS` frames a second.
+    hold : float
+        How long the finished painting is held after it.
+    side : int, optional
+        The frames' longer side in pixels (at most 1,280; by default the painting's own).
+
+    Returns
+    -------
+    TimelapsePlan
+        The plan followed: the frames' ``width`` and ``height``, and the ``drawing`` and
+        ``hold`` frame counts.
 
     Examples
     --------
