@@ -33,17 +33,21 @@ def over(signum, frame):
     raise OverBudget
 
 signal.signal(signal.SIGALRM, over)
+REPEAT = 0.25
 results = []
 for argv, budget in zip(json.loads(sys.argv[1]), json.loads(sys.argv[3])):
     err = io.StringIO()
     started = time.perf_counter()
     with contextlib.redirect_stderr(err):
         try:
-            signal.setitimer(signal.ITIMER_REAL, budget)
+            # Again every REPEAT seconds: a raise that lands in a finalizer is swallowed there.
+            signal.setitimer(signal.ITIMER_REAL, budget, REPEAT if budget else 0)
             code = main(argv)
         except OverBudget:
+            signal.setitimer(signal.ITIMER_REAL, 0)
             code = f"over its budget of {budget:g} s"
         except BaseException as error:  # what main() let through
+            signal.setitimer(signal.ITIMER_REAL, 0)
             code = f"raised {type(error).__name__}: {error}"
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0)
@@ -93,7 +97,8 @@ def within(seconds: float) -> Iterator[None]:
         raise AssertionError(f"took longer than {seconds:g} s")
 
     previous = signal.signal(signal.SIGALRM, over)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    # Again every quarter second: a raise that lands in a finalizer is swallowed there.
+    signal.setitimer(signal.ITIMER_REAL, seconds, 0.25)
     try:
         yield
     finally:
