@@ -119,11 +119,6 @@ class _LayerReport:
             self.files.append((self.folder / f"layer_{number}.png",
                                encode_png(self.canvas.to_rgb())))
 
-    def replay(self, painting) -> None:
-        """Report a painting made without reports (a budget's search paints many)."""
-        for number, layer in enumerate(painting.layers, start=1):
-            self(number, layer, None)
-
     def done(self) -> None:
         if self.show:
             sys.stderr.write("\r\033[K")

@@ -79,7 +79,6 @@ def painterly_document(image: Path, settings: PaintSettings, *,
     from .options import OutputOptions, PlotOptions
     from .outputs import Export
 
-    resolved = settings.style
     options = OutputOptions.parse(**plot)
     if options.plot is None:  # vpype takes lines: without pens, a layer a brush
         options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
@@ -88,13 +87,14 @@ def painterly_document(image: Path, settings: PaintSettings, *,
                              options.max_pixels)
     notes = [note] if note else []
     height, width = rgb.shape[:2]
-    export = Export.prepare(options, width, height, seed=settings.seed, radii=resolved.radii)
+    export = Export.prepare(options, width, height, seed=settings.seed,
+                            radii=settings.style.radii)
     found = None
     if settings.emphasis is not None:
         found, map_notes = emphasis_map(settings.emphasis, rgb)
         notes += map_notes
-    for text in notes:
-        if on_note is not None:
+    if on_note is not None:
+        for text in notes:
             on_note(text)
     painting, _ = settings.paint(rgb, emphasis=found)
     return plot_document(export.build(painting))

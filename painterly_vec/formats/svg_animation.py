@@ -62,7 +62,11 @@ def _step_ms(seconds: float, steps: int) -> int:
 
 def timing_css(painting: Painting, seconds: float = DEFAULT_SECONDS) -> str:
     """The style sheet every step's group shares: the fade and its length."""
-    step_ms = _step_ms(seconds, _steps(painting))
+    return timing_css_text(_step_ms(seconds, _steps(painting)))
+
+
+def timing_css_text(step_ms: int) -> str:
+    """The style sheet for steps of ``step_ms`` milliseconds."""
     return (f"@keyframes {KEYFRAMES}{{from{{opacity:0}}}}\n"
             f".{STEP_CLASS}{{animation:{KEYFRAMES} {step_ms}ms linear both}}")
 

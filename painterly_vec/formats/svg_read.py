@@ -27,6 +27,7 @@ from ..base.input_files import read_regular_file
 from ..base.limits import largest_visible_radius, nested_too_deeply
 from ..base.page import MM_PER_UNIT, PAGE_MM
 from ..errors import InputError
+from .svg_animation import STEP_CLASS, timing_css_text
 
 _SVG = "{http://www.w3.org/2000/svg}"
 _INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
@@ -48,11 +49,10 @@ _CANVAS_URI = re.compile(r"data:image/svg\+xml;base64,([A-Za-z0-9+/=]{1,400})")
 _CANVAS_SVG = re.compile(r'<svg xmlns="http://www.w3.org/2000/svg" width="\d+" height="\d+" '
                          r'viewBox="0 0 \d+ \d+"><rect width="\d+" height="\d+" '
                          r'fill="#[0-9a-f]{6}"/></svg>')
-# The self-drawing SVG's style sheet and step groups, as formats.svg_animation writes them.
-_ANIMATION_CSS = re.compile(
-    r"@keyframes painterly-stroke\{from\{opacity:0\}\}\n"
-    r"\.painterly-step\{animation:painterly-stroke \d{1,10}ms linear both\}")
-_STEP = {"class": re.compile("painterly-step"),
+# The self-drawing SVG's style sheet and step groups, as formats.svg_animation writes them
+# (its own text, a step's length in milliseconds in place of the placeholder).
+_ANIMATION_CSS = re.compile(re.escape(timing_css_text(0)).replace("0ms", r"\d{1,10}ms"))
+_STEP = {"class": re.compile(re.escape(STEP_CLASS)),
          "style": re.compile(r"animation-delay:\d{1,10}ms")}
 _NAMEDVIEW = {"id", f"{_INKSCAPE}document-units", "units"}
 _LENGTH = re.compile(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(mm|cm|in|pt|pc|px)?\s*")

@@ -160,7 +160,8 @@ def _every_pen_drawn(terms: _Terms, chosen: np.ndarray, count: int) -> np.ndarra
     """``chosen`` with the pens no colour takes traded, one at a time, for the outside pen that
     lowers the difference most among those that leave every chosen pen a colour."""
     chosen = terms.taken(chosen)
-    outside = [j for j in range(terms.near.shape[1]) if j not in set(chosen.tolist())]
+    kept = set(chosen.tolist())
+    outside = [j for j in range(terms.near.shape[1]) if j not in kept]
     while len(chosen) < count:
         trials = ((j, np.sort(np.append(chosen, j))) for j in outside)
         fits = [(terms.difference(trial), j, trial) for j, trial in trials
