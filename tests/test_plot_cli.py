@@ -85,7 +85,7 @@ def test_pen_previews_show_each_pen_alone(small, tmp_path, capsys):
 @pytest.mark.parametrize(("options", "message"), [
     (["--speed", "0"], "--speed 0 must be from 0.1 to 10000 mm/s"),
     (["--speed", "nan"], "must be from 0.1 to 10000 mm/s"),
-    (["--speed", "fast"], "invalid float value"),
+    (["--speed", "fast"], "argument --speed: 'fast' is not a number"),
     (["--pen-previews", "{dir}"], "--pen-previews applies to plots"),
     (["--pens", "2", "--pen-previews", "{file}"], "is a file, not a folder"),
 ])

@@ -32,6 +32,22 @@ def check_work_size(work_size: int | None) -> None:
                           f"pixels of at least {MIN_WORK_SIZE}, or full")
 
 
+def parse_work_size(text: str) -> int | None:
+    """A working size as typed: a number of pixels of at least :data:`MIN_WORK_SIZE`, or
+    ``full`` (None); otherwise an :class:`OptionError` saying what the text is not (the
+    front end names the option)."""
+    if text.strip().lower() == "full":
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < MIN_WORK_SIZE:
+        raise OptionError(f"{text!r} is not a number of pixels of at least {MIN_WORK_SIZE}, "
+                          "nor full")
+    return value
+
+
 def work_shape(height: int, width: int, work_size: int | None) -> tuple[int, int] | None:
     """The (height, width) to paint a photo at, or None to paint it as it is."""
     check_work_size(work_size)

@@ -15,15 +15,17 @@ from .common import (
     PROG,
     add_engine_options,
     add_max_pixels,
+    add_paint_options,
     add_plot_options,
     add_print_options,
-    add_style_options,
-    add_work_size,
     duration,
     output_options,
     quiet_dask_logs,
 )
-from .emphasis import emphasis_value
+
+EMPHASIS_HELP = ("where to spend fine strokes: auto for each image's faces and salient "
+                 "regions, or a folder of grey maps, DIR/<name>.png (or another image type) "
+                 "over each image <name>.* (white: most detail)")
 
 
 def add_batch_parser(commands) -> None:
@@ -32,7 +34,8 @@ def add_batch_parser(commands) -> None:
                        help="image files, folders of images, or globs of them")
     batch.add_argument("-o", "--output", required=True, type=Path, metavar="OUT_DIR",
                        help="the folder for OUT_DIR/<name>.svg (and .png, .pdf, .json)")
-    add_style_options(batch)
+    add_paint_options(batch, leave_out=("strokes",), helps={"emphasis": EMPHASIS_HELP},
+                      metavars={"emphasis": "auto|DIR"})
     for kind, what in (("png", "a PNG preview"), ("pdf", "a PDF of the printed size"),
                        ("json", "the strokes as data")):
         batch.add_argument(f"--{kind}", action="store_true", help=f"also write {what}")
@@ -41,13 +44,8 @@ def add_batch_parser(commands) -> None:
     batch.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(batch)
     add_plot_options(batch)
-    add_work_size(batch)
     add_max_pixels(batch)
     add_engine_options(batch)
-    batch.add_argument("--emphasis", metavar="auto|DIR", type=emphasis_value,
-                       help="where to spend fine strokes: auto for each image's faces and "
-                            "salient regions, or a folder of grey maps, DIR/<name>.png (or "
-                            "another image type) over each image <name>.* (white: most detail)")
 
 
 def cmd_batch(args: argparse.Namespace) -> int:

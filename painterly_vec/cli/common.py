@@ -6,14 +6,16 @@ import argparse
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from ..base.files import creation_error, real_path
 from ..base.text import printable
 from ..errors import OptionError, PainterlyError
-from ..export.option_table import FLAGS as OUTPUT_FLAGS
+from ..export.option_table import FLAGS as TABLE_FLAGS
+from ..export.option_table import Option
+from ..export.option_table import options as table_options
 
 if TYPE_CHECKING:
     from ..algorithm.settings import PaintSettings
@@ -24,16 +26,15 @@ PROG = "painterly-vec"
 # The flag of each setting a library message may name (errors.Setting): a library error is
 # shown with these in place of the settings' own names.
 FLAGS = {
-    **OUTPUT_FLAGS, "pen_previews": "--pen-previews",
+    **TABLE_FLAGS, "pen_previews": "--pen-previews",
     "max_pixels": "--max-pixels", "max_points": "--max-points",
     "overrides": "--set", "override": "--set", "output": "-o",
     "coherence": "--coherence", "keyframe_every": "--keyframe-every", "start": "--start",
     "segment": "--segment", "resume": "--resume", "frames": "--frames",
     "workers": "--workers", "svg_dir": "--svg-dir", "png_dir": "--png-dir", "t": "--t",
-    "strokes": "--strokes", "work_size": "--work-size", "scheduler": "--scheduler",
+    "scheduler": "--scheduler",
     "timelapse_seconds": "--timelapse-seconds", "timelapse_hold": "--timelapse-hold",
     "timelapse_size": "--timelapse-size",
-    "emphasis": "--emphasis", "style": "--style", "seed": "--seed",
     "codec": "--codec", "crf": "--crf", "preset": "--preset",
 }
 
@@ -59,51 +60,69 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 
-def add_style_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("-s", "--style", default="impressionist",
-                        help="a built-in style name or a .toml file (default: impressionist)")
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="override a style parameter, e.g. --set threshold=50 (repeatable)")
-    parser.add_argument("--seed", type=_seed, default=0,
-                        help="the random seed for stroke order and jitter (default 0)")
+def _reader(option: Option) -> Callable[[str], Any]:
+    """The option's reading of its text, for argparse: its error names no option (argparse
+    puts the option's flag in front) and exits with 2."""
+    def read(text: str) -> Any:
+        try:
+            return option.value(text)
+        except OptionError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return read
 
 
-def _add_table_options(group, table_group: str) -> None:
+def add_table_options(parser, group: str, *, leave_out: tuple[str, ...] = (),
+                      helps: Mapping[str, str] | None = None,
+                      metavars: Mapping[str, str] | None = None) -> None:
     """The options of one group of :mod:`~painterly_vec.export.option_table`, as argparse
-    options under their own names."""
-    from ..export.option_table import options
-
-    for option in options(table_group):
+    options under their own names; ``helps`` and ``metavars`` replace an option's where a
+    command reads it its own way (batch's ``--emphasis`` takes a folder)."""
+    for option in table_options(group, leave_out=leave_out):
+        names = [option.short, option.flag] if option.short else [option.flag]
+        text = (helps or {}).get(option.name, option.help).replace("%", "%%")
+        metavar = (metavars or {}).get(option.name, option.metavar)
         if option.kind == "flag":
-            group.add_argument(option.flag, action="store_true", help=option.help)
+            parser.add_argument(*names, action="store_true", help=text)
         elif option.kind == "toggle":
-            group.add_argument(option.flag, action=argparse.BooleanOptionalAction, default=None,
-                               help=option.help)
+            parser.add_argument(*names, action=argparse.BooleanOptionalAction, default=None,
+                                help=text)
+        elif option.kind == "repeat":
+            parser.add_argument(*names, action="append", default=[], metavar=metavar,
+                                help=text)
         else:
-            group.add_argument(option.flag, metavar=option.metavar, help=option.help,
-                               type=float if option.kind == "number" else None)
+            parser.add_argument(*names, type=_reader(option), default=option.default,
+                                metavar=metavar, help=text)
+
+
+def add_paint_options(parser: argparse.ArgumentParser, *, leave_out: tuple[str, ...] = (),
+                      helps: Mapping[str, str] | None = None,
+                      metavars: Mapping[str, str] | None = None) -> None:
+    """How the photo is painted: ``--style``, ``--set``, ``--seed``, ``--work-size``,
+    ``--emphasis`` and ``--strokes`` (but those left out)."""
+    add_table_options(parser, "paint", leave_out=leave_out, helps=helps, metavars=metavars)
 
 
 def add_print_options(parser: argparse.ArgumentParser) -> None:
-    _add_table_options(parser.add_argument_group("printed size"), "print")
+    add_table_options(parser.add_argument_group("printed size"), "print")
 
 
 def add_plot_options(parser: argparse.ArgumentParser, *, previews: bool = False) -> None:
     plot = parser.add_argument_group("pen plotters")
-    _add_table_options(plot, "plot")
+    add_table_options(plot, "plot")
     if previews:
         plot.add_argument("--pen-previews", type=Path, metavar="DIR",
                           help="write one PNG per pen into DIR: what that pen draws")
 
 
 def paint_settings(args: argparse.Namespace) -> PaintSettings:
-    """How a command's photo or frames are painted (``--style``, ``--set``, ``--seed``,
-    ``--work-size``, and ``--emphasis`` and ``--strokes`` where it has them), read once."""
+    """How a command's photo or frames are painted (its options of the table's paint group),
+    read once."""
     from ..algorithm.settings import PaintSettings
-    from ..style import resolve_style
 
-    return PaintSettings(resolve_style(args.style, args.set), args.seed, args.work_size,
-                         getattr(args, "emphasis", None), getattr(args, "strokes", None))
+    given = {option.name: getattr(args, option.name) for option in table_options("paint")
+             if hasattr(args, option.name)}
+    return PaintSettings.parse(given.pop("style"), given.pop("set"), **given)
 
 
 def output_options(args: argparse.Namespace) -> OutputOptions:
@@ -117,52 +136,6 @@ def output_options(args: argparse.Namespace) -> OutputOptions:
     # Every command that calls this has all of parse's flags, under parse's names.
     keywords = inspect.signature(OutputOptions.parse).parameters
     return OutputOptions.parse(**{key: getattr(args, key) for key in keywords})
-
-
-def add_refill_options(plot) -> None:
-    """Refills and AxiDraw layer names: the plot options of brushes and paint."""
-    plot.add_argument("--refill", metavar="LENGTH",
-                      help="cut each pen's plot into runs of at most this much pen-down, "
-                           "e.g. 300mm (a stroke is never cut)")
-    plot.add_argument("--well", metavar="X,Y",
-                      help="with --refill: dip at a paint well here (mm from the painting's "
-                           "top-left corner) before each run; without, each run is a layer")
-    plot.add_argument("--axidraw", action="store_true",
-                      help="name layers in AxiDraw's syntax: a pause (!) before each pen "
-                           "change or refill, +S from --speed, +H from --pen-height")
-    plot.add_argument("--pen-height", type=float, metavar="PERCENT",
-                      help="with --axidraw: the pen-down height, 0 to 100 (AxiDraw's +H)")
-
-
-def work_size_value(text: str) -> int | None:
-    """``--work-size``'s value: a number of pixels (checked as the library checks it) or
-    ``full`` (None); ValueError with the sentence to show otherwise."""
-    from ..algorithm.worksize import MIN_WORK_SIZE, check_work_size
-
-    if text.strip().lower() == "full":
-        return None
-    try:
-        value = int(text)
-        check_work_size(value)
-    except (ValueError, OptionError):
-        raise ValueError(f"{text!r} is not a number of pixels of at least {MIN_WORK_SIZE}, "
-                         "nor full") from None
-    return value
-
-
-def add_work_size(parser: argparse.ArgumentParser) -> None:
-    from ..algorithm.worksize import WORK_SIZE
-
-    def work_size(text: str) -> int | None:
-        try:
-            return work_size_value(text)
-        except ValueError as error:  # argparse names the option and exits with 2
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    parser.add_argument("--work-size", type=work_size, default=WORK_SIZE, metavar="PX|full",
-                        help="paint an image (or frame) whose longer side is larger as if "
-                             "scaled to PX pixels, the strokes in its own coordinates; full "
-                             f"paints every pixel (default {WORK_SIZE})")
 
 
 def add_max_points(parser: argparse.ArgumentParser) -> None:
@@ -223,15 +196,6 @@ def duration(seconds: float) -> str:
     """h:mm:ss of a number of seconds."""
     seconds = round(seconds)
     return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
-
-
-def _seed(text: str) -> int:
-    from ..base.seeding import parse_seed
-
-    try:
-        return parse_seed(text)
-    except OptionError as error:  # argparse names the option and exits with 2
-        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _check_parent(path: Path, option: str) -> None:

@@ -12,21 +12,7 @@ from ..base.files import real_path
 from .common import PROG, UsageError, check_output
 
 
-def emphasis_value(text: str) -> str:
-    if not text.strip():  # Path("") would be the current folder
-        raise argparse.ArgumentTypeError("an empty value names no map: give a file or auto")
-    return text
-
-
-def add_emphasis_option(parser: argparse.ArgumentParser, over: str = "the photo") -> None:
-    parser.add_argument("--emphasis", metavar="FILE|auto", type=emphasis_value,
-                        help=f"where to spend fine strokes: a grey image over {over} (white: "
-                             "most detail), or auto for faces and salient regions; the style's "
-                             "emphasis setting (0..1, default 1) says how strongly")
-
-
-def add_emphasis_options(parser: argparse.ArgumentParser) -> None:
-    add_emphasis_option(parser)
+def add_emphasis_out(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--emphasis-out", type=Path, metavar="FILE.png",
                         help="write the emphasis map used (the photo's size) to edit or reuse")
 

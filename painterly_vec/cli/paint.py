@@ -16,10 +16,9 @@ from .common import (
     UsageError,
     add_max_pixels,
     add_max_points,
+    add_paint_options,
     add_plot_options,
     add_print_options,
-    add_style_options,
-    add_work_size,
     check_folder,
     check_output,
     output_options,
@@ -27,7 +26,7 @@ from .common import (
     stdout,
 )
 from .emphasis import (
-    add_emphasis_options,
+    add_emphasis_out,
     check_emphasis_options,
     emphasis_file,
     emphasis_inputs,
@@ -44,7 +43,7 @@ def add_paint_parser(commands) -> None:
                             f"({', '.join(EXAMPLES)})")
     paint.add_argument("-o", "--output", required=True,
                        help="the SVG file to write, or - for standard output")
-    add_style_options(paint)
+    add_paint_options(paint)
     paint.add_argument("--png", type=Path, metavar="FILE", help="also write a PNG preview")
     paint.add_argument("--pdf", type=Path, metavar="FILE",
                        help="also write a PDF of the SVG's printed size")
@@ -55,13 +54,9 @@ def add_paint_parser(commands) -> None:
     paint.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(paint)
     add_plot_options(paint, previews=True)
-    add_work_size(paint)
-    paint.add_argument("--strokes", type=int, metavar="N",
-                       help="a stroke budget: paint about N strokes (within 10%%), choosing the "
-                            "threshold (and, if it must, a smaller working size)")
     add_max_pixels(paint)
     add_timelapse_options(paint)
-    add_emphasis_options(paint)
+    add_emphasis_out(paint)
 
 
 def add_render_parser(commands) -> None:

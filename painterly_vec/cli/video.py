@@ -14,20 +14,23 @@ from .common import (
     PROG,
     add_engine_options,
     add_max_pixels,
-    add_style_options,
-    add_work_size,
+    add_paint_options,
     check_folder,
     check_output,
     duration,
     paint_settings,
     quiet_dask_logs,
 )
-from .emphasis import add_emphasis_option, check_emphasis_file, emphasis_inputs
+from .emphasis import check_emphasis_file, emphasis_inputs
 
 if TYPE_CHECKING:  # the video modules import OpenCV when they run, not when the CLI starts
     from ..video.frames import FrameSource
     from ..video.job import VideoJob, VideoSettings
 
+
+EMPHASIS_HELP = ("where to spend fine strokes: a grey image over every frame (white: most "
+                 "detail), or auto for faces and salient regions; the style's emphasis setting "
+                 "(0..1, default 1) says how strongly")
 
 def add_video_parser(commands) -> None:
     video = commands.add_parser("video", help="paint every frame of a video, coherent in time")
@@ -49,7 +52,7 @@ def add_video_parser(commands) -> None:
                                            "ProRes's profile (proxy, lt, standard, hq)")
     encoding.add_argument("--no-audio", action="store_true",
                           help="leave the input's sound out")
-    add_style_options(video)
+    add_paint_options(video, leave_out=("strokes",), helps={"emphasis": EMPHASIS_HELP})
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
                        help="write frame_000001.svg ... into DIR")
     video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")
@@ -69,9 +72,7 @@ def add_video_parser(commands) -> None:
                             "cross-fades (default: about 10 seconds of video)")
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_max_pixels(video)
-    add_work_size(video)
     add_engine_options(video)
-    add_emphasis_option(video, "every frame")
 
 
 def cmd_video(args: argparse.Namespace) -> int:

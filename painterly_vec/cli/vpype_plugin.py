@@ -24,9 +24,10 @@ import click
 import vpype as vp
 import vpype_cli
 
-from ..algorithm.worksize import WORK_SIZE
 from ..errors import InputError, OptionError
-from .common import error_text, work_size_value
+from ..export.option_table import Option
+from ..export.option_table import options as table_options
+from .common import error_text
 
 GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
 
@@ -45,17 +46,19 @@ def add_gcode_profiles(path: Path = GCODE_PROFILES) -> None:
 add_gcode_profiles()
 
 
-class WorkSize(click.ParamType):
-    """``--work-size``: a number of pixels, or ``full``, checked as the library checks it."""
+class _Table(click.ParamType):
+    """An option of :mod:`~painterly_vec.export.option_table` whose text the table reads."""
 
-    name = "work size"
+    def __init__(self, option: Option) -> None:
+        self.option = option
+        self.name = option.label
 
-    def convert(self, value: Any, param: Any, ctx: Any) -> int | None:
-        if value is None or isinstance(value, int):
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        if not isinstance(value, str):  # a default, already a value
             return value
         try:
-            return work_size_value(str(value))
-        except ValueError as error:
+            return self.option.value(value)
+        except OptionError as error:
             self.fail(str(error), param, ctx)
 
 
@@ -93,43 +96,32 @@ class _OptionsAfterImage(click.Command):
         return super().parse_args(ctx, front + image + args[i:])
 
 
-def _output_options(command: Any) -> Any:
-    """The print and plot options of :mod:`~painterly_vec.export.option_table` as click
-    options (all but ``--width``, ``--height`` and ``--dpi``: vpype sets its own page)."""
-    from ..export.option_table import options
-
-    for option in reversed(options(leave_out=("width", "height", "dpi"))):
+def _table_options(command: Any) -> Any:
+    """The options of :mod:`~painterly_vec.export.option_table` as click options: all but
+    ``--strokes`` (a budget paints several times) and ``--width``, ``--height`` and ``--dpi``
+    (vpype sets its own page)."""
+    for option in reversed(table_options(leave_out=("strokes", "width", "height", "dpi"))):
         text = option.help[0].upper() + option.help[1:] + "."
+        names = [option.short, option.flag] if option.short else [option.flag]
         if option.kind == "flag":
-            made = click.option(option.flag, is_flag=True, help=text)
+            made = click.option(*names, is_flag=True, help=text)
         elif option.kind == "toggle":
             made = click.option(f"{option.flag}/--no-{option.flag[2:]}", default=None,
                                 help=text)
+        elif option.kind == "repeat":
+            made = click.option(*names, multiple=True, metavar=option.metavar, help=text)
         else:
-            made = click.option(option.flag, metavar=option.metavar, help=text,
-                                type=float if option.kind == "number" else None)
+            made = click.option(*names, metavar=option.metavar, help=text,
+                                type=_Table(option), default=option.default)
         command = made(command)
     return command
 
 
 @click.command(cls=_OptionsAfterImage)
 @click.argument("image", type=click.Path(path_type=Path))
-@click.option("-s", "--style", default="impressionist", show_default=True,
-              help="A built-in style name or a .toml file.")
-@click.option("--set", "assignments", multiple=True, metavar="KEY=VALUE",
-              help="Override a style parameter (repeatable).")
-@click.option("--seed", type=int, default=0, show_default=True,
-              help="The random seed of stroke order, jitter and pen colours.")
-@click.option("--work-size", type=WorkSize(), default=str(WORK_SIZE), show_default=True,
-              metavar="PX|full",
-              help="Paint a larger image as if scaled to PX pixels; full paints every pixel.")
-@click.option("--emphasis", metavar="FILE|auto",
-              help="Fine strokes where a grey map is white, or on faces and salient regions.")
-@_output_options
+@_table_options
 @vpype_cli.global_processor
-def painterly(document: vp.Document, image: Path, style: str, assignments: tuple[str, ...],
-              seed: int, work_size: int | None, emphasis: str | None,
-              **plot: Any) -> vp.Document:
+def painterly(document: vp.Document, image: Path, **given: Any) -> vp.Document:
     """Paint IMAGE with curved brush strokes (Hertzmann 1998), a layer per pen or brush."""
     from ..algorithm.settings import PaintSettings
     from ..export.vpype_document import painterly_document
@@ -137,10 +129,11 @@ def painterly(document: vp.Document, image: Path, style: str, assignments: tuple
     def note(text: str) -> None:
         click.echo(f"painterly: note: {text}", err=True)
 
+    paint = {option.name: given.pop(option.name) for option in table_options("paint")
+             if option.name in given}
     try:
-        settings = PaintSettings.parse(style, assignments, seed=seed, work_size=work_size,
-                                       emphasis=emphasis)
-        painted = painterly_document(image, settings, on_note=note, **plot)
+        settings = PaintSettings.parse(paint.pop("style"), paint.pop("set"), **paint)
+        painted = painterly_document(image, settings, on_note=note, **given)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:

@@ -1,36 +1,108 @@
-"""The print and plot options, each declared once: its name (the keyword of
-:meth:`~.options.OutputOptions.parse`, and the setting its errors name), its kind, the
-placeholder of its value and its help.
+"""Every option a person types, declared once: its name (the setting its errors name, and
+the keyword of :class:`~painterly_vec.algorithm.settings.PaintSettings` or
+:meth:`~.options.OutputOptions.parse`), its kind, how its text is read, its default, the
+placeholder of its value, its help, and whether the studio's page has a field for it.
 
-The command line's argparse options (``paint``, ``batch``, ``render``) and the vpype plugin's
-click options are made from this table, and the flag an error names (``--fill-pen``) is the
-option's own, so that a new option, or a changed help, is one line here.
+The command line's argparse options, the vpype plugin's click options, the studio's fields
+and the words each front end's errors use for a setting (``--fill-pen``, "fill pen") are all
+made from this table, so that a new option, or a changed help, is one entry here.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
+
+from ..algorithm.worksize import WORK_SIZE, parse_work_size
+from ..base.seeding import parse_seed
+from ..errors import OptionError
+
+KINDS = ("text", "number", "integer", "flag", "toggle", "repeat")
+
+
+def _map(text: str) -> str:
+    if not text.strip():  # Path("") would be the current folder
+        raise OptionError("an empty value names no map: give a file or auto")
+    return text
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text.strip().replace("_", ""))
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise OptionError(f"{text!r} is not a whole number of at least 1")
+    return value
 
 
 @dataclass(frozen=True)
 class Option:
-    """One output option: ``kind`` is "text", "number" (a float), "flag" (on when given) or
-    "toggle" (``--x`` / ``--no-x``, unset by default); ``group`` is "print" or "plot"."""
+    """One option. ``kind`` is "text" (read by ``read``, else kept as typed), "number" (a
+    float), "integer", "flag" (on when given), "toggle" (``--x`` / ``--no-x``, unset by
+    default) or "repeat" (given any number of times); ``group`` is "paint", "print" or
+    "plot"; ``makes_plot``: given, it makes the painting a plot; ``example`` is the studio
+    field's placeholder (None: the page has no field)."""
 
     name: str
     help: str
     kind: str = "text"
     metavar: str | None = None
     group: str = "plot"
+    read: Callable[[str], Any] | None = None
+    default: Any = None
+    short: str | None = None
+    example: str | None = None
+    makes_plot: bool = False
+
+    def __post_init__(self) -> None:
+        assert self.kind in KINDS, self.kind
 
     @property
     def flag(self) -> str:
         return "--" + self.name.replace("_", "-")
 
+    @property
+    def label(self) -> str:
+        """The setting as the studio's page names it."""
+        return self.name.replace("_", " ")
+
+    def value(self, text: str) -> Any:
+        """The value of ``text`` as typed; :class:`OptionError` saying what it is not."""
+        if self.read is not None:
+            return self.read(text)
+        if self.kind in ("number", "integer"):
+            kind = float if self.kind == "number" else int
+            try:
+                return kind(text)
+            except ValueError:
+                what = "number" if self.kind == "number" else "whole number"
+                raise OptionError(f"{text!r} is not a {what}") from None
+        return text
+
 
 OPTIONS = (
+    Option("style", "a built-in style name or a .toml file (default: impressionist)",
+           group="paint", default="impressionist", short="-s"),
+    Option("set", "override a style parameter, e.g. --set threshold=50 (repeatable)",
+           kind="repeat", metavar="KEY=VALUE", group="paint"),
+    Option("seed", "the random seed of every random choice: stroke order, jitter, pen colours "
+           "(default 0)",
+           group="paint", read=parse_seed, default=0, example="0"),
+    Option("work_size", "paint an image (or frame) whose longer side is larger as if scaled "
+           "to PX pixels, the strokes in its own coordinates; full paints every pixel "
+           f"(default {WORK_SIZE})", metavar="PX|full", group="paint", read=parse_work_size,
+           default=WORK_SIZE, example="px or full"),
+    Option("emphasis", "where to spend fine strokes: a grey image over the photo (white: most "
+           "detail), or auto for faces and salient regions; the style's emphasis setting "
+           "(0..1, default 1) says how strongly", metavar="FILE|auto", group="paint",
+           read=_map),
+    Option("strokes", "a stroke budget: paint about N strokes (within 10%), choosing the "
+           "threshold (and, if it must, a smaller working size)", kind="integer",
+           metavar="N", group="paint", read=_count),
     Option("size", "print the longer side this long, e.g. 200mm or 8in", metavar="LENGTH",
-           group="print"),
+           group="print", example="e.g. 200mm"),
     Option("width", "print this wide (alone, keeps the aspect; with --height, the page)",
            metavar="LENGTH", group="print"),
     Option("height", "print this high (alone, keeps the aspect)", metavar="LENGTH",
@@ -39,15 +111,17 @@ OPTIONS = (
            "size (a source pixel per dot)", kind="number", metavar="N", group="print"),
     Option("pens", "one layer per pen: N pen colours found in the strokes, a built-in pen set "
            "(painterly-vec pens) or a TOML file of [[pen]] tables; SET:K plots the K pens of "
-           "the set that paint the image best", metavar="N|SET[:K]|FILE[:K]"),
-    Option("plot_order", "order each layer's strokes to shorten pen-up travel", kind="flag"),
+           "the set that paint the image best", metavar="N|SET[:K]|FILE[:K]",
+           example="none, N or a pen set[:K]", makes_plot=True),
+    Option("plot_order", "order each layer's strokes to shorten pen-up travel", kind="flag",
+           example=""),
     Option("fill_pen", "draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)",
-           metavar="WIDTH"),
+           metavar="WIDTH", example="e.g. 0.5mm", makes_plot=True),
     Option("visible_only", "plot only what later strokes leave visible (default: on with "
            "--fill-pen, off for centre lines); without a plot, write the painting without the "
-           "strokes later ones hide wholly", kind="toggle"),
+           "strokes later ones hide wholly", kind="toggle", example=""),
     Option("speed", "pen-down speed in mm/s: the plot time's estimate and, with --axidraw, its "
-           "+S (default 50, as AxiDraw's)", kind="number", metavar="MM_PER_S"),
+           "+S (default 50, as AxiDraw's)", kind="number", metavar="MM_PER_S", example="50 (mm/s)"),
     Option("refill", "cut each pen's plot into runs of at most this much pen-down, e.g. 300mm "
            "(a stroke is never cut)", metavar="LENGTH"),
     Option("well", "with --refill: dip at a paint well here (mm from the painting's top-left "
@@ -59,9 +133,24 @@ OPTIONS = (
 )
 BY_NAME = {option.name: option for option in OPTIONS}
 FLAGS = {option.name: option.flag for option in OPTIONS}
+# The studio's words for the settings whose label is not their name.
+LABELS = {option.name: option.label for option in OPTIONS if option.label != option.name}
 
 
 def options(group: str | None = None, *, leave_out: tuple[str, ...] = ()) -> list[Option]:
-    """The options of ``group`` ("print", "plot"; None: all), in the table's order."""
+    """The options of ``group`` ("paint", "print", "plot"; None: all), in the table's order."""
     return [option for option in OPTIONS
             if group in (None, option.group) and option.name not in leave_out]
+
+
+def studio_options(group: str | None = None) -> list[Option]:
+    """The options of ``group`` the studio's page has a field for, in the table's order."""
+    return [option for option in options(group) if option.example is not None]
+
+
+def described(option: Option) -> dict[str, Any]:
+    """What a page needs to make the option's field and read it, as JSON."""
+    return {"name": option.name, "flag": option.flag, "label": option.label,
+            "kind": option.kind, "group": option.group, "help": option.help,
+            "example": option.example, "default": option.default,
+            "makes_plot": option.makes_plot}

@@ -22,25 +22,31 @@ from typing import Any
 import numpy as np
 
 from ..algorithm.settings import PaintSettings
-from ..algorithm.worksize import WORK_SIZE, check_work_size
-from ..base.seeding import parse_seed
 from ..base.text import slug
-from ..errors import OptionError, PainterlyError, shown
+from ..errors import OptionError, PainterlyError, Setting, shown
+from ..export.option_table import LABELS, Option, studio_options
 from ..strokes.model import Layer, Painting
 from ..strokes.svg import canvas_markup, document_head, layer_group
 from ..style import Style
 
 PAINTERS = 2  # paintings made at once (each uses a core)
 KEPT = 6  # photos, and paintings, held at once: the oldest is let go first
-# The page's label of each setting a library error may name (errors.Setting), where the label
-# is not the setting's own name.
-FIELDS = {"fill_pen": "fill pen", "plot_order": "plot order", "visible_only": "visible only",
-          "work_size": "work size"}
 
 
 def error_message(error: BaseException) -> str:
     """An error's message as the page shows it: a library error's settings by their labels."""
-    return error.text(FIELDS) if isinstance(error, PainterlyError) else str(error)
+    return error.text(LABELS) if isinstance(error, PainterlyError) else str(error)
+
+
+def typed_value(option: Option, value: Any) -> Any:
+    """A field's value as the page sent it (text, or a number from an older page), read as the
+    command line reads the option; its default when the page sent none."""
+    if value is None or value == "":
+        return option.default
+    try:
+        return option.value(str(value).strip())
+    except OptionError as error:
+        raise OptionError(Setting(option.name), ": ", *error.parts) from None
 
 
 def release_freed_memory() -> None:
@@ -90,14 +96,12 @@ class Settings:
         if not isinstance(values, dict):
             raise OptionError("the settings hold no style")
         style = Style().with_overrides(values)
-        seed = parse_seed(str(data.get("seed", 0)))
-        work_size = data.get("work_size", WORK_SIZE)
-        work_size = None if work_size == "full" else work_size
-        check_work_size(work_size)
+        typed = {option.name: typed_value(option, data.get(option.name))
+                 for option in studio_options("paint")}
         emphasis = data.get("emphasis")
         if emphasis not in (None, "auto"):
             raise OptionError(f"emphasis = {shown(emphasis)} must be null or 'auto'")
-        return cls(str(data.get("photo", "")), PaintSettings(style, seed, work_size, emphasis))
+        return cls(str(data.get("photo", "")), PaintSettings(style, **typed, emphasis=emphasis))
 
 
 @dataclass(eq=False)

@@ -5,14 +5,16 @@ from __future__ import annotations
 
 import base64
 from collections.abc import Mapping
+from typing import Any
 
 from ..errors import OptionError, Setting
+from ..export.option_table import studio_options
 from ..export.options import OutputOptions
 from ..export.outputs import Export, Plot
 from ..formats.images import encode_png
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.render import render_plot
-from .jobs import Done, Held
+from .jobs import Done, Held, typed_value
 
 # Download kinds: (suffix, media type).
 DOWNLOADS = {"svg": (".svg", "image/svg+xml"), "pdf": (".pdf", "application/pdf"),
@@ -30,41 +32,47 @@ def _builtin_set(text: str) -> bool:
 
 def export_options(done: Done, query: Mapping[str, str], *, plot: bool,
                    pen_files: Held | None = None) -> Export:
-    """The export that ``paint``'s options make: ``--size`` always, the plot's options
-    (``--pens N`` or a pen file's pens, held in ``pen_files`` under the id ``pen_file``,
-    ``--plot-order``, ``--fill-pen``, ``--visible-only``, ``--speed``) if ``plot``. Empty
-    values are options not given."""
-    def text(key: str) -> str | None:
-        value = query.get(key, "").strip()
-        return value or None
-
-    painting = done.painting
-    options: dict = {"size": text("size"), "max_pixels": done.max_pixels}
+    """The export that ``paint``'s options make from the page's fields (see
+    :func:`~painterly_vec.export.option_table.studio_options`): the printed size always, the
+    plot's options if ``plot`` and a pen count, built-in set, pen file (held in ``pen_files``
+    under the id ``pen_file``) or fill pen makes one. Empty values are options not given."""
+    options: dict[str, Any] = {"max_pixels": done.max_pixels}
+    options |= _typed(query, "print")
     if plot:
-        count = text("pens")
+        given = _typed(query, "plot")
+        count = given.get("pens")
         if count is not None and not (count.isdigit() or _builtin_set(count)):
             raise OptionError(Setting("pens", repr(count)), " must be a number of pens (1 or "
                               "more) or a built-in pen set, NAME or NAME:K")
-        pens: str | tuple | None = count
-        if text("pen_file") is not None:
-            pens = None if pen_files is None else pen_files.get(query["pen_file"])
-            if pens is None:
+        if query.get("pen_file", "").strip():
+            given["pens"] = None if pen_files is None else pen_files.get(query["pen_file"])
+            if given["pens"] is None:
                 raise OptionError("that pen file is no longer held; load it again")
-        visible = text("visible_only")
-        speed = text("speed")
-        try:
-            options["speed"] = None if speed is None else float(speed)
-        except ValueError:
-            raise OptionError(Setting("speed", repr(speed)),
-                              " must be a number of mm/s") from None
-        if pens is None and text("fill_pen") is None:
-            options["speed"] = None  # the page keeps a speed for when pens are chosen
-        options |= {"pens": pens, "plot_order": query.get("plot_order") == "on",
-                    "fill_pen": text("fill_pen"),
-                    "visible_only": None if visible in (None, "auto") else visible == "on"}
+        # Without pens or a fill pen there is no plot: the page keeps the plot's other
+        # fields (a speed, plot order) for when there is.
+        if any(given.get(option.name) is not None for option in studio_options("plot")
+               if option.makes_plot):
+            options |= given
+    painting = done.painting
     return Export.prepare(OutputOptions.parse(**options), painting.width, painting.height,
                           seed=done.settings.paint.seed,
                           radii=done.settings.paint.style.radii)
+
+
+def _typed(query: Mapping[str, str], group: str) -> dict[str, Any]:
+    """The page's fields of ``group`` as ``OutputOptions.parse`` takes them: a flag "on" or
+    not, a toggle "auto", "on" or "off", a value read as the command line reads it (a length
+    stays text) or None when empty."""
+    given: dict[str, Any] = {}
+    for option in studio_options(group):
+        text = query.get(option.name, "").strip()
+        if option.kind == "flag":
+            given[option.name] = text == "on"
+        elif option.kind == "toggle":
+            given[option.name] = None if text in ("", "auto") else text == "on"
+        else:
+            given[option.name] = typed_value(option, text) if text else None
+    return given
 
 
 def download(done: Done, kind: str, query: Mapping[str, str],

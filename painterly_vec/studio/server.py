@@ -24,14 +24,13 @@ from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 from starlette.types import ASGIApp
 
-from ..algorithm.worksize import MIN_WORK_SIZE, WORK_SIZE
 from ..base.hexcolors import hex_color
 from ..base.limits import max_file_bytes
 from ..errors import InputError, OptionError, PainterlyError
+from ..export.option_table import described, studio_options
 from ..formats.images import EXAMPLES, decode_photo, encode_png, example_image
 from ..plot.pen_sets import builtin_pen_set_names
-from ..plot.pens import DEFAULT_PEN_MM, pens_from_toml
-from ..plot.stats import DEFAULT_SPEED, MAX_SPEED
+from ..plot.pens import pens_from_toml
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
 from .jobs import Photo, Settings, Studio, error_message
 from .outputs import DOWNLOADS, download, plot_estimate
@@ -187,15 +186,15 @@ class _Api:
         return Response(_page(name), media_type=STATIC[name], headers=HEADERS)
 
     async def setup(self, request: Request) -> Response:
-        """What the page is built from: the style fields and built-in choices, the defaults
-        and limits, and the photo the studio opened with."""
+        """What the page is built from: the style fields, the options' fields (from the
+        option table), the built-in choices and limits, and the photo the studio opened
+        with."""
         held = None if self.first is None else self.studio.photos.get(self.first)
         photo = None if held is None else {"id": self.first, **_photo_info(held)}
         return JSONResponse({
             "fields": style_fields(), "styles": self.styles, "examples": list(EXAMPLES),
             "pen_sets": builtin_pen_set_names(),
-            "work_size": {"default": WORK_SIZE, "low": MIN_WORK_SIZE},
-            "plot": {"speed": DEFAULT_SPEED, "max_speed": MAX_SPEED, "pen_mm": DEFAULT_PEN_MM},
+            "options": [described(option) for option in studio_options()],
             "photo": photo, "max_pixels": self.studio.max_pixels}, headers=HEADERS)
 
     async def upload_photo(self, request: Request) -> Response:

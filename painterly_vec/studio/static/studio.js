@@ -90,6 +90,60 @@ function control(field) {
   return row;
 }
 
+// A field of the option table (the command line's option of the same name).
+function optionControl(option) {
+  const id = option.flag.slice(2);
+  const row = element("div", { class: "field" });
+  row.append(element("label", { for: id }, option.label));
+  let input;
+  if (option.kind === "flag") {
+    input = element("input", { id, type: "checkbox" });
+  } else if (option.kind === "toggle") {
+    input = element("select", { id });
+    for (const value of ["auto", "on", "off"]) input.append(element("option", { value }, value));
+  } else {
+    input = element("input", { id, type: option.kind === "number" ? "number" : "text",
+      placeholder: option.example });
+    if (option.kind === "number") Object.assign(input, { min: "0", step: "any" });
+  }
+  if (option.default !== null && option.kind !== "flag") input.value = option.default;
+  input.title = option.help;
+  input.option = option;
+  input.dataset.option = option.name;
+  if (option.group !== "paint") input.dataset.plot = "";
+  row.append(input);
+  return row;
+}
+
+// The fields of one group of options: name -> value as typed ("on" for a ticked box).
+function optionValues(group) {
+  const values = {};
+  for (const input of document.querySelectorAll("[data-option]")) {
+    if (input.option.group !== group) continue;
+    values[input.option.name] = input.type === "checkbox" ? (input.checked ? "on" : "")
+      : input.value.trim();
+  }
+  return values;
+}
+
+// The same fields as command-line words (those left at their defaults left out).
+function optionWords(group) {
+  const words = [];
+  for (const input of document.querySelectorAll("[data-option]")) {
+    const option = input.option;
+    if (option.group !== group) continue;
+    const text = input.value.trim();
+    if (option.kind === "flag") {
+      if (input.checked) words.push(option.flag);
+    } else if (option.kind === "toggle") {
+      if (text !== "auto") words.push(text === "on" ? option.flag : `--no-${option.flag.slice(2)}`);
+    } else if (text !== "" && text !== String(option.default ?? "")) {
+      words.push(`${option.flag} ${shellWord(text)}`);
+    }
+  }
+  return words;
+}
+
 function number(value) { return Number(value).toLocaleString("en"); }
 
 // What is wrong with a field's value, in the person's words ("" if nothing).
@@ -160,16 +214,6 @@ function readStyle() {
   return values;
 }
 
-function readSeed() {
-  const text = $("#seed").value.trim();
-  return /^\d+$/.test(text) ? text : (text || "0");
-}
-
-function readWorkSize() {
-  const text = $("#work-size").value.trim().toLowerCase();
-  if (text === "full") return "full";
-  return /^\d+$/.test(text) ? Number(text) : text;
-}
 
 // ---- The photo ----
 
@@ -243,9 +287,11 @@ async function paint() {
   status("painting…");
   studio.layerCount = null;
   const settings = { session: studio.session, photo: studio.photo.id, style: readStyle(),
-    seed: readSeed(), work_size: readWorkSize(), emphasis: $("#emphasis").value || null };
+    ...optionValues("paint"), emphasis: $("#emphasis").value || null };
+  settings.words = optionWords("paint");
   try {
-    const response = await call("/api/paint", { method: "POST", body: JSON.stringify(settings),
+    const body = JSON.stringify({ ...settings, words: undefined });
+    const response = await call("/api/paint", { method: "POST", body,
       headers: { "Content-Type": "application/json" }, signal: controller.signal });
     const reader = response.body.getReader();
     const decoder = new TextDecoder();
@@ -308,16 +354,14 @@ const repaint = debounce(paint, 150);
 // ---- Print, plot and downloads ----
 
 function plotQuery() {
-  const query = new URLSearchParams({
-    size: $("#size").value, pens: $("#pens").value, fill_pen: $("#fill-pen").value,
-    pen_file: studio.penFile ? studio.penFile.id : "",
-    plot_order: $("#plot-order").checked ? "on" : "", visible_only: $("#visible-only").value,
-    speed: $("#speed").value });
-  return query.toString();
+  return new URLSearchParams({ ...optionValues("print"), ...optionValues("plot"),
+    pen_file: studio.penFile ? studio.penFile.id : "" }).toString();
 }
 
+// Pens, a pen file or a fill pen make the painting a plot.
 function hasPlot() {
-  return Boolean($("#pens").value.trim() || studio.penFile || $("#fill-pen").value.trim());
+  return Boolean(studio.penFile) || Array.from(document.querySelectorAll("[data-option]"))
+    .some((input) => input.option.makes_plot && input.value.trim());
 }
 
 // The download buttons (and play) are there once a painting is; the plot's only with a plot.
@@ -396,17 +440,11 @@ function showCommand() {
   const file = (suffix) => shellWord(`${studio.stem}${suffix}`);
   const photo = studio.photo.example ? `--example ${studio.photo.example}`
     : shellWord(studio.photo.name);
-  const common = `painterly-vec paint ${photo} --style ${file(".toml")} --seed ${s.seed}` +
-    (s.work_size !== 1000 ? ` --work-size ${s.work_size}` : "") +
-    (s.emphasis ? ` --emphasis ${s.emphasis}` : "") +
-    ($("#size").value ? ` --size ${shellWord($("#size").value)}` : "");
-  const pens = studio.penFile ? studio.penFile.name : $("#pens").value;
-  const plot = [pens && `--pens ${shellWord(pens)}`,
-    $("#plot-order").checked && "--plot-order",
-    $("#fill-pen").value && `--fill-pen ${shellWord($("#fill-pen").value)}`,
-    $("#visible-only").value !== "auto" &&
-      ($("#visible-only").value === "on" ? "--visible-only" : "--no-visible-only"),
-    $("#speed").value && `--speed ${shellWord($("#speed").value)}`].filter(Boolean).join(" ");
+  const common = [`painterly-vec paint ${photo} --style ${file(".toml")}`, ...s.words,
+    s.emphasis && `--emphasis ${s.emphasis}`, ...optionWords("print")].filter(Boolean)
+    .join(" ");
+  const plot = [studio.penFile && `--pens ${shellWord(studio.penFile.name)}`,
+    ...optionWords("plot")].filter(Boolean).join(" ");
   $("#command").textContent = `${common} -o ${file(".svg")} --png ${file(".png")} ` +
     `--pdf ${file(".pdf")} --json ${file(".json")}` +
     (hasPlot() ? `\n${common} -o ${file("-plot.svg")} ${plot}` : "");
@@ -465,21 +503,24 @@ async function start() {
     style.key));
   for (const name of setup.examples) $("#example").append(element("option", { value: name },
     name));
-  for (const name of setup.pen_sets) $("#pen-sets").append(element("option", { value: name }));
+  for (const option of setup.options) $(`#${option.group}-options`).append(optionControl(option));
+  // The seed's dice, the pen sets offered and the pen file go beside their fields.
+  $("#seed").after(element("button", { id: "dice", type: "button", title: "another seed" },
+    "new"));
+  const sets = element("datalist", { id: "pen-sets" });
+  for (const name of setup.pen_sets) sets.append(element("option", { value: name }));
+  $("#pens").setAttribute("list", "pen-sets");
+  $("#pens").after(sets);
+  $("#pens").closest(".field").after($("#pen-file-field"), $("#pen-file-info"));
   $("#style").value = studio.style;
   setStyle(setup.styles.find((s) => s.key === studio.style).values);
-  $("#work-size").value = setup.work_size.default;
-  $("#speed").placeholder = setup.plot.speed;
-  $("#speed").max = setup.plot.max_speed;
-  $("#fill-pen").placeholder = `e.g. ${setup.plot.pen_mm}mm`;
   $("#photo-info").textContent = `up to ${(setup.max_pixels / 1e6).toLocaleString()} megapixels`;
   $("#play-rate").textContent = `${playRate()} strokes/s`;
   split();
 
   fields.addEventListener("change", repaint);
-  for (const id of ["#seed", "#work-size", "#emphasis"]) {
-    $(id).addEventListener("change", repaint);
-  }
+  $("#paint-options").addEventListener("change", repaint);
+  $("#emphasis").addEventListener("change", repaint);
   $("#style").addEventListener("change", () => {
     setStyle(setup.styles.find((s) => s.key === $("#style").value).values);
     repaint();
