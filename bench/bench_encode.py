@@ -25,9 +25,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from bench_video import pan_zoom  # noqa: E402
 
-from painterly_vec.video.codecs import CONTAINERS, Encoding  # noqa: E402
+from painterly_vec.formats.codecs import CONTAINERS, Encoding  # noqa: E402
+from painterly_vec.formats.video_output import VideoOutput  # noqa: E402
 from painterly_vec.video.encode import Encoder  # noqa: E402
-from painterly_vec.video.output import VideoOutput  # noqa: E402
 from painterly_vec.video.painter import VideoPainter  # noqa: E402
 from painterly_vec.video.parts import chunk_path  # noqa: E402
 from painterly_vec.video.segments import plan_segments  # noqa: E402

@@ -16,7 +16,7 @@ _EXPORTS = {
     "PaintSettings": "algorithm.settings",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
-    "write_timelapse": "video.timelapse", "animated_svg": "formats.svg_animation",
+    "write_timelapse": "export.timelapse", "animated_svg": "formats.svg_animation",
 }
 __all__ = [
     "InputError", "Layer", "OptionError", "PaintSettings", "Painting", "PainterlyError",
@@ -32,11 +32,11 @@ if _typing.TYPE_CHECKING:
     from .algorithm.settings import PaintSettings
     from .batch.tasks import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
+    from .export.timelapse import write_timelapse
     from .formats.svg_animation import animated_svg
     from .strokes.model import Layer, Painting, Stroke
     from .style import Style, interpolate, load_style
     from .video.painter import paint_video
-    from .video.timelapse import write_timelapse
 
 
 def __getattr__(name: str):

@@ -92,6 +92,10 @@ class InputError(PainterlyError, ValueError):
     """An input image or file that cannot be used."""
 
 
+class VideoError(PainterlyError):
+    """A video that cannot be read as frames or cannot be written."""
+
+
 def shown(value: object) -> str:
     """A value as an error message quotes it: its repr, cut short when it is long or deeply
     nested, so that a message stays one readable line whatever the file held."""

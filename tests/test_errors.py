@@ -21,9 +21,9 @@ from painterly_vec.cli.batch import _Progress
 from painterly_vec.cli.common import FLAGS, error_text
 from painterly_vec.errors import InputError, OptionError, Setting, StyleError
 from painterly_vec.export.options import OutputOptions, PageOptions
+from painterly_vec.formats.codecs import container_for
 from painterly_vec.run.engine import EngineLost
 from painterly_vec.style import load_style, parse_override
-from painterly_vec.video.codecs import container_for
 from painterly_vec.video.job import VideoSettings
 
 

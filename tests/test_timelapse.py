@@ -11,7 +11,7 @@ import painterly_vec as pv
 from painterly_vec.cli import main
 from painterly_vec.cli.common import error_text
 from painterly_vec.errors import OptionError
-from painterly_vec.video.timelapse import (
+from painterly_vec.export.timelapse import (
     FPS,
     MAX_FRAMES,
     MAX_SIDE,

@@ -16,7 +16,7 @@ import pytest
 import skimage.data
 
 from painterly_vec.cli import main
-from painterly_vec.video.frames import VideoError
+from painterly_vec.errors import VideoError
 from painterly_vec.video.segments import Segment, blend, plan_segments, scan_cuts
 
 from .limited import assert_one_line_error, run_limited

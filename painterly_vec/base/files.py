@@ -66,3 +66,31 @@ def real_path(path: Path) -> Path:
     """``path`` with its symbolic links followed, as ``Path.resolve`` gives it, but a symbolic
     link loop as it is rather than a RuntimeError (Python 3.11 and 3.12 raise one)."""
     return Path(os.path.realpath(path))
+
+
+# What a probe writes to learn why a file could not be written: more than FFmpeg's 32 KB
+# write buffer, whose failed flush is what cut a video short.
+PROBE_BYTES = 1 << 16
+
+
+def os_reason(error: OSError) -> str:
+    """An OS error's reason as our messages put it: "no space left on device"."""
+    reason = error.strerror or str(error)
+    return reason[:1].lower() + reason[1:]
+
+
+def write_failure(folder: Path) -> str | None:
+    """Why a file cannot be written in ``folder`` now, in an error's words ("no space left on
+    device"), found by writing :data:`PROBE_BYTES` to a temporary; None if it can."""
+    probe = Path(folder) / f".painterly-vec.{secrets.token_hex(4)}.probe"
+    try:
+        handle = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with os.fdopen(handle, "wb") as file:  # buffered: it writes on after a short write
+            file.write(bytes(PROBE_BYTES))
+            file.flush()
+            os.fsync(file.fileno())
+    except OSError as error:
+        return os_reason(error)
+    finally:
+        probe.unlink(missing_ok=True)
+    return None

@@ -17,7 +17,7 @@ from .common import PROG, UsageError, check_output
 
 
 def add_timelapse_options(parser: argparse.ArgumentParser) -> None:
-    from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, MAX_SIDE
+    from ..export.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, MAX_SIDE
 
     group = parser.add_argument_group("watching it paint")
     group.add_argument("--timelapse", type=Path, metavar="OUT.mp4|OUT.gif",
@@ -50,8 +50,8 @@ class Watch:
                   height: int, outputs: Sequence[Path] = ()) -> Watch:
         """:class:`OptionError` (or :class:`UsageError`) now, not after the painting; the
         animated SVG may not be one of the run's other ``outputs``."""
+        from ..export.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
         from ..formats.svg_animation import check_seconds
-        from ..video.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
 
         timelapse, animated = args.timelapse, args.animated_svg
         if timelapse is None:
@@ -93,7 +93,7 @@ class Watch:
         notes = []
         try:
             if self.timelapse is not None:
-                from ..video.timelapse import FPS, named_for, write_timelapse
+                from ..export.timelapse import FPS, named_for, write_timelapse
 
                 made.append((_temporary(self.timelapse), self.timelapse))
                 try:

@@ -78,7 +78,7 @@ def add_video_parser(commands) -> None:
 def cmd_video(args: argparse.Namespace) -> int:
     """The video subcommand: checks every option and output, then paints the job with its
     progress on a terminal and a summary line at the end."""
-    from ..video.codecs import Encoding
+    from ..formats.codecs import Encoding
     from ..video.frames import FrameSource
     from ..video.job import VideoJob
     from ..video.painter import check_at_least

@@ -1,5 +1,5 @@
 """A painting's outputs: the options for them, the painting or its pen plot as the outputs draw it,
-the files, and conversions of what we wrote.
+the files, a timelapse of it being painted, and conversions of what we wrote.
 
 ``Export``, ``Plot``, ``OutputOptions``, ``PageOptions``, ``PlotOptions`` and ``render_file``
 are importable from here; they load on first use.

@@ -3,7 +3,7 @@
 A thread decodes the next blocks of a lossless chunk (HuffYUV decodes 1080p at about 50
 frames a second here) while the encoder writes the current one: one thread, reading each
 chunk straight through. Each frame keeps its time from the input, and the input's sound over
-the painted span is muxed beside the frames (:mod:`.sound`).
+the painted span is muxed beside the frames (:mod:`~painterly_vec.formats.sound`).
 """
 
 from __future__ import annotations
@@ -17,13 +17,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import Setting
+from ..errors import Setting, VideoError
+from ..formats.sound import Soundtrack
 from ..formats.strokes_npz import load_painting
-from .frames import VideoError
-from .output import VideoOutput, chunk_frames, read_frames
+from ..formats.video_output import VideoOutput, chunk_frames, read_frames
 from .parts import chunk_path, fade_path, kept_for_resume, write_frame
 from .segments import Segment, blend, fade_weight, faded_svg
-from .sound import Soundtrack
 
 if TYPE_CHECKING:
     from .job import VideoJob

@@ -5,7 +5,6 @@ from __future__ import annotations
 import glob
 import os
 import re
-import secrets
 from collections.abc import Callable, Iterator
 from fractions import Fraction
 from pathlib import Path
@@ -18,7 +17,7 @@ import numpy as np
 
 from ..base.input_files import check_regular_file
 from ..base.limits import DEFAULT_MAX_PIXELS, check_input_pixels
-from ..errors import PainterlyError
+from ..errors import VideoError
 from ..formats.images import IMAGE_SUFFIXES, image_header_size
 
 # An unreadable frame is our one-line warning; OpenCV's own would add lines.
@@ -27,15 +26,8 @@ cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
 FOLDER_FPS = 25
 # Failed reads in a row after which a video file is taken to have ended.
 MAX_FAILED_READS = 25
-# What a probe writes to learn why a video could not be written: more than FFmpeg's 32 KB
-# write buffer, whose failed flush is what cut the video short.
-PROBE_BYTES = 1 << 16
 
 SkipCallback = Callable[[int, str], None]
-
-
-class VideoError(PainterlyError):
-    """A video that cannot be read as frames or cannot be written."""
 
 
 def _number_key(path: str) -> tuple:
@@ -237,26 +229,3 @@ def _timing(location: str, fps: float) -> tuple[Fraction, Fraction, float]:
         pass
     rate = Fraction(fps).limit_denominator(1001)
     return rate, Fraction(1, 1000), 0.0
-
-
-def os_reason(error: OSError) -> str:
-    """An OS error's reason as our messages put it: "no space left on device"."""
-    reason = error.strerror or str(error)
-    return reason[:1].lower() + reason[1:]
-
-
-def write_failure(folder: Path) -> str | None:
-    """Why a file cannot be written in ``folder`` now, in an error's words ("no space left on
-    device"), found by writing :data:`PROBE_BYTES` to a temporary; None if it can."""
-    probe = Path(folder) / f".painterly-vec.{secrets.token_hex(4)}.probe"
-    try:
-        handle = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        with os.fdopen(handle, "wb") as file:  # buffered: it writes on after a short write
-            file.write(bytes(PROBE_BYTES))
-            file.flush()
-            os.fsync(file.fileno())
-    except OSError as error:
-        return os_reason(error)
-    finally:
-        probe.unlink(missing_ok=True)
-    return None

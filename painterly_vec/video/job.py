@@ -31,14 +31,14 @@ from typing import Any
 import numpy as np
 
 from ..algorithm.settings import PaintSettings
-from ..base.files import write_text_atomic
-from ..errors import Setting
+from ..base.files import write_failure, write_text_atomic
+from ..errors import Setting, VideoError
+from ..formats.codecs import Encoding
 from ..formats.strokes_npz import save_painting
+from ..formats.video_output import VideoOutput
 from ..run.engine import Engine, EngineLost, peak_memory_mb
-from .codecs import Encoding
 from .encode import Encoder
-from .frames import FrameSource, VideoError, write_failure
-from .output import VideoOutput
+from .frames import FrameSource
 from .painter import VideoPainter, check_at_least, check_coherence
 from .parts import (
     chunk_path,

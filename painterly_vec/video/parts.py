@@ -7,10 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..base.files import write_bytes_atomic, write_text_atomic
-from ..errors import Setting
+from ..base.files import os_reason, write_bytes_atomic, write_text_atomic
+from ..errors import Setting, VideoError
 from ..formats.images import encode_png
-from .frames import VideoError, os_reason
 from .segments import Segment
 
 

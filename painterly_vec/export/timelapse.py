@@ -3,7 +3,8 @@
 The frames come from one cairo canvas that each frame draws its next strokes onto, so a frame
 costs its own strokes, not the whole painting's; the last drawing frame is the painting as
 :meth:`~painterly_vec.strokes.model.Painting.render` draws it. An MP4 goes through the video mode's
-encoder (:mod:`.output`: H.264 at its defaults); a GIF through :class:`~.gif.GifWriter`.
+encoder (:mod:`~painterly_vec.formats.video_output`: H.264 at its defaults); a GIF through
+:class:`~painterly_vec.formats.gif.GifWriter`.
 
 Budgets: at most :data:`MAX_FRAMES` frames (two minutes at :data:`FPS` frames a second) and
 :data:`MAX_SIDE` pixels on a frame's longer side; one frame is held at a time, so memory does
@@ -185,7 +186,7 @@ def named_for(error: OSError | PainterlyError, temporary: Path,
 
 
 def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
-    from .output import VideoOutput
+    from ..formats.video_output import VideoOutput
 
     video = VideoOutput(target, FPS, (plan.width, plan.height))
     try:
@@ -199,8 +200,8 @@ def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
 
 
 def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float) -> None:
+    from ..formats.gif import GifWriter
     from ..strokes.raster import CairoCanvas
-    from .gif import GifWriter
 
     # The palette: the painting's colours (from its render, at most PALETTE_SIDE pixels
     # across: enough to find 254 colours, a fraction of the drawing's cost), its canvas exact.

@@ -19,8 +19,9 @@ import av
 import numpy as np
 from av.video.reformatter import Interpolation
 
+from ..base.files import write_failure
+from ..errors import VideoError
 from .codecs import ENCODER_THREADS, Codec, Container, Encoding, container_for
-from .frames import VideoError, write_failure
 
 if TYPE_CHECKING:
     from .sound import Soundtrack
