@@ -208,25 +208,33 @@ def test_a_batch_with_nothing_to_paint_gives_no_rate(small, tmp_path, capsys):
     assert "0 painted, 1 skipped" in err and "images/s" not in err
 
 
-def test_layer_previews_and_the_emphasis_map_are_written_with_the_outputs_or_not_at_all(
-        small, tmp_path, capsys, monkeypatch):
-    import painterly_vec.export.outputs as outputs
+def test_every_file_a_run_writes_is_written_with_the_others_or_not_at_all(small, tmp_path,
+                                                                          capsys, monkeypatch):
+    import painterly_vec.export.timelapse as timelapse
 
     photo, _ = small
     layers, emphasis = tmp_path / "layers", tmp_path / "map.png"
-    command = ["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--layers-dir", str(layers),
-               "--emphasis", "auto", "--emphasis-out", str(emphasis), "-q"]
+    written = [tmp_path / "a.svg", tmp_path / "a.png", emphasis, tmp_path / "t.gif",
+               tmp_path / "self.svg"]
+    command = ["paint", str(photo), "-o", str(tmp_path / "a.svg"), "--png", str(tmp_path / "a.png"),
+               "--layers-dir", str(layers), "--emphasis", "auto", "--emphasis-out",
+               str(emphasis), "--timelapse", str(tmp_path / "t.gif"), "--animated-svg",
+               str(tmp_path / "self.svg"), "--timelapse-seconds", "0.2", "-q"]
+    encode = timelapse.encode_timelapse
 
-    def full_disk(files):
-        raise OSError(28, "No space left on device", str(files[0][0]))
+    def disk_full_halfway(painting, path, plan, hold):  # the encoder fails after some frames
+        path.write_bytes(b"GIF89a")
+        raise OSError(28, "No space left on device", str(path))
 
     with monkeypatch.context() as patched:
-        patched.setattr(outputs, "write_all_atomic", full_disk)
+        patched.setattr(timelapse, "encode_timelapse", disk_full_halfway)
         assert main(command) == 1
-    assert "No space left" in capsys.readouterr().err
-    assert not list(layers.glob("*.png")) and not emphasis.exists()
-    assert not (tmp_path / "a.svg").exists()
+    err = capsys.readouterr().err
+    assert "No space left" in err and "t.gif" in err and ".tmp" not in err
+    assert not any(path.exists() for path in written) and not list(layers.glob("*"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["layers"]  # no temporary left
+    assert timelapse.encode_timelapse is encode
     assert main(command) == 0  # and with room, all of them
     assert sorted(p.name for p in layers.iterdir()) == ["layer_1.png", "layer_2.png",
                                                         "layer_3.png"]
-    assert emphasis.is_file() and (tmp_path / "a.svg").is_file()
+    assert all(path.is_file() for path in written)

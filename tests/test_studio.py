@@ -416,7 +416,8 @@ def test_studio_errors_are_one_line(capsys, tmp_path, monkeypatch):
 
 def test_a_speed_without_pens_waits_for_them_and_then_counts(impressionist):
     from painterly_vec.algorithm.settings import PaintSettings
-    from painterly_vec.studio.jobs import Done, Photo, Settings
+    from painterly_vec.export.pipeline import Photo
+    from painterly_vec.studio.jobs import Done, Settings
     from painterly_vec.studio.outputs import plot_estimate
 
     photo = Photo(image=impressionist.render(), name="photo.png")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import secrets
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 
@@ -20,9 +21,14 @@ def write_text_atomic(path: Path, text: str) -> None:
     write_bytes_atomic(path, text.encode("utf-8"))
 
 
-def write_all_atomic(outputs: list[tuple[Path, bytes]]) -> None:
+Writer = Callable[[Path], None]  # writes a whole file at the path it is given
+
+
+def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
     """Write several files so that a failure to write any of them changes none.
 
+    A file is given as its bytes, or as a function that writes it (an encoder that streams
+    its frames to disk) at the temporary path it is given, which keeps the target's suffix.
     Every file goes to its temporary first; only when all are on disk are they renamed over
     their targets, one after the other (a rename within a folder does not run out of space).
     An ``OSError`` names the target whose temporary could not be written.
@@ -31,7 +37,13 @@ def write_all_atomic(outputs: list[tuple[Path, bytes]]) -> None:
     try:
         for path, data in outputs:
             path = Path(path)
-            temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+            hidden = f".{path.name}.{secrets.token_hex(4)}.tmp"
+            if callable(data):
+                temporary = path.with_name(hidden + path.suffix)
+                written.append((temporary, path))
+                data(temporary)
+                continue
+            temporary = path.with_name(hidden)
             written.append((temporary, path))
             try:
                 # Mode 0o666 lets the umask give the file the permissions any new file gets.

@@ -21,7 +21,7 @@ from ..algorithm.worksize import WORK_SIZE
 from ..base.files import real_path, write_bytes_atomic
 from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from ..export.options import OutputOptions
-from ..export.outputs import KINDS, Export
+from ..export.outputs import KINDS
 from ..formats.images import IMAGE_SUFFIXES, read_image_bytes
 from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
 from ..style import Style, load_style
@@ -143,24 +143,20 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
     The output is the same, byte for byte, in any process on any machine.
     """
     from ..algorithm.emphasis import decode_map, fit_map
-    from ..formats.images import decode_photo
+    from ..export.pipeline import paint_photo, read_photo
 
     max_pixels = settings.options.max_pixels
-    image, note = decode_photo(data, name, max_pixels)
-    export = Export.prepare(settings.options, image.shape[1], image.shape[0],
-                            seed=settings.paint.seed, radii=settings.paint.style.radii,
-                            png="png" in settings.outputs)
+    photo = read_photo(data, name, max_pixels)
     emphasis: np.ndarray | None = None
-    notes = [note] if note else []
+    map_notes: list[str] = []
     if emphasis_file is not None:  # as paint --emphasis FILE reads it
         map_name, map_data = emphasis_file
         emphasis, map_notes = fit_map(decode_map(map_data, map_name, max_pixels),
-                                      image.shape[0], image.shape[1],
-                                      f"emphasis map {map_name!r}")
-        notes += map_notes
-    painting, _ = settings.paint.paint(image, emphasis=emphasis)
-    files = export.encode(export.build(painting), settings.outputs)
-    return {"files": files, "strokes": painting.stroke_count,
+                                      photo.height, photo.width, f"emphasis map {map_name!r}")
+    painted = paint_photo(photo, settings.paint, settings.options,
+                          png="png" in settings.outputs, emphasis=emphasis)
+    notes = [*painted.notes, *map_notes]
+    return {"files": painted.encode(settings.outputs), "strokes": painted.painting.stroke_count,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 

@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-import numpy as np
-
 from ..base.files import real_path
-from .common import PROG, UsageError, check_output
+from .common import UsageError, check_output
 
 
 def add_emphasis_out(parser: argparse.ArgumentParser) -> None:
@@ -42,28 +39,3 @@ def check_emphasis_file(args: argparse.Namespace) -> None:
         from ..algorithm.emphasis import load_map
 
         load_map(Path(args.emphasis), args.max_pixels)
-
-
-def read_emphasis(args: argparse.Namespace, image: np.ndarray) -> np.ndarray | None:
-    """The emphasis map (the photo's size, 8-bit grey) the options name, its notes printed."""
-    if args.emphasis is None:
-        return None
-    from ..algorithm.emphasis import emphasis_map
-
-    spec = "auto" if args.emphasis == "auto" else Path(args.emphasis)
-    emphasis, notes = emphasis_map(spec, image, max_pixels=args.max_pixels)
-    if not args.quiet:
-        for note in notes:
-            print(f"{PROG}: note: {note}", file=sys.stderr)
-    return emphasis
-
-
-def emphasis_file(args: argparse.Namespace,
-                  emphasis: np.ndarray | None) -> list[tuple[Path, bytes]]:
-    """``--emphasis-out``'s file and its bytes (none if not asked), written with the other
-    outputs."""
-    if args.emphasis_out is None or emphasis is None:
-        return []
-    from ..algorithm.emphasis import encode_map
-
-    return [(Path(args.emphasis_out), encode_map(emphasis))]

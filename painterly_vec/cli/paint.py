@@ -25,13 +25,7 @@ from .common import (
     paint_settings,
     stdout,
 )
-from .emphasis import (
-    add_emphasis_out,
-    check_emphasis_options,
-    emphasis_file,
-    emphasis_inputs,
-    read_emphasis,
-)
+from .emphasis import add_emphasis_out, check_emphasis_options, emphasis_inputs
 from .timelapse import Watch, add_timelapse_options
 
 
@@ -74,45 +68,36 @@ def add_render_parser(commands) -> None:
     add_max_points(render)
 
 
-def _read_input(args: argparse.Namespace):
-    """The image to paint (8-bit RGB) and the name the summary gives it."""
-    from ..formats.images import decode_photo, example_image, read_image_bytes
+def _read_photo(args: argparse.Namespace):
+    """The photo to paint and the name the summary gives it; its note said."""
+    from ..export.pipeline import Photo, read_photo
+    from ..formats.images import example_image, read_image_bytes
 
     if args.input is None:
-        return example_image(args.example), args.example
+        return Photo(example_image(args.example), args.example), args.example
     # Read once: the frames are counted in these bytes, not in whatever the path is by then.
-    data = read_image_bytes(args.input, args.max_pixels)
-    image, note = decode_photo(data, str(args.input), args.max_pixels)
-    if note and not args.quiet:
-        print(f"{PROG}: note: {args.input} is {note}", file=sys.stderr)
-    return image, args.input.name
+    photo = read_photo(read_image_bytes(args.input, args.max_pixels), str(args.input),
+                       args.max_pixels)
+    if photo.note and not args.quiet:
+        _note(f"{args.input} is {photo.note}")
+    return photo, args.input.name
 
 
-class _LayerReport:
-    """After each layer: progress on a terminal, and the painting so far as a PNG if asked,
-    kept in ``files`` to be written with the other outputs (all of them or none)."""
+def _note(text: str) -> None:
+    print(f"{PROG}: note: {text}", file=sys.stderr)
 
-    def __init__(self, image_shape, style, total: int, show: bool, folder: Path | None):
-        self.total, self.show, self.folder = total, show, folder
-        self.files: list[tuple[Path, bytes]] = []
-        self.canvas = None
-        if folder is not None:
-            from ..strokes.raster import CairoCanvas
 
-            # One anti-aliased canvas, drawn on as the layers come, like the final render.
-            self.canvas = CairoCanvas(image_shape[1], image_shape[0], background=style.canvas)
+class _Progress:
+    """The layer being painted, on a terminal."""
+
+    def __init__(self, total: int, show: bool) -> None:
+        self.total, self.show = total, show
 
     def __call__(self, number: int, layer, reference) -> None:
         if self.show:
             sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
                              f"{len(layer)} strokes   ")
             sys.stderr.flush()
-        if self.canvas is not None and self.folder is not None:
-            from ..formats.images import encode_png
-
-            self.canvas.draw_layer(layer)
-            self.files.append((self.folder / f"layer_{number}.png",
-                               encode_png(self.canvas.to_rgb())))
 
     def done(self) -> None:
         if self.show:
@@ -120,7 +105,8 @@ class _LayerReport:
 
 
 def cmd_paint(args: argparse.Namespace) -> int:
-    from ..export.outputs import Export, Plot, pen_preview_paths
+    from ..export.outputs import Plot, pen_preview_paths
+    from ..export.pipeline import Targets, paint_photo, write_painted
 
     if (args.input is None) == (args.example is None):
         raise UsageError("give an INPUT image or --example NAME (one of them)")
@@ -132,36 +118,33 @@ def cmd_paint(args: argparse.Namespace) -> int:
     inputs = [args.input] if args.input is not None else []
     inputs += emphasis_inputs(args)
     outputs = _check_paint_outputs(args, style, inputs)
-    image, name = _read_input(args)
-    emphasis = read_emphasis(args, image)
-    export = Export.prepare(options, image.shape[1], image.shape[0], seed=args.seed,
-                            radii=style.radii, png=bool(outputs["png"]),
-                            pen_previews=args.pen_previews is not None)
-    watch = Watch.from_args(args, inputs, image.shape[1], image.shape[0],
+    photo, name = _read_photo(args)
+    watch = Watch.from_args(args, inputs, photo.width, photo.height,
                             [path for path in outputs.values() if path])
-    report = _LayerReport(image.shape, style, len(style.radii),
-                          show=not args.quiet and sys.stderr.isatty(), folder=args.layers_dir)
-    painting, budget = settings.paint(image, emphasis=emphasis, on_layer=report)
-    report.done()
+    progress = _Progress(len(style.radii), show=not args.quiet and sys.stderr.isatty())
+    painted = paint_photo(photo, settings, options, png=bool(outputs["png"]),
+                          pen_previews=args.pen_previews is not None,
+                          layer_pngs=args.layers_dir is not None, on_layer=progress,
+                          on_note=None if args.quiet else _note)
+    progress.done()
 
-    drawing = export.build(painting)
+    painting, drawing = painted.painting, painted.drawing
     plot = drawing if isinstance(drawing, Plot) else None
     if args.pen_previews is not None and plot is not None:
         for preview in pen_preview_paths(args.pen_previews, plot.groups):
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
-    page = export.page.attributes() if export.page else None
-    if args.layers_dir is not None:
-        args.layers_dir.mkdir(exist_ok=True)
-    with watch.written(painting, quiet=args.quiet, page=page):
-        written = export.write(drawing, outputs, pen_previews=args.pen_previews,
-                               keep=("svg",) if outputs["svg"] is None else (),
-                               also=[*report.files, *emphasis_file(args, emphasis)])
+    targets = Targets(outputs, pen_previews=args.pen_previews, layers=args.layers_dir,
+                      emphasis_map=args.emphasis_out, **watch.targets())
+    written = write_painted(painted, targets, keep=("svg",) if outputs["svg"] is None else ())
+    if not args.quiet:
+        for note in watch.notes(written.timelapse):
+            print(f"{PROG}: {note}", file=sys.stderr)
     if outputs["svg"] is None:
-        stdout().write(written["svg"].decode("utf-8"))
+        stdout().write(written.outputs["svg"].decode("utf-8"))
         sys.stdout.flush()
     if not args.quiet:
-        scale = _scale_note(image.shape, args.work_size, budget)
+        scale = _scale_note(photo.image.shape, args.work_size, painted.budget)
         extras = (args.timelapse, args.animated_svg, args.emphasis_out, args.layers_dir,
                   args.pen_previews if plot is not None else None)
         if not isinstance(drawing, Plot) and drawing is not painting:  # --visible-only
@@ -216,7 +199,7 @@ def _print_plot(plot) -> None:
         for line in plot.stats.lines():
             print(f"{PROG}: {line}", file=sys.stderr)
         for note in plot.pen_notes():
-            print(f"{PROG}: note: {note}", file=sys.stderr)
+            _note(note)
 
 
 def _print_summary(name, style, painting, elapsed, outputs, travel, scale="") -> None:

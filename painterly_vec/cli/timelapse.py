@@ -3,17 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
-import secrets
-import sys
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..base.files import real_path
-from ..errors import PainterlyError
-from .common import PROG, UsageError, check_output
+from .common import UsageError, check_output
 
 
 def add_timelapse_options(parser: argparse.ArgumentParser) -> None:
@@ -82,48 +77,25 @@ class Watch:
             check_seconds(watch.seconds)
         return watch
 
-    @contextmanager
-    def written(self, painting, *, quiet: bool,
-                page: tuple[str, str] | None = None) -> Iterator[None]:
-        """Make the timelapse and the animated SVG (at the printed size ``page``, the SVG's
-        width and height, if given) in temporary files, then run the block (the run's other
-        outputs) and rename them into place only if it ends well: like the other outputs, none
-        is replaced unless all could be written."""
-        made: list[tuple[Path, Path]] = []
+    def targets(self) -> dict:
+        """The :class:`~painterly_vec.export.pipeline.Targets` fields of what is asked for."""
+        from ..export.timelapse import Timelapse
+
+        timelapse = (None if self.timelapse is None else
+                     Timelapse(self.timelapse, self.seconds, self.hold, self.side))
+        return {"timelapse": timelapse, "animated_svg": self.animated_svg,
+                "seconds": self.seconds}
+
+    def notes(self, plan) -> list[str]:
+        """What the run says of the timelapse (its ``plan``) and the animated SVG written."""
+        from ..export.timelapse import FPS
+
         notes = []
-        try:
-            if self.timelapse is not None:
-                from ..export.timelapse import FPS, named_for, write_timelapse
-
-                made.append((_temporary(self.timelapse), self.timelapse))
-                try:
-                    plan = write_timelapse(painting, made[-1][0], seconds=self.seconds,
-                                           hold=self.hold, side=self.side)
-                except (OSError, PainterlyError) as error:
-                    raise named_for(error, *made[-1]) from None
-                held = f" + {plan.hold} held" if plan.hold else ""
-                frames = "frame" if plan.drawing + plan.hold == 1 else "frames"
-                notes.append(f"timelapse: {plan.drawing}{held} {frames} of {plan.width} x "
-                             f"{plan.height} at {FPS} a second -> {self.timelapse}")
-            if self.animated_svg is not None:
-                from ..base.files import write_text_atomic
-                from ..formats.svg_animation import animated_svg
-
-                made.append((_temporary(self.animated_svg), self.animated_svg))
-                width, height = page or (None, None)
-                write_text_atomic(made[-1][0], animated_svg(painting, seconds=self.seconds,
-                                                            width=width, height=height))
-                notes.append(f"animated SVG, {self.seconds:g} s -> {self.animated_svg}")
-            yield
-            for temporary, target in made:
-                os.replace(temporary, target)
-        finally:
-            for temporary, _ in made:
-                temporary.unlink(missing_ok=True)
-        for note in [] if quiet else notes:
-            print(f"{PROG}: {note}", file=sys.stderr)
-
-
-def _temporary(path: Path) -> Path:
-    """A hidden name beside ``path``, with its suffix (the encoder picks its codec by it)."""
-    return path.with_name(f".{path.name}.{secrets.token_hex(4)}.part{path.suffix}")
+        if self.timelapse is not None and plan is not None:
+            held = f" + {plan.hold} held" if plan.hold else ""
+            frames = "frame" if plan.drawing + plan.hold == 1 else "frames"
+            notes.append(f"timelapse: {plan.drawing}{held} {frames} of {plan.width} x "
+                         f"{plan.height} at {FPS} a second -> {self.timelapse}")
+        if self.animated_svg is not None:
+            notes.append(f"animated SVG, {self.seconds:g} s -> {self.animated_svg}")
+        return notes

@@ -309,25 +309,33 @@ class Export:
                               else painting_pdf(drawing, self.page))
         return outputs
 
-    def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
-              pen_previews: Path | None = None, keep: Sequence[str] = (),
-              also: Sequence[tuple[Path, bytes]] = ()) -> dict[str, bytes]:
-        """Write the outputs that ``targets`` names by kind (None: not asked), with a plot
-        one PNG per pen into the folder ``pen_previews`` (made if missing), and the files of
-        ``also`` (path, bytes: the layer previews, the emphasis map); returns the bytes of
-        each output written and of the kinds in ``keep``, made but not written (the SVG for
-        standard output). Nothing else is made: a PNG from stroke data builds no SVG text.
-
-        Every output is made, then written to a temporary file, before any is renamed into
-        place: a failure to make or write one leaves every old output as it was.
-        """
+    def files(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
+              pen_previews: Path | None = None,
+              keep: Sequence[str] = ()) -> tuple[list[tuple[Path, bytes]], dict[str, bytes]]:
+        """The files (path, bytes) of the outputs that ``targets`` names by kind (None: not
+        asked), with a plot one PNG per pen in the folder ``pen_previews``; and the bytes of
+        each output made, those written and the kinds in ``keep``, made but not written (the
+        SVG for standard output). Nothing else is made: a PNG from stroke data builds no SVG
+        text."""
         wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
         outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])))
-        files = [(path, outputs[kind]) for kind, path in wanted.items()] + list(also)
+        files = [(path, outputs[kind]) for kind, path in wanted.items()]
         if pen_previews is not None:
             if not isinstance(drawing, Plot):
                 raise _previews_need_a_plot()
             files += self._pen_previews(drawing, Path(pen_previews))
+        return files, outputs
+
+    def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
+              pen_previews: Path | None = None, keep: Sequence[str] = ()) -> dict[str, bytes]:
+        """Write the :meth:`files` of ``targets`` (the folder ``pen_previews`` made if it is
+        missing); returns the bytes of each output made.
+
+        Every output is made, then written to a temporary file, before any is renamed into
+        place: a failure to make or write one leaves every old output as it was.
+        """
+        files, outputs = self.files(drawing, targets, pen_previews=pen_previews, keep=keep)
+        if pen_previews is not None:
             Path(pen_previews).mkdir(exist_ok=True)
         write_all_atomic(files)
         return outputs

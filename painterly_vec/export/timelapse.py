@@ -127,6 +127,34 @@ def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.nda
         yield canvas.to_rgb()
 
 
+@dataclass(frozen=True)
+class Timelapse:
+    """A timelapse asked for: its file (``.mp4`` or ``.gif``), how long the strokes take to
+    appear, how long the finished painting is held, and the frames' longer side (None: the
+    painting's, at most :data:`MAX_SIDE`)."""
+
+    path: Path
+    seconds: float = DEFAULT_SECONDS
+    hold: float = DEFAULT_HOLD
+    side: int | None = None
+
+    def plan(self, width: int, height: int) -> TimelapsePlan:
+        """The frames of a ``width`` x ``height`` painting's timelapse; :class:`OptionError`
+        if over a budget."""
+        return plan_timelapse(width, height, Path(self.path).suffix, seconds=self.seconds,
+                              hold=self.hold, side=self.side)
+
+
+def encode_timelapse(painting: Painting, path: Path, plan: TimelapsePlan,
+                     hold: float = DEFAULT_HOLD) -> None:
+    """Encode the timelapse that ``plan`` makes into ``path`` itself (its suffix picks the
+    kind); :func:`write_timelapse` writes it whole instead, through a temporary."""
+    if Path(path).suffix.lower() == ".gif":
+        _write_gif(painting, plan, Path(path), hold)
+    else:
+        _write_mp4(painting, plan, Path(path))
+
+
 def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DEFAULT_SECONDS,
                     hold: float = DEFAULT_HOLD, side: int | None = None) -> TimelapsePlan:
     """Write a timelapse of ``painting`` being painted, its strokes appearing in painted order.
@@ -165,10 +193,7 @@ def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DE
                           hold=hold, side=side)
     temporary = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp{path.suffix}")
     try:
-        if path.suffix.lower() == ".gif":
-            _write_gif(painting, plan, temporary, hold)
-        else:
-            _write_mp4(painting, plan, temporary)
+        encode_timelapse(painting, temporary, plan, hold)
         os.replace(temporary, path)
     except (OSError, PainterlyError) as error:
         raise named_for(error, temporary, path) from None

@@ -74,27 +74,16 @@ def painterly_document(image: Path, settings: PaintSettings, *,
     way, as ``paint`` says it. Raises :class:`OptionError` for bad options and
     :class:`InputError` for an unusable image.
     """
-    from ..algorithm.emphasis import emphasis_map
-    from ..formats.images import decode_photo, read_image_bytes
+    from ..formats.images import read_image_bytes
     from .options import OutputOptions, PlotOptions
-    from .outputs import Export
+    from .pipeline import paint_photo, read_photo
 
     options = OutputOptions.parse(**plot)
     if options.plot is None:  # vpype takes lines: without pens, a layer a brush
-        options = replace(options, plot=PlotOptions(visible_only=plot.get("visible_only")),
+        options = replace(options, plot=PlotOptions(visible_only=options.visible_only or None),
                           visible_only=False)
-    rgb, note = decode_photo(read_image_bytes(Path(image), options.max_pixels), str(image),
-                             options.max_pixels)
-    notes = [note] if note else []
-    height, width = rgb.shape[:2]
-    export = Export.prepare(options, width, height, seed=settings.seed,
-                            radii=settings.style.radii)
-    found = None
-    if settings.emphasis is not None:
-        found, map_notes = emphasis_map(settings.emphasis, rgb)
-        notes += map_notes
-    if on_note is not None:
-        for text in notes:
-            on_note(text)
-    painting, _ = settings.paint(rgb, emphasis=found)
-    return plot_document(export.build(painting))
+    photo = read_photo(read_image_bytes(Path(image), options.max_pixels), str(image),
+                       options.max_pixels)
+    if photo.note and on_note is not None:
+        on_note(photo.note)
+    return plot_document(paint_photo(photo, settings, options, on_note=on_note).drawing)

@@ -19,12 +19,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from ..algorithm.settings import PaintSettings
 from ..base.text import slug
 from ..errors import OptionError, PainterlyError, Setting, shown
 from ..export.option_table import LABELS, Option, studio_options
+from ..export.pipeline import Photo, paint_photo
 from ..strokes.model import Layer, Painting
 from ..strokes.svg import canvas_markup, document_head, layer_group
 from ..style import Style
@@ -59,24 +58,6 @@ def release_freed_memory() -> None:
 
 class Cancelled(Exception):
     """Raised in ``on_layer`` to stop a painting that nobody waits for any more."""
-
-
-@dataclass(frozen=True, eq=False)
-class Photo:
-    """An image to paint, as the command line would read it; ``note`` says what was done to
-    it (grey made RGB, first frame of several), ``name`` is the file's name, for messages."""
-
-    image: np.ndarray
-    name: str
-    note: str = ""
-
-    @property
-    def width(self) -> int:
-        return int(self.image.shape[1])
-
-    @property
-    def height(self) -> int:
-        return int(self.image.shape[0])
 
 
 @dataclass(frozen=True)
@@ -209,7 +190,7 @@ class Studio:
                          "markup": layer_group(layer, number)})
 
                 settings = job.settings
-                painting, _ = settings.paint.paint(job.photo.image, on_layer=on_layer)
+                painting = paint_photo(job.photo, settings.paint, on_layer=on_layer).painting
             finally:
                 self.painters.release()
                 release_freed_memory()

@@ -28,11 +28,12 @@ from ..base.hexcolors import hex_color
 from ..base.limits import max_file_bytes
 from ..errors import InputError, OptionError, PainterlyError
 from ..export.option_table import described, studio_options
-from ..formats.images import EXAMPLES, decode_photo, encode_png, example_image
+from ..export.pipeline import Photo, read_photo
+from ..formats.images import EXAMPLES, encode_png, example_image
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.pens import pens_from_toml
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
-from .jobs import Photo, Settings, Studio, error_message
+from .jobs import Settings, Studio, error_message
 from .outputs import DOWNLOADS, download, plot_estimate
 from .safety import HostRule, SameOrigin
 
@@ -204,11 +205,10 @@ class _Api:
             async with _slot(self.uploads, f"the studio is reading {UPLOADS} photos"):
                 data = await read_body(request, max_file_bytes(self.studio.max_pixels),
                                        f"input {name!r}")
-                image, note = await asyncio.to_thread(decode_photo, data, name,
-                                                      self.studio.max_pixels)
+                photo = await asyncio.to_thread(read_photo, data, name,
+                                                self.studio.max_pixels)
         except (PainterlyError, MemoryError) as error:
             return _failure(error)
-        photo = Photo(image, name, note)
         return JSONResponse({"id": self.studio.photos.add(photo), **_photo_info(photo)},
                             headers=HEADERS)
 

@@ -1,0 +1,214 @@
+"""From a photograph to every file of its painting: the steps ``paint``, batch, the vpype
+plugin and the studio share.
+
+:func:`read_photo` decodes a photo's bytes through the one photo decoder and keeps its note;
+:func:`paint_photo` checks the outputs asked for against the photo's size, makes the emphasis
+map, paints, and builds what the outputs draw (the painting or its plot); :func:`write_painted`
+makes every file asked for (SVG, PNG, PDF, stroke data, pen previews, the PNG after each
+layer, the emphasis map, the timelapse, the self-drawing SVG) and commits them in one atomic
+write: all of them or none, the old files kept when one fails.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..algorithm.settings import LayerCallback, PaintSettings
+from ..base.files import Writer, write_all_atomic
+from ..base.limits import DEFAULT_MAX_PIXELS
+from ..formats.svg_animation import DEFAULT_SECONDS
+from .options import OutputOptions
+from .outputs import Drawing, Export
+from .timelapse import Timelapse, TimelapsePlan
+
+if TYPE_CHECKING:
+    from ..algorithm.budget import Budget
+    from ..strokes.model import Layer, Painting
+
+__all__ = ["Painted", "Photo", "Targets", "Written", "paint_photo", "read_photo",
+           "write_painted"]
+
+
+@dataclass(frozen=True, eq=False)
+class Photo:
+    """An image to paint (8-bit RGB), the name messages give it, and what the decoder did to
+    it (``note``: grey made RGB, the first frame of several; empty if nothing)."""
+
+    image: np.ndarray
+    name: str
+    note: str = ""
+
+    @property
+    def width(self) -> int:
+        return int(self.image.shape[1])
+
+    @property
+    def height(self) -> int:
+        return int(self.image.shape[0])
+
+
+def read_photo(data: bytes, name: str, max_pixels: int = DEFAULT_MAX_PIXELS) -> Photo:
+    """The photo in the bytes of the image file ``name``, decoded within ``max_pixels``
+    (:class:`InputError` if it cannot be used)."""
+    from ..formats.images import decode_photo
+
+    image, note = decode_photo(data, name, max_pixels)
+    return Photo(image, name, note)
+
+
+@dataclass(frozen=True, eq=False)
+class Painted:
+    """A photo painted: its export, the painting, what the outputs draw (the painting or its
+    plot), what a stroke budget chose, the emphasis map used, the PNG of the painting after
+    each layer (when asked) and the notes on the photo and the map."""
+
+    photo: Photo
+    export: Export
+    painting: Painting
+    drawing: Drawing
+    budget: Budget | None = None
+    emphasis: np.ndarray | None = None
+    layers: tuple[bytes, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    def encode(self, kinds: Sequence[str]) -> dict[str, bytes]:
+        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
+        return self.export.encode(self.drawing, kinds)
+
+
+def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | None = None, *,
+                png: bool = False, pen_previews: bool = False, layer_pngs: bool = False,
+                emphasis: np.ndarray | None = None, on_layer: LayerCallback | None = None,
+                on_note: Callable[[str], None] | None = None) -> Painted:
+    """Paint ``photo`` with ``settings`` for the outputs of ``options``.
+
+    Every check of the outputs against the photo's size comes first (:class:`OptionError`,
+    before any painting: ``png`` and ``pen_previews`` say those outputs are asked for). The
+    emphasis map is ``emphasis`` when given (a map already made), else the one
+    ``settings.emphasis`` names; ``on_note(text)`` hears its notes as they come. With
+    ``layer_pngs``, the painting after each layer is kept as a PNG. ``on_layer`` is called
+    after each layer, as :func:`~painterly_vec.algorithm.painter.paint` calls it.
+    """
+    options = options or OutputOptions()
+    export = Export.prepare(options, photo.width, photo.height, seed=settings.seed,
+                            radii=settings.style.radii, png=png, pen_previews=pen_previews)
+    notes = [photo.note] if photo.note else []
+    if emphasis is None and settings.emphasis is not None:
+        from ..algorithm.emphasis import emphasis_map
+
+        emphasis, map_notes = emphasis_map(settings.emphasis, photo.image,
+                                           max_pixels=options.max_pixels)
+        for note in map_notes:
+            if on_note is not None:
+                on_note(note)
+        notes += map_notes
+    layers = _LayerPngs(photo, settings) if layer_pngs else None
+
+    def each_layer(number: int, layer: Layer, reference: object) -> None:
+        if on_layer is not None:
+            on_layer(number, layer, reference)
+        if layers is not None:
+            layers.add(layer)
+
+    painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer)
+    return Painted(photo, export, painting, export.build(painting), budget, emphasis,
+                   tuple(layers.pngs) if layers is not None else (), tuple(notes))
+
+
+class _LayerPngs:
+    """The painting after each layer as a PNG: one antialiased canvas of the photo's size,
+    drawn on as the layers come, as the final render draws them."""
+
+    def __init__(self, photo: Photo, settings: PaintSettings) -> None:
+        from ..strokes.raster import CairoCanvas
+
+        self.canvas = CairoCanvas(photo.width, photo.height, background=settings.style.canvas)
+        self.pngs: list[bytes] = []
+
+    def add(self, layer: Layer) -> None:
+        from ..formats.images import encode_png
+
+        self.canvas.draw_layer(layer)
+        self.pngs.append(encode_png(self.canvas.to_rgb()))
+
+
+@dataclass(frozen=True)
+class Targets:
+    """Where a painting's files go (None: not written): the outputs by kind, the folders of
+    the pen previews and of the PNG after each layer (``layer_<n>.png``), the emphasis map's
+    PNG, a timelapse, and the self-drawing SVG with its strokes drawn in ``seconds``."""
+
+    outputs: dict[str, Path | None] = field(default_factory=dict)
+    pen_previews: Path | None = None
+    layers: Path | None = None
+    emphasis_map: Path | None = None
+    timelapse: Timelapse | None = None
+    animated_svg: Path | None = None
+    seconds: float = DEFAULT_SECONDS
+
+
+@dataclass(frozen=True)
+class Written:
+    """What :func:`write_painted` made: each output's bytes by kind, and the timelapse's plan
+    (None without one)."""
+
+    outputs: dict[str, bytes]
+    timelapse: TimelapsePlan | None = None
+
+
+def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = ()) -> Written:
+    """Make every file ``targets`` names and write them in one atomic write: each goes to a
+    temporary beside it first, and only when all are there are they renamed into place, so
+    a failure to make or write any one leaves every old file as it was. ``keep`` names
+    outputs made but not written (the SVG for standard output)."""
+    painting, page = painted.painting, painted.export.page
+    # The largest first: a disk without room for the timelapse fails before the rest.
+    files: list[tuple[Path, bytes | Writer]] = []
+    plan = None
+    if targets.timelapse is not None:
+        plan = targets.timelapse.plan(painting.width, painting.height)
+        files.append((Path(targets.timelapse.path), _timelapse_writer(painting, targets, plan)))
+    if targets.animated_svg is not None:
+        from ..formats.svg_animation import animated_svg
+
+        width, height = page.attributes() if page else (None, None)
+        files.append((Path(targets.animated_svg),
+                      animated_svg(painting, seconds=targets.seconds, width=width,
+                                   height=height).encode("utf-8")))
+    made, outputs = painted.export.files(painted.drawing, targets.outputs,
+                                         pen_previews=targets.pen_previews, keep=keep)
+    files += made
+    if targets.layers is not None:
+        files += [(Path(targets.layers) / f"layer_{number}.png", png)
+                  for number, png in enumerate(painted.layers, start=1)]
+    if targets.emphasis_map is not None and painted.emphasis is not None:
+        from ..algorithm.emphasis import encode_map
+
+        files.append((Path(targets.emphasis_map), encode_map(painted.emphasis)))
+    for folder in (targets.pen_previews, targets.layers):
+        if folder is not None:
+            Path(folder).mkdir(exist_ok=True)
+    write_all_atomic(files)
+    return Written(outputs, plan)
+
+
+def _timelapse_writer(painting: Painting, targets: Targets, plan: TimelapsePlan) -> Writer:
+    """The timelapse encoded into the temporary it is given; its errors name the target."""
+    from ..errors import PainterlyError
+    from .timelapse import encode_timelapse, named_for
+
+    timelapse = targets.timelapse
+    assert timelapse is not None
+
+    def write(temporary: Path) -> None:
+        try:
+            encode_timelapse(painting, temporary, plan, timelapse.hold)
+        except (OSError, PainterlyError) as error:
+            raise named_for(error, temporary, Path(timelapse.path)) from None
+
+    return write
