@@ -144,7 +144,7 @@ def cmd_paint(args: argparse.Namespace) -> int:
         stdout().write(written.outputs["svg"].decode("utf-8"))
         sys.stdout.flush()
     if not args.quiet:
-        scale = _scale_note(photo.image.shape, args.work_size, painted.budget)
+        scale = _scale_note(photo.image.shape, settings.work_size, painted.budget)
         extras = (args.timelapse, args.animated_svg, args.emphasis_out, args.layers_dir,
                   args.pen_previews if plot is not None else None)
         if not isinstance(drawing, Plot) and drawing is not painting:  # --visible-only

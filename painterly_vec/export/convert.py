@@ -17,6 +17,7 @@ from ..base.limits import (
 from ..base.page import CSS_DPI, check_dpi, parse_length
 from ..errors import InputError, OptionError, Setting
 from ..strokes.raster import MAX_SIDE
+from .option_table import options
 from .options import OutputOptions, PageOptions
 from .outputs import Drawing, Export
 
@@ -69,8 +70,7 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
 
 
 # The options of stroke data only: a plot's, in the order an error names the first given.
-PLOT_KEYWORDS = ("pens", "plot_order", "fill_pen", "speed", "visible_only", "refill", "well",
-                 "axidraw", "pen_height", "pen_previews")
+PLOT_KEYWORDS = (*(option.name for option in options("plot")), "pen_previews")
 
 
 def needs_the_strokes(name: str) -> OptionError:

@@ -68,11 +68,11 @@ def painterly_document(image: Path, settings: PaintSettings, *,
     """The painting of ``image`` with ``settings`` as a vpype Document of plotter layers, in
     plotting order.
 
-    ``plot`` holds the print and plot options as typed (those of
-    :meth:`~painterly_vec.export.options.OutputOptions.parse`: ``size``, ``pens``,
-    ``fill_pen``, ...); ``on_note(text)`` hears what was done to the photo and the map on the
-    way, as ``paint`` says it. Raises :class:`OptionError` for bad options and
-    :class:`InputError` for an unusable image.
+    ``plot`` holds the print and plot options as typed (the keywords of
+    :meth:`~painterly_vec.export.options.OutputOptions.parse`, named in
+    :mod:`~painterly_vec.export.option_table`); ``on_note(text)`` hears what was done to the
+    photo and the map on the way, as ``paint`` says it. Raises :class:`OptionError` for bad
+    options and :class:`InputError` for an unusable image.
     """
     from ..formats.images import read_image_bytes
     from .options import OutputOptions, PlotOptions

@@ -21,7 +21,7 @@ DEFAULT_PEN_MM = 0.5
 class Pen:
     """A plotter pen: a name, an ink colour (RGB 0..255) and a line width in millimetres.
 
-    ``width_mm`` None means the width is set elsewhere (``fill_pen`` or the default).
+    ``width_mm`` None means the width is set elsewhere (the fill pen's, or the default).
     """
 
     name: str
