@@ -3,13 +3,25 @@
 from __future__ import annotations
 
 import inspect
+import os
 
-import numpy as np
+# Each xdist worker has one core's share: BLAS and OpenCV threads of their own would only
+# wait for each other (OpenBLAS spins) and slow both workers down. The outputs are the same
+# bytes on any number of threads (tested), so this changes only the time.
+if "PYTEST_XDIST_WORKER" in os.environ:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
 import pytest
 import skimage.data
 from skimage.transform import resize
 
 import painterly_vec as pv
+
+if "PYTEST_XDIST_WORKER" in os.environ:
+    cv2.setNumThreads(1)
 
 
 def small_photo(name: str, size: int = 128) -> np.ndarray:
