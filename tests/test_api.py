@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 import painterly_vec
 
 
@@ -29,14 +31,21 @@ def test_listing_styles_does_not_import_opencv_or_cairo():
     assert result.stdout.strip().splitlines()[-1] == "False False"
 
 
-def test_every_public_function_and_value_class_has_its_numpydoc_sections():
+@pytest.mark.parametrize("module", ["painterly_vec", "painterly_vec.batch",
+                                    "painterly_vec.export", "painterly_vec.style",
+                                    "painterly_vec.studio"])
+def test_every_public_function_and_value_class_has_its_numpydoc_sections(module):
+    import importlib
     import inspect
 
-    for name in painterly_vec.__all__:
-        value = getattr(painterly_vec, name)
+    package = importlib.import_module(module)
+    for name in package.__all__:
+        value = getattr(package, name)
+        if not (inspect.isfunction(value) or isinstance(value, type)):
+            continue  # constants: their comment is their documentation
         if isinstance(value, type) and issubclass(value, Exception):
             continue  # errors: their message is their documentation
         doc = inspect.getdoc(value) or ""
         sections = ["Parameters", "Examples"] + ([] if isinstance(value, type) else ["Returns"])
         missing = [section for section in sections if f"{section}\n---" not in doc]
-        assert not missing, (name, missing)
+        assert not missing, (module, name, missing)

@@ -56,7 +56,32 @@ class BatchSettings:
 
 @dataclass(frozen=True)
 class ImageResult:
-    """One image of a batch: ``status`` is "painted", "skipped" or "failed"."""
+    """One image of a batch.
+
+    Parameters
+    ----------
+    source : Path
+        The image.
+    status : str
+        "painted", "skipped" (its outputs were there) or "failed".
+    outputs : tuple of Path
+        The files written.
+    strokes : int
+        The painting's strokes.
+    note : str, optional
+        What was done to the image or its map on the way (a CMYK JPEG converted, ...).
+    error : str, optional
+        Why it failed, in one line.
+    peak_mb : float
+        The peak memory of the process that painted it.
+    error_parts : tuple
+        ``error`` in parts, for a front end to name the settings it names.
+
+    Examples
+    --------
+    >>> ImageResult(Path("a.png"), "skipped").outputs
+    ()
+    """
 
     source: Path
     status: str
@@ -73,8 +98,23 @@ class ImageResult:
 class BatchReport:
     """What a batch did, image by image, and how long it took.
 
-    ``stopped`` says why the batch ended before every image was painted (its engine was lost:
-    a Dask scheduler went away); ``unfinished`` images then have no result.
+    Parameters
+    ----------
+    results : list of ImageResult
+        Each image's result, in the order they were known.
+    seconds : float
+        The batch's time.
+    stopped : str, optional
+        Why the batch ended before every image was painted (its engine was lost: a Dask
+        scheduler went away).
+    unfinished : int
+        The images that then have no result.
+
+    Examples
+    --------
+    >>> report = BatchReport([ImageResult(Path("a.png"), "failed", error="empty")])
+    >>> report.failed, report.count("painted")
+    (1, 0)
     """
 
     results: list[ImageResult] = field(default_factory=list)
@@ -96,9 +136,34 @@ class BatchReport:
 
 
 def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
-    """The images that files, folders (their images, not sub-folders) and globs name, in the
-    order given, each once. An :class:`InputError` for a name that matches nothing, an
-    :class:`OptionError` for two images of one stem (they would write the same outputs)."""
+    """The images that files, folders and globs name, in the order given, each once.
+
+    Parameters
+    ----------
+    inputs : sequence of str or Path
+        Image files, folders (their images, not sub-folders) and glob patterns.
+
+    Returns
+    -------
+    list of Path
+        Each image once (a file named twice, or through a link, under its first name).
+
+    Raises
+    ------
+    InputError
+        For a name that matches nothing.
+    OptionError
+        For two images of one stem: they would write the same outputs.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> for name in ("b.png", "a.jpg", "notes.txt"):
+    ...     _ = (folder / name).write_bytes(b"")
+    >>> [path.name for path in collect_images([folder])]
+    ['a.jpg', 'b.png']
+    """
     found: list[Path] = []
     for given in inputs:
         path = Path(given)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import PainterlyError
@@ -32,9 +33,9 @@ def cmd_studio(args: argparse.Namespace) -> int:
         import uvicorn  # noqa: F401
     except ImportError:
         raise PainterlyError(INSTALL) from None
-    from ..formats.images import decode_photo, read_image_bytes
+    from ..export.pipeline import read_photo
+    from ..formats.images import read_image_bytes
     from ..studio import is_loopback, serve
-    from ..studio.jobs import Photo
     from .common import UsageError
 
     if not 0 <= args.port <= 65535:
@@ -44,9 +45,9 @@ def cmd_studio(args: argparse.Namespace) -> int:
                          "0.0.0.0 to listen on every address")
     photo = None
     if args.photo is not None:
-        data = read_image_bytes(args.photo, args.max_pixels)
-        image, note = decode_photo(data, str(args.photo), args.max_pixels)
-        photo = Photo(image, args.photo.name, note)
+        photo = read_photo(read_image_bytes(args.photo, args.max_pixels), str(args.photo),
+                           args.max_pixels)
+        photo = replace(photo, name=args.photo.name)  # the page shows the file's own name
 
     def announce(url: str) -> None:
         if not is_loopback(args.host):

@@ -27,12 +27,39 @@ def render_file(source: Path, target: Path, *, options: OutputOptions | None = N
                 max_points: int = DEFAULT_MAX_POINTS) -> Drawing | None:
     """Convert a painting we wrote, as stroke data (.json) or SVG, to SVG, PNG or PDF.
 
-    The output's kind follows its suffix. Stroke data keeps the printed size it records unless
-    ``options`` give another, and takes every option ``paint`` takes (the same options and
-    seed give the same bytes as ``paint`` wrote); an SVG keeps its own size and can only be
-    drawn as it is. ``options.page.dpi`` sets the resolution of a PNG, which may have at most
-    ``options.max_pixels`` pixels. Stroke data of more than ``max_points`` points is refused
-    before it is parsed. Returns what was drawn from stroke data (the painting or its plot).
+    Parameters
+    ----------
+    source : Path
+        Stroke data, which takes every option ``paint`` takes (the same options and seed give
+        the same bytes as ``paint`` wrote) and keeps the printed size it records unless
+        ``options`` give another; or an SVG, drawn as it is at its own size.
+    target : Path
+        The output; its suffix (.svg, .png, .pdf) is its kind.
+    options : OutputOptions, optional
+        The print and plot options; ``options.page.dpi`` sets a PNG's resolution, which may
+        have at most ``options.max_pixels`` pixels.
+    seed : int
+        The seed of ``pens = N``'s colours, as given to ``paint``.
+    pen_previews : Path, optional
+        A folder for one PNG per pen of a plot.
+    max_points : int
+        Stroke data of more points is refused before it is parsed.
+
+    Returns
+    -------
+    Painting, Plot or None
+        What was drawn from stroke data (None for an SVG).
+
+    Examples
+    --------
+    >>> import tempfile, numpy as np, painterly_vec as pv
+    >>> from painterly_vec.formats.strokes_json import painting_to_json
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> painting = pv.paint(np.full((24, 32, 3), 90, np.uint8), "pointillist")
+    >>> _ = (folder / "a.json").write_text(painting_to_json(painting))
+    >>> drawn = render_file(folder / "a.json", folder / "a.png")
+    >>> drawn.stroke_count == painting.stroke_count, (folder / "a.png").is_file()
+    (True, True)
     """
     source, target = Path(source), Path(target)
     options = options or OutputOptions()

@@ -26,9 +26,23 @@ Pens = int | tuple[Pen, ...] | PenPick
 
 @dataclass(frozen=True)
 class PageOptions:
-    """The printed size asked for: ``size`` the longer side, or ``width`` and/or ``height``
-    (see :func:`~painterly_vec.base.page.print_size`); ``dpi`` the PNG's dots per printed
-    inch (and alone, the printed size: a source pixel a dot)."""
+    """The printed size asked for (see :func:`~painterly_vec.base.page.print_size`).
+
+    Parameters
+    ----------
+    size : Length, optional
+        The longer side.
+    width, height : Length, optional
+        One side (the other keeps the aspect), or both: the page.
+    dpi : float, optional
+        The PNG's dots per printed inch; alone, also the printed size (a source pixel a dot).
+
+    Examples
+    --------
+    >>> page = PageOptions.parse(size="8in")
+    >>> page.given, page.print_size(400, 300).attributes()
+    (True, ('8in', '6in'))
+    """
 
     size: Length | None = None
     width: Length | None = None
@@ -63,16 +77,32 @@ class PageOptions:
 
 @dataclass(frozen=True)
 class PlotOptions:
-    """How a painting becomes a pen plot.
+    """How a painting becomes a pen plot (made by :meth:`OutputOptions.parse`).
 
-    ``pens`` is a pen count (colours found by k-means), pens of a set or file, a
-    :class:`PenPick` (K pens of a set, chosen for the painting), or None (a layer a brush,
-    each stroke in its own colour);
-    ``fill_pen_mm`` the width of the pen that fills each stroke with passes (None: strokes
-    drawn as centre lines); ``speed`` the pen-down speed (mm/s) the plot's time is estimated
-    at; ``visible_only`` cuts the paths to what later strokes leave visible (None: on for fill
-    passes only, see :attr:`cuts_hidden`); ``refill`` cuts each pen's plot into runs;
-    ``axidraw`` names the layers in AxiDraw's syntax.
+    Parameters
+    ----------
+    pens : int, tuple of Pen, PenPick or None
+        A pen count (colours found by k-means), pens of a set or file, K pens of a set
+        chosen for the painting, or None (a layer a brush, each stroke in its own colour).
+    fill_pen_mm : float, optional
+        The width of the pen that fills each stroke with passes (None: centre lines).
+    plot_order : bool
+        Order each layer's strokes to shorten pen-up travel.
+    speed : float
+        The pen-down speed (mm/s) the plot's time is estimated at.
+    visible_only : bool, optional
+        Cut the paths to what later strokes leave visible (None: on for fill passes only,
+        see :attr:`cuts_hidden`).
+    refill : Refill, optional
+        Cut each pen's plot into runs.
+    axidraw : AxiDraw, optional
+        Name the layers in AxiDraw's syntax.
+
+    Examples
+    --------
+    >>> plot = PlotOptions(pens=4, fill_pen_mm=0.5)
+    >>> plot.cuts_hidden, PlotOptions(pens=4).cuts_hidden
+    (True, False)
     """
 
     pens: Pens | None = None
@@ -95,10 +125,27 @@ class PlotOptions:
 
 @dataclass(frozen=True)
 class OutputOptions:
-    """Everything about a painting's outputs but their file names: the printed page, the plot
-    (None: the painting is written as it is), whether a painting that is no plot leaves out
-    the strokes later ones hide wholly (``visible_only``, see
-    :mod:`painterly_vec.strokes.visible`) and the most pixels a PNG may have."""
+    """Everything about a painting's outputs but their file names; read from text by
+    :meth:`parse`.
+
+    Parameters
+    ----------
+    page : PageOptions
+        The printed page.
+    plot : PlotOptions, optional
+        The plot (None: the painting is written as it is).
+    max_pixels : int
+        The most pixels a PNG may have.
+    visible_only : bool
+        A painting that is no plot leaves out the strokes later ones hide wholly (see
+        :mod:`painterly_vec.strokes.visible`).
+
+    Examples
+    --------
+    >>> options = OutputOptions.parse(size="200mm", pens="stabilo-point-88:4")
+    >>> options.plot.pens.count, OutputOptions.parse().plot is None
+    (4, True)
+    """
 
     page: PageOptions = PageOptions()
     plot: PlotOptions | None = None

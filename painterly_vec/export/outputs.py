@@ -66,10 +66,36 @@ class _Bands:
 
 @dataclass(frozen=True, eq=False)
 class Plot:
-    """A painting as a pen plot: its plotter layers (in source pixels, in plotting order), the
-    printed page, the pen-up travel in millimetres (None without plot order), what the plot
-    costs, the pens given that no stroke takes (``idle``: another pen of theirs is nearer
-    every stroke's colour) and, for ``SET:K``, the K asked for (``asked``)."""
+    """A painting as a pen plot, as :meth:`Export.build` makes it.
+
+    Parameters
+    ----------
+    painting : Painting
+        What is plotted.
+    groups : tuple of PlotGroup
+        The plotter layers, in source pixels, in plotting order.
+    page : PrintSize or None
+        The printed page.
+    units_per_mm : float
+        Source pixels per printed millimetre.
+    travel : Travel or None
+        The pen-up travel in millimetres before and after plot order (None without it).
+    stats : PlotStats
+        What the plot costs: pen-down length and time, per pen and in all.
+    idle : tuple of Pen
+        The pens given that no stroke takes (another pen is nearer every stroke's colour).
+    asked : int, optional
+        For ``pens = SET:K``, the K asked for.
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv
+    >>> painting = pv.paint(np.full((24, 32, 3), 90, np.uint8), "pointillist")
+    >>> export = Export.prepare(OutputOptions.parse(pens="1", size="40mm"), 32, 24)
+    >>> plot = export.build(painting)
+    >>> [group.name for group in plot.groups], plot.pen_notes()
+    (['pen 1'], [])
+    """
 
     painting: Painting
     groups: tuple[PlotGroup, ...]
@@ -143,8 +169,25 @@ class _Background:
 
 @dataclass(frozen=True, eq=False)
 class Export:
-    """The outputs of one ``width`` x ``height`` painting under ``options``; ``seed`` chooses
-    the colours of ``pens = N`` and the swaps of ``pens = SET:K``. Made by :meth:`prepare`."""
+    """The outputs of one painting; made by :meth:`prepare`, which checks them first.
+
+    Parameters
+    ----------
+    options : OutputOptions
+        The print and plot options.
+    width, height : int
+        The painting's size in source pixels.
+    seed : int
+        Chooses the colours of ``pens = N`` and the swaps of ``pens = SET:K``.
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv
+    >>> painting = pv.paint(np.full((24, 32, 3), 90, np.uint8), "pointillist")
+    >>> export = Export.prepare(OutputOptions.parse(size="40mm"), 32, 24, png=True)
+    >>> export.page.attributes(), sorted(export.encode(export.build(painting), ["svg", "png"]))
+    (('40mm', '30mm'), ['png', 'svg'])
+    """
 
     options: OutputOptions
     width: int

@@ -36,8 +36,25 @@ __all__ = ["Painted", "Photo", "Targets", "Written", "paint_photo", "read_photo"
 
 @dataclass(frozen=True, eq=False)
 class Photo:
-    """An image to paint (8-bit RGB), the name messages give it, and what the decoder did to
-    it (``note``: grey made RGB, the first frame of several; empty if nothing)."""
+    """An image to paint, as the command line reads it.
+
+    Parameters
+    ----------
+    image : ndarray
+        H x W x 3 uint8 RGB.
+    name : str
+        What messages call it (its file's name).
+    note : str
+        What the decoder did to it ("grey, painted as RGB", the first frame of several; empty if
+        nothing).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> photo = Photo(np.zeros((24, 32, 3), np.uint8), "black.png")
+    >>> photo.width, photo.height, photo.note
+    (32, 24, '')
+    """
 
     image: np.ndarray
     name: str
@@ -53,8 +70,35 @@ class Photo:
 
 
 def read_photo(data: bytes, name: str, max_pixels: int = DEFAULT_MAX_PIXELS) -> Photo:
-    """The photo in the bytes of the image file ``name``, decoded within ``max_pixels``
-    (:class:`InputError` if it cannot be used)."""
+    """The photo in the bytes of an image file, decoded as ``paint`` decodes it.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's bytes (PNG, JPEG, TIFF, WebP, ... as OpenCV and Pillow read them).
+    name : str
+        The file's name, for messages and to tell its kind.
+    max_pixels : int
+        Refuse images of more pixels, from the header, before decoding.
+
+    Returns
+    -------
+    Photo
+        8-bit RGB, with the decoder's note.
+
+    Raises
+    ------
+    InputError
+        If the bytes are no image that can be used (empty, truncated, too large).
+
+    Examples
+    --------
+    >>> import cv2, numpy as np
+    >>> data = cv2.imencode(".png", np.full((24, 32), 90, np.uint8))[1].tobytes()
+    >>> photo = read_photo(data, "grey.png")
+    >>> photo.image.shape, photo.note
+    ((24, 32, 3), 'grey, painted as RGB')
+    """
     from ..formats.images import decode_photo
 
     image, note = decode_photo(data, name, max_pixels)
@@ -63,9 +107,36 @@ def read_photo(data: bytes, name: str, max_pixels: int = DEFAULT_MAX_PIXELS) -> 
 
 @dataclass(frozen=True, eq=False)
 class Painted:
-    """A photo painted: its export, the painting, what the outputs draw (the painting or its
-    plot), what a stroke budget chose, the emphasis map used, the PNG of the painting after
-    each layer (when asked) and the notes on the photo and the map."""
+    """A photo painted, as :func:`paint_photo` gives it.
+
+    Parameters
+    ----------
+    photo : Photo
+        What was painted.
+    export : Export
+        Its outputs, checked against its size.
+    painting : Painting
+        The strokes.
+    drawing : Painting or Plot
+        What the outputs draw: the painting (or its visible strokes), or its pen plot.
+    budget : Budget, optional
+        What a stroke budget chose (None without one).
+    emphasis : ndarray, optional
+        The emphasis map used (H x W uint8), if any.
+    layers : tuple of bytes
+        The PNG of the painting after each layer, when asked.
+    notes : tuple of str
+        What was said of the photo and the map.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from painterly_vec.algorithm.settings import PaintSettings
+    >>> painted = paint_photo(Photo(np.full((24, 32, 3), 90, np.uint8), "grey"),
+    ...                       PaintSettings.parse("pointillist"))
+    >>> painted.drawing is painted.painting, sorted(painted.encode(["svg", "json"]))
+    (True, ['json', 'svg'])
+    """
 
     photo: Photo
     export: Export
@@ -85,14 +156,51 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
                 png: bool = False, pen_previews: bool = False, layer_pngs: bool = False,
                 emphasis: np.ndarray | None = None, on_layer: LayerCallback | None = None,
                 on_note: Callable[[str], None] | None = None) -> Painted:
-    """Paint ``photo`` with ``settings`` for the outputs of ``options``.
+    """Paint a photo for its outputs.
 
-    Every check of the outputs against the photo's size comes first (:class:`OptionError`,
-    before any painting: ``png`` and ``pen_previews`` say those outputs are asked for). The
-    emphasis map is ``emphasis`` when given (a map already made), else the one
-    ``settings.emphasis`` names; ``on_note(text)`` hears its notes as they come. With
-    ``layer_pngs``, the painting after each layer is kept as a PNG. ``on_layer`` is called
-    after each layer, as :func:`~painterly_vec.algorithm.painter.paint` calls it.
+    Every check of the outputs against the photo's size comes first, before any painting.
+
+    Parameters
+    ----------
+    photo : Photo
+        What to paint.
+    settings : PaintSettings
+        How: the style, seed, working size, emphasis and stroke budget.
+    options : OutputOptions, optional
+        The print and plot options of the outputs (by default, the painting as it is).
+    png, pen_previews : bool
+        Whether a PNG, or pen previews, will be asked for (so that their sizes are checked).
+    layer_pngs : bool
+        Keep the painting after each layer as a PNG (``Painted.layers``).
+    emphasis : ndarray, optional
+        An emphasis map already made, used instead of the one ``settings.emphasis`` names.
+    on_layer : callable, optional
+        ``on_layer(number, layer, reference)`` after each layer, as
+        :func:`~painterly_vec.algorithm.painter.paint` calls it (it may raise to stop).
+    on_note : callable, optional
+        ``on_note(text)`` hears the emphasis map's notes as they come.
+
+    Returns
+    -------
+    Painted
+        The painting, what its outputs draw, and what was made on the way.
+
+    Raises
+    ------
+    OptionError
+        If an output cannot be made for a photo of this size (a PNG too large, a fill pen
+        too thin for the brushes, pen previews without a plot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from painterly_vec.algorithm.settings import PaintSettings
+    >>> from painterly_vec.export.options import OutputOptions
+    >>> painted = paint_photo(Photo(np.full((24, 32, 3), 90, np.uint8), "grey"),
+    ...                       PaintSettings.parse("pointillist"),
+    ...                       OutputOptions.parse(pens="2"), layer_pngs=True)
+    >>> type(painted.drawing).__name__, len(painted.layers)
+    ('Plot', 2)
     """
     options = options or OutputOptions()
     export = Export.prepare(options, photo.width, photo.height, seed=settings.seed,
@@ -139,9 +247,31 @@ class _LayerPngs:
 
 @dataclass(frozen=True)
 class Targets:
-    """Where a painting's files go (None: not written): the outputs by kind, the folders of
-    the pen previews and of the PNG after each layer (``layer_<n>.png``), the emphasis map's
-    PNG, a timelapse, and the self-drawing SVG with its strokes drawn in ``seconds``."""
+    """Where a painting's files go; None: not written.
+
+    Parameters
+    ----------
+    outputs : dict
+        The outputs by kind ("svg", "png", "pdf", "json") and their paths.
+    pen_previews : Path, optional
+        The folder of one PNG per pen (a plot's).
+    layers : Path, optional
+        The folder of ``layer_<n>.png``, the painting after each layer.
+    emphasis_map : Path, optional
+        The emphasis map's PNG.
+    timelapse : Timelapse, optional
+        A video of the strokes being painted.
+    animated_svg : Path, optional
+        The SVG that paints itself, its strokes drawn in ``seconds``.
+    seconds : float
+        How long the self-drawing SVG takes.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> Targets({"svg": Path("a.svg"), "png": None}).outputs["svg"]
+    PosixPath('a.svg')
+    """
 
     outputs: dict[str, Path | None] = field(default_factory=dict)
     pen_previews: Path | None = None
@@ -154,18 +284,62 @@ class Targets:
 
 @dataclass(frozen=True)
 class Written:
-    """What :func:`write_painted` made: each output's bytes by kind, and the timelapse's plan
-    (None without one)."""
+    """What :func:`write_painted` made.
+
+    Parameters
+    ----------
+    outputs : dict
+        Each output's bytes by kind, those written and those kept.
+    timelapse : TimelapsePlan, optional
+        The timelapse's frames (None without one).
+
+    Examples
+    --------
+    >>> Written({"svg": b"<svg/>"}).timelapse is None
+    True
+    """
 
     outputs: dict[str, bytes]
     timelapse: TimelapsePlan | None = None
 
 
 def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = ()) -> Written:
-    """Make every file ``targets`` names and write them in one atomic write: each goes to a
-    temporary beside it first, and only when all are there are they renamed into place, so
-    a failure to make or write any one leaves every old file as it was. ``keep`` names
-    outputs made but not written (the SVG for standard output)."""
+    """Make every file ``targets`` names and write them in one atomic write.
+
+    Each file goes to a temporary beside it first, and only when all are there are they
+    renamed into place: a failure to make or write any one leaves every old file as it was.
+
+    Parameters
+    ----------
+    painted : Painted
+        What :func:`paint_photo` gave.
+    targets : Targets
+        Where each file goes.
+    keep : sequence of str
+        Outputs made but not written (the SVG for standard output).
+
+    Returns
+    -------
+    Written
+        Each output's bytes, and the timelapse's plan.
+
+    Raises
+    ------
+    OSError
+        Naming the file that could not be written (a full disk); no file was changed.
+
+    Examples
+    --------
+    >>> import tempfile, numpy as np
+    >>> from painterly_vec.algorithm.settings import PaintSettings
+    >>> painted = paint_photo(Photo(np.full((24, 32, 3), 90, np.uint8), "grey"),
+    ...                       PaintSettings.parse("pointillist"), layer_pngs=True)
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> written = write_painted(painted, Targets({"svg": folder / "a.svg"},
+    ...                                          layers=folder / "layers"))
+    >>> sorted(p.name for p in folder.rglob("*.*"))
+    ['a.svg', 'layer_1.png', 'layer_2.png']
+    """
     painting, page = painted.painting, painted.export.page
     # The largest first: a disk without room for the timelapse fails before the rest.
     files: list[tuple[Path, bytes | Writer]] = []

@@ -15,13 +15,29 @@ from collections.abc import Callable
 
 from ..base.limits import DEFAULT_MAX_PIXELS
 from ..errors import InputError
-from .jobs import Photo
+from ..export.pipeline import Photo
 
 __all__ = ["is_loopback", "serve"]
 
 
 def is_loopback(host: str) -> bool:
-    """Whether ``host`` is a name or address only this machine reaches."""
+    """Whether a host is a name or address only this machine reaches.
+
+    Parameters
+    ----------
+    host : str
+        A name or an IPv4 or IPv6 address, as ``--host`` takes it.
+
+    Returns
+    -------
+    bool
+        True for ``localhost`` and the loopback addresses (127.0.0.0/8, ::1).
+
+    Examples
+    --------
+    >>> is_loopback("127.0.0.1"), is_loopback("::1"), is_loopback("0.0.0.0")
+    (True, True, False)
+    """
     if host.lower() == "localhost":
         return True
     try:
@@ -54,10 +70,33 @@ def listen(host: str, port: int) -> socket.socket:
 def serve(*, host: str = "127.0.0.1", port: int = 8765, photo: Photo | None = None,
           open_browser: bool = True, max_pixels: int = DEFAULT_MAX_PIXELS,
           announce: Callable[[str], None] = print) -> None:
-    """Serve the studio on ``host``:``port`` until interrupted; ``announce`` is given its
-    address once it listens, and the default browser opens it unless ``open_browser`` is
-    false. ``photo`` is shown first; ``max_pixels`` bounds uploads as ``paint`` bounds its
-    input."""
+    """Serve the studio until interrupted.
+
+    Parameters
+    ----------
+    host : str
+        The address to listen on (loopback by default: only this machine reaches it).
+    port : int
+        The port (0: a free one).
+    photo : Photo, optional
+        The photo shown first.
+    open_browser : bool
+        Open the default browser at the studio's address.
+    max_pixels : int
+        Bounds uploads as ``paint`` bounds its input.
+    announce : callable
+        Given the studio's address once it listens.
+
+    Returns
+    -------
+    None
+        When interrupted (Ctrl-C), after the paintings under way are cancelled.
+
+    Examples
+    --------
+    >>> serve(port=0, open_browser=False)  # doctest: +SKIP
+    http://127.0.0.1:40123/
+    """
     import uvicorn
 
     from .jobs import Studio

@@ -173,7 +173,25 @@ def _parse_radii(radii: Any) -> tuple[float, ...]:
 
 
 def parse_color(value: Any, key: str) -> tuple[int, int, int]:
-    """A colour given as ``"#rrggbb"`` or as three numbers in 0..255."""
+    """A colour as a style gives it.
+
+    Parameters
+    ----------
+    value : str or sequence of int
+        ``"#rrggbb"`` (the ``#`` may be left out) or three numbers in 0..255.
+    key : str
+        The key error messages name.
+
+    Returns
+    -------
+    tuple of int
+        (r, g, b).
+
+    Examples
+    --------
+    >>> parse_color("#ff8000", "canvas"), parse_color([1, 2, 3], "canvas")
+    ((255, 128, 0), (1, 2, 3))
+    """
     if isinstance(value, str):
         color = parse_hex(value if value.startswith("#") else f"#{value}")
         if color is None:
@@ -190,7 +208,27 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
 
 
 def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
-    """The paper's brush sizes from the smallest radius R1, their number n and R(i+1)/R(i)."""
+    """The paper's brush sizes, largest first.
+
+    Parameters
+    ----------
+    smallest_radius : float
+        R1, the finest brush's radius.
+    brushes : int
+        Their number n, 1 to 16.
+    size_ratio : float
+        R(i+1)/R(i).
+
+    Returns
+    -------
+    tuple of float
+        The radii, from the smallest up.
+
+    Examples
+    --------
+    >>> brush_radii(2, 3, 2)
+    (2, 4, 8)
+    """
     check_range("smallest_radius", smallest_radius, MIN_RADIUS, MAX_RADIUS, True)
     if isinstance(brushes, bool) or not isinstance(brushes, int) or not 1 <= brushes <= 16:
         raise StyleError(f"brushes = {shown(brushes)} is out of range; allowed: whole number "
@@ -259,7 +297,23 @@ def _from_mapping(data: dict[str, Any], radii_given: bool) -> Style:
 
 
 def brush_parameters(radii: Any) -> dict[str, Any]:
-    """The (smallest_radius, brushes, size_ratio) that best describe a list of radii."""
+    """The paper's parameters that best describe a list of radii.
+
+    Parameters
+    ----------
+    radii : sequence of float
+        Brush radii, largest first.
+
+    Returns
+    -------
+    dict
+        ``smallest_radius``, ``brushes`` and ``size_ratio``.
+
+    Examples
+    --------
+    >>> brush_parameters([8, 4, 2])
+    {'smallest_radius': 2.0, 'brushes': 3, 'size_ratio': 2.0}
+    """
     radii = _parse_radii(radii)
     count = len(radii)
     ratio = (radii[0] / radii[-1]) ** (1 / (count - 1)) if count > 1 else 2.0

@@ -20,9 +20,18 @@ from .core import (
 
 
 def style_fields() -> list[dict[str, Any]]:
-    """Every parameter of a :class:`Style` as a front end shows it: its ``name``, its ``kind``
-    ("number", "integer", "choice", "radii", "color" or "text"), the default, and the range
-    (``low``, ``high``, ``low_inclusive``) or the ``choices`` that validation holds it to.
+    """Every parameter of a :class:`Style` as a front end shows it.
+
+    Parameters
+    ----------
+    None
+
+    Returns
+    -------
+    list of dict
+        Each parameter's ``name``, its ``kind`` ("number", "integer", "choice", "radii",
+        "color" or "text"), the default, and the range (``low``, ``high``,
+        ``low_inclusive``) or the ``choices`` that validation holds it to.
 
     Examples
     --------
@@ -50,8 +59,25 @@ def style_fields() -> list[dict[str, Any]]:
 
 
 def style_values(style: Style) -> dict[str, Any]:
-    """A style's parameters as JSON values (radii a list, the canvas ``"#rrggbb"``), which
-    ``Style().with_overrides`` takes back."""
+    """A style's parameters as JSON values, which ``Style().with_overrides`` takes back.
+
+    Parameters
+    ----------
+    style : Style
+        The style.
+
+    Returns
+    -------
+    dict
+        Each parameter's value: radii a list, the canvas ``"#rrggbb"``.
+
+    Examples
+    --------
+    >>> from painterly_vec.style import load_style
+    >>> values = style_values(load_style("impressionist"))
+    >>> values["radii"], values["canvas"]
+    ([8.0, 4.0, 2.0], '#fff3dd')
+    """
     return {key: _json_value(key, value) for key, value in as_mapping(style).items()}
 
 

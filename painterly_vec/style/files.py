@@ -22,13 +22,44 @@ def _styles_folder():
 
 
 def builtin_style_names() -> list[str]:
-    """The names of the styles that ship with the package (file stems, e.g. 'impressionist')."""
+    """The names of the styles that ship with the package.
+
+    Parameters
+    ----------
+    None
+
+    Returns
+    -------
+    list of str
+        Their file stems, sorted.
+
+    Examples
+    --------
+    >>> "impressionist" in builtin_style_names()
+    True
+    """
     folder = _styles_folder()
     return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
 def builtin_style_text(name: str) -> str:
-    """The TOML text of a built-in style."""
+    """The TOML text of a built-in style.
+
+    Parameters
+    ----------
+    name : str
+        A built-in style's name (case, spaces and underscores as typed: "Colorist Wash").
+
+    Returns
+    -------
+    str
+        The style file's text, to copy and edit.
+
+    Examples
+    --------
+    >>> "threshold" in builtin_style_text("Colorist Wash")
+    True
+    """
     key = name.lower().replace(" ", "-").replace("_", "-")
     resource = _styles_folder() / f"{key}.toml"
     if not resource.is_file():
@@ -76,13 +107,48 @@ def load_style(style: str | Path | Style) -> Style:
 
 
 def parse_style(text: str, source: str = "style") -> Style:
-    """A style from TOML text; ``source`` names it in error messages."""
+    """A style from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML: the style's keys at the top level or in a ``[style]`` table.
+    source : str
+        What error messages call it (a file's name).
+
+    Returns
+    -------
+    Style
+        The style, validated (:class:`~painterly_vec.StyleError` otherwise).
+
+    Examples
+    --------
+    >>> parse_style("threshold = 50").threshold
+    50.0
+    """
     return from_mapping(settings_table(text, source, StyleError), source)
 
 
 def resolve_style(style: str | Path | Style, assignments: Sequence[str] = ()) -> Style:
-    """A style (see :func:`load_style`) with overrides ``key=value`` as typed applied, e.g.
-    ``resolve_style("impressionist", ["threshold=50"])``."""
+    """A style with overrides as typed applied.
+
+    Parameters
+    ----------
+    style : str, Path or Style
+        As :func:`load_style` takes it.
+    assignments : sequence of str
+        ``key=value`` overrides, as ``--set`` takes them.
+
+    Returns
+    -------
+    Style
+        The style with the overrides, validated.
+
+    Examples
+    --------
+    >>> resolve_style("impressionist", ["threshold=50"]).threshold
+    50.0
+    """
     resolved = load_style(style)
     if assignments:
         resolved = resolved.with_overrides(dict(parse_override(a) for a in assignments))
@@ -90,8 +156,23 @@ def resolve_style(style: str | Path | Style, assignments: Sequence[str] = ()) ->
 
 
 def parse_override(assignment: str) -> tuple[str, Any]:
-    """An override ``key=value`` as text (a command line's); the value is read as TOML, else
-    as a string."""
+    """An override as a command line types it.
+
+    Parameters
+    ----------
+    assignment : str
+        ``key=value``; the value is read as TOML (``radii=8,4``: a list), else as a string.
+
+    Returns
+    -------
+    tuple
+        The key and its value.
+
+    Examples
+    --------
+    >>> parse_override("radii=8,4"), parse_override("stroke = spline")
+    (('radii', [8, 4]), ('stroke', 'spline'))
+    """
     key, sep, text = assignment.partition("=")
     key = key.strip()
     if not sep or not key:
