@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 import skimage.io
 
-from painterly_vec.batch.tasks import collect_images, paint_many
+from painterly_vec.batch.inputs import collect_images
+from painterly_vec.batch.tasks import paint_many
 from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
 from painterly_vec.export.options import OutputOptions

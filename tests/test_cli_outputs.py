@@ -231,8 +231,8 @@ def test_every_file_a_run_writes_is_written_with_the_others_or_not_at_all(small,
         assert main(command) == 1
     err = capsys.readouterr().err
     assert "No space left" in err and "t.gif" in err and ".tmp" not in err
-    assert not any(path.exists() for path in written) and not list(layers.glob("*"))
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["layers"]  # no temporary left
+    assert not any(path.exists() for path in written) and not layers.exists()
+    assert list(tmp_path.iterdir()) == []  # no temporary, nor the folder made for the layers
     assert timelapse.encode_timelapse is encode
     assert main(command) == 0  # and with room, all of them
     assert sorted(p.name for p in layers.iterdir()) == ["layer_1.png", "layer_2.png",

@@ -81,3 +81,17 @@ def test_the_studio_has_a_field_for_the_options_a_page_needs():
     assert fields == {"seed", "work_size", "size", "pens", "plot_order", "fill_pen",
                       "visible_only", "speed"}
     assert {option.name for option in OPTIONS if option.makes_plot} == {"pens", "fill_pen"}
+
+
+@pytest.mark.parametrize("command", [
+    ["paint", "--example", "astronaut", "-o", "out.svg"],
+    ["render", "in.json", "-o", "out.svg", "--pens", "4"],
+    ["batch", "in.png", "-o", "out"],
+    ["video", "in.mp4", "-o", "out.mp4"],
+])
+def test_every_command_reads_a_seed_as_the_table_does(command, capsys):
+    from painterly_vec.cli import main
+
+    assert main([*command, "--seed", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "argument --seed: '-1' is outside 0 .. 2^64 - 1" in err

@@ -40,11 +40,10 @@ def parse_work_size(text: str) -> int | None:
         return None
     try:
         value = int(text)
-    except ValueError:
-        value = None
-    if value is None or value < MIN_WORK_SIZE:
+        check_work_size(value)
+    except (ValueError, OptionError):
         raise OptionError(f"{text!r} is not a number of pixels of at least {MIN_WORK_SIZE}, "
-                          "nor full")
+                          "nor full") from None
     return value
 
 

@@ -31,7 +31,8 @@ def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
     its frames to disk) at the temporary path it is given, which keeps the target's suffix.
     Every file goes to its temporary first; only when all are on disk are they renamed over
     their targets, one after the other (a rename within a folder does not run out of space).
-    An ``OSError`` names the target whose temporary could not be written.
+    An ``OSError`` in writing bytes names the target whose temporary could not be written;
+    a writer's own errors are its own to name.
     """
     written: list[tuple[Path, Path]] = []
     try:

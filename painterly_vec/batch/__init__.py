@@ -7,12 +7,13 @@ here; they load on first use.
 from importlib import import_module
 from typing import TYPE_CHECKING
 
-_EXPORTS = {"paint_many": "tasks", "collect_images": "tasks", "BatchReport": "tasks",
+_EXPORTS = {"paint_many": "tasks", "collect_images": "inputs", "BatchReport": "tasks",
             "ImageResult": "tasks"}
 __all__ = ["BatchReport", "ImageResult", "collect_images", "paint_many"]
 
 if TYPE_CHECKING:
-    from .tasks import BatchReport, ImageResult, collect_images, paint_many
+    from .inputs import collect_images
+    from .tasks import BatchReport, ImageResult, paint_many
 
 
 def __getattr__(name: str):

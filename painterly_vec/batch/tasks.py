@@ -9,7 +9,6 @@ outputs are a few megabytes: shipping them costs far less than painting them.
 
 from __future__ import annotations
 
-import glob
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -22,9 +21,10 @@ from ..base.files import real_path, write_bytes_atomic
 from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from ..export.options import OutputOptions
 from ..export.outputs import KINDS
-from ..formats.images import IMAGE_SUFFIXES, read_image_bytes
+from ..formats.images import read_image_bytes
 from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
 from ..style import Style, load_style
+from .inputs import collect_images
 from .maps import check_emphasis, find_maps, missing_map
 
 if TYPE_CHECKING:
@@ -133,67 +133,6 @@ class BatchReport:
     @property
     def failed(self) -> int:
         return self.count("failed")
-
-
-def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
-    """The images that files, folders and globs name, in the order given, each once.
-
-    Parameters
-    ----------
-    inputs : sequence of str or Path
-        Image files, folders (their images, not sub-folders) and glob patterns.
-
-    Returns
-    -------
-    list of Path
-        Each image once (a file named twice, or through a link, under its first name).
-
-    Raises
-    ------
-    InputError
-        For a name that matches nothing.
-    OptionError
-        For two images of one stem: they would write the same outputs.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> folder = Path(tempfile.mkdtemp())
-    >>> for name in ("b.png", "a.jpg", "notes.txt"):
-    ...     _ = (folder / name).write_bytes(b"")
-    >>> [path.name for path in collect_images([folder])]
-    ['a.jpg', 'b.png']
-    """
-    found: list[Path] = []
-    for given in inputs:
-        path = Path(given)
-        if path.is_dir():
-            matches = sorted(p for p in path.iterdir()
-                             if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
-            if not matches:
-                raise InputError(f"folder {str(path)!r} holds no images")
-        elif path.exists() or path.is_symlink():
-            matches = [path]  # whatever it is: it is refused by its kind when it is read
-        elif any(c in str(given) for c in "*?["):
-            matches = sorted(Path(p) for p in glob.glob(str(given))
-                             if Path(p).suffix.lower() in IMAGE_SUFFIXES and Path(p).is_file())
-            if not matches:
-                raise InputError(f"no images match {str(given)!r}")
-        else:
-            raise InputError(f"input {str(given)!r} does not exist")
-        found += matches
-    # One file named twice (or through a link) is painted once, under the name first given.
-    by_file: dict[Path, Path] = {}
-    for path in found:
-        by_file.setdefault(real_path(path), path.absolute())
-    unique = list(by_file.values())
-    stems: dict[str, Path] = {}
-    for path in unique:
-        other = stems.setdefault(path.stem, path)
-        if other != path:
-            raise OptionError(f"{str(other)!r} and {str(path)!r} have the same name; their "
-                             "outputs would be the same files (rename one, or paint them apart)")
-    return unique
 
 
 def output_paths(source: Path, out_dir: Path, kinds: Sequence[str]) -> dict[str, Path]:

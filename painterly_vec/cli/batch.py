@@ -49,7 +49,8 @@ def add_batch_parser(commands) -> None:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
-    from ..batch.tasks import collect_images, paint_many
+    from ..batch.inputs import collect_images
+    from ..batch.tasks import paint_many
     from ..run.engine import Engine
 
     style = resolve_style(args.style, args.set)

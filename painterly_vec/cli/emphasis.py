@@ -1,4 +1,5 @@
-"""The paint command's emphasis options: a map from a file or found in the photo, written out."""
+"""What the commands check of ``--emphasis`` (declared in the option table) and
+``--emphasis-out``, the map written out."""
 
 from __future__ import annotations
 

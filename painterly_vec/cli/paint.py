@@ -59,8 +59,9 @@ def add_render_parser(commands) -> None:
     render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
-    render.add_argument("--seed", type=int, default=0,
-                        help="the seed of --pens N's colours, as given to paint (default 0)")
+    add_paint_options(render, leave_out=("style", "set", "work_size", "emphasis", "strokes"),
+                      helps={"seed": "the seed of --pens N's colours, as given to paint "
+                                     "(default 0)"})
     render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_print_options(render)
     add_plot_options(render, previews=True)

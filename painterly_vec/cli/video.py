@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..base.text import printable
+from ..export.option_table import BY_NAME
 from .common import (
     PROG,
     add_engine_options,
@@ -28,9 +29,9 @@ if TYPE_CHECKING:  # the video modules import OpenCV when they run, not when the
     from ..video.job import VideoJob, VideoSettings
 
 
-EMPHASIS_HELP = ("where to spend fine strokes: a grey image over every frame (white: most "
-                 "detail), or auto for faces and salient regions; the style's emphasis setting "
-                 "(0..1, default 1) says how strongly")
+# The table's --emphasis, over every frame.
+EMPHASIS_HELP = BY_NAME["emphasis"].help.replace("over the photo", "over every frame")
+
 
 def add_video_parser(commands) -> None:
     video = commands.add_parser("video", help="paint every frame of a video, coherent in time")

@@ -17,6 +17,7 @@ from typing import Any
 from ..algorithm.worksize import WORK_SIZE, parse_work_size
 from ..base.seeding import parse_seed
 from ..errors import OptionError
+from ..plot.pens import DEFAULT_PEN_MM, DEFAULT_SPEED, MAX_SPEED
 
 KINDS = ("text", "number", "integer", "flag", "toggle", "repeat")
 
@@ -43,7 +44,8 @@ class Option:
     float), "integer", "flag" (on when given), "toggle" (``--x`` / ``--no-x``, unset by
     default) or "repeat" (given any number of times); ``group`` is "paint", "print" or
     "plot"; ``makes_plot``: given, it makes the painting a plot; ``example`` is the studio
-    field's placeholder (None: the page has no field)."""
+    field's placeholder (None: the page has no field), ``unit`` and ``high`` its unit and
+    largest value, where it has them."""
 
     name: str
     help: str
@@ -55,6 +57,8 @@ class Option:
     short: str | None = None
     example: str | None = None
     makes_plot: bool = False
+    unit: str | None = None
+    high: float | None = None
 
     def __post_init__(self) -> None:
         assert self.kind in KINDS, self.kind
@@ -72,13 +76,11 @@ class Option:
         """The value of ``text`` as typed; :class:`OptionError` saying what it is not."""
         if self.read is not None:
             return self.read(text)
-        if self.kind in ("number", "integer"):
-            kind = float if self.kind == "number" else int
+        if self.kind == "number":
             try:
-                return kind(text)
+                return float(text)
             except ValueError:
-                what = "number" if self.kind == "number" else "whole number"
-                raise OptionError(f"{text!r} is not a {what}") from None
+                raise OptionError(f"{text!r} is not a number") from None
         return text
 
 
@@ -116,12 +118,13 @@ OPTIONS = (
     Option("plot_order", "order each layer's strokes to shorten pen-up travel", kind="flag",
            example=""),
     Option("fill_pen", "draw each stroke as parallel passes of a pen this wide (e.g. 0.5mm)",
-           metavar="WIDTH", example="e.g. 0.5mm", makes_plot=True),
+           metavar="WIDTH", example=f"e.g. {DEFAULT_PEN_MM:g}mm", makes_plot=True),
     Option("visible_only", "plot only what later strokes leave visible (default: on with "
            "--fill-pen, off for centre lines); without a plot, write the painting without the "
            "strokes later ones hide wholly", kind="toggle", example=""),
     Option("speed", "pen-down speed in mm/s: the plot time's estimate and, with --axidraw, its "
-           "+S (default 50, as AxiDraw's)", kind="number", metavar="MM_PER_S", example="50 (mm/s)"),
+           f"+S (default {DEFAULT_SPEED:g}, as AxiDraw's)", kind="number", metavar="MM_PER_S",
+           example=f"{DEFAULT_SPEED:g}", unit="mm/s", high=MAX_SPEED),
     Option("refill", "cut each pen's plot into runs of at most this much pen-down, e.g. 300mm "
            "(a stroke is never cut)", metavar="LENGTH"),
     Option("well", "with --refill: dip at a paint well here (mm from the painting's top-left "
@@ -153,4 +156,4 @@ def described(option: Option) -> dict[str, Any]:
     return {"name": option.name, "flag": option.flag, "label": option.label,
             "kind": option.kind, "group": option.group, "help": option.help,
             "example": option.example, "default": option.default,
-            "makes_plot": option.makes_plot}
+            "makes_plot": option.makes_plot, "unit": option.unit, "high": option.high}

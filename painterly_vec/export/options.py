@@ -15,9 +15,8 @@ from ..base.page import Length, PrintSize, check_dpi, parse_length, print_size
 from ..errors import OptionError, Setting
 from ..plot.axidraw import AxiDraw
 from ..plot.pen_sets import PenPick, parse_pens
-from ..plot.pens import Pen
+from ..plot.pens import DEFAULT_SPEED, MAX_SPEED, MIN_SPEED, Pen
 from ..plot.refill import Refill
-from ..plot.stats import DEFAULT_SPEED, MAX_SPEED, MIN_SPEED
 
 __all__ = ["OutputOptions", "PageOptions", "PlotOptions"]
 

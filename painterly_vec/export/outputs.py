@@ -9,8 +9,7 @@ shows.
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -31,37 +30,13 @@ from ..plot.stats import PlotStats
 from ..strokes.model import Painting
 from ..strokes.raster import MAX_SIDE
 from .options import OutputOptions, PlotOptions
+from .png import Background, Bands
 
 __all__ = ["KINDS", "Export", "Plot"]
 
 KINDS = ("svg", "png", "pdf", "json")  # the outputs a painting has, by suffix
 PREVIEW_PIXELS_PER_PEN = 4.0
 PREVIEW_SIDE = 4096
-
-
-class _Bands:
-    """A painting's PNG drawn in its two bands of rows (see :func:`~..strokes.raster.band_rows`):
-    the bottom one in a forked child started at once, the top one here when the PNG is asked
-    for, after the SVG; one process draws both where no child can."""
-
-    def __init__(self, painting: Painting, scale: float, dpi: float | None) -> None:
-        from ..base.forked import Forked
-        from ..strokes.raster import band_rows, render_rows
-
-        self._painting, self._scale, self._dpi = painting, scale, dpi
-        self._top, bottom = band_rows(max(1, round(painting.height * scale)))
-        self._bottom = Forked(lambda: render_rows(painting, bottom, scale=scale).tobytes())
-
-    def result(self) -> bytes:
-        from ..formats.images import encode_png
-        from ..strokes.raster import render_rows
-
-        top = render_rows(self._painting, self._top, scale=self._scale)
-        bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
-        return encode_png(np.concatenate([top, bottom]), self._dpi)
-
-    def cancel(self) -> None:
-        self._bottom.cancel()
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,31 +115,6 @@ class Plot:
 
 
 Drawing = Painting | Plot
-
-
-class _Background:
-    """A function's result made in a thread of its own, started at once; its error, if it
-    raised one, raised again by :meth:`result`."""
-
-    def __init__(self, work: Callable[[], bytes]) -> None:
-        self._result: bytes | None = None
-        self._error: BaseException | None = None
-        self._thread = threading.Thread(target=self._run, args=(work,), daemon=True,
-                                        name="png render")
-        self._thread.start()
-
-    def _run(self, work: Callable[[], bytes]) -> None:
-        try:
-            self._result = work()
-        except BaseException as error:  # raised again in the caller's thread
-            self._error = error
-
-    def result(self) -> bytes:
-        self._thread.join()
-        if self._error is not None:
-            raise self._error
-        assert self._result is not None
-        return self._result
 
 
 @dataclass(frozen=True, eq=False)
@@ -316,15 +266,15 @@ class Export:
         if unknown:
             raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
         outputs: dict[str, bytes] = {}
-        png: _Background | _Bands | None = None
+        png: Background | Bands | None = None
         if "png" in kinds:
             scale, dpi = self.png_scale, self.png_dpi  # here: an error is the caller's
-            png = (_Bands(drawing, scale, dpi) if isinstance(drawing, Painting) else
-                   _Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
+            png = (Bands(drawing, scale, dpi) if isinstance(drawing, Painting) else
+                   Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
         try:
             outputs |= self._encode_text(drawing, kinds)
         except BaseException:
-            if isinstance(png, _Bands):
+            if isinstance(png, Bands):
                 png.cancel()
             raise
         if png is not None:

@@ -11,6 +11,7 @@ write: all of them or none, the old files kept when one fails.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,7 +44,7 @@ class Photo:
     image : ndarray
         H x W x 3 uint8 RGB.
     name : str
-        What messages call it (its file's name).
+        What messages call it: its file's path or name.
     note : str
         What the decoder did to it ("grey, painted as RGB", the first frame of several; empty if
         nothing).
@@ -364,10 +365,18 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
         from ..algorithm.emphasis import encode_map
 
         files.append((Path(targets.emphasis_map), encode_map(painted.emphasis)))
-    for folder in (targets.pen_previews, targets.layers):
-        if folder is not None:
-            Path(folder).mkdir(exist_ok=True)
-    write_all_atomic(files)
+    # The folders the files go into, made for them and taken away again if the write fails.
+    folders = [Path(folder) for folder in (targets.pen_previews, targets.layers)
+               if folder is not None and not Path(folder).exists()]
+    for folder in folders:
+        folder.mkdir()
+    try:
+        write_all_atomic(files)
+    except BaseException:
+        for folder in folders:
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise
     return Written(outputs, plan)
 
 

@@ -14,7 +14,12 @@ from ..base.page import parse_length
 from ..base.text import check_name
 from ..errors import InputError, OptionError, Setting, shown
 
+# A pen's defaults and bounds: its width, and its pen-down speed (what a plot's time is
+# estimated at, and AxiDraw's +S).
 DEFAULT_PEN_MM = 0.5
+DEFAULT_SPEED = 50.0  # mm/s: AxiDraw's default pen-down speed
+MAX_SPEED = 10_000.0  # mm/s
+MIN_SPEED = 0.1  # mm/s: a plot of a kilometre then takes four months, still a time to print
 
 
 @dataclass(frozen=True)

@@ -20,9 +20,6 @@ from .groups import PlotGroup
 from .paths import pen_up_travel
 from .refill import DIP_ID
 
-DEFAULT_SPEED = 50.0  # mm/s: AxiDraw's default pen-down speed
-MAX_SPEED = 10_000.0  # mm/s
-MIN_SPEED = 0.1  # mm/s: a plot of a kilometre then takes four months, still a time to print
 PEN_UP_FACTOR = 3.0
 LIFT_SECONDS = 0.28
 NAMESPACE = "urn:painterly-vec:plot-statistics"

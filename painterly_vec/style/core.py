@@ -208,7 +208,7 @@ def parse_color(value: Any, key: str) -> tuple[int, int, int]:
 
 
 def brush_radii(smallest_radius: float, brushes: int, size_ratio: float) -> tuple[float, ...]:
-    """The paper's brush sizes, largest first.
+    """The paper's brush sizes, smallest first.
 
     Parameters
     ----------

@@ -94,7 +94,8 @@ function control(field) {
 function optionControl(option) {
   const id = option.flag.slice(2);
   const row = element("div", { class: "field" });
-  row.append(element("label", { for: id }, option.label));
+  row.append(element("label", { for: id }, option.unit ? `${option.label} ${option.unit}`
+    : option.label));
   let input;
   if (option.kind === "flag") {
     input = element("input", { id, type: "checkbox" });
@@ -105,6 +106,7 @@ function optionControl(option) {
     input = element("input", { id, type: option.kind === "number" ? "number" : "text",
       placeholder: option.example });
     if (option.kind === "number") Object.assign(input, { min: "0", step: "any" });
+    if (option.high !== null) input.max = option.high;
   }
   if (option.default !== null && option.kind !== "flag") input.value = option.default;
   input.title = option.help;
