@@ -81,21 +81,22 @@ def test_downward_imports_pass():
     assert not upward_imports("painterly_vec.plot.svg", source)
 
 
-def runtime_imports(module: str, path: Path) -> set[str]:
-    """The painterly_vec modules that ``module`` imports when it runs, at its top or inside a
-    function, leaving out those under ``if TYPE_CHECKING`` (type names only)."""
+def runtime_imports(module: str, path: Path, modules: set[str]) -> set[str]:
+    """The painterly_vec modules (of ``modules``) that ``module`` imports when it runs, at its
+    top or inside a function, leaving out those under ``if TYPE_CHECKING`` (type names
+    only)."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
     for node in ast.walk(tree):
         if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
             node.body = [ast.Pass()]
     names = imported_modules(module, ast.unparse(tree), is_package=path.name == "__init__.py")
-    modules = {module_name(p) for p in PACKAGE.rglob("*.py")}
     return {n if n in modules else n.rsplit(".", 1)[0] for n in names} & modules
 
 
 def test_no_module_imports_itself_through_others():
     paths = {module_name(p): p for p in PACKAGE.rglob("*.py")}
-    graph = {name: runtime_imports(name, path) - {name} for name, path in paths.items()}
+    graph = {name: runtime_imports(name, path, set(paths)) - {name}
+             for name, path in paths.items()}
     done: set[str] = set()
 
     def visit(name: str, trail: tuple[str, ...]) -> None:
