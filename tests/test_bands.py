@@ -113,7 +113,33 @@ def test_the_png_is_the_same_bytes_on_one_core_and_two(tmp_path):
     assert pngs[0] == pngs[1]
 
 
-def test_an_error_before_the_png_leaves_no_child(painting, monkeypatch):
+@pytest.fixture
+def children(monkeypatch) -> list[int]:
+    """The pids of the children this test's code forks (other tests' children, in the same
+    worker process, are not this test's to count)."""
+    forked: list[int] = []
+    fork = os.fork
+
+    def recorded() -> int:
+        pid = fork()
+        if pid:
+            forked.append(pid)
+        return pid
+
+    monkeypatch.setattr(os, "fork", recorded)
+    return forked
+
+
+def gone(pid: int) -> bool:
+    """Whether ``pid`` is no child of this process any more: ended and reaped."""
+    try:
+        os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        return True
+    return False
+
+
+def test_an_error_before_the_png_leaves_no_child(painting, monkeypatch, children):
     export = Export.prepare(OutputOptions.parse(), painting.width, painting.height)
 
     def broken(*args, **kwargs):
@@ -122,11 +148,11 @@ def test_an_error_before_the_png_leaves_no_child(painting, monkeypatch):
     monkeypatch.setattr(Export, "svg_text", broken)
     with pytest.raises(OSError, match="disk gone"):
         export.encode(painting, ("svg", "png"))
-    with pytest.raises(ChildProcessError):
-        os.waitpid(-1, os.WNOHANG)  # no child left, finished or not
+    assert len(children) == (1 if can_fork() else 0)
+    assert all(gone(pid) for pid in children)  # no child left, finished or not
 
 
-def test_an_interrupted_wait_ends_the_child():
+def test_an_interrupted_wait_ends_the_child(children):
     if not can_fork():
         pytest.skip("this process cannot fork here (one core, or other threads)")
     import time
@@ -136,5 +162,4 @@ def test_an_interrupted_wait_ends_the_child():
     forked = Forked(lambda: (time.sleep(30), b"late")[1])
     with pytest.raises(AssertionError, match="longer than"), within(0.3):
         forked.result()
-    with pytest.raises(ChildProcessError):
-        os.waitpid(-1, os.WNOHANG)  # killed and reaped
+    assert len(children) == 1 and gone(children[0])  # killed and reaped
