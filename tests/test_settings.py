@@ -63,3 +63,11 @@ def test_batch_video_and_studio_settings_hold_one(astronaut):
         BatchSettings(pv.PaintSettings(emphasis="maps/"))
     assert np.array_equal(BatchSettings(settings).paint.paint(astronaut[:32, :32])[0].render(),
                           pv.paint(astronaut[:32, :32], "pointillist", seed=5).render())
+
+
+@pytest.mark.parametrize("field", ["seed", "work_size"])
+def test_the_pages_long_value_is_told_in_one_short_line(field):
+    with pytest.raises(OptionError) as error:
+        Settings.from_json({"style": {}, field: "9" * 300_000 + "x"})
+    message = str(error.value)
+    assert message.startswith(f"{field}: '999") and len(message) < 200 and "\n" not in message

@@ -42,7 +42,7 @@ def parse_work_size(text: str) -> int | None:
         value = int(text)
         check_work_size(value)
     except (ValueError, OptionError):
-        raise OptionError(f"{text!r} is not a number of pixels of at least {MIN_WORK_SIZE}, "
+        raise OptionError(f"{shown(text)} is not a number of pixels of at least {MIN_WORK_SIZE}, "
                           "nor full") from None
     return value
 

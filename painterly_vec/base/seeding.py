@@ -61,13 +61,13 @@ def parse_seed(text: str) -> int:
     Keys use the seed's 64 bits, so seeds outside that range would repeat ones inside it
     (-1 would be 2^64 - 1); they are refused instead.
     """
-    from ..errors import OptionError
+    from ..errors import OptionError, shown
 
     try:
         seed = int(text.strip().replace("_", ""))
     except ValueError:
-        raise OptionError(f"{text!r} is not a whole number") from None
+        raise OptionError(f"{shown(text)} is not a whole number") from None
     low, high = SEED_RANGE
     if not low <= seed <= high:
-        raise OptionError(f"{text!r} is outside 0 .. 2^64 - 1 = {high}")
+        raise OptionError(f"{shown(text)} is outside 0 .. 2^64 - 1 = {high}")
     return seed

@@ -136,7 +136,8 @@ def cmd_paint(args: argparse.Namespace) -> int:
             if any(real_path(preview) == real_path(source) for source in inputs):
                 raise UsageError(f"--pen-previews would write {str(preview)!r}, the input")
     targets = Targets(outputs, pen_previews=args.pen_previews, layers=args.layers_dir,
-                      emphasis_map=args.emphasis_out, **watch.targets())
+                      emphasis_map=args.emphasis_out, timelapse=watch.timelapse,
+                      animated_svg=watch.animated_svg, seconds=watch.seconds)
     written = write_painted(painted, targets, keep=("svg",) if outputs["svg"] is None else ())
     if not args.quiet:
         for note in watch.notes(written.timelapse):

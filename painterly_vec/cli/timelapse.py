@@ -6,9 +6,13 @@ import argparse
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..base.files import real_path
 from .common import UsageError, check_output
+
+if TYPE_CHECKING:
+    from ..export.timelapse import Timelapse
 
 
 def add_timelapse_options(parser: argparse.ArgumentParser) -> None:
@@ -32,24 +36,23 @@ def add_timelapse_options(parser: argparse.ArgumentParser) -> None:
 
 @dataclass(frozen=True)
 class Watch:
-    """The timelapse and animated SVG asked for, checked before the painting is made."""
+    """The timelapse and animated SVG asked for (the strokes of both drawn in ``seconds``),
+    checked before the painting is made."""
 
-    timelapse: Path | None
+    timelapse: Timelapse | None
     animated_svg: Path | None
     seconds: float
-    hold: float
-    side: int | None
 
     @classmethod
     def from_args(cls, args: argparse.Namespace, inputs: Sequence[Path], width: int,
                   height: int, outputs: Sequence[Path] = ()) -> Watch:
         """:class:`OptionError` (or :class:`UsageError`) now, not after the painting; the
         animated SVG may not be one of the run's other ``outputs``."""
-        from ..export.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, plan_timelapse
+        from ..export.timelapse import DEFAULT_HOLD, DEFAULT_SECONDS, SUFFIXES, Timelapse
         from ..formats.svg_animation import check_seconds
 
-        timelapse, animated = args.timelapse, args.animated_svg
-        if timelapse is None:
+        path, animated = args.timelapse, args.animated_svg
+        if path is None:
             given = [flag for flag, value in (("--timelapse-hold", args.timelapse_hold),
                                               ("--timelapse-size", args.timelapse_size))
                      if value is not None]
@@ -58,33 +61,23 @@ class Watch:
             if given:
                 raise UsageError(f"{given[0]} applies to a timelapse: give --timelapse"
                                  f"{' or --animated-svg' if 'seconds' in given[0] else ''}")
-        watch = cls(timelapse, animated,
-                    DEFAULT_SECONDS if args.timelapse_seconds is None else args.timelapse_seconds,
-                    DEFAULT_HOLD if args.timelapse_hold is None else args.timelapse_hold,
-                    args.timelapse_size)
-        if timelapse is not None:
-            if timelapse.suffix.lower() not in SUFFIXES:
-                raise UsageError(f"--timelapse {str(timelapse)!r} must end in "
+        seconds = DEFAULT_SECONDS if args.timelapse_seconds is None else args.timelapse_seconds
+        timelapse = None
+        if path is not None:
+            if path.suffix.lower() not in SUFFIXES:
+                raise UsageError(f"--timelapse {str(path)!r} must end in "
                                  f"{' or '.join(SUFFIXES)}")
-            check_output(timelapse, timelapse.suffix.lower(), "--timelapse", inputs)
-            plan_timelapse(width, height, timelapse.suffix, seconds=watch.seconds,
-                           hold=watch.hold, side=watch.side)
+            check_output(path, path.suffix.lower(), "--timelapse", inputs)
+            hold = DEFAULT_HOLD if args.timelapse_hold is None else args.timelapse_hold
+            timelapse = Timelapse(path, seconds, hold, args.timelapse_size)
+            timelapse.plan(width, height)  # its budgets, checked now
         if animated is not None:
             check_output(animated, ".svg", "--animated-svg", inputs)
             if any(real_path(animated) == real_path(other) for other in outputs):
                 raise UsageError(f"--animated-svg {str(animated)!r} is also the painting's "
                                  "SVG; give it a name of its own")
-            check_seconds(watch.seconds)
-        return watch
-
-    def targets(self) -> dict:
-        """The :class:`~painterly_vec.export.pipeline.Targets` fields of what is asked for."""
-        from ..export.timelapse import Timelapse
-
-        timelapse = (None if self.timelapse is None else
-                     Timelapse(self.timelapse, self.seconds, self.hold, self.side))
-        return {"timelapse": timelapse, "animated_svg": self.animated_svg,
-                "seconds": self.seconds}
+            check_seconds(seconds)
+        return cls(timelapse, animated, seconds)
 
     def notes(self, plan) -> list[str]:
         """What the run says of the timelapse (its ``plan``) and the animated SVG written."""
@@ -95,7 +88,7 @@ class Watch:
             held = f" + {plan.hold} held" if plan.hold else ""
             frames = "frame" if plan.drawing + plan.hold == 1 else "frames"
             notes.append(f"timelapse: {plan.drawing}{held} {frames} of {plan.width} x "
-                         f"{plan.height} at {FPS} a second -> {self.timelapse}")
+                         f"{plan.height} at {FPS} a second -> {self.timelapse.path}")
         if self.animated_svg is not None:
             notes.append(f"animated SVG, {self.seconds:g} s -> {self.animated_svg}")
         return notes

@@ -16,7 +16,7 @@ from typing import Any
 
 from ..algorithm.worksize import WORK_SIZE, parse_work_size
 from ..base.seeding import parse_seed
-from ..errors import OptionError
+from ..errors import OptionError, shown
 from ..plot.pens import DEFAULT_PEN_MM, DEFAULT_SPEED, MAX_SPEED
 
 KINDS = ("text", "number", "integer", "flag", "toggle", "repeat")
@@ -34,7 +34,7 @@ def _count(text: str) -> int:
     except ValueError:
         value = 0
     if value < 1:
-        raise OptionError(f"{text!r} is not a whole number of at least 1")
+        raise OptionError(f"{shown(text)} is not a whole number of at least 1")
     return value
 
 
@@ -80,7 +80,7 @@ class Option:
             try:
                 return float(text)
             except ValueError:
-                raise OptionError(f"{text!r} is not a number") from None
+                raise OptionError(f"{shown(text)} is not a number") from None
         return text
 
 
