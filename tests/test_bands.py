@@ -11,9 +11,11 @@ import numpy as np
 import pytest
 
 import painterly_vec as pv
-from painterly_vec.base.forked import Forked, can_fork
+from painterly_vec.algorithm.settings import PaintSettings
+from painterly_vec.base.forked import Fed, Forked, can_fork
 from painterly_vec.export.options import OutputOptions
 from painterly_vec.export.outputs import Export
+from painterly_vec.export.pipeline import Photo, paint_photo
 from painterly_vec.strokes.raster import CairoCanvas, band_rows, render_rows
 
 from .conftest import small_photo
@@ -163,3 +165,92 @@ def test_an_interrupted_wait_ends_the_child(children):
     with pytest.raises(AssertionError, match="longer than"), within(0.3):
         forked.result()
     assert len(children) == 1 and gone(children[0])  # killed and reaped
+
+
+def joined(items) -> bytes:
+    return b"|".join(bytes(item) for item in items) + b" from " + str(os.getpid()).encode()
+
+
+def test_a_fed_child_takes_the_items_in_their_order_as_they_come(children):
+    parent = str(os.getpid()).encode()
+    fed = Fed(joined)
+    for item in (b"a", b"bc", bytearray(b"d")):
+        fed.send(item)
+    made = fed.result()
+    assert made.startswith(b"a|bc|d from ")
+    assert (made.endswith(parent) and not children) or (not made.endswith(parent)
+                                                         and len(children) == 1)
+    assert all(gone(pid) for pid in children)
+
+
+def test_the_parent_does_not_wait_on_a_busy_fed_child():
+    if not can_fork():
+        pytest.skip("this process cannot fork here (one core, or other threads)")
+    import time
+
+    from .limited import within
+
+    def slow(items) -> bytes:
+        sizes = []
+        for item in items:
+            time.sleep(0.5)  # busy with each item in turn
+            sizes.append(len(item))
+        return repr(sizes).encode()
+
+    fed = Fed(slow)
+    with within(0.4):  # four items of 4 MiB, more than a pipe holds, sent at once
+        for _ in range(4):
+            fed.send(b"x" * (4 << 20))
+    assert fed.result() == repr([4 << 20] * 4).encode()
+
+
+def test_a_fed_child_that_dies_is_made_up_here(children):
+    parent = os.getpid()
+
+    def dies(items) -> bytes:
+        if os.getpid() != parent:
+            os._exit(3)
+        return joined(items)
+
+    fed = Fed(dies)
+    for item in (b"a", b"b" * (1 << 20), b"c"):  # sent while the child is dying or gone
+        fed.send(item)
+    assert fed.result() == b"a|" + b"b" * (1 << 20) + b"|c from " + str(parent).encode()
+    assert all(gone(pid) for pid in children)
+
+
+def test_a_fed_child_dropped_unread_is_ended(children):
+    fed = Fed(joined)
+    fed.send(b"a")
+    del fed
+    import gc
+
+    gc.collect()
+    assert all(gone(pid) for pid in children)
+
+
+@pytest.mark.parametrize("work_size", [None, 100])
+def test_the_png_drawn_as_the_layers_come_is_the_png_drawn_after(work_size, children):
+    photo = Photo(small_photo("astronaut", 160), "astronaut")
+    settings = PaintSettings.parse("impressionist", work_size=work_size)
+    painted = paint_photo(photo, settings, png=True)
+    assert painted.png is not None and len(children) == (1 if can_fork() else 0)
+    fed = painted.encode(["png"])["png"]
+    assert fed == painted.export.encode(painted.painting, ["png"])["png"]  # drawn after
+    assert painted.encode(["png"])["png"] == fed and all(gone(pid) for pid in children)
+
+
+def test_a_painting_that_fails_leaves_no_fed_child(children):
+    def stop(number, layer, reference):
+        if number == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        paint_photo(Photo(small_photo("astronaut", 96), "astronaut"),
+                    PaintSettings.parse("impressionist"), png=True, on_layer=stop)
+    assert len(children) == (1 if can_fork() else 0) and all(gone(pid) for pid in children)
+
+
+def test_a_plot_or_the_visible_strokes_start_no_png_before_painting():
+    for options in (OutputOptions.parse(pens="2"), OutputOptions.parse(visible_only=True)):
+        assert Export.prepare(options, 32, 24, png=True).start_png((255, 255, 255)) is None

@@ -155,6 +155,6 @@ def test_outputs_made_together_are_those_made_one_by_one(impressionist, monkeypa
 
     import painterly_vec.strokes.raster as raster
 
-    monkeypatch.setattr(raster, "render_rows", broken)
+    monkeypatch.setattr(raster, "layer_rows", broken)
     with pytest.raises(MemoryError, match="no room for the PNG"):
         export.encode(impressionist, kinds)

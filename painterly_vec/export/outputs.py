@@ -258,27 +258,37 @@ class Export:
         width, height = self.page.attributes() if self.page else (None, None)
         return drawing.to_svg(width=width, height=height)
 
-    def encode(self, drawing: Drawing, kinds: Sequence[str] = ("svg",)) -> dict[str, bytes]:
-        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
+    def start_png(self, canvas: tuple[int, int, int]) -> Bands | None:
+        """The PNG's :class:`Bands`, started before painting (on a ``canvas`` coloured
+        ground) to be given each layer as it is painted, when the PNG draws the painting
+        itself; None when it draws a plot or the visible strokes, made after painting."""
+        if self.options.plot is not None or self.options.visible_only:
+            return None
+        return Bands(self.width, self.height, canvas, self.png_scale, self.png_dpi)
+
+    def encode(self, drawing: Drawing, kinds: Sequence[str] = ("svg",), *,
+               png: Bands | None = None) -> dict[str, bytes]:
+        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind;
+        the PNG from ``png`` when it was started before painting (see :meth:`start_png`)."""
         from ..formats.images import encode_png
 
         unknown = set(kinds) - set(KINDS)
         if unknown:
             raise ValueError(f"unknown outputs {sorted(unknown)}; the kinds are {KINDS}")
         outputs: dict[str, bytes] = {}
-        png: Background | Bands | None = None
+        made: Background | Bands | None = None
         if "png" in kinds:
             scale, dpi = self.png_scale, self.png_dpi  # here: an error is the caller's
-            png = (Bands(drawing, scale, dpi) if isinstance(drawing, Painting) else
-                   Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
+            made = png or (Bands.of(drawing, scale, dpi) if isinstance(drawing, Painting) else
+                           Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
         try:
             outputs |= self._encode_text(drawing, kinds)
         except BaseException:
-            if isinstance(png, Bands):
-                png.cancel()
+            if isinstance(made, Bands):
+                made.cancel()
             raise
-        if png is not None:
-            outputs["png"] = png.result()
+        if made is not None:
+            outputs["png"] = made.result()
         return {kind: outputs[kind] for kind in kinds}
 
     def _encode_text(self, drawing: Drawing, kinds: Sequence[str]) -> dict[str, bytes]:
@@ -303,15 +313,15 @@ class Export:
         return outputs
 
     def files(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
-              pen_previews: Path | None = None,
-              keep: Sequence[str] = ()) -> tuple[list[tuple[Path, bytes]], dict[str, bytes]]:
+              pen_previews: Path | None = None, keep: Sequence[str] = (),
+              png: Bands | None = None) -> tuple[list[tuple[Path, bytes]], dict[str, bytes]]:
         """The files (path, bytes) of the outputs that ``targets`` names by kind (None: not
         asked), with a plot one PNG per pen in the folder ``pen_previews``; and the bytes of
         each output made, those written and the kinds in ``keep``, made but not written (the
         SVG for standard output). Nothing else is made: a PNG from stroke data builds no SVG
-        text."""
+        text. ``png``: the PNG's bands started before painting."""
         wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
-        outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])))
+        outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])), png=png)
         files = [(path, outputs[kind]) for kind, path in wanted.items()]
         if pen_previews is not None:
             if not isinstance(drawing, Plot):

@@ -25,6 +25,7 @@ from ..base.limits import DEFAULT_MAX_PIXELS
 from ..formats.svg_animation import DEFAULT_SECONDS
 from .options import OutputOptions
 from .outputs import Drawing, Export
+from .png import Bands, LayerPngs
 from .timelapse import Timelapse, TimelapsePlan
 
 if TYPE_CHECKING:
@@ -128,6 +129,8 @@ class Painted:
         The PNG of the painting after each layer, when asked.
     notes : tuple of str
         What was said of the photo and the map.
+    png : Bands, optional
+        The PNG, drawn as the layers were painted, when one was asked for.
 
     Examples
     --------
@@ -147,10 +150,11 @@ class Painted:
     emphasis: np.ndarray | None = None
     layers: tuple[bytes, ...] = ()
     notes: tuple[str, ...] = ()
+    png: Bands | None = None
 
     def encode(self, kinds: Sequence[str]) -> dict[str, bytes]:
         """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
-        return self.export.encode(self.drawing, kinds)
+        return self.export.encode(self.drawing, kinds, png=self.png)
 
 
 def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | None = None, *,
@@ -170,7 +174,8 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
     options : OutputOptions, optional
         The print and plot options of the outputs (by default, the painting as it is).
     png, pen_previews : bool
-        Whether a PNG, or pen previews, will be asked for (so that their sizes are checked).
+        Whether a PNG, or pen previews, will be asked for (so that their sizes are checked;
+        the PNG of a painting is drawn on the other core as its layers are painted).
     layer_pngs : bool
         Keep the painting after each layer as a PNG (``Painted.layers``).
     emphasis : ndarray, optional
@@ -216,34 +221,26 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
             if on_note is not None:
                 on_note(note)
         notes += map_notes
-    layers = _LayerPngs(photo, settings) if layer_pngs else None
+    layers = LayerPngs(photo.width, photo.height, settings.style.canvas) if layer_pngs else None
+    bands = export.start_png(settings.style.canvas) if png else None
 
     def each_layer(number: int, layer: Layer, reference: object) -> None:
         if on_layer is not None:
             on_layer(number, layer, reference)
         if layers is not None:
             layers.add(layer)
+        if bands is not None:
+            bands.add(layer)
 
-    painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer)
-    return Painted(photo, export, painting, export.build(painting), budget, emphasis,
-                   tuple(layers.pngs) if layers is not None else (), tuple(notes))
-
-
-class _LayerPngs:
-    """The painting after each layer as a PNG: one antialiased canvas of the photo's size,
-    drawn on as the layers come, as the final render draws them."""
-
-    def __init__(self, photo: Photo, settings: PaintSettings) -> None:
-        from ..strokes.raster import CairoCanvas
-
-        self.canvas = CairoCanvas(photo.width, photo.height, background=settings.style.canvas)
-        self.pngs: list[bytes] = []
-
-    def add(self, layer: Layer) -> None:
-        from ..formats.images import encode_png
-
-        self.canvas.draw_layer(layer)
-        self.pngs.append(encode_png(self.canvas.to_rgb()))
+    try:
+        painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer)
+        drawing = export.build(painting)
+    except BaseException:
+        if bands is not None:
+            bands.cancel()
+        raise
+    return Painted(photo, export, painting, drawing, budget, emphasis,
+                   tuple(layers.pngs) if layers is not None else (), tuple(notes), bands)
 
 
 @dataclass(frozen=True)
@@ -356,7 +353,8 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
                       animated_svg(painting, seconds=targets.seconds, width=width,
                                    height=height).encode("utf-8")))
     made, outputs = painted.export.files(painted.drawing, targets.outputs,
-                                         pen_previews=targets.pen_previews, keep=keep)
+                                         pen_previews=targets.pen_previews, keep=keep,
+                                         png=painted.png)
     files += made
     if targets.layers is not None:
         files += [(Path(targets.layers) / f"layer_{number}.png", png)

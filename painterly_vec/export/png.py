@@ -1,6 +1,6 @@
-"""A painting's PNG made beside its other outputs: drawn in two bands of rows, the bottom one
-in a forked child on the other core, or a plot's drawn in a thread, while the SVG text, the
-stroke data and the PDF are made.
+"""A painting's PNG made beside its other work: drawn in two bands of rows, the bottom one in
+a forked child on the other core as the layers are painted, or a plot's drawn in a thread,
+while the SVG text, the stroke data and the PDF are made.
 """
 
 from __future__ import annotations
@@ -10,32 +10,75 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..strokes.model import Painting
+from ..strokes.model import Layer, Painting
 
 
 class Bands:
-    """A painting's PNG drawn in its two bands of rows (see :func:`~..strokes.raster.band_rows`):
-    the bottom one in a forked child started at once, the top one here when the PNG is asked
-    for, after the SVG; one process draws both where no child can."""
+    """A painting's PNG drawn in its two bands of rows (see :func:`~..strokes.raster.band_rows`).
 
-    def __init__(self, painting: Painting, scale: float, dpi: float | None) -> None:
-        from ..base.forked import Forked
-        from ..strokes.raster import band_rows, render_rows
+    The bottom band is drawn in a forked child started at once, which draws each layer as it is
+    :meth:`add`-ed: made before painting starts, the child draws while the later layers are
+    painted. The top band is drawn here when the PNG is asked for, after the SVG. One process
+    draws both where no child can; the bytes are the same either way.
+    """
 
-        self._painting, self._scale, self._dpi = painting, scale, dpi
-        self._top, bottom = band_rows(max(1, round(painting.height * scale)))
-        self._bottom = Forked(lambda: render_rows(painting, bottom, scale=scale).tobytes())
+    def __init__(self, width: int, height: int, canvas: tuple[int, int, int], scale: float,
+                 dpi: float | None) -> None:
+        from ..base.forked import Fed
+        from ..strokes.raster import band_rows, layer_rows
+
+        self._size, self._canvas, self._scale, self._dpi = (width, height), canvas, scale, dpi
+        self._layers: list[Layer] = []
+        self._top, bottom = band_rows(max(1, round(height * scale)))
+        self._bottom: Fed[Layer] = Fed(lambda layers: layer_rows(
+            layers, width, height, bottom, scale=scale, background=canvas).tobytes())
+        self._png: bytes | None = None
+
+    @classmethod
+    def of(cls, painting: Painting, scale: float, dpi: float | None) -> Bands:
+        """The bands of a painting already made."""
+        bands = cls(painting.width, painting.height, painting.canvas, scale, dpi)
+        for layer in painting.layers:
+            bands.add(layer)
+        return bands
+
+    def add(self, layer: Layer) -> None:
+        """Draw the painting's next layer."""
+        self._layers.append(layer)
+        self._bottom.send(layer)
 
     def result(self) -> bytes:
-        from ..formats.images import encode_png
-        from ..strokes.raster import render_rows
+        """The PNG (made once: asked again, the same bytes)."""
+        if self._png is None:
+            from ..formats.images import encode_png
+            from ..strokes.raster import layer_rows
 
-        top = render_rows(self._painting, self._top, scale=self._scale)
-        bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
-        return encode_png(np.concatenate([top, bottom]), self._dpi)
+            top = layer_rows(self._layers, *self._size, self._top, scale=self._scale,
+                             background=self._canvas)
+            bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
+            self._png = encode_png(np.concatenate([top, bottom]), self._dpi)
+        return self._png
 
     def cancel(self) -> None:
         self._bottom.cancel()
+
+
+class LayerPngs:
+    """The painting after each layer as a PNG: one antialiased canvas of the photo's size
+    (``width`` x ``height`` on a ``canvas`` coloured ground), drawn on as the layers come, as
+    the final render draws them."""
+
+    def __init__(self, width: int, height: int, canvas: tuple[int, int, int]) -> None:
+        from ..strokes.raster import CairoCanvas
+
+        self.canvas = CairoCanvas(width, height, background=canvas)
+        self.pngs: list[bytes] = []
+
+    def add(self, layer: Layer) -> None:
+        from ..formats.images import encode_png
+
+        self.canvas.draw_layer(layer)
+        self.pngs.append(encode_png(self.canvas.to_rgb()))
 
 
 class Background:

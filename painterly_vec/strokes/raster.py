@@ -9,7 +9,7 @@ three calls into cairo (append its slice, set its colour, stroke).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -265,12 +265,22 @@ def render_rows(painting: Painting, rows: tuple[int, int], *, scale: float = 1.0
                 background: tuple[int, int, int] | None = None,
                 layers: int | None = None) -> np.ndarray:
     """Rows ``rows`` (start, stop) of the painting's render at ``scale``: R x W x 3 uint8."""
+    return layer_rows(painting.layers[:layers], painting.width, painting.height, rows,
+                      scale=scale,
+                      background=painting.canvas if background is None else background)
+
+
+def layer_rows(layers: Iterable[Layer], width: int, height: int, rows: tuple[int, int], *,
+               scale: float, background: tuple[int, int, int]) -> np.ndarray:
+    """Rows ``rows`` of the render of a ``width`` x ``height`` painting's ``layers``, drawn
+    as they come (an iterator may yield each layer once it is painted)."""
     if rows[1] <= rows[0]:  # cairo makes no surface without rows
-        return np.zeros((0, max(1, round(painting.width * scale)), 3), np.uint8)
-    canvas = CairoCanvas(painting.width, painting.height, scale=scale, rows=rows,
-                         background=painting.canvas if background is None else background)
-    y_scale = max(1, round(painting.height * scale)) / painting.height
-    for layer in painting.layers[:layers]:
+        for _ in layers:  # taken all the same: a sender waits on none
+            pass
+        return np.zeros((0, max(1, round(width * scale)), 3), np.uint8)
+    canvas = CairoCanvas(width, height, scale=scale, rows=rows, background=background)
+    y_scale = max(1, round(height * scale)) / height
+    for layer in layers:
         canvas.draw_layer(_reaching(layer, rows[0] / y_scale, rows[1] / y_scale))
     return canvas.to_rgb()
 
