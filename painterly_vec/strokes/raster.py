@@ -240,7 +240,7 @@ def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.nd
 # it (its time about halves), so that the bands can be drawn in two processes at once: cairo
 # does not scale on threads (its calls are a Python loop under the GIL). The rows split at the
 # same place however the bands are drawn, so the bytes are the same on any number of cores.
-TOP_BAND = 0.375  # of the rows; the other process draws the rest while this one writes the SVG
+TOP_BAND = 0.25  # of the rows; the other process draws the rest, from the first layer painted on
 
 
 def band_rows(height: int) -> tuple[tuple[int, int], tuple[int, int]]:
