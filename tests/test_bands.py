@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -148,9 +149,10 @@ def test_an_error_before_the_png_leaves_no_child(painting, monkeypatch, children
         raise OSError("disk gone")
 
     monkeypatch.setattr(Export, "svg_text", broken)
+    forks = can_fork()
     with pytest.raises(OSError, match="disk gone"):
         export.encode(painting, ("svg", "png"))
-    assert len(children) == (1 if can_fork() else 0)
+    assert len(children) == forks
     assert all(gone(pid) for pid in children)  # no child left, finished or not
 
 
@@ -172,14 +174,13 @@ def joined(items) -> bytes:
 
 
 def test_a_fed_child_takes_the_items_in_their_order_as_they_come(children):
-    parent = str(os.getpid()).encode()
+    parent, forks = str(os.getpid()).encode(), can_fork()
     fed = Fed(joined)
     for item in (b"a", b"bc", bytearray(b"d")):
         fed.send(item)
     made = fed.result()
     assert made.startswith(b"a|bc|d from ")
-    assert (made.endswith(parent) and not children) or (not made.endswith(parent)
-                                                         and len(children) == 1)
+    assert made.endswith(parent) != forks and len(children) == forks
     assert all(gone(pid) for pid in children)
 
 
@@ -193,15 +194,26 @@ def test_the_parent_does_not_wait_on_a_busy_fed_child():
     def slow(items) -> bytes:
         sizes = []
         for item in items:
-            time.sleep(0.5)  # busy with each item in turn
+            time.sleep(1.5)  # busy with each item in turn
             sizes.append(len(item))
         return repr(sizes).encode()
 
     fed = Fed(slow)
-    with within(0.4):  # four items of 4 MiB, more than a pipe holds, sent at once
-        for _ in range(4):
+    with within(1.0):  # two items of 4 MiB, more than a pipe holds, sent at once
+        for _ in range(2):
             fed.send(b"x" * (4 << 20))
-    assert fed.result() == repr([4 << 20] * 4).encode()
+    assert fed.result() == repr([4 << 20] * 2).encode()
+
+
+def test_two_fed_children_each_see_their_own_feed_end():
+    from .limited import within
+
+    first, second = Fed(joined), Fed(joined)  # the second's child inherits the first's feed
+    first.send(b"one")
+    second.send(b"two")
+    with within(30):
+        assert first.result().startswith(b"one from ")
+        assert second.result().startswith(b"two from ")
 
 
 def test_a_fed_child_that_dies_is_made_up_here(children):
@@ -220,23 +232,44 @@ def test_a_fed_child_that_dies_is_made_up_here(children):
 
 
 def test_a_fed_child_dropped_unread_is_ended(children):
+    if not can_fork():
+        pytest.skip("this process cannot fork here (one core, or other threads)")
     fed = Fed(joined)
     fed.send(b"a")
     del fed
-    import gc
-
-    gc.collect()
-    assert all(gone(pid) for pid in children)
+    assert len(children) == 1 and gone(children[0])
 
 
-@pytest.mark.parametrize("work_size", [None, 100])
-def test_the_png_drawn_as_the_layers_come_is_the_png_drawn_after(work_size, children):
+def test_a_fork_that_fails_leaves_the_work_here_and_no_pipe(monkeypatch):
+    def no_fork() -> int:
+        raise BlockingIOError("no process left")
+
+    monkeypatch.setattr(os, "fork", no_fork)
+    opened = len(os.listdir("/proc/self/fd")) if Path("/proc/self/fd").is_dir() else None
+    fed = Fed(joined)
+    fed.send(b"a")
+    assert fed.result() == b"a from " + str(os.getpid()).encode()
+    assert Forked(lambda: b"made").result() == b"made"
+    if opened is not None:
+        assert len(os.listdir("/proc/self/fd")) == opened
+
+
+@pytest.mark.parametrize("work_size, strokes, page", [(None, None, {}), (100, None, {}),
+                                                      (None, 900, {}),
+                                                      (None, None, {"size": "50mm",
+                                                                    "dpi": 150})])
+def test_the_png_drawn_as_the_layers_come_is_the_render_of_the_painting(work_size, strokes,
+                                                                        page, children):
+    from painterly_vec.formats.images import encode_png
+
+    forks = can_fork()
     photo = Photo(small_photo("astronaut", 160), "astronaut")
-    settings = PaintSettings.parse("impressionist", work_size=work_size)
-    painted = paint_photo(photo, settings, png=True)
-    assert painted.png is not None and len(children) == (1 if can_fork() else 0)
+    settings = PaintSettings.parse("impressionist", work_size=work_size, strokes=strokes)
+    painted = paint_photo(photo, settings, OutputOptions.parse(**page), png=True)
+    assert painted.bands is not None and len(children) == forks
+    export = painted.export
     fed = painted.encode(["png"])["png"]
-    assert fed == painted.export.encode(painted.painting, ["png"])["png"]  # drawn after
+    assert fed == encode_png(painted.painting.render(scale=export.png_scale), export.png_dpi)
     assert painted.encode(["png"])["png"] == fed and all(gone(pid) for pid in children)
 
 
@@ -245,10 +278,11 @@ def test_a_painting_that_fails_leaves_no_fed_child(children):
         if number == 2:
             raise KeyboardInterrupt
 
+    forks = can_fork()
     with pytest.raises(KeyboardInterrupt):
         paint_photo(Photo(small_photo("astronaut", 96), "astronaut"),
                     PaintSettings.parse("impressionist"), png=True, on_layer=stop)
-    assert len(children) == (1 if can_fork() else 0) and all(gone(pid) for pid in children)
+    assert len(children) == forks and all(gone(pid) for pid in children)
 
 
 def test_a_plot_or_the_visible_strokes_start_no_png_before_painting():

@@ -21,11 +21,12 @@ from painterly_vec.video.coherence import (
     in_frame,
     mismatch,
     revealed,
+    steadied,
     visible,
 )
 from painterly_vec.video.flow import sample
 from painterly_vec.video.metrics import warping_error
-from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video, steadied
+from painterly_vec.video.painter import PRUNE_MARGIN, VideoPainter, paint_video
 
 SPEED = 2  # pixels per frame of the synthetic pan
 

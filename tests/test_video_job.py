@@ -451,3 +451,16 @@ def test_a_fade_frame_is_both_paintings_with_every_id_once():
     paths = "{http://www.w3.org/2000/svg}path"
     assert len(fade.findall(f".//{paths}")) == earlier.stroke_count
     assert len(root.findall(f".//{paths}")) == earlier.stroke_count + later.stroke_count
+
+
+def test_a_jobs_fingerprint_reads_as_the_plans_written_before():
+    """A resume compares the plan's fingerprint: its text must not move between versions."""
+    from painterly_vec.algorithm.settings import PaintSettings
+    from painterly_vec.video.job import VideoSettings
+
+    paint = PaintSettings.parse("impressionist", seed=3, work_size=640)
+    text = VideoSettings(paint, coherence="paint-over").fingerprint(2)
+    assert text == ("seed=3\ncoherence=paint-over\nkeyframe_every=None\nstart=0\nsegment=2\n"
+                    f"fade=8\nwork_size=640\n{paint.style.to_toml()}")
+    auto = PaintSettings.parse("impressionist", emphasis="auto")
+    assert "\nwork_size=1000\nemphasis=auto\n" in VideoSettings(auto).fingerprint(1)

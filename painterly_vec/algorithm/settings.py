@@ -86,6 +86,20 @@ class PaintSettings:
         return cls(resolve_style(style, assignments), parse_seed(str(seed)), work_size,
                    emphasis, strokes)
 
+    def work_shape(self, height: int, width: int,
+                   budget: Budget | None = None) -> tuple[int, int] | None:
+        """The (height, width) a ``height`` x ``width`` photo is painted at: scaled to the
+        working size, or to the one a stroke ``budget`` chose; None at its own size."""
+        from .worksize import work_shape
+
+        return work_shape(height, width, self.work_size if budget is None else budget.work_size)
+
+    def fingerprint(self) -> str:
+        """The settings but the seed as text, a line each and the style's TOML last, as a
+        video job's plan records them (emphasis only when given)."""
+        emphasis = "" if self.emphasis is None else f"emphasis={self.emphasis}\n"
+        return f"work_size={self.work_size}\n{emphasis}{self.style.to_toml()}"
+
     def paint(self, image: np.ndarray, *, emphasis: np.ndarray | None = None,
               on_layer: LayerCallback | None = None,
               timings: dict[str, float] | None = None) -> tuple[Painting, Budget | None]:

@@ -73,12 +73,16 @@ def _reader(option: Option) -> Callable[[str], Any]:
 
 
 def add_table_options(parser, group: str, *, leave_out: tuple[str, ...] = (),
+                      only: tuple[str, ...] | None = None,
                       helps: Mapping[str, str] | None = None,
                       metavars: Mapping[str, str] | None = None) -> None:
-    """The options of one group of :mod:`~painterly_vec.export.option_table`, as argparse
-    options under their own names; ``helps`` and ``metavars`` replace an option's where a
-    command reads it its own way (batch's ``--emphasis`` takes a folder)."""
+    """The options of one group of :mod:`~painterly_vec.export.option_table` (but those left
+    out; or ``only`` those named), as argparse options under their own names; ``helps`` and
+    ``metavars`` replace an option's where a command reads it its own way (batch's
+    ``--emphasis`` takes a folder)."""
     for option in table_options(group, leave_out=leave_out):
+        if only is not None and option.name not in only:
+            continue
         names = [option.short, option.flag] if option.short else [option.flag]
         text = (helps or {}).get(option.name, option.help).replace("%", "%%")
         metavar = (metavars or {}).get(option.name, option.metavar)
@@ -96,11 +100,13 @@ def add_table_options(parser, group: str, *, leave_out: tuple[str, ...] = (),
 
 
 def add_paint_options(parser: argparse.ArgumentParser, *, leave_out: tuple[str, ...] = (),
+                      only: tuple[str, ...] | None = None,
                       helps: Mapping[str, str] | None = None,
                       metavars: Mapping[str, str] | None = None) -> None:
     """How the photo is painted: ``--style``, ``--set``, ``--seed``, ``--work-size``,
-    ``--emphasis`` and ``--strokes`` (but those left out)."""
-    add_table_options(parser, "paint", leave_out=leave_out, helps=helps, metavars=metavars)
+    ``--emphasis`` and ``--strokes`` (but those left out, or only those named)."""
+    add_table_options(parser, "paint", leave_out=leave_out, only=only, helps=helps,
+                      metavars=metavars)
 
 
 def add_print_options(parser: argparse.ArgumentParser) -> None:

@@ -59,7 +59,7 @@ def add_render_parser(commands) -> None:
     render.add_argument("input", type=Path, help="an SVG or stroke data (.json) we wrote")
     render.add_argument("-o", "--output", required=True, type=Path,
                         help="the .png, .pdf or .svg file to write")
-    add_paint_options(render, leave_out=("style", "set", "work_size", "emphasis", "strokes"),
+    add_paint_options(render, only=("seed",),
                       helps={"seed": "the seed of --pens N's colours, as given to paint "
                                      "(default 0)"})
     render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
@@ -146,7 +146,7 @@ def cmd_paint(args: argparse.Namespace) -> int:
         stdout().write(written.outputs["svg"].decode("utf-8"))
         sys.stdout.flush()
     if not args.quiet:
-        scale = _scale_note(photo.image.shape, settings.work_size, painted.budget)
+        scale = _scale_note(photo, settings, painted.budget)
         extras = (args.timelapse, args.animated_svg, args.emphasis_out, args.layers_dir,
                   args.pen_previews if plot is not None else None)
         if not isinstance(drawing, Plot) and drawing is not painting:  # --visible-only
@@ -181,16 +181,12 @@ def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) ->
     return outputs
 
 
-def _scale_note(shape, work_size, budget) -> str:
+def _scale_note(photo, settings, budget) -> str:
     """What the summary says of the size the photo was painted at and of a budget."""
-    from ..algorithm.worksize import work_shape
-
-    height, width = shape[:2]
     notes = []
     if budget is not None:
         notes.append(f"budget: threshold {budget.threshold:.4g}")
-        work_size = budget.work_size
-    painted = work_shape(height, width, work_size)
+    painted = settings.work_shape(photo.height, photo.width, budget)
     if painted is not None:
         notes.append(f"painted at a working size of {painted[1]} x {painted[0]}")
     return f" ({'; '.join(notes)})" if notes else ""

@@ -267,9 +267,10 @@ class Export:
         return Bands(self.width, self.height, canvas, self.png_scale, self.png_dpi)
 
     def encode(self, drawing: Drawing, kinds: Sequence[str] = ("svg",), *,
-               png: Bands | None = None) -> dict[str, bytes]:
+               bands: Bands | None = None) -> dict[str, bytes]:
         """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind;
-        the PNG from ``png`` when it was started before painting (see :meth:`start_png`)."""
+        the PNG from ``bands`` when they were started before painting (see
+        :meth:`start_png`)."""
         from ..formats.images import encode_png
 
         unknown = set(kinds) - set(KINDS)
@@ -279,8 +280,9 @@ class Export:
         made: Background | Bands | None = None
         if "png" in kinds:
             scale, dpi = self.png_scale, self.png_dpi  # here: an error is the caller's
-            made = png or (Bands.of(drawing, scale, dpi) if isinstance(drawing, Painting) else
-                           Background(lambda: encode_png(drawing.render(scale=scale), dpi)))
+            made = bands or (Bands.of(drawing, scale, dpi) if isinstance(drawing, Painting) else
+                             Background(lambda: encode_png(drawing.render(scale=scale),
+                                                           dpi)))
         try:
             outputs |= self._encode_text(drawing, kinds)
         except BaseException:
@@ -314,14 +316,14 @@ class Export:
 
     def files(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
               pen_previews: Path | None = None, keep: Sequence[str] = (),
-              png: Bands | None = None) -> tuple[list[tuple[Path, bytes]], dict[str, bytes]]:
+              bands: Bands | None = None) -> tuple[list[tuple[Path, bytes]], dict[str, bytes]]:
         """The files (path, bytes) of the outputs that ``targets`` names by kind (None: not
         asked), with a plot one PNG per pen in the folder ``pen_previews``; and the bytes of
         each output made, those written and the kinds in ``keep``, made but not written (the
         SVG for standard output). Nothing else is made: a PNG from stroke data builds no SVG
-        text. ``png``: the PNG's bands started before painting."""
+        text. ``bands``: the PNG's, started before painting."""
         wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
-        outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])), png=png)
+        outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])), bands=bands)
         files = [(path, outputs[kind]) for kind, path in wanted.items()]
         if pen_previews is not None:
             if not isinstance(drawing, Plot):

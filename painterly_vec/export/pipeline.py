@@ -129,7 +129,7 @@ class Painted:
         The PNG of the painting after each layer, when asked.
     notes : tuple of str
         What was said of the photo and the map.
-    png : Bands, optional
+    bands : Bands, optional
         The PNG, drawn as the layers were painted, when one was asked for.
 
     Examples
@@ -150,11 +150,11 @@ class Painted:
     emphasis: np.ndarray | None = None
     layers: tuple[bytes, ...] = ()
     notes: tuple[str, ...] = ()
-    png: Bands | None = None
+    bands: Bands | None = None
 
     def encode(self, kinds: Sequence[str]) -> dict[str, bytes]:
         """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
-        return self.export.encode(self.drawing, kinds, png=self.png)
+        return self.export.encode(self.drawing, kinds, bands=self.bands)
 
 
 def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | None = None, *,
@@ -354,7 +354,7 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
                                    height=height).encode("utf-8")))
     made, outputs = painted.export.files(painted.drawing, targets.outputs,
                                          pen_previews=targets.pen_previews, keep=keep,
-                                         png=painted.png)
+                                         bands=painted.bands)
     files += made
     if targets.layers is not None:
         files += [(Path(targets.layers) / f"layer_{number}.png", png)

@@ -19,7 +19,8 @@ class Bands:
     The bottom band is drawn in a forked child started at once, which draws each layer as it is
     :meth:`add`-ed: made before painting starts, the child draws while the later layers are
     painted. The top band is drawn here when the PNG is asked for, after the SVG. One process
-    draws both where no child can; the bytes are the same either way.
+    draws both where no child can; the bytes are the same either way. A child whose PNG is
+    never asked for is ended when its ``Bands`` is dropped.
     """
 
     def __init__(self, width: int, height: int, canvas: tuple[int, int, int], scale: float,
@@ -28,7 +29,6 @@ class Bands:
         from ..strokes.raster import band_rows, layer_rows
 
         self._size, self._canvas, self._scale, self._dpi = (width, height), canvas, scale, dpi
-        self._layers: list[Layer] = []
         self._top, bottom = band_rows(max(1, round(height * scale)))
         self._bottom: Fed[Layer] = Fed(lambda layers: layer_rows(
             layers, width, height, bottom, scale=scale, background=canvas).tobytes())
@@ -44,7 +44,6 @@ class Bands:
 
     def add(self, layer: Layer) -> None:
         """Draw the painting's next layer."""
-        self._layers.append(layer)
         self._bottom.send(layer)
 
     def result(self) -> bytes:
@@ -53,7 +52,7 @@ class Bands:
             from ..formats.images import encode_png
             from ..strokes.raster import layer_rows
 
-            top = layer_rows(self._layers, *self._size, self._top, scale=self._scale,
+            top = layer_rows(self._bottom.sent, *self._size, self._top, scale=self._scale,
                              background=self._canvas)
             bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
             self._png = encode_png(np.concatenate([top, bottom]), self._dpi)

@@ -278,11 +278,17 @@ def layer_rows(layers: Iterable[Layer], width: int, height: int, rows: tuple[int
         for _ in layers:  # taken all the same: a sender waits on none
             pass
         return np.zeros((0, max(1, round(width * scale)), 3), np.uint8)
-    canvas = CairoCanvas(width, height, scale=scale, rows=rows, background=background)
+
+    def canvas() -> CairoCanvas:
+        return CairoCanvas(width, height, scale=scale, rows=rows, background=background)
+
+    drawn = None  # made with the first layer: no surface held while a painting is made
     y_scale = max(1, round(height * scale)) / height
     for layer in layers:
-        canvas.draw_layer(_reaching(layer, rows[0] / y_scale, rows[1] / y_scale))
-    return canvas.to_rgb()
+        if drawn is None:
+            drawn = canvas()
+        drawn.draw_layer(_reaching(layer, rows[0] / y_scale, rows[1] / y_scale))
+    return (drawn or canvas()).to_rgb()
 
 
 def render_painting(painting: Painting, *, scale: float = 1.0,

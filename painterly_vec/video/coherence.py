@@ -4,19 +4,23 @@ Each works on a :class:`~painterly_vec.strokes.model.Layer`'s packed arrays in a
 moving control points with the optical flow, measuring how far a stroke's colour is from the
 reference along it, finding the strokes that left the frame, and finding the strokes that no pixel
 shows any more (from an id buffer: every stroke drawn opaque on the planner's guide canvas, which
-has no antialiasing, in a colour that encodes its number).
+has no antialiasing, in a colour that encodes its number). :func:`steadied` makes the blurred
+reference that judges, from frame to frame, what changed.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
+import cv2
 import numpy as np
 
 from ..algorithm.painter import GUIDE_TOLERANCE
 from ..algorithm.reference import Reference, to_features
 from ..strokes.model import Layer
 from ..strokes.raster import label_buffer
+from ..style import Style
 from .flow import sample
 
 # A stroke seen through later ones with less weight than this counts as hidden. Strictly hidden
@@ -157,3 +161,20 @@ def start_moved(layer: Layer, moved: np.ndarray) -> np.ndarray:
     cols = np.clip(starts[:, 0].astype(np.int64), 0, width - 1)
     rows = np.clip(starts[:, 1].astype(np.int64), 0, height - 1)
     return moved[rows, cols]
+
+
+def steadied(reference: Reference, radius: float, style: Style) -> Reference:
+    """The reference whose colours judge, from frame to frame, what changed and which strokes
+    still match: blurred as the paper's text blurs (sigma = f_sigma R, at least R / 2); a text
+    reading's reference is that already.
+
+    The author's references are nearly sharp (R = 2 paints against the frame itself), and a sharp
+    texture moved by the flow differs from the next frame at every edge by a pixel's
+    misalignment: judged on it, strokes would leave and be repainted every frame.
+    """
+    if style.blur_kernel == "text":
+        return reference
+    sigma = max(style.blur, 0.5) * radius
+    features = cv2.GaussianBlur(np.asarray(reference.features, dtype=np.float32), (0, 0), sigma,
+                                borderType=cv2.BORDER_REFLECT)
+    return replace(reference, features=features)

@@ -83,13 +83,9 @@ class VideoSettings:
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
-        # Emphasis only when given, so that the plans of jobs without it read as before.
-        paint = self.paint
-        emphasis = "" if paint.emphasis is None else f"emphasis={paint.emphasis}\n"
-        return (f"seed={paint.seed}\ncoherence={self.coherence}\nkeyframe_every="
+        return (f"seed={self.paint.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
-                f"fade={self.fade}\nwork_size={paint.work_size}\n{emphasis}"
-                f"{paint.style.to_toml()}")
+                f"fade={self.fade}\n{self.paint.fingerprint()}")
 
 
 def input_identity(source: FrameSource) -> str:
@@ -127,10 +123,9 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     """Paint one segment (in a worker): its frames into a chunk, its SVG and PNG frames, and
     the paintings of the frames that fade. Returns its frame and stroke counts."""
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
-    paint = settings.paint
-    painter = VideoPainter(paint.style, seed=paint.seed, coherence=settings.coherence,
-                           keyframe_every=settings.keyframe_every, detect_cuts=False,
-                           work_size=paint.work_size, emphasis=paint.emphasis)
+    painter = VideoPainter.from_settings(settings.paint, coherence=settings.coherence,
+                                         keyframe_every=settings.keyframe_every,
+                                         detect_cuts=False)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).

@@ -39,8 +39,9 @@ frame has exactly the strokes that ``paint`` gives it.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import cv2
 import numpy as np
@@ -60,10 +61,14 @@ from .coherence import (
     mismatch,
     revealed,
     start_moved,
+    steadied,
     visible,
 )
 from .cuts import CUT_HISTORY, scene_change
 from .flow import occluded, optical_flow, warp
+
+if TYPE_CHECKING:
+    from ..algorithm.settings import PaintSettings
 
 COHERENCE_MODES = ("independent", "paint-over", "flow")
 
@@ -165,6 +170,13 @@ class VideoPainter:
         self._previous_steady: list[Reference] | None = None
         self.emphasis = emphasis
         self._fixed_map: np.ndarray | None = None
+
+    @classmethod
+    def from_settings(cls, paint: PaintSettings, **video: Any) -> VideoPainter:
+        """A painter of frames painted as ``paint`` says (style, seed, working size and
+        emphasis; not a stroke budget), with the video's own keywords above."""
+        return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
+                   emphasis=paint.emphasis, **video)
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
         """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
@@ -284,7 +296,7 @@ class VideoPainter:
                ) -> tuple[list[Layer], list[np.ndarray], list[np.ndarray | None]]:
         """The previous frame's strokes brought into this frame (kept strokes and their birth
         mismatches per layer), and per layer where the video changed, judged on the layers'
-        steady references (see :func:`steadied`)."""
+        steady references (see :func:`~.coherence.steadied`)."""
         state, style = self.state, self.style
         previous = state.previous
         assert previous is not None  # only a frame after a painted one carries strokes
@@ -338,23 +350,6 @@ class VideoPainter:
             layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, calm))
         return layers, births
-
-
-def steadied(reference: Reference, radius: float, style: Style) -> Reference:
-    """The reference whose colours judge, from frame to frame, what changed and which strokes
-    still match: blurred as the paper's text blurs (sigma = f_sigma R, at least R / 2); a text
-    reading's reference is that already.
-
-    The author's references are nearly sharp (R = 2 paints against the frame itself), and a sharp
-    texture moved by the flow differs from the next frame at every edge by a pixel's
-    misalignment: judged on it, strokes would leave and be repainted every frame.
-    """
-    if style.blur_kernel == "text":
-        return reference
-    sigma = max(style.blur, 0.5) * radius
-    features = cv2.GaussianBlur(np.asarray(reference.features, dtype=np.float32), (0, 0), sigma,
-                                borderType=cv2.BORDER_REFLECT)
-    return replace(reference, features=features)
 
 
 def paint_video(frames: Iterable[np.ndarray], style: str | Path | Style = "impressionist", *,
