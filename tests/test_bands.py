@@ -288,3 +288,17 @@ def test_a_painting_that_fails_leaves_no_fed_child(children):
 def test_a_plot_or_the_visible_strokes_start_no_png_before_painting():
     for options in (OutputOptions.parse(pens="2"), OutputOptions.parse(visible_only=True)):
         assert Export.prepare(options, 32, 24, png=True).start_png((255, 255, 255)) is None
+
+
+def test_the_bands_of_a_painting_made_share_it_and_take_no_more_layers(painting, monkeypatch):
+    from painterly_vec.export.png import Bands
+    from painterly_vec.formats.images import encode_png
+
+    def sent(*args, **kwargs):
+        raise AssertionError("a painting already made is not sent to the child")
+
+    monkeypatch.setattr("pickle.dumps", sent)
+    bands = Bands.of(painting, 0.5, None)
+    assert bands.result() == encode_png(painting.render(scale=0.5))
+    with pytest.raises(ValueError, match="take no more layers"):
+        bands.add(painting.layers[0])

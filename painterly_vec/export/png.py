@@ -6,7 +6,7 @@ while the SVG text, the stroke data and the PDF are made.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -16,35 +16,46 @@ from ..strokes.model import Layer, Painting
 class Bands:
     """A painting's PNG drawn in its two bands of rows (see :func:`~..strokes.raster.band_rows`).
 
-    The bottom band is drawn in a forked child started at once, which draws each layer as it is
-    :meth:`add`-ed: made before painting starts, the child draws while the later layers are
-    painted. The top band is drawn here when the PNG is asked for, after the SVG. One process
-    draws both where no child can; the bytes are the same either way. A child whose PNG is
-    never asked for is ended when its ``Bands`` is dropped.
+    The bottom band is drawn in a forked child started at once. Started before painting, the
+    child is sent each layer as it is :meth:`add`-ed and draws it while the later layers are
+    painted; started by :meth:`of` for a painting already made, it shares the painting's
+    memory (nothing is sent). The top band is drawn here when the PNG is asked for, after the
+    SVG. One process draws both where no child can; the bytes are the same either way. A child
+    whose PNG is never asked for is ended when its ``Bands`` is dropped.
     """
 
     def __init__(self, width: int, height: int, canvas: tuple[int, int, int], scale: float,
-                 dpi: float | None) -> None:
-        from ..base.forked import Fed
+                 dpi: float | None, layers: Sequence[Layer] | None = None) -> None:
+        from ..base.forked import Fed, Forked
         from ..strokes.raster import band_rows, layer_rows
 
         self._size, self._canvas, self._scale, self._dpi = (width, height), canvas, scale, dpi
         self._top, bottom = band_rows(max(1, round(height * scale)))
-        self._bottom: Fed[Layer] = Fed(lambda layers: layer_rows(
-            layers, width, height, bottom, scale=scale, background=canvas).tobytes())
+
+        def bottom_rows(layers: Iterable[Layer]) -> bytes:
+            return layer_rows(layers, width, height, bottom, scale=scale,
+                              background=canvas).tobytes()
+
+        self._fed: Fed[Layer] | None = None
+        self._bottom: Fed[Layer] | Forked
+        if layers is None:
+            self._fed = self._bottom = Fed(bottom_rows)
+            self._layers: Sequence[Layer] = self._fed.sent
+        else:
+            self._bottom, self._layers = Forked(lambda: bottom_rows(layers)), layers
         self._png: bytes | None = None
 
     @classmethod
     def of(cls, painting: Painting, scale: float, dpi: float | None) -> Bands:
         """The bands of a painting already made."""
-        bands = cls(painting.width, painting.height, painting.canvas, scale, dpi)
-        for layer in painting.layers:
-            bands.add(layer)
-        return bands
+        return cls(painting.width, painting.height, painting.canvas, scale, dpi,
+                   layers=painting.layers)
 
     def add(self, layer: Layer) -> None:
-        """Draw the painting's next layer."""
-        self._bottom.send(layer)
+        """Draw the painting's next layer (bands started before painting)."""
+        if self._fed is None:
+            raise ValueError("the bands of a painting already made take no more layers")
+        self._fed.send(layer)
 
     def result(self) -> bytes:
         """The PNG (made once: asked again, the same bytes)."""
@@ -52,7 +63,7 @@ class Bands:
             from ..formats.images import encode_png
             from ..strokes.raster import layer_rows
 
-            top = layer_rows(self._bottom.sent, *self._size, self._top, scale=self._scale,
+            top = layer_rows(self._layers, *self._size, self._top, scale=self._scale,
                              background=self._canvas)
             bottom = np.frombuffer(self._bottom.result(), np.uint8).reshape(-1, *top.shape[1:])
             self._png = encode_png(np.concatenate([top, bottom]), self._dpi)
