@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 
 import cv2
@@ -24,7 +25,7 @@ from .jitter import jitter_colors
 from .planner import plan_starts
 from .reference import Reference, build_reference, distance, to_features
 from .trace import trace_strokes
-from .worksize import WORK_SIZE, scale_layer, to_photo, work_shape
+from .worksize import WORK_SIZE, scale_layer, work_shape
 
 _BAND_ROWS = 64
 _CHUNK = 2048
@@ -93,13 +94,16 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     small = cv2.resize(source, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
     del source  # a converted copy (16-bit, grey) would stay held through the painting
     fx, fy = width / shape[1], height / shape[0]
+    layers: list[Layer] = []
 
     def scaled(number: int, layer: Layer, reference: Reference) -> None:
-        assert on_layer is not None
-        on_layer(number, scale_layer(layer, fx, fy), reference)
+        # Scaled once, as it is painted: on_layer is given the layer the painting keeps.
+        layers.append(scale_layer(layer, fx, fy))
+        if on_layer is not None:
+            on_layer(number, layers[-1], reference)
 
-    painting = _paint(small, style, seed, scaled if on_layer else None, timings, scale)
-    return to_photo(painting, width, height)
+    painting = _paint(small, style, seed, scaled, timings, scale)
+    return replace(painting, width=width, height=height, layers=tuple(layers))
 
 
 def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback | None,
