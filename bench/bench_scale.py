@@ -51,7 +51,7 @@ def run(call: str) -> dict:
     code = ("import json, resource, sys, time\n"
             "from pathlib import Path\n"
             "from painterly_vec.batch.tasks import paint_many\n"
-            "from painterly_vec.style import load_style\n"
+            "from painterly_vec.algorithm.settings import PaintSettings\n"
             "from painterly_vec.video.frames import FrameSource\n"
             "from painterly_vec.video.job import VideoJob, VideoSettings\n"
             "t = time.perf_counter()\n"
@@ -73,7 +73,7 @@ def batch_call(photos: Path, out: Path, engine: str) -> str:
 def video_call(clip: Path, out: Path, segment: int, engine: str) -> str:
     return ("(lambda job: (job.run(), job.peak_worker_mb)[1])("
             f"VideoJob(FrameSource({str(clip)!r}), Path({str(out / 'v.mkv')!r}), "
-            f"VideoSettings(style=load_style('impressionist'), segment={segment}), "
+            f"VideoSettings(PaintSettings.parse('impressionist'), segment={segment}), "
             f"png_dir=Path({str(out / 'png')!r}), {engine}))")
 
 

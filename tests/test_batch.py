@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 import skimage.io
 
+from painterly_vec.algorithm.settings import PaintSettings
 from painterly_vec.batch.inputs import collect_images
 from painterly_vec.batch.tasks import paint_many
 from painterly_vec.cli import main
@@ -24,6 +25,7 @@ from .limited import assert_one_line_error, run_limited
 from .test_hostile import png_claiming
 
 NAMES = ("astronaut", "chelsea", "coffee", "rocket")
+EXPRESSIONIST_5 = PaintSettings.parse("expressionist", seed=5)
 
 
 @pytest.fixture(scope="module")
@@ -73,8 +75,8 @@ def test_a_dask_cluster_gives_the_same_bytes(photos, one_process, tmp_path):
         assert outputs(out) == one_process
         # A client the caller brings, as a notebook would.
         with distributed.Client(cluster, set_as_default=False) as client:
-            report = paint_many([photos / "chelsea.png"], "expressionist", seed=5, png=True,
-                                json=True, out_dir=tmp_path / "client", executor=client)
+            report = paint_many([photos / "chelsea.png"], EXPRESSIONIST_5, png=True, json=True,
+                                out_dir=tmp_path / "client", executor=client)
         assert report.count("painted") == 1
         assert outputs(tmp_path / "client") == {k: v for k, v in one_process.items()
                                                 if k.startswith("chelsea.")}
@@ -102,13 +104,13 @@ def test_a_stopped_batch_goes_on_where_it_was(photos, one_process, tmp_path):
         for kind in ("svg", "png", "json"):
             (out / f"{name}.{kind}").write_bytes(one_process[f"{name}.{kind}"])
     (out / "rocket.svg").write_bytes(b"from a run that did not write rocket.png")
-    report = paint_many([photos], "expressionist", seed=5, png=True, json=True, out_dir=out,
+    report = paint_many([photos], EXPRESSIONIST_5, png=True, json=True, out_dir=out,
                         workers=1)
     status = {r.source.stem: r.status for r in report.results}
     assert status == {"astronaut": "skipped", "coffee": "skipped", "chelsea": "painted",
                       "rocket": "painted"}
     assert outputs(out) == one_process
-    forced = paint_many([photos / "coffee.png"], "expressionist", seed=5, out_dir=out,
+    forced = paint_many([photos / "coffee.png"], EXPRESSIONIST_5, out_dir=out,
                         workers=1, force=True)
     assert forced.count("painted") == 1
 
@@ -301,9 +303,7 @@ def test_a_folder_of_maps_that_cannot_be_used_is_refused_up_front(photos, masks,
     assert err.count("\n") == 1 and "are both maps of" in err and "coffee.jpg" in err, err
     with pytest.raises(OptionError, match=r"emphasis = 'map.png' must be 'auto' or a folder "
                                           r"of emphasis maps .*; it does not exist"):
-        paint_many([], out_dir=tmp_path / "never", emphasis="map.png")
-    with pytest.raises(OptionError, match=r"emphasis = 3 must be 'auto' or a folder"):
-        paint_many([], out_dir=tmp_path / "never", emphasis=3)  # type: ignore[arg-type]
+        paint_many([], PaintSettings(emphasis="map.png"), out_dir=tmp_path / "never")
     assert not out.exists()
 
 

@@ -304,4 +304,4 @@ def test_a_batch_finds_each_images_map_as_paint_does(tmp_path, astronaut, chelse
     for name, image in (("a", astronaut), ("c", chelsea)):
         assert (out / f"{name}.svg").read_text() == pv.paint(image, emphasis="auto").to_svg()
     with pytest.raises(pv.OptionError, match="emphasis = 'map.png' must be 'auto' or a folder"):
-        pv.paint_many([], out_dir=tmp_path / "never", emphasis="map.png")
+        pv.paint_many([], pv.PaintSettings(emphasis="map.png"), out_dir=tmp_path / "never")

@@ -11,19 +11,17 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..algorithm.settings import PaintSettings
-from ..algorithm.worksize import WORK_SIZE
 from ..base.files import real_path, write_bytes_atomic
 from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from ..export.options import OutputOptions
 from ..export.outputs import KINDS
 from ..formats.images import read_image_bytes
 from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
-from ..style import Style, load_style
 from .inputs import collect_images
 from .maps import check_emphasis, find_maps, missing_map
 
@@ -164,12 +162,10 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 
-def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impressionist", *,
-               out_dir: str | Path, seed: int = 0, png: bool = False, pdf: bool = False,
-               json: bool = False, options: OutputOptions | None = None,
-               work_size: int | None = WORK_SIZE, emphasis: str | None = None,
-               workers: int | None = None, scheduler: str | None = None,
-               executor: Any = None, force: bool = False,
+def paint_many(inputs: Sequence[str | Path], settings: PaintSettings | None = None, *,
+               out_dir: str | Path, png: bool = False, pdf: bool = False, json: bool = False,
+               options: OutputOptions | None = None, workers: int | None = None,
+               scheduler: str | None = None, executor: Any = None, force: bool = False,
                on_image: Callable[[ImageResult], None] | None = None) -> BatchReport:
     """Paint every image that ``inputs`` names into ``out_dir/<stem>.svg`` (and .png, .pdf,
     .json when asked).
@@ -178,23 +174,17 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     ----------
     inputs : sequence of str or Path
         Image files, folders of images and glob patterns.
-    style : str, Path or Style
-        The style of every image.
+    settings : PaintSettings, optional
+        How every image is painted (default: Impressionist, seed 0). Its ``emphasis`` is
+        "auto" (fine strokes on each image's faces and salient regions) or a folder of maps,
+        one of each image's name (``<folder>/<stem>.png`` or another image type), as
+        ``paint --emphasis`` paints with that file; an image without one fails alone.
     out_dir : str or Path
         Where the outputs go; made if it does not exist (its parent must).
-    seed : int
-        The random seed of every image.
     png, pdf, json : bool
         Also write these outputs.
     options : OutputOptions, optional
         The print and plot options (see :class:`~painterly_vec.export.options.OutputOptions`).
-    work_size : int or None
-        Paint an image whose longer side is larger as if scaled to this many pixels (None:
-        every pixel).
-    emphasis : "auto", str or Path, optional
-        Fine strokes on each image's faces and salient regions ("auto"), or where a folder's
-        map of the image's name (``<folder>/<stem>.png`` or another image type) is white, as
-        ``paint --emphasis`` paints with that file; an image without one fails alone.
     workers : int, optional
         Local worker processes (default: every core; 1 paints in this process).
     scheduler : str, optional
@@ -225,15 +215,16 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
     """
     started = time.perf_counter()
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
-    check_emphasis(emphasis)
+    paint = settings or PaintSettings()
+    check_emphasis(paint.emphasis)
     kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
-    painted = PaintSettings(load_style(style), seed, work_size,
-                            "auto" if emphasis == "auto" else None)
-    settings = BatchSettings(painted, outputs=kinds, options=options or OutputOptions())
+    # A folder of maps is read here, each image's map shipped with it; "auto" is the task's.
+    folder = paint.emphasis if isinstance(paint.emphasis, Path) else None
+    batch = BatchSettings(replace(paint, emphasis=None) if folder else paint, outputs=kinds,
+                          options=options or OutputOptions())
     sources = collect_images(inputs)
     out_dir = Path(out_dir)
-    _check_out_dir(out_dir, sources, settings.outputs)
-    folder = None if emphasis in (None, "auto") else Path(emphasis)
+    _check_out_dir(out_dir, sources, batch.outputs)
     maps = None if folder is None else find_maps(folder, sources)
     report = BatchReport()
 
@@ -242,12 +233,12 @@ def paint_many(inputs: Sequence[str | Path], style: str | Path | Style = "impres
         if on_image is not None:
             on_image(result)
 
-    todo = _to_paint(sources, out_dir, settings.outputs, force, record)
+    todo = _to_paint(sources, out_dir, batch.outputs, force, record)
     out_dir.mkdir(exist_ok=True)
     try:
         with Engine(workers=workers, scheduler=scheduler, executor=executor) as engine:
-            for outcome in engine.run(paint_image, _tasks(todo, settings, record, folder, maps)):
-                record(_finish(outcome, out_dir, settings))
+            for outcome in engine.run(paint_image, _tasks(todo, batch, record, folder, maps)):
+                record(_finish(outcome, out_dir, batch))
     except EngineLost as lost:  # what was finished is written; the rest waits for a rerun
         report.stopped = str(lost)
         report.unfinished = len(sources) - len(report.results)

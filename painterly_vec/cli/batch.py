@@ -9,7 +9,6 @@ from pathlib import Path
 
 from ..base.text import printable
 from ..errors import in_words
-from ..style import resolve_style
 from .common import (
     FLAGS,
     PROG,
@@ -20,6 +19,7 @@ from .common import (
     add_print_options,
     duration,
     output_options,
+    paint_settings,
     quiet_dask_logs,
 )
 
@@ -53,7 +53,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     from ..batch.tasks import paint_many
     from ..run.engine import Engine
 
-    style = resolve_style(args.style, args.set)
+    settings = paint_settings(args)
     Engine.check(workers=args.workers, scheduler=args.scheduler)
     options = output_options(args)  # every print and plot option checked before an image is read
     sources = collect_images(args.inputs)
@@ -61,11 +61,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
         quiet_dask_logs()
     progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty(),
                          notes=not args.quiet)
-    report = paint_many(sources, style, out_dir=args.output, seed=args.seed, png=args.png,
-                        pdf=args.pdf, json=args.json, options=options,
-                        work_size=args.work_size, emphasis=args.emphasis,
-                        workers=args.workers, scheduler=args.scheduler, force=args.force,
-                        on_image=progress)
+    report = paint_many(sources, settings, out_dir=args.output, png=args.png, pdf=args.pdf,
+                        json=args.json, options=options, workers=args.workers,
+                        scheduler=args.scheduler, force=args.force, on_image=progress)
     progress.done()
     if report.stopped is not None:
         print(f"{PROG}: error: {report.stopped}; {report.unfinished} images not painted (run "
