@@ -4,6 +4,8 @@ A function may be longer when a comment starting ``# long:`` gives the reason, o
 just above its ``def`` (or its first decorator) or as the first line of its body. A function's
 lines are its body's, counted with ``ast`` from the first statement after the docstring to
 the last line: a long docstring (a reference, with examples) is no reason to split code.
+A module's lines are counted the same way: its lines but those of its docstrings (the module's,
+its classes' and its functions', found with ``ast``).
 """
 
 from __future__ import annotations
@@ -42,14 +44,33 @@ def functions(tree: ast.AST, prefix: str = "") -> Iterator[tuple[str, Function]]
             yield from functions(node, prefix)
 
 
+def docstring(node: ast.AST) -> ast.Expr | None:
+    """The docstring statement of a module, class or function, if it has one."""
+    body = getattr(node, "body", None)
+    if isinstance(body, list) and body and isinstance(body[0], ast.Expr) \
+            and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+        return body[0]
+    return None
+
+
 def length(node: Function) -> int:
     """The lines of a function's body, its docstring left out."""
     assert node.end_lineno is not None
-    body = node.body
-    if isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
-            and isinstance(body[0].value.value, str):
-        body = body[1:]
+    body = node.body[1:] if docstring(node) is not None else node.body
     return node.end_lineno - body[0].lineno + 1 if body else 0
+
+
+def module_length(text: str) -> int:
+    """A module's lines, those of its docstrings (the module's, its classes' and its
+    functions', nested ones too) left out."""
+    documented = set()
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
+            found = docstring(node)
+            if found is not None:
+                assert found.end_lineno is not None
+                documented.update(range(found.lineno, found.end_lineno + 1))
+    return len(text.splitlines()) - len(documented)
 
 
 def has_reason(node: Function, lines: list[str]) -> bool:
@@ -83,7 +104,7 @@ def long_functions() -> dict[str, tuple[int, bool]]:
 def long_modules() -> dict[str, int]:
     found = {}
     for path in modules():
-        count = len(path.read_text(encoding="utf-8").splitlines())
+        count = module_length(path.read_text(encoding="utf-8"))
         if count > MAX_MODULE_LINES:
             found[module_name(path)] = count
     return found
@@ -98,7 +119,8 @@ def test_no_function_is_long_without_a_reason():
 
 
 def test_no_module_is_long():
-    assert not long_modules(), f"over {MAX_MODULE_LINES} lines: {long_modules()}"
+    assert not long_modules(), (f"over {MAX_MODULE_LINES} lines, docstrings left out: "
+                                f"{long_modules()}")
 
 
 SAMPLE = '''\
@@ -153,3 +175,12 @@ def test_a_docstring_is_not_counted_and_the_code_is():
     assert length(nodes["documented"]) == 1 == length(nodes["bare"])
     code = "def coded():\n" + "\n".join(["    x = 1"] * 61) + "\n"
     assert length(dict(functions(ast.parse(code)))["coded"]) == 61
+
+
+def test_a_module_is_counted_without_its_docstrings():
+    text = ('"""A module,\nat length."""\n\nX = 1\n\n\nclass Documented:\n    """A class,\n\n'
+            '    at length.\n    """\n\n    def method(self):\n        """One line."""\n'
+            '        return "a string, no docstring"\n')
+    assert len(text.splitlines()) == 15
+    assert module_length(text) == 15 - 2 - 4 - 1
+    assert module_length("X = 1\n'not a docstring'\n") == 2

@@ -278,8 +278,32 @@ def emphasis_map(spec: str | Path | np.ndarray, image: np.ndarray, *,
                  max_pixels: int = DEFAULT_MAX_PIXELS) -> tuple[np.ndarray, list[str]]:
     """The emphasis map (H x W uint8, the image's size) that ``spec`` names, and notes on it.
 
-    ``spec`` is ``"auto"`` (found in ``image``, RGB uint8), an image file's path, or an array
-    (grey, RGB or RGBA; floats as 0..1), resized to the image when it is another size.
+    Parameters
+    ----------
+    spec : "auto", str, Path or ndarray
+        ``"auto"`` (found in ``image``: faces and salient regions), an image file's path, or
+        an array (grey, RGB or RGBA; floats as 0..1), resized to the image when it is
+        another size.
+    image : ndarray
+        The photo the map is for, H x W x 3 uint8 RGB.
+    max_pixels : int
+        A map file of more pixels is refused (from its header) before it is decoded.
+
+    Returns
+    -------
+    emphasis : ndarray
+        H x W uint8, white where the finest strokes go.
+    notes : list of str
+        What was odd about a given map (another aspect ratio, stretched to fit; all black);
+        empty for ``"auto"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> image = np.zeros((20, 30, 3), np.uint8)
+    >>> found, notes = emphasis_map(np.ones((10, 15)), image)
+    >>> found.shape, int(found.min()), notes
+    ((20, 30), 255, [])
     """
     height, width = image.shape[:2]
     if isinstance(spec, np.ndarray):

@@ -82,21 +82,66 @@ class PaintSettings:
               *, seed: int | str = 0, work_size: int | None = WORK_SIZE,
               emphasis: str | Path | None = None, strokes: int | None = None) -> PaintSettings:
         """Settings from what a person typed: a style name or file with its ``--set``
-        assignments, a seed as text or a number, and the rest as the options give them."""
+        assignments, a seed as text or a number, and the rest as the options give them.
+
+        Parameters
+        ----------
+        style : str, Path or Style
+            A built-in style name, a TOML style file or a style.
+        assignments : tuple of str
+            ``key=value`` overrides of the style, as ``--set`` takes them.
+        seed : int or str
+            A whole number in 0 .. 2^64 - 1, as text ("42", "1_000") or a number.
+        work_size, emphasis, strokes
+            As the class takes them.
+
+        Returns
+        -------
+        PaintSettings
+            The settings, checked; :class:`OptionError` or :class:`StyleError` names the first
+            that cannot be used.
+        """
         return cls(resolve_style(style, assignments), parse_seed(str(seed)), work_size,
                    emphasis, strokes)
 
     def work_shape(self, height: int, width: int,
                    budget: Budget | None = None) -> tuple[int, int] | None:
         """The (height, width) a ``height`` x ``width`` photo is painted at: scaled to the
-        working size, or to the one a stroke ``budget`` chose; None at its own size."""
+        working size, or to the one a stroke ``budget`` chose; None at its own size.
+
+        Parameters
+        ----------
+        height, width : int
+            The photo's size in pixels.
+        budget : Budget, optional
+            What a stroke budget chose; its working size replaces the settings' own.
+
+        Returns
+        -------
+        tuple of int or None
+            The (height, width) to paint at, or None when the photo is painted as it is.
+
+        Examples
+        --------
+        >>> PaintSettings(work_size=500).work_shape(600, 1000)
+        (300, 500)
+        >>> PaintSettings(work_size=None).work_shape(600, 1000) is None
+        True
+        """
         from .worksize import work_shape
 
         return work_shape(height, width, self.work_size if budget is None else budget.work_size)
 
     def fingerprint(self) -> str:
         """The settings but the seed as text, a line each and the style's TOML last, as a
-        video job's plan records them (emphasis only when given)."""
+        video job's plan records them (emphasis only when given).
+
+        Returns
+        -------
+        str
+            ``work_size=...``, then ``emphasis=...`` if set, then the style as TOML. The
+            stroke budget is not in it (a video paints without one).
+        """
         emphasis = "" if self.emphasis is None else f"emphasis={self.emphasis}\n"
         return f"work_size={self.work_size}\n{emphasis}{self.style.to_toml()}"
 
@@ -104,8 +149,31 @@ class PaintSettings:
               on_layer: LayerCallback | None = None,
               timings: dict[str, float] | None = None) -> tuple[Painting, Budget | None]:
         """The painting of ``image`` and, with a stroke budget, what the budget chose (None
-        without one). ``emphasis`` is the map already made from these settings' emphasis (as
-        ``paint`` does it, with its notes said), to use instead of making it again."""
+        without one).
+
+        Parameters
+        ----------
+        image : ndarray
+            H x W x 3 uint8 RGB; grey, RGBA and 16-bit images are converted.
+        emphasis : ndarray, optional
+            The map already made from these settings' emphasis (as ``paint`` does it, with its
+            notes said), to use instead of making it again.
+        on_layer : callable, optional
+            ``on_layer(number, layer, reference)`` after each layer, as
+            :func:`~painterly_vec.algorithm.painter.paint` calls it. With a stroke budget,
+            which paints several times, it is called for the kept layers once the painting
+            is made, with ``reference`` None.
+        timings : dict, optional
+            Accumulates the seconds of each stage, as :func:`~painterly_vec.paint` does;
+            left untouched with a stroke budget.
+
+        Returns
+        -------
+        tuple
+            The :class:`~painterly_vec.Painting`, and the
+            :class:`~painterly_vec.algorithm.budget.Budget` a stroke budget chose (None
+            without one).
+        """
         from .painter import paint
 
         where = self.emphasis if emphasis is None else emphasis

@@ -126,6 +126,18 @@ class BatchReport:
         return max((result.peak_mb for result in self.results), default=0.0)
 
     def count(self, status: str) -> int:
+        """How many images ended with ``status``.
+
+        Parameters
+        ----------
+        status : str
+            "painted", "skipped" or "failed".
+
+        Returns
+        -------
+        int
+            The images of the batch with that status.
+        """
         return sum(result.status == status for result in self.results)
 
     @property

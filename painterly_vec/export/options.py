@@ -57,7 +57,22 @@ class PageOptions:
     @classmethod
     def parse(cls, *, size: str | None = None, width: str | None = None,
               height: str | None = None, dpi: float | None = None) -> PageOptions:
-        """Lengths as typed ("200mm", "8in"); :class:`OptionError` naming the one that is not."""
+        """Lengths as typed ("200mm", "8in"); :class:`OptionError` naming the one that is not.
+
+        Parameters
+        ----------
+        size : str, optional
+            The longer side.
+        width, height : str, optional
+            One side (the other keeps the aspect), or both: the page. Not with ``size``.
+        dpi : float, optional
+            The PNG's dots per printed inch.
+
+        Returns
+        -------
+        PageOptions
+            The lengths read, checked.
+        """
         lengths = {name: None if text is None else parse_length(text, what=Setting(name))
                    for name, text in (("size", size), ("width", width), ("height", height))}
         return cls(**lengths, dpi=dpi)
@@ -69,7 +84,20 @@ class PageOptions:
         return any(side is not None for side in (self.size, self.width, self.height))
 
     def print_size(self, width_px: int, height_px: int) -> PrintSize | None:
-        """The printed size of a ``width_px`` x ``height_px`` painting (None: in pixels)."""
+        """The printed size of a ``width_px`` x ``height_px`` painting (None: in pixels).
+
+        Parameters
+        ----------
+        width_px, height_px : int
+            The painting's size in source pixels.
+
+        Returns
+        -------
+        PrintSize or None
+            The printed width and height in the unit given, or None when no size (and no
+            ``dpi``) was asked for; :class:`OptionError` if a side would be too small or too
+            large to write.
+        """
         return print_size(width_px, height_px, size=self.size, width=self.width,
                           height=self.height, dpi=self.dpi)
 
@@ -165,12 +193,39 @@ class OutputOptions:
         """The options as the command line gives them, read and checked; :class:`OptionError`
         naming the first that cannot be used.
 
-        ``pens`` is a count ("6"), a built-in pen set or a TOML pen file, either optionally
-        with ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already
-        read; ``fill_pen`` a length such as "0.5mm"; ``speed`` in mm/s, from 0.1 to 10000;
-        ``refill`` a length of pen-down a run, ``well`` "X,Y" (see
-        :class:`~painterly_vec.plot.refill.Refill`); ``axidraw`` and ``pen_height`` (percent)
-        name layers for AxiDraw; ``max_pixels`` bounds the PNG's pixels.
+        Parameters
+        ----------
+        size, width, height : str, optional
+            The printed size, as :meth:`PageOptions.parse` reads it.
+        dpi : float, optional
+            The PNG's dots per printed inch.
+        pens : str, int, tuple of Pen or PenPick, optional
+            A count ("6"), a built-in pen set or a TOML pen file, either optionally with
+            ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already read.
+        plot_order : bool
+            Order each layer's strokes to shorten pen-up travel (a plot's only).
+        fill_pen : str, optional
+            The fill pen's width, a length such as "0.5mm".
+        speed : float, optional
+            The pen-down speed in mm/s, from 0.1 to 10000 (a plot's only).
+        visible_only : bool, optional
+            Keep only what later strokes leave visible: a plot's paths cut to it (None: for
+            fill passes only), or a painting's strokes that later ones hide wholly left out.
+        refill : str, optional
+            A length of pen-down a run (see :class:`~painterly_vec.plot.refill.Refill`).
+        well : str, optional
+            Where the ink well is, "X,Y" (with ``refill`` only).
+        axidraw : bool
+            Name the plot's layers for AxiDraw.
+        pen_height : float, optional
+            The pen's height in AxiDraw's layer names, in percent (with ``axidraw`` only).
+        max_pixels : int
+            The most pixels a PNG may have.
+
+        Returns
+        -------
+        OutputOptions
+            The options; a plot's when ``pens`` or ``fill_pen`` is given.
         """
         page = PageOptions.parse(size=size, width=width, height=height, dpi=dpi)
         pen_set = parse_pens(pens) if isinstance(pens, str) else pens

@@ -83,7 +83,13 @@ class Plot:
 
     def pen_notes(self) -> list[str]:
         """What a person who named the pens should hear: those that draw nothing, or why fewer
-        than the K asked for draw."""
+        than the K asked for draw.
+
+        Returns
+        -------
+        list of str
+            A sentence per note; empty when every pen given (or K asked for) draws.
+        """
         from ..base.text import printable
 
         notes = []
@@ -100,7 +106,13 @@ class Plot:
         return notes
 
     def to_svg(self) -> str:
-        """The plot's SVG: one layer per pen (or run), its statistics in the metadata."""
+        """The plot's SVG: one layer per pen (or run), its statistics in the metadata.
+
+        Returns
+        -------
+        str
+            The SVG document, at the printed page's size when there is one.
+        """
         from ..plot.svg import plot_to_svg
 
         width, height = self.page.attributes() if self.page else (None, None)
@@ -108,7 +120,18 @@ class Plot:
                            metadata=self.stats.metadata())
 
     def render(self, scale: float = 1.0) -> np.ndarray:
-        """The plot drawn in its pens on white paper: H x W x 3 uint8 RGB."""
+        """The plot drawn in its pens on white paper: H x W x 3 uint8 RGB.
+
+        Parameters
+        ----------
+        scale : float
+            Output pixels per source pixel.
+
+        Returns
+        -------
+        ndarray
+            round(H scale) x round(W scale) x 3 uint8 RGB.
+        """
         from ..plot.render import render_plot
 
         return render_plot(self.painting, list(self.groups), scale=scale)
@@ -151,7 +174,26 @@ class Export:
         """The export of a ``width`` x ``height`` image, checked before it is painted:
         :class:`OptionError` if pen previews are asked of a painting that is no plot, if the
         PNG (when ``png`` or ``pen_previews``) would be too large, or if the fill pen is too
-        thin for the style's brushes ``radii``."""
+        thin for the style's brushes ``radii``.
+
+        Parameters
+        ----------
+        options : OutputOptions
+            The print and plot options.
+        width, height : int
+            The image's size in pixels.
+        seed : int
+            Chooses the colours of ``pens = N`` and the swaps of ``pens = SET:K``.
+        radii : sequence of float
+            The style's brush radii, to check the fill pen against (empty: not checked).
+        png, pen_previews : bool
+            Whether a PNG, or pen previews, will be asked for (their size is then checked).
+
+        Returns
+        -------
+        Export
+            The checked export.
+        """
         export = cls(options, width, height, seed)
         _ = export.page  # raises if the printed page cannot be written
         if pen_previews and options.plot is None:
@@ -207,7 +249,20 @@ class Export:
         check_fill_passes(int(passes[0]), widest)
 
     def build(self, painting: Painting) -> Drawing:
-        """What the outputs draw: the painting itself, or its :class:`Plot`."""
+        """What the outputs draw: the painting itself, or its :class:`Plot`.
+
+        Parameters
+        ----------
+        painting : Painting
+            The painting of the image this export was prepared for (of its size, or a
+            ``ValueError``).
+
+        Returns
+        -------
+        Painting or Plot
+            The painting (only its visible strokes with ``visible_only``), or its pen plot
+            when the options give one.
+        """
         if (painting.width, painting.height) != (self.width, self.height):
             raise ValueError(f"a {painting.width} x {painting.height} painting given to the "
                              f"export of a {self.width} x {self.height} image")
@@ -252,7 +307,18 @@ class Export:
         return plot.pens
 
     def svg_text(self, drawing: Drawing) -> str:
-        """The SVG of a painting at the printed size, or of a plot."""
+        """The SVG of a painting at the printed size, or of a plot.
+
+        Parameters
+        ----------
+        drawing : Painting or Plot
+            What :meth:`build` gave.
+
+        Returns
+        -------
+        str
+            The SVG document.
+        """
         if isinstance(drawing, Plot):
             return drawing.to_svg()
         width, height = self.page.attributes() if self.page else (None, None)
@@ -261,7 +327,18 @@ class Export:
     def start_png(self, canvas: tuple[int, int, int]) -> Bands | None:
         """The PNG's :class:`Bands`, started before painting (on a ``canvas`` coloured
         ground) to be given each layer as it is painted, when the PNG draws the painting
-        itself; None when it draws a plot or the visible strokes, made after painting."""
+        itself; None when it draws a plot or the visible strokes, made after painting.
+
+        Parameters
+        ----------
+        canvas : tuple of int
+            The painting's canvas colour, RGB 0..255.
+
+        Returns
+        -------
+        Bands or None
+            The bands to :meth:`~painterly_vec.export.png.Bands.add` each layer to, or None.
+        """
         if self.options.plot is not None or self.options.visible_only:
             return None
         return Bands(self.width, self.height, canvas, self.png_scale, self.png_dpi)
@@ -270,7 +347,22 @@ class Export:
                bands: Bands | None = None) -> dict[str, bytes]:
         """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind;
         the PNG from ``bands`` when they were started before painting (see
-        :meth:`start_png`)."""
+        :meth:`start_png`).
+
+        Parameters
+        ----------
+        drawing : Painting or Plot
+            What :meth:`build` gave.
+        kinds : sequence of str
+            The outputs to make; another kind is a ``ValueError``.
+        bands : Bands, optional
+            The PNG's bands, fed the layers as they were painted.
+
+        Returns
+        -------
+        dict of str to bytes
+            Each output's bytes, in the order of ``kinds``.
+        """
         from ..formats.images import encode_png
 
         unknown = set(kinds) - set(KINDS)
@@ -321,7 +413,29 @@ class Export:
         asked), with a plot one PNG per pen in the folder ``pen_previews``; and the bytes of
         each output made, those written and the kinds in ``keep``, made but not written (the
         SVG for standard output). Nothing else is made: a PNG from stroke data builds no SVG
-        text. ``bands``: the PNG's, started before painting."""
+        text.
+
+        Parameters
+        ----------
+        drawing : Painting or Plot
+            What :meth:`build` gave.
+        targets : mapping of str to Path or None
+            Each output's path by kind; None: not written.
+        pen_previews : Path, optional
+            The folder of one PNG per pen (a plot's only: otherwise an
+            :class:`OptionError`).
+        keep : sequence of str
+            Kinds made but not written.
+        bands : Bands, optional
+            The PNG's, started before painting.
+
+        Returns
+        -------
+        files : list of (Path, bytes)
+            What to write where.
+        outputs : dict of str to bytes
+            The bytes of each output made, by kind.
+        """
         wanted = {kind: Path(path) for kind, path in targets.items() if path is not None}
         outputs = self.encode(drawing, tuple(dict.fromkeys([*wanted, *keep])), bands=bands)
         files = [(path, outputs[kind]) for kind, path in wanted.items()]
@@ -338,6 +452,22 @@ class Export:
 
         Every output is made, then written to a temporary file, before any is renamed into
         place: a failure to make or write one leaves every old output as it was.
+
+        Parameters
+        ----------
+        drawing : Painting or Plot
+            What :meth:`build` gave.
+        targets : mapping of str to Path or None
+            Each output's path by kind ("svg", "png", "pdf", "json"); None: not written.
+        pen_previews : Path, optional
+            The folder of one PNG per pen, for a plot.
+        keep : sequence of str
+            Kinds made but not written (the SVG for standard output).
+
+        Returns
+        -------
+        dict of str to bytes
+            The bytes of each output made, by kind.
         """
         files, outputs = self.files(drawing, targets, pen_previews=pen_previews, keep=keep)
         if pen_previews is not None:

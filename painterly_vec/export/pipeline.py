@@ -153,7 +153,19 @@ class Painted:
     bands: Bands | None = None
 
     def encode(self, kinds: Sequence[str]) -> dict[str, bytes]:
-        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind."""
+        """The bytes of each output in ``kinds`` ("svg", "png", "pdf", "json"), by kind.
+
+        Parameters
+        ----------
+        kinds : sequence of str
+            The outputs to make (see :meth:`Export.encode`); the PNG comes from the bands
+            drawn as the layers were painted, when they were started.
+
+        Returns
+        -------
+        dict of str to bytes
+            Each output's bytes, in the order of ``kinds``.
+        """
         return self.export.encode(self.drawing, kinds, bands=self.bands)
 
 

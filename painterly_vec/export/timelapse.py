@@ -110,7 +110,29 @@ def _check_shorter_side(width: int, height: int, side: int) -> None:
 def timelapse_frames(painting: Painting, plan: TimelapsePlan) -> Iterator[np.ndarray]:
     """The drawing frames, RGB uint8: frame i (from 1) shows the first N i / n of the N
     strokes in painted order, so the last one is the whole painting (as its render). Each
-    frame is an array of its own; the canvas draws only the strokes new to it."""
+    frame is an array of its own; the canvas draws only the strokes new to it.
+
+    Parameters
+    ----------
+    painting : Painting
+        The painting being drawn.
+    plan : TimelapsePlan
+        The frames' size and the number n of drawing frames (its held frames are not
+        yielded), as :func:`plan_timelapse` or :meth:`Timelapse.plan` make it.
+
+    Yields
+    ------
+    ndarray
+        Each drawing frame in turn, ``plan.height`` x ``plan.width`` x 3 uint8 RGB.
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv
+    >>> painting = pv.paint(np.full((24, 32, 3), 90, np.uint8), "pointillist")
+    >>> plan = plan_timelapse(32, 24, ".gif", seconds=0.2, hold=0)
+    >>> [frame.shape for frame in timelapse_frames(painting, plan)]
+    [(24, 32, 3), (24, 32, 3), (24, 32, 3), (24, 32, 3), (24, 32, 3)]
+    """
     canvas = _canvas(painting, plan)
     layers = [layer for layer in painting.layers if len(layer)]
     counts = painting.stroke_count * np.arange(1, plan.drawing + 1) // plan.drawing

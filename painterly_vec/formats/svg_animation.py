@@ -30,7 +30,30 @@ STEP_CLASS = "painterly-step"
 
 def stroke_delays(painting: Painting, seconds: float = DEFAULT_SECONDS) -> list[np.ndarray]:
     """Per layer, each stroke's delay in milliseconds: its step's start, steps evenly spread
-    over ``seconds`` in painted order (the ``animation-delay`` of its step's group)."""
+    over ``seconds`` in painted order (the ``animation-delay`` of its step's group).
+
+    Parameters
+    ----------
+    painting : Painting
+        The painting that draws itself.
+    seconds : float
+        How long the drawing takes, in (0, :data:`MAX_SECONDS`].
+
+    Returns
+    -------
+    list of ndarray
+        Per layer, one int64 delay per stroke, in painted order; the strokes of one step
+        share its delay.
+
+    Examples
+    --------
+    >>> import numpy as np, painterly_vec as pv
+    >>> layer = pv.Layer(radius=2.0, opacity=1.0, points=[[1, 1], [5, 5], [9, 1], [3, 7]],
+    ...                  offsets=[0, 1, 2, 3, 4], colors=np.zeros((4, 3)))
+    >>> painting = pv.Painting(width=10, height=10, canvas=(255, 255, 255), layers=(layer,))
+    >>> stroke_delays(painting, seconds=2)[0].tolist()
+    [0, 500, 1000, 1500]
+    """
     steps = _steps(painting)
     step_ms = _step_ms(seconds, steps)
     total = painting.stroke_count

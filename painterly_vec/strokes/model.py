@@ -115,7 +115,28 @@ class Layer(Packed):
     @classmethod
     def from_strokes(cls, strokes: Sequence[Stroke], radius: float | None = None,
                      opacity: float | None = None) -> Layer:
-        """A layer of strokes that share one radius and opacity (taken from the first stroke)."""
+        """A layer of strokes that share one radius and opacity (taken from the first stroke).
+
+        Parameters
+        ----------
+        strokes : sequence of Stroke
+            The strokes, in drawing order; their ids are 0 .. n - 1.
+        radius, opacity : float, optional
+            The layer's brush radius and opacity; by default the first stroke's (the other
+            strokes' own are not read). Required when ``strokes`` is empty.
+
+        Returns
+        -------
+        Layer
+            The strokes packed in arrays.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> layer = Layer.from_strokes([Stroke(np.array([[1.0, 1.0]]), (9, 9, 9), 3.0)])
+        >>> len(layer), layer.radius, layer.opacity
+        (1, 3.0, 1.0)
+        """
         if radius is None or opacity is None:
             if not strokes:
                 raise ValueError("an empty layer needs its radius and opacity")
@@ -130,7 +151,25 @@ class Layer(Packed):
 
     @classmethod
     def empty(cls, radius: float, opacity: float) -> Layer:
-        """A layer with no strokes."""
+        """A layer with no strokes.
+
+        Parameters
+        ----------
+        radius : float
+            The brush radius, in source pixels.
+        opacity : float
+            The opacity, in (0, 1].
+
+        Returns
+        -------
+        Layer
+            A layer of zero strokes.
+
+        Examples
+        --------
+        >>> len(Layer.empty(4.0, 1.0))
+        0
+        """
         return cls(radius=radius, opacity=opacity, points=np.zeros((0, 2)),
                    offsets=np.zeros(1, dtype=np.int64), colors=np.zeros((0, 3), np.uint8),
                    ids=np.zeros(0, dtype=np.int64))
@@ -182,7 +221,19 @@ class Painting:
                layers: int | None = None) -> np.ndarray:
         """The painting rasterized by cairo: an H x W x 3 uint8 RGB array.
 
-        ``background`` replaces the canvas colour; ``layers`` keeps only the first few layers.
+        Parameters
+        ----------
+        scale : float
+            Output pixels per source pixel; each side is rounded, at least one pixel.
+        background : tuple of int, optional
+            An RGB colour in place of the canvas colour.
+        layers : int, optional
+            Draw only the first this many layers (None: all of them).
+
+        Returns
+        -------
+        ndarray
+            round(H scale) x round(W scale) x 3 uint8 RGB.
         """
         from .raster import render_painting
 
@@ -191,7 +242,19 @@ class Painting:
     def to_svg(self, target: str | Path | IO[str] | None = None, **options) -> str:
         """The painting as SVG text, also written to ``target`` (a path or text file) if given.
 
-        Options are those of :func:`painterly_vec.strokes.svg.painting_to_svg`.
+        Parameters
+        ----------
+        target : str, Path or text file, optional
+            Where to write the text too: a path is written atomically (a temporary file, then
+            renamed), an open text file is written to as it is.
+        **options
+            Those of :func:`painterly_vec.strokes.svg.painting_to_svg`: ``width`` and
+            ``height`` (a printed size such as "200mm"), ``background``, ``css``, ``strokes``.
+
+        Returns
+        -------
+        str
+            The SVG document.
         """
         from .svg import painting_to_svg
 

@@ -124,6 +124,21 @@ class Style:
 
         One brush key alone (``brushes``, ``smallest_radius`` or ``size_ratio``) starts from
         this style's radii; ``radii`` with any of them is refused (two answers to one question).
+
+        Parameters
+        ----------
+        overrides : dict
+            Style keys and their new values, as a style file gives them.
+
+        Returns
+        -------
+        Style
+            A new style; :class:`StyleError`, said of the overrides, if one cannot be used.
+
+        Examples
+        --------
+        >>> Style().with_overrides({"brushes": 2}).radii
+        (4.0, 2.0)
         """
         source = Setting("overrides")  # a setting, so that a command line can give its flag
         try:
@@ -133,7 +148,18 @@ class Style:
         return from_mapping({**as_mapping(self), **overrides}, source, radii_given=False)
 
     def to_toml(self) -> str:
-        """The style as a TOML document that :func:`load_style` reads back unchanged."""
+        """The style as a TOML document that :func:`load_style` reads back unchanged.
+
+        Returns
+        -------
+        str
+            A ``key = value`` line per field, the canvas as a hex colour.
+
+        Examples
+        --------
+        >>> Style().to_toml().splitlines()[:3]
+        ['name = "Custom"', 'description = ""', 'threshold = 100']
+        """
         lines = []
         for key, value in as_mapping(self).items():
             if key == "canvas":

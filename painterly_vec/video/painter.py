@@ -174,14 +174,49 @@ class VideoPainter:
     @classmethod
     def from_settings(cls, paint: PaintSettings, **video: Any) -> VideoPainter:
         """A painter of frames painted as ``paint`` says (style, seed, working size and
-        emphasis; not a stroke budget), with the video's own keywords above."""
+        emphasis; not a stroke budget), with the video's own keywords above.
+
+        Parameters
+        ----------
+        paint : PaintSettings
+            The style, seed, working size and emphasis; its stroke budget is not used.
+        **video
+            The video's own keywords: ``coherence``, ``keyframe_every``, ``state`` and
+            ``detect_cuts``.
+
+        Returns
+        -------
+        VideoPainter
+            A painter at the first frame (or at ``state``).
+        """
         return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
                    emphasis=paint.emphasis, **video)
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
         """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
 
-        ``render=False`` leaves the frame's ``image`` None, for callers that want strokes only.
+        Parameters
+        ----------
+        frame : ndarray
+            The next frame, of the first frame's size (else an :class:`InputError`).
+        render : bool
+            Also render the painting; False leaves the frame's ``image`` None, for callers
+            that want strokes only.
+
+        Returns
+        -------
+        PaintedFrame
+            The frame's painting in the frame's own coordinates, its render, whether it was
+            painted afresh (and at a scene cut), and its strokes kept, added and pruned.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> painter = VideoPainter("pointillist", seed=1)
+        >>> frame = np.full((24, 32, 3), 120, np.uint8)
+        >>> first, second = painter.step(frame), painter.step(frame, render=False)
+        >>> first.fresh, first.image.shape, second.fresh, second.image is None
+        (True, (24, 32, 3), False, True)
         """
         source = self._at_work_size(as_rgb8(frame))
         style = self.style
