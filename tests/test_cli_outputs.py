@@ -8,6 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
+import painterly_vec as pv
 from painterly_vec.cli import main
 
 
@@ -238,3 +239,18 @@ def test_every_file_a_run_writes_is_written_with_the_others_or_not_at_all(small,
     assert sorted(p.name for p in layers.iterdir()) == ["layer_1.png", "layer_2.png",
                                                         "layer_3.png"]
     assert all(path.is_file() for path in written)
+
+
+def test_a_write_that_fails_takes_away_the_pen_previews_folder_it_made(small, tmp_path):
+    from painterly_vec.export import Export, OutputOptions
+
+    _, crop = small
+    export = Export.prepare(OutputOptions.parse(pens="2"), crop.shape[1], crop.shape[0],
+                            pen_previews=True)
+    plot = export.build(pv.paint(crop, "impressionist"))
+    previews = tmp_path / "pens"
+    with pytest.raises(OSError):  # the SVG's folder is missing
+        export.write(plot, {"svg": tmp_path / "missing" / "a.svg"}, pen_previews=previews)
+    assert list(tmp_path.iterdir()) == []
+    export.write(plot, {"svg": tmp_path / "a.svg"}, pen_previews=previews)
+    assert len(list(previews.iterdir())) == 2 and (tmp_path / "a.svg").is_file()

@@ -28,7 +28,8 @@ from painterly_vec.video.job import VideoSettings
 
 
 @pytest.mark.parametrize("call, words, options", [
-    (lambda: check_dpi(0), "dpi = 0 must be a positive number", ("dpi",)),
+    (lambda: check_dpi(0), "dpi = 0 must be a positive number below 1,000,000,000", ("dpi",)),
+    (lambda: check_dpi(2e9), "dpi = 2e+09 must be a positive number below 1,000,000,000", ("dpi",)),
     (lambda: PageOptions.parse(size="1mm", width="2mm"), "give size or width/height",
      ("size", "width", "height")),
     (lambda: PageOptions.parse(size="7"), "size '7' needs a unit", ("size",)),

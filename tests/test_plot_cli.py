@@ -82,6 +82,17 @@ def test_pen_previews_show_each_pen_alone(small, tmp_path, capsys):
         assert solid.sum() > 0.5 * inked.sum()
 
 
+def test_pen_previews_stay_within_the_pixel_budget(small, tmp_path, capsys):
+    folder = tmp_path / "pens"
+    # On a page this large the finest pen asks for 4096 pixels a side: more than allowed.
+    code, _ = run(capsys, "paint", small, "-o", tmp_path / "p.svg", "--pens", "2", "-q",
+                  "--pen-previews", folder, "--size", "4000mm", "--max-pixels", "1000000")
+    assert code == 0
+    for path in sorted(folder.iterdir()):
+        height, width = cv2.imread(str(path)).shape[:2]
+        assert 64 * 64 < width * height <= 1_000_000, (path.name, width, height)
+
+
 @pytest.mark.parametrize(("options", "message"), [
     (["--speed", "0"], "--speed 0 must be from 0.1 to 10000 mm/s"),
     (["--speed", "nan"], "must be from 0.1 to 10000 mm/s"),

@@ -169,6 +169,28 @@ def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys,
     assert "other settings" in capsys.readouterr().err
 
 
+def test_resume_notices_an_emphasis_map_changed_since(clip, tmp_path, capsys, monkeypatch):
+    from painterly_vec.video.painter import VideoPainter
+
+    def stop(self, frame, **options):
+        raise KeyboardInterrupt
+
+    first = cv2.imread(str(sorted(clip.iterdir())[0]))
+    mask = tmp_path / "mask.png"
+    cv2.imwrite(str(mask), np.full(first.shape[:2], 255, np.uint8))
+    out = tmp_path / "v.mkv"
+    command = ["video", str(clip), "-o", str(out), "--workers", "1", "-q", "--emphasis",
+               str(mask)]
+    monkeypatch.setattr(VideoPainter, "step", stop)
+    assert main(command) == 130
+    monkeypatch.undo()
+    cv2.imwrite(str(mask), np.zeros(first.shape[:2], np.uint8))  # another map, the same name
+    capsys.readouterr()
+    assert main([*command, "--resume"]) == 1
+    err = capsys.readouterr().err
+    assert "other settings" in err and "--emphasis" in err, err
+
+
 def test_frames_over_the_pixel_budget_are_refused_before_decoding(tmp_path):
     folder = tmp_path / "frames"
     folder.mkdir()
@@ -464,3 +486,15 @@ def test_a_jobs_fingerprint_reads_as_the_plans_written_before():
                     f"fade=8\nwork_size=640\n{paint.style.to_toml()}")
     auto = PaintSettings.parse("impressionist", emphasis="auto")
     assert "\nwork_size=1000\nemphasis=auto\n" in VideoSettings(auto).fingerprint(1)
+
+
+def test_a_stroke_budget_is_refused_for_a_video_not_left_unused():
+    from painterly_vec.algorithm.settings import PaintSettings
+    from painterly_vec.errors import OptionError
+    from painterly_vec.video.job import VideoSettings
+    from painterly_vec.video.painter import VideoPainter
+
+    budget = PaintSettings.parse("impressionist", strokes=500)
+    for make in (VideoSettings, VideoPainter.from_settings):
+        with pytest.raises(OptionError, match="strokes = 500 applies to stills"):
+            make(budget)

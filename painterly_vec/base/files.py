@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import secrets
 from collections.abc import Callable, Sequence
@@ -24,8 +25,12 @@ def write_text_atomic(path: Path, text: str) -> None:
 Writer = Callable[[Path], None]  # writes a whole file at the path it is given
 
 
-def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
+def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]], *,
+                     folders: Sequence[Path] = ()) -> None:
     """Write several files so that a failure to write any of them changes none.
+
+    Those of ``folders`` that are missing are made for the files first, and taken away
+    again if the write fails.
 
     A file is given as its bytes, or as a function that writes it (an encoder that streams
     its frames to disk) at the temporary path it is given, which keeps the target's suffix.
@@ -34,6 +39,19 @@ def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
     An ``OSError`` in writing bytes names the target whose temporary could not be written;
     a writer's own errors are its own to name.
     """
+    made = [Path(folder) for folder in folders if not Path(folder).exists()]
+    for folder in made:
+        folder.mkdir()
+    try:
+        _write_all(outputs)
+    except BaseException:
+        for folder in made:
+            with contextlib.suppress(OSError):  # not empty: another's file is in it
+                folder.rmdir()
+        raise
+
+
+def _write_all(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
     written: list[tuple[Path, Path]] = []
     try:
         for path, data in outputs:

@@ -146,10 +146,14 @@ def _check_page(page: PrintSize, given: str) -> None:
                               f"{page.unit} to {PAGE_MM[1] / 1e6:g} km")
 
 
+MAX_DPI = 1e9  # beyond any printer; it also keeps the scale's arithmetic finite
+
+
 def check_dpi(dpi: float | None) -> None:
-    """Refuse a ``dpi`` that is not a positive, finite number."""
-    if dpi is not None and not (0 < dpi < 1e9):
-        raise OptionError(Setting("dpi", f"{dpi:g}"), " must be a positive number")
+    """Refuse a ``dpi`` that is not a positive number below :data:`MAX_DPI`."""
+    if dpi is not None and not (0 < dpi < MAX_DPI):
+        raise OptionError(Setting("dpi", f"{dpi:g}"),
+                          f" must be a positive number below {MAX_DPI:,.0f}")
 
 
 def raster_scale(width_px: int, height_px: int, size: PrintSize | None,

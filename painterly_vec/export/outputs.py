@@ -9,6 +9,7 @@ shows.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -448,7 +449,8 @@ class Export:
     def write(self, drawing: Drawing, targets: Mapping[str, Path | None], *,
               pen_previews: Path | None = None, keep: Sequence[str] = ()) -> dict[str, bytes]:
         """Write the :meth:`files` of ``targets`` (the folder ``pen_previews`` made if it is
-        missing); returns the bytes of each output made.
+        missing, and taken away again if the write fails); returns the bytes of each output
+        made.
 
         Every output is made, then written to a temporary file, before any is renamed into
         place: a failure to make or write one leaves every old output as it was.
@@ -470,15 +472,14 @@ class Export:
             The bytes of each output made, by kind.
         """
         files, outputs = self.files(drawing, targets, pen_previews=pen_previews, keep=keep)
-        if pen_previews is not None:
-            Path(pen_previews).mkdir(exist_ok=True)
-        write_all_atomic(files)
+        write_all_atomic(files, folders=[] if pen_previews is None else [Path(pen_previews)])
         return outputs
 
     def _pen_previews(self, plot: Plot, folder: Path) -> list[tuple[Path, bytes]]:
         """``pen_<n>_<name>.png`` per pen: what that pen draws, in its ink, at its width, on
         white paper, at ``dpi``; without it, at least 4 pixels to a pen's width (up to 4096
-        pixels a side), so that lines show as drawn rather than as a tint."""
+        pixels a side and within ``max_pixels``), so that lines show as drawn rather than as
+        a tint."""
         from ..formats.images import encode_png
         from ..plot.render import render_plot
 
@@ -486,10 +487,21 @@ class Export:
         if self.options.page.dpi is None and plot.groups:
             finest = min(group.width for group in plot.groups)
             side = max(self.width, self.height)
-            scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side))
+            budget = largest_scale(self.width, self.height, self.options.max_pixels)
+            scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side,
+                                   budget))
         return [(path, encode_png(render_plot(plot.painting, [group], scale=scale)))
                 for path, group in zip(pen_preview_paths(folder, plot.groups), plot.groups,
                                        strict=True)]
+
+
+def largest_scale(width: int, height: int, max_pixels: int) -> float:
+    """The largest scale whose image, each side rounded, has at most ``max_pixels`` pixels:
+    the root of (width s + 1/2)(height s + 1/2) = max_pixels, which bounds the rounded sides'
+    product."""
+    half_sum = (width + height) / 2
+    return (math.sqrt(half_sum**2 - 4 * width * height * (0.25 - max_pixels)) - half_sum) \
+        / (2 * width * height)
 
 
 def _previews_need_a_plot() -> OptionError:

@@ -11,7 +11,6 @@ write: all of them or none, the old files kept when one fails.
 
 from __future__ import annotations
 
-import contextlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -375,18 +374,9 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
         from ..algorithm.emphasis import encode_map
 
         files.append((Path(targets.emphasis_map), encode_map(painted.emphasis)))
-    # The folders the files go into, made for them and taken away again if the write fails.
-    folders = [Path(folder) for folder in (targets.pen_previews, targets.layers)
-               if folder is not None and not Path(folder).exists()]
-    for folder in folders:
-        folder.mkdir()
-    try:
-        write_all_atomic(files)
-    except BaseException:
-        for folder in folders:
-            with contextlib.suppress(OSError):
-                folder.rmdir()
-        raise
+    write_all_atomic(files, folders=[Path(folder) for folder in (targets.pen_previews,
+                                                                 targets.layers)
+                                     if folder is not None])
     return Written(outputs, plan)
 
 

@@ -39,7 +39,7 @@ from ..formats.video_output import VideoOutput
 from ..run.engine import Engine, EngineLost, peak_memory_mb
 from .encode import Encoder
 from .frames import FrameSource
-from .painter import VideoPainter, check_at_least, check_coherence
+from .painter import VideoPainter, check_at_least, check_coherence, check_no_budget
 from .parts import (
     chunk_path,
     fade_path,
@@ -79,13 +79,28 @@ class VideoSettings:
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
+        check_no_budget(self.paint)
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 
     def fingerprint(self, segment: int) -> str:
-        return (f"seed={self.paint.seed}\ncoherence={self.coherence}\nkeyframe_every="
+        """The settings as a plan records them; with an emphasis map's file, that file's
+        size and time of change too, so that a resume notices a changed map."""
+        text = (f"seed={self.paint.seed}\ncoherence={self.coherence}\nkeyframe_every="
                 f"{self.keyframe_every}\nstart={self.start}\nsegment={segment}\n"
                 f"fade={self.fade}\n{self.paint.fingerprint()}")
+        if isinstance(self.paint.emphasis, Path):
+            text += f"\nemphasis map: {file_identity(self.paint.emphasis)}"
+        return text
+
+
+def file_identity(path: Path) -> str:
+    """A file's full path, size and time of change (or that it cannot be read)."""
+    try:
+        status = path.stat()
+    except OSError as error:
+        return f"{path.absolute()} unreadable: {error.strerror}"
+    return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
 
 
 def input_identity(source: FrameSource) -> str:
@@ -93,8 +108,7 @@ def input_identity(source: FrameSource) -> str:
     images', as a digest), so that a resume notices another or a changed input."""
     path = Path(source.location)
     if path.is_file():
-        status = path.stat()
-        return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
+        return file_identity(path)
     digest = hashlib.sha256()
     for name in source.images:
         status = Path(name).stat()
@@ -358,7 +372,8 @@ class VideoJob:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
                              "other settings (", Setting("style"), ", ", Setting("seed"), ", ",
                              Setting("coherence"), ", ", Setting("keyframe_every"), ", ",
-                             Setting("start"), " or ", Setting("segment"), "); resume with those")
+                             Setting("start"), ", ", Setting("segment"), " or ",
+                             Setting("emphasis"), "); resume with those")
         if not same[2]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was asked for "
                              "other outputs (", Setting("frames"), ", ", Setting("svg_dir"), ", ",

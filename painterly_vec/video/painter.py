@@ -84,6 +84,16 @@ def check_coherence(coherence: str) -> None:
     if coherence not in COHERENCE_MODES:
         raise OptionError(Setting("coherence", shown(coherence)),
                           f" must be one of {', '.join(COHERENCE_MODES)}")
+
+
+def check_no_budget(paint: PaintSettings) -> None:
+    """:class:`OptionError` for paint settings with a stroke budget: it chooses a still's
+    threshold by painting it several times, which a video's frames are not."""
+    if paint.strokes is not None:
+        raise OptionError(Setting("strokes", str(paint.strokes)), " applies to stills, not "
+                          "to a video's frames")
+
+
 # A pixel of a layer's steady reference "changed" when it moved by more than this share of T,
 # and a kept stroke leaves once its mismatch exceeds its mismatch at birth by this share of T.
 # Both were measured on bench/bench_video.py (640 x 360): at half of T, the flow mode's warping
@@ -174,12 +184,13 @@ class VideoPainter:
     @classmethod
     def from_settings(cls, paint: PaintSettings, **video: Any) -> VideoPainter:
         """A painter of frames painted as ``paint`` says (style, seed, working size and
-        emphasis; not a stroke budget), with the video's own keywords above.
+        emphasis), with the video's own keywords above; an :class:`OptionError` for a
+        stroke budget, which a video does not take.
 
         Parameters
         ----------
         paint : PaintSettings
-            The style, seed, working size and emphasis; its stroke budget is not used.
+            The style, seed, working size and emphasis; without a stroke budget.
         **video
             The video's own keywords: ``coherence``, ``keyframe_every``, ``state`` and
             ``detect_cuts``.
@@ -189,6 +200,7 @@ class VideoPainter:
         VideoPainter
             A painter at the first frame (or at ``state``).
         """
+        check_no_budget(paint)
         return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
                    emphasis=paint.emphasis, **video)
 
