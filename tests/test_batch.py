@@ -307,6 +307,18 @@ def test_a_folder_of_maps_that_cannot_be_used_is_refused_up_front(photos, masks,
     assert not out.exists()
 
 
+def test_a_style_alone_paints_as_its_settings_do(tmp_path):
+    photo = tmp_path / "grey.png"
+    skimage.io.imsave(photo, small_photo("coffee", 48), check_contrast=False)
+    by_name = paint_many([photo], "pointillist", out_dir=tmp_path / "name", workers=1)
+    settings = paint_many([photo], PaintSettings.parse("pointillist"), out_dir=tmp_path / "all",
+                          workers=1)
+    assert by_name.count("painted") == settings.count("painted") == 1
+    assert outputs(tmp_path / "name") == outputs(tmp_path / "all")
+    assert (tmp_path / "all" / "grey.svg").read_bytes() != \
+        paint_many([photo], out_dir=tmp_path / "default", workers=1).results[0] \
+        .outputs[0].read_bytes()
+
 def test_a_map_over_the_budget_fails_its_image_alone_within_the_memory_limit(photos,
                                                                               tmp_path):
     maps = tmp_path / "maps"

@@ -22,6 +22,7 @@ from ..export.options import OutputOptions
 from ..export.outputs import KINDS
 from ..formats.images import read_image_bytes
 from ..run.engine import Engine, EngineLost, Outcome, WorkerDied, peak_memory_mb
+from ..style import Style, load_style
 from .inputs import collect_images
 from .maps import check_emphasis, find_maps, missing_map
 
@@ -174,7 +175,8 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 
-def paint_many(inputs: Sequence[str | Path], settings: PaintSettings | None = None, *,
+def paint_many(inputs: Sequence[str | Path],
+               settings: PaintSettings | str | Path | Style | None = None, *,
                out_dir: str | Path, png: bool = False, pdf: bool = False, json: bool = False,
                options: OutputOptions | None = None, workers: int | None = None,
                scheduler: str | None = None, executor: Any = None, force: bool = False,
@@ -186,11 +188,13 @@ def paint_many(inputs: Sequence[str | Path], settings: PaintSettings | None = No
     ----------
     inputs : sequence of str or Path
         Image files, folders of images and glob patterns.
-    settings : PaintSettings, optional
-        How every image is painted (default: Impressionist, seed 0). Its ``emphasis`` is
-        "auto" (fine strokes on each image's faces and salient regions) or a folder of maps,
-        one of each image's name (``<folder>/<stem>.png`` or another image type), as
-        ``paint --emphasis`` paints with that file; an image without one fails alone.
+    settings : PaintSettings, str, Path or Style, optional
+        How every image is painted (default: Impressionist, seed 0); a style alone (its
+        name, file or value) paints with the other settings' defaults. A ``PaintSettings``'s
+        ``emphasis`` is "auto" (fine strokes on each image's faces and salient regions) or
+        a folder of maps, one of each image's name (``<folder>/<stem>.png`` or another image
+        type), as ``paint --emphasis`` paints with that file; an image without one fails
+        alone.
     out_dir : str or Path
         Where the outputs go; made if it does not exist (its parent must).
     png, pdf, json : bool
@@ -227,7 +231,8 @@ def paint_many(inputs: Sequence[str | Path], settings: PaintSettings | None = No
     """
     started = time.perf_counter()
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
-    paint = settings or PaintSettings()
+    paint = settings if isinstance(settings, PaintSettings) else \
+        PaintSettings(load_style(settings or "impressionist"))
     check_emphasis(paint.emphasis)
     kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
     # A folder of maps is read here, each image's map shipped with it; "auto" is the task's.
