@@ -16,7 +16,7 @@ from painterly_vec.algorithm.settings import PaintSettings
 from painterly_vec.batch.inputs import collect_images
 from painterly_vec.batch.tasks import paint_many
 from painterly_vec.cli import main
-from painterly_vec.errors import OptionError
+from painterly_vec.errors import OptionError, StyleError
 from painterly_vec.export.options import OutputOptions
 from painterly_vec.run.engine import Engine, WorkerDied
 
@@ -318,6 +318,12 @@ def test_a_style_alone_paints_as_its_settings_do(tmp_path):
     assert (tmp_path / "all" / "grey.svg").read_bytes() != \
         paint_many([photo], out_dir=tmp_path / "default", workers=1).results[0] \
         .outputs[0].read_bytes()
+    with pytest.raises(OptionError, match="strokes = 200 applies to one photo"):
+        paint_many([photo], PaintSettings(strokes=200), out_dir=tmp_path / "never")
+    with pytest.raises(StyleError, match="unknown style ''"):
+        paint_many([photo], "", out_dir=tmp_path / "never")
+    assert not (tmp_path / "never").exists()
+
 
 def test_a_map_over_the_budget_fails_its_image_alone_within_the_memory_limit(photos,
                                                                               tmp_path):

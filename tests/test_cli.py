@@ -123,6 +123,21 @@ def test_failed_write_keeps_the_old_file_and_leaves_no_temporary(tmp_path, monke
     assert files_in(tmp_path) == {"keep.svg"}
 
 
+def test_a_failed_write_takes_away_only_the_folders_it_made(tmp_path):
+    from painterly_vec.base.files import write_all_atomic
+
+    kept, made = tmp_path / "kept", tmp_path / "made"
+    kept.mkdir()
+    files = [(kept / "a.png", b"a"), (made / "b.png", b"b"), (tmp_path / "no" / "c.svg", b"c")]
+    with pytest.raises(OSError):  # the last file's folder is missing
+        write_all_atomic(files, folders=[kept, made, made])
+    assert files_in(tmp_path) == {"kept"} and files_in(kept) == set()
+    with pytest.raises(FileNotFoundError):  # a folder that cannot be made: none is kept
+        write_all_atomic(files[:2], folders=[made, tmp_path / "no" / "deeper"])
+    assert files_in(tmp_path) == {"kept"}
+    write_all_atomic(files[:2], folders=[kept, made, made])  # a folder named twice
+    assert files_in(made) == {"b.png"} and files_in(kept) == {"a.png"}
+
 def test_written_files_get_ordinary_permissions(capsys, tmp_path, photo_file):
     assert run(capsys, "paint", photo_file, "-o", tmp_path / "out.svg")[0] == 0
     mask = os.umask(0)

@@ -34,14 +34,28 @@ def test_a_stroke_budget_paints_about_that_many_and_reports_each_kept_layer(astr
 @pytest.mark.parametrize(("values", "words"), [
     ({"seed": "3"}, "seed = '3' must be a whole number"),
     ({"seed": True}, "seed = True must be a whole number"),
+    ({"seed": -1}, r"seed = -1 must be a whole number in 0 \.\. 2\^64 - 1"),
+    ({"seed": 2**64}, "seed = 18446744073709551616 must be a whole number in 0"),
+    ({"style": 3}, "style = 3 must be a style's name, its TOML file or a Style"),
     ({"work_size": 4}, "work_size = 4 must be a whole number of pixels of at least 16"),
     ({"strokes": 0}, "strokes = 0 must be a whole number of at least 1"),
     ({"emphasis": 3}, "emphasis = 3 must be auto or a map's file"),
+    ({"emphasis": " "}, "emphasis = ' ' must be auto or a map's file"),
 ])
 def test_a_bad_value_is_refused_when_made_naming_its_setting(values, words):
     with pytest.raises(OptionError, match=words) as caught:
         pv.PaintSettings(**values)
     assert caught.value.options == (next(iter(values)),)
+
+
+def test_a_style_given_by_name_is_loaded_and_parse_names_what_it_refuses():
+    assert pv.PaintSettings("pointillist") == pv.PaintSettings(pv.load_style("pointillist"))
+    assert pv.PaintSettings.parse("pointillist", "radii=4").style.radii == (4.0,)
+    with pytest.raises(pv.StyleError, match="unknown style 'expresionist'"):
+        pv.PaintSettings("expresionist")
+    with pytest.raises(OptionError, match=r"^seed = '-1' must be a whole number in 0") as caught:
+        pv.PaintSettings.parse(seed="-1")
+    assert caught.value.options == ("seed",)
 
 
 def test_a_map_named_as_text_is_a_path_and_auto_stays_auto():

@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..base.seeding import parse_seed
+from ..base.seeding import SEED_RANGE, parse_seed
 from ..errors import OptionError, Setting, shown
-from ..style import Style, resolve_style
+from ..style import Style, load_style, resolve_style
 from .worksize import WORK_SIZE, check_work_size
 
 if TYPE_CHECKING:
@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from .budget import Budget
 
 LayerCallback = Callable[[int, "Layer", object], None]
+_SEED_FORM = " must be a whole number in 0 .. 2^64 - 1"
 
 
 @dataclass(frozen=True)
@@ -33,14 +34,16 @@ class PaintSettings:
 
     Parameters
     ----------
-    style : Style
-        The style, resolved (see :func:`~painterly_vec.style.resolve_style`).
+    style : Style, str or Path
+        The style, or a built-in style's name or a TOML file, loaded when the settings are
+        made (see :func:`~painterly_vec.style.resolve_style` for ``--set`` overrides).
     seed : int
         Keys every random choice.
     work_size : int or None
         The longer side a larger photo is painted at (None: every pixel).
     emphasis : "auto", Path or None
-        Where the fine strokes go: found in the photo ("auto") or read from a map's file.
+        Where the fine strokes go: found in the photo ("auto") or read from a map's file
+        (for :func:`~painterly_vec.paint_many`, a folder of maps, one of each photo's name).
     strokes : int or None
         A stroke budget: paint about this many strokes, choosing the threshold and working
         size (see :mod:`.budget`).
@@ -56,21 +59,29 @@ class PaintSettings:
     (True, True)
     """
 
-    style: Style = field(default_factory=Style)
+    style: Style = field(default_factory=Style)  # a name or a file is loaded when made
     seed: int = 0
     work_size: int | None = WORK_SIZE
     emphasis: str | Path | None = None
     strokes: int | None = None
 
     def __post_init__(self) -> None:
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int):
-            raise OptionError(Setting("seed", shown(self.seed)), " must be a whole number")
+        if isinstance(self.style, str | Path):  # a built-in name or a TOML file
+            object.__setattr__(self, "style", load_style(self.style))
+        if not isinstance(self.style, Style):
+            raise OptionError(Setting("style", shown(self.style)),
+                              " must be a style's name, its TOML file or a Style")
+        low, high = SEED_RANGE
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) \
+                or not low <= self.seed <= high:
+            raise OptionError(Setting("seed", shown(self.seed)), _SEED_FORM)
         check_work_size(self.work_size)
-        if isinstance(self.emphasis, str) and self.emphasis != "auto":
-            object.__setattr__(self, "emphasis", Path(self.emphasis))
-        if self.emphasis is not None and not isinstance(self.emphasis, str | Path):
+        if self.emphasis is not None and (not isinstance(self.emphasis, str | Path)
+                                          or not str(self.emphasis).strip()):
             raise OptionError(Setting("emphasis", shown(self.emphasis)),
                               " must be auto or a map's file")
+        if isinstance(self.emphasis, str) and self.emphasis != "auto":
+            object.__setattr__(self, "emphasis", Path(self.emphasis))
         if self.strokes is not None and (isinstance(self.strokes, bool)
                                          or not isinstance(self.strokes, int)
                                          or self.strokes < 1):
@@ -78,7 +89,8 @@ class PaintSettings:
                               " must be a whole number of at least 1")
 
     @classmethod
-    def parse(cls, style: str | Path | Style = "impressionist", assignments: tuple[str, ...] = (),
+    def parse(cls, style: str | Path | Style = "impressionist",
+              assignments: tuple[str, ...] | str = (),
               *, seed: int | str = 0, work_size: int | None = WORK_SIZE,
               emphasis: str | Path | None = None, strokes: int | None = None) -> PaintSettings:
         """Settings from what a person typed: a style name or file with its ``--set``
@@ -88,8 +100,8 @@ class PaintSettings:
         ----------
         style : str, Path or Style
             A built-in style name, a TOML style file or a style.
-        assignments : tuple of str
-            ``key=value`` overrides of the style, as ``--set`` takes them.
+        assignments : tuple of str, or str
+            ``key=value`` overrides of the style, as ``--set`` takes them (or one).
         seed : int or str
             A whole number in 0 .. 2^64 - 1, as text ("42", "1_000") or a number.
         work_size, emphasis, strokes
@@ -101,8 +113,13 @@ class PaintSettings:
             The settings, checked; :class:`OptionError` or :class:`StyleError` names the first
             that cannot be used.
         """
-        return cls(resolve_style(style, assignments), parse_seed(str(seed)), work_size,
-                   emphasis, strokes)
+        if isinstance(assignments, str):  # one assignment, not its letters
+            assignments = (assignments,)
+        try:
+            number = parse_seed(str(seed))
+        except OptionError:
+            raise OptionError(Setting("seed", shown(seed)), _SEED_FORM) from None
+        return cls(resolve_style(style, assignments), number, work_size, emphasis, strokes)
 
     def work_shape(self, height: int, width: int,
                    budget: Budget | None = None) -> tuple[int, int] | None:

@@ -39,13 +39,17 @@ def write_all_atomic(outputs: Sequence[tuple[Path, bytes | Writer]], *,
     An ``OSError`` in writing bytes names the target whose temporary could not be written;
     a writer's own errors are its own to name.
     """
-    made = [Path(folder) for folder in folders if not Path(folder).exists()]
-    for folder in made:
-        folder.mkdir()
+    made: list[Path] = []
     try:
+        for folder in map(Path, folders):
+            try:
+                folder.mkdir()
+            except FileExistsError:  # there before (or named twice): not this write's
+                continue
+            made.append(folder)
         _write_all(outputs)
     except BaseException:
-        for folder in made:
+        for folder in reversed(made):
             with contextlib.suppress(OSError):  # not empty: another's file is in it
                 folder.rmdir()
         raise
@@ -78,6 +82,16 @@ def _write_all(outputs: Sequence[tuple[Path, bytes | Writer]]) -> None:
     finally:
         for temporary, _ in written:
             temporary.unlink(missing_ok=True)
+
+
+def file_identity(path: Path) -> str:
+    """A file's full path, size and time of change (or that it cannot be read), by which a
+    resumed job notices another or a changed file."""
+    try:
+        status = path.stat()
+    except OSError as error:
+        return f"{path.absolute()} unreadable: {error.strerror}"
+    return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
 
 
 def creation_error(folder: Path) -> OSError | None:

@@ -91,6 +91,16 @@ def check_output_pixels(width: int, height: int, what: str, max_pixels: int) -> 
                           Setting("dpi"), ", or ", Setting("max_pixels", str(count)), " allows it")
 
 
+def scale_within(width: int, height: int, max_pixels: int) -> float:
+    """A scale at which a ``width`` x ``height`` image, each side rounded, has at most
+    ``max_pixels`` pixels: the root of (width s + 1/2)(height s + 1/2) = max_pixels, which
+    bounds the rounded sides' product. (A side is drawn at least one pixel wide, so below
+    a pixel a side the caller's own size, already checked, is the floor.)"""
+    half_sum = (width + height) / 2
+    return (math.sqrt(half_sum**2 - 4 * width * height * (0.25 - max_pixels)) - half_sum) \
+        / (2 * width * height)
+
+
 def check_fill_passes(passes: int, radius: float) -> None:
     """:class:`OptionError` if a brush of ``radius`` would need more than the allowed passes."""
     if passes > MAX_FILL_PASSES:

@@ -11,13 +11,13 @@ from ..errors import InputError, OptionError
 from ..formats.images import IMAGE_SUFFIXES
 
 
-def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
+def collect_images(inputs: Sequence[str | Path] | str | Path) -> list[Path]:
     """The images that files, folders and globs name, in the order given, each once.
 
     Parameters
     ----------
-    inputs : sequence of str or Path
-        Image files, folders (their images, not sub-folders) and glob patterns.
+    inputs : sequence of str or Path, str or Path
+        Image files, folders (their images, not sub-folders) and glob patterns, or one.
 
     Returns
     -------
@@ -40,6 +40,8 @@ def collect_images(inputs: Sequence[str | Path]) -> list[Path]:
     >>> [path.name for path in collect_images([folder])]
     ['a.jpg', 'b.png']
     """
+    if isinstance(inputs, str | Path):  # one name, not its letters
+        inputs = [inputs]
     found: list[Path] = []
     for given in inputs:
         path = Path(given)

@@ -51,6 +51,9 @@ class BatchSettings:
         if self.paint.emphasis not in (None, "auto"):
             raise OptionError(Setting("emphasis", shown(self.paint.emphasis)), " must be None "
                               "or 'auto' (paint_many gives each task its map from a folder)")
+        if self.paint.strokes is not None:
+            raise OptionError(Setting("strokes", str(self.paint.strokes)), " applies to one "
+                              "photo (paint --strokes), not to a batch")
 
 
 @dataclass(frozen=True)
@@ -175,7 +178,7 @@ def paint_image(name: str, data: bytes, settings: BatchSettings,
             "note": "; ".join(notes) or None, "peak_mb": peak_memory_mb()}
 
 
-def paint_many(inputs: Sequence[str | Path],
+def paint_many(inputs: Sequence[str | Path] | str | Path,
                settings: PaintSettings | str | Path | Style | None = None, *,
                out_dir: str | Path, png: bool = False, pdf: bool = False, json: bool = False,
                options: OutputOptions | None = None, workers: int | None = None,
@@ -186,8 +189,8 @@ def paint_many(inputs: Sequence[str | Path],
 
     Parameters
     ----------
-    inputs : sequence of str or Path
-        Image files, folders of images and glob patterns.
+    inputs : sequence of str or Path, str or Path
+        Image files, folders of images and glob patterns, or one.
     settings : PaintSettings, str, Path or Style, optional
         How every image is painted (default: Impressionist, seed 0); a style alone (its
         name, file or value) paints with the other settings' defaults. A ``PaintSettings``'s
@@ -231,13 +234,13 @@ def paint_many(inputs: Sequence[str | Path],
     """
     started = time.perf_counter()
     Engine.check(workers=workers, scheduler=scheduler, executor=executor)
-    paint = settings if isinstance(settings, PaintSettings) else \
-        PaintSettings(load_style(settings or "impressionist"))
-    check_emphasis(paint.emphasis)
+    how = settings if isinstance(settings, PaintSettings) else \
+        PaintSettings(load_style("impressionist" if settings is None else settings))
+    check_emphasis(how.emphasis)
     kinds = ("svg",) + tuple(k for k, on in (("png", png), ("pdf", pdf), ("json", json)) if on)
     # A folder of maps is read here, each image's map shipped with it; "auto" is the task's.
-    folder = paint.emphasis if isinstance(paint.emphasis, Path) else None
-    batch = BatchSettings(replace(paint, emphasis=None) if folder else paint, outputs=kinds,
+    folder = how.emphasis if isinstance(how.emphasis, Path) else None
+    batch = BatchSettings(replace(how, emphasis=None) if folder else how, outputs=kinds,
                           options=options or OutputOptions())
     sources = collect_images(inputs)
     out_dir = Path(out_dir)

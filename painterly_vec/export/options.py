@@ -66,7 +66,8 @@ class PageOptions:
         width, height : str, optional
             One side (the other keeps the aspect), or both: the page. Not with ``size``.
         dpi : float, optional
-            The PNG's dots per printed inch.
+            The PNG's dots per printed inch; alone, also the printed size (a source pixel a
+            dot).
 
         Returns
         -------
@@ -162,7 +163,7 @@ class OutputOptions:
     plot : PlotOptions, optional
         The plot (None: the painting is written as it is).
     max_pixels : int
-        The most pixels a PNG may have.
+        The most pixels a photo or map may decode to, and a PNG or pen preview may have.
     visible_only : bool
         A painting that is no plot leaves out the strokes later ones hide wholly (see
         :mod:`painterly_vec.strokes.visible`).
@@ -198,7 +199,8 @@ class OutputOptions:
         size, width, height : str, optional
             The printed size, as :meth:`PageOptions.parse` reads it.
         dpi : float, optional
-            The PNG's dots per printed inch.
+            The PNG's dots per printed inch; alone, also the printed size (a source pixel a
+            dot).
         pens : str, int, tuple of Pen or PenPick, optional
             A count ("6"), a built-in pen set or a TOML pen file, either optionally with
             ":K" (see :func:`~painterly_vec.plot.pen_sets.parse_pens`), or pens already read.
@@ -220,7 +222,7 @@ class OutputOptions:
         pen_height : float, optional
             The pen's height in AxiDraw's layer names, in percent (with ``axidraw`` only).
         max_pixels : int
-            The most pixels a PNG may have.
+            The most pixels a photo or map may decode to, and a PNG or pen preview may have.
 
         Returns
         -------

@@ -9,7 +9,6 @@ shows.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -19,7 +18,7 @@ import numpy as np
 
 from ..base.files import write_all_atomic
 from ..base.hexcolors import rgb
-from ..base.limits import check_fill_passes, check_output_pixels
+from ..base.limits import check_fill_passes, check_output_pixels, scale_within
 from ..base.page import CSS_DPI, PrintSize, raster_scale
 from ..errors import OptionError, Setting
 from ..plot.groups import PlotGroup
@@ -131,7 +130,7 @@ class Plot:
         Returns
         -------
         ndarray
-            round(H scale) x round(W scale) x 3 uint8 RGB.
+            round(H scale) x round(W scale) x 3 uint8 RGB (at least a pixel a side).
         """
         from ..plot.render import render_plot
 
@@ -487,21 +486,12 @@ class Export:
         if self.options.page.dpi is None and plot.groups:
             finest = min(group.width for group in plot.groups)
             side = max(self.width, self.height)
-            budget = largest_scale(self.width, self.height, self.options.max_pixels)
+            within = scale_within(self.width, self.height, self.options.max_pixels)
             scale = max(scale, min(PREVIEW_PIXELS_PER_PEN / finest, PREVIEW_SIDE / side,
-                                   budget))
+                                   within))
         return [(path, encode_png(render_plot(plot.painting, [group], scale=scale)))
                 for path, group in zip(pen_preview_paths(folder, plot.groups), plot.groups,
                                        strict=True)]
-
-
-def largest_scale(width: int, height: int, max_pixels: int) -> float:
-    """The largest scale whose image, each side rounded, has at most ``max_pixels`` pixels:
-    the root of (width s + 1/2)(height s + 1/2) = max_pixels, which bounds the rounded sides'
-    product."""
-    half_sum = (width + height) / 2
-    return (math.sqrt(half_sum**2 - 4 * width * height * (0.25 - max_pixels)) - half_sum) \
-        / (2 * width * height)
 
 
 def _previews_need_a_plot() -> OptionError:

@@ -233,7 +233,7 @@ class Painting:
         Returns
         -------
         ndarray
-            round(H scale) x round(W scale) x 3 uint8 RGB.
+            round(H scale) x round(W scale) x 3 uint8 RGB (at least a pixel a side).
         """
         from .raster import render_painting
 
@@ -249,7 +249,8 @@ class Painting:
             renamed), an open text file is written to as it is.
         **options
             Those of :func:`painterly_vec.strokes.svg.painting_to_svg`: ``width`` and
-            ``height`` (a printed size such as "200mm"), ``background``, ``css``, ``strokes``.
+            ``height`` (a printed size such as "200mm"), ``background`` (whether to draw the
+            canvas colour under the layers), ``css``, ``strokes``.
 
         Returns
         -------

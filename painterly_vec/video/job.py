@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..algorithm.settings import PaintSettings
-from ..base.files import write_failure, write_text_atomic
+from ..base.files import file_identity, write_failure, write_text_atomic
 from ..errors import Setting, VideoError
 from ..formats.codecs import Encoding
 from ..formats.strokes_npz import save_painting
@@ -92,15 +92,6 @@ class VideoSettings:
         if isinstance(self.paint.emphasis, Path):
             text += f"\nemphasis map: {file_identity(self.paint.emphasis)}"
         return text
-
-
-def file_identity(path: Path) -> str:
-    """A file's full path, size and time of change (or that it cannot be read)."""
-    try:
-        status = path.stat()
-    except OSError as error:
-        return f"{path.absolute()} unreadable: {error.strerror}"
-    return f"{path.resolve()} {status.st_size} {status.st_mtime_ns}"
 
 
 def input_identity(source: FrameSource) -> str:
@@ -371,9 +362,10 @@ class VideoJob:
         if not same[0]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
                              "other settings (", Setting("style"), ", ", Setting("seed"), ", ",
-                             Setting("coherence"), ", ", Setting("keyframe_every"), ", ",
-                             Setting("start"), ", ", Setting("segment"), " or ",
-                             Setting("emphasis"), "); resume with those")
+                             Setting("work_size"), ", ", Setting("coherence"), ", ",
+                             Setting("keyframe_every"), ", ", Setting("start"), ", ",
+                             Setting("segment"), " or ", Setting("emphasis"),
+                             "); resume with those")
         if not same[2]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was asked for "
                              "other outputs (", Setting("frames"), ", ", Setting("svg_dir"), ", ",
