@@ -71,6 +71,9 @@ _BROWSER_FIXTURES = {"browser", "page", "chromium"}
 
 
 def pytest_collection_modifyitems(items):
+    # The slow tests (several seconds each) run first, the rest in their order after them:
+    # started last, one would keep a worker busy while the other has nothing left to do.
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
     for item in items:
         function = getattr(item, "function", None)
         source = inspect.getsource(function) if function is not None else ""

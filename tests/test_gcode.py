@@ -65,7 +65,8 @@ def expected_groups(crop, **options):
 @pytest.mark.parametrize("options", [
     ["--pens", "3"],
     ["--pens", "stabilo-point-88:3", "--plot-order", "--refill", "150mm"],
-    ["--pens", "sakura-pigma-micron:2", "--fill-pen", "0.8mm", "--plot-order"],
+    pytest.param(["--pens", "sakura-pigma-micron:2", "--fill-pen", "0.8mm", "--plot-order"],
+                 marks=pytest.mark.slow),
 ])
 def test_gcode_draws_only_pen_down_inside_the_page_pen_by_pen_in_plot_order(small, tmp_path,
                                                                             options):

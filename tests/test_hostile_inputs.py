@@ -15,6 +15,7 @@ from painterly_vec.cli import main
 from .limited import assert_one_line_error, run_limited
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("channels", [1, 4])
 def test_a_100_megapixel_map_for_a_small_photo_stays_within_the_memory_limit(small, tmp_path,
                                                                                channels):
@@ -50,6 +51,7 @@ def test_stroke_data_longer_than_its_points_could_take_is_refused_unread(tmp_pat
     assert result["code"] == 0, result  # the budget raised: the same file renders
 
 
+@pytest.mark.slow
 def test_one_stroke_of_two_million_points_is_refused_in_one_line(tmp_path):
     long = [[float(i % 60), float(i % 50)] for i in range(2_000_000)]
     data = tmp_path / "long.json"
@@ -90,6 +92,7 @@ def test_the_smallest_radius_paints_without_a_warning(small, tmp_path):
                  "-q"]) == 0
 
 
+@pytest.mark.slow
 def test_render_reads_an_svgz_as_its_svg_and_refuses_a_gzip_bomb(small, tmp_path):
     import gzip
 

@@ -158,6 +158,7 @@ def test_fill_passes_are_one_pen_down_run_per_stroke(impressionist):
     assert steps[inside].max() < 2 * impressionist.layers[0].radius + width
 
 
+@pytest.mark.slow
 def test_pen_svg_has_one_layer_per_pen_with_its_ink_and_width(impressionist):
     export = make_export(impressionist.width, impressionist.height, pens="4",
                          size="100mm", fill_pen="0.4mm", plot_order=True,
@@ -292,6 +293,7 @@ def test_cut_polylines_places_cuts_on_the_boundary():
     assert np.allclose(np.diff(fine.points[:, 0]).max(), 0.5)
 
 
+@pytest.mark.slow
 def test_vpype_crop_leaves_fill_passes_whole(impressionist):
     import vpype
     export = make_export(impressionist.width, impressionist.height, pens="3",

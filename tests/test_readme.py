@@ -73,8 +73,11 @@ def test_python_snippet_runs(workplace, page, code):
     exec(compile(code, page, "exec"), {"__name__": "snippet"})
 
 
-@pytest.mark.parametrize(("page", "lines"), command_blocks(),
-                         ids=lambda v: v if isinstance(v, str) else v[0][:40])
+@pytest.mark.parametrize(("page", "lines"), [
+    # vpype's own reading of an SVG takes seconds: such blocks are among the slow tests.
+    pytest.param(page, lines, marks=[pytest.mark.slow] * any(line.startswith("vpype read")
+                                                            for line in lines))
+    for page, lines in command_blocks()], ids=lambda v: v if isinstance(v, str) else v[0][:40])
 def test_command_lines_run(workplace, page, lines):
     for line in lines:
         args = shlex.split(line)

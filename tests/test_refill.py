@@ -35,6 +35,7 @@ def test_split_runs_never_passes_the_length_but_for_a_path_longer_than_it():
     assert all(total <= 8.0 or np.sum(run == k) == 1 for k, total in enumerate(totals))
 
 
+@pytest.mark.slow
 def test_without_a_well_each_run_is_a_layer_of_the_same_paths_in_plot_order(impressionist):
     whole = export(impressionist, pens="3", plot_order=True).build(impressionist).groups
     refilled = export(impressionist, pens="3", plot_order=True,

@@ -69,6 +69,7 @@ def no_traceback(process) -> str:
     return rest
 
 
+@pytest.mark.slow
 def test_stalled_uploads_free_their_slots_and_others_are_answered_at_once():
     with studio_server() as (url, process):
         photo = png(skimage.data.chelsea()[::4, ::4])
@@ -91,6 +92,7 @@ def test_stalled_uploads_free_their_slots_and_others_are_answered_at_once():
         no_traceback(process)
 
 
+@pytest.mark.slow
 def test_unread_paint_streams_are_bounded_and_their_memory_returned():
     photo = cv2.resize(skimage.data.astronaut(), (2000, 2000), interpolation=cv2.INTER_CUBIC)
     with studio_server(limited=False) as (url, process):
@@ -120,6 +122,7 @@ def four_gigabytes() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
 
 
+@pytest.mark.slow
 def test_plot_estimates_at_once_are_bounded_and_never_a_500():
     with studio_server(limits=four_gigabytes) as (url, process):
         code, held = request(url + "api/example/astronaut", b"")

@@ -37,6 +37,10 @@ def clip(tmp_path_factory) -> Path:
     return make_clip(tmp_path_factory.mktemp("clip") / "clip.mp4")
 
 
+# The tests of the painted clip run on one worker, which paints it once.
+PAINTED = pytest.mark.xdist_group("painted clip")
+
+
 @pytest.fixture(scope="module")
 def painted(tmp_path_factory) -> Path:
     """A 320 x 240 clip's frames 5 to 24 painted into out.mp4, with their PNG frames."""
@@ -64,6 +68,7 @@ def assert_same_sound(output: np.ndarray, expected: np.ndarray) -> None:
     assert abs(lag) <= frame and peak > 0.9, (lag, peak)
 
 
+@PAINTED
 def test_the_mp4_is_h264_in_bt709_with_its_index_first(painted):
     out = painted / "out.mp4"
     assert streams(out) == [("video", "h264"), ("audio", "aac")]
@@ -75,12 +80,14 @@ def test_the_mp4_is_h264_in_bt709_with_its_index_first(painted):
     assert data.index(b"moov") < data.index(b"mdat")  # +faststart: plays while it downloads
 
 
+@PAINTED
 def test_the_sound_is_the_painted_span_and_lasts_as_long_as_the_picture(painted):
     out = painted / "out.mp4"
     assert abs(video_seconds(out) - FRAMES / FPS) < 1 / FPS
     assert_same_sound(sound(out), span_of(painted / "clip.mp4"))
 
 
+@PAINTED
 def test_the_mp4_is_within_2_grey_levels_of_the_png_frames_at_under_half_a_bit_a_pixel(
         painted):
     pngs = [cv2.imread(str(p))[..., ::-1] for p in sorted((painted / "png").glob("*.png"))]
@@ -137,6 +144,7 @@ def test_a_variable_frame_rate_keeps_its_timing(tmp_path):
     assert abs(len(sound(out)) / SAMPLE_RATE - (0.36 - 0.04)) < 1 / FPS
 
 
+@pytest.mark.slow
 def test_one_worker_two_workers_and_a_resume_give_the_same_bytes(clip, tmp_path, monkeypatch):
     from painterly_vec.video.painter import VideoPainter
 
@@ -245,6 +253,7 @@ def played(browser, video: Path) -> dict:
         page.close()
 
 
+@PAINTED
 def test_chromium_plays_every_mp4_and_webm_we_write_with_its_sound(browser, painted, clip,
                                                                    small, tmp_path):
     webm = tmp_path / "out.webm"
