@@ -38,10 +38,8 @@ def test_listing_styles_does_not_import_opencv_or_cairo():
 @pytest.mark.parametrize("module", ["painterly_vec", "painterly_vec.batch",
                                     "painterly_vec.export", "painterly_vec.style",
                                     "painterly_vec.studio"])
-def test_every_public_function_and_value_class_has_its_numpydoc_sections(module):
-    import importlib
-    import inspect
-
+def test_every_public_name_has_its_numpydoc_sections_and_an_example(module):
+    """The rule of the whole documented API (below), and an Examples section too."""
     package = importlib.import_module(module)
     for name in package.__all__:
         value = getattr(package, name)
@@ -49,9 +47,9 @@ def test_every_public_function_and_value_class_has_its_numpydoc_sections(module)
             continue  # constants: their comment is their documentation
         if isinstance(value, type) and issubclass(value, Exception):
             continue  # errors: their message is their documentation
-        doc = inspect.getdoc(value) or ""
-        sections = ["Parameters", "Examples"] + ([] if isinstance(value, type) else ["Returns"])
-        missing = [section for section in sections if f"{section}\n---" not in doc]
+        missing = missing_sections(value)
+        if section(inspect.getdoc(value) or "", "Examples") is None:
+            missing.append("Examples")
         assert not missing, (module, name, missing)
 
 
