@@ -95,3 +95,19 @@ def test_every_command_reads_a_seed_as_the_table_does(command, capsys):
     assert main([*command, "--seed", "-1"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "argument --seed: '-1' is outside 0 .. 2^64 - 1" in err
+
+
+def test_no_option_name_is_spelled_in_more_than_six_library_files():
+    """An option's name lives in its table, its value and the code that uses it: not again in
+    every front end. Names of one everyday word (style, size, seed) are the code's words too,
+    so the count is of the names of two words and more."""
+    import re
+    from pathlib import Path
+
+    package = Path(__file__).parents[1] / "painterly_vec"
+    texts = [path.read_text(encoding="utf-8") for path in package.rglob("*")
+             if path.suffix in (".py", ".js", ".html")]
+    spelled = {option.name: sum(bool(re.search(rf"\b{option.name}\b", text)) for text in texts)
+               for option in OPTIONS if "_" in option.name}
+    assert {"work_size", "fill_pen", "plot_order", "visible_only"} <= set(spelled)
+    assert max(spelled.values()) <= 6, spelled

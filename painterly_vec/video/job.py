@@ -362,10 +362,9 @@ class VideoJob:
         if not same[0]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was painted with "
                              "other settings (", Setting("style"), ", ", Setting("seed"), ", ",
-                             Setting("work_size"), ", ", Setting("coherence"), ", ",
-                             Setting("keyframe_every"), ", ", Setting("start"), ", ",
-                             Setting("segment"), " or ", Setting("emphasis"),
-                             "); resume with those")
+                             Setting("coherence"), ", ", Setting("keyframe_every"), ", ",
+                             Setting("start"), ", ", Setting("segment"), ", ",
+                             Setting("emphasis"), " or the working size); resume with those")
         if not same[2]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} was asked for "
                              "other outputs (", Setting("frames"), ", ", Setting("svg_dir"), ", ",
