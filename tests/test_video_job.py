@@ -496,5 +496,6 @@ def test_a_stroke_budget_is_refused_for_a_video_not_left_unused():
 
     budget = PaintSettings.parse("impressionist", strokes=500)
     for make in (VideoSettings, VideoPainter.from_settings):
-        with pytest.raises(OptionError, match="strokes = 500 applies to stills"):
+        with pytest.raises(OptionError, match=r"strokes = 500 applies to one photo .*, not "
+                                              "to a video"):
             make(budget)

@@ -205,3 +205,11 @@ class PaintSettings:
             for number, layer in enumerate(painting.layers, start=1):
                 on_layer(number, layer, None)
         return painting, budget
+
+
+def check_no_budget(settings: PaintSettings, where: str) -> None:
+    """:class:`OptionError` for settings with a stroke budget, which ``where`` does not take:
+    a budget chooses one photo's threshold by painting it several times."""
+    if settings.strokes is not None:
+        raise OptionError(Setting("strokes", str(settings.strokes)),
+                          f" applies to one photo (paint --strokes), not to {where}")

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..algorithm.settings import PaintSettings
+from ..algorithm.settings import PaintSettings, check_no_budget
 from ..base.files import real_path, write_bytes_atomic
 from ..errors import InputError, OptionError, PainterlyError, Part, Setting, in_words, shown
 from ..export.options import OutputOptions
@@ -51,9 +51,7 @@ class BatchSettings:
         if self.paint.emphasis not in (None, "auto"):
             raise OptionError(Setting("emphasis", shown(self.paint.emphasis)), " must be None "
                               "or 'auto' (paint_many gives each task its map from a folder)")
-        if self.paint.strokes is not None:
-            raise OptionError(Setting("strokes", str(self.paint.strokes)), " applies to one "
-                              "photo (paint --strokes), not to a batch")
+        check_no_budget(self.paint, "a batch")
 
 
 @dataclass(frozen=True)

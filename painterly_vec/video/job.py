@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..algorithm.settings import PaintSettings
+from ..algorithm.settings import PaintSettings, check_no_budget
 from ..base.files import file_identity, write_failure, write_text_atomic
 from ..errors import Setting, VideoError
 from ..formats.codecs import Encoding
@@ -39,7 +39,7 @@ from ..formats.video_output import VideoOutput
 from ..run.engine import Engine, EngineLost, peak_memory_mb
 from .encode import Encoder
 from .frames import FrameSource
-from .painter import VideoPainter, check_at_least, check_coherence, check_no_budget
+from .painter import VideoPainter, check_at_least, check_coherence
 from .parts import (
     chunk_path,
     fade_path,
@@ -79,7 +79,7 @@ class VideoSettings:
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
-        check_no_budget(self.paint)
+        check_no_budget(self.paint, "a video")
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 

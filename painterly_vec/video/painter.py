@@ -49,6 +49,7 @@ import numpy as np
 from ..algorithm.emphasis import auto_emphasis, emphasis_map, threshold_scale
 from ..algorithm.painter import paint_layers
 from ..algorithm.reference import Reference, build_reference, distance
+from ..algorithm.settings import check_no_budget
 from ..algorithm.worksize import WORK_SIZE, check_work_size, to_photo, work_shape
 from ..errors import InputError, OptionError, Setting, shown
 from ..formats.images import as_rgb8
@@ -84,14 +85,6 @@ def check_coherence(coherence: str) -> None:
     if coherence not in COHERENCE_MODES:
         raise OptionError(Setting("coherence", shown(coherence)),
                           f" must be one of {', '.join(COHERENCE_MODES)}")
-
-
-def check_no_budget(paint: PaintSettings) -> None:
-    """:class:`OptionError` for paint settings with a stroke budget: it chooses a still's
-    threshold by painting it several times, which a video's frames are not."""
-    if paint.strokes is not None:
-        raise OptionError(Setting("strokes", str(paint.strokes)), " applies to stills, not "
-                          "to a video's frames")
 
 
 # A pixel of a layer's steady reference "changed" when it moved by more than this share of T,
@@ -200,7 +193,7 @@ class VideoPainter:
         VideoPainter
             A painter at the first frame (or at ``state``).
         """
-        check_no_budget(paint)
+        check_no_budget(paint, "a video")
         return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
                    emphasis=paint.emphasis, **video)
 
