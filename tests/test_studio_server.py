@@ -4,6 +4,7 @@ traceback."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import resource
 import socket
@@ -17,7 +18,7 @@ import numpy as np
 import pytest
 import skimage.data
 
-from .limited import within
+from .limited import _limits
 from .studio_harness import studio_server, wait_until
 
 pytest.importorskip("uvicorn")
@@ -69,26 +70,91 @@ def no_traceback(process) -> str:
     return rest
 
 
+def unanswered(sock: socket.socket) -> bool:
+    """Whether the server has said nothing yet on ``sock`` (nor closed it)."""
+    sock.setblocking(False)
+    try:
+        sock.recv(1, socket.MSG_PEEK)  # an answer, or b"" when closed
+    except BlockingIOError:
+        return True
+    finally:
+        sock.setblocking(True)
+    return False
+
+
 @pytest.mark.slow
-def test_stalled_uploads_free_their_slots_and_others_are_answered_at_once():
+def test_stalled_uploads_hold_no_slot_and_a_real_upload_is_read_meanwhile():
     with studio_server() as (url, process):
-        photo = png(skimage.data.chelsea()[::4, ::4])
+        photo = png(skimage.data.chelsea()[::2, ::2])  # about 100 kB
         stalled = [raw(url, post_head(url, "/api/photo?name=slow.png", len(photo)),
-                       photo[:100]) for _ in range(2)]
-        time.sleep(0.5)
-        with within(2):  # at once, not after the stalled ones
-            code, answer = request(url + "api/photo?name=cat.png", photo)
-        assert code == 503 and "try again in a moment" in answer["error"], answer
+                       photo[:2]) for _ in range(2)]  # a header and two bytes each
+        code, answer = request(url + "api/photo?name=cat.png", photo)
+        assert code == 200 and answer["width"] == 226, answer
+        code, answer = request(url + "api/photo?name=cat.png", photo)  # and again
+        assert code == 200, answer
+        assert all(unanswered(sock) for sock in stalled)  # they still hold their sockets
         for sock in stalled:  # given up after the grace period, each with its own answer
-            sock.settimeout(20)
+            sock.settimeout(30)
             assert sock.recv(100).startswith(b"HTTP/1.1 408")
             sock.close()
-        code, answer = request(url + "api/photo?name=cat.png", photo)
-        assert code == 200 and answer["width"] == 113, answer
         aborted = raw(url, post_head(url, "/api/photo?name=gone.png", len(photo)), photo[:50])
         aborted.close()  # the page went away in the middle of its upload
         time.sleep(0.5)
         assert request(url + "api/status")[0] == 200
+        no_traceback(process)
+
+
+def sender(url: str, head: str, body: bytes) -> socket.socket:
+    """A connection that has sent ``head`` and as much of ``body`` as the server took."""
+    host, port = address(url)
+    sock = socket.create_connection((host, port), timeout=30)
+    with contextlib.suppress(ConnectionError):  # refused (and closed) half way
+        sock.sendall(head.encode() + body)
+    return sock
+
+
+def answer_to(sock: socket.socket) -> bytes:
+    sock.settimeout(30)
+    try:
+        return sock.recv(4096)
+    except ConnectionResetError:
+        return b""
+    finally:
+        sock.close()
+
+
+@pytest.mark.slow
+def test_uploads_arriving_at_once_are_bounded_in_bytes_and_a_fast_start_buys_no_pause():
+    # --max-pixels 10000: a photo's file may have 16,857,216 bytes, and the uploads arriving
+    # at once 2 photos' worth. Three senders of 16 MB each that then stall pass that.
+    with studio_server("--max-pixels", "10000") as (url, process):
+        part = bytes(16_000_000)
+        senders = [sender(url, post_head(url, f"/api/photo?name=big{n}.png",
+                                         len(part) + 1000), part) for n in range(3)]
+        answers = [answer_to(sock) for sock in senders]
+        busy = [a for a in answers if a.startswith(b"HTTP/1.1 503")]
+        assert busy and b"receiving" in busy[0] and b"try again in a moment" in busy[0], answers
+        # The others sent 16 MB at once, then nothing: refused 10 s later, not after 500 s.
+        assert all(a.startswith(b"HTTP/1.1 408") for a in answers if a not in busy), answers
+        code, answer = request(url + "api/photo?name=cat.png", png(np.zeros((50, 50, 3),
+                                                                          np.uint8)))
+        assert code == 200, answer
+        no_traceback(process)
+
+
+def four_megabyte_files() -> None:
+    _limits()
+    resource.setrlimit(resource.RLIMIT_FSIZE, (4 << 20, 4 << 20))
+
+
+def test_an_upload_the_temporary_folder_has_no_room_for_is_one_line():
+    with studio_server(limits=four_megabyte_files) as (url, process):
+        code, answer = request(url + "api/photo?name=big.png", bytes(6 << 20))
+        assert code == 507 and answer["error"].startswith(
+            "the studio has no room for input 'big.png' now (File too large)"), answer
+        code, answer = request(url + "api/photo?name=cat.png", png(np.zeros((9, 9, 3),
+                                                                          np.uint8)))
+        assert code == 200, answer
         no_traceback(process)
 
 

@@ -5,7 +5,8 @@ The page never names a file of this machine: photos and paintings are held in me
 random ids, examples and built-in styles are chosen by name from the library's own lists.
 Uploads are bounded before they are read: a photo by the command line's budgets (bytes from
 :func:`~painterly_vec.base.limits.max_file_bytes`, pixels from the header, before decoding;
-:data:`UPLOADS` at once), a style file and the settings by :data:`TEXT_BYTES`.
+:data:`UPLOADS` decoded at once, each once its whole body has arrived: see
+:mod:`~painterly_vec.studio.bodies`), a style file and the settings by :data:`TEXT_BYTES`.
 """
 
 from __future__ import annotations
@@ -17,9 +18,10 @@ import threading
 import time
 from collections.abc import AsyncIterator
 from importlib import resources
+from typing import IO
 
 from starlette.applications import Starlette
-from starlette.requests import ClientDisconnect, Request
+from starlette.requests import Request
 from starlette.responses import JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 from starlette.types import ASGIApp
@@ -33,17 +35,15 @@ from ..formats.images import EXAMPLES, encode_png, example_image
 from ..plot.pen_sets import builtin_pen_set_names
 from ..plot.pens import pens_from_toml
 from ..style import builtin_style_names, load_style, parse_style, style_fields, style_values
+from .bodies import Arriving, Busy, NoRoom, TooLarge, TooSlow, read_body, received
 from .jobs import Settings, Studio, error_message
 from .outputs import DOWNLOADS, download, plot_estimate
 from .safety import HostRule, SameOrigin
 
 TEXT_BYTES = 256 * 1024  # a style file, or the settings of a painting
-UPLOADS = 2  # photos read at once: each may hold max_file_bytes while it is decoded
+UPLOADS = 2  # photos decoded at once: each may hold max_file_bytes while it is decoded
+ARRIVING = 2  # photos' byte budgets the uploads still arriving may hold, in temporary files
 PLOTS = 2  # plot estimates and plot downloads made at once: one may take a gigabyte
-# A body must keep coming: within UPLOAD_GRACE seconds, then at MIN_UPLOAD_RATE bytes a second
-# on average, or it is refused (408) and its slot freed.
-UPLOAD_GRACE = 10.0
-MIN_UPLOAD_RATE = 32 * 1024
 # A painting's events waiting for a page that does not read them: past this many bytes, or
 # once one has waited STREAM_SECONDS, the painting is cancelled and its events dropped.
 STREAM_BYTES = 8 * 1024 * 1024
@@ -56,18 +56,6 @@ HEADERS = {"Content-Security-Policy": "default-src 'self'; img-src 'self' data: 
            "Cache-Control": "no-store"}
 
 
-class TooLarge(InputError):
-    """An upload larger than its budget."""
-
-
-class TooSlow(InputError):
-    """An upload whose body stalled or came too slowly."""
-
-
-class Busy(InputError):
-    """Every slot for this kind of work is taken: try again in a moment (503)."""
-
-
 def _failure(error: BaseException) -> JSONResponse:
     """The response to a request whose work failed in a way the page should hear of."""
     if isinstance(error, TooLarge):
@@ -76,6 +64,8 @@ def _failure(error: BaseException) -> JSONResponse:
         return _error(error, 408)
     if isinstance(error, Busy):
         return _error(error, 503)
+    if isinstance(error, NoRoom):
+        return _error(error, 507)
     if isinstance(error, MemoryError):
         return _error(InputError("the studio has not the memory for that now; try a smaller "
                                  "photo or working size"), 507)
@@ -84,35 +74,6 @@ def _failure(error: BaseException) -> JSONResponse:
 
 def _error(error: BaseException, status: int = 400) -> JSONResponse:
     return JSONResponse({"error": error_message(error)}, status_code=status, headers=HEADERS)
-
-
-async def read_body(request: Request, most: int, what: str) -> bytes:
-    """The request's body, refused by its declared length before any of it is read, counted
-    as it comes (a body sent in chunks declares none), and given up (:class:`TooSlow`) once
-    it falls behind :data:`MIN_UPLOAD_RATE` after :data:`UPLOAD_GRACE` seconds."""
-    declared = request.headers.get("content-length", "")
-    if declared.isdigit() and int(declared) > most:
-        raise TooLarge(f"{what} is {int(declared):,} bytes, more than the limit of {most:,}")
-    loop = asyncio.get_running_loop()
-    started = loop.time()
-    chunks, size = [], 0
-    stream = request.stream().__aiter__()
-    while True:
-        due = started + UPLOAD_GRACE + size / MIN_UPLOAD_RATE
-        try:
-            chunk = await asyncio.wait_for(anext(stream), max(due - loop.time(), 0.0))
-        except StopAsyncIteration:
-            break
-        except ClientDisconnect:  # nobody hears the answer; the server says nothing
-            raise TooSlow(f"{what} was broken off by the page") from None
-        except TimeoutError:
-            raise TooSlow(f"{what} came too slowly ({size:,} bytes in "
-                          f"{loop.time() - started:.0f} s); send it again") from None
-        size += len(chunk)
-        if size > most:
-            raise TooLarge(f"{what} is more than the limit of {most:,} bytes")
-        chunks.append(chunk)
-    return b"".join(chunks)
 
 
 async def read_text(request: Request, what: str) -> str:
@@ -159,6 +120,7 @@ class _Api:
                        for key in builtin_style_names()]
         self.first = None if initial is None else studio.photos.add(initial)
         self.uploads = asyncio.Semaphore(UPLOADS)
+        self.arriving = Arriving(ARRIVING * max_file_bytes(studio.max_pixels))
         self.plots = asyncio.Semaphore(PLOTS)
 
     def routes(self) -> list[Route]:
@@ -202,10 +164,11 @@ class _Api:
         """An uploaded photo, bounded and decoded, held under a new id."""
         name = _file_name(request)
         try:
-            async with _slot(self.uploads, f"the studio is reading {UPLOADS} photos"):
-                data = await read_body(request, max_file_bytes(self.studio.max_pixels),
-                                       f"input {name!r}")
-                photo = await asyncio.to_thread(read_photo, data, name,
+            # The body first, to a temporary file: a slow sender holds no decoder's slot.
+            budget = max_file_bytes(self.studio.max_pixels)
+            async with (received(request, budget, f"input {name!r}", self.arriving) as body,
+                        _slot(self.uploads, f"the studio is reading {UPLOADS} photos")):
+                photo = await asyncio.to_thread(_read_spooled, body, name,
                                                 self.studio.max_pixels)
         except (PainterlyError, MemoryError) as error:
             return _failure(error)
@@ -302,6 +265,11 @@ async def _slot(slots: asyncio.Semaphore, busy: str) -> AsyncIterator[None]:
         raise Busy(f"{busy} now; try again in a moment")
     async with slots:
         yield
+
+
+def _read_spooled(body: IO[bytes], name: str, max_pixels: int) -> Photo:
+    """A photo decoded from a received body (in a worker thread: its bytes may be on disk)."""
+    return read_photo(body.read(), name, max_pixels)
 
 
 def _photo_info(photo: Photo) -> dict:
