@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import socket
 import sys
 import urllib.error
@@ -483,7 +484,7 @@ def test_a_bad_value_is_told_beside_its_control_and_correcting_it_paints(page, p
 def test_the_controls_stay_open_while_painting_and_a_change_paints_anew(page):
     start_a_long_painting(page)
     status = page.inner_text("#status")
-    assert status.startswith("painting layer ") and status.endswith(" of 225…"), status
+    assert re.fullmatch(r"painting layer \d+ of 225…( \d+ s)?", status), status
     assert not page.is_disabled("#field-threshold") and not page.is_disabled("#field-stroke")
     first = page.evaluate("studio.job")
     set_field(page, "radii", "16, 8")

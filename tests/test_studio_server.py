@@ -158,6 +158,23 @@ def test_an_upload_the_temporary_folder_has_no_room_for_is_one_line():
         no_traceback(process)
 
 
+def test_the_stream_bound_keeps_the_event_that_ends_it():
+    from painterly_vec.studio.jobs import Job
+    from painterly_vec.studio.server import STREAM_BYTES, Backlog
+
+    job = Job("job", "page", None, None)  # type: ignore[arg-type]
+    waiting = Backlog(job)
+    big = {"type": "layer", "markup": "x" * (2 * STREAM_BYTES)}  # astronaut's third layer
+    assert waiting.add(big)  # one event of any size may wait
+    assert waiting.add({"type": "done", "painting": "p"})  # and its end, still unread
+    assert not job.cancel.is_set()
+    unread = Backlog(job)  # a page that reads nothing: past the bound, its painting cancelled
+    assert unread.add(big) and not unread.add({"type": "layer", "markup": "x"})
+    assert job.cancel.is_set()
+    assert not unread.add({"type": "layer", "markup": ""})
+    assert unread.add({"type": "cancelled"})  # which still ends its stream
+
+
 @pytest.mark.slow
 def test_unread_paint_streams_are_bounded_and_their_memory_returned():
     photo = cv2.resize(skimage.data.astronaut(), (2000, 2000), interpolation=cv2.INTER_CUBIC)

@@ -48,6 +48,8 @@ PLOTS = 2  # plot estimates and plot downloads made at once: one may take a giga
 # once one has waited STREAM_SECONDS, the painting is cancelled and its events dropped.
 STREAM_BYTES = 8 * 1024 * 1024
 STREAM_SECONDS = 60.0
+ENDS = ("done", "cancelled", "error")  # the events that end a painting's stream
+BEAT = 2.0  # seconds a stream may be silent before it says it is still working
 STATIC = {"studio.js": "text/javascript", "studio.css": "text/css"}
 # The page loads nothing from elsewhere, runs no inline script and is shown in no frame.
 HEADERS = {"Content-Security-Policy": "default-src 'self'; img-src 'self' data: blob:; "
@@ -278,11 +280,13 @@ def _photo_info(photo: Photo) -> dict:
 
 
 async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
-    """The painting's events as lines of JSON, while the page listens; a page that went
-    away (a closed tab, a newer painting) cancels the job."""
+    """The painting's events as lines of JSON, while the page listens, with a ``working``
+    line after every :data:`BEAT` seconds without one, so that the page can tell a long layer
+    from a stream that stopped; a page that went away (a closed tab, a newer painting)
+    cancels the job."""
     loop = asyncio.get_running_loop()
     queue: asyncio.Queue[dict] = asyncio.Queue()
-    waiting = _Backlog(job)
+    waiting = Backlog(job)
 
     def put(event: dict) -> None:
         if not waiting.add(event):  # the page does not read: its painting is cancelled
@@ -294,6 +298,7 @@ async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
 
     threading.Thread(target=studio.run, args=(job, put), daemon=True,
                      name=f"painting {job.id}").start()
+    started = last = loop.time()
     try:
         while True:
             try:
@@ -301,13 +306,18 @@ async def _events(studio: Studio, job, request: Request) -> AsyncIterator[str]:
             except TimeoutError:
                 if await request.is_disconnected():
                     return
+                if loop.time() - last >= BEAT:
+                    last = loop.time()
+                    yield json.dumps({"type": "working", "job": job.id,
+                                      "seconds": round(last - started, 1)}) + "\n"
                 continue
-            last = event["type"] in ("done", "cancelled", "error")
             line = json.dumps(event) + "\n"
+            kind = event["type"]
             del event  # the markup is held once, in the line
             waiting.sent(len(line))
             yield line
-            if last:
+            last = loop.time()
+            if kind in ENDS:
                 return
     finally:
         job.cancel.set()
@@ -320,11 +330,12 @@ def _empty(queue: asyncio.Queue) -> None:
         queue.get_nowait()
 
 
-class _Backlog:
+class Backlog:
     """A painting's events not yet taken by its page, in bytes: once more than
     :data:`STREAM_BYTES` would wait (one event of any size may), or the oldest has waited
     :data:`STREAM_SECONDS`, the page is taken not to read: its painting is cancelled and
-    its events dropped."""
+    its events dropped. The event that ends a stream is never refused: it is small, comes
+    once, and without it the page would wait for ever."""
 
     def __init__(self, job) -> None:
         self.job = job
@@ -334,25 +345,29 @@ class _Backlog:
         self.given_up = False
 
     def add(self, event: dict) -> bool:
-        """Whether the event is to be queued; False once the page is given up."""
+        """Whether the event is to be queued; False once the page is given up, but for the
+        stream's last event."""
         size = len(event.get("markup", "")) + 256
         now = time.monotonic()
         with self.lock:
             stalled = self.since is not None and now - self.since > STREAM_SECONDS
-            if self.bytes and (self.bytes + size > STREAM_BYTES or stalled):
+            last = event["type"] in ENDS
+            if not last and self.bytes and (self.bytes + size > STREAM_BYTES or stalled):
                 self.given_up = True
                 self.job.cancel.set()
-            if self.given_up:
+            if self.given_up and not last:
                 return False
             self.bytes += size
             self.since = now if self.since is None else self.since
             return True
 
     def sent(self, size: int) -> None:
+        """``size`` bytes taken by the page."""
         with self.lock:
             self.bytes = max(0, self.bytes - size)
             self.since = None if self.bytes == 0 else time.monotonic()
 
     def drop(self) -> None:
+        """The stream is over: nothing more is queued."""
         with self.lock:
             self.given_up = True

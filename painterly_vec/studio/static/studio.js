@@ -23,6 +23,28 @@ function message(text, kind = "error") {
 
 function status(text) { $("#status").textContent = text; }
 
+// The long requests under way (a plot estimate, a download being made), each said with the
+// seconds it has taken so far, so that the page never looks frozen while it waits.
+const works = new Map();
+
+function showWorks() {
+  const box = $("#working");
+  const now = performance.now();
+  box.textContent = Array.from(works.values(), (work) =>
+    `${work.what}… ${Math.floor((now - work.since) / 1000)} s`).join("; ");
+  box.hidden = works.size === 0;
+}
+
+// Say that `what` is under way; the function returned says that it is over.
+function working(what) {
+  const key = Symbol(what);
+  works.set(key, { what, since: performance.now() });
+  showWorks();
+  return () => { works.delete(key); showWorks(); };
+}
+
+setInterval(() => { if (works.size) showWorks(); }, 1000);
+
 async function call(path, options = {}) {
   const response = await fetch(path, options);
   if (!response.ok) {
@@ -298,13 +320,27 @@ async function paint() {
     const reader = response.body.getReader();
     const decoder = new TextDecoder();
     let buffer = "";
-    for (;;) {
-      const { value, done } = await reader.read();
-      if (done || controller !== studio.controller) break;
-      buffer += decoder.decode(value, { stream: true });
-      const lines = buffer.split("\n");
-      buffer = lines.pop();
-      for (const line of lines) if (line) take(JSON.parse(line), settings);
+    const watch = watchStream(controller);
+    try {
+      for (;;) {
+        const { value, done } = await reader.read().catch((error) => {
+          if (controller.signal.aborted) throw error;
+          throw new Error(`${BROKEN} (${error.message}); change a control to paint again`);
+        });
+        if (controller !== studio.controller) return;
+        if (done) break;
+        watch.heard();
+        buffer += decoder.decode(value, { stream: true });
+        const lines = buffer.split("\n");
+        buffer = lines.pop();
+        for (const line of lines) if (line) take(JSON.parse(line), settings);
+      }
+    } finally {
+      watch.stop();
+    }
+    if ($("#painting").dataset.state === "painting") {
+      throw new Error(`${BROKEN} before the painting was done; change a control to paint ` +
+        "again");
     }
   } catch (error) {
     if (controller.signal.aborted) return;  // a newer painting took its place
@@ -312,6 +348,35 @@ async function paint() {
     message(error.message);
     status("not painted");
   }
+}
+
+const BROKEN = "the studio's stream broke off";
+
+// The server sends a line at least every 2 s while it paints: a stream silent for
+// STALL_SECONDS has stopped, and the page says so (until it speaks again).
+const STALL_SECONDS = 10;
+
+function watchStream(controller) {
+  let last = performance.now();
+  let said = "";
+  const timer = setInterval(() => {
+    const silent = (performance.now() - last) / 1000;
+    if (controller !== studio.controller || silent < STALL_SECONDS) return;
+    said = `the studio has sent nothing for ${Math.floor(silent)} s: the painting may have ` +
+      "stopped; change a control to paint again";
+    message(said);
+    $("#painting").dataset.stalled = "";
+  }, 1000);
+  return {
+    heard() {
+      last = performance.now();
+      if (!said) return;
+      if ($("#message").textContent === said) message("");
+      said = "";
+      delete $("#painting").dataset.stalled;
+    },
+    stop() { clearInterval(timer); },
+  };
 }
 
 function take(event, settings) {
@@ -333,6 +398,13 @@ function take(event, settings) {
     if (event.number < studio.layerCount) {
       status(`painting layer ${event.number + 1} of ${studio.layerCount}…`);
     }
+  } else if (event.type === "working") {  // a long layer: the seconds so far
+    const next = Math.min(studio.arrived.length + 1, studio.layerCount);
+    status(`painting layer ${next} of ${studio.layerCount}… ${Math.floor(event.seconds)} s`);
+  } else if (event.type === "cancelled") {  // by the studio, not by this page
+    painting.dataset.state = "cancelled";
+    message("the studio stopped this painting; change a control to paint again");
+    status("not painted");
   } else if (event.type === "done") {
     studio.painting = event.painting;
     studio.settings = settings;
@@ -377,6 +449,7 @@ function setDownloads(ready) {
 async function download(kind) {
   if (!studio.painting) return;
   message("");
+  const finished = working(`making the ${DOWNLOAD_NAMES[kind]}`);
   try {
     const response = await call(`/api/download/${studio.painting}/${kind}?${plotQuery()}`);
     const name = /filename="([^"]+)"/.exec(response.headers.get("Content-Disposition"))[1];
@@ -388,8 +461,13 @@ async function download(kind) {
     setTimeout(() => URL.revokeObjectURL(url), 60000);
   } catch (error) {
     message(error.message);
+  } finally {
+    finished();
   }
 }
+
+const DOWNLOAD_NAMES = { svg: "SVG", pdf: "PDF", png: "PNG", json: "stroke data",
+  plot: "plot SVG", toml: "style file" };
 
 function minutes(seconds) {
   return seconds < 60 ? `${seconds.toFixed(0)} s` : seconds < 3600
@@ -401,6 +479,9 @@ async function estimate() {
   const previews = $("#pen-previews");
   if (!studio.painting) return;
   const asked = (studio.estimates = (studio.estimates || 0) + 1);  // only the latest is shown
+  studio.estimating?.();  // an estimate asked before is no longer waited for
+  const finished = studio.estimating = working("estimating the plot");
+  box.classList.add("stale");
   try {
     const plot = await (await call(`/api/plot/${studio.painting}?${plotQuery()}`)).json();
     if (asked !== studio.estimates) return;
@@ -428,6 +509,9 @@ async function estimate() {
     if (asked !== studio.estimates) return;
     box.replaceChildren(element("p", { class: "error" }, error.message));
     previews.replaceChildren();
+  } finally {
+    finished();
+    if (asked === studio.estimates) box.classList.remove("stale");
   }
 }
 
