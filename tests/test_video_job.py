@@ -148,40 +148,49 @@ def paint_job_files(out: Path) -> dict[str, bytes]:
     return files | {f"video/{n}": f.tobytes() for n, f in enumerate(video_frames(out / "v.mkv"))}
 
 
-def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys, monkeypatch):
+def stop_after_the_first_segment(monkeypatch, frames: int = 16) -> None:
+    """Ctrl-C once the first segment's ``frames`` (with those it fades over) are painted: a
+    job stopped before it would leave nothing to resume."""
     from painterly_vec.video.painter import VideoPainter
 
+    step, calls = VideoPainter.step, []
+
     def stop(self, frame, **options):
-        raise KeyboardInterrupt
+        calls.append(1)
+        if len(calls) > frames:
+            raise KeyboardInterrupt
+        return step(self, frame, **options)
 
     monkeypatch.setattr(VideoPainter, "step", stop)
+
+
+def test_resume_refuses_another_input_and_other_settings(clip, tmp_path, capsys, monkeypatch):
+    stop_after_the_first_segment(monkeypatch)
     out = tmp_path / "v.mkv"
-    assert main(["video", str(clip), "-o", str(out), "--workers", "1", "-q"]) == 130
+    assert main(["video", str(clip), "-o", str(out), "--workers", "1", "-q", "--segment",
+                 "8"]) == 130
     monkeypatch.undo()
     other = tmp_path / "other"
     other.mkdir()
     for p in sorted(clip.iterdir())[:4]:
         (other / p.name).write_bytes(p.read_bytes())
     capsys.readouterr()
-    assert main(["video", str(other), "-o", str(out), "--resume", "--workers", "1"]) == 1
+    assert main(["video", str(other), "-o", str(out), "--resume", "--workers", "1",
+                 "--segment", "8"]) == 1
     assert "painted another input" in capsys.readouterr().err
-    assert main(["video", str(clip), "-o", str(out), "--resume", "--seed", "3"]) == 1
+    assert main(["video", str(clip), "-o", str(out), "--resume", "--seed", "3", "--segment",
+                 "8"]) == 1
     assert "other settings" in capsys.readouterr().err
 
 
 def test_resume_notices_an_emphasis_map_changed_since(clip, tmp_path, capsys, monkeypatch):
-    from painterly_vec.video.painter import VideoPainter
-
-    def stop(self, frame, **options):
-        raise KeyboardInterrupt
-
     first = cv2.imread(str(sorted(clip.iterdir())[0]))
     mask = tmp_path / "mask.png"
     cv2.imwrite(str(mask), np.full(first.shape[:2], 255, np.uint8))
     out = tmp_path / "v.mkv"
     command = ["video", str(clip), "-o", str(out), "--workers", "1", "-q", "--emphasis",
-               str(mask)]
-    monkeypatch.setattr(VideoPainter, "step", stop)
+               str(mask), "--segment", "8"]
+    stop_after_the_first_segment(monkeypatch)
     assert main(command) == 130
     monkeypatch.undo()
     cv2.imwrite(str(mask), np.zeros(first.shape[:2], np.uint8))  # another map, the same name
@@ -393,17 +402,7 @@ def test_a_video_with_an_undecodable_frame_is_not_evenly_timed(tmp_path):
 
 
 def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys, monkeypatch):
-    from painterly_vec.video.painter import VideoPainter
-
-    step, calls = VideoPainter.step, []
-
-    def stop_after_the_first_segment(self, frame, **options):
-        calls.append(1)
-        if len(calls) > 16:  # the first segment: its 8 frames and 8 more to fade over
-            raise KeyboardInterrupt
-        return step(self, frame, **options)
-
-    monkeypatch.setattr(VideoPainter, "step", stop_after_the_first_segment)
+    stop_after_the_first_segment(monkeypatch)  # its 8 frames and 8 more to fade over
     out = tmp_path / "v.mkv"
     args = ["video", str(clip), "-o", str(out), "--segment", "8", "--workers", "1", "-q"]
     assert main(args) == 130

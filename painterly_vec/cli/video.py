@@ -173,6 +173,9 @@ def _run(job: VideoJob, on_segment: Callable[[int, int, int], None],
             sys.stderr.write("\r\033[K")
         if not job.segments:  # stopped while the frames were scanned: no plan was written
             raise KeyboardInterrupt("interrupted before painting began") from None
+        if not job.done and not job.resume:  # the job's parts were taken away with it
+            raise KeyboardInterrupt("interrupted before a segment was finished; nothing is "
+                                    "kept to resume") from None
         raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
                                 "finished; --resume goes on from there") from None
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 
 from ..errors import OptionError, Setting
@@ -40,6 +41,7 @@ class Codec:
     preset_option: str = "preset"
     preset_values: Mapping[str, str] = field(default_factory=dict)
     crf_option: str = "crf"  # the options the quality sets, comma-separated
+    smallest: tuple[int, int] = (1, 1)  # the least width and height it encodes safely
 
     def encoder_options(self, crf: int | None, preset: str | None) -> dict[str, str]:
         """FFmpeg's options for this codec at ``crf`` and ``preset`` (None: the defaults)."""
@@ -51,6 +53,14 @@ class Codec:
         if preset is not None:
             chosen[self.preset_option] = self.preset_values.get(preset, preset)
         return chosen
+
+    def check_size(self, width: int, height: int) -> None:
+        """:class:`OptionError` naming ``codec`` if frames of ``width`` x ``height`` pixels
+        are under the least it encodes safely (:attr:`smallest`)."""
+        least_width, least_height = self.smallest
+        if width < least_width or height < least_height:
+            raise OptionError(Setting("codec", self.name), f" cannot encode {width} x {height}"
+                              f" frames: it needs at least {least_width} x {least_height}")
 
 
 def _numbers(low: int, high: int) -> tuple[str, ...]:
@@ -66,9 +76,13 @@ CODECS = {codec.name: codec for codec in (
     # crf 15 a painted 320 x 240 clip's grey levels are 1.7 from its PNG frames at 0.3 bits a
     # pixel (docs/video.md).
     Codec("h264", "libx264", "yuv420p", (0, 51, 15), _X26X_PRESETS, "veryfast"),
+    # x265 corrupts its memory and aborts the process (on any thread count, as it frees it)
+    # at many sizes under its 64-pixel block: 33 to 40 wide and 15 to 31 high; every size
+    # tried from 64 x 64 up encodes.
     Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS, "medium",
-          {"x265-params": "log-level=error", "tag": "hvc1"}),
-    Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), _numbers(0, 13), "8"),
+          {"x265-params": "log-level=error", "tag": "hvc1"}, smallest=(64, 64)),
+    # SVT-AV1 aborts the process on frames of 8 x 8 and under; 16 x 16 leaves a margin.
+    Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), _numbers(0, 13), "8", smallest=(16, 16)),
     Codec("vp9", "libvpx-vp9", "yuv420p", (0, 63, 30), _numbers(0, 8), "4",
           {"b": "0", "row-mt": "1", "deadline": "good"}, preset_option="cpu-used"),
     Codec("prores", "prores_ks", "yuv422p10le", None, ("proxy", "lt", "standard", "hq"),
@@ -83,25 +97,47 @@ CODECS = {codec.name: codec for codec in (
 @dataclass(frozen=True)
 class Container:
     """An output suffix's container: FFmpeg's format, its video codecs (the first the
-    default), the audio codecs it takes as they are (None: any) and the one it encodes to."""
+    default), the audio codecs it takes as they are (None: any) and the one it encodes to;
+    ``most_ticks`` the most ticks of its clock between two frames it holds (None: no bound),
+    its clock ``mp4_clock`` (see :meth:`longest_gap`) or the frames' time base."""
 
     format: str
     codecs: tuple[str, ...]
     audio_copied: tuple[str, ...] | None
     audio_encoder: str
     options: Mapping[str, str] = field(default_factory=dict)
+    most_ticks: int | None = None
+    mp4_clock: bool = False
 
+    def longest_gap(self, time_base: Fraction) -> Fraction | None:
+        """The most seconds between two frames timed in ``time_base`` that this container
+        holds (None: no bound). An MP4's clock ticks at the time base's denominator, doubled
+        until it is 10,000 or more, as FFmpeg sets it."""
+        if self.most_ticks is None:
+            return None
+        clock = Fraction(time_base.denominator) if self.mp4_clock else 1 / time_base
+        while self.mp4_clock and clock < 10_000:
+            clock *= 2
+        return self.most_ticks / clock
+
+
+# About half of what FFmpeg's muxers take between two frames: an MP4 2^31 ticks, or 2^30
+# where H.264's reordered frames' offsets count too (black frames); an AVI 60,000, a little
+# less where the gap falls early. Measured on this FFmpeg.
+MP4_TICKS = 1 << 29
+AVI_TICKS = 30_000
 
 CONTAINERS = {
     # +faststart: the index first, so that a browser plays the file while it downloads.
     ".mp4": Container("mp4", ("h264", "hevc", "av1"), ("aac", "mp3", "opus", "flac", "alac"),
-                      "aac", {"movflags": "+faststart"}),
+                      "aac", {"movflags": "+faststart"}, MP4_TICKS, mp4_clock=True),
     ".webm": Container("webm", ("vp9", "av1"), ("opus", "vorbis"), "libopus"),
     ".mov": Container("mov", ("prores", "h264", "hevc"), ("aac", "alac", "pcm_s16le",
                                                           "pcm_s24le"), "aac",
-                      {"movflags": "+faststart"}),
+                      {"movflags": "+faststart"}, MP4_TICKS, mp4_clock=True),
     ".mkv": Container("matroska", ("ffv1", "h264", "hevc", "vp9", "av1"), None, "flac"),
-    ".avi": Container("avi", ("mjpeg",), ("mp3", "pcm_s16le"), "pcm_s16le"),
+    ".avi": Container("avi", ("mjpeg",), ("mp3", "pcm_s16le"), "pcm_s16le",
+                      most_ticks=AVI_TICKS),
 }
 
 

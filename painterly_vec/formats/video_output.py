@@ -64,6 +64,7 @@ class VideoOutput:
             encoding = encoding or Encoding()
             container, codec = container_for(self.path), encoding.codec_for(self.path)
             options = encoding.options(self.path)
+        codec.check_size(*size)  # before FFmpeg's encoder, which may abort the process
         self.codec = codec
         self._output: Any = None  # PyAV's container, None once closed
         try:
@@ -202,6 +203,8 @@ def read_frames(path: Path) -> av.container.InputContainer:
 
 
 def chunk_frames(container: av.container.InputContainer) -> Iterator[np.ndarray]:
-    """The RGB frames of a chunk opened by :func:`read_frames`, one at a time."""
-    for frame in container.decode(video=0):
-        yield frame.to_ndarray(format="rgb24")
+    """The RGB frames of a chunk opened by :func:`read_frames`, one at a time, up to the
+    first that does not decode (a damaged chunk ends there: its caller counts the frames)."""
+    with contextlib.suppress(av.FFmpegError):
+        for frame in container.decode(video=0):
+            yield frame.to_ndarray(format="rgb24")

@@ -9,6 +9,7 @@ the painted span is muxed beside the frames (:mod:`~painterly_vec.formats.sound`
 from __future__ import annotations
 
 import os
+import secrets
 from collections import deque
 from collections.abc import Iterable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -17,7 +18,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..base.files import write_failure
 from ..errors import Setting, VideoError
+from ..formats.codecs import container_for
 from ..formats.sound import Soundtrack
 from ..formats.strokes_npz import load_painting
 from ..formats.video_output import VideoOutput, chunk_frames, read_frames
@@ -32,6 +35,51 @@ if TYPE_CHECKING:
 # frames a segment paints past its end until the next one fades in over them.
 BLOCK_FRAMES = 8
 BLOCKS_AHEAD = 2
+
+
+def check_encodable(job: VideoJob, size: tuple[int, int]) -> None:
+    """Fail now, not after painting, if the job's video or its chunks cannot be encoded: the
+    codec's least size (:meth:`~painterly_vec.formats.codecs.Codec.check_size`), a frame of
+    each written and read back, and the longest time between two frames, which an MP4 or AVI
+    bounds (:meth:`~painterly_vec.formats.codecs.Container.longest_gap`)."""
+    output, timeline = job.output, job.timeline
+    assert timeline is not None  # the job is planned
+    job.encoding.codec_for(output).check_size(*size)
+    for suffix, chunk, what in ((output.suffix, False, ""), (".nut", True, " (its lossless "
+                                                                          "segments)")):
+        try:
+            _probe(job, suffix, size, chunk)
+        except VideoError:
+            cause = write_failure(output.parent)
+            raise VideoError(f"cannot encode {str(output)!r}{what} at {size[0]} x {size[1]} in "
+                             f"{str(output.parent)!r}{'' if cause is None else ': ' + cause}"
+                             ) from None
+    times = np.asarray(timeline.times, np.int64)
+    longest = container_for(output).longest_gap(timeline.time_base)
+    if len(times) < 2 or longest is None:
+        return
+    after = int(np.argmax(np.diff(times)))
+    gap = (times[after + 1] - times[after]) * timeline.time_base
+    if gap > longest:
+        raise VideoError(f"{str(output)!r} cannot hold the frames painted {after + 1} and "
+                         f"{after + 2}, {float(gap):,.3f} s apart in the input: a "
+                         f"{output.suffix} holds {float(longest):,.3f} s between two frames "
+                         "timed so; paint the frames before the gap (",
+                         Setting("frames", str(after + 1)), ") or into a .mkv")
+
+
+def _probe(job: VideoJob, suffix: str, size: tuple[int, int], chunk: bool) -> None:
+    """A black frame written to a file beside the output, read back, then removed."""
+    timeline = job.timeline
+    assert timeline is not None  # the job is planned
+    probe = job.output.with_name(f".{job.output.stem}.{secrets.token_hex(4)}{suffix}")
+    try:
+        with VideoOutput(probe, timeline.rate, size, encoding=job.encoding,
+                         chunk=chunk) as video:
+            video.write(np.zeros((size[1], size[0], 3), np.uint8))
+            video.finish()
+    finally:
+        probe.unlink(missing_ok=True)
 
 
 class Encoder:

@@ -27,19 +27,26 @@ def grey(frame: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(np.ascontiguousarray(frame), cv2.COLOR_RGB2GRAY)
 
 
-# DIS needs a frame at least this long on one side; a smaller one is taken not to move.
-MIN_FLOW_SIDE = 12
+# DIS picks its pyramid from the frame's sides; under this many pixels on a side it falls
+# back to choosing its patch size from the width alone, which fails (a 1000 x 1 frame) or
+# crashes the process (100 x 8). A smaller frame is padded with its edges to this for DIS
+# (every size from 48 x 48 up was tried), and the flow cut back to the frame.
+MIN_FLOW_SIDE = 48
 
 
 def optical_flow(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """DIS optical flow from ``first`` to ``second`` (RGB uint8 or grey uint8), H x W x 2;
-    none (zero) in frames under :data:`MIN_FLOW_SIDE` pixels on both sides."""
-    if max(first.shape[:2]) < MIN_FLOW_SIDE:
-        return np.zeros((*first.shape[:2], 2), np.float32)
+    """DIS optical flow from ``first`` to ``second`` (RGB uint8 or grey uint8), H x W x 2, at
+    any size: frames under :data:`MIN_FLOW_SIDE` pixels on a side are padded with their edges
+    for it."""
     a = first if first.ndim == 2 else grey(first)
     b = second if second.ndim == 2 else grey(second)
+    height, width = a.shape
+    padding = ((0, max(0, MIN_FLOW_SIDE - height)), (0, max(0, MIN_FLOW_SIDE - width)))
+    if padding[0][1] or padding[1][1]:
+        a, b = np.pad(a, padding, mode="edge"), np.pad(b, padding, mode="edge")
     # OpenCV's stubs lack this factory, and calc's None (make the output) is what it documents.
-    return cv2.DISOpticalFlow_create(DIS_PRESET).calc(a, b, None)  # type: ignore[attr-defined]
+    flow = cv2.DISOpticalFlow_create(DIS_PRESET).calc(a, b, None)  # type: ignore[attr-defined]
+    return np.ascontiguousarray(flow[:height, :width])
 
 
 def warp(image: np.ndarray, flow: np.ndarray) -> np.ndarray:

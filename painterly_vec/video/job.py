@@ -28,16 +28,14 @@ from itertools import islice
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ..algorithm.settings import PaintSettings, check_no_budget
-from ..base.files import file_identity, write_failure, write_text_atomic
+from ..base.files import file_identity, write_text_atomic
 from ..errors import Setting, VideoError
 from ..formats.codecs import Encoding
 from ..formats.strokes_npz import save_painting
 from ..formats.video_output import VideoOutput
 from ..run.engine import Engine, EngineLost, peak_memory_mb
-from .encode import Encoder
+from .encode import Encoder, check_encodable
 from .frames import FrameSource
 from .painter import VideoPainter, check_at_least, check_coherence
 from .parts import (
@@ -47,17 +45,13 @@ from .parts import (
     unwritten,
     write_frame,
 )
-from .segments import (
-    Segment,
-    plan_segments,
-    scan_cuts,
-)
+from .segments import Segment, check_plan, plan_segments, scan_cuts, segment_length
 from .timeline import Timeline
 
 PLAN_NAME = "plan.json"
-# Within a shot, a segment of about this many seconds of video, unless the job says otherwise.
-SEGMENT_SECONDS = 10
 FADE_FRAMES = 8
+# The least frame the painter takes (as a photo: see formats.images.convert_to_rgb8).
+MIN_SIDE = 2
 SegmentCallback = Callable[[int, int, int], None]
 
 
@@ -66,7 +60,8 @@ class VideoSettings:
     """What a job paints with; a resumed job must use the same.
 
     ``segment`` is the longest run of frames one painting carries within a shot (None: about
-    :data:`SEGMENT_SECONDS` of the video); ``fade`` the frames of each cross-fade between two.
+    ten seconds of the video, less in a short clip: :func:`.segments.segment_length`);
+    ``fade`` the frames of each cross-fade between two.
     """
 
     paint: PaintSettings
@@ -229,8 +224,27 @@ class VideoJob:
         """Paint every segment not yet finished, then write the video.
 
         ``on_segment(finished, total, frames)`` is called as segments finish; ``on_skip(frame,
-        reason)`` for each unreadable input frame (found by the scan before painting).
+        reason)`` for each unreadable input frame (found by the scan before painting). A run
+        that fails before its first segment is finished leaves no parts folder behind.
         """
+        try:
+            self._run(on_segment, on_skip)
+        except BaseException:
+            if not self.resume and not any(self.parts.glob("segment_*.nut")):
+                self._remove_parts()
+            raise
+
+    def _remove_parts(self) -> None:
+        """The parts folder this job made, unless another job has taken it over since."""
+        try:
+            plan = json.loads((self.parts / PLAN_NAME).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            plan = {}
+        if isinstance(plan, dict) and plan.get("job") == self.job_id:
+            shutil.rmtree(self.parts, ignore_errors=True)
+
+    def _run(self, on_segment: SegmentCallback | None,
+             on_skip: Callable[[int, str], None] | None) -> None:
         self._plan(on_skip)
         for folder in (self.svg_dir, self.png_dir):
             if folder is not None:
@@ -257,6 +271,8 @@ class VideoJob:
                         on_segment(finished, len(self.segments), self.done)
             encoder.finish()
         except EngineLost as lost:
+            if not finished and not self.resume:  # the parts go with the run: nothing to keep
+                raise EngineLost(*lost.parts, "; no segment was finished") from None
             raise EngineLost(*lost.parts, f"; {finished} of {len(self.segments)} segments are "
                              "finished and kept (", Setting("resume"), " goes on from them)"
                              ) from None
@@ -276,17 +292,21 @@ class VideoJob:
     def _plan(self, on_skip: Callable[[int, str], None] | None) -> None:
         """The segments: read back when resuming, else from a scan of the frames."""
         settings = self.settings
-        length = settings.segment or max(1, round(SEGMENT_SECONDS * self.source.fps))
-        fingerprint = settings.fingerprint(length)
         identity = input_identity(self.source)
         plan_file = self.parts / PLAN_NAME
         if self.resume:
-            self._read_plan(plan_file, fingerprint, identity)
+            self._read_plan(plan_file, identity)
+            check_encodable(self, self.size)
             return
         count, cuts, size, items, times = self._scan(on_skip)
+        if min(size) < MIN_SIDE:
+            raise VideoError(f"the frames of {self.source.location!r} are {size[0]} x {size[1]} "
+                             f"pixels; a frame needs at least {MIN_SIDE} x {MIN_SIDE}")
         source = self.source
         self.timeline = Timeline.of(source.rate, source.time_base, source.start_time, times)
-        self._probe_encoders(size)
+        check_encodable(self, size)
+        length = segment_length(count, source.fps, settings.segment)
+        fingerprint = settings.fingerprint(length)
         self.segments = plan_segments(count, cuts, length, settings.fade)
         self.items = [items[segment.start] for segment in self.segments]
         self.seekable = self.source.evenly_timed
@@ -322,40 +342,28 @@ class VideoJob:
                              f"{self.settings.start}")
         return count, cuts, size, items, times
 
-    def _probe_encoders(self, size: tuple[int, int]) -> None:
-        """Fail now, not after painting, if the video or its chunks cannot be encoded: a
-        frame of each is written and read back."""
-        for suffix, chunk, what in ((self.output.suffix, False, ""),
-                                    (".nut", True, " (its lossless segments)")):
-            probe = self.output.with_name(f".{self.output.stem}.{secrets.token_hex(4)}{suffix}")
-            try:
-                with VideoOutput(probe, self.source.rate, size, encoding=self.encoding,
-                                 chunk=chunk) as video:
-                    video.write(np.zeros((size[1], size[0], 3), np.uint8))
-                    video.finish()
-            except VideoError:
-                cause = write_failure(self.output.parent)
-                raise VideoError(f"cannot encode {str(self.output)!r}{what} at {size[0]} x "
-                                 f"{size[1]} in {str(self.output.parent)!r}"
-                                 f"{'' if cause is None else ': ' + cause}") from None
-            finally:
-                probe.unlink(missing_ok=True)
-
-    def _read_plan(self, plan_file: Path, fingerprint: str, identity: str) -> None:
+    def _read_plan(self, plan_file: Path, identity: str) -> None:
         if not plan_file.is_file():
             raise VideoError(f"nothing to resume: no unfinished job for {str(self.output)!r}")
         try:
             plan = json.loads(plan_file.read_text(encoding="utf-8"))
-            segments = [Segment(**s) for s in plan["segments"]]
+            segments = check_plan([Segment(**s) for s in plan["segments"]])
             cuts = list(plan["cuts"])
             width, height = (int(v) for v in plan["size"])
             items = [int(v) for v in plan["items"]]
             seekable = plan.get("seekable") is True
             timeline = Timeline.from_dict(plan["timeline"])
-            same = (plan["fingerprint"] == fingerprint, plan["input"] == identity,
-                    plan["outputs"] == self._outputs())
-        except (OSError, ValueError, KeyError, TypeError) as error:
-            raise VideoError(f"cannot read the job's plan {str(plan_file)!r}: {error}") from None
+            if min(width, height) < MIN_SIDE or len(items) != len(segments) or min(items) < 0:
+                raise ValueError("its size or frame numbers are out of range")
+            if len(timeline.times) != segments[-1].end:
+                raise ValueError(f"it times {len(timeline.times)} frames, not "
+                                 f"{segments[-1].end}")
+            length = segment_length(segments[-1].end, self.source.fps, self.settings.segment)
+            same = (plan["fingerprint"] == self.settings.fingerprint(length),
+                    plan["input"] == identity, plan["outputs"] == self._outputs())
+        except (OSError, ValueError, KeyError, TypeError, ArithmeticError) as error:
+            raise VideoError(f"cannot read the job's plan {str(plan_file)!r}: {error}; paint "
+                             "again without ", Setting("resume")) from None
         if not same[1]:
             raise VideoError(f"the unfinished job for {str(self.output)!r} painted another "
                              f"input ({plan['input'].split(' ')[0]}); resume with that one")

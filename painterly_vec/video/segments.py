@@ -53,6 +53,27 @@ def scan_cuts(frames: Iterable[np.ndarray]) -> tuple[int, list[int], tuple[int, 
     return count, cuts, size
 
 
+# Within a shot, a segment of about this many seconds of video, unless the job says otherwise;
+# a shorter clip is cut into up to SHORT_PIECES segments of at least MIN_SECONDS each, so that
+# it paints on that many cores. The cut depends on the clip alone, never on the workers: every
+# engine paints the same segments and gives the same bytes.
+SEGMENT_SECONDS = 10
+SHORT_PIECES = 4
+MIN_SECONDS = 2
+
+
+def segment_length(count: int, fps: float, asked: int | None = None) -> int:
+    """The frames of a segment within a shot of a clip of ``count`` frames at ``fps``: as
+    ``asked``, else about :data:`SEGMENT_SECONDS`, or less to cut a clip shorter than
+    :data:`SHORT_PIECES` of them into as many pieces of :data:`MIN_SECONDS` or more as it holds
+    (up to that many)."""
+    if asked is not None:
+        return asked
+    full = max(1, round(SEGMENT_SECONDS * fps))
+    pieces = min(SHORT_PIECES, max(1, count // max(1, round(MIN_SECONDS * fps))))
+    return max(1, min(full, -(-count // pieces)))
+
+
 def plan_segments(count: int, cuts: Iterable[int], length: int, fade: int) -> list[Segment]:
     """Segments covering ``count`` frames, one starting at each cut and, within a shot, after
     every ``length`` frames, unless a cut comes within ``fade`` frames of there (the segment
@@ -73,6 +94,22 @@ def plan_segments(count: int, cuts: Iterable[int], length: int, fade: int) -> li
         stop = min(end + fade, count) if continues else end
         fade_in = 0 if index == 0 or start in cut_set else min(segments[-1].stop, end) - start
         segments.append(Segment(index, start, end, stop, fade_in))
+    return segments
+
+
+def check_plan(segments: list[Segment]) -> list[Segment]:
+    """``segments`` as read back from a job's plan, if they are what :func:`plan_segments`
+    makes (one after another from frame 0, each fading in from the one before); otherwise a
+    ValueError saying what is wrong."""
+    if not segments:
+        raise ValueError("it has no segments")
+    for index, segment in enumerate(segments):
+        start = 0 if index == 0 else segments[index - 1].end
+        reach = 0 if index == 0 else segments[index - 1].stop - start
+        if (segment.index != index or segment.start != start
+                or not segment.start < segment.end <= segment.stop
+                or not 0 <= segment.fade_in <= min(reach, segment.end - start)):
+            raise ValueError(f"its segment {index + 1} is out of order")
     return segments
 
 

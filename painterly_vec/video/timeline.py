@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
+
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -40,5 +43,15 @@ class Timeline:
 
     @classmethod
     def from_dict(cls, plan: dict[str, Any]) -> Timeline:
-        return cls(Fraction(plan["rate"]), Fraction(plan["time_base"]),
-                   tuple(int(t) for t in plan["times"]), float(plan["start"]))
+        """The timeline :meth:`as_dict` wrote; a ValueError naming what is out of range (a
+        rate of 0, times that go back) in one that was not."""
+        timeline = cls(Fraction(plan["rate"]), Fraction(plan["time_base"]),
+                       tuple(int(t) for t in plan["times"]), float(plan["start"]))
+        if timeline.rate <= 0 or timeline.time_base <= 0:
+            raise ValueError(f"its rate is {timeline.rate} and its time base "
+                             f"{timeline.time_base}; both must be above 0")
+        times = np.asarray(timeline.times, np.int64)
+        if (len(times) and times[0] != 0) or np.any(np.diff(times) < 0) or not math.isfinite(
+                timeline.start):
+            raise ValueError("its frames' times are not in order from 0")
+        return timeline
