@@ -8,6 +8,7 @@ a limited child (:mod:`tests.limited`), its exit code and one-line error asserte
 from __future__ import annotations
 
 import json
+import os
 from fractions import Fraction
 from pathlib import Path
 
@@ -264,3 +265,20 @@ def test_ctrl_c_in_the_first_segment_says_nothing_is_kept(tmp_path, monkeypatch,
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "nothing is kept to resume" in err, err
     assert no_parts(tmp_path)
+
+
+def test_a_full_disk_in_the_first_segment_does_not_offer_a_resume(tmp_path, monkeypatch, capsys):
+    import errno
+
+    import painterly_vec.video.job as job
+
+    def full(*args, **options):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(tmp_path / "png" / "f.png"))
+
+    frames = frame_folder(tmp_path / "in", (24, 16))
+    monkeypatch.setattr(job, "write_frame", full)
+    assert main(["video", str(frames), "-o", str(tmp_path / "v.mkv"), "--png-dir",
+                 str(tmp_path / "png"), "--workers", "1"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no space left on device; no segment was finished" in err
+    assert "--resume" not in err and no_parts(tmp_path)

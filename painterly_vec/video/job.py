@@ -42,6 +42,7 @@ from .parts import (
     chunk_path,
     fade_path,
     kept_for_resume,
+    nothing_kept,
     unwritten,
     write_frame,
 )
@@ -229,10 +230,14 @@ class VideoJob:
         """
         try:
             self._run(on_segment, on_skip)
-        except BaseException:
-            if not self.resume and not any(self.parts.glob("segment_*.nut")):
-                self._remove_parts()
-            raise
+        except BaseException as error:
+            if self.resume or any(self.parts.glob("segment_*.nut")):
+                raise
+            self._remove_parts()
+            told = nothing_kept(error)
+            if told is error:
+                raise
+            raise told from None
 
     def _remove_parts(self) -> None:
         """The parts folder this job made, unless another job has taken it over since."""

@@ -18,11 +18,22 @@ def chunk_path(parts: Path, segment: Segment) -> Path:
     return parts / f"segment_{segment.index:05d}.nut"
 
 
+_KEPT = "; the finished segments are kept: free space, then "
+
+
 def kept_for_resume(error: VideoError) -> VideoError:
     """``error`` (a segment or the video not written whole) telling that the finished
     segments are kept for a resume once the cause, a full disk say, is put right."""
-    return VideoError(*error.parts, "; the finished segments are kept: free space, then ",
-                      Setting("resume"))
+    return VideoError(*error.parts, _KEPT, Setting("resume"))
+
+
+def nothing_kept(error: BaseException) -> BaseException:
+    """``error`` of a run that finished no segment (its parts folder is taken away with it)
+    telling so, in place of :func:`kept_for_resume`'s word; any other error as it is."""
+    parts = error.parts if isinstance(error, VideoError) else ()
+    if len(parts) < 2 or parts[-1] != Setting("resume") or not str(parts[-2]).endswith(_KEPT):
+        return error
+    return VideoError(*parts[:-2], str(parts[-2])[: -len(_KEPT)], "; no segment was finished")
 
 
 def unwritten(error: OSError) -> VideoError:
