@@ -179,6 +179,7 @@ def test_a_segment_that_fails_before_any_finished_takes_the_parts_away(tmp_path,
     ({"timeline": {"times": [0, 2, 1]}}, "its frames' times are not in order from 0"),
     ({"segments": [{"start": 3}]}, "its segment 1 is out of order"),
     ({"items": []}, "its size or frame numbers are out of range"),
+    ({"size": [100000, 100000]}, "its size or frame numbers are out of range"),
 ])
 def test_a_damaged_plan_is_one_line_in_a_child(tmp_path, monkeypatch, change, words):
     from painterly_vec.video.painter import VideoPainter

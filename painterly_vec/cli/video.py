@@ -70,7 +70,8 @@ def add_video_parser(commands) -> None:
                        help="start a fresh painting every N frames")
     video.add_argument("--segment", type=int, metavar="N",
                        help="paint a long shot in segments of N frames, in parallel, joined by "
-                            "cross-fades (default: about 10 seconds of video)")
+                            "cross-fades (default: about 10 seconds of video; a clip under 40 s "
+                            "in up to 4 segments of 2 s or more)")
     video.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_max_pixels(video)
     add_engine_options(video)

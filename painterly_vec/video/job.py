@@ -16,6 +16,7 @@ they do; on a cluster, a shared folder). Decoded frames are far too large to shi
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -244,7 +245,9 @@ class VideoJob:
         try:
             plan = json.loads((self.parts / PLAN_NAME).read_text(encoding="utf-8"))
         except (OSError, ValueError):
-            plan = {}
+            with contextlib.suppress(OSError):  # made, its plan not yet written: if empty
+                self.parts.rmdir()
+            return
         if isinstance(plan, dict) and plan.get("job") == self.job_id:
             shutil.rmtree(self.parts, ignore_errors=True)
 
@@ -358,7 +361,8 @@ class VideoJob:
             items = [int(v) for v in plan["items"]]
             seekable = plan.get("seekable") is True
             timeline = Timeline.from_dict(plan["timeline"])
-            if min(width, height) < MIN_SIDE or len(items) != len(segments) or min(items) < 0:
+            if (min(width, height) < MIN_SIDE or width * height > self.source.max_pixels
+                    or len(items) != len(segments) or min(items) < 0):
                 raise ValueError("its size or frame numbers are out of range")
             if len(timeline.times) != segments[-1].end:
                 raise ValueError(f"it times {len(timeline.times)} frames, not "
