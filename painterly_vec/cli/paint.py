@@ -161,6 +161,10 @@ def cmd_paint(args: argparse.Namespace) -> int:
 def _check_paint_outputs(args: argparse.Namespace, style, inputs: list[Path]) -> dict:
     """Before any work: every output ``paint`` writes is a writable file of its kind that is no
     input (and the emphasis map no other output); the outputs by kind (None: not asked)."""
+    kind = Path(args.output).suffix.lower()[1:]
+    if args.output != "-" and kind in ("png", "pdf", "json"):
+        raise UsageError(f"-o {args.output!r} must end in .svg; write the {kind.upper()} "
+                         f"with --{kind} {args.output} (beside -o {Path(args.output).stem}.svg)")
     outputs = {
         "svg": None if args.output == "-" else check_output(Path(args.output), ".svg", "-o",
                                                              inputs),
@@ -237,7 +241,22 @@ def cmd_render(args: argparse.Namespace) -> int:
             raise needs_the_strokes(given[0])
     drawing = render_file(args.input, target, options=output_options(args), seed=args.seed,
                           pen_previews=args.pen_previews, max_points=args.max_points)
+    if not args.quiet:
+        written = ", ".join(str(p) for p in (target, args.pen_previews) if p)
+        strokes = "" if drawing is None else f" ({_count(drawing)})"
+        print(f"{PROG}: rendered {args.input}{strokes} in "
+              f"{time.perf_counter() - args.started:.2f} s -> {written}", file=sys.stderr)
     if isinstance(drawing, Plot) and not args.quiet:
         _print_travel(drawing.travel)
         _print_plot(drawing)
     return 0
+
+
+def _count(drawing) -> str:
+    """A rendered drawing's size in words: a painting's layers and strokes, a plot's pens."""
+    from ..export.outputs import Plot
+
+    if isinstance(drawing, Plot):
+        groups = len(drawing.groups)
+        return f"{groups} plot layer{'s' if groups != 1 else ''}"
+    return f"{len(drawing.layers)} layers, {drawing.stroke_count} strokes"

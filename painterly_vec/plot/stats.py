@@ -80,7 +80,8 @@ class PlotStats:
                f"{_duration(self.seconds)} at {self.speed:g} mm/s"
                + (f", {self.refills} refills" if self.refills else "")]
         for pen in self.pens:
-            refills = (f", {pen.dips} dips at the well" if pen.dips else
+            dips = "dip" if pen.dips == 1 else "dips"
+            refills = (f", {pen.dips} {dips} at the well" if pen.dips else
                        f", {pen.runs} runs" if pen.runs > 1 else "")
             # A pen found in the colours is named "pen N" already: say it once.
             named = f"pen {pen.number}" if pen.name == f"pen {pen.number}" else \

@@ -3,6 +3,7 @@ hold every value to them (an error names the key, the value and the allowed rang
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, fields
 from typing import Any
@@ -299,8 +300,10 @@ def _from_mapping(data: dict[str, Any], radii_given: bool) -> Style:
     known = {f.name for f in fields(Style)}
     unknown = sorted(set(data) - known - set(_BRUSH_KEYS))
     if unknown:
+        near = difflib.get_close_matches(unknown[0], [*sorted(known), *_BRUSH_KEYS], n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise StyleError(
-            f"unknown key {shown(unknown[0])}; known keys: {', '.join(sorted(known))}, "
+            f"unknown key {shown(unknown[0])}{hint}; known keys: {', '.join(sorted(known))}, "
             f"{', '.join(_BRUSH_KEYS)}"
         )
     brush_keys = [k for k in _BRUSH_KEYS if k in data]
