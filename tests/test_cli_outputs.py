@@ -223,7 +223,7 @@ def test_every_file_a_run_writes_is_written_with_the_others_or_not_at_all(small,
                str(tmp_path / "self.svg"), "--timelapse-seconds", "0.2", "-q"]
     encode = timelapse.encode_timelapse
 
-    def disk_full_halfway(painting, path, plan, hold):  # the encoder fails after some frames
+    def disk_full_halfway(painting, path, plan, hold, on_frame=None):  # fails after some frames
         path.write_bytes(b"GIF89a")
         raise OSError(28, "No space left on device", str(path))
 

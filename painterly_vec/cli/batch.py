@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 from ..base.text import printable
@@ -17,11 +16,11 @@ from .common import (
     add_paint_options,
     add_plot_options,
     add_print_options,
-    duration,
     output_options,
     paint_settings,
     quiet_dask_logs,
 )
+from .progress import Reporter
 
 EMPHASIS_HELP = ("where to spend fine strokes: auto for each image's faces and salient "
                  "regions, or a folder of grey maps, DIR/<name>.png (or another image type) "
@@ -59,8 +58,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     sources = collect_images(args.inputs)
     if args.scheduler is not None:
         quiet_dask_logs()
-    progress = _Progress(len(sources), show=not args.quiet and sys.stderr.isatty(),
-                         notes=not args.quiet)
+    progress = _Progress(len(sources), args.quiet)
     report = paint_many(sources, settings, out_dir=args.output, png=args.png, pdf=args.pdf,
                         json=args.json, options=options, workers=args.workers,
                         scheduler=args.scheduler, force=args.force, on_image=progress)
@@ -83,35 +81,24 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
 class _Progress:
     """A line per failed image, and per note on a painted one (what was done to the photo or
-    its map, as ``paint`` says it); on a terminal, images done, images per second, time left."""
+    its map, as ``paint`` says it); the images done, images per second and time left, as
+    :mod:`.progress` shows them (an error is shown with ``-q`` too)."""
 
-    def __init__(self, total: int, show: bool, notes: bool = False) -> None:
-        self.total, self.show, self.notes = total, show, notes
-        self.started, self.seen, self.painted = time.perf_counter(), 0, 0
+    def __init__(self, total: int, quiet: bool) -> None:
+        self.reporter, self.errors = Reporter(quiet), Reporter()
+        self.count = self.reporter.count("batch", "images", total)
+        self.seen = 0
 
     def __call__(self, result) -> None:
         self.seen += 1
-        self.painted += result.status == "painted"
         if result.status == "failed":
-            self._clear()
             message = (in_words(result.error_parts, FLAGS) if result.error_parts
                        else result.error)
-            print(f"{PROG}: error: {printable(message)}", file=sys.stderr)
-        if self.notes and result.status == "painted" and result.note:
-            self._clear()
-            print(f"{PROG}: note: {printable(f'{result.source}: {result.note}')}",
-                  file=sys.stderr)
-        if self.show and result.status == "painted":
-            rate = self.painted / (time.perf_counter() - self.started)
-            left = duration((self.total - self.seen) / rate)
-            sys.stderr.write(f"\r{self.seen}/{self.total} images, {rate:.2f} images/s, "
-                             f"{left} left\033[K")
-            sys.stderr.flush()
-
-    def _clear(self) -> None:
-        if self.show:
-            sys.stderr.write("\r\033[K")
+            (self.errors if self.reporter.quiet else self.reporter).note(
+                f"{PROG}: error: {printable(message)}")
+        if result.status == "painted" and result.note:
+            self.reporter.note(f"{PROG}: note: {printable(f'{result.source}: {result.note}')}")
+        self.count.update(self.seen)
 
     def done(self) -> None:
-        self._clear()
-
+        self.count.close()

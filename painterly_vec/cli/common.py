@@ -198,12 +198,6 @@ def quiet_dask_logs() -> None:
             logger.setLevel(logging.CRITICAL + 1)
 
 
-def duration(seconds: float) -> str:
-    """h:mm:ss of a number of seconds."""
-    seconds = round(seconds)
-    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
-
-
 def _check_parent(path: Path, option: str) -> None:
     parent = path.parent
     if parent.is_dir():

@@ -26,6 +26,7 @@ from .common import (
     stdout,
 )
 from .emphasis import add_emphasis_out, check_emphasis_options, emphasis_inputs
+from .progress import Reporter
 from .timelapse import Watch, add_timelapse_options
 
 
@@ -88,23 +89,6 @@ def _note(text: str) -> None:
     print(f"{PROG}: note: {text}", file=sys.stderr)
 
 
-class _Progress:
-    """The layer being painted, on a terminal."""
-
-    def __init__(self, total: int, show: bool) -> None:
-        self.total, self.show = total, show
-
-    def __call__(self, number: int, layer, reference) -> None:
-        if self.show:
-            sys.stderr.write(f"\rlayer {number}/{self.total}, brush {layer.radius:g}px: "
-                             f"{len(layer)} strokes   ")
-            sys.stderr.flush()
-
-    def done(self) -> None:
-        if self.show:
-            sys.stderr.write("\r\033[K")
-
-
 def cmd_paint(args: argparse.Namespace) -> int:
     from ..export.outputs import Plot, pen_preview_paths
     from ..export.pipeline import Targets, paint_photo, write_painted
@@ -122,12 +106,19 @@ def cmd_paint(args: argparse.Namespace) -> int:
     photo, name = _read_photo(args)
     watch = Watch.from_args(args, inputs, photo.width, photo.height,
                             [path for path in outputs.values() if path])
-    progress = _Progress(len(style.radii), show=not args.quiet and sys.stderr.isatty())
-    painted = paint_photo(photo, settings, options, png=bool(outputs["png"]),
-                          pen_previews=args.pen_previews is not None,
-                          layer_pngs=args.layers_dir is not None, on_layer=progress,
-                          on_note=None if args.quiet else _note)
-    progress.done()
+    reporter = Reporter(args.quiet)
+    progress = reporter.count("painting", "layers", len(style.radii))
+
+    def on_layer(number: int, layer, reference) -> None:
+        progress.update(number, f"brush {layer.radius:g}px: {len(layer)} strokes")
+
+    try:
+        painted = paint_photo(photo, settings, options, png=bool(outputs["png"]),
+                              pen_previews=args.pen_previews is not None,
+                              layer_pngs=args.layers_dir is not None, on_layer=on_layer,
+                              on_note=None if args.quiet else _note)
+    finally:
+        progress.close()
 
     painting, drawing = painted.painting, painted.drawing
     plot = drawing if isinstance(drawing, Plot) else None
@@ -138,7 +129,9 @@ def cmd_paint(args: argparse.Namespace) -> int:
     targets = Targets(outputs, pen_previews=args.pen_previews, layers=args.layers_dir,
                       emphasis_map=args.emphasis_out, timelapse=watch.timelapse,
                       animated_svg=watch.animated_svg, seconds=watch.seconds)
-    written = write_painted(painted, targets, keep=("svg",) if outputs["svg"] is None else ())
+    with reporter.steps() as steps:
+        written = write_painted(painted, targets, on_step=steps,
+                                keep=("svg",) if outputs["svg"] is None else ())
     if not args.quiet:
         for note in watch.notes(written.timelapse):
             print(f"{PROG}: {note}", file=sys.stderr)

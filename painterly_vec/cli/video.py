@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -18,11 +16,11 @@ from .common import (
     add_paint_options,
     check_folder,
     check_output,
-    duration,
     paint_settings,
     quiet_dask_logs,
 )
 from .emphasis import check_emphasis_file, emphasis_inputs
+from .progress import Reporter
 
 if TYPE_CHECKING:  # the video modules import OpenCV when they run, not when the CLI starts
     from ..video.frames import FrameSource
@@ -97,16 +95,13 @@ def cmd_video(args: argparse.Namespace) -> int:
     job = VideoJob(source, args.output, settings, encoding=encoding, svg_dir=args.svg_dir,
                    png_dir=args.png_dir, frames=args.frames, resume=args.resume,
                    workers=args.workers, scheduler=args.scheduler)
-    show = not args.quiet and sys.stderr.isatty()
+    reporter = Reporter(args.quiet)
     started = time.perf_counter()
-    _run(job, _progress(job, started, show), _skip_warning(args.quiet), show)
+    _run(job, reporter)
     elapsed = time.perf_counter() - started
-    if show:
-        sys.stderr.write("\r\033[K")
-    if not args.quiet:
-        for note in dict.fromkeys(job.notes):
-            print(f"{PROG}: warning: {note}", file=sys.stderr)
-        print(_summary(args, job, source.skipped, elapsed), file=sys.stderr)
+    for note in dict.fromkeys(job.notes):
+        reporter.note(f"{PROG}: warning: {note}")
+    reporter.note(_summary(args, job, source.skipped, elapsed))
     return 0
 
 
@@ -135,43 +130,31 @@ def _prepare_outputs(args: argparse.Namespace, source: FrameSource) -> None:
         folder.mkdir(exist_ok=True)
 
 
-def _progress(job: VideoJob, started: float, show: bool) -> Callable[[int, int, int], None]:
-    """The job's ``on_segment``: the segment, frame, rate and time left on one terminal line
-    (when ``show``)."""
+def _run(job: VideoJob, reporter: Reporter) -> None:
+    """Runs the job, its frames counted as they are painted (a line a segment off a terminal)
+    and each unreadable frame warned of; an interrupt is raised again saying how much is
+    finished and kept."""
+    scan = reporter.step("video: reading the frames (scene cuts, times)")
+    progress = reporter.count("video", "frames")
+
+    def on_frames(done: int) -> None:
+        scan.close()
+        progress.start(job.frame_count, done)
+        progress.update(done)
 
     def on_segment(finished: int, total: int, frames: int) -> None:
-        if show:
-            rate = job.painted / (time.perf_counter() - started)
-            left = duration((job.frame_count - frames) / rate) if rate else "?"
-            sys.stderr.write(f"\rsegment {finished}/{total}, frame {frames}/{job.frame_count}:"
-                             f" {rate:.2f} frames/s, {left} left\033[K")
-            sys.stderr.flush()
-
-    return on_segment
-
-
-def _skip_warning(quiet: bool) -> Callable[[int, str], None]:
-    """The job's ``on_skip``: a warning naming where an unreadable frame was skipped."""
+        progress.update(frames)
+        progress.milestone(f"segment {finished}/{total}")
 
     def on_skip(readable_before: int, reason: str) -> None:
         # Counted from 1 as the frame files are: the unreadable frame follows frame N.
         where = (f"after input frame {readable_before}" if readable_before
                  else "before the first input frame")
-        if not quiet:
-            print(f"{PROG}: warning: skipped an unreadable frame {where}: {reason}",
-                  file=sys.stderr)
+        reporter.note(f"{PROG}: warning: skipped an unreadable frame {where}: {reason}")
 
-    return on_skip
-
-
-def _run(job: VideoJob, on_segment: Callable[[int, int, int], None],
-         on_skip: Callable[[int, str], None], show: bool) -> None:
-    """Runs the job; an interrupt is raised again saying how much is finished and kept."""
     try:
-        job.run(on_segment, on_skip)
+        job.run(on_segment, on_skip, on_frames)
     except KeyboardInterrupt:
-        if show:
-            sys.stderr.write("\r\033[K")
         if not job.segments:  # stopped while the frames were scanned: no plan was written
             raise KeyboardInterrupt("interrupted before painting began") from None
         if not job.done and not job.resume:  # the job's parts were taken away with it
@@ -179,6 +162,9 @@ def _run(job: VideoJob, on_segment: Callable[[int, int, int], None],
                                     "kept to resume") from None
         raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
                                 "finished; --resume goes on from there") from None
+    finally:
+        scan.close()
+        progress.close()
 
 
 def _summary(args: argparse.Namespace, job: VideoJob, skipped: int, elapsed: float) -> str:

@@ -34,6 +34,9 @@ if TYPE_CHECKING:
 __all__ = ["Painted", "Photo", "Targets", "Written", "paint_photo", "read_photo",
            "write_painted"]
 
+# (what, done, total): a long step's progress, as write_painted reports it.
+StepCallback = Callable[[str, int, int], None]
+
 
 @dataclass(frozen=True, eq=False)
 class Photo:
@@ -312,7 +315,8 @@ class Written:
     timelapse: TimelapsePlan | None = None
 
 
-def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = ()) -> Written:
+def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (),
+                  on_step: StepCallback | None = None) -> Written:
     """Make every file ``targets`` names and write them in one atomic write.
 
     Each file goes to a temporary beside it first, and only when all are there are they
@@ -326,6 +330,10 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
         Where each file goes.
     keep : sequence of str
         Outputs made but not written (the SVG for standard output).
+    on_step : callable, optional
+        ``on_step(what, done, total)`` hears the steps that take long, as they go: the
+        ``"timelapse"``'s frames drawn of its ``total``, and ``"PDF"`` (``0, 0``) before the
+        PDF is made.
 
     Returns
     -------
@@ -355,7 +363,8 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
     plan = None
     if targets.timelapse is not None:
         plan = targets.timelapse.plan(painting.width, painting.height)
-        files.append((Path(targets.timelapse.path), _timelapse_writer(painting, targets, plan)))
+        files.append((Path(targets.timelapse.path),
+                      _timelapse_writer(painting, targets, plan, on_step)))
     if targets.animated_svg is not None:
         from ..formats.svg_animation import animated_svg
 
@@ -363,6 +372,8 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
         files.append((Path(targets.animated_svg),
                       animated_svg(painting, seconds=targets.seconds, width=width,
                                    height=height).encode("utf-8")))
+    if targets.outputs.get("pdf") is not None and on_step is not None:
+        on_step("PDF", 0, 0)
     made, outputs = painted.export.files(painted.drawing, targets.outputs,
                                          pen_previews=targets.pen_previews, keep=keep,
                                          bands=painted.bands)
@@ -380,7 +391,8 @@ def write_painted(painted: Painted, targets: Targets, *, keep: Sequence[str] = (
     return Written(outputs, plan)
 
 
-def _timelapse_writer(painting: Painting, targets: Targets, plan: TimelapsePlan) -> Writer:
+def _timelapse_writer(painting: Painting, targets: Targets, plan: TimelapsePlan,
+                      on_step: StepCallback | None) -> Writer:
     """The timelapse encoded into the temporary it is given; its errors name the target."""
     from ..errors import PainterlyError
     from .timelapse import encode_timelapse, named_for
@@ -388,9 +400,13 @@ def _timelapse_writer(painting: Painting, targets: Targets, plan: TimelapsePlan)
     timelapse = targets.timelapse
     assert timelapse is not None
 
+    def on_frame(done: int) -> None:
+        if on_step is not None:
+            on_step("timelapse", done, plan.drawing)
+
     def write(temporary: Path) -> None:
         try:
-            encode_timelapse(painting, temporary, plan, timelapse.hold)
+            encode_timelapse(painting, temporary, plan, timelapse.hold, on_frame=on_frame)
         except (OSError, PainterlyError) as error:
             raise named_for(error, temporary, Path(timelapse.path)) from None
 

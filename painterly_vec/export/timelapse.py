@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import os
 import secrets
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -168,13 +168,24 @@ class Timelapse:
 
 
 def encode_timelapse(painting: Painting, path: Path, plan: TimelapsePlan,
-                     hold: float = DEFAULT_HOLD) -> None:
+                     hold: float = DEFAULT_HOLD,
+                     on_frame: Callable[[int], None] | None = None) -> None:
     """Encode the timelapse that ``plan`` makes into ``path`` itself (its suffix picks the
-    kind); :func:`write_timelapse` writes it whole instead, through a temporary."""
+    kind); :func:`write_timelapse` writes it whole instead, through a temporary.
+    ``on_frame(n)`` hears each of the ``plan.drawing`` frames drawn, from 1."""
+    frames = _counted(timelapse_frames(painting, plan), on_frame)
     if Path(path).suffix.lower() == ".gif":
-        _write_gif(painting, plan, Path(path), hold)
+        _write_gif(painting, plan, Path(path), hold, frames)
     else:
-        _write_mp4(painting, plan, Path(path))
+        _write_mp4(plan, Path(path), frames)
+
+
+def _counted(frames: Iterator[np.ndarray],
+             on_frame: Callable[[int], None] | None) -> Iterator[np.ndarray]:
+    for number, frame in enumerate(frames, start=1):
+        yield frame
+        if on_frame is not None:  # once encoded: the next one is being drawn
+            on_frame(number)
 
 
 def write_timelapse(painting: Painting, path: str | Path, *, seconds: float = DEFAULT_SECONDS,
@@ -232,12 +243,12 @@ def named_for(error: OSError | PainterlyError, temporary: Path,
     return error.replaced(str(temporary), str(path))
 
 
-def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
+def _write_mp4(plan: TimelapsePlan, target: Path, frames: Iterator[np.ndarray]) -> None:
     from ..formats.video_output import VideoOutput
 
     video = VideoOutput(target, FPS, (plan.width, plan.height))
     try:
-        for frame in timelapse_frames(painting, plan):
+        for frame in frames:
             video.write(frame)
         for _ in range(plan.hold):
             video.write(frame)
@@ -246,7 +257,8 @@ def _write_mp4(painting: Painting, plan: TimelapsePlan, target: Path) -> None:
         video.close()
 
 
-def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float) -> None:
+def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float,
+               frames: Iterator[np.ndarray]) -> None:
     from ..formats.gif import GifWriter
     from ..strokes.raster import CairoCanvas
 
@@ -260,7 +272,7 @@ def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: floa
         writer = GifWriter(file, (plan.width, plan.height), last.to_rgb(),
                            exact=[painting.canvas])
         del last
-        for number, frame in enumerate(timelapse_frames(painting, plan), start=1):
+        for number, frame in enumerate(frames, start=1):
             writer.write(frame, 1 / FPS + (hold if number == plan.drawing else 0.0))
         writer.finish()
         file.flush()

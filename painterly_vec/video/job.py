@@ -40,7 +40,9 @@ from .encode import Encoder, check_encodable
 from .frames import FrameSource
 from .painter import VideoPainter, check_at_least, check_coherence
 from .parts import (
+    FrameWatch,
     chunk_path,
+    count_path,
     fade_path,
     kept_for_resume,
     nothing_kept,
@@ -137,6 +139,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     partial = chunk.with_name(f".{chunk.stem}.{secrets.token_hex(4)}{chunk.suffix}")
     strokes = painted = 0
     video = None
+    # Unbuffered: each byte is seen by the client's watch at once.
+    counter = open(count_path(parts, segment), "wb", buffering=0)  # noqa: SIM115
     try:
         for frame_number, frame in enumerate(frames, start=segment.start):
             _check_still_ours(parts, task.job_id)
@@ -146,6 +150,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
                 video = VideoOutput(partial, task.fps, (image.shape[1], image.shape[0]),
                                     chunk=True)
             video.write(image)
+            if frame_number < segment.end:  # its own frame, not the next one's fade
+                counter.write(b".")
             painted += 1
             strokes += result.painting.stroke_count
             fades = (frame_number < segment.start + segment.fade_in
@@ -166,6 +172,7 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
         _check_still_ours(parts, task.job_id)
         os.replace(partial, chunk)
     finally:
+        counter.close()
         if video is not None:
             video.close()
         partial.unlink(missing_ok=True)
@@ -222,15 +229,18 @@ class VideoJob:
         return self.segments[-1].end if self.segments else 0
 
     def run(self, on_segment: SegmentCallback | None = None,
-            on_skip: Callable[[int, str], None] | None = None) -> None:
+            on_skip: Callable[[int, str], None] | None = None,
+            on_frames: Callable[[int], None] | None = None) -> None:
         """Paint every segment not yet finished, then write the video.
 
         ``on_segment(finished, total, frames)`` is called as segments finish; ``on_skip(frame,
-        reason)`` for each unreadable input frame (found by the scan before painting). A run
-        that fails before its first segment is finished leaves no parts folder behind.
+        reason)`` for each unreadable input frame (found by the scan before painting);
+        ``on_frames(frames)`` once painting begins and each time a frame is painted, wherever
+        (from a thread of the job's: see :class:`~painterly_vec.video.parts.FrameWatch`).
+        A run that fails before its first segment is finished leaves no parts folder behind.
         """
         try:
-            self._run(on_segment, on_skip)
+            self._run(on_segment, on_skip, on_frames)
         except BaseException as error:
             if self.resume or any(self.parts.glob("segment_*.nut")):
                 raise
@@ -252,7 +262,8 @@ class VideoJob:
             shutil.rmtree(self.parts, ignore_errors=True)
 
     def _run(self, on_segment: SegmentCallback | None,
-             on_skip: Callable[[int, str], None] | None) -> None:
+             on_skip: Callable[[int, str], None] | None,
+             on_frames: Callable[[int], None] | None) -> None:
         self._plan(on_skip)
         for folder in (self.svg_dir, self.png_dir):
             if folder is not None:
@@ -265,7 +276,8 @@ class VideoJob:
         encoder = Encoder(self)
         try:
             encoder.add_finished()  # a resumed job's segments, while the others paint
-            with Engine(**self.engine_options) as engine:
+            with FrameWatch(self.parts, self.segments, on_frames), \
+                    Engine(**self.engine_options) as engine:
                 for outcome in engine.run(paint_segment, tasks):
                     if outcome.error is not None:
                         raise outcome.error

@@ -1,8 +1,11 @@
-"""The files of a video job: each segment's lossless chunk and fade paintings in the job's
-parts folder, and each finished frame's SVG and PNG."""
+"""The files of a video job: each segment's lossless chunk, fade paintings and count of frames
+painted in the job's parts folder, and each finished frame's SVG and PNG."""
 
 from __future__ import annotations
 
+import contextlib
+import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +19,67 @@ from .segments import Segment
 def chunk_path(parts: Path, segment: Segment) -> Path:
     """A segment's frames, lossless (see :data:`.output.CHUNK_CODEC`)."""
     return parts / f"segment_{segment.index:05d}.nut"
+
+
+def count_path(parts: Path, segment: Segment) -> Path:
+    """A byte for each of a segment's own frames painted so far: the job's progress, read by
+    the client wherever the segment runs (a worker process, a cluster's shared folder)."""
+    return parts / f"segment_{segment.index:05d}.count"
+
+
+def frames_painted(parts: Path, segments: list[Segment]) -> int:
+    """The frames of ``segments`` painted so far: a finished segment's all, another's as its
+    count says (at most its own frames: a worker of a stopped job may have counted on)."""
+    total = 0
+    for segment in segments:
+        own = segment.end - segment.start
+        if chunk_path(parts, segment).is_file():
+            total += own
+            continue
+        with contextlib.suppress(OSError):  # no count: not begun
+            total += min(own, count_path(parts, segment).stat().st_size)
+    return total
+
+
+# How often a job's watch reads its segments' counts.
+WATCH_SECONDS = 0.2
+
+
+class FrameWatch:
+    """While in its ``with``, ``on_frames(count)`` hears the frames painted of a job's
+    ``segments`` each time the count rises (and once at the start), from a thread of its own
+    that reads the counts every :data:`WATCH_SECONDS`: ``on_frames`` must be thread-safe."""
+
+    def __init__(self, parts: Path, segments: list[Segment],
+                 on_frames: Callable[[int], None] | None) -> None:
+        self.parts, self.segments, self.on_frames = parts, segments, on_frames
+        self.stopped = threading.Event()
+        self.thread = threading.Thread(target=self._watch, name="painterly-vec-frame-watch",
+                                       daemon=True)
+
+    def _watch(self) -> None:
+        assert self.on_frames is not None
+        seen = -1
+        while True:
+            count = frames_painted(self.parts, self.segments)
+            if count > seen:
+                self.on_frames(count)
+                seen = count
+            if self.stopped.wait(WATCH_SECONDS):
+                return
+
+    def __enter__(self) -> FrameWatch:
+        if self.on_frames is not None:
+            for segment in self.segments:  # a stopped run's counts of unfinished segments
+                if not chunk_path(self.parts, segment).is_file():
+                    count_path(self.parts, segment).unlink(missing_ok=True)
+            self.thread.start()
+        return self
+
+    def __exit__(self, *exception: object) -> None:
+        self.stopped.set()
+        if self.thread.is_alive():
+            self.thread.join()
 
 
 _KEPT = "; the finished segments are kept: free space, then "

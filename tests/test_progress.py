@@ -1,0 +1,100 @@
+"""Progress as a person sees it: the command run on a pseudo-terminal (``pty``) counts the
+video's frames as they are painted, in worker processes too, and a timelapse's; a log gets a
+plain line a segment; ``-q`` shows nothing; the outputs are the same bytes either way."""
+
+from __future__ import annotations
+
+import os
+import pty
+import re
+import subprocess
+import sys
+
+import pytest
+
+from .clips import make_clip
+
+FRAMES, SEGMENT = 36, 12
+COMMAND = [sys.executable, "-m", "painterly_vec"]
+
+
+def on_terminal(*args) -> tuple[int, str]:
+    """Run the command with a pseudo-terminal as its standard streams (as a shell would, its
+    size unset): its exit code and everything it showed."""
+    control, terminal = pty.openpty()
+    child = subprocess.Popen([*COMMAND, *map(str, args)], stdin=terminal, stdout=terminal,
+                             stderr=terminal, close_fds=True)
+    os.close(terminal)
+    shown = b""
+    while True:
+        try:
+            chunk = os.read(control, 65536)
+        except OSError:  # EIO: the child closed its side
+            break
+        if not chunk:
+            break
+        shown += chunk
+    os.close(control)
+    return child.wait(), shown.decode()
+
+
+@pytest.fixture(scope="module")
+def clip(tmp_path_factory):
+    return make_clip(tmp_path_factory.mktemp("clip") / "clip.mp4", frames=FRAMES,
+                     size=(160, 96), sound=False)
+
+
+def counts(shown: str) -> list[tuple[int, str, str]]:
+    """The frames done, frames a second and time left of each progress line drawn."""
+    return [(int(done), rate, left) for done, rate, left in
+            re.findall(rf"video: (\d+)/{FRAMES} frames, (\S+) frames/s, (\S+) left", shown)]
+
+
+@pytest.mark.slow
+def test_a_video_on_a_terminal_counts_frames_before_its_first_segment_ends(clip, tmp_path):
+    out = tmp_path / "painted.mp4"
+    code, shown = on_terminal("video", clip, "-o", out, "--segment", SEGMENT, "--workers", 2)
+    assert code == 0, shown
+    seen = counts(shown)
+    # A count below a segment's frames: drawn while no segment had finished (each worker's
+    # frames are counted as they are painted, not when its segment ends).
+    assert any(0 < done < SEGMENT for done, _, _ in seen), shown
+    assert [done for done, _, _ in seen] == sorted(done for done, _, _ in seen)
+    assert all(re.fullmatch(r"\d+\.\d\d", rate) and re.fullmatch(r"[\d:]+", left)
+               for done, rate, left in seen if done), seen
+    assert "\rpainterly-vec: video: reading the frames" in shown
+    assert shown.rstrip().endswith(f"-> {out}") and "in 3 segments" in shown
+    # Off a terminal: a plain line a segment, no line redrawn; the same bytes on one worker.
+    logged = tmp_path / "logged.mp4"
+    run = subprocess.run([*COMMAND, "video", str(clip), "-o", str(logged), "--segment",
+                          str(SEGMENT), "--workers", "1"], capture_output=True, text=True,
+                         check=True)
+    assert "\r" not in run.stderr
+    lines = run.stderr.splitlines()
+    assert [re.search(r"\(segment (\d)/3\)$", line).group(1) for line in lines[:-1]] == \
+        ["1", "2", "3"], lines
+    assert counts(run.stderr)[-1][0] == FRAMES
+    assert logged.read_bytes() == out.read_bytes()
+
+
+def test_quiet_shows_nothing_on_a_terminal(clip, tmp_path, small):
+    code, shown = on_terminal("video", clip, "-o", tmp_path / "q.mp4", "--frames", 4, "-q")
+    assert (code, shown) == (0, "")
+    photo, _ = small
+    code, shown = on_terminal("paint", photo, "-o", tmp_path / "q.svg", "--timelapse",
+                              tmp_path / "q.gif", "--pdf", tmp_path / "q.pdf", "-q")
+    assert (code, shown) == (0, "") and (tmp_path / "q.gif").is_file()
+
+
+def test_paint_on_a_terminal_says_it_makes_the_pdf_and_counts_the_timelapse(small, tmp_path):
+    photo, _ = small
+    code, shown = on_terminal("paint", photo, "-o", tmp_path / "a.svg", "--pdf",
+                              tmp_path / "a.pdf", "--timelapse", tmp_path / "a.mp4",
+                              "--timelapse-seconds", 4)
+    assert code == 0, shown
+    assert "\rpainterly-vec: painting: 0/3 layers" in shown
+    assert "\rpainterly-vec: making the PDF ..." in shown
+    drawn = [int(n) for n in re.findall(r"\rpainterly-vec: timelapse: (\d+)/100 frames", shown)]
+    assert drawn and drawn[0] == 0 and drawn == sorted(drawn), shown
+    # Each redrawn line is cleared before the lines that stay.
+    assert re.search(r"\r +\rpainterly-vec: timelapse: 100 \+ 50 held frames of 64 x 64", shown)
