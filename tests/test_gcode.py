@@ -93,6 +93,49 @@ def test_gcode_draws_only_pen_down_inside_the_page_pen_by_pen_in_plot_order(smal
         assert len(groups) > 3 and all(" run " in g.title for g in groups)
 
 
+def pauses(text: str) -> list[tuple[str, str]]:
+    """Each pause's pen, as a person at the plotter reads it: the name and colour in the
+    comment of its ``M0`` line (the only comment there: a name never closes it early)."""
+    found = []
+    for line in text.splitlines():
+        if line.startswith("M0"):
+            comments = re.findall(r"\(([^()]*)\)", line)
+            assert re.sub(r"\([^()]*\)", "", line).strip() == "M0" and len(comments) == 1, line
+            name, color = re.fullmatch(r"next pen: (.+), (#[0-9a-f]{6})", comments[0]).groups()
+            found.append((name, color))
+    return found
+
+
+@pytest.mark.parametrize("pens", ["3", "stabilo-point-88:3", "cool-gray"])
+def test_every_pause_names_the_pen_and_its_colour_from_the_plugin_and_from_a_plot_svg(
+        small, tmp_path, pens):
+    from painterly_vec.base.hexcolors import hex_color
+    from painterly_vec.cli import main
+
+    path, crop = small
+    if pens == "cool-gray":  # a name that holds the characters of a comment
+        (tmp_path / "gray.toml").write_text('[[pen]]\nname = "Cool Gray (C3)"\ncolor = '
+                                            '"#8a8d8f"\n[[pen]]\nname = "Ink; black"\n'
+                                            'color = "#1c1c1c"\n', encoding="utf-8")
+        pens = str(tmp_path / "gray.toml")
+    plugin, read = tmp_path / "plugin.gcode", tmp_path / "read.gcode"
+    run("painterly", path, "--size", f"{SIZE_MM:g}mm", "--pens", pens, "--plot-order",
+        "gwrite", "--profile", "painterly", plugin)
+    svg = tmp_path / "plot.svg"
+    assert main(["paint", str(path), "-o", str(svg), "--size", f"{SIZE_MM:g}mm", "--pens",
+                 pens, "--plot-order", "-q"]) == 0
+    run("read", svg, "gwrite", "--profile", "painterly", read)
+    groups = expected_groups(crop, pens=pens, plot_order=True)
+    expected = [(g.title.replace("(", "[").replace(")", "]").replace(";", ","),
+                 hex_color(g.color)) for g in groups]
+    assert len(expected) >= 2 and all(name.startswith(f"{n} ") for n, (name, _) in
+                                      enumerate(expected, start=1))
+    assert pauses(plugin.read_text()) == expected
+    assert pauses(read.read_text()) == expected
+    if pens.endswith("gray.toml"):
+        assert ("1 Cool Gray [C3]", "#8a8d8f") in expected
+
+
 def test_y_points_up_from_the_pages_bottom_as_machines_have_it(small, tmp_path):
     path, _ = small
     svg, out = tmp_path / "plot.svg", tmp_path / "plot.gcode"

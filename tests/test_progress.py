@@ -18,11 +18,11 @@ FRAMES, SEGMENT = 36, 12
 COMMAND = [sys.executable, "-m", "painterly_vec"]
 
 
-def on_terminal(*args) -> tuple[int, str]:
+def on_terminal(*args, program: tuple[str, ...] = tuple(COMMAND)) -> tuple[int, str]:
     """Run the command with a pseudo-terminal as its standard streams (as a shell would, its
     size unset): its exit code and everything it showed."""
     control, terminal = pty.openpty()
-    child = subprocess.Popen([*COMMAND, *map(str, args)], stdin=terminal, stdout=terminal,
+    child = subprocess.Popen([*program, *map(str, args)], stdin=terminal, stdout=terminal,
                              stderr=terminal, close_fds=True)
     os.close(terminal)
     shown = b""
@@ -98,3 +98,14 @@ def test_paint_on_a_terminal_says_it_makes_the_pdf_and_counts_the_timelapse(smal
     assert drawn and drawn[0] == 0 and drawn == sorted(drawn), shown
     # Each redrawn line is cleared before the lines that stay.
     assert re.search(r"\r +\rpainterly-vec: timelapse: 100 \+ 50 held frames of 64 x 64", shown)
+
+
+def test_the_vpype_plugin_on_a_terminal_counts_its_layers_and_names_the_plot(small, tmp_path):
+    photo, _ = small
+    vpype = os.path.join(os.path.dirname(sys.executable), "vpype")
+    code, shown = on_terminal("painterly", photo, "--size", "50mm", "--pens", 3, "--plot-order",
+                              "write", tmp_path / "out.svg", program=(vpype,))
+    assert code == 0, shown
+    assert "\rpainterly: painting: 0/3 layers" in shown
+    assert "\rpainterly: making the plot (pens, cuts, plotting order) ..." in shown
+    assert (tmp_path / "out.svg").is_file()

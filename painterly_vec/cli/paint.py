@@ -112,13 +112,11 @@ def cmd_paint(args: argparse.Namespace) -> int:
     def on_layer(number: int, layer, reference) -> None:
         progress.update(number, f"brush {layer.radius:g}px: {len(layer)} strokes")
 
-    try:
+    with reporter.steps(after=progress) as steps:
         painted = paint_photo(photo, settings, options, png=bool(outputs["png"]),
                               pen_previews=args.pen_previews is not None,
                               layer_pngs=args.layers_dir is not None, on_layer=on_layer,
-                              on_note=None if args.quiet else _note)
-    finally:
-        progress.close()
+                              on_note=None if args.quiet else _note, on_step=steps)
 
     painting, drawing = painted.painting, painted.drawing
     plot = drawing if isinstance(drawing, Plot) else None

@@ -59,13 +59,15 @@ class _Sink:
 
 
 class Reporter:
-    """How one command reports: on ``stream`` (standard error), quiet or not.
+    """How one command reports: on ``stream`` (standard error), quiet or not, its lines
+    starting with ``name`` (the program's).
 
     A terminal gets redrawn lines; any other stream plain ones; ``quiet`` nothing.
     """
 
-    def __init__(self, quiet: bool = False, stream: TextIO | None = None) -> None:
-        self.stream = stream or sys.stderr
+    def __init__(self, quiet: bool = False, stream: TextIO | None = None,
+                 name: str = PROG) -> None:
+        self.stream, self.name = stream or sys.stderr, name
         self.quiet = quiet
         self.terminal = not quiet and _is_terminal(self.stream)
 
@@ -78,9 +80,10 @@ class Reporter:
         closed (or its ``with`` ends)."""
         return Step(self, what)
 
-    def steps(self) -> Steps:
-        """A library's ``on_step(what, done, total)``, shown: see :class:`Steps`."""
-        return Steps(self)
+    def steps(self, after: Progress | None = None) -> Steps:
+        """A library's ``on_step(what, done, total)``, shown: see :class:`Steps` (``after``,
+        the count its steps follow, is closed when the first begins, and at the end)."""
+        return Steps(self, after)
 
     def note(self, line: str) -> None:
         """A line of its own, above a line being redrawn."""
@@ -100,7 +103,7 @@ class Step:
         self.bar: _Bar | None = None
         if reporter.terminal:
             columns, rows = _shape(reporter.stream)
-            self.bar = _Bar(total=None, desc=f"{PROG}: {what}", bar_format=UNCOUNTED,
+            self.bar = _Bar(total=None, desc=f"{reporter.name}: {what}", bar_format=UNCOUNTED,
                             file=reporter.stream, leave=False, ncols=columns, nrows=rows,
                             mininterval=REFRESH_SECONDS,
                             maxinterval=REFRESH_SECONDS)
@@ -124,6 +127,7 @@ class Progress:
     def __init__(self, reporter: Reporter, what: str, unit: str, total: int | None) -> None:
         self.reporter, self.what, self.unit = reporter, what, unit
         self.bar: _Bar | None = None
+        self.begun = False  # once: a closed count stays closed
         self.lock = threading.Lock()
         self.last_line = 0.0
         if total is not None:
@@ -131,11 +135,12 @@ class Progress:
 
     def start(self, total: int, done: int = 0) -> None:
         """Begin the count at ``done`` of ``total`` (a resumed job's finished frames)."""
-        if self.reporter.quiet or self.bar is not None:
+        if self.reporter.quiet or self.begun:
             return
+        self.begun = True
         terminal = self.reporter.terminal
         columns, rows = _shape(self.reporter.stream)
-        self.bar = _Bar(total=total, initial=done, desc=f"{PROG}: {self.what}",
+        self.bar = _Bar(total=total, initial=done, desc=f"{self.reporter.name}: {self.what}",
                         unit=self.unit, bar_format=COUNTED,
                         file=self.reporter.stream if terminal else _Sink(),
                         leave=False, miniters=1, ncols=columns, nrows=rows,
@@ -171,6 +176,7 @@ class Progress:
         with self.lock:
             if self.bar is not None:
                 self.bar.close()
+                self.bar = None
 
 
 class Steps:
@@ -178,13 +184,14 @@ class Steps:
     a step with a ``total`` counted in frames, one without named; each closed when the next
     begins, the last by :meth:`close`."""
 
-    WORDS = {"PDF": "making the PDF", "timelapse": "timelapse", "route": "plotting order",
+    WORDS = {"PDF": "making the PDF", "timelapse": "timelapse",
+             "plot": "making the plot (pens, cuts, plotting order)",
              "visible": "cutting the strokes to what shows"}
 
-    def __init__(self, reporter: Reporter) -> None:
+    def __init__(self, reporter: Reporter, after: Progress | None = None) -> None:
         self.reporter = reporter
         self.what: str | None = None
-        self.shown: Progress | Step | None = None
+        self.shown: Progress | Step | None = after
 
     def __call__(self, what: str, done: int, total: int) -> None:
         if what != self.what:

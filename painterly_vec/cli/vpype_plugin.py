@@ -28,6 +28,7 @@ from ..errors import InputError, OptionError
 from ..export.option_table import Option
 from ..export.option_table import options as table_options
 from .common import error_text
+from .progress import Reporter
 
 GCODE_PROFILES = Path(__file__).with_name("gcode.toml")
 
@@ -126,14 +127,18 @@ def painterly(document: vp.Document, image: Path, **given: Any) -> vp.Document:
     from ..algorithm.settings import PaintSettings
     from ..export.vpype_document import painterly_document
 
-    def note(text: str) -> None:
-        click.echo(f"painterly: note: {text}", err=True)
-
     paint = {option.name: given.pop(option.name) for option in table_options("paint")
              if option.name in given}
+    reporter = Reporter(name="painterly")
     try:
         settings = PaintSettings.parse(paint.pop("style"), paint.pop("set"), **paint)
-        painted = painterly_document(image, settings, on_note=note, **given)
+        progress = reporter.count("painting", "layers", len(settings.style.radii))
+        with reporter.steps(after=progress) as steps:
+            painted = painterly_document(
+                image, settings, on_note=lambda text: reporter.note(f"painterly: note: {text}"),
+                on_layer=lambda number, layer, reference: progress.update(
+                    number, f"brush {layer.radius:g}px: {len(layer)} strokes"),
+                on_step=steps, **given)
     except OptionError as error:
         raise click.UsageError(error_text(error)) from None
     except InputError as error:

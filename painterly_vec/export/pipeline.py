@@ -174,7 +174,8 @@ class Painted:
 def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | None = None, *,
                 png: bool = False, pen_previews: bool = False, layer_pngs: bool = False,
                 emphasis: np.ndarray | None = None, on_layer: LayerCallback | None = None,
-                on_note: Callable[[str], None] | None = None) -> Painted:
+                on_note: Callable[[str], None] | None = None,
+                on_step: StepCallback | None = None) -> Painted:
     """Paint a photo for its outputs.
 
     Every check of the outputs against the photo's size comes first, before any painting.
@@ -199,6 +200,9 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
         :func:`~painterly_vec.algorithm.painter.paint` calls it (it may raise to stop).
     on_note : callable, optional
         ``on_note(text)`` hears the emphasis map's notes as they come.
+    on_step : callable, optional
+        ``on_step(what, 0, 0)`` hears the step after the painting that may take long: ``"plot"``
+        (pens, cuts, the plotting order) or ``"visible"`` (the strokes cut to what shows).
 
     Returns
     -------
@@ -248,6 +252,8 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
 
     try:
         painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer)
+        if on_step is not None and (options.plot is not None or options.visible_only):
+            on_step("plot" if options.plot is not None else "visible", 0, 0)
         drawing = export.build(painting)
     except BaseException:
         if bands is not None:

@@ -1,7 +1,9 @@
 """SVG for plotters: one Inkscape layer per pen (or per brush), paths drawn at the pen's width.
 
 Each group is labelled with its number first ("2 red"), which vpype, AxiDraw and saxi read as
-the layer (pen) number, and carries the pen's colour and width; each path is one pen-down run
+the layer (pen) number, and carries the pen's colour and width; the label holds nothing that
+could end a G-code comment (parentheses as brackets), since ``vpype read`` then ``gwrite``
+writes it into one; each path is one pen-down run
 with id ``s-<group>-<n>`` in plotting order. There is no canvas rectangle: a plotter would draw
 its outline.
 """
@@ -11,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..base.hexcolors import hex_color
-from ..base.text import slug
+from ..base.text import gcode_comment, slug
 from ..strokes.model import Painting
 from ..strokes.shape import is_disc
 from ..strokes.spline import to_beziers
@@ -21,7 +23,8 @@ from .groups import PlotGroup
 
 def _group_attributes(group: PlotGroup, number: int) -> dict[str, str]:
     attributes = {"id": f"layer-{number}-{slug(group.layer_name)}",
-                  "inkscape:groupmode": "layer", "inkscape:label": group.title, "fill": "none"}
+                  "inkscape:groupmode": "layer", "inkscape:label": gcode_comment(group.title),
+                  "fill": "none"}
     if group.color is not None:
         attributes["stroke"] = hex_color(group.color)
     attributes |= {"stroke-width": fmt(group.width), "stroke-linecap": "round",
