@@ -109,3 +109,13 @@ def test_the_vpype_plugin_on_a_terminal_counts_its_layers_and_names_the_plot(sma
     assert "\rpainterly: painting: 0/3 layers" in shown
     assert "\rpainterly: making the plot (pens, cuts, plotting order) ..." in shown
     assert (tmp_path / "out.svg").is_file()
+
+
+def test_render_on_a_terminal_names_what_it_makes_then_says_what_it_wrote(small, tmp_path):
+    photo, _ = small
+    data = tmp_path / "a.json"
+    assert on_terminal("paint", photo, "-o", tmp_path / "a.svg", "--json", data, "-q") == (0, "")
+    code, shown = on_terminal("render", data, "-o", tmp_path / "a.pdf")
+    assert code == 0, shown
+    assert re.match(r"\rpainterly-vec: making the PDF \.\.\.\r +\rpainterly-vec: rendered ",
+                    shown), shown

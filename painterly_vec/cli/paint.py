@@ -230,8 +230,10 @@ def cmd_render(args: argparse.Namespace) -> int:
         given = [key for key in PLOT_KEYWORDS if getattr(args, key) not in (None, False)]
         if given:
             raise needs_the_strokes(given[0])
-    drawing = render_file(args.input, target, options=output_options(args), seed=args.seed,
-                          pen_previews=args.pen_previews, max_points=args.max_points)
+    options = output_options(args)
+    with Reporter(args.quiet).step(f"making the {target.suffix[1:].upper()}"):
+        drawing = render_file(args.input, target, options=options, seed=args.seed,
+                              pen_previews=args.pen_previews, max_points=args.max_points)
     if not args.quiet:
         written = ", ".join(str(p) for p in (target, args.pen_previews) if p)
         strokes = "" if drawing is None else f" ({_count(drawing)})"
