@@ -119,3 +119,33 @@ def test_render_on_a_terminal_names_what_it_makes_then_says_what_it_wrote(small,
     assert code == 0, shown
     assert re.match(r"\rpainterly-vec: making the PDF \.\.\.\r +\rpainterly-vec: rendered ",
                     shown), shown
+
+
+def test_a_job_counts_its_frames_as_painted_and_a_resumed_one_from_its_finished_segments(
+        tmp_path):
+    from painterly_vec.algorithm.settings import PaintSettings
+    from painterly_vec.video.frames import FrameSource
+    from painterly_vec.video.job import VideoJob, VideoSettings
+
+    clip = make_clip(tmp_path / "short.mp4", frames=24, sound=False)
+    settings = VideoSettings(PaintSettings.parse("impressionist"), segment=8)
+    out = tmp_path / "out.mp4"
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_the_first(finished: int, total: int, frames: int) -> None:
+        raise Stop
+
+    heard: list[int] = []
+    job = VideoJob(FrameSource(str(clip)), out, settings, workers=1)
+    with pytest.raises(Stop):
+        job.run(stop_after_the_first, on_frames=heard.append)
+    assert heard[0] == 0 and heard == sorted(set(heard)) and heard[-1] == 8
+    assert not out.exists()
+    heard.clear()
+    job = VideoJob(FrameSource(str(clip)), out, settings, workers=1, resume=True)
+    job.run(on_frames=heard.append)
+    # From the finished segment's 8 frames, each count higher than the last, to all 24.
+    assert heard[0] == 8 and heard == sorted(set(heard)) and heard[-1] == 24, heard
+    assert out.is_file() and not job.parts.exists()

@@ -26,8 +26,8 @@ from tqdm import tqdm
 
 from .common import PROG
 
-# A terminal line is redrawn at most this often (tqdm's mininterval) and at least this often
-# while counts come (its maxinterval, through its monitor thread).
+# A terminal line is redrawn by the first count at least this long after the last redraw
+# (tqdm's mininterval): twice a second while frames come fast, every frame when they are slow.
 REFRESH_SECONDS = 0.5
 # Off a terminal, a line at least this often while counts come.
 LINE_SECONDS = 60.0
@@ -37,6 +37,8 @@ UNCOUNTED = "{desc} ..."
 
 class _Bar(tqdm):
     """tqdm with the rate as ``12.5`` (tqdm pads it to five places): ``{speed}``."""
+
+    monitor_interval = 0  # no monitor thread: every redraw comes with a count
 
     @property
     def format_dict(self) -> MutableMapping[str, Any]:
@@ -104,9 +106,7 @@ class Step:
         if reporter.terminal:
             columns, rows = _shape(reporter.stream)
             self.bar = _Bar(total=None, desc=f"{reporter.name}: {what}", bar_format=UNCOUNTED,
-                            file=reporter.stream, leave=False, ncols=columns, nrows=rows,
-                            mininterval=REFRESH_SECONDS,
-                            maxinterval=REFRESH_SECONDS)
+                            file=reporter.stream, leave=False, ncols=columns, nrows=rows)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -144,8 +144,7 @@ class Progress:
                         unit=self.unit, bar_format=COUNTED,
                         file=self.reporter.stream if terminal else _Sink(),
                         leave=False, miniters=1, ncols=columns, nrows=rows,
-                        mininterval=REFRESH_SECONDS if terminal else LINE_SECONDS,
-                        maxinterval=REFRESH_SECONDS if terminal else LINE_SECONDS)
+                        mininterval=REFRESH_SECONDS if terminal else LINE_SECONDS)
         self.last_line = time.monotonic()
 
     def update(self, done: int, detail: str = "") -> None:

@@ -47,26 +47,30 @@ WATCH_SECONDS = 0.2
 
 class FrameWatch:
     """While in its ``with``, ``on_frames(count)`` hears the frames painted of a job's
-    ``segments`` each time the count rises (and once at the start), from a thread of its own
-    that reads the counts every :data:`WATCH_SECONDS`: ``on_frames`` must be thread-safe."""
+    ``segments`` each time the count rises (once at the start, once more at the end), from a
+    thread of its own that reads the counts every :data:`WATCH_SECONDS`: ``on_frames`` must
+    be thread-safe."""
 
     def __init__(self, parts: Path, segments: list[Segment],
                  on_frames: Callable[[int], None] | None) -> None:
         self.parts, self.segments, self.on_frames = parts, segments, on_frames
         self.stopped = threading.Event()
+        self.seen = -1
         self.thread = threading.Thread(target=self._watch, name="painterly-vec-frame-watch",
                                        daemon=True)
 
     def _watch(self) -> None:
-        assert self.on_frames is not None
-        seen = -1
         while True:
-            count = frames_painted(self.parts, self.segments)
-            if count > seen:
-                self.on_frames(count)
-                seen = count
+            self._read()
             if self.stopped.wait(WATCH_SECONDS):
                 return
+
+    def _read(self) -> None:
+        assert self.on_frames is not None
+        count = frames_painted(self.parts, self.segments)
+        if count > self.seen:
+            self.on_frames(count)
+            self.seen = count
 
     def __enter__(self) -> FrameWatch:
         if self.on_frames is not None:
@@ -80,6 +84,7 @@ class FrameWatch:
         self.stopped.set()
         if self.thread.is_alive():
             self.thread.join()
+            self._read()  # the frames painted since the last read
 
 
 _KEPT = "; the finished segments are kept: free space, then "
