@@ -149,3 +149,15 @@ def test_a_job_counts_its_frames_as_painted_and_a_resumed_one_from_its_finished_
     # From the finished segment's 8 frames, each count higher than the last, to all 24.
     assert heard[0] == 8 and heard == sorted(set(heard)) and heard[-1] == 24, heard
     assert out.is_file() and not job.parts.exists()
+
+
+def test_a_batch_on_a_terminal_counts_its_images(small, tmp_path):
+    photo, _ = small
+    (tmp_path / "in").mkdir()
+    for name in ("a.png", "b.png"):
+        (tmp_path / "in" / name).write_bytes(photo.read_bytes())
+    code, shown = on_terminal("batch", tmp_path / "in", "-o", tmp_path / "out", "--workers", 1)
+    assert code == 0, shown
+    drawn = re.findall(r"\rpainterly-vec: batch: (\d)/2 images, (\S+) images/s", shown)
+    assert drawn[0] == ("0", "?") and drawn == sorted(drawn), shown
+    assert "batch: 2 painted, 0 skipped" in shown.splitlines()[-1]
