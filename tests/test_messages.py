@@ -68,3 +68,13 @@ def test_an_output_of_another_kind_points_to_its_option(capsys, tmp_path, photo_
     assert code == 2 and err.count("\n") == 1 and not target.exists()
     assert err == (f"painterly-vec: error: -o {str(target)!r} must end in .svg; write the "
                    f"{kind.upper()} with --{kind} {target} (beside -o photo.svg)\n")
+
+
+def test_the_readmes_wet_paint_example_plots_in_order_as_the_pens_page_does():
+    from pathlib import Path
+
+    root = Path(__file__).parent.parent
+    wet = [[line for line in (root / page).read_text(encoding="utf-8").splitlines()
+            if line.startswith("painterly-vec paint ") and "--refill" in line and "--well" in line]
+           for page in ("README.md", "docs/pens.md")]
+    assert wet[0] and wet[1] and all("--plot-order" in line for line in wet[0] + wet[1])
