@@ -63,6 +63,7 @@ def test_a_video_on_a_terminal_counts_frames_before_its_first_segment_ends(clip,
     assert all(re.fullmatch(r"\d+\.\d\d", rate) and re.fullmatch(r"[\d:]+", left)
                for done, rate, left in seen if done), seen
     assert "\rpainterly-vec: video: reading the frames" in shown
+    assert "\rpainterly-vec: video: every frame painted; encoding the video ..." in shown
     assert shown.rstrip().endswith(f"-> {out}") and "in 3 segments" in shown
     # Off a terminal: a plain line a segment, no line redrawn; the same bytes on one worker.
     logged = tmp_path / "logged.mp4"

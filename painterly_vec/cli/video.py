@@ -134,13 +134,17 @@ def _run(job: VideoJob, reporter: Reporter) -> None:
     """Runs the job, its frames counted as they are painted (a line a segment off a terminal)
     and each unreadable frame warned of; an interrupt is raised again saying how much is
     finished and kept."""
-    scan = reporter.step("video: reading the frames (scene cuts, times)")
+    steps = [reporter.step("video: reading the frames (scene cuts, times)")]
     progress = reporter.count("video", "frames")
 
     def on_frames(done: int) -> None:
-        scan.close()
+        steps[-1].close()
         progress.start(job.frame_count, done)
         progress.update(done)
+        # What is left: the last fades, encoding, the sound (a log keeps its segment lines).
+        if done == job.frame_count and reporter.terminal:
+            progress.close()
+            steps.append(reporter.step("video: every frame painted; encoding the video"))
 
     def on_segment(finished: int, total: int, frames: int) -> None:
         progress.update(frames)
@@ -163,7 +167,7 @@ def _run(job: VideoJob, reporter: Reporter) -> None:
         raise KeyboardInterrupt(f"interrupted; {job.done} of {job.frame_count} frames are "
                                 "finished; --resume goes on from there") from None
     finally:
-        scan.close()
+        steps[-1].close()
         progress.close()
 
 
