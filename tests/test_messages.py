@@ -78,3 +78,11 @@ def test_the_readmes_wet_paint_example_plots_in_order_as_the_pens_page_does():
             if line.startswith("painterly-vec paint ") and "--refill" in line and "--well" in line]
            for page in ("README.md", "docs/pens.md")]
     assert wet[0] and wet[1] and all("--plot-order" in line for line in wet[0] + wet[1])
+
+
+def test_renders_summary_shows_an_escape_in_a_file_name_as_text(capsys, tmp_path, photo_file):
+    data = tmp_path / "loud\x1b[31m.json"
+    assert run(capsys, "paint", photo_file, "-o", tmp_path / "a.svg", "--json", data, "-q") == \
+        (0, "")
+    code, err = run(capsys, "render", data, "-o", tmp_path / "a.pdf")
+    assert code == 0 and "\x1b" not in err and "loud\\x1b[31m.json" in err

@@ -237,8 +237,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     if not args.quiet:
         written = ", ".join(str(p) for p in (target, args.pen_previews) if p)
         strokes = "" if drawing is None else f" ({_count(drawing)})"
-        print(f"{PROG}: rendered {args.input}{strokes} in "
-              f"{time.perf_counter() - args.started:.2f} s -> {written}", file=sys.stderr)
+        # Paths as text the terminal shows, never as escape sequences it obeys.
+        print(printable(f"{PROG}: rendered {args.input}{strokes} in "
+                        f"{time.perf_counter() - args.started:.2f} s -> {written}"),
+              file=sys.stderr)
     if isinstance(drawing, Plot) and not args.quiet:
         _print_travel(drawing.travel)
         _print_plot(drawing)
