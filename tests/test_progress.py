@@ -53,7 +53,8 @@ def counts(shown: str) -> list[tuple[int, str, str]]:
 @pytest.mark.slow
 def test_a_video_on_a_terminal_counts_frames_before_its_first_segment_ends(clip, tmp_path):
     out = tmp_path / "painted.mp4"
-    code, shown = on_terminal("video", clip, "-o", out, "--segment", SEGMENT, "--workers", 2)
+    code, shown = on_terminal("video", clip, "-o", out, "--segment", SEGMENT, "--workers", 2,
+                              "--png-dir", tmp_path / "two")
     assert code == 0, shown
     seen = counts(shown)
     # A count below a segment's frames: drawn while no segment had finished (each worker's
@@ -64,18 +65,23 @@ def test_a_video_on_a_terminal_counts_frames_before_its_first_segment_ends(clip,
                for done, rate, left in seen if done), seen
     assert "\rpainterly-vec: video: reading the frames" in shown
     assert "\rpainterly-vec: video: every frame painted; encoding the video ..." in shown
-    assert shown.rstrip().endswith(f"-> {out}") and "in 3 segments" in shown
-    # Off a terminal: a plain line a segment, no line redrawn; the same bytes on one worker.
+    assert shown.rstrip().endswith(f"-> {out}, {tmp_path / 'two'}") and "in 3 segments" in shown
+    # Off a terminal: a plain line a segment, no line redrawn; the same frames on one worker
+    # (compared as PNGs: the H.264 encoder's bytes are not this test's).
     logged = tmp_path / "logged.mp4"
     run = subprocess.run([*COMMAND, "video", str(clip), "-o", str(logged), "--segment",
-                          str(SEGMENT), "--workers", "1"], capture_output=True, text=True,
-                         check=True)
+                          str(SEGMENT), "--workers", "1", "--png-dir", str(tmp_path / "one")],
+                         capture_output=True, text=True, check=True)
     assert "\r" not in run.stderr
     lines = run.stderr.splitlines()
     assert [re.search(r"\(segment (\d)/3\)$", line).group(1) for line in lines[:-1]] == \
         ["1", "2", "3"], lines
+    assert lines[-1].endswith(f"-> {logged}, {tmp_path / 'one'}")
     assert counts(run.stderr)[-1][0] == FRAMES
-    assert logged.read_bytes() == out.read_bytes()
+    frames = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert len(frames) == FRAMES and frames == sorted(p.name for p in (tmp_path / "two").iterdir())
+    assert all((tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+               for name in frames)
 
 
 def test_quiet_shows_nothing_on_a_terminal(clip, tmp_path, small):
