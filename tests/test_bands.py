@@ -17,7 +17,8 @@ from painterly_vec.base.forked import Fed, Forked, can_fork
 from painterly_vec.export.options import OutputOptions
 from painterly_vec.export.outputs import Export
 from painterly_vec.export.pipeline import Photo, paint_photo
-from painterly_vec.strokes.raster import CairoCanvas, band_rows, render_rows
+from painterly_vec.strokes.core import CoreCanvas
+from painterly_vec.strokes.raster import band_rows, render_rows
 
 from .conftest import small_photo
 
@@ -28,29 +29,27 @@ def painting() -> pv.Painting:
 
 
 def whole_canvas(painting: pv.Painting, scale: float) -> np.ndarray:
-    canvas = CairoCanvas(painting.width, painting.height, scale=scale,
-                         background=painting.canvas)
+    canvas = CoreCanvas(painting.width, painting.height, scale=scale,
+                        background=painting.canvas)
     for layer in painting.layers:
         canvas.draw_layer(layer)
     return canvas.to_rgb()
 
 
 @pytest.mark.parametrize("scale", [1.0, 0.37, 2.5])
-def test_the_bands_are_the_whole_render_within_a_grey_level(painting, scale):
+def test_the_bands_are_the_bytes_of_the_whole_render(painting, scale):
     whole = whole_canvas(painting, scale)
     bands = painting.render(scale=scale)
-    assert bands.shape == whole.shape
-    difference = np.abs(bands.astype(int) - whole)
-    assert difference.max() <= 1 and (difference > 0).mean() < 1e-3
+    assert bands.shape == whole.shape and np.array_equal(bands, whole)
 
 
 def test_a_band_draws_only_the_strokes_that_reach_it_and_the_same_pixels(painting):
     height = round(painting.height * 2.0)
     for rows in band_rows(height):
-        canvas = CairoCanvas(painting.width, painting.height, scale=2.0, rows=rows,
-                             background=painting.canvas)
+        canvas = CoreCanvas(painting.width, painting.height, scale=2.0, rows=rows,
+                            background=painting.canvas)
         for layer in painting.layers:
-            canvas.draw_layer(layer)  # every stroke, culled by cairo alone
+            canvas.draw_layer(layer)  # every stroke, culled by the core alone
         assert np.array_equal(render_rows(painting, rows, scale=2.0), canvas.to_rgb())
 
 

@@ -12,6 +12,7 @@ import pytest
 
 import painterly_vec as pv
 from painterly_vec.algorithm.quality import error_to_source
+from painterly_vec.strokes.raster import CairoCanvas
 
 TOLERANCE = 1.0  # mean absolute difference, grey levels
 STYLES = ["impressionist", "expressionist", "colorist-wash", "pointillist", "circles",
@@ -164,9 +165,16 @@ def test_compiled_cairo_declarations_are_the_source_declarations(tmp_path):
 
 def test_discs_are_drawn_as_svg_renderers_draw_them(painted):
     """A one-point stroke is the SVG's line 0.01 long in round caps: cairosvg strokes it, and
-    so do the guide canvas and the render, to the pixel."""
+    so does the cairo canvas (the guide canvas's), to the pixel; the raster core's render
+    within half a grey level."""
     painting = painted("pointillist")
     assert all((np.diff(layer.offsets) == 1).all() for layer in painting.layers)
-    ok, mad = compare(svg_to_rgb(painting.to_svg()), painting.render(), tolerance=0.01)
+    canvas = CairoCanvas(painting.width, painting.height, background=painting.canvas)
+    for layer in painting.layers:
+        canvas.draw_layer(layer)
+    svg = svg_to_rgb(painting.to_svg())
+    ok, mad = compare(svg, canvas.to_rgb(), tolerance=0.01)
+    assert ok, f"mean absolute difference {mad:.4f}"
+    ok, mad = compare(svg, painting.render(), tolerance=0.5)
     assert ok, f"mean absolute difference {mad:.4f}"
 

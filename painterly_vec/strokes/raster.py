@@ -1,4 +1,5 @@
-"""Rasterizing strokes with cairo: the canvas the planner compares against, and previews.
+"""Rasterizing strokes with cairo: the canvas the planner compares against, and previews;
+the antialiased render (the PNG) is drawn by the raster core (:mod:`.core`), in its bands.
 
 Strokes are drawn exactly as the SVG describes them: each one is its B-spline's Bezier chain,
 stroked with width 2 R, round caps and joins, in its colour at the layer's opacity; a one-point
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from .cairo_lib import ffi, lib
+from .core import CoreCanvas
 from .shape import disc_mask, segment_counts
 from .spline import packed_beziers
 
@@ -237,9 +239,9 @@ def composite(bgra: np.ndarray, background: tuple[int, int, int]) -> tuple[np.nd
 
 
 # The render is drawn in two bands of fixed rows, each drawing only the strokes that reach
-# it (its time about halves), so that the bands can be drawn in two processes at once: cairo
-# does not scale on threads (its calls are a Python loop under the GIL). The rows split at the
-# same place however the bands are drawn, so the bytes are the same on any number of cores.
+# it (its time about halves), so that the bands can be drawn in two processes at once. The
+# rows split at the same place however the bands are drawn, and the core's pixels depend on
+# their own coordinates only, so the bytes are the same on any number of cores.
 TOP_BAND = 0.25  # of the rows; the other process draws the rest, from the first layer painted on
 
 
@@ -273,14 +275,14 @@ def render_rows(painting: Painting, rows: tuple[int, int], *, scale: float = 1.0
 def layer_rows(layers: Iterable[Layer], width: int, height: int, rows: tuple[int, int], *,
                scale: float, background: tuple[int, int, int]) -> np.ndarray:
     """Rows ``rows`` of the render of a ``width`` x ``height`` painting's ``layers``, drawn
-    as they come (an iterator may yield each layer once it is painted)."""
-    if rows[1] <= rows[0]:  # cairo makes no surface without rows
+    as they come (an iterator may yield each layer once it is painted) by the raster core."""
+    if rows[1] <= rows[0]:  # no canvas without rows
         for _ in layers:  # taken all the same: a sender waits on none
             pass
         return np.zeros((0, max(1, round(width * scale)), 3), np.uint8)
 
-    def canvas() -> CairoCanvas:
-        return CairoCanvas(width, height, scale=scale, rows=rows, background=background)
+    def canvas() -> CoreCanvas:
+        return CoreCanvas(width, height, scale=scale, rows=rows, background=background)
 
     drawn = None  # made with the first layer: no surface held while a painting is made
     y_scale = max(1, round(height * scale)) / height

@@ -73,6 +73,13 @@ def _blocks() -> np.ndarray:
     return blocks
 
 
+def bezier_blocks() -> np.ndarray:
+    """The (11, 3, 4) weights of every segment kind's handles and end on its four control
+    points (read-only): cubic segments 3 min(s, 2) + min(k - s, 3) - 1 of k, then a stroke
+    of two points and of three. The raster core makes its Beziers with them."""
+    return _blocks()
+
+
 def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bezier points of packed strokes: stroke i's control points ``points[offsets[i]:
     offsets[i + 1]]`` become rows ``out[starts[i]:starts[i + 1]]`` of ``(out, starts)``.

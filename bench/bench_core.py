@@ -1,0 +1,72 @@
+"""Benchmark of the raster core against cairo: the antialiased render of a painting, both in
+one run, interleaved.
+
+Paints scikit-image's astronaut (512 x 512) and its coffee stretched to 1280 x 720 in the
+Impressionist style, then draws each painting's layers onto an RGB canvas with cairo (the
+reference) and with the raster core, in turn, and prints the best and the median seconds of
+each, their ratio, and how far the core's pixels are from cairo's (mean grey levels, the share
+of pixels over 10 levels off). Run:
+
+    python bench/bench_core.py [--repeat 7] [--style impressionist] [--tolerance 0.1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import time
+
+import numpy as np
+from skimage import data, transform
+
+import painterly_vec as pv
+from painterly_vec.strokes.core import TOLERANCE, CoreCanvas
+from painterly_vec.strokes.raster import CairoCanvas
+
+
+def photos() -> dict[str, np.ndarray]:
+    """The photos painted: astronaut as it is, coffee stretched to 1280 x 720."""
+    coffee = transform.resize(data.coffee(), (720, 1280), anti_aliasing=True)
+    return {"astronaut 512x512": data.astronaut(),
+            "coffee 1280x720": (coffee * 255).round().astype(np.uint8)}
+
+
+def render(kind: type, painting: pv.Painting, **options: float) -> tuple[float, np.ndarray]:
+    """Seconds to draw every layer of the painting on a ``kind`` canvas, and its pixels."""
+    started = time.perf_counter()
+    canvas = kind(painting.width, painting.height, background=painting.canvas, **options)
+    for layer in painting.layers:
+        canvas.draw_layer(layer)
+    pixels = canvas.to_rgb()
+    return time.perf_counter() - started, pixels
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--style", default="impressionist")
+    parser.add_argument("--tolerance", type=float, default=TOLERANCE)
+    args = parser.parse_args()
+    print(f"{platform.processor() or platform.machine()}, Python {platform.python_version()}, "
+          f"best and median of {args.repeat}, interleaved")
+    print(f"{'painting':18} {'strokes':>8} {'cairo s':>15} {'core s':>15} {'ratio':>6} "
+          f"{'mean diff':>9} {'over 10':>8}")
+    for name, photo in photos().items():
+        painting = pv.paint(photo, args.style, seed=0)
+        cairo_times, core_times = [], []
+        for _ in range(args.repeat):
+            seconds, reference = render(CairoCanvas, painting)
+            cairo_times.append(seconds)
+            seconds, drawn = render(CoreCanvas, painting, tolerance=args.tolerance)
+            core_times.append(seconds)
+        off = np.abs(drawn.astype(np.int16) - reference.astype(np.int16))
+        print(f"{name:18} {painting.stroke_count:8,} "
+              f"{min(cairo_times):6.3f} {statistics.median(cairo_times):6.3f}   "
+              f"{min(core_times):6.3f} {statistics.median(core_times):6.3f}   "
+              f"{min(cairo_times) / min(core_times):5.1f}x {off.mean():9.3f} "
+              f"{(off.max(axis=-1) > 10).mean():8.3%}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,34 @@
+"""The raster core's cffi build (API mode): ``setup.py`` names ``ffibuilder`` in its
+``cffi_modules``, and ``pip install .`` compiles ``_core.c`` into ``painterly_vec.strokes._core``.
+
+Built without fast-math and with floating-point contraction off (no fused multiply-adds), so
+that the core's doubles round alike on every compiler and platform: the same bytes
+everywhere. A call into the compiled module releases the GIL (cffi's API mode does so for
+every call).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from cffi import FFI
+
+DECLARATIONS = """
+int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
+                    const int64_t *offsets, int64_t count, const uint8_t *colors,
+                    const double *blocks, const double *transform, double radius,
+                    double disc_radius, double dot, int alpha, double tolerance);
+"""
+
+FLAGS = ["/O2", "/fp:precise"] if sys.platform == "win32" else [
+    "-O3", "-fno-fast-math", "-ffp-contract=off", "-fno-math-errno", "-std=c99"]
+
+ffibuilder = FFI()
+ffibuilder.cdef(DECLARATIONS)
+ffibuilder.set_source("painterly_vec.strokes._core",
+                      (Path(__file__).with_name("_core.c")).read_text(encoding="utf-8"),
+                      extra_compile_args=FLAGS)
+
+if __name__ == "__main__":
+    ffibuilder.compile(tmpdir=str(Path(__file__).parents[2]), verbose=True)
