@@ -80,7 +80,7 @@ def small_painting() -> Painting:
 
 # The bytes of small_painting()'s render at scale 1 and 1.5 (SHA-256): the same on every
 # platform and compiler (IEEE doubles without contraction, integers after the coverage).
-PINNED = {1.0: "a38c95113884aff6", 1.5: "aa630ca823415a77"}
+PINNED = {1.0: "94a4b1381d80f413", 1.5: "4a700183fdaebe07"}
 
 
 @pytest.mark.parametrize("scale", sorted(PINNED))

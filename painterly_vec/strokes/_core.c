@@ -135,11 +135,15 @@ typedef struct {
     double over_ux, over_uy;  /* 1 / ux and 1 / uy (0 where those are 0) */
     double scale;  /* 1 / length^2 (0 for no length) */
     int with_end;  /* whether the disc at its end is its own (the stroke's last piece) */
+    int with_start;  /* whether the disc at its start is (the stroke's first piece) */
+    double before_ux, before_uy;  /* the piece before's direction (else unused) */
 } Piece;
 
-static Piece piece(const double *a, const double *b, int with_end)
+static Piece piece(const double *a, const double *b, const Piece *before, int with_end)
 {
     Piece p;
+    p.with_start = before == NULL;
+    p.before_ux = before ? before->ux : 0, p.before_uy = before ? before->uy : 0;
     p.ax = a[0], p.ay = a[1], p.dx = b[0] - a[0], p.dy = b[1] - a[1];
     p.length = sqrt(p.dx * p.dx + p.dy * p.dy);
     p.ux = p.length > 0 ? p.dx / p.length : 0, p.uy = p.length > 0 ? p.dy / p.length : 0;
@@ -159,22 +163,46 @@ static void disc_span(double x, double y, double cy, double reach2, double *l, d
     }
 }
 
+/* Narrow [*low, *high) to the X where c X + k >= 0. */
+static void keep(double c, double k, double *low, double *high, int *empty)
+{
+    if (c > 0)
+        *low = greater(*low, -k / c);
+    else if (c < 0)
+        *high = lesser(*high, -k / c);
+    else
+        *empty |= k < 0;
+}
+
 /* Where the row of centre height `cy` meets the points nearer than `reach` to the piece's
- * own part: [*lo, *hi) across; 0 when it meets none. Its own part is the disc at its start
- * and the band along it (and the disc at its end for a stroke's last piece): the disc at a
- * piece's end is the next one's start, and a pixel nearest that point is no nearer to this
- * piece than to the next. The part is convex, so the row meets it in one span: the hull of
- * the disc's and the band's. */
+ * own part: [*lo, *hi) across; 0 when it meets none. Its own part is the band along it and,
+ * at its start, the wedge of the disc there between the piece before's end and its own
+ * start (the outside of the join; the whole disc, the cap, for a stroke's first piece, and
+ * the cap at its end for its last). Every pixel is so measured by a piece whose nearest point
+ * to it is nearest on the whole stroke, with no other piece's sides measured again. The
+ * span is the hull of the band's and the wedge's: it may take in a few pixels nearer another
+ * piece, measured here too, never one farther than `reach` from the stroke. */
 static inline int span(const Piece *p, double cy, double reach, double *lo, double *hi)
 {
-    double l = INFINITY, h = -INFINITY, reach2 = reach * reach;
-    disc_span(p->ax, p->ay, cy, reach2, &l, &h);
+    double l = INFINITY, h = -INFINITY, reach2 = reach * reach, ry = cy - p->ay;
+    if (p->with_start) {
+        disc_span(p->ax, p->ay, cy, reach2, &l, &h);
+    } else if (ry * ry < reach2) {
+        /* At X = x - a.x: within the disc, behind this piece's start (X ux + ry uy <= 0) and
+         * past the piece before's end (X ux' + ry uy' >= 0). */
+        double w = sqrt(reach2 - ry * ry), low = -w, high = w;
+        int empty = 0;
+        keep(-p->ux, -ry * p->uy, &low, &high, &empty);
+        keep(p->before_ux, ry * p->before_uy, &low, &high, &empty);
+        if (!empty && low < high)
+            l = lesser(l, p->ax + low), h = greater(h, p->ax + high);
+    }
     if (p->with_end)
         disc_span(p->ax + p->dx, p->ay + p->dy, cy, reach2, &l, &h);
     if (p->length > 0) {
         /* At X = x - a.x: along = X ux + ry uy in [0, length] and across = ry ux - X uy in
          * (-reach, reach). */
-        double ry = cy - p->ay, along = ry * p->uy, across = ry * p->ux;
+        double along = ry * p->uy, across = ry * p->ux;
         double low = -INFINITY, high = INFINITY;
         int empty = 0;
         if (p->ux != 0) {
@@ -329,9 +357,12 @@ static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, d
         memset(cover, 0, (size_t)chunk * stride);
         for (int j = 0; j < chunk; j++)
             lo[j] = x1, hi[j] = x0;
+        Piece p, before;
         for (int64_t i = 0; i + 1 < line->count; i++) {
-            Piece p = piece(line->xy + 2 * i, line->xy + 2 * i + 2, i + 2 == line->count);
+            p = piece(line->xy + 2 * i, line->xy + 2 * i + 2, i ? &before : NULL,
+                      i + 2 == line->count);
             capsule(cover, stride, x0, first, chunk, stride, &p, radius, lo, hi);
+            before = p;
         }
         blend(rgb, width, cover, stride, x0, first, chunk, lo, hi, color, alpha);
     }
