@@ -79,9 +79,9 @@ class LayerPngs:
     the final render draws them."""
 
     def __init__(self, width: int, height: int, canvas: tuple[int, int, int]) -> None:
-        from ..strokes.raster import CairoCanvas
+        from ..strokes.core import CoreCanvas
 
-        self.canvas = CairoCanvas(width, height, background=canvas)
+        self.canvas = CoreCanvas(width, height, background=canvas)
         self.pngs: list[bytes] = []
 
     def add(self, layer: Layer) -> None:

@@ -137,6 +137,7 @@ typedef struct {
     int with_end;  /* whether the disc at its end is its own (the stroke's last piece) */
     int with_start;  /* whether the disc at its start is (the stroke's first piece) */
     double before_ux, before_uy;  /* the piece before's direction (else unused) */
+    double over_before_ux;  /* 1 / before_ux (0 where that is 0) */
 } Piece;
 
 static Piece piece(const double *a, const double *b, const Piece *before, int with_end)
@@ -144,6 +145,7 @@ static Piece piece(const double *a, const double *b, const Piece *before, int wi
     Piece p;
     p.with_start = before == NULL;
     p.before_ux = before ? before->ux : 0, p.before_uy = before ? before->uy : 0;
+    p.over_before_ux = before ? before->over_ux : 0;
     p.ax = a[0], p.ay = a[1], p.dx = b[0] - a[0], p.dy = b[1] - a[1];
     p.length = sqrt(p.dx * p.dx + p.dy * p.dy);
     p.ux = p.length > 0 ? p.dx / p.length : 0, p.uy = p.length > 0 ? p.dy / p.length : 0;
@@ -163,13 +165,13 @@ static void disc_span(double x, double y, double cy, double reach2, double *l, d
     }
 }
 
-/* Narrow [*low, *high) to the X where c X + k >= 0. */
-static void keep(double c, double k, double *low, double *high, int *empty)
+/* Narrow [*low, *high) to the X where c X + k >= 0 (`over_c` is 1 / c, or 0). */
+static void keep(double c, double over_c, double k, double *low, double *high, int *empty)
 {
     if (c > 0)
-        *low = greater(*low, -k / c);
+        *low = greater(*low, -k * over_c);
     else if (c < 0)
-        *high = lesser(*high, -k / c);
+        *high = lesser(*high, -k * over_c);
     else
         *empty |= k < 0;
 }
@@ -192,8 +194,8 @@ static inline int span(const Piece *p, double cy, double reach, double *lo, doub
          * past the piece before's end (X ux' + ry uy' >= 0). */
         double w = sqrt(reach2 - ry * ry), low = -w, high = w;
         int empty = 0;
-        keep(-p->ux, -ry * p->uy, &low, &high, &empty);
-        keep(p->before_ux, ry * p->before_uy, &low, &high, &empty);
+        keep(-p->ux, -p->over_ux, -ry * p->uy, &low, &high, &empty);
+        keep(p->before_ux, p->over_before_ux, ry * p->before_uy, &low, &high, &empty);
         if (!empty && low < high)
             l = lesser(l, p->ax + low), h = greater(h, p->ax + high);
     }
@@ -263,8 +265,8 @@ static void ramp(uint8_t *row, int x0, int x1, double cy, const Piece *p, double
         double t = (px * p->dx + py * p->dy) * p->scale;
         t = t < 0 ? 0 : t > 1 ? 1 : t;
         double ex = px - t * p->dx, ey = py - t * p->dy;
-        double d = sqrt(ex * ex + ey * ey);
-        int level = d > 0 ? box_coverage(radius - d, fabs(ex) / d, fabs(ey) / d)
+        double d = sqrt(ex * ex + ey * ey), over_d = d > 0 ? 1 / d : 0;
+        int level = d > 0 ? box_coverage(radius - d, fabs(ex) * over_d, fabs(ey) * over_d)
                           : box_coverage(radius, 1, 0);
         if (level > row[x])
             row[x] = (uint8_t)level;
@@ -357,7 +359,7 @@ static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, d
         memset(cover, 0, (size_t)chunk * stride);
         for (int j = 0; j < chunk; j++)
             lo[j] = x1, hi[j] = x0;
-        Piece p, before;
+        Piece p, before = {0};
         for (int64_t i = 0; i + 1 < line->count; i++) {
             p = piece(line->xy + 2 * i, line->xy + 2 * i + 2, i ? &before : NULL,
                       i + 2 == line->count);
