@@ -325,7 +325,7 @@ static void blend(uint8_t *rgb, int width, const uint8_t *cover, int stride, int
         const uint8_t *row = cover + (size_t)j * stride - x0;
         uint8_t *out = rgb + ((size_t)(y0 + j) * width) * 3;
         for (int x = lo[j]; x < hi[j]; x++) {
-            uint32_t m = row[x], a = times(m, (uint32_t)alpha);
+            uint32_t m = row[x], a = alpha == 255 ? m : times(m, (uint32_t)alpha);
             uint8_t *px = out + 3 * (size_t)x;
             if (a == 255) {
                 px[0] = color[0], px[1] = color[1], px[2] = color[2];
@@ -339,9 +339,10 @@ static void blend(uint8_t *rgb, int width, const uint8_t *cover, int stride, int
     }
 }
 
-/* One stroke's polyline drawn onto rows 0..rows of the image, CHUNK_ROWS rows at a time. */
+/* One stroke's polyline drawn onto rows 0..rows of the image, in chunks of rows whose
+ * coverage fits `cover` (CHUNK_ROWS x width bytes; lo and hi hold `rows` columns each). */
 static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, double radius,
-                      const uint8_t *color, int alpha, uint8_t *cover)
+                      const uint8_t *color, int alpha, uint8_t *cover, int *lo, int *hi)
 {
     double left = INFINITY, right = -INFINITY, top = INFINITY, bottom = -INFINITY;
     for (int64_t i = 0; i < line->count; i++) {
@@ -353,9 +354,11 @@ static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, d
     int x1 = ceil_within(right + reach, 0, width);
     int y0 = floor_within(top - reach, 0, rows);
     int y1 = ceil_within(bottom + reach, 0, rows);
-    int stride = x1 - x0, lo[CHUNK_ROWS], hi[CHUNK_ROWS];
-    for (int first = y0; first < y1 && stride > 0; first += CHUNK_ROWS) {
-        int chunk = y1 - first < CHUNK_ROWS ? y1 - first : CHUNK_ROWS;
+    int stride = x1 - x0;
+    /* A stroke narrower than the image takes more rows a chunk: most take one. */
+    int most = stride > 0 ? (int)((int64_t)CHUNK_ROWS * width / stride) : 0;
+    for (int first = y0; first < y1 && stride > 0; first += most) {
+        int chunk = y1 - first < most ? y1 - first : most;
         memset(cover, 0, (size_t)chunk * stride);
         for (int j = 0; j < chunk; j++)
             lo[j] = x1, hi[j] = x0;
@@ -386,7 +389,8 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
 {
     Polyline line = {NULL, 0, 0};
     uint8_t *cover = malloc((size_t)CHUNK_ROWS * (size_t)width);
-    int status = cover ? 0 : -1;
+    int *lo = malloc(sizeof(int) * (size_t)rows), *hi = malloc(sizeof(int) * (size_t)rows);
+    int status = cover && lo && hi ? 0 : -1;
     double edge = sqrt(greater(radius * radius - EDGE_SHIFT, radius * radius / 2));
     double disc_edge = sqrt(greater(disc_radius * disc_radius - EDGE_SHIFT,
                                     disc_radius * disc_radius / 2));
@@ -395,9 +399,11 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
                          transform, dot, tolerance);
         if (!status)
             draw_line(rgb, width, rows, &line, offsets[i + 1] - offsets[i] == 1 ? disc_edge : edge,
-                      colors + 3 * i, alpha, cover);
+                      colors + 3 * i, alpha, cover, lo, hi);
     }
     free(line.xy);
     free(cover);
+    free(lo);
+    free(hi);
     return status;
 }
