@@ -137,6 +137,8 @@ def one_disc() -> dict:
     ({"radius": 0.0}, ValueError, "radius = 0.0 must be a finite number above 0"),
     ({"opacity": 1.5}, ValueError, "opacity = 1.5"),
     ({"opacity": float("nan")}, ValueError, "opacity = nan"),
+    ({"opacity": -0.1}, ValueError, "opacity = -0.1 must be a finite number from 0 and at most 1"),
+    ({"first_row": -2.0}, ValueError, "first_row = -2.0 must be a finite number from 0"),
 ])
 def test_the_face_refuses_what_the_core_cannot_draw_before_drawing(change, error, words):
     arguments = {**one_disc(), **change}

@@ -1,10 +1,10 @@
 """A painting being made, as a video: its strokes drawn in their painted order, layer by layer.
 
-The frames come from one cairo canvas that each frame draws its next strokes onto, so a frame
-costs its own strokes, not the whole painting's; the last drawing frame is the painting as
-:meth:`~painterly_vec.strokes.model.Painting.render` draws it. An MP4 goes through the video mode's
-encoder (:mod:`~painterly_vec.formats.video_output`: H.264 at its defaults); a GIF through
-:class:`~painterly_vec.formats.gif.GifWriter`.
+The frames come from one canvas of the raster core that each frame draws its next strokes
+onto, so a frame costs its own strokes, not the whole painting's; the last drawing frame is
+the painting as :meth:`~painterly_vec.strokes.model.Painting.render` draws it. An MP4 goes
+through the video mode's encoder (:mod:`~painterly_vec.formats.video_output`: H.264 at its
+defaults); a GIF through :class:`~painterly_vec.formats.gif.GifWriter`.
 
 Budgets: at most :data:`MAX_FRAMES` frames (two minutes at :data:`FPS` frames a second) and
 :data:`MAX_SIDE` pixels on a frame's longer side; one frame is held at a time, so memory does
@@ -25,9 +25,9 @@ import numpy as np
 
 from ..errors import OptionError, PainterlyError, Setting
 
-if TYPE_CHECKING:  # the writers import OpenCV, Pillow and cairo when they run, not the CLI
+if TYPE_CHECKING:  # the writers import OpenCV, Pillow and the core when they run, not the CLI
+    from ..strokes.core import CoreCanvas
     from ..strokes.model import Painting
-    from ..strokes.raster import CairoCanvas
 
 FPS = 25
 MAX_FRAMES = 3000
@@ -260,12 +260,12 @@ def _write_mp4(plan: TimelapsePlan, target: Path, frames: Iterator[np.ndarray]) 
 def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: float,
                frames: Iterator[np.ndarray]) -> None:
     from ..formats.gif import GifWriter
-    from ..strokes.raster import CairoCanvas
+    from ..strokes.core import CoreCanvas
 
     # The palette: the painting's colours (from its render, at most PALETTE_SIDE pixels
     # across: enough to find 254 colours, a fraction of the drawing's cost), its canvas exact.
     scale = min(1.0, PALETTE_SIDE / max(painting.width, painting.height))
-    last = CairoCanvas(painting.width, painting.height, scale=scale, background=painting.canvas)
+    last = CoreCanvas(painting.width, painting.height, scale=scale, background=painting.canvas)
     for layer in painting.layers:
         last.draw_layer(layer)
     with open(target, "xb") as file:
@@ -279,10 +279,10 @@ def _write_gif(painting: Painting, plan: TimelapsePlan, target: Path, hold: floa
         os.fsync(file.fileno())
 
 
-def _canvas(painting: Painting, plan: TimelapsePlan) -> CairoCanvas:
+def _canvas(painting: Painting, plan: TimelapsePlan) -> CoreCanvas:
     """A canvas of the frames' size: the painting's own (as its PNG is drawn) or stretched."""
-    from ..strokes.raster import CairoCanvas
+    from ..strokes.core import CoreCanvas
 
     size = (plan.width, plan.height)
-    return CairoCanvas(painting.width, painting.height, background=painting.canvas,
-                       size=None if size == (painting.width, painting.height) else size)
+    return CoreCanvas(painting.width, painting.height, background=painting.canvas,
+                      size=None if size == (painting.width, painting.height) else size)

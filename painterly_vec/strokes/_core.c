@@ -4,10 +4,10 @@
  * long) stroked at radius r with round caps and joins. Each Bezier is flattened into as few
  * straight pieces as the tolerance allows; the stroke is then the union of the capsules
  * around its pieces (all points within r of a piece), which is exactly a round-joined,
- * round-capped stroke of the polyline. A pixel's coverage is the largest over the capsules of
- * clamp(r + 1/2 - d, 0, 1), d the distance from its centre to the piece (a one-pixel ramp);
- * coverages are kept as 0..255 in a buffer of the stroke's rows, and the stroke is blended
- * over the image once, in integers, so overlapping pieces never darken it twice.
+ * round-capped stroke of the polyline. A pixel's coverage is the largest over the pieces of
+ * the area of the pixel inside the edge nearest its centre (box_coverage); coverages are kept
+ * as 0..255 in a buffer of the stroke's rows, and the stroke is blended over the image once,
+ * in integers as cairo blends, so overlapping pieces never darken it twice.
  *
  * The same bytes on every platform and compiler: the geometry is IEEE double arithmetic in a
  * fixed order, built without -ffast-math and with -ffp-contract=off (no fused multiply-adds),
@@ -99,9 +99,9 @@ static int flatten(Polyline *line, const double *control, int64_t n, const doubl
         start[0] = p[6], start[1] = p[7];
         for (int q = 0; q < 4; q++)
             p[2 * q] = sx * p[2 * q], p[2 * q + 1] = sy * p[2 * q + 1] + dy;
-        int pieces_ = pieces(p, tolerance);
-        for (int i = 1; i <= pieces_; i++) {
-            double t = (double)i / pieces_, u = 1 - t;
+        int count = pieces(p, tolerance);
+        for (int i = 1; i <= count; i++) {
+            double t = (double)i / count, u = 1 - t;
             double w0 = u * u * u, w1 = 3 * t * u * u, w2 = 3 * t * t * u, w3 = t * t * t;
             if (push(line, w0 * p[0] + w1 * p[2] + w2 * p[4] + w3 * p[6],
                      w0 * p[1] + w1 * p[3] + w2 * p[5] + w3 * p[7]))

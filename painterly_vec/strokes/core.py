@@ -36,10 +36,14 @@ DOT_LENGTH = 0.01  # a one-point stroke's line, as the SVG writes it (M x y h0.0
 TOLERANCE = 0.25
 
 
-def _finite(name: str, value: float, low: float, high: float) -> float:
+def _finite(name: str, value: float, low: float, high: float, *, low_too: bool = False) -> float:
+    """``value`` as a float, checked finite, above ``low`` (or at it, ``low_too``) and at most
+    ``high``."""
     value = float(value)
-    if not (np.isfinite(value) and low < value <= high):
-        raise ValueError(f"{name} = {value!r} must be a finite number above {low:g} and at "
+    above = low <= value if low_too else low < value
+    if not (np.isfinite(value) and above and value <= high):
+        bound = "from" if low_too else "above"
+        raise ValueError(f"{name} = {value!r} must be a finite number {bound} {low:g} and at "
                          f"most {high:g}")
     return value
 
@@ -116,10 +120,10 @@ def draw_strokes(rgb: np.ndarray, points: np.ndarray, offsets: np.ndarray,
     if len(points) and not (np.abs(points) <= MAX_COORDINATE).all():  # NaN fails too
         raise ValueError(f"points must be finite and within {MAX_COORDINATE:g} of the origin")
     radius = _finite("radius", radius, 0.0, MAX_COORDINATE)
-    opacity = _finite("opacity", opacity, -1e-300, 1.0)
+    opacity = _finite("opacity", opacity, 0.0, 1.0, low_too=True)
     sx = _finite("scale", scale[0], 0.0, MAX_SIDE)
     sy = _finite("scale", scale[1], 0.0, MAX_SIDE)
-    first_row = _finite("first_row", first_row, -1.0, MAX_SIDE)
+    first_row = _finite("first_row", first_row, 0.0, MAX_SIDE, low_too=True)
     tolerance = _finite("tolerance", tolerance, 0.0, MAX_SIDE)
     if not count:
         return
@@ -173,14 +177,23 @@ def _premultiplied(colors: np.ndarray, opacity: float) -> tuple[int, np.ndarray]
 
 def draw_layer(rgb: np.ndarray, layer: Layer, *, scale: tuple[float, float] = (1.0, 1.0),
                first_row: float = 0.0, colors: np.ndarray | None = None,
-               opacity: float | None = None, tolerance: float = TOLERANCE) -> None:
-    """Draw a layer's strokes onto ``rgb`` in place, as :func:`draw_strokes` draws them, in
-    their colours and opacity or in these (``colors`` one per stroke)."""
-    draw_strokes(rgb, np.ascontiguousarray(layer.points, np.float64),
-                 np.ascontiguousarray(layer.offsets, np.int64),
-                 np.ascontiguousarray(layer.colors if colors is None else colors, np.uint8),
-                 radius=layer.radius, opacity=layer.opacity if opacity is None else opacity,
-                 scale=scale, first_row=first_row, tolerance=tolerance)
+               opacity: float | None = None, start: int = 0, stop: int | None = None,
+               tolerance: float = TOLERANCE) -> None:
+    """Draw a layer's strokes (those of ``start:stop``) onto ``rgb`` in place, as
+    :func:`draw_strokes` draws them, in their colours and opacity or in these (``colors`` one
+    per stroke of the whole layer)."""
+    stop = len(layer) if stop is None else min(stop, len(layer))
+    if start >= stop:
+        return
+    offsets = np.asarray(layer.offsets, np.int64)[start : stop + 1]
+    colors = np.asarray(layer.colors if colors is None else colors)
+    if len(colors) != len(layer):
+        raise ValueError(f"{len(layer)} strokes need {len(layer)} colours, not {len(colors)}")
+    draw_strokes(rgb, np.ascontiguousarray(layer.points[offsets[0] : offsets[-1]], np.float64),
+                 np.ascontiguousarray(offsets - offsets[0]),
+                 np.ascontiguousarray(colors[start:stop], np.uint8), radius=layer.radius,
+                 opacity=layer.opacity if opacity is None else opacity, scale=scale,
+                 first_row=first_row, tolerance=tolerance)
 
 
 class CoreCanvas:
@@ -207,11 +220,14 @@ class CoreCanvas:
         self._rgb[:] = np.asarray(background, np.uint8)
 
     def draw_layer(self, layer: Layer, *, colors: np.ndarray | None = None,
-                   opacity: float | None = None) -> None:
-        """Paint a layer's strokes in their order, in their colours and opacity or these."""
+                   opacity: float | None = None, start: int = 0,
+                   stop: int | None = None) -> None:
+        """Paint a layer's strokes (those of ``start:stop``) in their order, in their colours
+        and opacity or these (``colors`` one per stroke of the whole layer)."""
         if len(layer) and self.height:
             draw_layer(self._rgb, layer, scale=self._scale, first_row=self._first,
-                       colors=colors, opacity=opacity, tolerance=self._tolerance)
+                       colors=colors, opacity=opacity, start=start, stop=stop,
+                       tolerance=self._tolerance)
 
     def to_rgb(self) -> np.ndarray:
         """The image as H x W x 3 uint8 (a copy)."""

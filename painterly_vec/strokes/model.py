@@ -219,7 +219,7 @@ class Painting:
 
     def render(self, scale: float = 1.0, *, background: tuple[int, int, int] | None = None,
                layers: int | None = None) -> np.ndarray:
-        """The painting rasterized by cairo: an H x W x 3 uint8 RGB array.
+        """The painting drawn by the raster core (:mod:`.core`): an H x W x 3 uint8 RGB array.
 
         Parameters
         ----------
