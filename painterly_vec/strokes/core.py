@@ -180,8 +180,33 @@ def draw_layer(rgb: np.ndarray, layer: Layer, *, scale: tuple[float, float] = (1
                opacity: float | None = None, start: int = 0, stop: int | None = None,
                tolerance: float = TOLERANCE) -> None:
     """Draw a layer's strokes (those of ``start:stop``) onto ``rgb`` in place, as
-    :func:`draw_strokes` draws them, in their colours and opacity or in these (``colors`` one
-    per stroke of the whole layer)."""
+    :func:`draw_strokes` draws them.
+
+    Parameters
+    ----------
+    rgb : numpy.ndarray
+        The image, rows x width x 3 uint8, C-contiguous and writeable.
+    layer : Layer
+        The strokes: their packed control points, radius, colours and opacity.
+    scale, first_row, tolerance
+        As :func:`draw_strokes` takes them.
+    colors : numpy.ndarray, optional
+        One RGB colour per stroke of the whole layer, in place of the layer's.
+    opacity : float, optional
+        In place of the layer's.
+    start, stop : int
+        The strokes drawn, ``layer``'s ``start:stop`` (all by default).
+
+    Examples
+    --------
+    >>> from painterly_vec.strokes.model import Layer
+    >>> layer = Layer(radius=2.0, opacity=1.0, points=np.array([[1.0, 4.0], [7.0, 4.0]]),
+    ...               offsets=np.array([0, 2]), colors=np.array([[0, 0, 255]], np.uint8))
+    >>> rgb = np.zeros((8, 8, 3), np.uint8)
+    >>> draw_layer(rgb, layer)
+    >>> rgb[4, 4].tolist(), rgb[0, 4].tolist()
+    ([0, 0, 255], [0, 0, 0])
+    """
     stop = len(layer) if stop is None else min(stop, len(layer))
     if start >= stop:
         return
@@ -202,6 +227,17 @@ class CoreCanvas:
     A ``width`` x ``height`` source is drawn at ``scale``, or stretched to ``size`` (pixels
     across, down); ``rows`` (start, stop) keeps only those rows of that image, with the bytes
     those rows have in the whole.
+
+    Examples
+    --------
+    >>> from painterly_vec.strokes.model import Layer
+    >>> dot = Layer(radius=3.0, opacity=0.5, points=np.array([[8.0, 8.0]]),
+    ...             offsets=np.array([0, 1]), colors=np.array([[0, 0, 0]], np.uint8))
+    >>> canvas = CoreCanvas(16, 16, background=(255, 255, 255), scale=2.0)
+    >>> canvas.draw_layer(dot)
+    >>> image = canvas.to_rgb()
+    >>> image.shape, image[16, 16].tolist(), image[0, 0].tolist()
+    ((32, 32, 3), [127, 127, 127], [255, 255, 255])
     """
 
     def __init__(self, width: int, height: int, *, background: tuple[int, int, int],
