@@ -111,7 +111,9 @@ def test_a_fade_frame_svg_renders_as_its_blended_png(one_process):
                          cv2.IMREAD_COLOR).astype(np.int16)
     png = cv2.imdecode(np.frombuffer(one_process["png/frame_000012.png"], np.uint8),
                        cv2.IMREAD_COLOR).astype(np.int16)
-    assert np.abs(drawn - png).mean() < 0.5
+    # The PNG is drawn by the raster core, the SVG here by cairo: on frames of 48 x 32 the
+    # strokes' edges are most of the picture, so the bound is test_raster's for cairosvg.
+    assert np.abs(drawn - png).mean() < 1.0
     assert np.array_equal(blend(np.zeros((1, 1, 3), np.uint8), np.full((1, 1, 3), 200, np.uint8),
                                 0.25), np.full((1, 1, 3), 50, np.uint8))
 
