@@ -301,3 +301,57 @@ def test_the_bands_of_a_painting_made_share_it_and_take_no_more_layers(painting,
     assert bands.result() == encode_png(painting.render(scale=0.5))
     with pytest.raises(ValueError, match="take no more layers"):
         bands.add(painting.layers[0])
+
+
+_KILLED_PARENT = """
+import os, sys, time
+from painterly_vec.base.forked import Fed, Forked
+
+def busy():
+    while True:  # draws on for ever unless it dies with its parent
+        time.sleep(0.01)
+
+forked = Forked(busy)
+fed = Fed(lambda items: busy())
+fed.send(1)
+assert forked.forked
+print(forked._child[0], fed._forked._child[0], flush=True)
+time.sleep(60)
+"""
+
+
+def _alive(pid: int) -> bool:
+    """Whether ``pid`` is a process that has not ended (a zombie has ended)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="a parent-death signal")
+def test_a_parent_killed_hard_takes_its_children_with_it():
+    if len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("this process cannot fork here (one core)")
+    import signal
+    import time
+
+    from .limited import within
+
+    children: list[int] = []
+    parent = subprocess.Popen([sys.executable, "-c", _KILLED_PARENT], stdout=subprocess.PIPE,
+                              text=True)
+    try:
+        children += [int(pid) for pid in parent.stdout.readline().split()]
+        assert len(children) == 2 and all(_alive(pid) for pid in children)
+        parent.send_signal(signal.SIGKILL)
+        parent.wait()
+        with within(2):
+            while any(_alive(pid) for pid in children):
+                time.sleep(0.02)
+    finally:
+        parent.kill()
+        parent.wait()
+        for pid in children:
+            if _alive(pid):  # a child left behind: not this machine's to keep
+                os.kill(pid, signal.SIGKILL)

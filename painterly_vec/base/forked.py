@@ -3,7 +3,9 @@
 cairo's drawing is a Python loop of short calls, so two threads draw no faster than one; two
 processes do. A fork shares the parent's memory as it was (the painting needs no copying) and
 starts in about a millisecond. The child sends its bytes back through a pipe and ends with
-``os._exit``, running nothing of the parent's (no ``atexit``, no buffered output flushed).
+``os._exit``, running nothing of the parent's (no ``atexit``, no buffered output flushed),
+and it dies with its parent (:func:`die_with_parent`): a parent killed hard leaves no child
+drawing on.
 A :class:`Fed` child is started before its input exists and is sent it piece by piece (a
 painting's layers as they are painted), so that it works while this process goes on; every
 child closes the other feeds it inherits, so that each child sees its own feed end.
@@ -38,6 +40,26 @@ def can_fork() -> bool:
     return (sys.platform == "linux" and threading.active_count() == 1
             and threading.current_thread() is threading.main_thread()
             and len(os.sched_getaffinity(0)) >= 2)
+
+
+def die_with_parent(parent: int) -> None:
+    """In a child forked by process ``parent``: be killed when it ends, however it ends.
+
+    Linux's parent-death signal (``prctl(PR_SET_PDEATHSIG)``); a parent that ended before the
+    signal was set has left this child to another parent already, so then the child ends at
+    once. Elsewhere nothing is set: a child ends when the pipe it writes to has no reader.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # no prctl here
+        return
+    if os.getppid() != parent:  # the parent ended before the signal was set
+        os._exit(1)
 
 
 # The write ends of the feeds open in this process: a child forked later closes its copies, or
@@ -94,6 +116,7 @@ def _start(work: Callable[[], bytes]) -> tuple[int, int] | None:
         read, write = os.pipe()
     except OSError:
         return None
+    parent = os.getpid()
     try:
         with warnings.catch_warnings():
             # Python 3.12 warns of native threads (OpenCV's and BLAS's idle pools): the child
@@ -107,6 +130,7 @@ def _start(work: Callable[[], bytes]) -> tuple[int, int] | None:
     if pid == 0:  # the child: make the bytes, send them, end without a trace
         status = 1
         try:
+            die_with_parent(parent)
             for feed in _OPEN_FEEDS:
                 with contextlib.suppress(OSError):
                     os.close(feed)

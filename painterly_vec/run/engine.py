@@ -25,6 +25,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
+from ..base.forked import die_with_parent
 from ..errors import OptionError, PainterlyError, Setting
 
 # Tries of a task whose worker process died before it is reported as failed.
@@ -84,19 +85,6 @@ def _executor_workers(executor: Any) -> int | None:
     return count if isinstance(count, int) and count > 0 else None
 
 
-def _die_with_parent() -> None:
-    """On Linux, end this worker when the process that started it (its fork server) ends."""
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # no prctl: the workers end when their queue closes
-        pass
-
-
 def _end_with_client(client: int) -> None:
     """End this worker when the client that made its pool ends, however it ends. Its fork
     server outlives a client killed hard (every worker holds the pipe the server watches),
@@ -137,7 +125,7 @@ def _quiet_worker(client: int) -> None:
     use one thread each: the pool already puts every core to work."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    _die_with_parent()
+    die_with_parent(os.getppid())  # its fork server
     _end_with_client(client)
     import cv2
 
