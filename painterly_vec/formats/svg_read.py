@@ -23,10 +23,19 @@ import xml.etree.ElementTree as ElementTree
 import zlib
 from pathlib import Path
 
+import numpy as np
+
 from ..base.input_files import read_regular_file
-from ..base.limits import largest_visible_radius, nested_too_deeply
+from ..base.limits import (
+    DEFAULT_MAX_POINTS,
+    MAX_LAYERS,
+    check_input_points,
+    largest_visible_radius,
+    max_json_bytes,
+    nested_too_deeply,
+)
 from ..base.page import MM_PER_UNIT, PAGE_MM
-from ..errors import InputError
+from ..errors import InputError, Setting
 from .svg_animation import STEP_CLASS, timing_css_text
 
 _SVG = "{http://www.w3.org/2000/svg}"
@@ -128,31 +137,36 @@ def _check_attributes(element: ElementTree.Element, allowed: set[str], source: s
                             "number from 0 to 1")
 
 
-def _parse(text: str) -> ElementTree.Element:
-    """Parse with no document type at all: ours have none, and a document type can declare
-    entities (billion laughs) and external files."""
-    data = text.encode("utf-8")
-    try:
-        from defusedxml.ElementTree import fromstring
-    except ImportError:  # cairosvg brings defusedxml; without it, refuse by the text
-        if "<!DOCTYPE" in text or "<!ENTITY" in text:
-            raise ValueError("a document type") from None
-        return ElementTree.fromstring(data)
-    return fromstring(data, forbid_dtd=True)
+# Bytes handed to the XML parser at a time: a signal (Ctrl-C, SIGTERM) is taken between two.
+_PARSE_CHUNK = 1 << 20
 
 
-def check_our_svg(text: str, source: str) -> ElementTree.Element:
-    """The root of SVG text laid out as painterly-vec writes it; :class:`InputError` if not.
+def _parse(data: bytes) -> ElementTree.Element:
+    """Parse with no document type at all, a chunk at a time. Ours have none, and only a
+    document type can declare entities (billion laughs) and external files; in the UTF-8 an
+    SVG must be here, one is always the bytes ``<!DOCTYPE``, so refusing those leaves expat
+    (the C parser, five times quicker than defusedxml's Python one) nothing to expand."""
+    if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
+        raise ValueError("a document type")
+    parser = ElementTree.XMLParser()
+    for start in range(0, len(data), _PARSE_CHUNK):
+        parser.feed(data[start : start + _PARSE_CHUNK])
+    return parser.close()
+
+
+def check_our_svg(data: bytes, source: str) -> ElementTree.Element:
+    """The root of SVG text (UTF-8) laid out as painterly-vec writes it; :class:`InputError`
+    if not.
 
     ``source`` names the file in messages.
     """
     try:
-        root = _parse(text)
+        root = _parse(data)
     except ElementTree.ParseError as error:
         raise InputError(f"{source} is not an SVG file ({error})") from None
     except RecursionError:
         raise nested_too_deeply(source) from None
-    except ValueError:  # defusedxml: a document type, entities, external references
+    except ValueError:  # a document type, entities, external references
         raise _not_ours(source, "it has a document type or entity declarations") from None
     if root.tag != f"{_SVG}svg":
         raise InputError(f"{source} is XML but not SVG (its root is {root.tag!r})")
@@ -241,11 +255,12 @@ def _check_metadata(metadata: ElementTree.Element, source: str) -> None:
 MAX_SVGZ_BYTES = 512 << 20
 
 
-def _unpacked(data: bytes, source: str) -> bytes:
-    """The SVG in a gzipped file, read up to :data:`MAX_SVGZ_BYTES`."""
+def _unpacked(data: bytes, source: str, most: int) -> bytes:
+    """The SVG in a gzipped file, read up to :data:`MAX_SVGZ_BYTES` and ``most`` bytes (an
+    SVG over its points budget is refused by :func:`check_svg_budget`)."""
     try:
         with gzip.GzipFile(fileobj=io.BytesIO(data)) as packed:
-            text = packed.read(MAX_SVGZ_BYTES + 1)
+            text = packed.read(min(MAX_SVGZ_BYTES, most) + 1)
     except (OSError, EOFError, zlib.error) as error:
         raise InputError(f"{source} is not a gzipped SVG ({error})") from None
     if len(text) > MAX_SVGZ_BYTES:
@@ -254,15 +269,67 @@ def _unpacked(data: bytes, source: str) -> bytes:
     return text
 
 
-def read_our_svg(path: Path) -> tuple[str, ElementTree.Element]:
-    """The text and root of an SVG file painterly-vec wrote, as it is or gzipped (``.svgz``);
-    :class:`InputError` if not."""
+# An SVG's budget is stroke data's (``max_points``): as many bytes a point (ours writes at most
+# about 80, a one-point stroke with its id and colour), at most an element a point besides
+# the root, layers and the self-drawing SVG's step groups (250 a layer), and the points of
+# its paths, counted in the bytes before any parsing (a parsed element costs about 0.3 KB).
+max_svg_bytes = max_json_bytes
+ELEMENTS_BESIDE_POINTS = 256 * MAX_LAYERS
+# A number of path data starts after one of these (M, C, L, a space, or a sign after them);
+# ids ("s-1-2"), colours, sizes and opacities start after a quote, "#", a letter or a minus
+# after a digit, so they are not counted as points.
+_PATH_LEAD = np.zeros(256, dtype=bool)
+_PATH_LEAD[list(b"MCL ")] = True
+_SIGN = np.zeros(256, dtype=bool)
+_SIGN[list(b"+-")] = True
+_DIGIT = np.zeros(256, dtype=bool)
+_DIGIT[list(b"0123456789.")] = True
+_COUNT_CHUNK = 1 << 23
+
+
+def count_path_points(data: bytes) -> int:
+    """The points of an SVG's path data (half its numbers that follow M, C, L or a space, or
+    a sign after them), counted in its bytes a chunk at a time, without parsing it."""
+    numbers = 0
+    for start in range(0, len(data), _COUNT_CHUNK):
+        head = max(0, start - 2)  # the two bytes before the chunk lead its first number
+        chunk = np.frombuffer(data[head : start + _COUNT_CHUNK], dtype=np.uint8)
+        digit, lead = _DIGIT[chunk], _PATH_LEAD[chunk]
+        led = lead[1:-1] | (_SIGN[chunk[1:-1]] & lead[:-2])
+        numbers += int(np.count_nonzero(digit[2:] & ~digit[1:-1] & led))
+    return numbers // 2
+
+
+def check_svg_budget(data: bytes, source: str, max_points: int) -> None:
+    """:class:`InputError` if an SVG's bytes, elements or path points are more than an SVG
+    of ``max_points`` points holds; counted before it is parsed."""
+    most = max_svg_bytes(max_points)
+    if len(data) > most:
+        raise InputError(f"{source} is more than {most:,} bytes, more than an SVG of "
+                         f"{max_points:,} points takes; ", Setting("max_points"),
+                         " raises the limit")
+    elements = data.count(b"<")
+    if elements > max_points + ELEMENTS_BESIDE_POINTS:
+        raise InputError(f"{source} holds {elements:,} elements, more than the limit of "
+                         f"{max_points + ELEMENTS_BESIDE_POINTS:,} (its points and "
+                         f"{ELEMENTS_BESIDE_POINTS:,}); ", Setting("max_points", str(elements)),
+                         " allows it")
+    check_input_points(count_path_points(data), source, max_points)
+
+
+def read_our_svg(path: Path, max_points: int = DEFAULT_MAX_POINTS
+                 ) -> tuple[bytes, ElementTree.Element]:
+    """The bytes and root of an SVG file painterly-vec wrote, as it is or gzipped (``.svgz``);
+    :class:`InputError` if not, or if it is larger than ``max_points`` points take (its bytes,
+    elements and points counted before it is parsed, see :func:`check_svg_budget`)."""
     source = repr(str(path))
-    data = read_regular_file(Path(path))
+    most = max_svg_bytes(max_points)
+    data = read_regular_file(Path(path), most)
     if Path(path).suffix.lower() == ".svgz":
-        data = _unpacked(data, source)
+        data = _unpacked(data, source, most)
+    check_svg_budget(data, source, max_points)
     try:
-        text = data.decode("utf-8")
+        data.decode("utf-8")
     except UnicodeDecodeError as error:
         raise InputError(f"{source} is not an SVG file ({error})") from None
-    return text, check_our_svg(text, source)
+    return data, check_our_svg(data, source)

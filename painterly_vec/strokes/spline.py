@@ -123,6 +123,16 @@ def packed_beziers(points: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray,
     return out, starts
 
 
+@cache
+def handle_solvers() -> np.ndarray:
+    """The (9, 2, 2) matrices that take a cubic segment's two handles back to the two control
+    points they weigh, by block (``3 min(s, 2) + min(k - s, 3) - 1`` for segment s of k):
+    the handles of segment s depend on control points s + 1 and s + 2 only."""
+    solvers = np.linalg.inv(_blocks()[:_LINEAR, :2, 1:3])
+    solvers.setflags(write=False)
+    return solvers
+
+
 def bezier_matrix(n_points: int) -> np.ndarray:
     """The (3 k + 1) x n matrix mapping n control points to the points of k cubic Beziers.
 
