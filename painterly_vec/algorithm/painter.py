@@ -15,6 +15,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes
 from ..base.seeding import JITTER, keyed_order, keyed_uniform
 from ..formats.images import as_rgb8
 from ..strokes.model import Layer, Painting
@@ -22,7 +23,7 @@ from ..strokes.raster import CairoCanvas, composite
 from ..style import Style, load_style
 from .emphasis import emphasis_map, threshold_scale
 from .jitter import jitter_colors
-from .planner import plan_starts
+from .planner import plan_starts, stroke_bound
 from .reference import Reference, build_reference, distance, to_features
 from .trace import trace_strokes
 from .worksize import WORK_SIZE, scale_layer, work_shape
@@ -39,7 +40,8 @@ LayerCallback = Callable[[int, Layer, Reference], None]
 def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, seed: int = 0,
           work_size: int | None = WORK_SIZE, on_layer: LayerCallback | None = None,
           timings: dict[str, float] | None = None,
-          emphasis: str | Path | np.ndarray | None = None) -> Painting:
+          emphasis: str | Path | np.ndarray | None = None,
+          max_strokes: int = DEFAULT_MAX_STROKES) -> Painting:
     """Paint an image in a style: one layer of curved strokes per brush, largest first.
 
     Parameters
@@ -65,6 +67,10 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         Where fine strokes go (see :mod:`.emphasis`): a grey map over the image,
         white for the most detail (an array, floats as 0..1, or an image file), or "auto" for
         faces and salient regions; the style's ``emphasis`` says how strongly it acts.
+    max_strokes : int
+        The most strokes the painting may make: its grids' cells (a stroke a cell of each
+        layer) are counted first, and a painting that could make more is refused
+        (:class:`~painterly_vec.errors.OptionError`) before anything is painted.
 
     Returns
     -------
@@ -83,6 +89,8 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
     style = load_style(style)
     height, width = source.shape[:2]
     shape = work_shape(height, width, work_size)
+    stroke_bound(shape or (height, width), style.radii, style.grid, style.cell_test,
+                 check_max_strokes(max_strokes))
     scale = None
     if emphasis is not None:
         with _timed(timings, "emphasis"):
@@ -90,7 +98,7 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         scale = threshold_scale(emphasis, style.emphasis, shape or (height, width))
         del emphasis
     if shape is None:
-        return _paint(source, style, seed, on_layer, timings, scale)
+        return _paint(source, style, seed, on_layer, timings, scale, max_strokes)
     small = cv2.resize(source, (shape[1], shape[0]), interpolation=cv2.INTER_AREA)
     del source  # a converted copy (16-bit, grey) would stay held through the painting
     fx, fy = width / shape[1], height / shape[0]
@@ -102,19 +110,21 @@ def paint(image: np.ndarray, style: str | Path | Style = "impressionist", *, see
         if on_layer is not None:
             on_layer(number, layers[-1], reference)
 
-    painting = _paint(small, style, seed, scaled, timings, scale)
+    painting = _paint(small, style, seed, scaled, timings, scale, max_strokes)
     return replace(painting, width=width, height=height, layers=tuple(layers))
 
 
 def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback | None,
-           timings: dict[str, float] | None, scale: np.ndarray | None) -> Painting:
+           timings: dict[str, float] | None, scale: np.ndarray | None,
+           max_strokes: int) -> Painting:
     """:func:`paint` of an image at the size it is painted at."""
     height, width = source.shape[:2]
     layers: list[Layer] = []
     # No enumerate() over the layers: it holds its last item, a whole reference, until the
     # next one is made.
     for _, layer, reference in paint_layers(_references(source, style, timings), style, width,
-                                            height, seed=seed, timings=timings, scale=scale):
+                                            height, seed=seed, timings=timings, scale=scale,
+                                            max_strokes=max_strokes):
         layers.append(layer)
         if on_layer is not None:
             on_layer(len(layers), layer, reference)
@@ -125,7 +135,8 @@ def _paint(source: np.ndarray, style: Style, seed: int, on_layer: LayerCallback 
 def paint_layers(references: Iterable[Reference], style: Style, width: int, height: int, *,
                  seed: int, kept: Sequence[Layer] | None = None,
                  changed: Sequence[np.ndarray | None] | None = None, birth: int = 0,
-                 timings: dict[str, float] | None = None, scale: np.ndarray | None = None
+                 timings: dict[str, float] | None = None, scale: np.ndarray | None = None,
+                 max_strokes: int = DEFAULT_MAX_STROKES
                  ) -> Iterator[tuple[Layer | None, Layer, Reference]]:
     """The paper's layer loop, largest brush first: per layer, ``(kept, new, reference)``.
 
@@ -133,8 +144,10 @@ def paint_layers(references: Iterable[Reference], style: Style, width: int, heig
     above, then that layer's ``kept`` strokes (a video frame's carried ones), drawn first.
     ``changed`` (per layer; None: everywhere) limits new strokes to where the video changed,
     except on bare canvas, which is always painted. ``birth`` is or-ed into the new strokes' ids.
-    ``scale`` (H x W) multiplies the threshold per cell (an emphasis map's).
+    ``scale`` (H x W) multiplies the threshold per cell (an emphasis map's). New strokes that
+    could be more than ``max_strokes`` are refused before any layer is painted.
     """
+    stroke_bound((height, width), style.radii, style.grid, style.cell_test, max_strokes)
     canvas = guide_canvas(width, height)
     number = 0
     for reference in references:  # not enumerate(): see paint()

@@ -22,9 +22,12 @@ Either test may take a threshold ``scale`` per pixel (an emphasis map's, see
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..errors import OptionError, Setting
 
 _CHUNK = 16384
 
@@ -76,6 +79,22 @@ def cell_count(shape: tuple[int, int], radius: float, grid_factor: float,
         return len(_author_centres(shape[0], step)) * len(_author_centres(shape[1], step))
     grid = Grid.for_layer(shape, radius, grid_factor)
     return grid.rows * grid.cols
+
+
+def stroke_bound(shape: tuple[int, int], radii: Sequence[float], grid_factor: float,
+                 cell_test: str, max_strokes: int) -> int:
+    """The most strokes layers of these brushes can make on an image of ``shape`` (a stroke
+    a cell of each layer's grid); :class:`OptionError` if that is more than ``max_strokes``,
+    before anything is painted."""
+    bound = sum(cell_count(shape, radius, grid_factor, cell_test) for radius in radii)
+    if bound > max_strokes:
+        brushes = ", ".join(f"{radius:g}" for radius in radii)
+        raise OptionError(f"painting {shape[1]} x {shape[0]} pixels with brushes of radius "
+                          f"{brushes} may make {bound:,} strokes (one a cell of each layer's "
+                          f"grid), more than the limit of {max_strokes:,}; ",
+                          Setting("max_strokes", str(bound)), " allows it, or a smaller "
+                          "working size or larger brushes")
+    return bound
 
 
 def area_errors(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes
 from ..base.seeding import SEED_RANGE, parse_seed
 from ..errors import OptionError, Setting, shown
 from ..style import Style, load_style, resolve_style
@@ -47,6 +48,9 @@ class PaintSettings:
     strokes : int or None
         A stroke budget: paint about this many strokes, choosing the threshold and working
         size (see :mod:`.budget`).
+    max_strokes : int
+        A bound: a painting that could make more strokes (a stroke a cell of each layer's
+        grid, at the working size) is refused before it is painted.
 
     Examples
     --------
@@ -64,6 +68,7 @@ class PaintSettings:
     work_size: int | None = WORK_SIZE
     emphasis: str | Path | None = None
     strokes: int | None = None
+    max_strokes: int = DEFAULT_MAX_STROKES
 
     def __post_init__(self) -> None:
         if isinstance(self.style, str | Path):  # a built-in name or a TOML file
@@ -87,12 +92,14 @@ class PaintSettings:
                                          or self.strokes < 1):
             raise OptionError(Setting("strokes", shown(self.strokes)),
                               " must be a whole number of at least 1")
+        check_max_strokes(self.max_strokes)
 
     @classmethod
     def parse(cls, style: str | Path | Style = "impressionist",
               assignments: tuple[str, ...] | str = (),
               *, seed: int | str = 0, work_size: int | None = WORK_SIZE,
-              emphasis: str | Path | None = None, strokes: int | None = None) -> PaintSettings:
+              emphasis: str | Path | None = None, strokes: int | None = None,
+              max_strokes: int = DEFAULT_MAX_STROKES) -> PaintSettings:
         """Settings from what a person typed: a style name or file with its ``--set``
         assignments, a seed as text or a number, and the rest as the options give them.
 
@@ -104,7 +111,7 @@ class PaintSettings:
             ``key=value`` overrides of the style, as ``--set`` takes them (or one).
         seed : int or str
             A whole number in 0 .. 2^64 - 1, as text ("42", "1_000") or a number.
-        work_size, emphasis, strokes
+        work_size, emphasis, strokes, max_strokes
             As the class takes them.
 
         Returns
@@ -119,7 +126,8 @@ class PaintSettings:
             number = parse_seed(str(seed))
         except OptionError:
             raise OptionError(Setting("seed", shown(seed)), _SEED_FORM) from None
-        return cls(resolve_style(style, assignments), number, work_size, emphasis, strokes)
+        return cls(resolve_style(style, assignments), number, work_size, emphasis, strokes,
+                   max_strokes)
 
     def work_shape(self, height: int, width: int,
                    budget: Budget | None = None) -> tuple[int, int] | None:
@@ -196,7 +204,8 @@ class PaintSettings:
         where = self.emphasis if emphasis is None else emphasis
         if self.strokes is None:
             return paint(image, self.style, seed=self.seed, work_size=self.work_size,
-                         on_layer=on_layer, timings=timings, emphasis=where), None
+                         on_layer=on_layer, timings=timings, emphasis=where,
+                         max_strokes=self.max_strokes), None
         from .budget import paint_to_budget
 
         painting, budget = paint_to_budget(image, self.style, self.strokes, seed=self.seed,

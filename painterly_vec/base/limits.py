@@ -9,6 +9,9 @@
   (``plot.passes.fill_point_count``).
 * Stroke points: ``render`` takes stroke data of at most ``max_points`` points (10 million by
   default), counted in the file's text before it is parsed (:func:`count_json_points`).
+* Strokes: a painting has at most ``max_strokes`` strokes (2 million by default), bounded
+  before it is painted: a layer makes at most a stroke a cell of its grid
+  (``algorithm.planner.stroke_bound``).
 * Nesting: files are read without recursion deeper than Python's limit; a deeper file is
   refused as nested too deeply (see :func:`nested_too_deeply`).
 * Brush radii: what cannot be seen is not drawn. A stroke that reaches every point of its
@@ -42,6 +45,10 @@ MAX_FILL_PASSES = 1000
 MAX_PLOT_POINTS = 20_000_000
 # Stroke data: about 9 s and 0.6 GB a million points to PNG here (README, "Limits").
 DEFAULT_MAX_POINTS = 10_000_000
+# Strokes a painting may make, bounded by its grids before it is painted: the built-in styles
+# make at most 1.25 million (pointillist, 1000 x 1000 pixels); a stroke holds its points
+# (16 bytes each) and about 20 bytes of its own, and its SVG about 35 bytes a point.
+DEFAULT_MAX_STROKES = 2_000_000
 # What may follow a list's "[" when the list does not hold a number first: a point does.
 _NOT_A_POINT = (b"[[", b"[{", b"[]", b'["', b"[t", b"[f", b"[n")
 
@@ -152,6 +159,14 @@ def check_max_points(value: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise OptionError(Setting("max_points", repr(value)),
                           " must be a whole number of points, 1 or more")
+    return value
+
+
+def check_max_strokes(value: int) -> int:
+    """``max_strokes``: a whole number of strokes, 1 or more."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise OptionError(Setting("max_strokes", repr(value)),
+                          " must be a whole number of strokes, 1 or more")
     return value
 
 

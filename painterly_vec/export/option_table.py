@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..algorithm.worksize import WORK_SIZE, parse_work_size
+from ..base.limits import DEFAULT_MAX_STROKES
 from ..base.seeding import parse_seed
 from ..errors import OptionError, shown
 from ..plot.pens import DEFAULT_PEN_MM, DEFAULT_SPEED, MAX_SPEED
@@ -103,6 +104,10 @@ OPTIONS = (
     Option("strokes", "a stroke budget: paint about N strokes (within 10%), choosing the "
            "threshold (and, if it must, a smaller working size)", kind="integer",
            metavar="N", group="paint", read=_count),
+    Option("max_strokes", "refuse a painting that could make more than N strokes (a stroke a "
+           "cell of each layer's grid, counted before painting; default "
+           f"{DEFAULT_MAX_STROKES:,})", kind="integer", metavar="N", group="paint",
+           read=_count, default=DEFAULT_MAX_STROKES),
     Option("size", "print the longer side this long, e.g. 200mm or 8in", metavar="LENGTH",
            group="print", example="e.g. 200mm"),
     Option("width", "print this wide (alone, keeps the aspect; with --height, the page)",

@@ -51,6 +51,7 @@ from ..algorithm.painter import paint_layers
 from ..algorithm.reference import Reference, build_reference, distance
 from ..algorithm.settings import check_no_budget
 from ..algorithm.worksize import WORK_SIZE, check_work_size, to_photo, work_shape
+from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes
 from ..errors import InputError, OptionError, Setting, shown
 from ..formats.images import as_rgb8
 from ..strokes.model import Layer, Painting
@@ -152,13 +153,17 @@ class VideoPainter:
     emphasis : "auto", path or ndarray, optional
         Where fine strokes go: one map for every frame (an array or an image file, fitted to
         the frames), or "auto" to find it in each frame, averaged over time.
+    max_strokes : int
+        The most new strokes a frame may make (see :func:`painterly_vec.paint`): a frame
+        size that could make more is refused before it is painted.
     """
 
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
                  coherence: str = "flow", keyframe_every: int | None = None,
                  state: VideoState | None = None, detect_cuts: bool = True,
                  work_size: int | None = WORK_SIZE,
-                 emphasis: str | Path | np.ndarray | None = None) -> None:
+                 emphasis: str | Path | np.ndarray | None = None,
+                 max_strokes: int = DEFAULT_MAX_STROKES) -> None:
         check_coherence(coherence)
         check_at_least("keyframe_every", keyframe_every, 1)
         check_work_size(work_size)
@@ -172,6 +177,7 @@ class VideoPainter:
         self.state = state or VideoState()
         self._previous_steady: list[Reference] | None = None
         self.emphasis = emphasis
+        self.max_strokes = check_max_strokes(max_strokes)  # new strokes a frame may make
         self._fixed_map: np.ndarray | None = None
 
     @classmethod
@@ -195,7 +201,7 @@ class VideoPainter:
         """
         check_no_budget(paint, "a video")
         return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
-                   emphasis=paint.emphasis, **video)
+                   emphasis=paint.emphasis, max_strokes=paint.max_strokes, **video)
 
     def step(self, frame: np.ndarray, *, render: bool = True) -> PaintedFrame:
         """Paint the next frame (H x W x 3 uint8 RGB; other image types are converted).
@@ -385,7 +391,8 @@ class VideoPainter:
         layers, births = [], []
         for (old, new, _), calm in zip(paint_layers(
                 references, self.style, width, height, seed=self.seed, kept=kept,
-                changed=changed, birth=self.state.frame << 32, scale=scale), steady,
+                changed=changed, birth=self.state.frame << 32, scale=scale,
+                max_strokes=self.max_strokes), steady,
                 strict=True):
             layers.append(new if old is None else Layer.concatenate([old, new]))
             births.append(mismatch(new, calm))
