@@ -22,6 +22,7 @@ import json
 import math
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from itertools import chain
 from pathlib import Path
 
@@ -71,16 +72,36 @@ def painting_to_dict(painting: Painting, *, size: tuple[str, str] | None = None)
 
 def painting_to_json(painting: Painting, *, size: tuple[str, str] | None = None) -> str:
     """The painting as JSON text: one line per stroke, so that diffs and editors stay readable."""
-    data = painting_to_dict(painting, size=size)
-    layers = data.pop("layers")
-    head = json.dumps(data)[:-1]
-    parts = []
-    for layer in layers:
-        # One encoder call per layer, then a line per stroke.
-        strokes = json.dumps(layer.pop("strokes"), separators=(",", ":"))[1:-1]
-        strokes = strokes.replace('},{"points"', '},\n{"points"')
-        parts.append(f'{json.dumps(layer)[:-1]}, "strokes": [\n{strokes}\n]}}')
-    return f'{head}, "layers": [\n' + ",\n".join(parts) + "\n]}\n"
+    data = painting_to_dict(replace(painting, layers=()), size=size)
+    del data["layers"]
+    # One join of every piece at the end: the text is made once, not copied layer by layer.
+    pieces = [json.dumps(data)[:-1], ', "layers": [\n']
+    for number, layer in enumerate(painting.layers):
+        shared = json.dumps({"radius": layer.radius, "opacity": layer.opacity})[:-1]
+        pieces += [",\n" if number else "", shared, ', "strokes": [\n']
+        for start in range(0, len(layer), _JSON_CHUNK):
+            pieces += [",\n" if start else "", _strokes_text(layer, start)]
+        pieces.append("\n]}")
+    pieces.append("\n]}\n")
+    return "".join(pieces)
+
+
+# Strokes made into Python lists at a time: a point as lists and floats takes about 200 bytes
+# (a layer at once held 779 MB for the 3.57 million points of 262,144 strokes), its text 38.
+_JSON_CHUNK = 8192
+
+
+def _strokes_text(layer: Layer, start: int) -> str:
+    """The lines of strokes ``start`` to ``start + _JSON_CHUNK`` of a layer, one encoder call
+    for them all, without the newline after the last."""
+    offsets = layer.offsets[start : start + _JSON_CHUNK + 1]
+    points = layer.points[offsets[0] : offsets[-1]].tolist()
+    bounds = (offsets - offsets[0]).tolist()
+    colors = [hex_color(c) for c in layer.colors[start : start + _JSON_CHUNK].tolist()]
+    strokes = [{"points": points[a:b], "color": color}
+               for a, b, color in zip(bounds[:-1], bounds[1:], colors, strict=True)]
+    text = json.dumps(strokes, separators=(",", ":"))[1:-1]
+    return text.replace('},{"points"', '},\n{"points"')
 
 
 def _color(value, where: str) -> tuple[int, int, int]:

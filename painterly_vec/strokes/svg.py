@@ -205,8 +205,8 @@ def layer_text(layer: Layer, number: int, prefix: str = "") -> str:
                                prefix)
         if block is None:
             return "".join(element + "\n" for element in layer_markup(layer, number, prefix))
-        blocks.append(block)
-    return b"".join(blocks).decode("ascii")
+        blocks.append(block.decode("ascii"))  # each block's bytes freed as it is made
+    return "".join(blocks)
 
 
 _ESCAPES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;", "\n": "&#10;",
@@ -295,13 +295,12 @@ def layer_group(layer: Layer, number: int,
                 strokes: Callable[[Layer, int], str] | None = None, prefix: str = "") -> str:
     """A layer's ``<g>`` element with its strokes (their text by ``strokes``, by default
     :func:`layer_text`), as :func:`painting_to_svg` writes it; every id after ``prefix``."""
-    parts = [f"<g {attributes_text(layer_attributes(layer, number, prefix))}>"]
-    if len(layer):
-        text = (strokes(layer, number) if strokes is not None
-                else layer_text(layer, number, prefix))
-        parts.append(text[:-1])  # the last newline: the join's
-    parts.append("</g>")
-    return "\n".join(parts)
+    opening = f"<g {attributes_text(layer_attributes(layer, number, prefix))}>\n"
+    if not len(layer):
+        return opening + "</g>"
+    text = strokes(layer, number) if strokes is not None else layer_text(layer, number, prefix)
+    # The strokes' text ends in its newline: joined as it is, not copied without it.
+    return "".join([opening, text, "</g>"])
 
 
 def painting_to_svg(painting: Painting, *, width: str | None = None, height: str | None = None,
@@ -321,8 +320,8 @@ def painting_to_svg(painting: Painting, *, width: str | None = None, height: str
             raise ValueError("a style sheet in SVG may not hold '<' or '&'")
         parts.append(f"<style>{css}</style>")
     parts += painting_groups(painting, background=background, strokes=strokes)
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
+    parts += ["</svg>", ""]  # the last newline by the join: the text is made once
+    return "\n".join(parts)
 
 
 def painting_groups(painting: Painting, *, background: bool = True,
