@@ -106,3 +106,29 @@ def test_a_video_frame_is_held_to_the_bound_of_its_settings():
         painter.step(np.zeros((48, 64, 3), np.uint8))
     assert VideoPainter.from_settings(pv.PaintSettings("impressionist")).step(
         np.zeros((48, 64, 3), np.uint8)).painting.stroke_count > 0
+
+
+@pytest.mark.slow
+def test_the_text_of_many_strokes_is_made_without_copies_of_it_or_a_list_a_point():
+    """A point as Python lists and floats took about 200 bytes while stroke data was written
+    (5.8 times its text), and the SVG's text was copied three times over."""
+    import tracemalloc
+
+    from painterly_vec.formats.strokes_json import painting_to_json
+
+    image = np.random.default_rng(2).integers(0, 256, (160, 160, 3), dtype=np.uint8)
+    style = load_style("impressionist").with_overrides({"radii": [0.25], "threshold": 0})
+    painting = pv.paint(image, style)
+    assert painting.stroke_count > 20_000
+    # Before: 5.7 and 3.0 times the text (the SVG's over a few layers: each block of 8,192
+    # strokes is formatted in about 40 MB of arrays, whatever the painting's size).
+    layered = pv.Painting(painting.width, painting.height, painting.canvas,
+                          painting.layers * 6)
+    for write, most in ((pv.Painting.to_svg, 2.5), (painting_to_json, 3.5)):
+        tracemalloc.start()
+        try:
+            text = write(layered)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert peak < most * len(text), (write, peak / len(text))
