@@ -178,3 +178,12 @@ def test_render_takes_sigterm_at_once_while_cairo_draws_a_long_stroke(tmp_path):
     finally:
         run.kill()
         run.wait()
+
+
+def test_a_paintings_svg_of_a_size_no_page_takes_is_refused_in_one_line(tmp_path):
+    _, text = painting_svg([4] * 10)
+    (tmp_path / "tiny.svg").write_text(text.replace('width="512" height="512"',
+                                                    'width="0.0001in" height="0.0001in"'))
+    [result] = run_limited([["render", str(tmp_path / "tiny.svg"), "-o",
+                             str(tmp_path / "a.png")]], tmp_path)
+    assert_one_line_error(result, 1, "has no usable size ('0.0001in' x '0.0001in')")

@@ -159,10 +159,15 @@ def render_svg_file(source: Path, target: Path, *, dpi: float | None = None,
     text, root = read_our_svg(Path(source), max_points)
     read = painting_from_svg(root, repr(str(source)))
     if read is not None:
-        painting, size = read
+        painting, (width, height) = read
         del text, root
-        _draw(painting, size, Path(target), OutputOptions(page=PageOptions(dpi=dpi),
-                                                          max_pixels=max_pixels), 0, None)
+        try:  # the SVG's own size, which the page check above read with exponents too
+            page = PageOptions.parse(width=width, height=height, dpi=dpi)
+        except OptionError:
+            raise InputError(f"{str(source)!r} has no usable size ({width!r} x "
+                             f"{height!r})") from None
+        _draw(painting, None, Path(target), OutputOptions(page=page, max_pixels=max_pixels),
+              0, None)
         return
     _check_drawn(root, source)
     suffix = Path(target).suffix.lower()
