@@ -80,3 +80,28 @@ def wait_until(condition, timeout: float = 20.0, step: float = 0.05):
             return value
         time.sleep(step)
     raise AssertionError(f"not within {timeout} s: {condition}")
+
+
+# A painting slow enough to be cancelled half way, yet light for the page: astronaut at every
+# pixel with 225 brushes from radius 8 to 5.7 (about 9 s), of which only the first paints
+# (4,225 strokes); its grids' cells (1.6 million) stay within the stroke bound.
+BRUSHES = 225
+LONG = {"radii": ", ".join(f"{8 - i / 96:g}" for i in range(BRUSHES)), "threshold": "100000"}
+
+
+def set_field(page, name: str, value: str) -> None:
+    """A control changed as a person changes it: a new value, then its change event (set
+    from a script: Playwright's fill waits for frames, which a painting's layers delay)."""
+    page.evaluate("([id, value]) => { const input = document.getElementById(id); "
+                  "input.value = value; input.dispatchEvent(new Event('change', "
+                  "{bubbles: true})); }", [f"field-{name}", value])
+
+
+def start_a_long_painting(page, timeout: float = 20.0) -> None:
+    """The full-size astronaut with the slow settings, its first layer arrived."""
+    page.select_option("#example", "astronaut")
+    page.fill("#work-size", "full")
+    for name, value in LONG.items():
+        set_field(page, name, value)
+    page.click("#open-example")
+    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1, timeout=timeout)

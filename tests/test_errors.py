@@ -101,7 +101,7 @@ def test_a_file_or_value_named_as_a_setting_keeps_its_name(tmp_path):
 
 def test_a_failed_batch_image_is_shown_with_flags(capsys):
     error = InputError("input 'max_pixels.png' is big; ", Setting("max_pixels", "9"), " allows it")
-    progress = _Progress(1, show=False)
+    progress = _Progress(1, quiet=True)
     progress(ImageResult(Path("max_pixels.png"), "failed", error=str(error),
                          error_parts=error.parts))
     progress(ImageResult(Path("b.png"), "failed", error="b.png: cannot write 'b.svg'"))

@@ -51,6 +51,14 @@ def test_the_library_refuses_before_painting():
         pv.PaintSettings(max_strokes=0)
 
 
+def test_many_brushes_are_named_by_their_range_in_the_refusal():
+    radii = [8 - i / 32 for i in range(225)]
+    with pytest.raises(OptionError) as refused:
+        stroke_bound((512, 512), radii, 1.0, "author", 2_000_000)
+    assert "brushes of radius 8 to 1 (225 brushes) may make" in str(refused.value)
+    assert len(str(refused.value)) < 300
+
+
 def test_paint_and_batch_refuse_in_one_line_before_painting(tmp_path):
     """The issue's case made 262,144 strokes at 1.25 GB; over a bound given, it is refused in
     a moment, in a child under 2 GB."""

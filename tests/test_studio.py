@@ -20,7 +20,15 @@ from painterly_vec.cli import main
 from painterly_vec.style import Style, style_fields
 
 from .conftest import small_photo
-from .studio_harness import CHROMIUM, chromium, studio_server, wait_until
+from .studio_harness import (
+    BRUSHES,
+    CHROMIUM,
+    chromium,
+    set_field,
+    start_a_long_painting,
+    studio_server,
+    wait_until,
+)
 from .test_hostile import png_claiming
 
 pytest.importorskip("starlette")
@@ -31,10 +39,6 @@ if not Path(CHROMIUM).exists():
     pytest.skip("chromium is not installed", allow_module_level=True)
 
 SVG = "{http://www.w3.org/2000/svg}"
-# A painting slow enough to be cancelled half way, yet light for the page: astronaut at every
-# pixel with 225 brushes (about 9 s), of which only the first paints (4,225 strokes).
-BRUSHES = 225
-LONG = {"radii": ", ".join(f"{8 - i / 32:g}" for i in range(BRUSHES)), "threshold": "100000"}
 
 
 @pytest.fixture(scope="module")
@@ -85,14 +89,6 @@ def status(server: str) -> dict:
 
 def painted(page, timeout: float = 30_000) -> None:
     page.wait_for_selector("#painting[data-state=done]", state="attached", timeout=timeout)
-
-
-def set_field(page, name: str, value: str) -> None:
-    """A control changed as a person changes it: a new value, then its change event (set
-    from a script: Playwright's fill waits for frames, which a painting's layers delay)."""
-    page.evaluate("([id, value]) => { const input = document.getElementById(id); "
-                  "input.value = value; input.dispatchEvent(new Event('change', "
-                  "{bubbles: true})); }", [f"field-{name}", value])
 
 
 def test_the_page_loads_offline_with_a_control_per_style_field(browser, server):
@@ -155,16 +151,6 @@ def test_an_upload_paints_and_its_layers_arrive_in_order(page, photo, tmp_path):
                           f"#canvas) > *')).map(s => {list(keys)}.map(k => s.getAttribute(k)))")
     strokes = [[e.get(k) for k in keys] for g in root.findall(f"{SVG}g")[1:] for e in g]
     assert shown == strokes and len(strokes) > 100
-
-
-def start_a_long_painting(page) -> None:
-    """The full-size astronaut with the slow settings, its first layer arrived."""
-    page.select_option("#example", "astronaut")
-    page.fill("#work-size", "full")
-    for name, value in LONG.items():
-        set_field(page, name, value)
-    page.click("#open-example")
-    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1)
 
 
 def test_a_changed_control_repaints_and_cancels_the_painting_under_way(page, server):

@@ -12,7 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from .studio_harness import CHROMIUM, chromium, studio_server, wait_until
+from .studio_harness import (
+    CHROMIUM,
+    chromium,
+    start_a_long_painting,
+    studio_server,
+    wait_until,
+)
 
 pytest.importorskip("starlette")
 pytest.importorskip("playwright")
@@ -21,9 +27,6 @@ if not Path(CHROMIUM).exists():
         raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
     pytest.skip("chromium is not installed", allow_module_level=True)
 
-# astronaut at every pixel with 225 brushes, of which only the first paints: about 9 s of
-# layers that each send little (as tests/test_studio.py's long painting).
-LONG = {"radii": ", ".join(f"{8 - i / 32:g}" for i in range(225)), "threshold": "100000"}
 
 
 @pytest.fixture(scope="module")
@@ -43,24 +46,9 @@ def open_page(browser, url: str):
     return page
 
 
-def set_field(page, name: str, value: str) -> None:
-    page.evaluate("([id, value]) => { const input = document.getElementById(id); "
-                  "input.value = value; input.dispatchEvent(new Event('change', "
-                  "{bubbles: true})); }", [f"field-{name}", value])
-
-
 def open_example(page, name: str) -> None:
     page.select_option("#example", name)
     page.click("#open-example")
-
-
-def start_a_long_painting(page) -> None:
-    page.select_option("#example", "astronaut")
-    page.fill("#work-size", "full")
-    for name, value in LONG.items():
-        set_field(page, name, value)
-    page.click("#open-example")
-    wait_until(lambda: page.evaluate("studio.arrived.length") >= 1, timeout=60)
 
 
 def recent(url: str) -> list[dict]:
@@ -90,7 +78,7 @@ def test_an_expressionist_astronaut_is_painted_to_done(browser):
 def test_a_stream_that_stops_sending_is_told_until_it_sends_again(browser):
     with studio_server() as (url, process):
         page = open_page(browser, url)
-        start_a_long_painting(page)
+        start_a_long_painting(page, timeout=60)
         process.send_signal(signal.SIGSTOP)  # the server sends nothing, the stream held open
         try:
             page.wait_for_selector("#message.error", state="visible", timeout=60_000)
@@ -108,7 +96,7 @@ def test_a_stream_that_stops_sending_is_told_until_it_sends_again(browser):
 def test_a_stream_broken_off_is_told_and_not_left_painting(browser):
     with studio_server() as (url, process):
         page = open_page(browser, url)
-        start_a_long_painting(page)
+        start_a_long_painting(page, timeout=60)
         process.kill()  # the server gone in the middle of a painting
         page.wait_for_selector("#painting[data-state=error]", state="attached", timeout=60_000)
         assert "the studio's stream broke off" in page.inner_text("#message")

@@ -88,7 +88,8 @@ def stroke_bound(shape: tuple[int, int], radii: Sequence[float], grid_factor: fl
     before anything is painted."""
     bound = sum(cell_count(shape, radius, grid_factor, cell_test) for radius in radii)
     if bound > max_strokes:
-        brushes = ", ".join(f"{radius:g}" for radius in radii)
+        brushes = (", ".join(f"{radius:g}" for radius in radii) if len(radii) <= 6 else
+                   f"{max(radii):g} to {min(radii):g} ({len(radii)} brushes)")  # one line
         raise OptionError(f"painting {shape[1]} x {shape[0]} pixels with brushes of radius "
                           f"{brushes} may make {bound:,} strokes (one a cell of each layer's "
                           f"grid), more than the limit of {max_strokes:,}; ",
