@@ -83,7 +83,7 @@ def test_each_codec_encodes_from_its_least_size_in_a_child(tmp_path):
     for argv, result, words in zip(runs, run_limited(runs, tmp_path, timeout=300), expected,
                                    strict=True):
         if words is None:
-            assert result["code"] == 0, (argv, result)
+            assert result["code"] == 0, (argv, result["stderr"])
             assert Path(argv[3]).stat().st_size > 0
         else:
             assert_one_line_error(result, 2, words)
