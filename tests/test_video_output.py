@@ -4,6 +4,7 @@ playing every MP4 and WebM we write."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 from pathlib import Path
@@ -15,6 +16,7 @@ import pytest
 from scipy.signal import correlate
 
 from painterly_vec.cli import main
+from painterly_vec.formats.video_output import VideoOutput
 
 from .clips import (
     SAMPLE_RATE,
@@ -309,3 +311,22 @@ def test_a_preset_on_a_codec_without_presets_is_refused(clip, tmp_path):
     [result] = run_limited([["video", str(clip), "-o", str(tmp_path / "out.mkv"), "--preset",
                              "fast"]], tmp_path)
     assert_one_line_error(result, 2, "--preset fast does not apply to ffv1, which has no presets")
+
+
+@pytest.mark.slow
+def test_the_same_frames_at_the_same_times_encode_to_the_same_bytes(tmp_path):
+    """x264's AVX-512 code gave other bytes for about one encode in 20 to 40 of the same frames
+    (the flake of the test above, which checks its frames and times the same)."""
+    with av.open(str(make_clip(tmp_path / "clip.mp4", size=(318, 238)))) as source:
+        stream = source.streams.video[0]
+        frames = [(frame.to_ndarray(format="rgb24"), frame.pts)
+                  for frame in source.decode(stream)]
+        rate, time_base = stream.average_rate, stream.time_base
+    digests = set()
+    for _ in range(60):
+        with VideoOutput(tmp_path / "out.mp4", rate, (318, 238), time_base=time_base) as video:
+            for rgb, time in frames:
+                video.write(rgb, time)
+            video.finish()
+        digests.add(hashlib.sha256((tmp_path / "out.mp4").read_bytes()).hexdigest())
+    assert len(digests) == 1

@@ -10,6 +10,8 @@ never depend on the machine's core count.
 
 from __future__ import annotations
 
+import contextlib
+import importlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -19,6 +21,25 @@ from ..errors import OptionError, Setting
 
 # Threads of every encoder, whatever the machine: an encoder's bytes may depend on them.
 ENCODER_THREADS = 2
+
+
+def cpu_has(feature: str) -> bool:
+    """Whether this machine's CPU has ``feature`` ("AVX512F"), as numpy found at its import
+    (False where numpy does not say)."""
+    for module in ("numpy._core._multiarray_umath", "numpy.core._multiarray_umath"):
+        with contextlib.suppress(ImportError):
+            features = getattr(importlib.import_module(module), "__cpu_features__", {})
+            return bool(features.get(feature, False))
+    return False
+
+
+# x264's AVX-512 code makes bytes that vary from one encode of the same frames to the next,
+# one in 20 to 40 at 96 x 64 and 318 x 238, on one thread or two, loaded or not (a sequence
+# that repeats from process to process: it follows the memory x264 is handed, not the clock).
+# With AVX-512 left out, or its macroblock tree off, 1,000 of 1,000 agree; the tree saves 30
+# to 55 % of the bytes, so x264 is kept to AVX2, which every CPU with AVX-512 has: the bytes
+# it makes on a CPU without.
+X264_CPU = {"x264-params": "asm=AVX2"} if cpu_has("AVX512F") else {}
 
 
 @dataclass(frozen=True)
@@ -75,7 +96,7 @@ CODECS = {codec.name: codec for codec in (
     # quality, twice as fast (27 frames a second at 1080p here: bench/bench_encode.py); at
     # crf 15 a painted 320 x 240 clip's grey levels are 1.7 from its PNG frames at 0.3 bits a
     # pixel (docs/video.md).
-    Codec("h264", "libx264", "yuv420p", (0, 51, 15), _X26X_PRESETS, "veryfast"),
+    Codec("h264", "libx264", "yuv420p", (0, 51, 15), _X26X_PRESETS, "veryfast", X264_CPU),
     # x265 corrupts its memory and aborts the process (on any thread count, as it frees it)
     # at many sizes under its 64-pixel block: 33 to 40 wide and 15 to 31 high; every size
     # tried from 64 x 64 up encodes.
