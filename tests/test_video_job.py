@@ -403,18 +403,21 @@ def test_a_video_with_an_undecodable_frame_is_not_evenly_timed(tmp_path):
     assert skipped == [12] and not source.evenly_timed
 
 
-def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize("damage", [
+    lambda chunk: chunk[: len(chunk) // 2],
+    lambda chunk: b"",  # no video at all: FFmpeg would not open these (a traceback)
+    lambda chunk: b"not a chunk" * 100,
+], ids=["cut short", "empty", "other bytes"])
+def test_a_damaged_segment_stops_the_resume_with_one_line(clip, tmp_path, monkeypatch, damage):
     stop_after_the_first_segment(monkeypatch)  # its 8 frames and 8 more to fade over
     out = tmp_path / "v.mkv"
     args = ["video", str(clip), "-o", str(out), "--segment", "8", "--workers", "1", "-q"]
     assert main(args) == 130
     monkeypatch.undo()
     chunk = tmp_path / ".v.mkv.parts" / "segment_00000.nut"
-    chunk.write_bytes(chunk.read_bytes()[: chunk.stat().st_size // 2])
-    capsys.readouterr()
-    assert main([*args, "--resume"]) == 1
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "segment 1 of the job is damaged" in err
+    chunk.write_bytes(damage(chunk.read_bytes()))
+    [result] = run_limited([[*args, "--resume"]], tmp_path)
+    assert_one_line_error(result, 1, "segment 1 of the job is damaged")
     assert not out.exists()
 
 

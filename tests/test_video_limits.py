@@ -177,6 +177,8 @@ def test_a_segment_that_fails_before_any_finished_takes_the_parts_away(tmp_path,
 @pytest.mark.parametrize(("change", "words"), [
     ({"timeline": {"rate": "0"}}, "its rate is 0 and its time base 1/25; both must be above 0"),
     ({"timeline": {"times": [0, 2, 1]}}, "its frames' times are not in order from 0"),
+    ({"timeline": {"rate": "1e400"}}, "is beyond FFmpeg's fractions"),
+    ({"timeline": {"time_base": "1/4294967296"}}, "is beyond FFmpeg's fractions"),
     ({"segments": [{"start": 3}]}, "its segment 1 is out of order"),
     ({"items": []}, "its size or frame numbers are out of range"),
     ({"size": [100000, 100000]}, "its size or frame numbers are out of range"),

@@ -198,8 +198,12 @@ def decodable_frames(path: Path) -> int:
 
 
 def read_frames(path: Path) -> av.container.InputContainer:
-    """A lossless chunk opened to decode its frames (see :func:`chunk_frames`)."""
-    return av.open(str(path))
+    """A lossless chunk opened to decode its frames (see :func:`chunk_frames`); a
+    :class:`VideoError` for a file that is not a video."""
+    try:
+        return av.open(str(path))
+    except (av.FFmpegError, OSError) as error:
+        raise VideoError(f"cannot read {str(path)!r}: {error}") from None
 
 
 def chunk_frames(container: av.container.InputContainer) -> Iterator[np.ndarray]:

@@ -135,9 +135,14 @@ class Encoder:
     def _read(self, segment: Segment, first: int) -> list[np.ndarray]:
         """The block of a segment's chunk from its frame ``first`` (counted in the segment),
         RGB, without the chunk's padding. In the decoder thread, block after block."""
+        damaged = VideoError(f"segment {segment.index + 1} of the job is damaged; paint it "
+                             "again without ", Setting("resume"))
         if first == 0:
             self._close_chunk()
-            container = read_frames(chunk_path(self.job.parts, segment))
+            try:  # a chunk of nothing, or of other bytes, is no video at all
+                container = read_frames(chunk_path(self.job.parts, segment))
+            except VideoError:
+                raise damaged from None
             self._reading = (segment, container, chunk_frames(container))
         assert self._reading is not None and self._reading[0] == segment
         frames = self._reading[2]
@@ -146,8 +151,7 @@ class Encoder:
         for _ in range(count):
             rgb = next(frames, None)
             if rgb is None or rgb.shape[:2] != (self.height, self.width):
-                raise VideoError(f"segment {segment.index + 1} of the job is damaged; paint it "
-                                 "again without ", Setting("resume"))
+                raise damaged
             block.append(rgb)
         if first + count == segment.stop - segment.start:
             self._close_chunk()

@@ -50,6 +50,11 @@ class Timeline:
         if timeline.rate <= 0 or timeline.time_base <= 0:
             raise ValueError(f"its rate is {timeline.rate} and its time base "
                              f"{timeline.time_base}; both must be above 0")
+        # FFmpeg holds each as a fraction of 32-bit integers (a plan says so of its input's).
+        if max(abs(part) for value in (timeline.rate, timeline.time_base)
+               for part in value.as_integer_ratio()) >= 1 << 31:
+            raise ValueError(f"its rate {str(timeline.rate)[:20]} or time base "
+                             f"{str(timeline.time_base)[:20]} is beyond FFmpeg's fractions")
         times = np.asarray(timeline.times, np.int64)
         if (len(times) and times[0] != 0) or np.any(np.diff(times) < 0) or not math.isfinite(
                 timeline.start):
