@@ -403,6 +403,35 @@ def test_a_video_with_an_undecodable_frame_is_not_evenly_timed(tmp_path):
     assert skipped == [12] and not source.evenly_timed
 
 
+def test_a_resume_takes_away_what_a_killed_run_left_half_written(clip, tmp_path, monkeypatch):
+    """kill -9 of the client (its workers end with it) leaves each file being written as its
+    temporary: a chunk in the parts folder (as large as its frames), a frame in --svg-dir.
+    Every resume left more of them."""
+    stop_after_the_first_segment(monkeypatch)
+    out, svg = tmp_path / "v.mkv", tmp_path / "svg"
+    args = ["video", str(clip), "-o", str(out), "--segment", "8", "--workers", "1", "-q",
+            "--svg-dir", str(svg)]
+    assert main(args) == 130
+    monkeypatch.undo()
+    parts = tmp_path / ".v.mkv.parts"
+    left = [parts / ".segment_00001.1a2b3c4d.nut", parts / ".segment_00001_frame_000020.npz"
+            ".5e6f7a8b.tmp", svg / ".frame_000012.svg.9c0d1e2f.tmp"]
+    kept = [svg / ".frame_notes.tmp", svg / "frame_000099.svg", tmp_path / ".segment_x.nut"]
+    for path in left + kept:
+        path.write_bytes(b"half written")
+    stop_after_the_first_segment(monkeypatch, frames=4)  # a resume stopped in its turn
+    assert main([*args, "--resume"]) == 130
+    monkeypatch.undo()
+    assert (parts / "plan.json").is_file() and not any(path.exists() for path in left)
+    for path in left:
+        path.write_bytes(b"half written")
+    [result] = run_limited([[*args, "--resume"]], tmp_path)
+    assert result["code"] == 0, result
+    assert out.is_file() and not parts.exists()
+    assert not any(path.exists() for path in left)
+    assert all(path.read_bytes() == b"half written" for path in kept)
+
+
 @pytest.mark.parametrize("damage", [
     lambda chunk: chunk[: len(chunk) // 2],
     lambda chunk: b"",  # no video at all: FFmpeg would not open these (a traceback)

@@ -46,6 +46,7 @@ from .parts import (
     fade_path,
     kept_for_resume,
     nothing_kept,
+    sweep,
     unwritten,
     write_frame,
 )
@@ -268,6 +269,7 @@ class VideoJob:
         for folder in (self.svg_dir, self.png_dir):
             if folder is not None:
                 folder.mkdir(exist_ok=True)
+        sweep(self.parts, (self.svg_dir, self.png_dir))  # a run killed before this one
         todo = [s for s in self.segments if not chunk_path(self.parts, s).is_file()]
         finished = len(self.segments) - len(todo)
         self.done = sum(s.end - s.start for s in self.segments

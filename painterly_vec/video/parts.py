@@ -4,8 +4,9 @@ painted in the job's parts folder, and each finished frame's SVG and PNG."""
 from __future__ import annotations
 
 import contextlib
+import re
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
@@ -109,6 +110,24 @@ def unwritten(error: OSError) -> VideoError:
     """A frame, fade painting or plan a job could not write, as :func:`kept_for_resume`."""
     where = f" {str(error.filename)!r}" if error.filename else ""
     return kept_for_resume(VideoError(f"cannot write{where}: {os_reason(error)}"))
+
+
+# A frame's temporary, as base.files names it: ".frame_000007.svg.1a2b3c4d.tmp".
+_FRAME_TEMPORARY = re.compile(r"\.frame_\d{6}\.(svg|png)\.[0-9a-f]{8}\.tmp")
+
+
+def sweep(parts: Path, folders: Iterable[Path | None]) -> None:
+    """Take away what the processes of a stopped run left half written: killed hard (``kill
+    -9``, or a worker ended with its client), a temporary is never renamed nor removed, and
+    each resume would leave more (a segment's chunk is as large as its frames, lossless).
+    The parts folder's hidden files (chunks and fade paintings being written) and the frame
+    folders' temporary frames go; nothing else there is touched."""
+    for partial in parts.glob(".segment_*"):
+        partial.unlink(missing_ok=True)
+    for folder in folders:
+        for path in () if folder is None else folder.glob(".frame_*.tmp"):
+            if _FRAME_TEMPORARY.fullmatch(path.name):
+                path.unlink(missing_ok=True)
 
 
 def fade_path(parts: Path, segment: Segment, frame: int) -> Path:
