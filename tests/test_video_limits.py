@@ -138,6 +138,23 @@ def test_a_gap_an_mp4_cannot_hold_is_refused_before_painting_in_a_child(tmp_path
     assert not out.exists() and no_parts(tmp_path)
 
 
+def test_frames_of_one_time_are_timed_one_tick_apart_in_a_child(tmp_path):
+    """The MP4, MOV and AVI muxers refused them once every frame was painted ("invalid
+    argument; the finished segments are kept: free space, then --resume", for ever)."""
+    clip = timed_clip(tmp_path / "repeated.mkv", [0, 40, 40, 80, 120, 120, 200])
+    outs = [tmp_path / f"painted{suffix}" for suffix in (".mp4", ".mov", ".avi", ".mkv")]
+    results = run_limited([["video", str(clip), "-o", str(out), "--workers", "1", "-q"]
+                           for out in outs], tmp_path)
+    for out, result in zip(outs, results, strict=True):
+        assert result["code"] == 0 and not result["stderr"], result
+        with av.open(str(out)) as container:
+            times = [frame.time for frame in container.decode(video=0)]
+        assert len(times) == 7 and all(np.diff(times) > 0), times
+        assert times[1] == pytest.approx(0.04, abs=0.002)
+        assert times[-1] == pytest.approx(0.2, abs=0.002)
+    assert no_parts(tmp_path)
+
+
 def test_an_mp4_holds_a_gap_just_under_its_stated_bound(tmp_path):
     longest = CONTAINERS[".mp4"].longest_gap(Fraction(1, 1000))
     assert longest is not None

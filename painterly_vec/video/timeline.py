@@ -26,9 +26,13 @@ class Timeline:
     def of(cls, rate: Fraction, time_base: Fraction, origin: float,
            times: Sequence[int]) -> Timeline:
         """The timeline of frames at input ``times`` (in ``time_base`` from ``origin``, the
-        seconds the input's timeline starts at)."""
+        seconds the input's timeline starts at). A frame timed no later than the one before
+        it (an input's repeated or backward timestamp) shows one tick after that one: every
+        muxer but Matroska's refuses such times, and only once the painting is done."""
         first = times[0] if times else 0
-        return cls(rate, time_base, tuple(t - first for t in times),
+        ticks = np.arange(len(times), dtype=np.int64)
+        rising = np.maximum.accumulate(np.asarray(times, np.int64) - first - ticks) + ticks
+        return cls(rate, time_base, tuple(int(t) for t in rising),
                    origin + float(first * time_base))
 
     @property
