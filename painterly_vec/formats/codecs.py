@@ -34,11 +34,11 @@ def cpu_has(feature: str) -> bool:
 
 
 # x264's AVX-512 code makes bytes that vary from one encode of the same frames to the next,
-# one in 20 to 40 at 96 x 64 and 318 x 238, on one thread or two, loaded or not (a sequence
-# that repeats from process to process: it follows the memory x264 is handed, not the clock).
-# With AVX-512 left out, or its macroblock tree off, 1,000 of 1,000 agree; the tree saves 30
-# to 55 % of the bytes, so x264 is kept to AVX2, which every CPU with AVX-512 has: the bytes
-# it makes on a CPU without.
+# one in 20 to 40 at 96 x 64 and most in some processes at 318 x 238, on one thread or two (a
+# sequence that repeats from process to process: it follows the memory x264 is handed, not
+# the clock). With AVX-512 left out 2,200 of 2,200 agree, and 600 of 600 with its macroblock
+# tree off; the tree saves 30 to 55 % of the bytes, so x264 is kept to AVX2, which every CPU
+# with AVX-512 has: the bytes it makes on a CPU without.
 X264_CPU = {"x264-params": "asm=AVX2"} if cpu_has("AVX512F") else {}
 
 
