@@ -19,7 +19,7 @@ import pytest
 import skimage.io
 
 from .conftest import small_photo
-from .limited import within
+from .limited import _limits, within
 
 pytest.importorskip("distributed")
 
@@ -244,10 +244,13 @@ def running(pid: int) -> bool:
 
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="lists processes in /proc")
 def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
-    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])}
+    """Nor its temporary folder (the fork server's socket's, pymp-...), which it left."""
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1]), "TMPDIR": str(temporary)}
     client = subprocess.Popen(batch_command("batch", str(photos), "-o", str(tmp_path / "out"),
                                             "--workers", "2", "-q"),
-                              stderr=subprocess.DEVNULL, env=env)
+                              stderr=subprocess.DEVNULL, env=env, preexec_fn=_limits)
     try:
         # Its fork server, resource tracker and two workers (the fork server's children).
         deadline = time.monotonic() + 60
@@ -261,6 +264,7 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
         # Again, now that the workers are there: they may have come after the last snapshot.
         started = descendants(client.pid)
         assert len(started) >= 4, started
+        assert any(temporary.iterdir())  # the fork server's folder is made there
         os.kill(client.pid, signal.SIGKILL)
         client.wait(timeout=10)
         deadline = time.monotonic() + 10
@@ -268,6 +272,8 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
             time.sleep(0.05)
         left = {p: Path(f"/proc/{p}/cmdline").read_bytes()[:100] for p in started
                 if running(p)}
+        while time.monotonic() < deadline and any(temporary.iterdir()):
+            time.sleep(0.05)
     finally:
         client.kill()
         for pid in descendants(client.pid):
@@ -277,3 +283,4 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGKILL)
     assert not left, left
+    assert not list(temporary.iterdir())

@@ -13,8 +13,10 @@ owns, a task whose worker process died is tried again on a new pool, a few times
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.util
 import os
 import select
+import shutil
 import signal
 import sys
 import threading
@@ -85,28 +87,31 @@ def _executor_workers(executor: Any) -> int | None:
     return count if isinstance(count, int) and count > 0 else None
 
 
-def _end_with_client(client: int) -> None:
+def _end_with_client(client: int, folder: str | None) -> None:
     """End this worker when the client that made its pool ends, however it ends. Its fork
     server outlives a client killed hard (every worker holds the pipe the server watches),
-    and a worker blocks writing a result nobody reads, so the worker watches the client."""
+    and a worker blocks writing a result nobody reads, so the worker watches the client.
+    ``folder`` is the client's temporary folder, which holds the fork server's socket: a
+    client killed hard cannot remove it, so its worker does."""
     if os.name != "posix":  # Windows: os.kill(pid, 0) would end the client
         return
-    threading.Thread(target=_watch_client, args=(client,), name="painterly-vec-client-watch",
-                     daemon=True).start()
+    threading.Thread(target=_watch_client, args=(client, folder), daemon=True,
+                     name="painterly-vec-client-watch").start()
 
 
-def _watch_client(client: int) -> None:
+def _watch_client(client: int, folder: str | None) -> None:
     try:
         handle: int | None = os.pidfd_open(client)  # Linux: readable once the client ends
     except ProcessLookupError:
-        os._exit(1)
+        handle = None
     except (AttributeError, OSError):  # no pidfd here: ask every half second
         handle = None
-    if handle is not None:
-        select.select([handle], [], [])
-    else:
         while _running(client):
             time.sleep(0.5)
+    if handle is not None:
+        select.select([handle], [], [])
+    if folder is not None:  # the client is gone: nothing of its own uses the folder now
+        shutil.rmtree(folder, ignore_errors=True)
     os._exit(1)
 
 
@@ -120,13 +125,13 @@ def _running(pid: int) -> bool:
     return True
 
 
-def _quiet_worker(client: int) -> None:
+def _quiet_worker(client: int, folder: str | None = None) -> None:
     """Local workers leave Ctrl-C to the parent, which stops them, end with the client, and
     use one thread each: the pool already puts every core to work."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent(os.getppid())  # its fork server
-    _end_with_client(client)
+    _end_with_client(client, folder)
     import cv2
 
     cv2.setNumThreads(1)
@@ -196,8 +201,12 @@ class Engine:
         self.executor = self._client.get_executor(pure=False)
 
     def _local_pool(self) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(self.workers, mp_context=_start_method(),
-                                   initializer=_quiet_worker, initargs=(os.getpid(),))
+        context = _start_method()
+        # The folder the fork server's socket is made in (pymp-...), this process's own.
+        folder = (multiprocessing.util.get_temp_dir()
+                  if context.get_start_method() == "forkserver" else None)
+        return ProcessPoolExecutor(self.workers, mp_context=context,
+                                   initializer=_quiet_worker, initargs=(os.getpid(), folder))
 
     @property
     def owns_pool(self) -> bool:
