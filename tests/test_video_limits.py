@@ -58,6 +58,23 @@ def no_parts(folder: Path) -> bool:
 
 # ---- Codecs kept to the sizes they encode ----
 
+
+def test_a_video_of_one_or_two_frames_encodes_as_hevc_every_time_in_a_child(tmp_path):
+    """x265's B-frames made an MP4 of one or two frames fail at random (most encodes in some
+    processes); such a video is encoded without them, and its probe is as short."""
+    runs, counts = [], []
+    for count in (1, 2):
+        frames = frame_folder(tmp_path / f"frames_{count}", (64, 64), count)
+        for n in range(4):
+            runs.append(["video", str(frames), "-o", str(tmp_path / f"v{count}_{n}.mp4"),
+                         "--codec", "hevc", "-q", "--workers", "1"])
+            counts.append(count)
+    results = run_limited(runs, tmp_path, timeout=300)
+    for argv, count, result in zip(runs, counts, results, strict=True):
+        assert result["code"] == 0, (argv, result["stderr"])
+        with av.open(argv[3]) as video:
+            assert sum(1 for _ in video.decode(video=0)) == count
+
 @pytest.mark.slow
 def test_each_codec_encodes_from_its_least_size_in_a_child(tmp_path):
     """Each codec the command offers, at its least size and just above, and at sizes that

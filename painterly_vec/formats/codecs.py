@@ -42,6 +42,13 @@ def cpu_has(feature: str) -> bool:
 X264_CPU = {"x264-params": "asm=AVX2"} if cpu_has("AVX512F") else {}
 
 
+# x265's B-frames make an MP4 or MOV of one or two frames fail at random as it is written
+# (FFmpeg: "not yet implemented, patches welcome"): 33 of 40 one-frame encodes at 64 x 64 and
+# 65 x 67 failed, none of 120 of three frames, none of 40 without B-frames. A video shorter
+# than this is encoded without them; longer ones keep them (13 % fewer bytes on a pan).
+SHORT_FRAMES = 3
+
+
 @dataclass(frozen=True)
 class Codec:
     """A video codec as ``--codec`` names it, with FFmpeg's encoder and its settings.
@@ -63,10 +70,15 @@ class Codec:
     preset_values: Mapping[str, str] = field(default_factory=dict)
     crf_option: str = "crf"  # the options the quality sets, comma-separated
     smallest: tuple[int, int] = (1, 1)  # the least width and height it encodes safely
+    # What a video of fewer than SHORT_FRAMES frames is encoded with in place of ``options``.
+    short_options: Mapping[str, str] | None = None
 
-    def encoder_options(self, crf: int | None, preset: str | None) -> dict[str, str]:
-        """FFmpeg's options for this codec at ``crf`` and ``preset`` (None: the defaults)."""
-        chosen = dict(self.options)
+    def encoder_options(self, crf: int | None, preset: str | None,
+                        frames: int | None = None) -> dict[str, str]:
+        """FFmpeg's options for this codec at ``crf`` and ``preset`` (None: the defaults), for
+        a video of ``frames`` frames (None: not known, taken to be many)."""
+        short = frames is not None and frames < SHORT_FRAMES and self.short_options is not None
+        chosen = dict(self.short_options if short and self.short_options else self.options)
         if self.crf is not None:
             for option in self.crf_option.split(","):
                 chosen[option] = str(self.crf[2] if crf is None else crf)
@@ -101,7 +113,8 @@ CODECS = {codec.name: codec for codec in (
     # at many sizes under its 64-pixel block: 33 to 40 wide and 15 to 31 high; every size
     # tried from 64 x 64 up encodes.
     Codec("hevc", "libx265", "yuv420p", (0, 51, 22), _X26X_PRESETS, "medium",
-          {"x265-params": "log-level=error", "tag": "hvc1"}, smallest=(64, 64)),
+          {"x265-params": "log-level=error", "tag": "hvc1"}, smallest=(64, 64),
+          short_options={"x265-params": "log-level=error:bframes=0", "tag": "hvc1"}),
     # SVT-AV1 aborts the process on frames of 8 x 8 and under; 16 x 16 leaves a margin.
     Codec("av1", "libsvtav1", "yuv420p", (1, 63, 30), _numbers(0, 13), "8", smallest=(16, 16)),
     Codec("vp9", "libvpx-vp9", "yuv420p", (0, 63, 30), _numbers(0, 8), "4",
@@ -199,9 +212,10 @@ class Encoding:
                               f" must be one of {', '.join(codec.presets)} for {name}")
         return codec
 
-    def options(self, path: Path) -> dict[str, str]:
-        """FFmpeg's encoder options for a video written to ``path``."""
-        return self.codec_for(path).encoder_options(self.crf, self.preset)
+    def options(self, path: Path, frames: int | None = None) -> dict[str, str]:
+        """FFmpeg's encoder options for a video of ``frames`` frames (None: not known)
+        written to ``path``."""
+        return self.codec_for(path).encoder_options(self.crf, self.preset, frames)
 
 
 def container_for(path: Path) -> Container:

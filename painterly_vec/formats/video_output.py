@@ -46,12 +46,14 @@ class VideoOutput:
     """A video file that RGB frames are appended to, of one size, with the given ``rate``
     (frames a second) and ``time_base`` (the unit of each frame's time; default 1 / rate).
 
-    ``sound``, when given, is muxed beside the frames as their times pass it.
+    ``sound``, when given, is muxed beside the frames as their times pass it; ``frames``,
+    when known, is how many frames will be written (a codec may encode a short video so).
     """
 
     def __init__(self, path: Path, rate: Fraction | float, size: tuple[int, int], *,
                  encoding: Encoding | None = None, time_base: Fraction | None = None,
-                 sound: Soundtrack | None = None, chunk: bool = False) -> None:
+                 sound: Soundtrack | None = None, chunk: bool = False,
+                 frames: int | None = None) -> None:
         self.path = Path(path)
         self.size = size
         self.rate = Fraction(rate).limit_denominator(1001 * 1000)
@@ -63,7 +65,7 @@ class VideoOutput:
         else:
             encoding = encoding or Encoding()
             container, codec = container_for(self.path), encoding.codec_for(self.path)
-            options = encoding.options(self.path)
+            options = encoding.options(self.path, frames)
         codec.check_size(*size)  # before FFmpeg's encoder, which may abort the process
         self.codec = codec
         self._output: Any = None  # PyAV's container, None once closed

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..base.files import write_failure
 from ..errors import Setting, VideoError
-from ..formats.codecs import container_for
+from ..formats.codecs import SHORT_FRAMES, container_for
 from ..formats.sound import Soundtrack
 from ..formats.strokes_npz import load_painting
 from ..formats.video_output import VideoOutput, chunk_frames, read_frames
@@ -69,14 +69,17 @@ def check_encodable(job: VideoJob, size: tuple[int, int]) -> None:
 
 
 def _probe(job: VideoJob, suffix: str, size: tuple[int, int], chunk: bool) -> None:
-    """A black frame written to a file beside the output, read back, then removed."""
+    """A black frame written to a file beside the output as the job's video will be (as
+    short, or three frames long), read back, then removed."""
     timeline = job.timeline
     assert timeline is not None  # the job is planned
     probe = job.output.with_name(f".{job.output.stem}.{secrets.token_hex(4)}{suffix}")
     try:
-        with VideoOutput(probe, timeline.rate, size, encoding=job.encoding,
-                         chunk=chunk) as video:
-            video.write(np.zeros((size[1], size[0], 3), np.uint8))
+        frames = min(len(timeline.times), SHORT_FRAMES)
+        with VideoOutput(probe, timeline.rate, size, encoding=job.encoding, chunk=chunk,
+                         frames=frames) as video:
+            for _ in range(frames):
+                video.write(np.zeros((size[1], size[0], 3), np.uint8))
             video.finish()
     finally:
         probe.unlink(missing_ok=True)
@@ -179,7 +182,8 @@ class Encoder:
         if job.encoding.audio and not job.source.images:
             sound = Soundtrack(job.source.location, timeline.start, timeline.end, job.notes)
         return VideoOutput(self.target, timeline.rate, (image.shape[1], image.shape[0]),
-                           encoding=job.encoding, time_base=timeline.time_base, sound=sound)
+                           encoding=job.encoding, time_base=timeline.time_base, sound=sound,
+                           frames=len(timeline.times))
 
     def _fade(self, segment: Segment, frame: int, earlier_image: np.ndarray,
               later_image: np.ndarray) -> np.ndarray:
