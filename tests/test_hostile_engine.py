@@ -248,9 +248,11 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
     temporary = tmp_path / "tmp"
     temporary.mkdir()
     env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1]), "TMPDIR": str(temporary)}
-    client = subprocess.Popen(batch_command("batch", str(photos), "-o", str(tmp_path / "out"),
-                                            "--workers", "2", "-q"),
-                              stderr=subprocess.DEVNULL, env=env, preexec_fn=_limits)
+    errors = tmp_path / "stderr.txt"
+    with errors.open("wb") as stderr:
+        client = subprocess.Popen(batch_command("batch", str(photos), "-o",
+                                                str(tmp_path / "out"), "--workers", "2", "-q"),
+                                  stderr=stderr, env=env, preexec_fn=_limits)
     try:
         # Its fork server, resource tracker and two workers (the fork server's children).
         deadline = time.monotonic() + 60
@@ -260,7 +262,8 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
                 break
             time.sleep(0.02)
         else:
-            raise AssertionError("the batch started no workers")
+            raise AssertionError(f"the batch started no workers (exit {client.poll()}): "
+                                 f"{errors.read_text(errors='replace')[-2000:]}")
         # Again, now that the workers are there: they may have come after the last snapshot.
         started = descendants(client.pid)
         assert len(started) >= 4, started
