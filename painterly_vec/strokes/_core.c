@@ -155,16 +155,6 @@ static Piece piece(const double *a, const double *b, const Piece *before, int wi
     return p;
 }
 
-/* Widen [*l, *h) by where the row of centre height `cy` meets the disc at (x, y). */
-static void disc_span(double x, double y, double cy, double reach2, double *l, double *h)
-{
-    double dy = cy - y;
-    if (dy * dy < reach2) {
-        double w = sqrt(reach2 - dy * dy);
-        *l = lesser(*l, x - w), *h = greater(*h, x + w);
-    }
-}
-
 /* Narrow [*low, *high) to the X where c X + k >= 0 (`over_c` is 1 / c, or 0). */
 static void keep(double c, double over_c, double k, double *low, double *high, int *empty)
 {
@@ -176,31 +166,68 @@ static void keep(double c, double over_c, double k, double *low, double *high, i
         *empty |= k < 0;
 }
 
-/* Where the row of centre height `cy` meets the points nearer than `reach` to the piece's
- * own part: [*lo, *hi) across; 0 when it meets none. Its own part is the band along it and,
- * at its start, the wedge of the disc there between the piece before's end and its own
- * start (the outside of the join; the whole disc, the cap, for a stroke's first piece, and
- * the cap at its end for its last). Every pixel is so measured by a piece whose nearest point
- * to it is nearest on the whole stroke, with no other piece's sides measured again. The
- * span is the hull of the band's and the wedge's: it may take in a few pixels nearer another
- * piece, measured here too, never one farther than `reach` from the stroke. */
-static inline int span(const Piece *p, double cy, double reach, double *lo, double *hi)
+/* Widen [*l, *h) by where a row `ry2` (squared) from a disc's centre x meets it at `reach2`. */
+static inline void chord(double x, double ry2, double reach2, double *l, double *h)
 {
-    double l = INFINITY, h = -INFINITY, reach2 = reach * reach, ry = cy - p->ay;
+    if (ry2 < reach2) {
+        double w = sqrt(reach2 - ry2);
+        *l = lesser(*l, x - w), *h = greater(*h, x + w);
+    }
+}
+
+/* Narrow [*l, *h) by the band's across bounds at `reach` (its along bounds [low, high)), and
+ * widen [*lo, *hi) by what is left. */
+static inline void across_bounds(const Piece *p, double across, double reach, double low,
+                                 double high, int empty, double *lo, double *hi)
+{
+    if (p->uy != 0) {
+        double x1 = (across - reach) * p->over_uy, x2 = (across + reach) * p->over_uy;
+        low = greater(low, lesser(x1, x2)), high = lesser(high, greater(x1, x2));
+    } else
+        empty |= fabs(across) >= reach;
+    if (!empty && low < high)
+        *lo = lesser(*lo, p->ax + low), *hi = greater(*hi, p->ax + high);
+}
+
+/* Where the row of centre height `cy` meets the points nearer than `outer` to the piece's
+ * own part, [lo[0], hi[0]), and nearer than `inner` (<= outer), [lo[1], hi[1]); returns
+ * whether the outer span is not empty. Its own part is the band along it and, at its start,
+ * the wedge of the disc there between the piece before's end and its own start (the outside
+ * of the join; the whole disc, the cap, for a stroke's first piece, and the cap at its end
+ * for its last). Every pixel is so measured by a piece whose nearest point to it is nearest
+ * on the whole stroke, with no other piece's sides measured again. A span is the hull of the
+ * band's and the wedge's: it may take in a few pixels nearer another piece, measured here
+ * too, never one farther than its reach from the stroke. The two reaches share the work of
+ * the row's half-planes. */
+static inline int span(const Piece *p, double cy, double outer, double inner, double *lo,
+                       double *hi)
+{
+    double ry = cy - p->ay, ry2 = ry * ry, outer2 = outer * outer, inner2 = inner * inner;
+    lo[0] = lo[1] = INFINITY, hi[0] = hi[1] = -INFINITY;
     if (p->with_start) {
-        disc_span(p->ax, p->ay, cy, reach2, &l, &h);
-    } else if (ry * ry < reach2) {
+        chord(p->ax, ry2, outer2, lo, hi);
+        chord(p->ax, ry2, inner2, lo + 1, hi + 1);
+    } else if (ry2 < outer2) {
         /* At X = x - a.x: within the disc, behind this piece's start (X ux + ry uy <= 0) and
          * past the piece before's end (X ux' + ry uy' >= 0). */
-        double w = sqrt(reach2 - ry * ry), low = -w, high = w;
+        double low = -INFINITY, high = INFINITY;
         int empty = 0;
         keep(-p->ux, -p->over_ux, -ry * p->uy, &low, &high, &empty);
         keep(p->before_ux, p->over_before_ux, ry * p->before_uy, &low, &high, &empty);
-        if (!empty && low < high)
-            l = lesser(l, p->ax + low), h = greater(h, p->ax + high);
+        for (int k = 0; k < 2 && !empty; k++) {
+            double reach2 = k ? inner2 : outer2;
+            if (ry2 >= reach2)
+                break;
+            double w = sqrt(reach2 - ry2), l = greater(-w, low), h = lesser(w, high);
+            if (l < h)
+                lo[k] = lesser(lo[k], p->ax + l), hi[k] = greater(hi[k], p->ax + h);
+        }
     }
-    if (p->with_end)
-        disc_span(p->ax + p->dx, p->ay + p->dy, cy, reach2, &l, &h);
+    if (p->with_end) {
+        double ey = cy - (p->ay + p->dy), ey2 = ey * ey;
+        chord(p->ax + p->dx, ey2, outer2, lo, hi);
+        chord(p->ax + p->dx, ey2, inner2, lo + 1, hi + 1);
+    }
     if (p->length > 0) {
         /* At X = x - a.x: along = X ux + ry uy in [0, length] and across = ry ux - X uy in
          * (-reach, reach). */
@@ -212,16 +239,10 @@ static inline int span(const Piece *p, double cy, double reach, double *lo, doub
             low = lesser(x1, x2), high = greater(x1, x2);
         } else
             empty = along < 0 || along > p->length;
-        if (p->uy != 0) {
-            double x1 = (across - reach) * p->over_uy, x2 = (across + reach) * p->over_uy;
-            low = greater(low, lesser(x1, x2)), high = lesser(high, greater(x1, x2));
-        } else
-            empty |= fabs(across) >= reach;
-        if (!empty && low < high)
-            l = lesser(l, p->ax + low), h = greater(h, p->ax + high);
+        across_bounds(p, across, outer, low, high, empty, lo, hi);
+        across_bounds(p, across, inner, low, high, empty, lo + 1, hi + 1);
     }
-    *lo = l, *hi = h;
-    return l < h;
+    return lo[0] < hi[0];
 }
 
 /* The pixels whose centres lie in [lo, hi), as columns [*first, *last) within left..right. */
@@ -285,15 +306,15 @@ static void capsule(uint8_t *cover, int stride, int x0, int y0, int rows, int wi
     int top = floor_within(y_low - outer, y0, y0 + rows);
     int bottom = ceil_within(y_high + outer, y0, y0 + rows);
     for (int y = top; y < bottom; y++) {
-        double cy = y + 0.5, l, h, il, ih;
+        double cy = y + 0.5, l[2], h[2];
         int first, last, inside, past;
-        if (!span(p, cy, outer, &l, &h))
+        if (!span(p, cy, outer, inner, l, h))
             continue;
-        columns(l, h, x0, x0 + width, &first, &last);
+        columns(l[0], h[0], x0, x0 + width, &first, &last);
         if (first >= last)
             continue;
-        if (inner > 0 && span(p, cy, inner, &il, &ih))
-            columns(il, ih, first, last, &inside, &past);
+        if (inner > 0 && l[1] < h[1])
+            columns(l[1], h[1], first, last, &inside, &past);
         else
             inside = past = last;
         uint8_t *row = cover + (size_t)(y - y0) * stride - x0;
@@ -317,16 +338,29 @@ static uint32_t times(uint32_t a, uint32_t b)
 
 /* The covered pixels of rows y0.. blended over the image as cairo's OVER blends 8-bit
  * pixels: `color` is premultiplied by `alpha`; at coverage m the source is color x m and
- * alpha x m, and the pixel becomes source + pixel x (1 - alpha x m), each product rounded. */
-static void blend(uint8_t *rgb, int width, const uint8_t *cover, int stride, int x0, int y0,
+ * alpha x m, and the pixel becomes source + pixel x (1 - alpha x m), each product rounded.
+ * The coverage read is cleared: `cover` is all 0 again for the next stroke. */
+static void blend(uint8_t *rgb, int width, uint8_t *cover, int stride, int x0, int y0,
                   int rows, const int *lo, const int *hi, const uint8_t *color, int alpha)
 {
+    uint8_t pattern[3 * 8];  /* eight pixels of the colour, for runs covered wholly */
+    for (int i = 0; i < 8; i++)
+        memcpy(pattern + 3 * i, color, 3);
+    const uint64_t whole = ~(uint64_t)0;
     for (int j = 0; j < rows; j++) {
-        const uint8_t *row = cover + (size_t)j * stride - x0;
+        uint8_t *row = cover + (size_t)j * stride - x0;
         uint8_t *out = rgb + ((size_t)(y0 + j) * width) * 3;
         for (int x = lo[j]; x < hi[j]; x++) {
+            uint64_t eight;
+            if (alpha == 255 && x + 8 <= hi[j] && (memcpy(&eight, row + x, 8), eight == whole)) {
+                memcpy(out + 3 * (size_t)x, pattern, sizeof pattern);
+                memset(row + x, 0, 8);
+                x += 7;
+                continue;
+            }
             uint32_t m = row[x], a = alpha == 255 ? m : times(m, (uint32_t)alpha);
             uint8_t *px = out + 3 * (size_t)x;
+            row[x] = 0;
             if (a == 255) {
                 px[0] = color[0], px[1] = color[1], px[2] = color[2];
             } else if (m) {
@@ -359,7 +393,6 @@ static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, d
     int most = stride > 0 ? (int)((int64_t)CHUNK_ROWS * width / stride) : 0;
     for (int first = y0; first < y1 && stride > 0; first += most) {
         int chunk = y1 - first < most ? y1 - first : most;
-        memset(cover, 0, (size_t)chunk * stride);
         for (int j = 0; j < chunk; j++)
             lo[j] = x1, hi[j] = x0;
         Piece p, before = {0};
@@ -388,7 +421,7 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
                     double disc_radius, double dot, int alpha, double tolerance)
 {
     Polyline line = {NULL, 0, 0};
-    uint8_t *cover = malloc((size_t)CHUNK_ROWS * (size_t)width);
+    uint8_t *cover = calloc((size_t)CHUNK_ROWS, (size_t)width);  /* kept 0 by blend */
     int *lo = malloc(sizeof(int) * (size_t)rows), *hi = malloc(sizeof(int) * (size_t)rows);
     int status = cover && lo && hi ? 0 : -1;
     double edge = sqrt(greater(radius * radius - EDGE_SHIFT, radius * radius / 2));
