@@ -302,9 +302,23 @@ static void capsule(uint8_t *cover, int stride, int x0, int y0, int rows, int wi
                     const Piece *p, double radius, int *lo, int *hi)
 {
     double outer = radius + HALF_DIAGONAL, inner = radius - HALF_DIAGONAL;
-    double y_low = lesser(p->ay, p->ay + p->dy), y_high = greater(p->ay, p->ay + p->dy);
-    int top = floor_within(y_low - outer, y0, y0 + rows);
-    int bottom = ceil_within(y_high + outer, y0, y0 + rows);
+    /* The rows of its own part (with a margin for rounding): the band's (outer |ux| above and
+     * below the piece), the wedge's at its start (the sector of the disc between the two
+     * pieces' normals, reaching the disc's top or bottom only where it holds the upward or
+     * downward direction), the disc's at its end only for the last piece. */
+    double reach = outer + 1e-6, band = reach * fabs(p->ux), by = p->ay + p->dy;
+    double up = reach, down = reach;  /* the wedge's rows above and below its centre */
+    if (!p->with_start) {
+        double across = reach * greater(fabs(p->ux), fabs(p->before_ux));
+        up = p->uy >= 0 && p->before_uy <= 0 ? reach : across;
+        down = p->uy <= 0 && p->before_uy >= 0 ? reach : across;
+    }
+    double y_low = lesser(lesser(p->ay, by) - band, p->ay - up);
+    double y_high = greater(greater(p->ay, by) + band, p->ay + down);
+    if (p->with_end)
+        y_low = lesser(y_low, by - outer), y_high = greater(y_high, by + outer);
+    int top = floor_within(y_low, y0, y0 + rows);
+    int bottom = ceil_within(y_high, y0, y0 + rows);
     for (int y = top; y < bottom; y++) {
         double cy = y + 0.5, l[2], h[2];
         int first, last, inside, past;
