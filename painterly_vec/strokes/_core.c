@@ -256,7 +256,7 @@ static inline void columns(double lo, double hi, int left, int right, int *first
  * from its centre (negative: outside) with normal (u, v), of 255: the area in closed form,
  * exact for a straight edge and very near it for one curved as a brush's (radius 1 or more).
  */
-static int box_coverage(double inside, double u, double v)
+static inline int box_coverage(double inside, double u, double v)
 {
     if (u < v) {
         double swap = u;
@@ -276,7 +276,7 @@ static int box_coverage(double inside, double u, double v)
 /* Raise row[x0..x1) to each pixel's coverage by the piece at `radius` (box_coverage of the
  * edge nearest its centre). Pixels that an earlier piece covered wholly are left as they
  * are. */
-static void ramp(uint8_t *row, int x0, int x1, double cy, const Piece *p, double radius)
+static inline void ramp(uint8_t *row, int x0, int x1, double cy, const Piece *p, double radius)
 {
     double py = cy - p->ay;
     for (int x = x0; x < x1; x++) {
@@ -365,23 +365,27 @@ static void blend(uint8_t *rgb, int width, uint8_t *cover, int stride, int x0, i
         uint8_t *row = cover + (size_t)j * stride - x0;
         uint8_t *out = rgb + ((size_t)(y0 + j) * width) * 3;
         for (int x = lo[j]; x < hi[j]; x++) {
-            uint64_t eight;
-            if (alpha == 255 && x + 8 <= hi[j] && (memcpy(&eight, row + x, 8), eight == whole)) {
-                memcpy(out + 3 * (size_t)x, pattern, sizeof pattern);
-                memset(row + x, 0, 8);
-                x += 7;
+            uint32_t m = row[x];
+            uint8_t *px = out + 3 * (size_t)x;
+            if (!m)
+                continue;
+            if (m == 255 && alpha == 255) {
+                uint64_t eight;
+                if (x + 8 <= hi[j] && (memcpy(&eight, row + x, 8), eight == whole)) {
+                    memcpy(px, pattern, sizeof pattern);
+                    memset(row + x, 0, 8);
+                    x += 7;
+                } else {
+                    px[0] = color[0], px[1] = color[1], px[2] = color[2];
+                    row[x] = 0;
+                }
                 continue;
             }
-            uint32_t m = row[x], a = alpha == 255 ? m : times(m, (uint32_t)alpha);
-            uint8_t *px = out + 3 * (size_t)x;
+            uint32_t a = alpha == 255 ? m : times(m, (uint32_t)alpha);
             row[x] = 0;
-            if (a == 255) {
-                px[0] = color[0], px[1] = color[1], px[2] = color[2];
-            } else if (m) {
-                for (int c = 0; c < 3; c++) {
-                    uint32_t v = times(color[c], m) + times(px[c], 255 - a);
-                    px[c] = (uint8_t)(v < 255 ? v : 255);
-                }
+            for (int c = 0; c < 3; c++) {
+                uint32_t v = times(color[c], m) + times(px[c], 255 - a);
+                px[c] = (uint8_t)(v < 255 ? v : 255);
             }
         }
     }
