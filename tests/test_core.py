@@ -62,6 +62,35 @@ def test_a_long_translucent_stroke_crossing_itself_looks_as_cairo_draws_it():
     assert_looks_like_cairo(painting, scale=1.7)
 
 
+def turns_layer(radius: float) -> Layer:
+    """Strokes with a corner each, of 2 to 170 degrees (a control point three times over), in
+    12 headings: the corner's flattened joins turn every way, so that their wedges hold every
+    direction (a wedge's top and bottom rows are where a piece's rows are cut shortest)."""
+    strokes = []
+    for k, turn in enumerate(np.radians([2, 30, 90, 135, 160, 170])):
+        for j, heading in enumerate(np.linspace(0, 2 * np.pi, 12, endpoint=False)):
+            corner = np.array([20 + 40 * j, 20 + 40 * k], float)
+            ways = np.array([heading + np.pi, heading + turn])
+            ends = corner + 3 * radius * np.stack([np.cos(ways), np.sin(ways)], axis=1)
+            strokes.append([ends[0], corner, corner, corner, ends[1]])
+    return Layer(radius=radius, opacity=0.8, points=np.concatenate(strokes),
+                 offsets=5 * np.arange(len(strokes) + 1),
+                 colors=np.tile([[30, 60, 200]], (len(strokes), 1)).astype(np.uint8))
+
+
+@pytest.mark.parametrize("radius", [1.5, 4.0])
+def test_sharp_turns_every_way_look_as_cairo_draws_them(radius):
+    """Every join's outside drawn: a piece visits only the rows of its band and of the wedge at
+    its start, and a wedge cut short would leave a notch at sharp turns (180 grey levels deep,
+    0.15 on average)."""
+    painting = Painting(width=480, height=240, canvas=(255, 255, 255),
+                        layers=(turns_layer(radius),))
+    for scale in (1.0, 1.7):
+        assert_looks_like_cairo(painting, mean=0.1, scale=scale)
+        core = drawn(CoreCanvas, painting, scale=scale).astype(np.int16)
+        assert np.abs(core - drawn(CairoCanvas, painting, scale=scale)).max() <= 100
+
+
 def small_painting() -> Painting:
     """A few of each kind: discs, two- and three-point strokes, curves, translucent, at edges."""
     rng = np.random.default_rng(7)
