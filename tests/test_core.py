@@ -4,7 +4,11 @@ bands or whole and on every platform (pinned checksums), and its face's checks."
 from __future__ import annotations
 
 import hashlib
+import shutil
+import subprocess
+import sys
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +16,7 @@ from skimage import data
 
 import painterly_vec as pv
 from painterly_vec.errors import InputError
+from painterly_vec.strokes import core
 from painterly_vec.strokes.core import CoreCanvas, draw_strokes
 from painterly_vec.strokes.model import Layer, Painting
 from painterly_vec.strokes.raster import CairoCanvas, band_rows
@@ -201,3 +206,18 @@ def test_a_png_is_drawn_within_the_memory_and_time_limits(tmp_path):
                              "--png", str(out), "--quiet"]], tmp_path)
     assert result["code"] == 0, result["stderr"]
     assert out.stat().st_size > 100_000
+
+
+def test_the_build_script_run_in_a_checkout_builds_the_module_and_keeps_the_source(tmp_path):
+    """cffi names the wrapper it writes as the module, strokes/_core.c: built in the checkout,
+    the script once wrote it over the core's source."""
+    source = Path(core.__file__).parent
+    strokes = tmp_path / "painterly_vec" / "strokes"
+    strokes.mkdir(parents=True)
+    for name in ("_core.c", "_core_build.py"):
+        shutil.copy(source / name, strokes / name)
+    subprocess.run([sys.executable, str(strokes / "_core_build.py")], cwd=tmp_path, check=True,
+                   capture_output=True)
+    assert (strokes / "_core.c").read_bytes() == (source / "_core.c").read_bytes()
+    assert [path.name.split(".")[0] for path in strokes.glob("_core.*") if path.suffix != ".c"] \
+        == ["_core"]

@@ -9,7 +9,9 @@ every call).
 
 from __future__ import annotations
 
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 from cffi import FFI
@@ -31,4 +33,9 @@ ffibuilder.set_source("painterly_vec.strokes._core",
                       extra_compile_args=FLAGS)
 
 if __name__ == "__main__":
-    ffibuilder.compile(tmpdir=str(Path(__file__).parents[2]), verbose=True)
+    # Built in a directory of its own: the wrapper cffi writes is named as the module,
+    # painterly_vec/strokes/_core.c, so built in the checkout it would overwrite the source
+    # (and setuptools would read the checkout's pyproject.toml). The module is copied beside it.
+    with tempfile.TemporaryDirectory() as directory:
+        built = Path(ffibuilder.compile(tmpdir=directory))
+        shutil.copy(built, Path(__file__).with_name(built.name))
