@@ -8,6 +8,12 @@ each, their ratio, and how far the core's pixels are from cairo's (mean grey lev
 of pixels over 10 levels off). Run:
 
     python bench/bench_core.py [--repeat 7] [--style impressionist] [--tolerance 0.1]
+
+With ``--core-only`` it draws with the core alone, once a painting unless ``--repeat`` says
+otherwise, for counting its instructions, which a loaded machine leaves repeatable:
+
+    valgrind --tool=callgrind --toggle-collect=pv_draw_strokes \
+        python bench/bench_core.py --core-only --only astronaut
 """
 
 from __future__ import annotations
@@ -44,15 +50,24 @@ def render(kind: type, painting: pv.Painting, **options: float) -> tuple[float, 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--repeat", type=int, help="runs of each (7, or 1 with --core-only)")
     parser.add_argument("--style", default="impressionist")
     parser.add_argument("--tolerance", type=float, default=TOLERANCE)
+    parser.add_argument("--core-only", action="store_true",
+                        help="draw with the core alone (cairo is not run)")
+    parser.add_argument("--only", help="the painting whose name starts so (astronaut, coffee)")
     args = parser.parse_args()
+    if args.core_only:
+        core_only(args)
+        return
+    args.repeat = args.repeat or 7
     print(f"{platform.processor() or platform.machine()}, Python {platform.python_version()}, "
           f"best and median of {args.repeat}, interleaved")
     print(f"{'painting':18} {'strokes':>8} {'cairo s':>15} {'core s':>15} {'ratio':>6} "
           f"{'mean diff':>9} {'over 10':>8}")
     for name, photo in photos().items():
+        if args.only and not name.startswith(args.only):
+            continue
         painting = pv.paint(photo, args.style, seed=0)
         cairo_times, core_times = [], []
         for _ in range(args.repeat):
@@ -66,6 +81,17 @@ def main() -> None:
               f"{min(core_times):6.3f} {statistics.median(core_times):6.3f}   "
               f"{min(cairo_times) / min(core_times):5.1f}x {off.mean():9.3f} "
               f"{(off.max(axis=-1) > 10).mean():8.3%}")
+
+
+def core_only(args: argparse.Namespace) -> None:
+    """The core's seconds alone (best of ``--repeat``, 1 unless given) for each painting."""
+    for name, photo in photos().items():
+        if args.only and not name.startswith(args.only):
+            continue
+        painting = pv.paint(photo, args.style, seed=0)
+        seconds = min(render(CoreCanvas, painting, tolerance=args.tolerance)[0]
+                      for _ in range(args.repeat or 1))
+        print(f"{name:18} {painting.stroke_count:8,} strokes, core {seconds:6.3f} s")
 
 
 if __name__ == "__main__":
