@@ -175,8 +175,8 @@ static inline void chord(double x, double ry2, double reach2, double *l, double 
     }
 }
 
-/* Narrow [*l, *h) by the band's across bounds at `reach` (its along bounds [low, high)), and
- * widen [*lo, *hi) by what is left. */
+/* Narrow the band's along bounds [low, high) (empty: none) by its across bounds at `reach`,
+ * and widen [*lo, *hi) by what is left. */
 static inline void across_bounds(const Piece *p, double across, double reach, double low,
                                  double high, int empty, double *lo, double *hi)
 {
