@@ -1,10 +1,11 @@
-"""Plotting order: nearest neighbour over both ends of every path, then 2-opt."""
+"""Plotting order: nearest neighbour over both ends of every path, then 2-opt (:mod:`.two_opt`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from .paths import Paths
+from .two_opt import two_opt
 
 
 def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -48,54 +49,15 @@ def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray
     return order, flipped
 
 
-def _two_opt(starts: np.ndarray, ends: np.ndarray, budget: int) -> tuple[np.ndarray, np.ndarray]:
-    """Improve an open route of oriented paths by segment reversals (2-opt).
-
-    Reversing positions i..j runs those paths backwards in reverse order, which changes only
-    the two pen-up moves at the segment's ends (the moves inside keep their lengths). Each
-    position i tries every j at once and takes the best gain. ``budget`` caps the pairs tried:
-    a deterministic stand-in for a time limit, so that the same input gives the same order.
-    """
-    count = len(starts)
-    s, e = starts.copy(), ends.copy()
-    order, flipped = np.arange(count), np.zeros(count, bool)
-    # hop[k]: the pen-up move after position k (none after the last).
-    hop = np.append(np.linalg.norm(s[1:] - e[:-1], axis=1), 0.0)
-    work, improved = 0, True
-    while improved and work < budget:
-        improved = False
-        for i in range(count):
-            # Gains of reversing i..j for j = i .. count - 1.
-            new_out = np.append(np.hypot(*(s[i + 1 :] - s[i]).T), 0.0)
-            gain = hop[i:] - new_out
-            if i:
-                gain += np.linalg.norm(s[i] - e[i - 1]) - np.hypot(*(e[i:] - e[i - 1]).T)
-            best = int(np.argmax(gain))
-            work += count - i
-            if gain[best] > 1e-9:
-                k = i + best + 1
-                s[i:k], e[i:k] = e[i:k][::-1].copy(), s[i:k][::-1].copy()
-                order[i:k] = order[i:k][::-1].copy()
-                flipped[i:k] = ~flipped[i:k][::-1]
-                hop[i : k - 1] = hop[i : k - 1][::-1].copy()
-                for edge in (i - 1, k - 1):
-                    if 0 <= edge < count - 1:
-                        hop[edge] = np.linalg.norm(s[edge + 1] - e[edge])
-                improved = True
-            if work >= budget:
-                break
-    return order, flipped
-
-
 def plot_order(paths: Paths, *, budget: int = 10_000_000) -> Paths:
     """The paths reordered, and some reversed, to shorten the pen-up travel between them.
 
-    Nearest neighbour from the origin, trying both ends of every path, then 2-opt within
-    ``budget`` pair evaluations (about a second on this project's reference machine).
+    Nearest neighbour from the origin, trying both ends of every path, then 2-opt (see
+    :mod:`.two_opt`) within ``budget`` moves measured.
     """
     if len(paths) < 2:
         return paths
     order, flipped = _nearest_neighbour(paths.starts, paths.ends)
     greedy = paths.take(order, flipped)
-    order, flipped = _two_opt(greedy.starts, greedy.ends, budget)
+    order, flipped = two_opt(greedy.starts, greedy.ends, budget)
     return greedy.take(order, flipped)

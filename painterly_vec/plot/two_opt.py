@@ -1,0 +1,122 @@
+"""2-opt on an open route of oriented paths, in rounds of many moves at once.
+
+Reversing positions i..j runs those paths backwards in reverse order, which changes only the
+two pen-up moves at the segment's ends: e(i - 1) -> s(i) and e(j) -> s(j + 1) become
+e(i - 1) -> e(j) and s(i) -> s(j + 1). A move is tried when its new moves join path ends that
+are among each other's nearest, :data:`MIN_NEIGHBOURS` or more (the usual candidate lists of
+2-opt: a long new move rarely gains). Each round measures every such move on the same route, then
+makes at once the gaining moves that touch each other nowhere, greatest gain first (their
+gains then add up); rounds go on until none gains.
+"""
+
+from __future__ import annotations
+
+import bisect
+
+import numpy as np
+
+MIN_GAIN = 1e-9
+# Nearest path ends a new move may join: at least MIN_NEIGHBOURS, more on short routes (all
+# of them on the shortest), so that a round measures about PAIRS_PER_ROUND moves.
+MIN_NEIGHBOURS = 8
+PAIRS_PER_ROUND = 40_000
+
+
+def _neighbours(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of path ends (2 p: path p's start, 2 p + 1 its end), each with one of its nearest,
+    both of other paths."""
+    from scipy.spatial import cKDTree
+
+    points = np.stack([starts, ends], axis=1).reshape(-1, 2)
+    k = min(max(MIN_NEIGHBOURS, PAIRS_PER_ROUND // len(points)) + 2, len(points))
+    _, near = cKDTree(points).query(points, k=k)
+    first = np.repeat(np.arange(len(points)), k)
+    second = near.reshape(-1)
+    # Each pair once (one may be among the other's nearest and not the other way round).
+    pair = np.unique(np.minimum(first, second) * len(points) + np.maximum(first, second))
+    first, second = np.divmod(pair, len(points))
+    other = first // 2 != second // 2
+    return first[other], second[other]
+
+
+def _moves(ends: tuple[np.ndarray, np.ndarray], order: np.ndarray,
+           flipped: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The moves (i, j) whose new moves would join the pairs of path ends (from
+    :func:`_neighbours`) on today's route."""
+    count = len(order)
+    place, turned = np.empty(count, np.int64), np.empty(count, bool)
+    place[order], turned[order] = np.arange(count), flipped
+    first, second = ends
+    at_a, at_b = place.take(first >> 1), place.take(second >> 1)
+    # Is the end the one the pen leaves its path at (e), or the one it comes to (s)?
+    leaves = (first & 1).astype(bool) != turned.take(first >> 1)
+    same = leaves == ((second & 1).astype(bool) != turned.take(second >> 1))
+    low, high, leaves = np.minimum(at_a, at_b)[same], np.maximum(at_a, at_b)[same], leaves[same]
+    # e(low) -> e(high) reverses low + 1..high; s(low) -> s(high) reverses low..high - 1.
+    return low + leaves, high - 1 + leaves
+
+
+def _distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """|points[a] - points[b]| for points given as their x and y rows."""
+    dx = points[0].take(a) - points[0].take(b)
+    dy = points[1].take(a) - points[1].take(b)
+    return np.sqrt(dx * dx + dy * dy)
+
+
+def _gains(s: np.ndarray, e: np.ndarray, hop: np.ndarray, i: np.ndarray,
+           j: np.ndarray) -> np.ndarray:
+    """The pen-up travel that reversing i..j saves, for each move (``s``, ``e``: x and y
+    rows of the starts and ends by position)."""
+    last = len(hop) - 1
+    after, before = np.minimum(j + 1, last), np.maximum(i - 1, 0)
+    gain = np.where(j < last, hop.take(j) - _distance(s, after, i), 0.0)
+    return np.where(i > 0, gain + (hop.take(before) - _distance(e, j, before)), gain)
+
+
+def _independent(gain: np.ndarray, i: np.ndarray, j: np.ndarray) -> list[tuple[int, int]]:
+    """The gaining moves taken greatest gain first (then least i, least j), each kept if it
+    shares no position and no pen-up move with one kept before: their gains then add up."""
+    good = np.flatnonzero(gain > MIN_GAIN)
+    good = good[np.lexsort((j[good], i[good], -gain[good]))]
+    starts: list[int] = []  # the kept moves' spans i..j + 1, disjoint, by their starts
+    spans: dict[int, int] = {}
+    for first, last in zip(i[good].tolist(), j[good].tolist(), strict=True):
+        at = bisect.bisect_left(starts, first)
+        if at < len(starts) and starts[at] <= last + 1:
+            continue
+        if at and spans[starts[at - 1]] >= first:
+            continue
+        starts.insert(at, first)
+        spans[first] = last + 1
+    return [(first, spans[first] - 1) for first in starts]
+
+
+def two_opt(starts: np.ndarray, ends: np.ndarray, budget: int) -> tuple[np.ndarray, np.ndarray]:
+    """The order of the paths (and which run backwards) after 2-opt on their route.
+
+    ``budget`` caps the moves measured (all rounds together): a deterministic stand-in for a
+    time limit, so that the same input gives the same order.
+    """
+    count = len(starts)
+    order, flipped = np.arange(count), np.zeros(count, bool)
+    if count < 3:
+        return order, flipped
+    ends_near = _neighbours(starts, ends)
+    s, e = starts.copy(), ends.copy()
+    work = 0
+    while work < budget:
+        # hop[k]: the pen-up move after position k (none after the last).
+        hop = np.append(np.hypot(*(s[1:] - e[:-1]).T), 0.0)
+        i, j = _moves(ends_near, order, flipped)
+        work += len(i)
+        moves = _independent(_gains(s.T.copy(), e.T.copy(), hop, i, j), i, j)
+        if not moves:
+            break
+        take = np.arange(count)  # position p takes the path at position take[p]
+        turn = np.zeros(count, bool)
+        for a, b in moves:
+            take[a : b + 1] = take[a : b + 1][::-1]
+            turn[a : b + 1] = True
+        s, e = np.where(turn[:, None], e[take], s[take]), np.where(turn[:, None], s[take], e[take])
+        order, flipped = order[take], flipped[take] ^ turn
+    return order, flipped

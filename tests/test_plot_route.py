@@ -1,0 +1,85 @@
+"""The plotting order's 2-opt: its rounds of moves, and the travel it reaches on fixtures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import painterly_vec as pv
+from painterly_vec.plot.paths import Paths, pen_up_travel
+from painterly_vec.plot.route import plot_order
+from painterly_vec.plot.two_opt import MIN_GAIN, _gains, _independent, _moves, _neighbours, two_opt
+
+from .exporting import make_export
+from .test_golden import crop
+
+
+def random_route(count: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    starts = rng.uniform(0, 500, (count, 2))
+    return starts, starts + rng.normal(0, 4, (count, 2))
+
+
+def travel(starts, ends, order, flipped) -> float:
+    s = np.where(flipped[:, None], ends[order], starts[order])
+    e = np.where(flipped[:, None], starts[order], ends[order])
+    return float(np.linalg.norm(s[1:] - e[:-1], axis=1).sum())
+
+
+def test_two_opt_keeps_every_path_and_ends_where_no_candidate_move_gains():
+    starts, ends = random_route(1500, seed=2)
+    order, flipped = two_opt(starts, ends, budget=10**9)
+    assert np.array_equal(np.sort(order), np.arange(1500))
+    assert travel(starts, ends, order, flipped) < 0.9 * travel(starts, ends, np.arange(1500),
+                                                               np.zeros(1500, bool))
+    s = np.where(flipped[:, None], ends[order], starts[order])
+    e = np.where(flipped[:, None], starts[order], ends[order])
+    hop = np.append(np.hypot(*(s[1:] - e[:-1]).T), 0.0)
+    i, j = _moves(_neighbours(starts, ends), order, flipped)
+    assert len(i) and (_gains(s.T.copy(), e.T.copy(), hop, i, j) <= MIN_GAIN).all()
+
+
+def test_moves_made_together_save_what_their_gains_say():
+    starts, ends = random_route(400, seed=5)
+    order, flipped = np.arange(400), np.zeros(400, bool)
+    hop = np.append(np.hypot(*(starts[1:] - ends[:-1]).T), 0.0)
+    i, j = _moves(_neighbours(starts, ends), order, flipped)
+    gain = _gains(starts.T.copy(), ends.T.copy(), hop, i, j)
+    moves = _independent(gain, i, j)
+    assert len(moves) > 5
+    spans = sorted((a, b + 1) for a, b in moves)
+    assert all(b < c for (_, b), (c, _) in zip(spans, spans[1:], strict=False))
+    saved = sum(gain[(i == a) & (j == b)].max() for a, b in moves)
+    take, turn = np.arange(400), np.zeros(400, bool)
+    for a, b in moves:
+        take[a : b + 1] = take[a : b + 1][::-1]
+        turn[a : b + 1] = True
+    before = travel(starts, ends, order, flipped)
+    assert travel(starts, ends, take, turn) == pytest.approx(before - saved, rel=1e-12)
+
+
+def test_the_same_route_every_time_and_for_the_budget_a_prefix_of_the_work():
+    starts, ends = random_route(800, seed=7)
+    first = two_opt(starts, ends, budget=10**9)
+    again = two_opt(starts.copy(), ends.copy(), budget=10**9)
+    assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
+    none = two_opt(starts, ends, budget=0)
+    assert np.array_equal(none[0], np.arange(800)) and not none[1].any()
+
+
+def test_the_golden_plots_travel_is_within_its_recorded_bound():
+    # Recorded: 335.97 mm after the full-scan 2-opt this replaced, 323.10 mm now.
+    painting = pv.paint(crop(), "impressionist", seed=3)
+    export = make_export(painting.width, painting.height, size="40mm", pens="3",
+                         plot_order=True, fill_pen="0.8mm", seed=3)
+    plot = export.build(painting)
+    assert plot.travel.after < 324.0
+    assert plot.travel.after * 3.5 < plot.travel.before
+
+
+def test_plot_order_of_one_or_two_paths():
+    one = Paths(np.array([[1.0, 1.0], [2.0, 2.0]]), np.array([0, 2]),
+                np.zeros((1, 3), np.uint8), np.ones(1), splines=False)
+    assert plot_order(one) is one
+    two = Paths.concatenate([one, one])
+    assert pen_up_travel(plot_order(two)) <= pen_up_travel(two)
