@@ -83,3 +83,33 @@ def test_plot_order_of_one_or_two_paths():
     assert plot_order(one) is one
     two = Paths.concatenate([one, one])
     assert pen_up_travel(plot_order(two)) <= pen_up_travel(two)
+
+
+def greedy_steps_are_nearest(starts, ends, order, flipped) -> bool:
+    """Every step goes to a free end at the least distance from where the pen is."""
+    count = len(starts)
+    points = np.concatenate([starts, ends])
+    free = np.ones(count, bool)
+    here = np.zeros(2)
+    for path, flip in zip(order.tolist(), flipped.tolist(), strict=True):
+        d = np.linalg.norm(points - here, axis=1)
+        d[np.concatenate([~free, ~free])] = np.inf
+        if d[path + count * flip] != d.min():
+            return False
+        free[path] = False
+        here = starts[path] if flip else ends[path]
+    return True
+
+
+@pytest.mark.parametrize("case", ["random", "grid", "closed"])
+def test_nearest_neighbour_steps_to_the_nearest_free_end_ties_included(case):
+    from painterly_vec.plot.route import _nearest_neighbour
+
+    if case == "random":
+        starts, ends = random_route(700, seed=3)
+    else:  # many ends equally near: on a grid, or both ends of a path at one point
+        grid = np.stack(np.meshgrid(np.arange(25.0), np.arange(25.0)), -1).reshape(-1, 2)
+        starts, ends = grid, grid + 1 if case == "grid" else grid.copy()
+    order, flipped = _nearest_neighbour(starts, ends)
+    assert np.array_equal(np.sort(order), np.arange(len(starts)))
+    assert greedy_steps_are_nearest(starts, ends, order, flipped)
