@@ -27,17 +27,18 @@ def _resample(paths: Paths, step: float) -> tuple[np.ndarray, np.ndarray]:
     owner = np.repeat(np.arange(len(paths)), lengths)
     if not len(owner):
         return paths.points, owner
-    gaps = np.linalg.norm(np.diff(paths.points, axis=0), axis=1)
+    along = np.diff(paths.points, axis=0)  # each segment, to the next point
+    gaps = np.linalg.norm(along, axis=1)
     within = owner[1:] == owner[:-1]
     pieces = np.where(within, np.maximum(1, np.ceil(gaps / step)), 1).astype(np.int64)
     # Point i is followed by pieces[i] - 1 points inside the segment to point i + 1.
     counts = np.append(pieces, 1)
     start = np.repeat(np.arange(len(owner)), counts)
-    t = (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)) / \
-        np.repeat(counts, counts)
-    end = np.minimum(start + 1, len(owner) - 1)
-    points = paths.points[start] + t[:, None] * (paths.points[end] - paths.points[start])
-    return points, owner[start]
+    first = np.cumsum(counts) - counts  # where each point's own samples begin
+    t = (np.arange(len(start)) - first.take(start)) / counts.take(start)
+    along = np.concatenate([along, np.zeros((1, 2))])  # the last point stays where it is
+    points = paths.points.take(start, axis=0) + t[:, None] * along.take(start, axis=0)
+    return points, owner.take(start)
 
 
 def _bisect(outside: np.ndarray, inside: np.ndarray, owner: np.ndarray, keep: Test,
