@@ -113,3 +113,61 @@ def test_nearest_neighbour_steps_to_the_nearest_free_end_ties_included(case):
     order, flipped = _nearest_neighbour(starts, ends)
     assert np.array_equal(np.sort(order), np.arange(len(starts)))
     assert greedy_steps_are_nearest(starts, ends, order, flipped)
+
+
+@pytest.mark.parametrize("count", [300, 5000])
+def test_nearest_rows_are_the_nearest_by_distance_then_index(count):
+    from painterly_vec.plot.near import nearest
+
+    rng = np.random.default_rng(count)
+    points = np.round(rng.uniform(0, 60, (count, 2)), 1)  # many equal distances
+    distance, rows, reach = nearest(points, 12)
+    assert (reach == np.inf) == (count <= 2048)
+    for p in range(0, count, 37):
+        d = np.sqrt(((points - points[p]) ** 2).sum(axis=1))
+        found = np.isfinite(distance[p])  # a row the grid did not fill ends in infinities
+        assert found.sum() >= 2 and np.array_equal(distance[p][found], d[rows[p][found]])
+        assert all(np.diff(distance[p][found]) >= 0)
+        # Every point nearer than the row's last (and than its reach) is in it, ties by index.
+        nearer = np.flatnonzero(d < min(distance[p][-1], reach))
+        assert set(nearer) <= set(rows[p].tolist())
+        equal = rows[p][distance[p] == distance[p][0]]
+        assert np.array_equal(equal, np.sort(equal))
+
+
+def test_nearest_of_crowded_ends_stays_within_its_memory(tmp_path):
+    # 60,000 path ends at one point: every pair would be 3.6e9; the grid measures 72 a point.
+    import subprocess
+    import sys
+
+    from .limited import _limits
+
+    code = ("import numpy as np\nfrom painterly_vec.plot.near import nearest\n"
+            "distance, rows, reach = nearest(np.zeros((60000, 2)), 16)\n"
+            "assert reach == 0 and distance.shape == (60000, 16)\n"
+            "assert (distance[:, :8] == 0).all() and np.isinf(distance[:, 8:]).all()\n"
+            "print('done')")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          preexec_fn=_limits, timeout=120, check=False)
+    assert done.returncode == 0 and done.stdout.strip() == "done", done.stderr[-2000:]
+
+
+def test_a_plot_estimate_does_not_import_scipy():
+    # SciPy's spatial package took 0.3 to 0.6 s to import, a fifth of the plot estimate.
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np, painterly_vec as pv\n"
+            "from painterly_vec.export.options import OutputOptions\n"
+            "from painterly_vec.export.outputs import Export\n"
+            "photo = (np.random.default_rng(0).random((40, 50, 3)) * 255).astype(np.uint8)\n"
+            "painting = pv.paint(photo, 'impressionist', seed=0)\n"
+            "options = OutputOptions.parse(size='50mm', pens='3', plot_order=True, "
+            "fill_pen='1mm')\n"
+            "export = Export.prepare(options, 50, 40, seed=0)\n"
+            "plot = export.build(painting)\n"
+            "assert plot.travel.after < plot.travel.before\n"
+            "print(sorted(name for name in sys.modules if name.startswith('scipy')))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, check=True)
+    assert done.stdout.strip() == "[]"

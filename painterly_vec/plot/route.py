@@ -2,60 +2,49 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
+from .near import distances, nearest
 from .paths import Paths
 from .two_opt import two_opt
 
 # Nearest path ends looked up at once for every end; a step finds its choice among them
-# unless they are all taken or two free ends tie.
+# unless they are all taken, or two free ends are equally near, or the nearest is beyond
+# where its row is complete.
 NEAR = 16
 
 
-class _Tree:
-    """The k-d tree of the free path ends as the step-by-step search keeps it: rebuilt without
-    the taken paths once they are half of it (so a step costs about log n rather than n), and
-    asked in the same way, so that ties go the same way whenever it is asked."""
+class _Free:
+    """The free path ends, for a step that looks among all of them: the nearest, the first
+    of equals. Kept without the taken ends once they are half of those kept."""
 
     def __init__(self, points: np.ndarray) -> None:
         self.points, self.count = points, len(points) // 2
-        self.alive = np.arange(len(points))
+        self.kept = np.arange(len(points))
+        self.free = np.ones(self.count, bool)
         self.taken_since = 0
-        self.tree: Any = None  # a cKDTree once asked
 
-    def taken(self, free: np.ndarray) -> None:
-        """One more path taken: rebuild (when asked next) once the taken are half the tree."""
+    def take(self, path: int) -> None:
+        self.free[path] = False
         self.taken_since += 2
-        if self.taken_since * 2 > len(self.alive) and free.any():
-            self.alive = self.alive[free[self.alive % self.count]]
-            self.tree, self.taken_since = None, 0
+        if self.taken_since * 2 > len(self.kept):
+            self.kept = self.kept[self.free[self.kept % self.count]]
+            self.taken_since = 0
 
-    def nearest(self, here: np.ndarray, free: np.ndarray) -> int:
-        """The nearest free end to ``here``: the first free of the tree's k nearest."""
-        from scipy.spatial import cKDTree
-
-        if self.tree is None:
-            self.tree = cKDTree(self.points[self.alive])
-        k = 8
-        while True:
-            _, found = self.tree.query(here, k=min(k, len(self.alive)))
-            candidates = self.alive[np.atleast_1d(found)]
-            open_ = free[candidates % self.count]
-            if open_.any():
-                return int(candidates[np.argmax(open_)])
-            k *= 4
+    def nearest(self, here: np.ndarray) -> int:
+        distance = distances(self.points[self.kept], here)
+        distance[~self.free[self.kept % self.count]] = np.inf
+        return int(self.kept[np.argmin(distance)])
 
 
-def _alone_nearest(row: list[int], distance: list[float], free: list[bool],
-                   count: int) -> int:
+def _alone_nearest(row: list[int], distance: list[float], free: list[bool], count: int,
+                   reach: float) -> int:
     """The nearest free end in a row of an end's nearest, -1 unless it is the only free one
-    at its distance and nearer than the row's last."""
+    at its distance and nearer than the row's last and than ``reach``."""
     for at, end in enumerate(row):
         if free[end % count]:
             d = distance[at]
-            if d >= distance[-1]:
+            if d >= distance[-1] or d >= reach:
                 return -1
             for other, tie in zip(row[at + 1 :], distance[at + 1 :], strict=True):
                 if tie > d:
@@ -67,40 +56,37 @@ def _alone_nearest(row: list[int], distance: list[float], free: list[bool],
 
 
 def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Greedy order from the origin: always the nearest free path end, drawn from that end.
+    """Greedy order from the origin: always the nearest free path end (the first of equals:
+    starts by path, then ends), drawn from that end.
 
-    Each end's :data:`NEAR` nearest are found at once; a step whose choice is not plain among
-    them (all taken, or two free ends equally near) asks the k-d tree of the free ends
-    (:class:`_Tree`), which breaks ties as it always did.
+    Each end's :data:`NEAR` nearest are found at once (:func:`.near.nearest`); a step whose
+    choice is not plain among them looks among all the free ends (:class:`_Free`).
     """
-    from scipy.spatial import cKDTree
-
     count = len(starts)
     order = np.empty(count, np.int64)
     flipped = np.zeros(count, bool)
     if not count:
         return order, flipped
-    # End j of the tree is path j % count's start (j < count) or its end.
+    # End j is path j % count's start (j < count) or its end.
     points = np.concatenate([starts, ends])
-    k = min(NEAR, len(points))
-    distance, near = cKDTree(points).query(points, k=k)
+    distance, near, reach = nearest(points, NEAR)
+    k = near.shape[1]
     # Flat lists (one Python object each, not one list a row): a row is sliced when needed.
-    rows, distances = near.ravel().tolist(), distance.ravel().tolist()
-    free, free_list = np.ones(count, bool), [True] * count
-    tree = _Tree(points)
-    end = tree.nearest(np.zeros(2), free)
+    rows, distances_ = near.ravel().tolist(), distance.ravel().tolist()
+    free, free_list = _Free(points), [True] * count
+    end = free.nearest(np.zeros(2))
     for step in range(count):
         path = end % count
         order[step], flipped[step] = path, end >= count
-        free[path], free_list[path] = False, False
-        tree.taken(free)
+        free.take(path)
+        free_list[path] = False
         if step + 1 == count:
             break
         leave = path if end >= count else path + count  # the end the pen leaves it at
         row = slice(leave * k, leave * k + k)
-        end = _alone_nearest(rows[row], distances[row], free_list, count)
+        end = _alone_nearest(rows[row], distances_[row], free_list, count, reach)
         if end < 0:
-            end = tree.nearest(points[leave], free)
+            end = free.nearest(points[leave])
     return order, flipped
 
 

@@ -15,6 +15,8 @@ import bisect
 
 import numpy as np
 
+from .near import nearest
+
 MIN_GAIN = 1e-9
 # Nearest path ends a new move may join: at least MIN_NEIGHBOURS, more on short routes (all
 # of them on the shortest), so that a round measures about PAIRS_PER_ROUND moves.
@@ -25,11 +27,10 @@ PAIRS_PER_ROUND = 40_000
 def _neighbours(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Pairs of path ends (2 p: path p's start, 2 p + 1 its end), each with one of its nearest,
     both of other paths."""
-    from scipy.spatial import cKDTree
-
     points = np.stack([starts, ends], axis=1).reshape(-1, 2)
-    k = min(max(MIN_NEIGHBOURS, PAIRS_PER_ROUND // len(points)) + 2, len(points))
-    _, near = cKDTree(points).query(points, k=k)
+    k = max(MIN_NEIGHBOURS, PAIRS_PER_ROUND // len(points)) + 2
+    _, near, _ = nearest(points, k)
+    k = near.shape[1]
     first = np.repeat(np.arange(len(points)), k)
     second = near.reshape(-1)
     # Each pair once (one may be among the other's nearest and not the other way round).
