@@ -122,21 +122,23 @@ def test_nearest_rows_are_the_nearest_by_distance_then_index(count):
     rng = np.random.default_rng(count)
     points = np.round(rng.uniform(0, 60, (count, 2)), 1)  # many equal distances
     distance, rows, reach = nearest(points, 12)
-    assert (reach == np.inf) == (count <= 2048)
+    assert np.isinf(reach).all() == (count <= 2048) and (reach > 0).all()
     for p in range(0, count, 37):
         d = np.sqrt(((points - points[p]) ** 2).sum(axis=1))
         found = np.isfinite(distance[p])  # a row the grid did not fill ends in infinities
         assert found.sum() >= 2 and np.array_equal(distance[p][found], d[rows[p][found]])
         assert all(np.diff(distance[p][found]) >= 0)
         # Every point nearer than the row's last (and than its reach) is in it, ties by index.
-        nearer = np.flatnonzero(d < min(distance[p][-1], reach))
+        nearer = np.flatnonzero(d < min(distance[p][-1], reach[p]))
         assert set(nearer) <= set(rows[p].tolist())
-        equal = rows[p][distance[p] == distance[p][0]]
-        assert np.array_equal(equal, np.sort(equal))
+        if count <= 2048:  # among all points, ties by index
+            equal = rows[p][distance[p] == distance[p][1]]
+            assert np.array_equal(equal, np.sort(equal))
 
 
 def test_nearest_of_crowded_ends_stays_within_its_memory(tmp_path):
-    # 60,000 path ends at one point: every pair would be 3.6e9; the grid measures 72 a point.
+    # 60,000 path ends at one point: every pair would be 3.6e9; the grid measures 16 of the
+    # cell's, and says the rows may miss nearer ends.
     import subprocess
     import sys
 
@@ -144,8 +146,7 @@ def test_nearest_of_crowded_ends_stays_within_its_memory(tmp_path):
 
     code = ("import numpy as np\nfrom painterly_vec.plot.near import nearest\n"
             "distance, rows, reach = nearest(np.zeros((60000, 2)), 16)\n"
-            "assert reach == 0 and distance.shape == (60000, 16)\n"
-            "assert (distance[:, :8] == 0).all() and np.isinf(distance[:, 8:]).all()\n"
+            "assert not reach.any() and distance.shape == (60000, 16) and not distance.any()\n"
             "print('done')")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           preexec_fn=_limits, timeout=120, check=False)

@@ -72,7 +72,7 @@ def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray
     distance, near, reach = nearest(points, NEAR)
     k = near.shape[1]
     # Flat lists (one Python object each, not one list a row): a row is sliced when needed.
-    rows, distances_ = near.ravel().tolist(), distance.ravel().tolist()
+    rows, distances_, reaches = near.ravel().tolist(), distance.ravel().tolist(), reach.tolist()
     free, free_list = _Free(points), [True] * count
     end = free.nearest(np.zeros(2))
     for step in range(count):
@@ -84,7 +84,8 @@ def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray
             break
         leave = path if end >= count else path + count  # the end the pen leaves it at
         row = slice(leave * k, leave * k + k)
-        end = _alone_nearest(rows[row], distances_[row], free_list, count, reach)
+        end = _alone_nearest(rows[row], distances_[row], free_list, count,
+                             reaches[leave])
         if end < 0:
             end = free.nearest(points[leave])
     return order, flipped
