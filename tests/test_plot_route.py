@@ -35,7 +35,7 @@ def test_two_opt_keeps_every_path_and_ends_where_no_candidate_move_gains():
     s = np.where(flipped[:, None], ends[order], starts[order])
     e = np.where(flipped[:, None], starts[order], ends[order])
     hop = np.append(np.hypot(*(s[1:] - e[:-1]).T), 0.0)
-    i, j = _moves(_neighbours(starts, ends), order, flipped)
+    i, j, _ = _moves(*_neighbours(starts, ends), order, flipped)
     assert len(i) and (_gains(s.T.copy(), e.T.copy(), hop, i, j) <= MIN_GAIN).all()
 
 
@@ -43,7 +43,7 @@ def test_moves_made_together_save_what_their_gains_say():
     starts, ends = random_route(400, seed=5)
     order, flipped = np.arange(400), np.zeros(400, bool)
     hop = np.append(np.hypot(*(starts[1:] - ends[:-1]).T), 0.0)
-    i, j = _moves(_neighbours(starts, ends), order, flipped)
+    i, j, _ = _moves(*_neighbours(starts, ends), order, flipped)
     gain = _gains(starts.T.copy(), ends.T.copy(), hop, i, j)
     moves = _independent(gain, i, j)
     assert len(moves) > 5

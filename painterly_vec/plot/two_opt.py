@@ -40,21 +40,22 @@ def _neighbours(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.nd
     return first[other], second[other]
 
 
-def _moves(ends: tuple[np.ndarray, np.ndarray], order: np.ndarray,
-           flipped: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _moves(first: np.ndarray, second: np.ndarray, order: np.ndarray,
+           flipped: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The moves (i, j) whose new moves would join the pairs of path ends (from
-    :func:`_neighbours`) on today's route."""
+    :func:`_neighbours`) on today's route, and the pairs (their places) that make one."""
     count = len(order)
     place, turned = np.empty(count, np.int64), np.empty(count, bool)
     place[order], turned[order] = np.arange(count), flipped
-    first, second = ends
-    at_a, at_b = place.take(first >> 1), place.take(second >> 1)
+    path_a, path_b = first >> 1, second >> 1
+    at_a, at_b = place.take(path_a), place.take(path_b)
     # Is the end the one the pen leaves its path at (e), or the one it comes to (s)?
-    leaves = (first & 1).astype(bool) != turned.take(first >> 1)
-    same = leaves == ((second & 1).astype(bool) != turned.take(second >> 1))
-    low, high, leaves = np.minimum(at_a, at_b)[same], np.maximum(at_a, at_b)[same], leaves[same]
+    leaves = (first & 1).astype(bool) != turned.take(path_a)
+    same = np.flatnonzero(leaves == ((second & 1).astype(bool) != turned.take(path_b)))
+    low, high = np.minimum(at_a, at_b).take(same), np.maximum(at_a, at_b).take(same)
+    leaves = leaves.take(same)
     # e(low) -> e(high) reverses low + 1..high; s(low) -> s(high) reverses low..high - 1.
-    return low + leaves, high - 1 + leaves
+    return low + leaves, high - 1 + leaves, same
 
 
 def _distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -102,22 +103,34 @@ def two_opt(starts: np.ndarray, ends: np.ndarray, budget: int) -> tuple[np.ndarr
     order, flipped = np.arange(count), np.zeros(count, bool)
     if count < 3:
         return order, flipped
-    ends_near = _neighbours(starts, ends)
+    first, second = _neighbours(starts, ends)
+    # Only the pairs whose move may have changed are measured again: those that gained last
+    # round, and those with an end on a path at or beside a span reversed since.
+    measure = np.arange(len(first))
     s, e = starts.copy(), ends.copy()
     work = 0
-    while work < budget:
+    while work < budget and len(measure):
         # hop[k]: the pen-up move after position k (none after the last).
         hop = np.append(np.hypot(*(s[1:] - e[:-1]).T), 0.0)
-        i, j = _moves(ends_near, order, flipped)
+        i, j, made = _moves(first.take(measure), second.take(measure), order, flipped)
         work += len(i)
-        moves = _independent(_gains(s.T.copy(), e.T.copy(), hop, i, j), i, j)
+        gain = _gains(s.T.copy(), e.T.copy(), hop, i, j)
+        moves = _independent(gain, i, j)
         if not moves:
             break
         take = np.arange(count)  # position p takes the path at position take[p]
         turn = np.zeros(count, bool)
+        changed = np.zeros(count + 1, np.int64)
         for a, b in moves:
             take[a : b + 1] = take[a : b + 1][::-1]
             turn[a : b + 1] = True
+            changed[max(a - 1, 0)] += 1
+            changed[min(b + 2, count)] -= 1
+        touched = np.zeros(count, bool)
+        touched[order[np.cumsum(changed[:-1]) > 0]] = True  # the paths, by number
         s, e = np.where(turn[:, None], e[take], s[take]), np.where(turn[:, None], s[take], e[take])
         order, flipped = order[take], flipped[take] ^ turn
+        again = touched.take(first >> 1) | touched.take(second >> 1)
+        again[measure.take(made.compress(gain > MIN_GAIN))] = True
+        measure = np.flatnonzero(again)
     return order, flipped
