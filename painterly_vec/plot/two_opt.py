@@ -4,9 +4,10 @@ Reversing positions i..j runs those paths backwards in reverse order, which chan
 two pen-up moves at the segment's ends: e(i - 1) -> s(i) and e(j) -> s(j + 1) become
 e(i - 1) -> e(j) and s(i) -> s(j + 1). A move is tried when its new moves join path ends that
 are among each other's nearest, :data:`MIN_NEIGHBOURS` or more (the usual candidate lists of
-2-opt: a long new move rarely gains). Each round measures every such move on the same route, then
-makes at once the gaining moves that touch each other nowhere, greatest gain first (their
-gains then add up); rounds go on until none gains.
+2-opt: a long new move rarely gains). Each round measures such moves on the same route (after
+the first, only those that may have changed), then makes at once the gaining moves that touch
+each other nowhere, greatest gain first (their gains then add up); rounds go on until none
+gains. Every step is a whole-array operation but the choice of the moves to make together.
 """
 
 from __future__ import annotations
