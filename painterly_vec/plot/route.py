@@ -16,24 +16,33 @@ NEAR = 16
 
 class _Free:
     """The free path ends, for a step that looks among all of them: the nearest, the first
-    of equals. Kept without the taken ends once they are half of those kept."""
+    of equals. Kept (their points copied in order) without the taken ends once they are half
+    of those kept."""
 
     def __init__(self, points: np.ndarray) -> None:
         self.points, self.count = points, len(points) // 2
-        self.kept = np.arange(len(points))
         self.free = np.ones(self.count, bool)
+        self._keep(np.arange(len(points)))
+
+    def _keep(self, ends: np.ndarray) -> None:
+        self.kept, self.kept_points = ends, self.points[ends]
+        self.open = np.ones(len(ends), bool)  # is the kept end's path still free?
+        self.where = np.full(len(self.points), -1)  # each end's place among the kept
+        self.where[ends] = np.arange(len(ends))
         self.taken_since = 0
 
     def take(self, path: int) -> None:
         self.free[path] = False
+        for end in (path, path + self.count):
+            if self.where[end] >= 0:
+                self.open[self.where[end]] = False
         self.taken_since += 2
         if self.taken_since * 2 > len(self.kept):
-            self.kept = self.kept[self.free[self.kept % self.count]]
-            self.taken_since = 0
+            self._keep(self.kept[self.open])
 
     def nearest(self, here: np.ndarray) -> int:
-        distance = distances(self.points[self.kept], here)
-        distance[~self.free[self.kept % self.count]] = np.inf
+        distance = distances(self.kept_points, here)
+        distance[~self.open] = np.inf
         return int(self.kept[np.argmin(distance)])
 
 
