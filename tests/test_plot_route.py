@@ -47,13 +47,17 @@ def test_moves_made_together_save_what_their_gains_say():
     gain = _gains(starts.T.copy(), ends.T.copy(), hop, i, j)
     moves = _independent(gain, i, j)
     assert len(moves) > 5
-    spans = sorted((a, b + 1) for a, b in moves)
-    assert all(b < c for (_, b), (c, _) in zip(spans, spans[1:], strict=False))
+    # The pen-up moves each changes (i - 1 to j): apart or one inside the other, no end shared.
+    for n, (a, b) in enumerate(moves):
+        for c, d in moves[n + 1 :]:
+            assert b < c - 1 or d < a - 1 or (a < c and d < b) or (c < a and b < d)
+    assert any(a < c and d < b for a, b in moves for c, d in moves)  # some nested
+    assert [b - a for a, b in moves] == sorted(b - a for a, b in moves)  # innermost first
     saved = sum(gain[(i == a) & (j == b)].max() for a, b in moves)
     take, turn = np.arange(400), np.zeros(400, bool)
     for a, b in moves:
         take[a : b + 1] = take[a : b + 1][::-1]
-        turn[a : b + 1] = True
+        turn[a : b + 1] = ~turn[a : b + 1][::-1]
     before = travel(starts, ends, order, flipped)
     assert travel(starts, ends, take, turn) == pytest.approx(before - saved, rel=1e-12)
 
@@ -68,12 +72,12 @@ def test_the_same_route_every_time_and_for_the_budget_a_prefix_of_the_work():
 
 
 def test_the_golden_plots_travel_is_within_its_recorded_bound():
-    # Recorded: 335.97 mm after the full-scan 2-opt this replaced, 323.10 mm now.
+    # Recorded: 335.97 mm after the full-scan 2-opt this replaced, 321.14 mm now.
     painting = pv.paint(crop(), "impressionist", seed=3)
     export = make_export(painting.width, painting.height, size="40mm", pens="3",
                          plot_order=True, fill_pen="0.8mm", seed=3)
     plot = export.build(painting)
-    assert plot.travel.after < 324.0
+    assert plot.travel.after < 322.0
     assert plot.travel.after * 3.5 < plot.travel.before
 
 

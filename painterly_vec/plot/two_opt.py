@@ -5,9 +5,9 @@ two pen-up moves at the segment's ends: e(i - 1) -> s(i) and e(j) -> s(j + 1) be
 e(i - 1) -> e(j) and s(i) -> s(j + 1). A move is tried when its new moves join path ends that
 are among each other's nearest, :data:`MIN_NEIGHBOURS` or more (the usual candidate lists of
 2-opt: a long new move rarely gains). Each round measures such moves on the same route (after
-the first, only those that may have changed), then makes at once the gaining moves that touch
-each other nowhere, greatest gain first (their gains then add up); rounds go on until none
-gains. Every step is a whole-array operation but the choice of the moves to make together.
+the first, only those that may have changed), then makes at once the gaining moves that lie
+apart or one inside another, greatest gain first (their gains then add up, made innermost
+first); rounds go on until none gains. Every step is a whole-array operation but the choice of the moves to make together.
 """
 
 from __future__ import annotations
@@ -77,21 +77,21 @@ def _gains(s: np.ndarray, e: np.ndarray, hop: np.ndarray, i: np.ndarray,
 
 
 def _independent(gain: np.ndarray, i: np.ndarray, j: np.ndarray) -> list[tuple[int, int]]:
-    """The gaining moves taken greatest gain first (then least i, least j), each kept if it
-    shares no position and no pen-up move with one kept before: their gains then add up."""
+    """The gaining moves taken greatest gain first (then least i, least j), each kept if none
+    of the pen-up moves a kept one changes (at i - 1 and j) lies from its i - 1 to its j: kept
+    moves are then apart or one inside another, and their gains add up when made innermost
+    first. Returned innermost (shortest) first."""
     good = np.flatnonzero(gain > MIN_GAIN)
     good = good[np.lexsort((j[good], i[good], -gain[good]))]
-    starts: list[int] = []  # the kept moves' spans i..j + 1, disjoint, by their starts
-    spans: dict[int, int] = {}
+    changed: list[int] = []  # the pen-up moves the kept moves change, in order
+    kept = []
     for first, last in zip(i[good].tolist(), j[good].tolist(), strict=True):
-        at = bisect.bisect_left(starts, first)
-        if at < len(starts) and starts[at] <= last + 1:
+        at = bisect.bisect_left(changed, first - 1)
+        if at < len(changed) and changed[at] <= last:
             continue
-        if at and spans[starts[at - 1]] >= first:
-            continue
-        starts.insert(at, first)
-        spans[first] = last + 1
-    return [(first, spans[first] - 1) for first in starts]
+        changed[at:at] = [first - 1, last]
+        kept.append((last - first, first, last))
+    return [(first, last) for _, first, last in sorted(kept)]
 
 
 def two_opt(starts: np.ndarray, ends: np.ndarray, budget: int) -> tuple[np.ndarray, np.ndarray]:
@@ -122,9 +122,9 @@ def two_opt(starts: np.ndarray, ends: np.ndarray, budget: int) -> tuple[np.ndarr
         take = np.arange(count)  # position p takes the path at position take[p]
         turn = np.zeros(count, bool)
         changed = np.zeros(count + 1, np.int64)
-        for a, b in moves:
+        for a, b in moves:  # innermost first: a move inside another is reversed with it
             take[a : b + 1] = take[a : b + 1][::-1]
-            turn[a : b + 1] = True
+            turn[a : b + 1] = ~turn[a : b + 1][::-1]
             changed[max(a - 1, 0)] += 1
             changed[min(b + 2, count)] -= 1
         touched = np.zeros(count, bool)
