@@ -7,7 +7,8 @@ are among each other's nearest, :data:`MIN_NEIGHBOURS` or more (the usual candid
 2-opt: a long new move rarely gains). Each round measures such moves on the same route (after
 the first, only those that may have changed), then makes at once the gaining moves that lie
 apart or one inside another, greatest gain first (their gains then add up, made innermost
-first); rounds go on until none gains. Every step is a whole-array operation but the choice of the moves to make together.
+first); rounds go on until none gains. Every step is a whole-array operation but the choice
+of the moves to make together.
 """
 
 from __future__ import annotations
