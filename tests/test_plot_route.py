@@ -140,7 +140,7 @@ def test_nearest_rows_are_the_nearest_by_distance_then_index(count):
             assert np.array_equal(equal, np.sort(equal))
 
 
-def test_nearest_of_crowded_ends_stays_within_its_memory(tmp_path):
+def test_nearest_of_crowded_or_many_ends_stays_within_its_memory():
     # 60,000 path ends at one point: every pair would be 3.6e9; the grid measures 16 of the
     # cell's, and says the rows may miss nearer ends.
     import subprocess
@@ -151,6 +151,15 @@ def test_nearest_of_crowded_ends_stays_within_its_memory(tmp_path):
     code = ("import numpy as np\nfrom painterly_vec.plot.near import nearest\n"
             "distance, rows, reach = nearest(np.zeros((60000, 2)), 16)\n"
             "assert not reach.any() and distance.shape == (60000, 16) and not distance.any()\n"
+            # 330,000 ends spread out: their rows made 2^19 pairs at a time, not all at once
+            # (which took 1.3 GB more): 600 MB of address space beyond what is mapped now.
+            "import resource\n"
+            "mapped = int(open('/proc/self/statm').read().split()[0]) * resource.getpagesize()\n"
+            "most = mapped + (600 << 20)\n"
+            "resource.setrlimit(resource.RLIMIT_AS, (most, most))\n"
+            "points = np.random.default_rng(0).uniform(0, 5000, (330000, 2))\n"
+            "distance, rows, reach = nearest(points, 16)\n"
+            "assert (reach > 0).all() and (rows[:, 0] == np.arange(330000)).all()\n"
             "print('done')")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           preexec_fn=_limits, timeout=120, check=False)

@@ -17,7 +17,7 @@ PER_CELL = 2.0  # points a grid cell holds on average
 GRID_TRIES = 6
 CROWDED = 0.02  # rows the grid may cut short before its cells are made smaller
 CELL_MOST = 16  # points taken from each cell around a point, at least (more for more nearest)
-PAIRS_AT_ONCE = 2**19  # pairs measured at once when every pair is
+PAIRS_AT_ONCE = 2**19  # pairs measured at once
 
 
 def distances(points: np.ndarray, here: np.ndarray) -> np.ndarray:
@@ -68,6 +68,25 @@ def _cells(points: np.ndarray, side: float) -> tuple[np.ndarray, ...]:
     return by_key, lo, np.searchsorted(sorted_key, wanted, side="right") - lo
 
 
+def _grid_rows(points: np.ndarray, cells: tuple[np.ndarray, ...], most: int, k: int,
+               first: int, last: int) -> tuple[np.ndarray, np.ndarray]:
+    """The rows of points first..last - 1 from the cells around each (see :func:`_cells`),
+    at most ``most`` points of each cell."""
+    by_key, lo, size = cells
+    count = last - first
+    size = np.minimum(size[first:last], most).ravel()
+    lo = lo[first:last].ravel()
+    slot = np.arange(size.sum()) - np.repeat(np.cumsum(size) - size, size)
+    row = np.repeat(np.repeat(np.arange(count), 9), size)
+    column = np.repeat(np.tile(np.arange(9) * most, count), size) + slot
+    other = by_key[np.repeat(lo, size) + slot]
+    distance = np.full((count, 9 * most), np.inf)
+    candidates = np.repeat(np.arange(first, last)[:, None], 9 * most, axis=1)
+    distance[row, column] = _pairs_distance(points, row + first, other)
+    candidates[row, column] = other
+    return _first(distance, candidates, k)
+
+
 def nearest(points: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each point's k nearest points (itself among them), as (distances, indices), each
     ``count x k`` (a row the grid could not fill ends in infinite distances, at the point
@@ -87,16 +106,10 @@ def nearest(points: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndar
         if crowded.mean() <= CROWDED or attempt == GRID_TRIES - 1:
             break
         side /= 2
-    size = np.minimum(size, most).ravel()
-    lo = lo.ravel()
-    slot = np.arange(size.sum()) - np.repeat(np.cumsum(size) - size, size)
-    point = np.repeat(np.repeat(np.arange(count), 9), size)
-    column = np.repeat(np.tile(np.arange(9) * most, count), size) + slot
-    other = by_key[np.repeat(lo, size) + slot]
-    distance = np.full((count, 9 * most), np.inf)
-    candidates = np.repeat(np.arange(count)[:, None], 9 * most, axis=1)
-    distance[point, column] = _pairs_distance(points, point, other)
-    candidates[point, column] = other
+    at_once = max(1, PAIRS_AT_ONCE // (9 * most))
+    parts = [_grid_rows(points, (by_key, lo, size), most, k, first, min(first + at_once, count))
+             for first in range(0, count, at_once)]
     # Every point nearer to a point than a cell's side lies in the 3 x 3 cells around it.
     reach = np.where(crowded, 0.0, side * (1 - 1e-9))
-    return (*_first(distance, candidates, k), reach)
+    return (np.concatenate([d for d, _ in parts]), np.concatenate([r for _, r in parts]),
+            reach)
