@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .near import distances, nearest
@@ -9,9 +11,11 @@ from .paths import Paths
 from .two_opt import two_opt
 
 # Nearest path ends looked up at once for every end; a step finds its choice among them
-# unless they are all taken, or two free ends are equally near, or the nearest is beyond
-# where its row is complete.
+# unless they are all taken or the nearest free one is beyond where its row is complete.
 NEAR = 16
+# Past this many kept ends, a step that looks among all of them asks a k-d tree (SciPy's,
+# imported then) rather than measuring them all.
+TREE_ENDS = 20_000
 
 
 class _Free:
@@ -26,6 +30,7 @@ class _Free:
 
     def _keep(self, ends: np.ndarray) -> None:
         self.kept, self.kept_points = ends, self.points[ends]
+        self.tree: Any = None  # a k-d tree of the kept ends, once asked
         self.open = np.ones(len(ends), bool)  # is the kept end's path still free?
         self.where = np.full(len(self.points), -1)  # each end's place among the kept
         self.where[ends] = np.arange(len(ends))
@@ -41,15 +46,35 @@ class _Free:
             self._keep(self.kept[self.open])
 
     def nearest(self, here: np.ndarray) -> int:
+        if len(self.kept) > TREE_ENDS:
+            return self._tree_nearest(here)
         distance = distances(self.kept_points, here)
         distance[~self.open] = np.inf
         return int(self.kept[np.argmin(distance)])
 
+    def _tree_nearest(self, here: np.ndarray) -> int:
+        from scipy.spatial import cKDTree
 
-def _alone_nearest(row: list[int], distance: list[float], free: list[bool], count: int,
-                   reach: float) -> int:
-    """The nearest free end in a row of an end's nearest, -1 unless it is the only free one
-    at its distance and nearer than the row's last and than ``reach``."""
+        if self.tree is None:
+            self.tree = cKDTree(self.kept_points)
+        k = NEAR
+        while True:  # at least half the kept ends are free: a few rounds at most
+            k = min(k, len(self.kept))
+            distance, found = self.tree.query(here, k=k)
+            distance, found = np.atleast_1d(distance), np.atleast_1d(found)
+            open_ = self.open[found]
+            if open_.any():
+                best = distance[open_].min()
+                if k == len(self.kept) or distance[-1] > best:
+                    return int(self.kept[found[open_ & (distance == best)]].min())
+            k *= 4
+
+
+def _row_nearest(row: list[int], distance: list[float], free: list[bool], count: int,
+                 reach: float) -> int:
+    """The nearest free end in a row of an end's nearest, the first by number of equals;
+    -1 unless it is nearer than the row's last and than ``reach`` (then every end as near is
+    in the row)."""
     for at, end in enumerate(row):
         if free[end % count]:
             d = distance[at]
@@ -58,8 +83,8 @@ def _alone_nearest(row: list[int], distance: list[float], free: list[bool], coun
             for other, tie in zip(row[at + 1 :], distance[at + 1 :], strict=True):
                 if tie > d:
                     break
-                if free[other % count]:
-                    return -1
+                if free[other % count] and other < end:
+                    end = other
             return end
     return -1
 
@@ -93,14 +118,13 @@ def _nearest_neighbour(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray
             break
         leave = path if end >= count else path + count  # the end the pen leaves it at
         row = slice(leave * k, leave * k + k)
-        end = _alone_nearest(rows[row], distances_[row], free_list, count,
-                             reaches[leave])
+        end = _row_nearest(rows[row], distances_[row], free_list, count, reaches[leave])
         if end < 0:
             end = free.nearest(points[leave])
     return order, flipped
 
 
-def plot_order(paths: Paths, *, budget: int = 10_000_000) -> Paths:
+def plot_order(paths: Paths, *, budget: int = 3_000_000) -> Paths:
     """The paths reordered, and some reversed, to shorten the pen-up travel between them.
 
     Nearest neighbour from the origin, trying both ends of every path, then 2-opt (see
