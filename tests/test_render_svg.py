@@ -187,22 +187,3 @@ def test_a_paintings_svg_of_a_size_no_page_takes_is_refused_in_one_line(tmp_path
     [result] = run_limited([["render", str(tmp_path / "tiny.svg"), "-o",
                              str(tmp_path / "a.png")]], tmp_path)
     assert_one_line_error(result, 1, "has no usable size ('0.0001in' x '0.0001in')")
-
-
-def test_a_plot_of_curves_reads_back_in_its_pens_colours(tmp_path, small):
-    import cairosvg
-
-    photo, _ = small
-    svg = tmp_path / "plot.svg"
-    assert main(["paint", str(photo), "-o", str(svg), "--pens", "3", "-q"]) == 0
-    from painterly_vec.formats.svg_read import read_our_svg
-
-    painting, _ = painting_from_svg(read_our_svg(svg)[1], "plot.svg")
-    assert len(painting.layers) == 3 and painting.canvas == (255, 255, 255)
-    assert all(len(np.unique(layer.colors, axis=0)) == 1 for layer in painting.layers)
-    assert main(["render", str(svg), "-o", str(tmp_path / "plot.png")]) == 0
-    drawn = cv2.imread(str(tmp_path / "plot.png")).astype(float)
-    reference = cv2.imdecode(np.frombuffer(cairosvg.svg2png(
-        bytestring=svg.read_bytes(), background_color="white"), np.uint8), cv2.IMREAD_COLOR)
-    assert drawn.shape == reference.shape
-    assert np.abs(drawn - reference).mean() < 0.5

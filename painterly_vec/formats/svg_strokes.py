@@ -9,9 +9,8 @@ at once: a painting of 23,114 strokes is read in a fraction of a second, where a
 renderer took seconds (0.8 ms an element) and a parsed element tree of it a few KB a stroke.
 
 A stroke of one Bezier segment comes back as that segment's four points (a spline of two or
-three points draws the same curve), a disc as its one point. A plot of curves (a group a pen,
-in the pen's colour) reads back so too; our other SVGs (plots of polylines, a video's fade
-frames, older files with circles) are not read as strokes: ``render`` draws them as SVG.
+three points draws the same curve), a disc as its one point. Our other SVGs (plots, a video's
+fade frames, older files with circles) are not paintings here: ``render`` draws them as SVG.
 """
 
 from __future__ import annotations
@@ -37,8 +36,6 @@ _COLOR = re.compile(r"#[0-9a-f]{6}")
 _CANVAS_FILL = re.compile(rb'fill="#([0-9a-f]{6})"')
 _BOX = re.compile(r"0 0 ([1-9][0-9]{0,8}) ([1-9][0-9]{0,8})")
 _CHUNK = 4096  # strokes read in one step: a signal is taken between two
-_SKIPPED = (f"{_SVG}style", f"{_SVG}metadata",
-            "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}namedview")
 # What a painting's layer group says of how its strokes are drawn.
 _PAINTED = {"fill": "none", "stroke-linecap": "round", "stroke-linejoin": "round"}
 
@@ -57,8 +54,9 @@ def painting_from_svg(root: ElementTree.Element, source: str
         return None
     canvas, layers = (255, 255, 255), list[Layer]()
     for group in root:
-        if group.tag in _SKIPPED:  # the self-drawing SVG's timing, Inkscape's units, a
-            continue  # plot's statistics: none of them drawn
+        if group.tag in (f"{_SVG}style", "{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}"
+                                         "namedview"):
+            continue
         if group.tag != f"{_SVG}g" or group.get("id") == "fade":
             return None
         if group.get("id") == "canvas":
@@ -96,18 +94,16 @@ def _canvas_color(group: ElementTree.Element) -> tuple[int, int, int] | None:
 
 def _layer(group: ElementTree.Element, source: str) -> Layer | None:
     """A layer group's strokes, or None if it is not a painting's layer."""
-    if "stroke-width" not in group.attrib or any(group.get(key) != value
-                                                 for key, value in _PAINTED.items()):
+    if "stroke" in group.attrib or "stroke-width" not in group.attrib:
+        return None  # a plot's pen group
+    if any(group.get(key) != value for key, value in _PAINTED.items()):
         return None
     paths = [shape for child in group for shape in (child if child.tag == f"{_SVG}g" else
                                                      (child,))]
     if any(path.tag != f"{_SVG}path" for path in paths):
         return None
     data = [path.get("d", "") for path in paths]
-    ink = group.get("stroke")  # a plot's pen: every path in its colour
-    if ink is not None and any("stroke" in path.attrib for path in paths):
-        return None
-    colors = [path.get("stroke", "") for path in paths] if ink is None else [ink] * len(paths)
+    colors = [path.get("stroke", "") for path in paths]
     for start in range(0, len(paths), _CHUNK):
         if not (all(map(_STROKE.fullmatch, data[start : start + _CHUNK]))
                 and all(map(_COLOR.fullmatch, colors[start : start + _CHUNK]))):
