@@ -10,6 +10,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -245,8 +246,8 @@ def running(pid: int) -> bool:
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="lists processes in /proc")
 def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
     """Nor its temporary folder (the fork server's socket's, pymp-...), which it left."""
-    temporary = tmp_path / "tmp"
-    temporary.mkdir()
+    # Short: a socket's path in it must fit a socket's address, or the pool is not forked.
+    temporary = Path(tempfile.mkdtemp(prefix="pv-"))
     env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1]), "TMPDIR": str(temporary)}
     errors = tmp_path / "stderr.txt"
     with errors.open("wb") as stderr:
@@ -287,3 +288,17 @@ def test_a_client_killed_hard_leaves_no_process_behind(photos, tmp_path):
             os.kill(pid, signal.SIGKILL)
     assert not left, left
     assert not list(temporary.iterdir())
+    temporary.rmdir()
+
+
+def test_a_batch_on_workers_runs_from_a_temporary_folder_of_a_long_path(photos, tmp_path):
+    """The fork server's socket would not fit a socket's address there: fresh interpreters."""
+    temporary = tmp_path / ("t" * 100)
+    temporary.mkdir()
+    env = os.environ | {"PYTHONPATH": str(Path(__file__).parents[1]), "TMPDIR": str(temporary)}
+    done = subprocess.run(batch_command("batch", str(photos), "-o", str(tmp_path / "out"),
+                                        "--workers", "2", "-q"),
+                          capture_output=True, text=True, env=env, preexec_fn=_limits,
+                          timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    assert len(list((tmp_path / "out").glob("*.svg"))) == 12

@@ -19,6 +19,7 @@ import select
 import shutil
 import signal
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Hashable, Iterable, Iterator
@@ -137,11 +138,19 @@ def _quiet_worker(client: int, folder: str | None = None) -> None:
     cv2.setNumThreads(1)
 
 
+# The fork server listens on a socket at TMPDIR/pymp-XXXXXXXX/listener-XXXXXXXX (about 32
+# bytes after the folder); Linux takes 107 bytes of path, and a longer one ends the run with
+# "AF_UNIX path too long".
+SOCKET_NAME, SOCKET_PATH = 40, 107
+
+
 def _start_method() -> multiprocessing.context.BaseContext:
     """Workers forked from a server process that has loaded the painting modules once: they
     start at once, and no lock held by a thread of the caller is copied into them (as "fork"
-    would). Where there is no fork server (Windows), each worker is a fresh interpreter."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
+    would). Where there is no fork server (Windows), or its socket's path in the temporary
+    folder would be longer than a socket's address holds, each worker is a fresh interpreter."""
+    if ("forkserver" not in multiprocessing.get_all_start_methods()
+            or len(os.fsencode(tempfile.gettempdir())) + SOCKET_NAME > SOCKET_PATH):
         return multiprocessing.get_context("spawn")
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(PRELOAD))
