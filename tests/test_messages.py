@@ -86,3 +86,9 @@ def test_renders_summary_shows_an_escape_in_a_file_name_as_text(capsys, tmp_path
         (0, "")
     code, err = run(capsys, "render", data, "-o", tmp_path / "a.pdf")
     assert code == 0 and "\x1b" not in err and "loud\\x1b[31m.json" in err
+
+
+def test_a_video_of_one_frame_is_told_as_one_frame(capsys, tmp_path, photo_file):
+    code, err = run(capsys, "video", photo_file, "-o", tmp_path / "one.mp4", "--workers", "1")
+    assert code == 0, err
+    assert "painted 1 frame in 1 segment (" in err.splitlines()[-1], err

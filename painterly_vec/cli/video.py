@@ -180,6 +180,7 @@ def _summary(args: argparse.Namespace, job: VideoJob, skipped: int, elapsed: flo
     notes += f", at most {job.peak_worker_mb:.0f} MB a worker" if job.painted else ""
     mean = job.strokes / job.painted if job.painted else 0
     segments = f"{len(job.segments)} segment{'s' if len(job.segments) != 1 else ''}"
+    frames = f"{job.painted} frame{'s' if job.painted != 1 else ''}"
     style = printable(job.settings.paint.style.name)
-    return (f"{PROG}: painted {job.painted} frames in {segments} ({style}, {args.coherence}): "
+    return (f"{PROG}: painted {frames} in {segments} ({style}, {args.coherence}): "
             f"{mean:.0f} strokes per frame, {rate:.2f} frames/s{notes} -> {args.output}{extras}")
