@@ -14,10 +14,23 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+import pytest
+
 from .limited import _limits
 
 ROOT = Path(__file__).parents[1]
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+
+
+def need_the_browser() -> None:
+    """Skip the calling test module where the studio's packages or Chromium are missing; in CI,
+    which installs them all, fail instead."""
+    pytest.importorskip("starlette")
+    pytest.importorskip("playwright")
+    if not Path(CHROMIUM).exists():
+        if os.environ.get("CI"):
+            raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
+        pytest.skip("chromium is not installed", allow_module_level=True)
 
 
 def child_env() -> dict[str, str]:

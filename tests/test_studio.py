@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import json
-import os
 import re
 import socket
 import sys
@@ -22,8 +21,8 @@ from painterly_vec.style import Style, style_fields
 from .conftest import small_photo
 from .studio_harness import (
     BRUSHES,
-    CHROMIUM,
     chromium,
+    need_the_browser,
     set_field,
     start_a_long_painting,
     studio_server,
@@ -31,12 +30,7 @@ from .studio_harness import (
 )
 from .test_hostile import png_claiming
 
-pytest.importorskip("starlette")
-pytest.importorskip("playwright")
-if not Path(CHROMIUM).exists():
-    if os.environ.get("CI"):
-        raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
-    pytest.skip("chromium is not installed", allow_module_level=True)
+need_the_browser()
 
 SVG = "{http://www.w3.org/2000/svg}"
 

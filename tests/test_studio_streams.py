@@ -5,27 +5,20 @@ take many seconds, each told on the page while it lasts."""
 from __future__ import annotations
 
 import json
-import os
 import signal
 import urllib.request
-from pathlib import Path
 
 import pytest
 
 from .studio_harness import (
-    CHROMIUM,
     chromium,
+    need_the_browser,
     start_a_long_painting,
     studio_server,
     wait_until,
 )
 
-pytest.importorskip("starlette")
-pytest.importorskip("playwright")
-if not Path(CHROMIUM).exists():
-    if os.environ.get("CI"):
-        raise RuntimeError(f"{CHROMIUM} is missing; .ci/run installs Debian's chromium")
-    pytest.skip("chromium is not installed", allow_module_level=True)
+need_the_browser()
 
 
 
