@@ -5,6 +5,7 @@ SIGTERM taken at once."""
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -187,3 +188,17 @@ def test_a_paintings_svg_of_a_size_no_page_takes_is_refused_in_one_line(tmp_path
     [result] = run_limited([["render", str(tmp_path / "tiny.svg"), "-o",
                              str(tmp_path / "a.png")]], tmp_path)
     assert_one_line_error(result, 1, "has no usable size ('0.0001in' x '0.0001in')")
+
+
+def test_a_paintings_svg_with_brushes_of_no_width_renders_as_nothing_drawn(tmp_path):
+    photo = tmp_path / "p.png"
+    cv2.imwrite(str(photo), small_photo("chelsea", 48)[..., ::-1])
+    svg = tmp_path / "p.svg"
+    assert main(["paint", str(photo), "-o", str(svg), "-q"]) == 0
+    text = svg.read_text(encoding="utf-8")
+    bare = tmp_path / "bare.svg"
+    bare.write_text(re.sub(r'stroke-width="[^"]*"', 'stroke-width="0"', text), encoding="utf-8")
+    result = run_limited([["render", str(bare), "-o", str(tmp_path / "bare.png")]], tmp_path)[0]
+    assert result["code"] == 0 and "Traceback" not in result["stderr"], result
+    drawn = cv2.imread(str(tmp_path / "bare.png"))
+    assert drawn is not None and len(np.unique(drawn.reshape(-1, 3), axis=0)) <= 2

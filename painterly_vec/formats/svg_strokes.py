@@ -96,6 +96,8 @@ def _layer(group: ElementTree.Element, source: str) -> Layer | None:
     """A layer group's strokes, or None if it is not a painting's layer."""
     if "stroke" in group.attrib or "stroke-width" not in group.attrib:
         return None  # a plot's pen group
+    if float(group.get("stroke-width", "")) <= 0:
+        return None  # no brush of ours: cairosvg draws it (as nothing)
     if any(group.get(key) != value for key, value in _PAINTED.items()):
         return None
     paths = [shape for child in group for shape in (child if child.tag == f"{_SVG}g" else

@@ -113,7 +113,7 @@ def unwritten(error: OSError) -> VideoError:
 
 
 # A frame's temporary, as base.files names it: ".frame_000007.svg.1a2b3c4d.tmp".
-_FRAME_TEMPORARY = re.compile(r"\.frame_\d{6}\.(svg|png)\.[0-9a-f]{8}\.tmp")
+_FRAME_TEMPORARY = re.compile(r"\.frame_\d{6,}\.(svg|png)\.[0-9a-f]{8}\.tmp")
 
 
 def sweep(parts: Path, folders: Iterable[Path | None]) -> None:
