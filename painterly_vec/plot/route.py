@@ -25,7 +25,6 @@ class _Free:
 
     def __init__(self, points: np.ndarray) -> None:
         self.points, self.count = points, len(points) // 2
-        self.free = np.ones(self.count, bool)
         self._keep(np.arange(len(points)))
 
     def _keep(self, ends: np.ndarray) -> None:
@@ -37,7 +36,6 @@ class _Free:
         self.taken_since = 0
 
     def take(self, path: int) -> None:
-        self.free[path] = False
         for end in (path, path + self.count):
             if self.where[end] >= 0:
                 self.open[self.where[end]] = False
