@@ -119,7 +119,8 @@ def test_render_reads_an_svgz_as_its_svg_and_refuses_a_gzip_bomb(small, tmp_path
 # ---- A round of extremes: each case once gave a traceback or a wrong answer ----
 
 
-def test_a_video_too_small_for_optical_flow_is_painted_without_it(tmp_path):
+def test_a_video_of_frames_too_small_for_optical_flow_alone_is_painted(tmp_path):
+    """DIS needs 48 pixels on a side: such frames are padded for the flow, then painted."""
     folder = tmp_path / "tiny"
     folder.mkdir()
     rng = np.random.default_rng(0)
