@@ -84,13 +84,13 @@ static void bezier(double *p, const double *control, int64_t n, int64_t s, const
 static int flatten(Polyline *line, const double *control, int64_t n, const double *blocks,
                    const double *transform, double dot, double tolerance)
 {
-    double sx = transform[0], sy = transform[1], dy = transform[2];
+    double sx = transform[0], sy = transform[1], dx = transform[2], dy = transform[3];
     double p[8], start[2] = {control[0], control[1]};  /* each segment's start */
     line->count = 0;
     if (n == 1)  /* a disc: the SVG's line `dot` long, whose round caps make the disc */
-        return push(line, sx * control[0], sy * control[1] + dy)
-               || push(line, sx * (control[0] + dot), sy * control[1] + dy);
-    if (push(line, sx * control[0], sy * control[1] + dy))
+        return push(line, sx * control[0] + dx, sy * control[1] + dy)
+               || push(line, sx * (control[0] + dot) + dx, sy * control[1] + dy);
+    if (push(line, sx * control[0] + dx, sy * control[1] + dy))
         return -1;
     int64_t k = n > 3 ? n - 3 : 1;
     for (int64_t s = 0; s < k; s++) {
@@ -98,7 +98,7 @@ static int flatten(Polyline *line, const double *control, int64_t n, const doubl
         p[0] = start[0], p[1] = start[1];
         start[0] = p[6], start[1] = p[7];
         for (int q = 0; q < 4; q++)
-            p[2 * q] = sx * p[2 * q], p[2 * q + 1] = sy * p[2 * q + 1] + dy;
+            p[2 * q] = sx * p[2 * q] + dx, p[2 * q + 1] = sy * p[2 * q + 1] + dy;
         int count = pieces(p, tolerance);
         for (int i = 1; i <= count; i++) {
             double t = (double)i / count, u = 1 - t;
@@ -425,16 +425,17 @@ static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, d
 }
 
 /* Draw `count` strokes onto `rgb` (rows x width x 3), in their order. Stroke i's control
- * points are rows offsets[i]..offsets[i + 1] of `points` (x, y pairs, source pixels), made
- * Beziers by `blocks` (11 x 3 x 4) and drawn at device x = transform[0] x,
- * y = transform[1] y + transform[2], at `radius` device pixels (a disc at `disc_radius`),
+ * points are rows starts[i]..ends[i] of `points` (x, y pairs, source pixels), made
+ * Beziers by `blocks` (11 x 3 x 4) and drawn at device x = transform[0] x + transform[2],
+ * y = transform[1] y + transform[3], at `radius` device pixels (a disc at `disc_radius`),
  * in colors[i] (RGB, premultiplied by alpha) at `alpha` of 255. A ramp measured from the
  * true edge adds about pi / 12 to a disc's area (pi (r^2 + 1/12) for the linear ramp) and so
  * to every stroke's two caps: drawn at the edge sqrt(r^2 - 1/12), a stroke covers its true
  * area, and a straight side moves in by under 0.05 pixels for radii of 1 or more.
  * Returns 0, or -1 when memory ran out. */
 int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
-                    const int64_t *offsets, int64_t count, const uint8_t *colors,
+                    const int64_t *starts, const int64_t *ends, int64_t count,
+                    const uint8_t *colors,
                     const double *blocks, const double *transform, double radius,
                     double disc_radius, double dot, int alpha, double tolerance)
 {
@@ -446,11 +447,11 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
     double disc_edge = sqrt(greater(disc_radius * disc_radius - EDGE_SHIFT,
                                     disc_radius * disc_radius / 2));
     for (int64_t i = 0; i < count && !status; i++) {
-        status = flatten(&line, points + 2 * offsets[i], offsets[i + 1] - offsets[i], blocks,
-                         transform, dot, tolerance);
+        int64_t n = ends[i] - starts[i];
+        status = flatten(&line, points + 2 * starts[i], n, blocks, transform, dot, tolerance);
         if (!status)
-            draw_line(rgb, width, rows, &line, offsets[i + 1] - offsets[i] == 1 ? disc_edge : edge,
-                      colors + 3 * i, alpha, cover, lo, hi);
+            draw_line(rgb, width, rows, &line, n == 1 ? disc_edge : edge, colors + 3 * i,
+                      alpha, cover, lo, hi);
     }
     free(line.xy);
     free(cover);

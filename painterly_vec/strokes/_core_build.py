@@ -18,7 +18,8 @@ from cffi import FFI
 
 DECLARATIONS = """
 int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
-                    const int64_t *offsets, int64_t count, const uint8_t *colors,
+                    const int64_t *starts, const int64_t *ends, int64_t count,
+                    const uint8_t *colors,
                     const double *blocks, const double *transform, double radius,
                     double disc_radius, double dot, int alpha, double tolerance);
 """

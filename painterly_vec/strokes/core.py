@@ -62,7 +62,7 @@ def _array(name: str, value: np.ndarray, dtype: type, shape: tuple[int | None, .
 def draw_strokes(rgb: np.ndarray, points: np.ndarray, offsets: np.ndarray,
                  colors: np.ndarray, *, radius: float, opacity: float,
                  scale: tuple[float, float] = (1.0, 1.0), first_row: float = 0.0,
-                 tolerance: float = TOLERANCE) -> None:
+                 first_column: float = 0.0, tolerance: float = TOLERANCE) -> None:
     """Draw strokes given as packed control points onto ``rgb`` in place, in their order.
 
     Parameters
@@ -82,8 +82,8 @@ def draw_strokes(rgb: np.ndarray, points: np.ndarray, offsets: np.ndarray,
         0 to 1, each stroke's alpha.
     scale : tuple of float
         Device pixels per source pixel, across and down.
-    first_row : float
-        The device row that is ``rgb``'s first (a band of a taller image).
+    first_row, first_column : float
+        The device row and column that are ``rgb``'s first (a band or box of a larger image).
     tolerance : float
         Device pixels a flattened curve may stray from the curve.
 
@@ -124,15 +124,28 @@ def draw_strokes(rgb: np.ndarray, points: np.ndarray, offsets: np.ndarray,
     sx = _finite("scale", scale[0], 0.0, MAX_SIDE)
     sy = _finite("scale", scale[1], 0.0, MAX_SIDE)
     first_row = _finite("first_row", first_row, 0.0, MAX_SIDE, low_too=True)
+    first_column = _finite("first_column", first_column, 0.0, MAX_SIDE, low_too=True)
     tolerance = _finite("tolerance", tolerance, 0.0, MAX_SIDE)
     if not count:
         return
+    _draw(rgb, points, np.ascontiguousarray(offsets[:-1]), np.ascontiguousarray(offsets[1:]),
+          colors, radius=radius, opacity=opacity, transform=(sx, sy, -first_column, -first_row),
+          tolerance=tolerance)
+
+
+def _draw(rgb: np.ndarray, points: np.ndarray, starts: np.ndarray, ends: np.ndarray,
+          colors: np.ndarray, *, radius: float, opacity: float,
+          transform: tuple[float, float, float, float], tolerance: float) -> None:
+    """The core's call, on arguments already checked: stroke i is ``points[starts[i]:ends[i]]``
+    drawn at device ``x sx + dx, y sy + dy`` (``transform`` is ``(sx, sy, dx, dy)``)."""
+    sx, sy = transform[:2]
     alpha, premultiplied = _premultiplied(colors, opacity)
     status = lib.pv_draw_strokes(
-        ffi.from_buffer("uint8_t[]", rgb, require_writable=True), width, rows,
-        ffi.from_buffer("double[]", points), ffi.from_buffer("int64_t[]", offsets), count,
+        ffi.from_buffer("uint8_t[]", rgb, require_writable=True), rgb.shape[1], rgb.shape[0],
+        ffi.from_buffer("double[]", points), ffi.from_buffer("int64_t[]", starts),
+        ffi.from_buffer("int64_t[]", ends), len(starts),
         ffi.from_buffer("uint8_t[]", premultiplied), ffi.from_buffer("double[]", _BLOCKS),
-        ffi.new("double[3]", [sx, sy, -first_row]), radius * (sx + sy) / 2,
+        ffi.new("double[4]", list(transform)), radius * (sx + sy) / 2,
         pen_radius(radius * (sx + sy) / 2), DOT_LENGTH, alpha, tolerance)
     if status:
         raise MemoryError("the raster core could not have the memory to draw a stroke")
