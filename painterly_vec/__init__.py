@@ -12,7 +12,7 @@ _EXPORTS = {
     "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
     "StyleError": "errors",
     "Layer": "strokes.model", "Painting": "strokes.model", "Stroke": "strokes.model",
-    "paint": "algorithm.painter", "paint_many": "batch.tasks",
+    "paint": "algorithm.painter", "paint_many": "batch.tasks", "refine": "refine",
     "PaintSettings": "algorithm.settings",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
@@ -23,7 +23,7 @@ __all__ = [
     "Stroke", "Style",
     "StyleError",
     "animated_svg", "interpolate", "load_style", "paint", "paint_many", "paint_video",
-    "write_timelapse",
+    "refine", "write_timelapse",
 ]
 __version__ = "0.1.0"
 
@@ -34,6 +34,7 @@ if _typing.TYPE_CHECKING:
     from .errors import InputError, OptionError, PainterlyError, StyleError
     from .export.timelapse import write_timelapse
     from .formats.svg_animation import animated_svg
+    from .refine import refine
     from .strokes.model import Layer, Painting, Stroke
     from .style import Style, interpolate, load_style
     from .video.painter import paint_video

@@ -35,7 +35,7 @@ def test_every_option_is_a_setting_of_its_value_and_a_flag_errors_name():
     ("paint", ("paint", "print", "plot"), ()),
     ("batch", ("paint", "print", "plot"), ("strokes", "emphasis")),
     ("render", ("print", "plot"), ()),
-    ("video", ("paint",), ("strokes", "emphasis")),
+    ("video", ("paint",), ("strokes", "refine", "emphasis")),
 ])
 def test_each_command_has_its_options_with_the_tables_help_and_default(command, groups,
                                                                        leave_out):
@@ -78,7 +78,7 @@ def test_a_value_is_read_as_the_table_says_and_its_error_names_the_value():
 
 def test_the_studio_has_a_field_for_the_options_a_page_needs():
     fields = {option.name for option in studio_options()}
-    assert fields == {"seed", "work_size", "size", "pens", "plot_order", "fill_pen",
+    assert fields == {"seed", "work_size", "refine", "size", "pens", "plot_order", "fill_pen",
                       "visible_only", "speed"}
     assert {option.name for option in OPTIONS if option.makes_plot} == {"pens", "fill_pen"}
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes
+from ..base.limits import DEFAULT_MAX_STROKES, MAX_REFINE_SECONDS, check_max_strokes
 from ..base.seeding import SEED_RANGE, parse_seed
 from ..errors import OptionError, Setting, shown
 from ..style import Style, load_style, resolve_style
@@ -51,6 +51,9 @@ class PaintSettings:
     max_strokes : int
         A bound: a painting that could make more strokes (a stroke a cell of each layer's
         grid, at the working size) is refused before it is painted.
+    refine : float
+        Seconds of refining after painting (see :mod:`painterly_vec.refine`): the same
+        number of strokes, closer to the photo; 0 (the default) paints as the paper does.
 
     Examples
     --------
@@ -69,6 +72,7 @@ class PaintSettings:
     emphasis: str | Path | None = None
     strokes: int | None = None
     max_strokes: int = DEFAULT_MAX_STROKES
+    refine: float = 0.0
 
     def __post_init__(self) -> None:
         if isinstance(self.style, str | Path):  # a built-in name or a TOML file
@@ -93,13 +97,14 @@ class PaintSettings:
             raise OptionError(Setting("strokes", shown(self.strokes)),
                               " must be a whole number of at least 1")
         check_max_strokes(self.max_strokes)
+        object.__setattr__(self, "refine", check_refine(self.refine))
 
     @classmethod
     def parse(cls, style: str | Path | Style = "impressionist",
               assignments: tuple[str, ...] | str = (),
               *, seed: int | str = 0, work_size: int | None = WORK_SIZE,
               emphasis: str | Path | None = None, strokes: int | None = None,
-              max_strokes: int = DEFAULT_MAX_STROKES) -> PaintSettings:
+              max_strokes: int = DEFAULT_MAX_STROKES, refine: float = 0.0) -> PaintSettings:
         """Settings from what a person typed: a style name or file with its ``--set``
         assignments, a seed as text or a number, and the rest as the options give them.
 
@@ -111,7 +116,7 @@ class PaintSettings:
             ``key=value`` overrides of the style, as ``--set`` takes them (or one).
         seed : int or str
             A whole number in 0 .. 2^64 - 1, as text ("42", "1_000") or a number.
-        work_size, emphasis, strokes, max_strokes
+        work_size, emphasis, strokes, max_strokes, refine
             As the class takes them.
 
         Returns
@@ -127,7 +132,7 @@ class PaintSettings:
         except OptionError:
             raise OptionError(Setting("seed", shown(seed)), _SEED_FORM) from None
         return cls(resolve_style(style, assignments), number, work_size, emphasis, strokes,
-                   max_strokes)
+                   max_strokes, refine)
 
     def work_shape(self, height: int, width: int,
                    budget: Budget | None = None) -> tuple[int, int] | None:
@@ -172,7 +177,9 @@ class PaintSettings:
 
     def paint(self, image: np.ndarray, *, emphasis: np.ndarray | None = None,
               on_layer: LayerCallback | None = None,
-              timings: dict[str, float] | None = None) -> tuple[Painting, Budget | None]:
+              timings: dict[str, float] | None = None,
+              on_step: Callable[[str, int, int], None] | None = None
+              ) -> tuple[Painting, Budget | None]:
         """The painting of ``image`` and, with a stroke budget, what the budget chose (None
         without one).
 
@@ -191,6 +198,9 @@ class PaintSettings:
         timings : dict, optional
             Accumulates the seconds of each stage, as :func:`~painterly_vec.paint` does;
             left untouched with a stroke budget.
+        on_step : callable, optional
+            ``on_step("refine", done, total)`` as refining tries its moves. ``on_layer``
+            hears the layers as they were painted, before refining.
 
         Returns
         -------
@@ -202,18 +212,40 @@ class PaintSettings:
         from .painter import paint
 
         where = self.emphasis if emphasis is None else emphasis
+        budget = None
         if self.strokes is None:
-            return paint(image, self.style, seed=self.seed, work_size=self.work_size,
-                         on_layer=on_layer, timings=timings, emphasis=where,
-                         max_strokes=self.max_strokes), None
-        from .budget import paint_to_budget
+            painting = paint(image, self.style, seed=self.seed, work_size=self.work_size,
+                             on_layer=on_layer, timings=timings, emphasis=where,
+                             max_strokes=self.max_strokes)
+        else:
+            from .budget import paint_to_budget
 
-        painting, budget = paint_to_budget(image, self.style, self.strokes, seed=self.seed,
-                                           work_size=self.work_size, emphasis=where)
-        if on_layer is not None:  # the budget paints several times: the kept layers, after
-            for number, layer in enumerate(painting.layers, start=1):
-                on_layer(number, layer, None)
+            painting, budget = paint_to_budget(image, self.style, self.strokes, seed=self.seed,
+                                               work_size=self.work_size, emphasis=where)
+            if on_layer is not None:  # the budget paints several times: the kept layers
+                for number, layer in enumerate(painting.layers, start=1):
+                    on_layer(number, layer, None)
+        if self.refine:
+            from ..formats.images import as_rgb8
+            from ..refine import refine
+
+            def moves(done: int, total: int) -> None:
+                if on_step is not None:
+                    on_step("refine", done, total)
+
+            photo = as_rgb8(image)
+            painting = refine(painting, photo, self.refine, style=self.style, seed=self.seed,
+                              shape=self.work_shape(*photo.shape[:2], budget), on_moves=moves)
         return painting, budget
+
+
+def check_refine(seconds: object) -> float:
+    """``seconds`` of refining as a float, or :class:`OptionError` naming the setting."""
+    if isinstance(seconds, bool) or not isinstance(seconds, int | float) \
+            or not 0 <= seconds <= MAX_REFINE_SECONDS:  # NaN fails too
+        raise OptionError(Setting("refine", shown(seconds)), " must be a number of seconds from "
+                          f"0 to {MAX_REFINE_SECONDS:g}")
+    return float(seconds)
 
 
 def check_no_budget(settings: PaintSettings, where: str) -> None:
@@ -222,3 +254,11 @@ def check_no_budget(settings: PaintSettings, where: str) -> None:
     if settings.strokes is not None:
         raise OptionError(Setting("strokes", str(settings.strokes)),
                           f" applies to one photo (paint --strokes), not to {where}")
+
+
+def check_no_refine(settings: PaintSettings, where: str) -> None:
+    """:class:`OptionError` for settings that refine, which ``where`` does not do: a video's
+    strokes are carried from frame to frame, not refined one frame at a time."""
+    if settings.refine:
+        raise OptionError(Setting("refine", f"{settings.refine:g}"),
+                          f" applies to photos (paint, batch), not to {where}")

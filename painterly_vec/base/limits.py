@@ -49,6 +49,11 @@ DEFAULT_MAX_POINTS = 10_000_000
 # make at most 1.25 million (pointillist, 1000 x 1000 pixels); a stroke holds its points
 # (16 bytes each) and about 20 bytes of its own, and its SVG about 35 bytes a point.
 DEFAULT_MAX_STROKES = 2_000_000
+# Refining's length: its moves are SECONDS times the rate, about what a core tries in a second
+# on a 1000-pixel photo of 16,000 strokes (docs/benchmarks.md), so that --refine 10 takes about
+# ten seconds there and elsewhere what it takes, with the same strokes; an hour at most.
+REFINE_MOVES_PER_SECOND = 2000
+MAX_REFINE_SECONDS = 3600.0
 # What may follow a list's "[" when the list does not hold a number first: a point does.
 _NOT_A_POINT = (b"[[", b"[{", b"[]", b'["', b"[t", b"[f", b"[n")
 

@@ -185,7 +185,8 @@ class Steps:
 
     WORDS = {"PDF": "making the PDF", "timelapse": "timelapse",
              "plot": "making the plot (pens, cuts, plotting order)",
-             "visible": "cutting the strokes to what shows"}
+             "visible": "cutting the strokes to what shows", "refine": "refining"}
+    UNITS = {"refine": "moves"}  # what a step with a total counts (frames otherwise)
 
     def __init__(self, reporter: Reporter, after: Progress | None = None) -> None:
         self.reporter = reporter
@@ -197,7 +198,8 @@ class Steps:
             self.close()
             self.what = what
             words = self.WORDS.get(what, what)
-            self.shown = (self.reporter.count(words, "frames", total) if total
+            self.shown = (self.reporter.count(words, self.UNITS.get(what, "frames"), total)
+                          if total
                           else self.reporter.step(words))
         if isinstance(self.shown, Progress):
             self.shown.update(done)

@@ -51,7 +51,8 @@ def add_video_parser(commands) -> None:
                                            "ProRes's profile (proxy, lt, standard, hq)")
     encoding.add_argument("--no-audio", action="store_true",
                           help="leave the input's sound out")
-    add_paint_options(video, leave_out=("strokes",), helps={"emphasis": EMPHASIS_HELP})
+    add_paint_options(video, leave_out=("strokes", "refine"),
+                      helps={"emphasis": EMPHASIS_HELP})
     video.add_argument("--svg-dir", type=Path, metavar="DIR",
                        help="write frame_000001.svg ... into DIR")
     video.add_argument("--png-dir", type=Path, metavar="DIR", help="write lossless PNG frames")

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..algorithm.worksize import WORK_SIZE, parse_work_size
-from ..base.limits import DEFAULT_MAX_STROKES
+from ..base.limits import DEFAULT_MAX_STROKES, MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
 from ..base.seeding import parse_seed
 from ..errors import OptionError, shown
 from ..plot.pens import DEFAULT_PEN_MM, DEFAULT_SPEED, MAX_SPEED
@@ -36,6 +36,17 @@ def _count(text: str) -> int:
         value = 0
     if value < 1:
         raise OptionError(f"{shown(text)} is not a whole number of at least 1")
+    return value
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not 0 <= value <= MAX_REFINE_SECONDS:  # NaN fails too
+        raise OptionError(f"{shown(text)} is not a number of seconds from 0 to "
+                          f"{MAX_REFINE_SECONDS:g}")
     return value
 
 
@@ -108,6 +119,12 @@ OPTIONS = (
            "cell of each layer's grid, counted before painting; default "
            f"{DEFAULT_MAX_STROKES:,})", kind="integer", metavar="N", group="paint",
            read=_count, default=DEFAULT_MAX_STROKES),
+    Option("refine", "after painting, spend about SECONDS bringing the same number of "
+           "strokes closer to the photo: hidden strokes spent again, colours fitted, strokes "
+           f"moved where that lowers the error ({REFINE_MOVES_PER_SECOND:,} moves a second; "
+           "the same strokes on any machine; default 0)", kind="number", metavar="SECONDS",
+           group="paint", read=_seconds, default=0.0, example="0", unit="s",
+           high=MAX_REFINE_SECONDS),
     Option("size", "print the longer side this long, e.g. 200mm or 8in", metavar="LENGTH",
            group="print", example="e.g. 200mm"),
     Option("width", "print this wide (alone, keeps the aspect; with --height, the page)",

@@ -201,8 +201,9 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
     on_note : callable, optional
         ``on_note(text)`` hears the emphasis map's notes as they come.
     on_step : callable, optional
-        ``on_step(what, 0, 0)`` hears the step after the painting that may take long: ``"plot"``
-        (pens, cuts, the plotting order) or ``"visible"`` (the strokes cut to what shows).
+        ``on_step(what, done, total)`` hears the steps after the painting that may take long:
+        ``"refine"`` (its moves counted), ``"plot"`` (pens, cuts, the plotting order) or
+        ``"visible"`` (the strokes cut to what shows), those two with no count.
 
     Returns
     -------
@@ -245,13 +246,21 @@ def paint_photo(photo: Photo, settings: PaintSettings, options: OutputOptions | 
     def each_layer(number: int, layer: Layer, reference: object) -> None:
         if on_layer is not None:
             on_layer(number, layer, reference)
+        if not settings.refine:  # else the refined layers are drawn, once refined
+            draw(layer)
+
+    def draw(layer: Layer) -> None:
         if layers is not None:
             layers.add(layer)
         if bands is not None:
             bands.add(layer)
 
     try:
-        painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer)
+        painting, budget = settings.paint(photo.image, emphasis=emphasis, on_layer=each_layer,
+                                          on_step=on_step)
+        if settings.refine:
+            for layer in painting.layers:
+                draw(layer)
         if on_step is not None and (options.plot is not None or options.visible_only):
             on_step("plot" if options.plot is not None else "visible", 0, 0)
         drawing = export.build(painting)

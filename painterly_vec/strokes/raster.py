@@ -209,14 +209,16 @@ MAX_LABELS = (1 << 24) - 1
 
 
 def label_buffer(layers: Sequence[Layer], width: int, height: int, *, scale: float = 1.0,
-                 tolerance: float = 0.1) -> np.ndarray:
+                 tolerance: float = 0.1, size: tuple[int, int] | None = None) -> np.ndarray:
     """Per pixel, 1 + the number of the last stroke drawn over it (0: none), the layers'
     strokes numbered one after the other: drawn opaque, without antialiasing, in colours that
-    encode the numbers. H x W uint32 (of the canvas at ``scale``)."""
+    encode the numbers. H x W uint32 (of the canvas at ``scale``, or stretched to ``size``,
+    pixels across and down)."""
     total = sum(len(layer) for layer in layers)
     if total > MAX_LABELS:
         raise OverflowError(f"an id buffer holds at most {MAX_LABELS:,} strokes, not {total:,}")
-    canvas = CairoCanvas(width, height, scale=scale, antialias="none", tolerance=tolerance)
+    canvas = CairoCanvas(width, height, scale=scale, antialias="none", tolerance=tolerance,
+                         size=size)
     first = 1  # label 0 is the bare canvas
     for layer in layers:
         labels = np.arange(first, first + len(layer), dtype=np.int64)

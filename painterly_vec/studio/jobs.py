@@ -168,8 +168,9 @@ class Studio:
                 job.cancel.set()
 
     def run(self, job: Job, put: Callable[[dict], None]) -> None:
-        """Paint, calling ``put`` with each event: start, a layer at a time, then done,
-        cancelled or error. Runs in a worker thread."""
+        """Paint, calling ``put`` with each event: start, a layer at a time (then, refining,
+        refining and refined, with the refined layers), then done, cancelled or error. Runs in
+        a worker thread."""
         started = time.perf_counter()
         layers = 0
         try:
@@ -189,8 +190,19 @@ class Studio:
                          "seconds": round(time.perf_counter() - started, 3),
                          "markup": layer_group(layer, number)})
 
+                def on_step(what: str, done: int, total: int) -> None:
+                    if job.cancel.is_set():
+                        raise Cancelled
+                    if what == "refine" and done == 0:
+                        put({"type": "refining", "job": job.id, "moves": total})
+
                 settings = job.settings
-                painting = paint_photo(job.photo, settings.paint, on_layer=on_layer).painting
+                painting = paint_photo(job.photo, settings.paint, on_layer=on_layer,
+                                       on_step=on_step).painting
+                if settings.paint.refine:  # the page shows the layers painted: these replace them
+                    put({"type": "refined", "job": job.id,
+                         "markup": [layer_group(layer, number) for number, layer
+                                    in enumerate(painting.layers, start=1)]})
             finally:
                 self.painters.release()
                 release_freed_memory()

@@ -29,7 +29,7 @@ from itertools import islice
 from pathlib import Path
 from typing import Any
 
-from ..algorithm.settings import PaintSettings, check_no_budget
+from ..algorithm.settings import PaintSettings, check_no_budget, check_no_refine
 from ..base.files import file_identity, write_text_atomic
 from ..errors import Setting, VideoError
 from ..formats.codecs import Encoding
@@ -80,6 +80,7 @@ class VideoSettings:
         # Now, not in a worker once the job has started.
         check_coherence(self.coherence)
         check_no_budget(self.paint, "a video")
+        check_no_refine(self.paint, "a video")
         for name, low in (("start", 0), ("keyframe_every", 1), ("segment", 1)):
             check_at_least(name, getattr(self, name), low)
 

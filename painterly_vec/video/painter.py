@@ -49,7 +49,7 @@ import numpy as np
 from ..algorithm.emphasis import auto_emphasis, emphasis_map, threshold_scale
 from ..algorithm.painter import paint_layers
 from ..algorithm.reference import Reference, build_reference, distance
-from ..algorithm.settings import check_no_budget
+from ..algorithm.settings import check_no_budget, check_no_refine
 from ..algorithm.worksize import WORK_SIZE, check_work_size, to_photo, work_shape
 from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes
 from ..errors import InputError, OptionError, Setting, shown
@@ -184,7 +184,7 @@ class VideoPainter:
     def from_settings(cls, paint: PaintSettings, **video: Any) -> VideoPainter:
         """A painter of frames painted as ``paint`` says (style, seed, working size and
         emphasis), with the video's own keywords above; an :class:`OptionError` for a
-        stroke budget, which a video does not take.
+        stroke budget or refining, which a video does not take.
 
         Parameters
         ----------
@@ -200,6 +200,7 @@ class VideoPainter:
             A painter at the first frame (or at ``state``).
         """
         check_no_budget(paint, "a video")
+        check_no_refine(paint, "a video")
         return cls(paint.style, seed=paint.seed, work_size=paint.work_size,
                    emphasis=paint.emphasis, max_strokes=paint.max_strokes, **video)
 

@@ -10,7 +10,7 @@ const NS = 'xmlns="http://www.w3.org/2000/svg" ' +
 const studio = {
   setup: null, photo: null, painting: null, job: null, controller: null,
   session: crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2),
-  arrived: [], player: null, style: "impressionist",
+  arrived: [], refining: 0, player: null, style: "impressionist",
 };
 window.studio = studio;  // what the page knows, for a look from the console
 
@@ -304,6 +304,7 @@ async function paint() {
   studio.controller = controller;
   studio.painting = null;
   studio.arrived = [];
+  studio.refining = 0;
   setDownloads(false);
   $("#layers tbody").replaceChildren();
   $("#painting").dataset.state = "painting";
@@ -398,9 +399,22 @@ function take(event, settings) {
     if (event.number < studio.layerCount) {
       status(`painting layer ${event.number + 1} of ${studio.layerCount}…`);
     }
-  } else if (event.type === "working") {  // a long layer: the seconds so far
+  } else if (event.type === "working") {  // a long layer, or refining: the seconds so far
     const next = Math.min(studio.arrived.length + 1, studio.layerCount);
-    status(`painting layer ${next} of ${studio.layerCount}… ${Math.floor(event.seconds)} s`);
+    const seconds = Math.floor(event.seconds);
+    status(studio.refining ? `refining (${number(studio.refining)} moves)… ${seconds} s`
+      : `painting layer ${next} of ${studio.layerCount}… ${seconds} s`);
+  } else if (event.type === "refining") {
+    studio.refining = event.moves;
+    status(`refining (${number(event.moves)} moves)…`);
+  } else if (event.type === "refined") {  // the refined layers in place of those painted
+    const svg = painting.firstElementChild;
+    for (const group of [...svg.children].filter((child) => child.id.startsWith("layer"))) {
+      group.remove();
+    }
+    for (const markup of event.markup) {
+      svg.append(parseSvg(`<svg ${NS}>${markup}</svg>`).firstElementChild);
+    }
   } else if (event.type === "cancelled") {  // by the studio, not by this page
     painting.dataset.state = "cancelled";
     message("the studio stopped this painting; change a control to paint again");

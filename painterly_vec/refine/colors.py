@@ -1,0 +1,90 @@
+"""Which strokes show, and each stroke's colour fitted to the photo where it shows.
+
+Which stroke is on top at each pixel is read from an id buffer of the working image (the
+strokes drawn opaque and unantialiased, in colours that encode their numbers). A stroke of an
+opaque layer that is on top nowhere is hidden: it is dropped. Strokes of translucent layers
+are kept: what lies under them shows through.
+
+A stroke's colour is then moved by the mean, over the pixels where it is on top, of the
+photo less the render there, divided by its opacity: for an opaque stroke drawn whole over
+a pixel, that is the mean of the photo it shows; for a translucent one, the colour whose
+blend over what lies under it comes nearest to the photo; at its antialiased edge, the
+step that brings the edge's blend nearer too. The arithmetic is in integers and IEEE
+doubles, the same on every machine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..strokes.raster import label_buffer
+from .strokes import Strokes
+
+
+@dataclass(frozen=True)
+class Shown:
+    """The id buffer read: per pixel, the layer on top (-1: bare canvas) and that stroke's
+    index in its layer; per layer, how many pixels each of its strokes is on top at."""
+
+    layer: np.ndarray  # H x W int8
+    index: np.ndarray  # H x W int64 (-1: bare canvas)
+    pixels: list[np.ndarray]  # per layer, n counts
+
+
+def shown(strokes: Strokes) -> Shown:
+    """Which stroke is on top at each pixel of the working image."""
+    painting = strokes.painting()
+    width, height = strokes.source_size
+    labels = label_buffer(painting.layers, width, height,
+                          size=(strokes.width, strokes.height)).astype(np.int64)
+    kept = [np.flatnonzero(held.alive[: held.count]) for held in strokes.layers]
+    firsts = np.cumsum([1] + [len(k) for k in kept])  # label of each layer's first stroke
+    layer = (np.searchsorted(firsts, labels, side="right") - 1).astype(np.int8)
+    layer[labels == 0] = -1
+    index = np.full(labels.shape, -1, np.int64)
+    pixels = []
+    for number, rows in enumerate(kept):
+        mine = layer == number
+        index[mine] = rows[labels[mine] - firsts[number]]
+        counts = np.zeros(strokes.layers[number].count, np.int64)
+        counts[rows] = np.bincount(labels[mine] - firsts[number], minlength=len(rows))
+        pixels.append(counts)
+    return Shown(layer=layer, index=index, pixels=pixels)
+
+
+def drop_hidden(strokes: Strokes, seen: Shown) -> int:
+    """Drop the strokes of opaque layers that are on top nowhere; how many were."""
+    dropped = 0
+    for held, counts in zip(strokes.layers, seen.pixels, strict=True):
+        if held.opacity < 1.0:
+            continue
+        hidden = held.alive[: held.count] & (counts == 0)
+        held.alive[: held.count] &= ~hidden
+        dropped += int(hidden.sum())
+    return dropped
+
+
+def refit_colors(strokes: Strokes, seen: Shown, target: np.ndarray, render: np.ndarray) -> None:
+    """Move each shown stroke's colour toward the photo where it is on top (the module's
+    docstring says how); ``render`` is the working image as the strokes are now."""
+    gap = target.astype(np.int64) - render.astype(np.int64)
+    for number, held in enumerate(strokes.layers):
+        mine = seen.layer == number
+        if not mine.any():
+            continue
+        index = seen.index[mine]
+        counts = np.bincount(index, minlength=held.count).astype(np.float64)
+        colors = held.colors[: held.count].astype(np.float64)
+        on_top = counts > 0
+        for channel in range(3):
+            sums = np.bincount(index, weights=gap[..., channel][mine], minlength=held.count)
+            colors[on_top, channel] += sums[on_top] / counts[on_top] / held.opacity
+        held.colors[: held.count] = np.clip(np.rint(colors), 0, 255).astype(np.uint8)
+
+
+def squared_error(image: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Per pixel, the sum over R, G, B of the squared difference (int64: exact)."""
+    gap = image.astype(np.int32) - target.astype(np.int32)
+    return np.einsum("...c,...c->...", gap, gap).astype(np.int64)

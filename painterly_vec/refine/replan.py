@@ -1,0 +1,88 @@
+"""The strokes refining frees spent again where the painting is farthest from the photo.
+
+The freed strokes are shared among the layers as their shown strokes are (largest
+remainders), so that each layer keeps its part of the painting. A layer's new strokes start
+in the cells of its own grid (the planner's) whose error is largest, counting only the
+pixels where that layer is on top or nothing is (a stroke added to a layer is drawn over it,
+under the layers after it), at the cell's pixel of largest error; they are traced as the
+planner traces them, against that layer's reference and the canvas as it is, and drawn last
+in their layer.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..algorithm.planner import Grid
+from ..algorithm.reference import Reference, distance, to_features
+from ..algorithm.trace import trace_strokes
+from ..style import Style
+from .colors import Shown
+from .strokes import Strokes
+
+
+def shares(free: int, shown_counts: list[int]) -> list[int]:
+    """``free`` strokes split in proportion to ``shown_counts`` by largest remainders (ties to
+    the earlier layer).
+
+    Examples
+    --------
+    >>> shares(10, [1, 1, 2])
+    [3, 2, 5]
+    """
+    total = sum(shown_counts)
+    if free <= 0 or total == 0:
+        return [0] * len(shown_counts)
+    exact = [free * count / total for count in shown_counts]
+    parts = [int(value) for value in exact]
+    order = sorted(range(len(exact)), key=lambda i: (-(exact[i] - parts[i]), i))
+    for i in order[: free - sum(parts)]:
+        parts[i] += 1
+    return parts
+
+
+def cell_starts(error: np.ndarray, eligible: np.ndarray, step: int,
+                count: int) -> np.ndarray:
+    """Up to ``count`` start points (x, y at pixel centres): in the ``step``-pixel cells of
+    largest summed ``error`` over the ``eligible`` pixels, each at its largest such pixel."""
+    grid = Grid.for_layer(error.shape, step, 1.0)
+    cells = grid.cells(np.where(eligible, error, 0))
+    sums = cells.sum(axis=(1, 3)).ravel()
+    order = np.argsort(-sums, kind="stable")[:count]
+    order = order[sums[order] > 0]
+    rows, cols = np.divmod(order, grid.cols)
+    chosen = cells[rows, :, cols, :].reshape(len(order), step * step)
+    best = np.argmax(chosen, axis=-1)
+    y = rows * grid.step - grid.offset + best // step
+    x = cols * grid.step - grid.offset + best % step
+    return np.column_stack([x + 0.5, y + 0.5]).astype(np.float64)
+
+
+def replan(strokes: Strokes, free: int, seen: Shown, error: np.ndarray, render: np.ndarray,
+           references: list[Reference], style: Style) -> int:
+    """Add up to ``free`` strokes (the module's docstring says where); how many were added.
+    ``references`` are the layers' references on the working image, ``render`` and
+    ``error`` (per pixel) the working image and its squared error as they are now."""
+    shown_counts = [int((counts > 0).sum()) for counts in seen.pixels]
+    added = 0
+    sx, sy = strokes.scale
+    for number, (quota, reference) in enumerate(zip(shares(free, shown_counts), references,
+                                                    strict=True)):
+        if not quota:
+            continue
+        held = strokes.layers[number]
+        radius = held.radius * (sx + sy) / 2  # working pixels
+        step = max(1, round(style.grid * radius))
+        eligible = seen.layer <= number
+        starts = cell_starts(error, eligible, step, quota)
+        if not len(starts):
+            continue
+        difference = distance(to_features(render.astype(np.float32), style.distance),
+                              reference.features)
+        points, offsets = trace_strokes(starts, reference, difference, radius, style)
+        colors = reference.image[starts[:, 1].astype(np.int64), starts[:, 0].astype(np.int64)]
+        source = points / np.array([sx, sy])
+        for i in range(len(starts)):
+            strokes.add(number, source[offsets[i] : offsets[i + 1]], colors[i])
+        added += len(starts)
+    return added
