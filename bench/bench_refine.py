@@ -8,12 +8,20 @@ PSNR and SSIM of the painting drawn at the photo's size. The relaxation's rate, 
 second of this machine, is what ``REFINE_MOVES_PER_SECOND`` is set from.
 
     python bench/bench_refine.py [--seconds 10] [--strokes 4000 16000] [--photos astronaut]
+        [--figure FILE.png --java-repo PATH]
+
+``--figure`` writes the pictures docs/benchmarks.md shows, a face, fur and a sky (astronaut,
+chelsea, rocket at their own sizes, painted as ``paint --example NAME`` paints them): the
+photo, the author's program (hertzmann/painterJava, built and run under Xvfb as
+bench_author.py does), painterly_vec, and painterly_vec with ``--refine`` of ``--seconds``.
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -68,13 +76,48 @@ def ladder(name: str, strokes: int, seconds: float, style: str) -> None:
     print(f"  refined in {total:.2f} s ({moves:,} moves); {measured(refined, image)}")
 
 
+# Rows, columns of each photo's crop: astronaut's face, chelsea's fur, rocket's sky.
+CROPS = {"astronaut": (slice(40, 296), slice(100, 356)),
+         "chelsea": (slice(30, 286), slice(60, 316)),
+         "rocket": (slice(0, 256), slice(0, 256))}
+
+
+def write_figure(path: Path, java_repo: Path, seconds: float) -> None:
+    """Per crop, a row: the photo, the author's program, ours, ours refined."""
+    from bench_author import build_java, run_java
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        build_java(java_repo, work / "classes")
+        for name, crop in CROPS.items():
+            image = getattr(skimage.data, name)()
+            source = work / f"{name}.png"
+            cv2.imwrite(str(source), cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+            run_java(work / "classes", source)
+            author = cv2.cvtColor(cv2.imread(str(work / f"{name}-imp.ppm")), cv2.COLOR_BGR2RGB)
+            painting = pv.paint(image, "impressionist", seed=0)
+            refined = refine(painting, image, seconds, style="impressionist", seed=0)
+            rows.append(np.hstack([picture[crop] for picture in
+                                   (image, author, painting.render(), refined.render())]))
+    cv2.imwrite(str(path), cv2.cvtColor(np.vstack(rows), cv2.COLOR_RGB2BGR))
+    print(f"wrote {path}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--strokes", type=int, nargs="+", default=[4000, 16000])
     parser.add_argument("--photos", nargs="+", default=list(PHOTOS), choices=PHOTOS)
     parser.add_argument("--style", default="impressionist")
+    parser.add_argument("--figure", type=Path, help="write the side-by-side pictures here")
+    parser.add_argument("--java-repo", type=Path, help="a copy of hertzmann/painterJava")
     args = parser.parse_args()
+    if args.figure:
+        if args.java_repo is None:
+            parser.error("--figure needs --java-repo")
+        write_figure(args.figure, args.java_repo, args.seconds)
+        return
     print(f"{MOVES_PER_SECOND:,} moves a second of --refine")
     for name in args.photos:
         for strokes in args.strokes:
