@@ -235,6 +235,31 @@ def test_automatic_emphasis_paints_as_the_command_paints_it(page, photo, tmp_pat
     assert svg == out.read_bytes() != plain.read_bytes()
 
 
+def test_refining_paints_as_the_command_refines_and_shows_the_refined_strokes(page, photo,
+                                                                             tmp_path):
+    page.set_input_files("#photo-file", str(photo))
+    wait_until(lambda: page.evaluate("studio.painting !== null"))
+    page.evaluate("window.said = []; new MutationObserver(() => said.push("
+                  "document.querySelector('#status').textContent)).observe("
+                  "document.querySelector('#status'), {childList: true, subtree: true, "
+                  "characterData: true})")
+    page.fill("#refine", "0.5")
+    page.dispatch_event("#refine", "change")
+    wait_until(lambda: page.evaluate("studio.painting && studio.refining === 1000"))
+    assert "--refine 0.5" in page.inner_text("#command")
+    assert any(text.startswith("refining (1,000 moves)") for text in page.evaluate("said"))
+    name, svg = download(page, "svg")
+    out, plain = tmp_path / "cli.svg", tmp_path / "plain.svg"
+    assert main(["paint", str(photo), "-o", str(out), "--refine", "0.5", "-q"]) == 0
+    assert main(["paint", str(photo), "-o", str(plain), "-q"]) == 0
+    assert svg == out.read_bytes() != plain.read_bytes()
+    # The page shows the refined strokes, in place of the layers painted first.
+    shown = page.evaluate("[...document.querySelectorAll('#painting path')]"
+                          ".map((path) => path.getAttribute('d'))")
+    written = [path.get("d") for path in ET.fromstring(svg).iter(f"{SVG}path")]
+    assert shown == written
+
+
 def test_a_built_in_pen_set_plots_as_the_command_plots_it(page, photo, tmp_path):
     page.set_input_files("#photo-file", str(photo))
     wait_until(lambda: page.evaluate("studio.painting !== null"))
