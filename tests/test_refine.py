@@ -80,6 +80,10 @@ def test_the_relaxation_never_raises_the_error_and_its_canvas_stays_the_render(p
     assert len(totals) == 6 and all(b <= a for a, b in zip(totals, totals[1:], strict=False))
     assert totals[-1] < totals[0]
     assert sum(relaxation.kept.values()) > 0
+    # The points the moves left unread are taken back: the pool holds the kept strokes'.
+    live = sum(int((held.ends - held.starts)[: held.count][held.alive[: held.count]].sum())
+               for held in strokes.layers)
+    assert strokes.pool.size <= 2 * live + 4096
     # Each kept move redrew only its boxes: the canvas is still the whole painting's render.
     again = strokes.render()
     assert np.array_equal(relaxation.render, again)
@@ -168,9 +172,9 @@ def test_refining_is_refused_where_it_does_not_apply():
         VideoPainter.from_settings(pv.PaintSettings(refine=1.0))
 
 
-def test_a_long_refine_keeps_within_the_memory_limit(tmp_path, small):
-    path, _ = small
-    result, = run_limited([["paint", str(path), "-o", str(tmp_path / "a.svg"), "--refine",
-                            "12", "-q"]], tmp_path)
+@pytest.mark.slow
+def test_refining_astronaut_keeps_within_the_memory_limit(tmp_path):
+    result, = run_limited([["paint", "--example", "astronaut", "-o", str(tmp_path / "a.svg"),
+                            "--refine", "1", "-q"]], tmp_path)
     assert result["code"] == 0, result
-    assert (tmp_path / "a.svg").stat().st_size > 1000
+    assert (tmp_path / "a.svg").stat().st_size > 100_000
