@@ -1,7 +1,8 @@
 """Benchmark of the video mode: the three coherence modes on videos built from bundled photos.
 
 Prints, per video and mode: the temporal warping error, the error to source, the strokes per
-frame and the seconds per frame (painting and rendering, one thread). Run:
+frame and the seconds per frame (painting and rendering, one thread); the last row of each
+video is flow with ``--refit-colors``. Run:
 
     python bench/bench_video.py [--size 640x360] [--frames 24] [--style impressionist]
 """
@@ -78,8 +79,8 @@ def static(size: tuple[int, int], count: int) -> list[np.ndarray]:
 VIDEOS = {"pan+zoom": pan_zoom, "moving object": moving_object, "static": static}
 
 
-def run(frames: list[np.ndarray], style: str, mode: str) -> dict:
-    painter = VideoPainter(style, seed=0, coherence=mode)
+def run(frames: list[np.ndarray], style: str, mode: str, refit_colors: bool = False) -> dict:
+    painter = VideoPainter(style, seed=0, coherence=mode, refit_colors=refit_colors)
     outputs, counts, svgs = [], [], []
     started, cpu = time.perf_counter(), time.process_time()
     for frame in frames:
@@ -113,11 +114,12 @@ def main() -> None:
     for name, build in VIDEOS.items():
         frames = build(size, args.frames)
         base = None
-        for mode in COHERENCE_MODES:
-            r = run(frames, args.style, mode)
+        for mode, refit in [(mode, False) for mode in COHERENCE_MODES] + [("flow", True)]:
+            r = run(frames, args.style, mode, refit)
             base = base or r
             ratio = r["warp"] / base["warp"] if base["warp"] else float("nan")
-            print(f"{name:<14} {mode:<12} {r['warp']:9.5f} {ratio:8.2f} {r['source']:8.2f} "
+            label = f"{mode}+colors" if refit else mode
+            print(f"{name:<14} {label:<12} {r['warp']:9.5f} {ratio:8.2f} {r['source']:8.2f} "
                   f"{r['source'] / base['source']:8.3f} {r['strokes']:8.0f} "
                   f"{r['strokes'] / base['strokes']:8.2f} {r['spf']:8.3f} {r['cpu']:6.3f}  "
                   f"{'yes' if r['identical'] else 'no'}")

@@ -236,6 +236,29 @@ def test_flow_halves_the_warping_error_of_independent_painting(wide):
     assert source[1] <= 1.1 * source[0]
 
 
+def test_refit_colors_keeps_the_strokes_and_coherence_and_brings_the_colours_closer(wide):
+    frames = pan(wide, 5)
+    plain, fitted = VideoPainter("impressionist"), VideoPainter("impressionist",
+                                                               refit_colors=True)
+    outputs: dict[str, list] = {"plain": [], "fitted": []}
+    for frame in frames:
+        a, b = plain.step(frame), fitted.step(frame)
+        for one, two in zip(a.painting.layers, b.painting.layers, strict=True):
+            assert np.array_equal(one.points, two.points) and np.array_equal(one.ids, two.ids)
+        outputs["plain"].append(a.image)
+        outputs["fitted"].append(b.image)
+    errors = {name: np.mean([error_to_source(o, f) for o, f in zip(images, frames,
+                                                                    strict=True)])
+              for name, images in outputs.items()}
+    assert errors["fitted"] < 0.9 * errors["plain"], errors
+    warp = {name: warping_error(frames, images) for name, images in outputs.items()}
+    assert warp["fitted"] <= 1.1 * warp["plain"], warp
+    still = [p.to_svg() for p in paint_video([frames[0]] * 3, "impressionist")]
+    painter = VideoPainter("impressionist", refit_colors=True)
+    refit = [painter.step(frames[0]).painting.to_svg() for _ in range(3)]
+    assert refit[0] == refit[1] == refit[2] != still[0]
+
+
 def test_warping_error_is_zero_for_a_still_output_and_counts_flicker(wide):
     frames = pan(wide, 3)
     assert warping_error(frames, frames) < 1e-3
@@ -326,6 +349,17 @@ def test_cli_work_size_paints_frames_scaled_down(tmp_path, wide):
                  "--coherence", "independent", "-q"]) == 0
     assert (tmp_path / "svg" / "frame_000001.svg").read_text() == pv.paint(
         frames[0], work_size=24).to_svg() != pv.paint(frames[0]).to_svg()
+
+
+def test_cli_refit_colors_writes_the_frames_the_painter_makes_with_it(tmp_path, wide):
+    frames = pan(wide, 2, size=(48, 32))
+    write_frames(tmp_path / "in", frames)
+    assert main(["video", str(tmp_path / "in") + "/f_*.png", "-o", str(tmp_path / "o.mp4"),
+                 "--svg-dir", str(tmp_path / "svg"), "--frames", "1", "--refit-colors",
+                 "-q"]) == 0
+    painter = VideoPainter("impressionist", refit_colors=True, detect_cuts=False)
+    assert (tmp_path / "svg" / "frame_000001.svg").read_text() == painter.step(
+        frames[0]).painting.to_svg() != pv.paint(frames[0]).to_svg()
 
 
 def test_cli_skips_an_unreadable_frame_with_a_warning(tmp_path, wide, capsys):

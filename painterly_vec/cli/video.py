@@ -65,6 +65,9 @@ def add_video_parser(commands) -> None:
     video.add_argument("--resume", action="store_true",
                        help="go on with the unfinished job for this output, from its finished "
                             "segments")
+    video.add_argument("--refit-colors", action="store_true",
+                       help="give each frame's strokes the colours the frame has where they "
+                            "show (their places as without)")
     video.add_argument("--keyframe-every", type=int, metavar="N",
                        help="start a fresh painting every N frames")
     video.add_argument("--segment", type=int, metavar="N",
@@ -112,7 +115,7 @@ def _settings(args: argparse.Namespace) -> VideoSettings:
 
     return VideoSettings(paint_settings(args), coherence=args.coherence,
                          keyframe_every=args.keyframe_every, start=args.start,
-                         segment=args.segment)
+                         segment=args.segment, refit_colors=args.refit_colors)
 
 
 def _prepare_outputs(args: argparse.Namespace, source: FrameSource) -> None:

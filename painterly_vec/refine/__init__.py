@@ -28,7 +28,7 @@ from ..algorithm.reference import build_reference
 from ..base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
 from ..strokes.model import Painting
 from ..style import Style, load_style
-from .colors import Shown, drop_hidden, refit_colors, shown, squared_error
+from .colors import Shown, drop_hidden, fit_colors, shown, squared_error
 from .relax import Relaxation
 from .replan import replan
 from .strokes import Strokes
@@ -36,7 +36,6 @@ from .strokes import Strokes
 __all__ = ["MAX_REFINE_SECONDS", "MOVES_PER_SECOND", "Step", "refine", "refine_moves"]
 
 MOVES_PER_SECOND = REFINE_MOVES_PER_SECOND
-COLOR_ROUNDS = 2  # refits of every colour: the second corrects for the first's under-colours
 # New strokes hide old ones, which are dropped and planned again: up to REPLANS times, until
 # at most SPENT of the strokes are left to plan.
 REPLANS = 4
@@ -144,7 +143,7 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
         seen = shown(strokes)
         if drop_hidden(strokes, seen):
             render = told("hidden dropped", strokes.render())
-        render = told("colours refit", _refit(strokes, seen, target, render))
+        render = told("colours refit", fit_colors(strokes, seen, target, render))
         free = budget - strokes.count
         if free <= budget * SPENT:
             break
@@ -169,24 +168,8 @@ def _replan(strokes: Strokes, free: int, seen: Shown, render: np.ndarray, target
     before = strokes.snapshot()
     error = squared_error(render, target)
     replan(strokes, free, seen, error, render, references, style)
-    planned = _refit(strokes, shown(strokes), target, strokes.render(), rounds=1)
+    planned = fit_colors(strokes, shown(strokes), target, strokes.render(), rounds=1)
     if squared_error(planned, target).sum() < error.sum():
         return planned
     strokes.restore(before)
     return None
-
-
-def _refit(strokes: Strokes, seen, target: np.ndarray, render: np.ndarray, *,
-           rounds: int = COLOR_ROUNDS) -> np.ndarray:
-    """Every colour refit, ``rounds`` times, each kept if it lowers the error; the render."""
-    error = squared_error(render, target).sum()
-    for _ in range(rounds):
-        before = strokes.snapshot()
-        refit_colors(strokes, seen, target, render)
-        again = strokes.render()
-        now = squared_error(again, target).sum()
-        if now >= error:
-            strokes.restore(before)
-            break
-        render, error = again, now
-    return render

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..strokes.model import Painting
 from ..strokes.raster import label_buffer
 from .strokes import Strokes
 
@@ -82,6 +83,43 @@ def refit_colors(strokes: Strokes, seen: Shown, target: np.ndarray, render: np.n
             sums = np.bincount(index, weights=gap[..., channel][mine], minlength=held.count)
             colors[on_top, channel] += sums[on_top] / counts[on_top] / held.opacity
         held.colors[: held.count] = np.clip(np.rint(colors), 0, 255).astype(np.uint8)
+
+
+COLOR_ROUNDS = 2  # refits of every colour: the second corrects for the first's under-colours
+
+
+def fit_colors(strokes: Strokes, seen: Shown, target: np.ndarray, render: np.ndarray, *,
+               rounds: int = COLOR_ROUNDS) -> np.ndarray:
+    """Every colour refit, ``rounds`` times, each kept if it lowers the error; the render."""
+    error = squared_error(render, target).sum()
+    for _ in range(rounds):
+        before = strokes.snapshot()
+        refit_colors(strokes, seen, target, render)
+        again = strokes.render()
+        now = squared_error(again, target).sum()
+        if now >= error:
+            strokes.restore(before)
+            break
+        render, error = again, now
+    return render
+
+
+def fitted_painting(painting: Painting, target: np.ndarray) -> Painting:
+    """``painting`` with every colour fitted to ``target`` (an image of the painting's size)
+    where its stroke shows, its strokes as they were: a video frame's colours.
+
+    Examples
+    --------
+    >>> from painterly_vec.strokes.model import Layer
+    >>> layer = Layer(radius=20.0, opacity=1.0, points=[[4.0, 4.0]], offsets=[0, 1],
+    ...               colors=[[0, 0, 0]])
+    >>> painting = Painting(width=8, height=8, canvas=(255, 255, 255), layers=(layer,))
+    >>> fitted_painting(painting, np.full((8, 8, 3), 90, np.uint8)).layers[0].colors.tolist()
+    [[90, 90, 90]]
+    """
+    strokes = Strokes(painting, (painting.width, painting.height))
+    fit_colors(strokes, shown(strokes), target, strokes.render())
+    return strokes.painting()
 
 
 def squared_error(image: np.ndarray, target: np.ndarray) -> np.ndarray:

@@ -75,6 +75,7 @@ class VideoSettings:
     start: int = 0
     segment: int | None = None
     fade: int = FADE_FRAMES
+    refit_colors: bool = False
 
     def __post_init__(self) -> None:
         # Now, not in a worker once the job has started.
@@ -92,6 +93,8 @@ class VideoSettings:
                 f"fade={self.fade}\n{self.paint.fingerprint()}")
         if isinstance(self.paint.emphasis, Path):
             text += f"\nemphasis map: {file_identity(self.paint.emphasis)}"
+        if self.refit_colors:  # named only when on, so that older plans still resume
+            text += "\nrefit_colors=True"
         return text
 
 
@@ -131,7 +134,8 @@ def paint_segment(task: SegmentTask) -> dict[str, float]:
     settings, segment, parts = task.settings, task.segment, Path(task.parts)
     painter = VideoPainter.from_settings(settings.paint, coherence=settings.coherence,
                                          keyframe_every=settings.keyframe_every,
-                                         detect_cuts=False)
+                                         detect_cuts=False,
+                                         refit_colors=settings.refit_colors)
     source = FrameSource(task.location, task.max_pixels)
     # Straight to the segment's first frame, known from the client's scan: the frames before
     # it are not read (a video is sought past them, or they are grabbed).

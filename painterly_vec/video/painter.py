@@ -156,6 +156,11 @@ class VideoPainter:
     max_strokes : int
         The most new strokes a frame may make (see :func:`painterly_vec.paint`): a frame
         size that could make more is refused before it is painted.
+    refit_colors : bool
+        Give each frame's strokes the colours the frame has where they show
+        (:func:`painterly_vec.refine.colors.fitted_painting`); the strokes carried to the
+        next frame keep the colours they were painted in, so their places and their
+        pruning are as without.
     """
 
     def __init__(self, style: str | Path | Style = "impressionist", *, seed: int = 0,
@@ -163,7 +168,7 @@ class VideoPainter:
                  state: VideoState | None = None, detect_cuts: bool = True,
                  work_size: int | None = WORK_SIZE,
                  emphasis: str | Path | np.ndarray | None = None,
-                 max_strokes: int = DEFAULT_MAX_STROKES) -> None:
+                 max_strokes: int = DEFAULT_MAX_STROKES, refit_colors: bool = False) -> None:
         check_coherence(coherence)
         check_at_least("keyframe_every", keyframe_every, 1)
         check_work_size(work_size)
@@ -179,6 +184,7 @@ class VideoPainter:
         self.emphasis = emphasis
         self.max_strokes = check_max_strokes(max_strokes)  # new strokes a frame may make
         self._fixed_map: np.ndarray | None = None
+        self.refit_colors = refit_colors
 
     @classmethod
     def from_settings(cls, paint: PaintSettings, **video: Any) -> VideoPainter:
@@ -243,6 +249,10 @@ class VideoPainter:
         height, width = source.shape[:2]
         painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
         counts = self._advance(painting, births, source, steady, change, fresh, emphasis)
+        if self.refit_colors:
+            from ..refine.colors import fitted_painting
+
+            painting = fitted_painting(painting, source)
         return self._finished(painting, fresh, cut, counts, render)
 
     def _starts_fresh(self, cut: bool) -> bool:
