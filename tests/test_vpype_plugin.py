@@ -67,6 +67,15 @@ def test_emphasis_paints_as_paint_does_with_the_same_map(small):
         len(layer) for layer in painting.layers]
 
 
+def test_refine_paints_as_paint_refines(small):
+    path, crop = small
+    document = vpype_cli.execute(f"painterly {path} --refine 0.3 --seed 4")
+    painting, _ = pv.PaintSettings.parse(seed=4, refine=0.3).paint(crop)
+    counts = [len(document.layers[n]) for n in sorted(document.layers)]
+    assert counts == [len(layer) for layer in painting.layers]
+    assert counts != [len(layer) for layer in pv.paint(crop, seed=4).layers]
+
+
 def test_a_pipeline_to_svg_and_hpgl_through_vpypes_own_writers(small, tmp_path):
     path, _ = small
     svg, hpgl = tmp_path / "out.svg", tmp_path / "out.hpgl"
