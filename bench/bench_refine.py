@@ -29,7 +29,7 @@ import skimage.data
 from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
-from painterly_vec.refine import MOVES_PER_SECOND, Step, refine, refine_moves
+from painterly_vec.algorithm.refine import MOVES_PER_SECOND, Step, refine, refine_moves
 
 PHOTOS = ("astronaut", "chelsea", "coffee", "rocket")
 SIDE = 1200

@@ -12,7 +12,7 @@ _EXPORTS = {
     "InputError": "errors", "OptionError": "errors", "PainterlyError": "errors",
     "StyleError": "errors",
     "Layer": "strokes.model", "Painting": "strokes.model", "Stroke": "strokes.model",
-    "paint": "algorithm.painter", "paint_many": "batch.tasks", "refine": "refine",
+    "paint": "algorithm.painter", "paint_many": "batch.tasks", "refine": "algorithm.refine",
     "PaintSettings": "algorithm.settings",
     "Style": "style", "interpolate": "style", "load_style": "style",
     "paint_video": "video.painter",
@@ -29,12 +29,12 @@ __version__ = "0.1.0"
 
 if _typing.TYPE_CHECKING:
     from .algorithm.painter import paint
+    from .algorithm.refine import refine
     from .algorithm.settings import PaintSettings
     from .batch.tasks import paint_many
     from .errors import InputError, OptionError, PainterlyError, StyleError
     from .export.timelapse import write_timelapse
     from .formats.svg_animation import animated_svg
-    from .refine import refine
     from .strokes.model import Layer, Painting, Stroke
     from .style import Style, interpolate, load_style
     from .video.painter import paint_video

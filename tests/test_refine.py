@@ -13,17 +13,17 @@ from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
 from painterly_vec.algorithm.reference import build_reference
+from painterly_vec.algorithm.refine import MOVES_PER_SECOND, Step, refine, refine_moves
+from painterly_vec.algorithm.refine.relax import Relaxation
+from painterly_vec.algorithm.refine.strokes import Strokes
+from painterly_vec.cli import main
 from painterly_vec.errors import OptionError
-from painterly_vec.refine import MOVES_PER_SECOND, Step, refine, refine_moves
-from painterly_vec.refine.colors import shown
-from painterly_vec.refine.relax import Relaxation
-from painterly_vec.refine.strokes import Strokes
 from painterly_vec.strokes.raster import label_buffer
-from painterly_vec.strokes.visible import visible_painting
 from painterly_vec.video.painter import VideoPainter
 
 from .conftest import small_photo
 from .limited import assert_one_line_error, run_limited
+from .test_raster import compare, svg_to_rgb
 
 
 @pytest.fixture(scope="module")
@@ -69,11 +69,9 @@ def test_the_error_never_rises_from_a_step_to_the_next_once_the_hidden_are_dropp
 def test_the_relaxation_never_raises_the_error_and_its_canvas_stays_the_render(photo,
                                                                                painting):
     strokes = Strokes(painting, (painting.width, painting.height))
-    render = strokes.render()
     style = pv.load_style("impressionist")
     references = [build_reference(photo, held.radius, style) for held in strokes.layers]
-    relaxation = Relaxation(strokes, photo, render, shown(strokes), references, style,
-                            painting.stroke_count)
+    relaxation = Relaxation(strokes, photo, references, style, painting.stroke_count)
     totals = [relaxation.total]
     relaxation.run(1500, seed=5, on_round=lambda done: totals.append(relaxation.total),
                    round_moves=300)
@@ -98,16 +96,25 @@ def test_no_stroke_hidden_at_every_pixel_is_kept(refined):
     assert set(np.unique(labels)) >= set(range(1, sum(map(len, opaque)) + 1))
 
 
+def shown_per_layer(painting: pv.Painting) -> list[int]:
+    """How many strokes of each layer are on top at a pixel centre at least."""
+    labels = np.unique(label_buffer(painting.layers, painting.width, painting.height))
+    firsts = np.cumsum([1] + [len(layer) for layer in painting.layers])
+    return [int(((labels >= a) & (labels < b)).sum()) for a, b in zip(firsts, firsts[1:],
+                                                                       strict=False)]
+
+
 def test_the_stroke_budget_each_layers_share_and_brushes_are_held(painting, refined):
     after = refined[0]
-    assert 0.5 * painting.stroke_count < after.stroke_count <= painting.stroke_count
+    before = shown_per_layer(painting)
+    assert sum(before) < after.stroke_count <= painting.stroke_count
     style = pv.load_style("impressionist")
-    visible = visible_painting(painting)
-    for old, shown_layer, new in zip(painting.layers, visible.layers, after.layers,
-                                     strict=True):
+    for old, new, shown_before in zip(painting.layers, after.layers, before, strict=True):
         assert new.radius == old.radius and new.opacity == old.opacity
-        share = len(shown_layer) / visible.stroke_count
-        assert abs(len(new) / after.stroke_count - share) < 0.08, (share, len(new))
+        # Each layer's share of the strokes that show: the large brushes keep theirs.
+        share, kept = shown_before / sum(before), len(new) / after.stroke_count
+        assert abs(kept - share) < 0.2 * share + 0.005, (share, kept)
+        assert len(new) >= 0.75 * shown_before
         assert new.lengths.max() <= style.max_length + 1
     assert "stroke-linecap=\"round\"" in after.to_svg()
 
@@ -115,13 +122,17 @@ def test_the_stroke_budget_each_layers_share_and_brushes_are_held(painting, refi
 def test_a_stroke_over_a_flat_colour_takes_that_colour():
     photo = np.empty((48, 64, 3), np.uint8)
     photo[:] = (40, 120, 200)
+    under = pv.Layer(radius=80.0, opacity=1.0, points=[[32, 24]], offsets=[0, 1],
+                     colors=[[0, 0, 0]])
     layer = pv.Layer(radius=6.0, opacity=1.0,
                      points=[[8, 8], [30, 10], [56, 12], [10, 30], [50, 40], [32, 24]],
                      offsets=[0, 3, 5, 6], colors=[[250, 10, 10], [10, 250, 10], [0, 0, 0]])
-    painting = pv.Painting(width=64, height=48, canvas=(255, 255, 255), layers=(layer,))
+    painting = pv.Painting(width=64, height=48, canvas=(255, 255, 255), layers=(under, layer))
     after = refine(painting, photo, 0.01)
-    assert len(after.layers[0]) >= 1
-    assert np.abs(after.layers[0].colors.astype(int) - (40, 120, 200)).max() <= 1
+    assert len(after.layers[1]) >= 1
+    for kept in after.layers:
+        assert np.abs(kept.colors.astype(int) - (40, 120, 200)).max() <= 1
+    assert np.abs(after.render().astype(int) - (40, 120, 200)).max() <= 1
 
 
 def test_a_translucent_stroke_takes_the_colour_whose_blend_is_the_photo():
@@ -149,6 +160,20 @@ def test_the_same_bytes_twice_from_the_cli_and_the_api_and_on_one_core(photo, tm
     first = (tmp_path / "a.svg").read_text(encoding="utf-8")
     assert first == (tmp_path / "b.svg").read_text(encoding="utf-8") == api
     assert first != pv.paint(photo, "impressionist", seed=7).to_svg()
+
+
+def test_a_refined_paintings_files_all_draw_the_refined_strokes(photo, tmp_path):
+    source = tmp_path / "photo.png"
+    cv2.imwrite(str(source), photo[..., ::-1])
+    out = {kind: tmp_path / f"a.{kind}" for kind in ("svg", "png", "json")}
+    assert main(["paint", str(source), "--refine", "0.3", "-o", str(out["svg"]), "--png",
+                 str(out["png"]), "--json", str(out["json"]), "-q"]) == 0
+    refined, _ = pv.PaintSettings.parse(refine=0.3).paint(photo)
+    png = cv2.cvtColor(cv2.imread(str(out["png"])), cv2.COLOR_BGR2RGB)
+    assert np.array_equal(png, refined.render())
+    assert compare(svg_to_rgb(out["svg"].read_text(encoding="utf-8")), png)[0]
+    assert main(["render", str(out["json"]), "-o", str(tmp_path / "b.png"), "-q"]) == 0
+    assert np.array_equal(cv2.imread(str(tmp_path / "b.png")), cv2.imread(str(out["png"])))
 
 
 def test_refine_moves_come_from_the_seconds_at_the_stated_rate():

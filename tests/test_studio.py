@@ -243,8 +243,11 @@ def test_refining_paints_as_the_command_refines_and_shows_the_refined_strokes(pa
                   "document.querySelector('#status').textContent)).observe("
                   "document.querySelector('#status'), {childList: true, subtree: true, "
                   "characterData: true})")
-    page.fill("#refine", "0.5")
-    page.dispatch_event("#refine", "change")
+    # Set from a script, as set_field does: a filled field that keeps the focus would change
+    # again when the download button takes it, and paint once more.
+    page.evaluate("() => { const input = document.getElementById('refine'); "
+                  "input.value = '0.5'; input.dispatchEvent(new Event('change', "
+                  "{bubbles: true})); }")
     wait_until(lambda: page.evaluate("studio.painting && studio.refining === 1000"))
     assert "--refine 0.5" in page.inner_text("#command")
     assert any(text.startswith("refining (1,000 moves)") for text in page.evaluate("said"))

@@ -52,7 +52,7 @@ class PaintSettings:
         A bound: a painting that could make more strokes (a stroke a cell of each layer's
         grid, at the working size) is refused before it is painted.
     refine : float
-        Seconds of refining after painting (see :mod:`painterly_vec.refine`): the same
+        Seconds of refining after painting (see :mod:`painterly_vec.algorithm.refine`): the same
         number of strokes, closer to the photo; 0 (the default) paints as the paper does.
 
     Examples
@@ -227,15 +227,16 @@ class PaintSettings:
                     on_layer(number, layer, None)
         if self.refine:
             from ..formats.images import as_rgb8
-            from ..refine import refine
+            from .refine import refine
 
             def moves(done: int, total: int) -> None:
                 if on_step is not None:
                     on_step("refine", done, total)
 
             photo = as_rgb8(image)
+            height, width = photo.shape[:2]
             painting = refine(painting, photo, self.refine, style=self.style, seed=self.seed,
-                              shape=self.work_shape(*photo.shape[:2], budget), on_moves=moves)
+                              shape=self.work_shape(height, width, budget), on_moves=moves)
         return painting, budget
 
 

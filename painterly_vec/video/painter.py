@@ -158,7 +158,7 @@ class VideoPainter:
         size that could make more is refused before it is painted.
     refit_colors : bool
         Give each frame's strokes the colours the frame has where they show
-        (:func:`painterly_vec.refine.colors.fitted_painting`); the strokes carried to the
+        (:func:`painterly_vec.algorithm.refine.colors.fitted_painting`); the strokes carried to the
         next frame keep the colours they were painted in, so their places and their
         pruning are as without.
     """
@@ -250,7 +250,7 @@ class VideoPainter:
         painting = Painting(width=width, height=height, canvas=style.canvas, layers=tuple(layers))
         counts = self._advance(painting, births, source, steady, change, fresh, emphasis)
         if self.refit_colors:
-            from ..refine.colors import fitted_painting
+            from ..algorithm.refine.colors import fitted_painting
 
             painting = fitted_painting(painting, source)
         return self._finished(painting, fresh, cut, counts, render)

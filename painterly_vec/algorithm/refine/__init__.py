@@ -24,10 +24,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from ..algorithm.reference import build_reference
-from ..base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
-from ..strokes.model import Painting
-from ..style import Style, load_style
+from ...base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
+from ...strokes.model import Painting
+from ...style import Style, load_style
+from ..reference import build_reference
 from .colors import Shown, drop_hidden, fit_colors, shown, squared_error
 from .relax import Relaxation
 from .replan import replan
@@ -151,8 +151,7 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
         if planned is None:
             break
         render = told("re-planned", planned)
-    relaxation = Relaxation(strokes, target, render, shown(strokes), references, style,
-                            budget)
+    relaxation = Relaxation(strokes, target, references, style, budget)
     relaxation.run(moves, seed, None if on_moves is None else lambda done: on_moves(done, moves))
     told("relaxed", relaxation.render)
     # A move may have left a stroke under others: dropped, as the first step drops them.

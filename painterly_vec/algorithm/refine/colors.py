@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..strokes.model import Painting
-from ..strokes.raster import label_buffer
+from ...strokes.model import Painting
+from ...strokes.raster import label_buffer
 from .strokes import Strokes
 
 

@@ -4,7 +4,8 @@ The freed strokes are shared among the layers as their shown strokes are (larges
 remainders), so that each layer keeps its part of the painting. A layer's new strokes start
 in the cells of its own grid (the planner's) whose error is largest, counting only the
 pixels where that layer is on top or nothing is (a stroke added to a layer is drawn over it,
-under the layers after it), at the cell's pixel of largest error; they are traced as the
+under the layers after it, and started over a larger brush's it would hide that one), at
+the cell's pixel of largest error; they are traced as the
 planner traces them, against that layer's reference and the canvas as it is, and drawn last
 in their layer.
 """
@@ -13,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..algorithm.planner import Grid
-from ..algorithm.reference import Reference, distance, to_features
-from ..algorithm.trace import trace_strokes
-from ..style import Style
+from ...style import Style
+from ..planner import Grid
+from ..reference import Reference, distance, to_features
+from ..trace import trace_strokes
 from .colors import Shown
 from .strokes import Strokes
 
@@ -73,7 +74,7 @@ def replan(strokes: Strokes, free: int, seen: Shown, error: np.ndarray, render: 
         held = strokes.layers[number]
         radius = held.radius * (sx + sy) / 2  # working pixels
         step = max(1, round(style.grid * radius))
-        eligible = seen.layer <= number
+        eligible = np.isin(seen.layer, (-1, number))
         starts = cell_starts(error, eligible, step, quota)
         if not len(starts):
             continue

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..strokes import core
-from ..strokes.model import Layer, Painting
+from ...strokes import core
+from ...strokes.model import Layer, Painting
 
 # Device pixels a stroke's box takes in beyond its control points and radius: the antialiased
 # fringe, a dot's 0.01 line, rounding.

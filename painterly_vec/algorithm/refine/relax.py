@@ -6,9 +6,9 @@ boxes it changes alone: those are drawn again from the strokes that reach them, 
 is kept when their squared error against the photo falls. The moves, in the shares their
 worth earned in trials:
 
-* **replace**: the layer's least-shown stroke dropped, a new one traced from a pixel that
-  layer shows, drawn in proportion to its error (alone, while strokes left hidden by the
-  earlier steps keep the painting under its budget);
+* **replace**: the layer's least-shown stroke dropped, a new one traced from a pixel where
+  that layer is on top (or nothing is), drawn in proportion to its error (alone, while strokes
+  left hidden by the earlier steps keep the painting under its budget);
 * **shift**: a stroke moved by up to its radius;
 * **shorten**: a stroke's first or last control point dropped (never below the style's
   ``min_length``);
@@ -25,14 +25,20 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..algorithm.reference import Reference, distance, to_features
-from ..algorithm.trace import trace_strokes
-from ..style import Style
-from .colors import Shown, squared_error
+from ...style import Style
+from ..reference import Reference, distance, to_features
+from ..trace import trace_strokes
+from .colors import drop_hidden, shown, squared_error
 from .strokes import Strokes
 
 ROUND_MOVES = 250  # moves a round: the new strokes' places are drawn as it starts
-KINDS = (("replace", 0.45), ("shift", 0.25), ("shorten", 0.15), ("bend", 0.15))
+# Moves between readings of what shows: new strokes hide old ones, which are dropped then,
+# and the least shown become the next victims (an id buffer and a render: about 0.2 s at
+# 1200 x 800, a tenth of the moves' time).
+REFRESH_MOVES = 4000
+# The moves' shares: replacing pays most (docs/benchmarks.md#refining: 20,000 moves on
+# astronaut gained 1.75 dB replacing alone, 1.35 dB at 0.45 / 0.25 / 0.15 / 0.15).
+KINDS = (("replace", 0.75), ("shift", 0.1), ("shorten", 0.05), ("bend", 0.1))
 _BOUNDS = np.cumsum([share for _, share in KINDS])
 RELAX_KEY = 0x7265_6C61_78  # keys the moves' random numbers apart from the painting's
 
@@ -42,39 +48,49 @@ Box = tuple[int, int, int, int]
 class Relaxation:
     """The working image, its error against ``target`` and the moves tried on ``strokes``."""
 
-    def __init__(self, strokes: Strokes, target: np.ndarray, render: np.ndarray, seen: Shown,
-                 references: list[Reference], style: Style, budget: int) -> None:
-        self.strokes, self.target, self.render = strokes, target, render
-        self.budget = budget
-        self.seen, self.references, self.style = seen, references, style
-        height, width = target.shape[:2]
-        self.error = squared_error(render, target)
+    def __init__(self, strokes: Strokes, target: np.ndarray, references: list[Reference],
+                 style: Style, budget: int) -> None:
+        self.strokes, self.target, self.budget = strokes, target, budget
+        self.references, self.style = references, style
+        self.kept = dict.fromkeys((name for name, _ in KINDS), 0)
+        self.dropped = 0  # strokes the moves left hidden, dropped at a refresh
+        self._traced: dict[int, list[np.ndarray]] = {}  # this round's new strokes, by layer
+        self._refresh()
+
+    def _refresh(self) -> None:
+        """Read which strokes show (dropping those hidden), and draw the working image anew:
+        the victims are chosen, and the new strokes placed, from what shows now."""
+        strokes = self.strokes
+        self.seen = seen = shown(strokes)
+        self.dropped += drop_hidden(strokes, seen)
+        self.alive = strokes.count
+        # Per layer, the working image as the layers before it draw it: a move in a layer is
+        # drawn from there, and a kept one passes its box on to the layers after.
+        self.below = [np.empty_like(self.target)]
+        self.below[0][:] = strokes.canvas
+        height, width = self.target.shape[:2]
+        self.render = strokes.draw_box(0, 0, width, height, between=self.below)
+        self.error = squared_error(self.render, self.target)
         self.total = int(self.error.sum())
         self._victims = [np.flatnonzero(held.alive[: held.count])[
             np.argsort(counts[held.alive[: held.count]], kind="stable")]
             for held, counts in zip(strokes.layers, seen.pixels, strict=True)]
         self._next_victim = [0] * len(strokes.layers)
         self._differences: dict[int, np.ndarray] = {}
-        self._traced: dict[int, list[np.ndarray]] = {}  # this round's new strokes, by layer
-        # Per layer, the working image as the layers before it draw it: a move in a layer is
-        # drawn from there, and a kept one passes its box on to the layers after.
-        self.below = [np.empty_like(render)]
-        self.below[0][:] = strokes.canvas
-        strokes.draw_box(0, 0, width, height, between=self.below)
-        self.kept = dict.fromkeys((name for name, _ in KINDS), 0)
-        self.alive = strokes.count
 
     def run(self, moves: int, seed: int, on_round: Callable[[int], None] | None = None,
-            round_moves: int = ROUND_MOVES) -> None:
-        """Try ``moves`` moves drawn from ``seed``, in rounds of ``round_moves``;
-        ``on_round(done)`` after each round."""
+            round_moves: int = ROUND_MOVES, refresh_moves: int = REFRESH_MOVES) -> None:
+        """Try ``moves`` moves drawn from ``seed``, in rounds of ``round_moves``, reading
+        what shows again every ``refresh_moves``; ``on_round(done)`` after each round."""
         random = np.random.default_rng(np.random.SeedSequence([seed, RELAX_KEY]))
-        layer_counts = np.cumsum([len(victims) for victims in self._victims])
         for first in range(0, moves, round_moves):
+            if first and first % refresh_moves == 0:
+                self._refresh()
             # A round's numbers drawn as it starts: the stream of one draw of them all.
             numbers = random.random((min(round_moves, moves - first), 6))
             kinds = np.minimum(np.searchsorted(_BOUNDS, numbers[:, 0], side="right"),
                                len(KINDS) - 1)
+            layer_counts = np.cumsum([len(victims) for victims in self._victims])
             layers = np.searchsorted(layer_counts, numbers[:, 1] * layer_counts[-1],
                                      side="right")
             self._trace_round(kinds == 0, layers, numbers[:, 2])
@@ -89,13 +105,15 @@ class Relaxation:
 
     def _trace_round(self, replacing: np.ndarray, layers: np.ndarray, u: np.ndarray) -> None:
         """Trace the new strokes of a round's replace moves at once (a layer's in one call),
-        from pixels drawn in proportion to their error as the round starts, among those the
-        layer shows."""
+        from pixels drawn in proportion to their error as the round starts, among those where
+        the layer is on top or nothing is: a finer layer's new strokes do not start over the
+        larger brushes' strokes, which keep their part of the painting."""
         self._traced = {}
         sx, sy = self.strokes.scale
         width = self.error.shape[1]
         for layer in np.unique(layers[replacing]):
-            weights = np.cumsum(np.where(self.seen.layer <= layer, self.error, 0).ravel())
+            own = np.isin(self.seen.layer, (-1, layer))
+            weights = np.cumsum(np.where(own, self.error, 0).ravel())
             if not weights[-1]:
                 continue
             drawn = (u[replacing & (layers == layer)] * weights[-1]).astype(np.int64)
