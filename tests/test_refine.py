@@ -13,7 +13,13 @@ from skimage.metrics import structural_similarity
 
 import painterly_vec as pv
 from painterly_vec.algorithm.reference import build_reference
-from painterly_vec.algorithm.refine import MOVES_PER_SECOND, Step, refine, refine_moves
+from painterly_vec.algorithm.refine import (
+    FINAL_SUPERSAMPLE,
+    MOVES_PER_SECOND,
+    Step,
+    refine,
+    refine_moves,
+)
 from painterly_vec.algorithm.refine.relax import Relaxation
 from painterly_vec.algorithm.refine.strokes import Strokes
 from painterly_vec.cli import main
@@ -92,7 +98,9 @@ def test_the_relaxation_never_raises_the_error_and_its_canvas_stays_the_render(p
 def test_no_stroke_hidden_at_every_pixel_is_kept(refined):
     after = refined[0]
     opaque = [layer for layer in after.layers if layer.opacity >= 1.0]
-    labels = label_buffer(opaque, after.width, after.height)
+    # Read at twice the size, as the last drop reads it: a stroke that shows only at its
+    # antialiased edge is kept.
+    labels = label_buffer(opaque, after.width, after.height, scale=FINAL_SUPERSAMPLE)
     assert set(np.unique(labels)) >= set(range(1, sum(map(len, opaque)) + 1))
 
 
@@ -203,3 +211,47 @@ def test_refining_astronaut_keeps_within_the_memory_limit(tmp_path):
                             "--refine", "1", "-q"]], tmp_path)
     assert result["code"] == 0, result
     assert (tmp_path / "a.svg").stat().st_size > 100_000
+
+
+def test_a_painting_of_many_layers_keeps_its_last_layers_strokes():
+    # 130 layers: the id buffer's layer numbers must hold more than 127.
+    photo = np.full((24, 24, 3), 100, np.uint8)
+    layers = tuple(pv.Layer(radius=3.0, opacity=1.0, points=[[12.0, 12.0]], offsets=[0, 1],
+                            colors=[[0, 0, 0]]) for _ in range(130))
+    painting = pv.Painting(width=24, height=24, canvas=(255, 255, 255), layers=layers)
+    after = refine(painting, photo, 0.01)
+    # The last layer's stroke is the one that shows: kept, and the budget freed is its.
+    assert len(after.layers[-1]) >= 1 and after.stroke_count <= 130
+    assert not any(len(layer) for layer in after.layers[:-1])
+    assert np.abs(after.render().astype(int) - 100).max() <= 1
+
+
+def test_a_painting_whose_strokes_all_hide_is_refined_to_nothing_without_a_fault():
+    photo = np.full((32, 48, 3), 90, np.uint8)
+    layer = pv.Layer(radius=0.01, opacity=1.0, points=[[4.3, 4.3], [10.3, 10.3]],
+                     offsets=[0, 2], colors=[[0, 0, 0]])
+    painting = pv.Painting(width=48, height=32, canvas=(255, 255, 255), layers=(layer,))
+    assert refine(painting, photo, 0.2).stroke_count <= 1
+
+
+def test_lines_stay_their_styles_length(photo):
+    style = pv.load_style("short-lines")
+    painting = pv.paint(photo, style)
+    after = refine(painting, photo, 0.5, style=style)
+    for before, layer in zip(painting.layers, after.layers, strict=True):
+        lengths = [np.hypot(*np.diff(points, axis=0).T).sum() for points in
+                   (layer.points[a:b] for a, b in zip(layer.offsets[:-1], layer.offsets[1:],
+                                                      strict=True))]
+        longest = max(np.hypot(*np.diff(before.points[a:b], axis=0).T).sum()
+                      for a, b in zip(before.offsets[:-1], before.offsets[1:], strict=True))
+        assert max(lengths) <= longest + 1e-6
+
+
+def test_the_api_checks_what_it_is_given(photo, painting):
+    grey = cv2.cvtColor(photo, cv2.COLOR_RGB2GRAY)
+    assert refine(painting, grey, 0.01).stroke_count <= painting.stroke_count
+    for seconds in ("1", True, -1.0, float("nan")):
+        with pytest.raises(OptionError, match="refine"):
+            refine(painting, photo, seconds)
+    with pytest.raises(pv.InputError, match="the photo is"):
+        refine(painting, photo[:10], 0.1)

@@ -261,6 +261,10 @@ def test_refining_paints_as_the_command_refines_and_shows_the_refined_strokes(pa
                           ".map((path) => path.getAttribute('d'))")
     written = [path.get("d") for path in ET.fromstring(svg).iter(f"{SVG}path")]
     assert shown == written
+    counts = [len(group.findall(f"{SVG}path")) for group in ET.fromstring(svg).findall(f"{SVG}g")
+              if group.get("id", "").startswith("layer")]
+    assert page.evaluate("[...document.querySelectorAll('#layers tbody tr')].map("
+                         "(row) => row.children[2].textContent)") == [f"{n:,}" for n in counts]
 
 
 def test_a_built_in_pen_set_plots_as_the_command_plots_it(page, photo, tmp_path):

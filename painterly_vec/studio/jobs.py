@@ -190,10 +190,14 @@ class Studio:
                          "seconds": round(time.perf_counter() - started, 3),
                          "markup": layer_group(layer, number)})
 
+                refining = False
+
                 def on_step(what: str, done: int, total: int) -> None:
+                    nonlocal refining
                     if job.cancel.is_set():
                         raise Cancelled
-                    if what == "refine" and done == 0:
+                    if what == "refine" and not refining:
+                        refining = True
                         put({"type": "refining", "job": job.id, "moves": total})
 
                 settings = job.settings
@@ -202,7 +206,8 @@ class Studio:
                 if settings.paint.refine:  # the page shows the layers painted: these replace them
                     put({"type": "refined", "job": job.id,
                          "markup": [layer_group(layer, number) for number, layer
-                                    in enumerate(painting.layers, start=1)]})
+                                    in enumerate(painting.layers, start=1)],
+                         "strokes": [len(layer) for layer in painting.layers]})
             finally:
                 self.painters.release()
                 release_freed_memory()

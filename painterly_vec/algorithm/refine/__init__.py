@@ -1,4 +1,4 @@
-"""Refining a painting: the same number of strokes, closer to the photo.
+"""Refining a painting: at most its strokes, closer to the photo.
 
 The planner paints greedily, layer by layer, and never revisits a stroke; refining does, in
 four steps, on the photo at the working size:
@@ -11,9 +11,11 @@ four steps, on the photo at the working size:
 
 New strokes hide old ones: the first three steps are repeated while they free strokes. The
 colours and the new strokes are kept only if they lower the painting's error, and every move
-only if it does; the strokes the moves leave hidden are dropped at the end. ``seconds`` sets
-the count of moves at a stated rate, :data:`MOVES_PER_SECOND`, never from the clock: the
-same photo, style, seed and seconds give the same strokes on any machine.
+only if it does; the strokes the moves leave hidden are dropped at the end. A painting holds
+only so many strokes that show at once (astronaut's brushes: about 13,000 of its 23,114), so
+a refined painting may keep fewer than it had: never a stroke that is hidden at every pixel.
+``seconds`` sets the count of moves at a stated rate, :data:`MOVES_PER_SECOND`, never from
+the clock: the same photo, style, seed and seconds give the same strokes on any machine.
 """
 
 from __future__ import annotations
@@ -25,7 +27,10 @@ import cv2
 import numpy as np
 
 from ...base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
+from ...errors import InputError
+from ...formats.images import as_rgb8
 from ...strokes.model import Painting
+from ...strokes.raster import MAX_LABELS
 from ...style import Style, load_style
 from ..reference import build_reference
 from .colors import Shown, drop_hidden, fit_colors, shown, squared_error
@@ -40,6 +45,9 @@ MOVES_PER_SECOND = REFINE_MOVES_PER_SECOND
 # at most SPENT of the strokes are left to plan.
 REPLANS = 4
 SPENT = 0.02
+# The last drop of hidden strokes reads an id buffer at twice the working size: a stroke
+# hidden at every pixel centre but showing at its edge would move the render if dropped.
+FINAL_SUPERSAMPLE = 2.0
 
 
 @dataclass(frozen=True)
@@ -73,7 +81,7 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
            shape: tuple[int, int] | None = None,
            on_step: Callable[[Step], None] | None = None,
            on_moves: Callable[[int, int], None] | None = None) -> Painting:
-    """``painting`` refined toward ``image``, its stroke count kept (the module's docstring
+    """``painting`` refined toward ``image`` with at most its strokes (the module's docstring
     says how).
 
     Parameters
@@ -81,10 +89,12 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     painting : Painting
         The painting of ``image``, as :func:`~painterly_vec.paint` made it.
     image : ndarray
-        The photo, H x W x 3 uint8 RGB, of the painting's size.
+        The photo, of the painting's size: H x W x 3 uint8 RGB (grey, RGBA and 16-bit
+        images are converted).
     seconds : float
         The relaxation's length, as moves (:func:`refine_moves`); 0 leaves the painting as
-        it is.
+        it is. Above 0 the first three steps are taken whatever the moves: they cost about
+        as much as painting again (docs/benchmarks.md#refining).
     style : str or Style
         The painting's style: new strokes are traced as it traces them.
     seed : int
@@ -96,7 +106,8 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     on_step : callable, optional
         ``on_step(step)`` after each step, with its :class:`Step`.
     on_moves : callable, optional
-        ``on_moves(done, total)`` as the moves are tried.
+        ``on_moves(done, total)`` as the moves are tried, and with ``done`` 0 between the
+        steps before them (it may raise to stop the refining).
 
     Returns
     -------
@@ -113,17 +124,26 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     >>> refined.stroke_count <= painting.stroke_count
     True
     """
-    if not (0 <= seconds <= MAX_REFINE_SECONDS):  # NaN fails too
-        raise ValueError(f"refine = {seconds!r} must be 0 to {MAX_REFINE_SECONDS:g} seconds")
+    from ..settings import check_refine
+
+    seconds = check_refine(seconds)
+    image = as_rgb8(image)
     if image.shape[:2] != (painting.height, painting.width):
-        raise ValueError(f"the photo is {image.shape[1]} x {image.shape[0]}, the painting "
+        raise InputError(f"the photo is {image.shape[1]} x {image.shape[0]}, the painting "
                          f"{painting.width} x {painting.height}")
+    if painting.stroke_count > MAX_LABELS:
+        raise InputError(f"refining reads at most {MAX_LABELS:,} strokes, not "
+                         f"{painting.stroke_count:,}")
     if seconds == 0 or not painting.stroke_count:
         return painting
     style = load_style(style)
     moves = refine_moves(seconds)
-    if on_moves is not None:
-        on_moves(0, moves)
+
+    def tick() -> None:  # between the steps: a progress bar or the studio may stop here
+        if on_moves is not None:
+            on_moves(0, moves)
+
+    tick()
     size = (painting.width, painting.height) if shape is None else (shape[1], shape[0])
     target = image if shape is None else cv2.resize(image, size, interpolation=cv2.INTER_AREA)
     target = np.ascontiguousarray(target, np.uint8)
@@ -134,13 +154,14 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
         if on_step is not None:
             error = squared_error(render, target).sum()
             on_step(Step(name, strokes.count, float(error) / target.size))
+        tick()
         return render
 
     render = told("painted", strokes.render())
-    references = [build_reference(target, held.radius * sum(strokes.scale) / 2, style)
-                  for held in strokes.layers]
+    references = [build_reference(target, strokes.device_radius(number), style)
+                  for number in range(len(strokes.layers))]
+    seen = shown(strokes)
     for _ in range(REPLANS):
-        seen = shown(strokes)
         if drop_hidden(strokes, seen):
             render = told("hidden dropped", strokes.render())
         render = told("colours refit", fit_colors(strokes, seen, target, render))
@@ -150,25 +171,30 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
         planned = _replan(strokes, free, seen, render, target, references, style)
         if planned is None:
             break
-        render = told("re-planned", planned)
-    relaxation = Relaxation(strokes, target, references, style, budget)
-    relaxation.run(moves, seed, None if on_moves is None else lambda done: on_moves(done, moves))
-    told("relaxed", relaxation.render)
-    # A move may have left a stroke under others: dropped, as the first step drops them.
-    if drop_hidden(strokes, shown(strokes)):
+        render, seen = planned
+        told("re-planned", render)
+    if strokes.count:
+        relaxation = Relaxation(strokes, target, references, style, budget, seen)
+        relaxation.run(moves, seed,
+                       None if on_moves is None else lambda done: on_moves(done, moves))
+        told("relaxed", relaxation.render)
+    # A move may have left a stroke under others: dropped, as the first step drops them,
+    # read here finer, so that a stroke that shows only at its edge stays.
+    if drop_hidden(strokes, shown(strokes, supersample=FINAL_SUPERSAMPLE)):
         told("hidden dropped", strokes.render())
     return strokes.painting()
 
 
 def _replan(strokes: Strokes, free: int, seen: Shown, render: np.ndarray, target: np.ndarray,
-            references: list, style: Style) -> np.ndarray | None:
+            references: list, style: Style) -> tuple[np.ndarray, Shown] | None:
     """``free`` strokes planned again and every colour refit, kept if that lowers the error:
-    the render then, else None."""
+    the render and what shows then, else None."""
     before = strokes.snapshot()
     error = squared_error(render, target)
     replan(strokes, free, seen, error, render, references, style)
-    planned = fit_colors(strokes, shown(strokes), target, strokes.render(), rounds=1)
+    seen = shown(strokes)
+    planned = fit_colors(strokes, seen, target, strokes.render(), rounds=1)
     if squared_error(planned, target).sum() < error.sum():
-        return planned
+        return planned, seen
     strokes.restore(before)
     return None

@@ -29,20 +29,22 @@ class Shown:
     """The id buffer read: per pixel, the layer on top (-1: bare canvas) and that stroke's
     index in its layer; per layer, how many pixels each of its strokes is on top at."""
 
-    layer: np.ndarray  # H x W int8
+    layer: np.ndarray  # H x W int16
     index: np.ndarray  # H x W int64 (-1: bare canvas)
     pixels: list[np.ndarray]  # per layer, n counts
 
 
-def shown(strokes: Strokes) -> Shown:
-    """Which stroke is on top at each pixel of the working image."""
+def shown(strokes: Strokes, *, supersample: float = 1.0) -> Shown:
+    """Which stroke is on top at each pixel of the working image (at ``supersample`` times
+    its size: its maps are then of that size, and only the counts are for use)."""
     painting = strokes.painting()
     width, height = strokes.source_size
-    labels = label_buffer(painting.layers, width, height,
-                          size=(strokes.width, strokes.height)).astype(np.int64)
+    size = (round(strokes.width * supersample), round(strokes.height * supersample))
+    labels = label_buffer(painting.layers, width, height, size=size).astype(np.int64)
     kept = [np.flatnonzero(held.alive[: held.count]) for held in strokes.layers]
     firsts = np.cumsum([1] + [len(k) for k in kept])  # label of each layer's first stroke
-    layer = (np.searchsorted(firsts, labels, side="right") - 1).astype(np.int8)
+    # int16: a style has up to 256 brushes.
+    layer = (np.searchsorted(firsts, labels, side="right") - 1).astype(np.int16)
     layer[labels == 0] = -1
     index = np.full(labels.shape, -1, np.int64)
     pixels = []
@@ -73,7 +75,7 @@ def refit_colors(strokes: Strokes, seen: Shown, target: np.ndarray, render: np.n
     gap = target.astype(np.int64) - render.astype(np.int64)
     for number, held in enumerate(strokes.layers):
         mine = seen.layer == number
-        if not mine.any():
+        if not mine.any() or held.opacity <= 0:  # a layer that is not seen has no colour
             continue
         index = seen.index[mine]
         counts = np.bincount(index, minlength=held.count).astype(np.float64)

@@ -25,10 +25,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ...strokes.shape import StrokeShape
 from ...style import Style
-from ..reference import Reference, distance, to_features
-from ..trace import trace_strokes
-from .colors import drop_hidden, shown, squared_error
+from ..reference import Reference
+from .colors import Shown, drop_hidden, shown, squared_error
+from .replan import difference, traced
 from .strokes import Strokes
 
 ROUND_MOVES = 250  # moves a round: the new strokes' places are drawn as it starts
@@ -49,21 +50,23 @@ class Relaxation:
     """The working image, its error against ``target`` and the moves tried on ``strokes``."""
 
     def __init__(self, strokes: Strokes, target: np.ndarray, references: list[Reference],
-                 style: Style, budget: int) -> None:
+                 style: Style, budget: int, seen: Shown | None = None) -> None:
         self.strokes, self.target, self.budget = strokes, target, budget
         self.references, self.style = references, style
         self.kept = dict.fromkeys((name for name, _ in KINDS), 0)
         self.dropped = 0  # strokes the moves left hidden, dropped at a refresh
         self._traced: dict[int, list[np.ndarray]] = {}  # this round's new strokes, by layer
-        self._refresh()
+        # Lines and dots have their shape from the style: they are only moved.
+        self._kinds = ("shift",) if style.stroke is not StrokeShape.SPLINE else None
+        self._refresh(seen)
 
-    def _refresh(self) -> None:
+    def _refresh(self, seen: Shown | None = None) -> None:
         """Read which strokes show (dropping those hidden), and draw the working image anew:
         the victims are chosen, and the new strokes placed, from what shows now."""
         strokes = self.strokes
-        self.seen = seen = shown(strokes)
+        self.seen = seen = shown(strokes) if seen is None else seen
         self.dropped += drop_hidden(strokes, seen)
-        self.alive = strokes.count
+        self.count = strokes.count  # the strokes kept
         # Per layer, the working image as the layers before it draw it: a move in a layer is
         # drawn from there, and a kept one passes its box on to the layers after.
         self.below = [np.empty_like(self.target)]
@@ -86,6 +89,8 @@ class Relaxation:
         for first in range(0, moves, round_moves):
             if first and first % refresh_moves == 0:
                 self._refresh()
+            if not self.count:
+                return
             # A round's numbers drawn as it starts: the stream of one draw of them all.
             numbers = random.random((min(round_moves, moves - first), 6))
             kinds = np.minimum(np.searchsorted(_BOUNDS, numbers[:, 0], side="right"),
@@ -94,6 +99,9 @@ class Relaxation:
             layers = np.searchsorted(layer_counts, numbers[:, 1] * layer_counts[-1],
                                      side="right")
             self._trace_round(kinds == 0, layers, numbers[:, 2])
+            self._live = [(number, np.flatnonzero(held.alive[: held.count]))
+                          for number, held in enumerate(self.strokes.layers)]
+            self._live_counts = np.cumsum([len(index) for _, index in self._live])
             for kind, layer, u in zip(kinds, layers, numbers, strict=True):
                 if kind == 0:
                     self._replace(int(layer))
@@ -109,7 +117,6 @@ class Relaxation:
         the layer is on top or nothing is: a finer layer's new strokes do not start over the
         larger brushes' strokes, which keep their part of the painting."""
         self._traced = {}
-        sx, sy = self.strokes.scale
         width = self.error.shape[1]
         for layer in np.unique(layers[replacing]):
             own = np.isin(self.seen.layer, (-1, layer))
@@ -119,26 +126,26 @@ class Relaxation:
             drawn = (u[replacing & (layers == layer)] * weights[-1]).astype(np.int64)
             pixels = np.minimum(np.searchsorted(weights, drawn, side="right"), len(weights) - 1)
             starts = np.column_stack([pixels % width + 0.5, pixels // width + 0.5])
-            radius = self.strokes.layers[layer].radius * (sx + sy) / 2
-            points, offsets = trace_strokes(starts, self.references[layer],
-                                            self._difference(int(layer)), radius, self.style)
-            source = points / np.array([sx, sy])
-            self._traced[int(layer)] = [source[offsets[i] : offsets[i + 1]]
+            points, offsets = traced(self.strokes, int(layer), starts, self.references[layer],
+                                     self._difference(int(layer)), self.style)
+            self._traced[int(layer)] = [points[offsets[i] : offsets[i + 1]]
                                         for i in range(len(starts))][::-1]
 
     # -- the moves --------------------------------------------------------------------------
 
     def _pick(self, u: float) -> tuple[int, int] | None:
-        """A stroke drawn uniformly from every layer's (None: a dropped one)."""
-        counts = np.cumsum([held.count for held in self.strokes.layers])
-        if not counts[-1]:
-            return None
-        chosen = int(u * counts[-1])
-        layer = int(np.searchsorted(counts, chosen, side="right"))
-        index = chosen - (int(counts[layer - 1]) if layer else 0)
+        """A stroke drawn uniformly from those kept as the round started (None: one a move
+        of the round has dropped since)."""
+        counts = self._live_counts
+        chosen = min(int(u * counts[-1]), int(counts[-1]) - 1)
+        slot = int(np.searchsorted(counts, chosen, side="right"))
+        layer, live = self._live[slot]
+        index = int(live[chosen - (int(counts[slot - 1]) if slot else 0)])
         return (layer, index) if self.strokes.layers[layer].alive[index] else None
 
     def _change(self, kind: str, u: np.ndarray) -> None:
+        if self._kinds is not None and kind not in self._kinds:
+            return
         picked = self._pick(u[1])
         if picked is None:
             return
@@ -175,12 +182,14 @@ class Relaxation:
         if not traced:
             return
         # Below the budget (strokes left hidden by earlier steps) a stroke is added alone.
-        victim = self._victim(layer) if self.alive >= self.budget else None
-        if victim is None and self.alive >= self.budget:
+        victim = self._victim(layer) if self.count >= self.budget else None
+        if victim is None and self.count >= self.budget:
             return
         held = self.strokes.layers[layer]
         pool, count = self.strokes.pool.size, held.count
-        added = self.strokes.add(layer, traced.pop(), np.zeros(3, np.uint8))
+        points = traced.pop()
+        added = self.strokes.add(layer, points, np.array([0, len(points)]),
+                                 np.zeros((1, 3), np.uint8))
         if victim is not None:
             held.alive[victim] = False
         self._fit_color(layer, added)
@@ -194,7 +203,7 @@ class Relaxation:
         changed = held.boxes[added] if victim is None else held.boxes[victim]
         if self._judge(layer, self._regions(changed, held.boxes[added]), undo):
             self.kept["replace"] += 1
-            self.alive += victim is None
+            self.count += victim is None
 
     def _victim(self, layer: int) -> int | None:
         """The layer's next stroke in order of fewest pixels shown (at the start), kept still."""
@@ -207,20 +216,22 @@ class Relaxation:
         return None
 
     def _difference(self, layer: int) -> np.ndarray:
-        """The layer's |reference - canvas| the tracer stops on (made once, at first use)."""
+        """The layer's |reference - canvas| the tracer stops on (made at its first use after
+        a refresh)."""
         if layer not in self._differences:
-            self._differences[layer] = distance(
-                to_features(self.render.astype(np.float32), self.style.distance),
-                self.references[layer].features)
+            self._differences[layer] = difference(self.render, self.references[layer],
+                                                  self.style)
         return self._differences[layer]
 
     # -- judging ----------------------------------------------------------------------------
 
     def _fit_color(self, layer: int, index: int) -> None:
         """The stroke's colour: the photo's under its coverage where its layer shows, less
-        what its opacity lets through of the canvas."""
-        left, top, right, bottom = self._clipped(self.strokes.layers[layer].boxes[index])
-        if left >= right or top >= bottom:
+        what its opacity lets through of the layers before (its own layer's strokes under it
+        are not counted)."""
+        held = self.strokes.layers[layer]
+        left, top, right, bottom = self._clipped(held.boxes[index])
+        if left >= right or top >= bottom or held.opacity <= 0:
             return
         coverage = self.strokes.coverage(layer, index, (left, top, right, bottom)).astype(
             np.int64)
@@ -228,10 +239,9 @@ class Relaxation:
         weight = int(coverage.sum())
         if not weight:
             return
-        held = self.strokes.layers[layer]
         photo = np.einsum("yx,yxc->c", coverage, self.target[top:bottom, left:right]
                           .astype(np.int64))
-        under = np.einsum("yx,yxc->c", coverage, self.render[top:bottom, left:right]
+        under = np.einsum("yx,yxc->c", coverage, self.below[layer][top:bottom, left:right]
                           .astype(np.int64))
         color = (photo - (1.0 - held.opacity) * under) / (held.opacity * weight)
         held.colors[index] = np.clip(np.rint(color), 0, 255).astype(np.uint8)

@@ -59,6 +59,21 @@ def cell_starts(error: np.ndarray, eligible: np.ndarray, step: int,
     return np.column_stack([x + 0.5, y + 0.5]).astype(np.float64)
 
 
+def difference(render: np.ndarray, reference: Reference, style: Style) -> np.ndarray:
+    """|reference - canvas| per pixel of the working image, which the tracer stops on."""
+    return distance(to_features(render.astype(np.float32), style.distance), reference.features)
+
+
+def traced(strokes: Strokes, layer: int, starts: np.ndarray, reference: Reference,
+           stops: np.ndarray, style: Style) -> tuple[np.ndarray, np.ndarray]:
+    """Strokes of ``layer`` traced from ``starts`` (working pixels) as the planner traces
+    them, against ``stops`` (:func:`difference`): their points in source pixels, and
+    offsets."""
+    points, offsets = trace_strokes(starts, reference, stops, strokes.device_radius(layer),
+                                    style)
+    return strokes.to_source(points), offsets
+
+
 def replan(strokes: Strokes, free: int, seen: Shown, error: np.ndarray, render: np.ndarray,
            references: list[Reference], style: Style) -> int:
     """Add up to ``free`` strokes (the module's docstring says where); how many were added.
@@ -66,24 +81,18 @@ def replan(strokes: Strokes, free: int, seen: Shown, error: np.ndarray, render: 
     ``error`` (per pixel) the working image and its squared error as they are now."""
     shown_counts = [int((counts > 0).sum()) for counts in seen.pixels]
     added = 0
-    sx, sy = strokes.scale
     for number, (quota, reference) in enumerate(zip(shares(free, shown_counts), references,
                                                     strict=True)):
         if not quota:
             continue
-        held = strokes.layers[number]
-        radius = held.radius * (sx + sy) / 2  # working pixels
-        step = max(1, round(style.grid * radius))
+        step = max(1, round(style.grid * strokes.device_radius(number)))
         eligible = np.isin(seen.layer, (-1, number))
         starts = cell_starts(error, eligible, step, quota)
         if not len(starts):
             continue
-        difference = distance(to_features(render.astype(np.float32), style.distance),
-                              reference.features)
-        points, offsets = trace_strokes(starts, reference, difference, radius, style)
+        points, offsets = traced(strokes, number, starts, reference,
+                                 difference(render, reference, style), style)
         colors = reference.image[starts[:, 1].astype(np.int64), starts[:, 0].astype(np.int64)]
-        source = points / np.array([sx, sy])
-        for i in range(len(starts)):
-            strokes.add(number, source[offsets[i] : offsets[i + 1]], colors[i])
+        strokes.add(number, points, offsets, colors)
         added += len(starts)
     return added

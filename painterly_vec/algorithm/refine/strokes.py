@@ -10,7 +10,7 @@ working canvas stays the painting's render, move after move.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -62,11 +62,8 @@ class LayerStrokes:
     ids: np.ndarray
     alive: np.ndarray
     boxes: np.ndarray  # n x 4 device pixels: left, top, right, bottom
-    count: int = 0
-    added: int = field(default=0)  # strokes added by refining, for their ids
-
-    def __len__(self) -> int:
-        return self.count
+    count: int = 0  # the strokes' slots, kept or dropped
+    added: int = 0  # strokes added by refining, for their ids
 
     def grow(self, size: int) -> None:
         for name in ("starts", "ends", "colors", "ids", "alive", "boxes"):
@@ -106,6 +103,14 @@ class Strokes:
             held.boxes[:] = self._boxes(layer.points, np.asarray(layer.offsets), layer.radius)
         return held
 
+    def device_radius(self, layer: int) -> float:
+        """The layer's brush radius in working pixels (the core's, drawn at this scale)."""
+        return self.layers[layer].radius * sum(self.scale) / 2
+
+    def to_source(self, points: np.ndarray) -> np.ndarray:
+        """Working pixels (a tracer's points) as source pixels."""
+        return points / np.array(self.scale)
+
     def _boxes(self, points: np.ndarray, offsets: np.ndarray, radius: float) -> np.ndarray:
         """Device boxes (left, top, right, bottom) of packed strokes at ``radius``."""
         sx, sy = self.scale
@@ -125,27 +130,29 @@ class Strokes:
         held = self.layers[layer]
         return self.pool.points[held.starts[index] : held.ends[index]].copy()
 
-    def box(self, layer: int, index: int) -> np.ndarray:
-        return self.layers[layer].boxes[index].copy()
-
     def set_points(self, layer: int, index: int, points: np.ndarray) -> None:
         """Give stroke ``index`` of ``layer`` new control points (source pixels)."""
         held = self.layers[layer]
         held.starts[index], held.ends[index] = self.pool.add(points)
         held.boxes[index] = self._boxes(points, np.array([0, len(points)]), held.radius)[0]
 
-    def add(self, layer: int, points: np.ndarray, color: np.ndarray) -> int:
-        """A new stroke at the end of ``layer``'s order; its index."""
+    def add(self, layer: int, points: np.ndarray, offsets: np.ndarray,
+            colors: np.ndarray) -> int:
+        """New strokes (packed, source pixels) at the end of ``layer``'s order, in their
+        order; the index of the first."""
         held = self.layers[layer]
-        index = held.count
-        held.grow(index + 1)
-        held.count += 1
-        held.added += 1
-        held.alive[index] = True
-        held.colors[index] = color
-        held.ids[index] = ADDED_ID | held.added
-        self.set_points(layer, index, points)
-        return index
+        first, count = held.count, len(offsets) - 1
+        held.grow(first + count)
+        start, _ = self.pool.add(points)
+        new = slice(first, first + count)
+        held.starts[new], held.ends[new] = offsets[:-1] + start, offsets[1:] + start
+        held.boxes[new] = self._boxes(points, offsets, held.radius)
+        held.alive[new] = True
+        held.colors[new] = colors
+        held.ids[new] = ADDED_ID | np.arange(held.added + 1, held.added + count + 1)
+        held.count += count
+        held.added += count
+        return first
 
     def draw_box(self, left: int, top: int, right: int, bottom: int, *, first_layer: int = 0,
                  base: np.ndarray | None = None,
@@ -193,9 +200,7 @@ class Strokes:
         layers = []
         for held in self.layers:
             kept = np.flatnonzero(held.alive[: held.count])
-            lengths = held.ends[kept] - held.starts[kept]
-            offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-            rows = np.arange(offsets[-1]) + np.repeat(held.starts[kept] - offsets[:-1], lengths)
+            rows, offsets = _rows(held, kept)
             layers.append(Layer(radius=held.radius, opacity=held.opacity,
                                 points=self.pool.points[rows], offsets=offsets,
                                 colors=held.colors[kept], ids=held.ids[kept]))
@@ -207,15 +212,13 @@ class Strokes:
         memory of a long refining is its strokes', not its moves'. A dropped stroke's span
         is let go (it is never drawn again)."""
         kept = [np.flatnonzero(held.alive[: held.count]) for held in self.layers]
-        lengths = [held.ends[k] - held.starts[k] for held, k in zip(self.layers, kept,
-                                                                     strict=True)]
-        live = int(sum(length.sum() for length in lengths))
+        live = sum(int((held.ends[k] - held.starts[k]).sum())
+                   for held, k in zip(self.layers, kept, strict=True))
         if self.pool.size <= 2 * live + 4096:
             return
         pool = PointPool(live)
-        for held, index, length in zip(self.layers, kept, lengths, strict=True):
-            offsets = np.concatenate([[0], np.cumsum(length)]).astype(np.int64)
-            rows = np.arange(offsets[-1]) + np.repeat(held.starts[index] - offsets[:-1], length)
+        for held, index in zip(self.layers, kept, strict=True):
+            rows, offsets = _rows(held, index)
             start, _ = pool.add(self.pool.points[rows]) if len(rows) else (pool.size, 0)
             held.starts[index], held.ends[index] = offsets[:-1] + start, offsets[1:] + start
             dropped = ~held.alive[: held.count]
@@ -236,3 +239,11 @@ class Strokes:
 
 
 ADDED_ID = np.int64(1) << np.int64(48)  # or-ed into the ids of strokes refining adds
+
+
+def _rows(held: LayerStrokes, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pool's rows of strokes ``index`` of a layer, one after the other, and their
+    offsets from 0."""
+    lengths = held.ends[index] - held.starts[index]
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    return np.arange(offsets[-1]) + np.repeat(held.starts[index] - offsets[:-1], lengths), offsets

@@ -415,6 +415,10 @@ function take(event, settings) {
     for (const markup of event.markup) {
       svg.append(parseSvg(`<svg ${NS}>${markup}</svg>`).firstElementChild);
     }
+    const rows = $("#layers tbody").children;  // each layer's strokes, as refined
+    event.strokes.forEach((count, i) => {
+      if (rows[i]) rows[i].children[2].textContent = count.toLocaleString();
+    });
   } else if (event.type === "cancelled") {  // by the studio, not by this page
     painting.dataset.state = "cancelled";
     message("the studio stopped this painting; change a control to paint again");
