@@ -255,3 +255,12 @@ def test_the_api_checks_what_it_is_given(photo, painting):
             refine(painting, photo, seconds)
     with pytest.raises(pv.InputError, match="the photo is"):
         refine(painting, photo[:10], 0.1)
+
+
+def test_a_painting_too_large_to_refine_is_refused_before_it_is_refined():
+    layers = tuple(pv.Layer(radius=4.0, opacity=1.0, points=[[8.0, 8.0]], offsets=[0, 1],
+                            colors=[[0, 0, 0]]) for _ in range(256))
+    painting = pv.Painting(width=1000, height=1000, canvas=(255, 255, 255), layers=layers)
+    photo = np.zeros((1000, 1000, 3), np.uint8)
+    with pytest.raises(pv.InputError, match="refining 256 layers at 1000 x 1000 would hold"):
+        refine(painting, photo, 1.0)

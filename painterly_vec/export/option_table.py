@@ -119,9 +119,9 @@ OPTIONS = (
            "cell of each layer's grid, counted before painting; default "
            f"{DEFAULT_MAX_STROKES:,})", kind="integer", metavar="N", group="paint",
            read=_count, default=DEFAULT_MAX_STROKES),
-    Option("refine", "after painting, spend about SECONDS bringing the same number of "
-           "strokes closer to the photo: hidden strokes spent again, colours fitted, strokes "
-           f"moved where that lowers the error ({REFINE_MOVES_PER_SECOND:,} moves a second; "
+    Option("refine", "after painting, spend SECONDS of moves bringing the strokes closer to "
+           "the photo (at most as many; hidden ones spent again, colours fitted, strokes "
+           f"moved where that lowers the error; {REFINE_MOVES_PER_SECOND:,} moves a second, "
            "the same strokes on any machine; default 0)", kind="number", metavar="SECONDS",
            group="paint", read=_seconds, default=0.0, example="0", unit="s",
            high=MAX_REFINE_SECONDS),

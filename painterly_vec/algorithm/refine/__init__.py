@@ -45,6 +45,12 @@ MOVES_PER_SECOND = REFINE_MOVES_PER_SECOND
 # at most SPENT of the strokes are left to plan.
 REPLANS = 4
 SPENT = 0.02
+# What refining holds a pixel of the working image for each layer (its reference, the
+# tracer's stop map, the image under it and the id buffer's share): measured 35 bytes at
+# 1500 x 1500 and with 60 brushes; a painting that would hold more than the bound is
+# refused before it is refined (docs/limits.md).
+LAYER_BYTES_PER_PIXEL = 35
+MAX_REFINE_BYTES = 4 << 30
 # The last drop of hidden strokes reads an id buffer at twice the working size: a stroke
 # hidden at every pixel centre but showing at its edge would move the render if dropped.
 FINAL_SUPERSAMPLE = 2.0
@@ -137,6 +143,13 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     if seconds == 0 or not painting.stroke_count:
         return painting
     style = load_style(style)
+    size = (painting.width, painting.height) if shape is None else (shape[1], shape[0])
+    held = LAYER_BYTES_PER_PIXEL * size[0] * size[1] * len(painting.layers)
+    if held > MAX_REFINE_BYTES:
+        raise InputError(f"refining {len(painting.layers)} layers at {size[0]} x {size[1]} "
+                         f"would hold {held / 2**30:.1f} GB (about {LAYER_BYTES_PER_PIXEL} "
+                         f"bytes a pixel a layer), more than {MAX_REFINE_BYTES / 2**30:g} GB: "
+                         "fewer brushes or a smaller working size refine")
     moves = refine_moves(seconds)
 
     def tick() -> None:  # between the steps: a progress bar or the studio may stop here
@@ -144,7 +157,6 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
             on_moves(0, moves)
 
     tick()
-    size = (painting.width, painting.height) if shape is None else (shape[1], shape[0])
     target = image if shape is None else cv2.resize(image, size, interpolation=cv2.INTER_AREA)
     target = np.ascontiguousarray(target, np.uint8)
     strokes = Strokes(painting, size)
