@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..base.limits import DEFAULT_MAX_STROKES, MAX_REFINE_SECONDS, check_max_strokes
+from ..base.limits import DEFAULT_MAX_STROKES, check_max_strokes, check_refine
 from ..base.seeding import SEED_RANGE, parse_seed
 from ..errors import OptionError, Setting, shown
 from ..style import Style, load_style, resolve_style
@@ -238,15 +238,6 @@ class PaintSettings:
             painting = refine(painting, photo, self.refine, style=self.style, seed=self.seed,
                               shape=self.work_shape(height, width, budget), on_moves=moves)
         return painting, budget
-
-
-def check_refine(seconds: object) -> float:
-    """``seconds`` of refining as a float, or :class:`OptionError` naming the setting."""
-    if isinstance(seconds, bool) or not isinstance(seconds, int | float) \
-            or not 0 <= seconds <= MAX_REFINE_SECONDS:  # NaN fails too
-        raise OptionError(Setting("refine", shown(seconds)), " must be a number of seconds from "
-                          f"0 to {MAX_REFINE_SECONDS:g}")
-    return float(seconds)
 
 
 def check_no_budget(settings: PaintSettings, where: str) -> None:

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ..errors import InputError, OptionError, Setting
+from ..errors import InputError, OptionError, Setting, shown
 
 DEFAULT_MAX_PIXELS = 100_000_000
 # Coordinates beyond this are refused: their Bezier points would overflow to infinity (1e308
@@ -173,6 +173,15 @@ def check_max_strokes(value: int) -> int:
         raise OptionError(Setting("max_strokes", repr(value)),
                           " must be a whole number of strokes, 1 or more")
     return value
+
+
+def check_refine(seconds: object) -> float:
+    """``seconds`` of refining as a float, or :class:`OptionError` naming the setting."""
+    if isinstance(seconds, bool) or not isinstance(seconds, int | float) \
+            or not 0 <= seconds <= MAX_REFINE_SECONDS:  # NaN fails too
+        raise OptionError(Setting("refine", shown(seconds)), " must be a number of seconds from "
+                          f"0 to {MAX_REFINE_SECONDS:g}")
+    return float(seconds)
 
 
 def _round_up(value: float) -> float:

@@ -172,67 +172,71 @@ class Studio:
         refining and refined, with the refined layers), then done, cancelled or error. Runs in
         a worker thread."""
         started = time.perf_counter()
-        layers = 0
+        arrived = [0]  # the layers the page was sent
         try:
             while not self.painters.acquire(timeout=0.1):
                 if job.cancel.is_set():
                     raise Cancelled
             try:
-                put(self._head(job))
-
-                def on_layer(number: int, layer: Layer, reference: object) -> None:
-                    nonlocal layers
-                    if job.cancel.is_set():
-                        raise Cancelled
-                    layers = number
-                    put({"type": "layer", "job": job.id, "number": number,
-                         "radius": layer.radius, "strokes": len(layer),
-                         "seconds": round(time.perf_counter() - started, 3),
-                         "markup": layer_group(layer, number)})
-
-                refining = False
-
-                def on_step(what: str, done: int, total: int) -> None:
-                    nonlocal refining
-                    if job.cancel.is_set():
-                        raise Cancelled
-                    if what == "refine" and not refining:
-                        refining = True
-                        put({"type": "refining", "job": job.id, "moves": total})
-
-                settings = job.settings
-                painting = paint_photo(job.photo, settings.paint, on_layer=on_layer,
-                                       on_step=on_step).painting
-                if settings.paint.refine:  # the page shows the layers painted: these replace them
-                    put({"type": "refined", "job": job.id,
-                         "markup": [layer_group(layer, number) for number, layer
-                                    in enumerate(painting.layers, start=1)],
-                         "strokes": [len(layer) for layer in painting.layers]})
+                painting = self._paint(job, put, started, arrived)
             finally:
                 self.painters.release()
                 release_freed_memory()
-            done = Done(painting, settings, job.photo, self.max_pixels)
+            done = Done(painting, job.settings, job.photo, self.max_pixels)
             painting_id = self.paintings.add(done)
-            self._end(job, "done", layers)
+            self._end(job, "done", arrived[0])
             put({"type": "done", "job": job.id, "painting": painting_id,
                  "stem": done.stem,
                  "strokes": painting.stroke_count,
                  "seconds": round(time.perf_counter() - started, 3)})
         except Cancelled:
-            self._end(job, "cancelled", layers)
+            self._end(job, "cancelled", arrived[0])
             put({"type": "cancelled", "job": job.id})
         except PainterlyError as error:
-            self._end(job, "error", layers)
+            self._end(job, "error", arrived[0])
             put({"type": "error", "job": job.id, "message": error_message(error)})
         except MemoryError:
-            self._end(job, "error", layers)
+            self._end(job, "error", arrived[0])
             put({"type": "error", "job": job.id,
                  "message": "out of memory; try a smaller working size"})
         except Exception as error:  # a fault of ours: the page hears of it, the server goes on
             traceback.print_exc()
-            self._end(job, "error", layers)
+            self._end(job, "error", arrived[0])
             put({"type": "error", "job": job.id,
                  "message": f"the painting failed: {type(error).__name__}: {error}"})
+
+    def _paint(self, job: Job, put: Callable[[dict], None], started: float,
+               arrived: list[int]) -> Painting:
+        """The painting, its events put as it is made (``arrived[0]``: the layers sent)."""
+        put(self._head(job))
+
+        def on_layer(number: int, layer: Layer, reference: object) -> None:
+            if job.cancel.is_set():
+                raise Cancelled
+            arrived[0] = number
+            put({"type": "layer", "job": job.id, "number": number,
+                 "radius": layer.radius, "strokes": len(layer),
+                 "seconds": round(time.perf_counter() - started, 3),
+                 "markup": layer_group(layer, number)})
+
+        refining = [False]
+
+        def on_step(what: str, done: int, total: int) -> None:
+            if job.cancel.is_set():
+                raise Cancelled
+            if what == "refine" and not refining[0]:
+                refining[0] = True
+                put({"type": "refining", "job": job.id, "moves": total})
+
+        settings = job.settings.paint
+        painting = paint_photo(job.photo, settings, on_layer=on_layer,
+                               on_step=on_step).painting
+        if settings.refine:  # the page shows the layers painted: these replace them
+            put({"type": "refined", "job": job.id,
+                 "markup": [layer_group(layer, number) for number, layer
+                            in enumerate(painting.layers, start=1)],
+                 "strokes": [len(layer) for layer in painting.layers]})
+        return painting
 
     def _head(self, job: Job) -> dict:
         """The SVG's root and canvas, which the layers go into as they come."""

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from ...base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND
+from ...base.limits import MAX_REFINE_SECONDS, REFINE_MOVES_PER_SECOND, check_refine
 from ...errors import InputError
 from ...formats.images import as_rgb8
 from ...strokes.model import Painting
@@ -130,26 +130,13 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     >>> refined.stroke_count <= painting.stroke_count
     True
     """
-    from ..settings import check_refine
-
     seconds = check_refine(seconds)
     image = as_rgb8(image)
-    if image.shape[:2] != (painting.height, painting.width):
-        raise InputError(f"the photo is {image.shape[1]} x {image.shape[0]}, the painting "
-                         f"{painting.width} x {painting.height}")
-    if painting.stroke_count > MAX_LABELS:
-        raise InputError(f"refining reads at most {MAX_LABELS:,} strokes, not "
-                         f"{painting.stroke_count:,}")
+    size = (painting.width, painting.height) if shape is None else (shape[1], shape[0])
+    _check(painting, image, size)
     if seconds == 0 or not painting.stroke_count:
         return painting
     style = load_style(style)
-    size = (painting.width, painting.height) if shape is None else (shape[1], shape[0])
-    held = LAYER_BYTES_PER_PIXEL * size[0] * size[1] * len(painting.layers)
-    if held > MAX_REFINE_BYTES:
-        raise InputError(f"refining {len(painting.layers)} layers at {size[0]} x {size[1]} "
-                         f"would hold {held / 2**30:.1f} GB (about {LAYER_BYTES_PER_PIXEL} "
-                         f"bytes a pixel a layer), more than {MAX_REFINE_BYTES / 2**30:g} GB: "
-                         "fewer brushes or a smaller working size refine")
     moves = refine_moves(seconds)
 
     def tick() -> None:  # between the steps: a progress bar or the studio may stop here
@@ -195,6 +182,23 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
     if drop_hidden(strokes, shown(strokes, supersample=FINAL_SUPERSAMPLE)):
         told("hidden dropped", strokes.render())
     return strokes.painting()
+
+
+def _check(painting: Painting, image: np.ndarray, size: tuple[int, int]) -> None:
+    """:class:`InputError` for a photo of another size than the painting, or a painting
+    too large to refine at ``size`` (width, height)."""
+    if image.shape[:2] != (painting.height, painting.width):
+        raise InputError(f"the photo is {image.shape[1]} x {image.shape[0]}, the painting "
+                         f"{painting.width} x {painting.height}")
+    if painting.stroke_count > MAX_LABELS:
+        raise InputError(f"refining reads at most {MAX_LABELS:,} strokes, not "
+                         f"{painting.stroke_count:,}")
+    held = LAYER_BYTES_PER_PIXEL * size[0] * size[1] * len(painting.layers)
+    if held > MAX_REFINE_BYTES:
+        raise InputError(f"refining {len(painting.layers)} layers at {size[0]} x {size[1]} "
+                         f"would hold {held / 2**30:.1f} GB (about {LAYER_BYTES_PER_PIXEL} "
+                         f"bytes a pixel a layer), more than {MAX_REFINE_BYTES / 2**30:g} GB: "
+                         "fewer brushes or a smaller working size refine")
 
 
 def _replan(strokes: Strokes, free: int, seen: Shown, render: np.ndarray, target: np.ndarray,
