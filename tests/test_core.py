@@ -69,8 +69,8 @@ def test_a_long_translucent_stroke_crossing_itself_looks_as_cairo_draws_it():
 
 def turns_layer(radius: float) -> Layer:
     """Strokes with a corner each, of 2 to 170 degrees (a control point three times over), in
-    12 headings: the corner's flattened joins turn every way, so that their wedges hold every
-    direction (a wedge's top and bottom rows are where a piece's rows are cut shortest)."""
+    12 headings: the corner's flattened joins turn every way, so that their outsides take
+    every arc of the pen and their insides every way round a tight curl."""
     strokes = []
     for k, turn in enumerate(np.radians([2, 30, 90, 135, 160, 170])):
         for j, heading in enumerate(np.linspace(0, 2 * np.pi, 12, endpoint=False)):
@@ -85,9 +85,9 @@ def turns_layer(radius: float) -> Layer:
 
 @pytest.mark.parametrize("radius", [1.5, 4.0])
 def test_sharp_turns_every_way_look_as_cairo_draws_them(radius):
-    """Every join's outside drawn: a piece visits only the rows of its band and of the wedge at
-    its start, and a wedge cut short would leave a notch at sharp turns (180 grey levels deep,
-    0.15 on average)."""
+    """Every join's outside drawn, its inside filled: the outline's arcs and corners at sharp
+    turns (0.04 grey levels from cairo's on average at most, 71 at most in a pixel, where the
+    two draw the inside of a tight turn in their own ways)."""
     painting = Painting(width=480, height=240, canvas=(255, 255, 255),
                         layers=(turns_layer(radius),))
     for scale in (1.0, 1.7):
@@ -114,7 +114,7 @@ def small_painting() -> Painting:
 
 # The bytes of small_painting()'s render at scale 1 and 1.5 (SHA-256): the same on every
 # platform and compiler (IEEE doubles without contraction, integers after the coverage).
-PINNED = {1.0: "94a4b1381d80f413", 1.5: "4a700183fdaebe07"}
+PINNED = {1.0: "2e62dbaf281915f7", 1.5: "611538bbdd58e314"}
 
 
 @pytest.mark.parametrize("scale", sorted(PINNED))
@@ -200,7 +200,7 @@ def test_strokes_far_off_the_image_and_huge_brushes_draw_within_it():
 
 
 def test_a_png_is_drawn_within_the_memory_and_time_limits(tmp_path):
-    """Under RLIMIT_AS and RLIMIT_CPU: the core's scratch memory is 64 rows of the image."""
+    """Under RLIMIT_AS and RLIMIT_CPU: the core's scratch memory is 32 rows of the image's cells."""
     out = tmp_path / "a.png"
     [result] = run_limited([["paint", "--example", "astronaut", "-o", str(tmp_path / "a.svg"),
                              "--png", str(out), "--quiet"]], tmp_path)

@@ -1,29 +1,38 @@
 /* The raster core: a layer's strokes drawn antialiased onto RGB rows in one call.
  *
  * A stroke is its chain of cubic Beziers (a disc: one point, drawn as the SVG's line 0.01
- * long) stroked at radius r with round caps and joins. Each Bezier is flattened into as few
- * straight pieces as the tolerance allows; the stroke is then the union of the capsules
- * around its pieces (all points within r of a piece), which is exactly a round-joined,
- * round-capped stroke of the polyline. A pixel's coverage is the largest over the pieces of
- * the area of the pixel inside the edge nearest its centre (box_coverage); coverages are kept
- * as 0..255 in a buffer of the stroke's rows, and the stroke is blended over the image once,
- * in integers as cairo blends, so overlapping pieces never darken it twice.
+ * long) stroked at radius r with round caps and joins, as cairo strokes it. Each Bezier is
+ * flattened into as few straight pieces as the tolerance allows, and the stroke's outline is
+ * walked once: the side at +r along the pieces, the round cap at the end, the side at -r
+ * back, the cap at the start. On the outside of a turn the join is an arc; on the inside the
+ * two sides are joined by a chord where their pieces are long enough for the sides to cross
+ * before either ends, else through the piece's end (so the inside of a tight curl keeps its
+ * winding). Arcs are polygons as fine as cairo's pen. The outline is scan-converted by the
+ * signed area of each of its edges in each pixel (accumulated, then summed along the row):
+ * a pixel's coverage is the exact area of it inside the outline, its winding clamped to 1,
+ * so the interior of a run costs one addition a pixel and the overlaps of a stroke with
+ * itself count once. The stroke is blended over the image once, in integers as cairo blends.
  *
  * The same bytes on every platform and compiler: the geometry is IEEE double arithmetic in a
  * fixed order, built without -ffast-math and with -ffp-contract=off (no fused multiply-adds),
- * sqrt is correctly rounded, and everything after the coverage is integer. A pixel's value
- * depends on its own coordinates only, so rows drawn in bands give the bytes of rows drawn
- * whole. The caller (painterly_vec/strokes/core.py) checks every shape and size first.
+ * sqrt is correctly rounded, and everything after the coverage is integer. The outline's
+ * points are snapped to 1/256 of a pixel (as cairo's fixed point), so a band of rows, whose
+ * points differ by a whole number of rows, scan-converts them in the same arithmetic; a
+ * pixel's coverage sums only its own row's cells, so rows drawn in bands give the bytes of
+ * rows drawn whole. The caller (painterly_vec/strokes/core.py) checks every shape and size
+ * first.
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define CHUNK_ROWS 64    /* rows of a stroke's coverage held at once: memory 64 x width */
+#define CHUNK_ROWS 32    /* rows of the image's width of cells held at once: 8 bytes a pixel */
 #define MAX_PIECES 1024  /* straight pieces a Bezier is flattened into, at most */
-#define EDGE_SHIFT (1.0 / 12)  /* see pv_draw_strokes */
-#define HALF_DIAGONAL 0.70711  /* a pixel's corners from its centre, rounded up */
+#define PEN_TOLERANCE 0.1     /* cairo's (the cairo canvas's), by which its pen is made */
+#define MITER_TOLERANCE 0.05  /* pixels a join's outer corner may stand outside its arc */
+#define MAX_PEN 16384         /* vertices of a pen, at most (huge brushes) */
+#define SNAP 256.0         /* the outline's points are kept at 1/SNAP pixel */
 
 typedef struct {
     double *xy;
@@ -128,219 +137,352 @@ static int ceil_within(double v, int low, int high)
     return i + (v > i);
 }
 
-/* A straight piece of a stroke, from a to a + d, with what every row asks of it. */
+/* v to the nearest 1/SNAP pixel: the caller's bounds keep |v| SNAP within 2^55. */
+static double snap(double v)
+{
+    double w = v * SNAP + 0.5;
+    int64_t i = (int64_t)w;
+    return (double)(i - (w < (double)i)) / SNAP;
+}
+
+/* A point of a stroke's polyline and the piece from it to the next point: its direction
+ * and length (the last point's are 0). */
 typedef struct {
-    double ax, ay, dx, dy;
-    double ux, uy, length;  /* its direction and length */
-    double over_ux, over_uy;  /* 1 / ux and 1 / uy (0 where those are 0) */
-    double scale;  /* 1 / length^2 (0 for no length) */
-    int with_end;  /* whether the disc at its end is its own (the stroke's last piece) */
-    int with_start;  /* whether the disc at its start is (the stroke's first piece) */
-    double before_ux, before_uy;  /* the piece before's direction (else unused) */
-    double over_before_ux;  /* 1 / before_ux (0 where that is 0) */
-} Piece;
+    double x, y, ux, uy, length;
+} Joint;
 
-static Piece piece(const double *a, const double *b, const Piece *before, int with_end)
+typedef struct {
+    Joint *joints;
+    int64_t pieces, capacity;  /* joints[0..pieces] are the stroke's */
+} Spine;
+
+/* The polyline's points without its pieces of no length (their direction is none). */
+static int make_spine(Spine *spine, const Polyline *line)
 {
-    Piece p;
-    p.with_start = before == NULL;
-    p.before_ux = before ? before->ux : 0, p.before_uy = before ? before->uy : 0;
-    p.over_before_ux = before ? before->over_ux : 0;
-    p.ax = a[0], p.ay = a[1], p.dx = b[0] - a[0], p.dy = b[1] - a[1];
-    p.length = sqrt(p.dx * p.dx + p.dy * p.dy);
-    p.ux = p.length > 0 ? p.dx / p.length : 0, p.uy = p.length > 0 ? p.dy / p.length : 0;
-    p.over_ux = p.ux != 0 ? 1 / p.ux : 0, p.over_uy = p.uy != 0 ? 1 / p.uy : 0;
-    p.scale = p.length > 0 ? 1 / (p.length * p.length) : 0;
-    p.with_end = with_end;
-    return p;
+    if (spine->capacity < line->count) {
+        Joint *grown = realloc(spine->joints, (size_t)line->count * sizeof(Joint));
+        if (!grown)
+            return -1;
+        spine->joints = grown;
+        spine->capacity = line->count;
+    }
+    Joint *j = spine->joints;
+    int64_t n = 0;
+    j[0] = (Joint){line->xy[0], line->xy[1], 0, 0, 0};
+    for (int64_t i = 1; i < line->count; i++) {
+        double dx = line->xy[2 * i] - j[n].x, dy = line->xy[2 * i + 1] - j[n].y;
+        double length = sqrt(dx * dx + dy * dy);
+        if (!(length > 1e-9))
+            continue;
+        j[n].ux = dx / length, j[n].uy = dy / length, j[n].length = length;
+        n++;
+        j[n] = (Joint){line->xy[2 * i], line->xy[2 * i + 1], 0, 0, 0};
+    }
+    spine->pieces = n;
+    return 0;
 }
 
-/* Narrow [*low, *high) to the X where c X + k >= 0 (`over_c` is 1 / c, or 0). */
-static void keep(double c, double over_c, double k, double *low, double *high, int *empty)
+/* The cells an outline is scan-converted into, for a box of the image's rows and columns:
+ * a cell holds the change of coverage from the pixel before it in its row (the signed area
+ * its edges leave to their right, in ONE a pixel), so the sum along a row from its first
+ * written cell is each pixel's area times its winding. In integers: an edge's part in a row
+ * adds its height exactly (whole 1/SNAP of ONE), shared out so that its shares sum to it, so
+ * a row's sum comes back to 0 exactly past the outline. */
+typedef int64_t Cell;
+#define ONE 65536  /* a pixel's whole coverage */
+
+typedef struct {
+    Cell *cells;     /* rows x stride */
+    int stride;      /* cells a row: x1 - x0 + 2, the last two taking what passes column x1 - 1 */
+    int x0, x1;      /* the image's columns held, [x0, x1): cell 0 is column x0 */
+    int y0, rows;    /* the image's rows held */
+    int *lo, *hi;    /* each row's cells written, [lo, hi) (empty: lo >= hi) */
+    uint8_t *cover;  /* a row's coverage, 0..255, as it is blended */
+    double x, y;     /* where the outline is */
+    double start_x, start_y;  /* where it began */
+} Raster;
+
+static void written(Raster *r, int row, int first, int end)
 {
-    if (c > 0)
-        *low = greater(*low, -k * over_c);
-    else if (c < 0)
-        *high = lesser(*high, -k * over_c);
-    else
-        *empty |= k < 0;
+    if (first < r->lo[row])
+        r->lo[row] = first;
+    if (end > r->hi[row])
+        r->hi[row] = end;
 }
 
-/* Widen [*l, *h) by where a row `ry2` (squared) from a disc's centre x meets it at `reach2`. */
-static inline void chord(double x, double ry2, double reach2, double *l, double *h)
+/* Add the part of an edge within one row, from x `from` to `to` over `height` of the row
+ * (signed by the edge's way up or down): each pixel's area right of it, as changes along the
+ * row. Outside the columns held, what lies left of them covers them all and what lies right
+ * of them none. */
+static void cells(Raster *r, int row, double from, double to, double height)
 {
-    if (ry2 < reach2) {
-        double w = sqrt(reach2 - ry2);
-        *l = lesser(*l, x - w), *h = greater(*h, x + w);
+    Cell *cell = r->cells + (size_t)row * (size_t)r->stride - r->x0;
+    double left = lesser(from, to), right = greater(from, to);
+    double first = r->x0, last = r->x1;
+    Cell total = (Cell)(height * ONE);
+    if (left < first || right > last) {
+        if (right <= first) {
+            cell[r->x0] += total;
+            written(r, row, r->x0, r->x0 + 1);
+            return;
+        }
+        if (right > last)  /* the row's sum runs on to the last column held */
+            written(r, row, r->x1, r->x1);
+        if (left >= last)
+            return;
+        double per_column = height * ONE / (right - left);  /* right > left: it meets the box */
+        if (left < first) {
+            Cell before = (Cell)(per_column * (first - left));
+            cell[r->x0] += before;
+            written(r, row, r->x0, r->x0 + 1);
+            total -= before;
+            left = first;
+        }
+        if (right > last)
+            total = (Cell)(per_column * (last - left)), right = last;
+    }
+    double units = (double)total;
+    int i = (int)left;  /* left >= x0 >= 0 */
+    if (right <= i + 2) {  /* within pixels i and i + 1, the most: without branches */
+        double split = lesser(right, i + 1);
+        double share = 1 - (right - split) / greater(right - left, 1e-300);  /* in pixel i */
+        double area = share * (i + 1 - 0.5 * (left + split));  /* right of it in pixel i */
+        double next = share + (1 - share) * (i + 2 - 0.5 * (split + right));  /* in i + 1 */
+        Cell in_first = (Cell)(units * area), in_second = (Cell)(units * next);
+        cell[i] += in_first;
+        cell[i + 1] += in_second - in_first;
+        cell[i + 2] += total - in_second;
+        written(r, row, i, i + 3);
+        return;
+    }
+    /* Across pixels i..end - 1 (three or more): the triangles in the first and the last,
+     * slices between, each pixel's coverage after it cumulated so that the shares sum to
+     * the total. */
+    int end = ceil_within(right, r->x0, r->x1);
+    double slope = 1 / (right - left), head = left - i, tail = right - (end - 1);
+    Cell before = (Cell)(units * (0.5 * slope * (1 - head) * (1 - head)));
+    cell[i] += before;
+    for (int x = i + 1; x < end - 1; x++) {
+        Cell after = (Cell)(units * (slope * (x - i + 0.5 - head)));
+        cell[x] += after - before;
+        before = after;
+    }
+    Cell after = (Cell)(units * (1 - 0.5 * slope * tail * tail));
+    cell[end - 1] += after - before;
+    cell[end] += total - after;
+    written(r, row, i, end + 1);
+}
+
+/* Scan-convert the edge from (xa, ya) to (xb, yb) in the rows held. Each row's part is
+ * worked out from the edge's ends (not stepped from the row before), so a band's rows get
+ * the same numbers. */
+static void edge(Raster *r, double xa, double ya, double xb, double yb)
+{
+    double sign = 1;
+    if (ya == yb)
+        return;
+    if (ya > yb) {
+        double t = xa;
+        xa = xb, xb = t, t = ya, ya = yb, yb = t, sign = -1;
+    }
+    int top = floor_within(ya, r->y0, r->y0 + r->rows);
+    int bottom = ceil_within(yb, r->y0, r->y0 + r->rows);
+    if (top >= bottom)
+        return;
+    if (ya >= top && yb <= top + 1) {  /* within one row, as most short edges are */
+        cells(r, top - r->y0, xa, xb, sign * (yb - ya));
+        return;
+    }
+    /* Where it crosses each row's top, worked out from its ends (not stepped from the row
+     * before), so that a band's rows get the same numbers. */
+    double slope = (xb - xa) / (yb - ya), y = greater(ya, top);
+    double x = ya < top ? xa + (top - ya) * slope : xa;
+    for (int row = top; row < bottom; row++) {
+        double y_next = lesser(yb, row + 1);
+        double x_next = yb <= row + 1 ? xb : xa + (row + 1 - ya) * slope;
+        cells(r, row - r->y0, x, x_next, sign * (y_next - y));
+        x = x_next, y = y_next;
     }
 }
 
-/* Narrow the band's along bounds [low, high) (empty: none) by its across bounds at `reach`,
- * and widen [*lo, *hi) by what is left. */
-static inline void across_bounds(const Piece *p, double across, double reach, double low,
-                                 double high, int empty, double *lo, double *hi)
+static void move_to(Raster *r, double x, double y)
 {
-    if (p->uy != 0) {
-        double x1 = (across - reach) * p->over_uy, x2 = (across + reach) * p->over_uy;
-        low = greater(low, lesser(x1, x2)), high = lesser(high, greater(x1, x2));
-    } else
-        empty |= fabs(across) >= reach;
-    if (!empty && low < high)
-        *lo = lesser(*lo, p->ax + low), *hi = greater(*hi, p->ax + high);
+    r->x = r->start_x = snap(x);
+    r->y = r->start_y = snap(y);
 }
 
-/* Where the row of centre height `cy` meets the points nearer than `outer` to the piece's
- * own part, [lo[0], hi[0]), and nearer than `inner` (<= outer), [lo[1], hi[1]); returns
- * whether the outer span is not empty. Its own part is the band along it and, at its start,
- * the wedge of the disc there between the piece before's end and its own start (the outside
- * of the join; the whole disc, the cap, for a stroke's first piece, and the cap at its end
- * for its last). Every pixel is so measured by a piece whose nearest point to it is nearest
- * on the whole stroke, with no other piece's sides measured again. A span is the hull of the
- * band's and the wedge's: it may take in a few pixels nearer another piece, measured here
- * too, never one farther than its reach from the stroke. The two reaches share the work of
- * the row's half-planes. */
-static inline int span(const Piece *p, double cy, double outer, double inner, double *lo,
-                       double *hi)
+static void line_to(Raster *r, double x, double y)
 {
-    double ry = cy - p->ay, ry2 = ry * ry, outer2 = outer * outer, inner2 = inner * inner;
-    lo[0] = lo[1] = INFINITY, hi[0] = hi[1] = -INFINITY;
-    if (p->with_start) {
-        chord(p->ax, ry2, outer2, lo, hi);
-        chord(p->ax, ry2, inner2, lo + 1, hi + 1);
-    } else if (ry2 < outer2) {
-        /* At X = x - a.x: within the disc, behind this piece's start (X ux + ry uy <= 0) and
-         * past the piece before's end (X ux' + ry uy' >= 0). */
-        double low = -INFINITY, high = INFINITY;
-        int empty = 0;
-        keep(-p->ux, -p->over_ux, -ry * p->uy, &low, &high, &empty);
-        keep(p->before_ux, p->over_before_ux, ry * p->before_uy, &low, &high, &empty);
-        for (int k = 0; k < 2 && !empty; k++) {
-            double reach2 = k ? inner2 : outer2;
-            if (ry2 >= reach2)
-                break;
-            double w = sqrt(reach2 - ry2), l = greater(-w, low), h = lesser(w, high);
-            if (l < h)
-                lo[k] = lesser(lo[k], p->ax + l), hi[k] = greater(hi[k], p->ax + h);
+    x = snap(x), y = snap(y);
+    edge(r, r->x, r->y, x, y);
+    r->x = x, r->y = y;
+}
+
+/* cairo's round pen for a radius: its polygon of n vertices on the circle at angles
+ * 2 pi k / n, by which cairo draws round caps and joins (and so discs). */
+typedef struct {
+    double radius;
+    int n;
+    const double *cos, *sin;  /* vertex k's direction */
+    const double *order;      /* its diamond angle (see diamond), rising with k */
+    double miter;             /* the least 1 + cos(turn) of a join whose outside is a corner */
+} Pen;
+
+/* cos and sin of x in [0, pi / 2] by their series, the same bits everywhere (libm's are
+ * not). */
+static void cos_sin(double x, double *c, double *s)
+{
+    double x2 = x * x, term_c = 1, term_s = x, sum_c = 1, sum_s = x;
+    for (int n = 1; n <= 12; n++) {
+        term_c = -term_c * x2 / ((2 * n - 1) * (2 * n));
+        term_s = -term_s * x2 / ((2 * n) * (2 * n + 1));
+        sum_c += term_c, sum_s += term_s;
+    }
+    *c = sum_c, *s = sum_s;
+}
+
+/* A direction's angle as a number that rises with it, 0..4 round the turn from (1, 0)
+ * (no atan2: libm's is not the same everywhere). */
+static double diamond(double x, double y)
+{
+    if (y >= 0)
+        return x >= 0 ? y / (x + y) : 1 - x / (y - x);
+    return x < 0 ? 2 - y / (-x - y) : 3 + x / (x - y);
+}
+
+#define QUARTER_TURN 1.5707963267948966
+
+/* The pen of `radius`, its directions in `table` (3 x MAX_PEN doubles): cairo's count of
+ * vertices (_cairo_pen_vertices_needed), the fewest, even and at least 4, whose sides turn
+ * by at most acos(1 - PEN_TOLERANCE / radius), at most MAX_PEN. */
+static Pen make_pen(double radius, double *table)
+{
+    int low = 2, high = MAX_PEN / 2;  /* n / 2 */
+    if (radius > PEN_TOLERANCE) {
+        while (low < high) {
+            int half = (low + high) / 2;
+            double c, s;
+            cos_sin(QUARTER_TURN * 2 / half, &c, &s);  /* n = 2 half >= 4: at most a quarter */
+            if (c >= 1 - PEN_TOLERANCE / radius)
+                high = half;
+            else
+                low = half + 1;
         }
     }
-    if (p->with_end) {
-        double ey = cy - (p->ay + p->dy), ey2 = ey * ey;
-        chord(p->ax + p->dx, ey2, outer2, lo, hi);
-        chord(p->ax + p->dx, ey2, inner2, lo + 1, hi + 1);
-    }
-    if (p->length > 0) {
-        /* At X = x - a.x: along = X ux + ry uy in [0, length] and across = ry ux - X uy in
-         * (-reach, reach). */
-        double along = ry * p->uy, across = ry * p->ux;
-        double low = -INFINITY, high = INFINITY;
-        int empty = 0;
-        if (p->ux != 0) {
-            double x1 = -along * p->over_ux, x2 = (p->length - along) * p->over_ux;
-            low = lesser(x1, x2), high = greater(x1, x2);
-        } else
-            empty = along < 0 || along > p->length;
-        across_bounds(p, across, outer, low, high, empty, lo, hi);
-        across_bounds(p, across, inner, low, high, empty, lo + 1, hi + 1);
-    }
-    return lo[0] < hi[0];
-}
-
-/* The pixels whose centres lie in [lo, hi), as columns [*first, *last) within left..right. */
-static inline void columns(double lo, double hi, int left, int right, int *first, int *last)
-{
-    *first = ceil_within(lo - 0.5, left, right);
-    *last = ceil_within(hi - 0.5, *first, right);
-}
-
-/* How much of a pixel (a unit square) the half-plane covers whose edge passes `inside`
- * from its centre (negative: outside) with normal (u, v), of 255: the area in closed form,
- * exact for a straight edge and very near it for one curved as a brush's (radius 1 or more).
- */
-static inline int box_coverage(double inside, double u, double v)
-{
-    if (u < v) {
-        double swap = u;
-        u = v, v = swap;
-    }
-    double w = u + v, t = inside + w / 2;  /* t: how far the edge has come in, 0 .. w */
-    if (t <= 0)
-        return 0;
-    if (t >= w)
-        return 255;
-    double area = t < v ? t * t / (2 * u * v)
-                  : t < u ? (t - v / 2) / u
-                  : 1 - (w - t) * (w - t) / (2 * u * v);
-    return (int)(area * 255 + 0.5);
-}
-
-/* Raise row[x0..x1) to each pixel's coverage by the piece at `radius` (box_coverage of the
- * edge nearest its centre). Pixels that an earlier piece covered wholly are left as they
- * are. */
-static inline void ramp(uint8_t *row, int x0, int x1, double cy, const Piece *p, double radius)
-{
-    double py = cy - p->ay;
-    for (int x = x0; x < x1; x++) {
-        if (row[x] == 255)
-            continue;
-        double px = x + 0.5 - p->ax;
-        double t = (px * p->dx + py * p->dy) * p->scale;
-        t = t < 0 ? 0 : t > 1 ? 1 : t;
-        double ex = px - t * p->dx, ey = py - t * p->dy;
-        double d = sqrt(ex * ex + ey * ey), over_d = d > 0 ? 1 / d : 0;
-        int level = d > 0 ? box_coverage(radius - d, fabs(ex) * over_d, fabs(ey) * over_d)
-                          : box_coverage(radius, 1, 0);
-        if (level > row[x])
-            row[x] = (uint8_t)level;
-    }
-}
-
-/* Coverage of one piece at `radius` raised into rows y0..y0 + rows of `cover`, a buffer
- * `stride` wide whose column 0 is image column x0. The pixels whose corners are all within
- * the radius are set to 255 in a run; only those the edge crosses are measured. Columns
- * touched widen lo/hi. */
-static void capsule(uint8_t *cover, int stride, int x0, int y0, int rows, int width,
-                    const Piece *p, double radius, int *lo, int *hi)
-{
-    double outer = radius + HALF_DIAGONAL, inner = radius - HALF_DIAGONAL;
-    /* The rows of its own part (with a margin for rounding): the band's (outer |ux| above and
-     * below the piece), the wedge's at its start (the sector of the disc between the two
-     * pieces' normals, reaching the disc's top or bottom only where it holds the upward or
-     * downward direction), the disc's at its end only for the last piece. */
-    double reach = outer + 1e-6, band = reach * fabs(p->ux), by = p->ay + p->dy;
-    double up = reach, down = reach;  /* the wedge's rows above and below its centre */
-    if (!p->with_start) {
-        double across = reach * greater(fabs(p->ux), fabs(p->before_ux));
-        up = p->uy >= 0 && p->before_uy <= 0 ? reach : across;
-        down = p->uy <= 0 && p->before_uy >= 0 ? reach : across;
-    }
-    double y_low = lesser(lesser(p->ay, by) - band, p->ay - up);
-    double y_high = greater(greater(p->ay, by) + band, p->ay + down);
-    if (p->with_end)
-        y_low = lesser(y_low, by - outer), y_high = greater(y_high, by + outer);
-    int top = floor_within(y_low, y0, y0 + rows);
-    int bottom = ceil_within(y_high, y0, y0 + rows);
-    for (int y = top; y < bottom; y++) {
-        double cy = y + 0.5, l[2], h[2];
-        int first, last, inside, past;
-        if (!span(p, cy, outer, inner, l, h))
-            continue;
-        columns(l[0], h[0], x0, x0 + width, &first, &last);
-        if (first >= last)
-            continue;
-        if (inner > 0 && l[1] < h[1])
-            columns(l[1], h[1], first, last, &inside, &past);
+    Pen pen = {radius, 2 * low, table, table + MAX_PEN, table + 2 * MAX_PEN, 0};
+    double *cos = table, *sin = table + MAX_PEN, *order = table + 2 * MAX_PEN;
+    for (int k = 0; k <= low; k++) {  /* half a turn, each from the nearer axis; the rest by symmetry */
+        double c, s;
+        if (4 * k <= pen.n)
+            cos_sin(QUARTER_TURN * 4 * k / pen.n, &c, &s);
         else
-            inside = past = last;
-        uint8_t *row = cover + (size_t)(y - y0) * stride - x0;
-        ramp(row, first, inside, cy, p, radius);
-        if (past > inside)
-            memset(row + inside, 255, (size_t)(past - inside));
-        ramp(row, past, last, cy, p, radius);
-        if (first < lo[y - y0])
-            lo[y - y0] = first;
-        if (last > hi[y - y0])
-            hi[y - y0] = last;
+            cos_sin(QUARTER_TURN * 4 * (low - k) / pen.n, &c, &s), c = -c;
+        cos[k] = c, sin[k] = s;
+        if (k > 0 && k < low)
+            cos[pen.n - k] = c, sin[pen.n - k] = -s;
     }
+    for (int k = 0; k < pen.n; k++)
+        order[k] = diamond(cos[k], sin[k]);
+    double reach = 1 + MITER_TOLERANCE / radius;
+    pen.miter = 2 / (reach * reach);
+    return pen;
+}
+
+/* The pen's vertices strictly between directions a and b, going from a the way of falling
+ * angle (as the outline's outsides turn), drawn to about (x, y). */
+static void pen_arc(Raster *r, const Pen *pen, double x, double y, double ax, double ay,
+                    double bx, double by)
+{
+    double at = diamond(ax, ay);
+    int low = 0, high = pen->n - 1;  /* the last vertex at or before a */
+    while (low < high) {
+        int k = (low + high + 1) / 2;
+        if (pen->order[k] <= at)
+            low = k;
+        else
+            high = k - 1;
+    }
+    int k = low;
+    if (!(pen->cos[k] * ay - pen->sin[k] * ax > 0))  /* not strictly past a */
+        k = k ? k - 1 : pen->n - 1;
+    for (int i = 0; i < pen->n; i++) {
+        double vx = pen->cos[k], vy = pen->sin[k];
+        if (!(vx * by - vy * bx < 0))  /* b is not yet past it */
+            return;
+        line_to(r, x + pen->radius * vx, y + pen->radius * vy);
+        k = k ? k - 1 : pen->n - 1;
+    }
+}
+
+/* The round cap about (x, y) from side a (where the outline is) round to side -a. */
+static void cap(Raster *r, const Pen *pen, double x, double y, double ax, double ay)
+{
+    pen_arc(r, pen, x, y, ax, ay, -ax, -ay);
+    line_to(r, x - pen->radius * ax, y - pen->radius * ay);
+}
+
+/* The join about (x, y) on the outline's side to the left of its way (u turned a quarter
+ * toward y), coming in along unit u and going out along v, the pieces `in` and `out` long.
+ * Where the two sides cross within both pieces' halves (radius tan(turn / 2) <= half of
+ * each), the corner where they cross: exact inside the turn, and outside it while that is
+ * within MITER_TOLERANCE of the arc. Else outside the turn the pen's arc, and inside it
+ * through (x, y): a corner across a tight curl would wind the wrong way round its fold. A
+ * reversal is an outside on one side only (`reversal_outside`), so that its tip is drawn
+ * once. */
+static void join(Raster *r, const Pen *pen, double x, double y, double ux, double uy,
+                 double vx, double vy, double in, double out, int reversal_outside)
+{
+    double radius = pen->radius, cross = ux * vy - uy * vx, bend = 1 + ux * vx + uy * vy;
+    double ax = -uy, ay = ux, bx = -vy, by = vx;
+    int outside = cross < 0 || (cross == 0 && (bend > 1 || reversal_outside));
+    if (bend > 0 && radius * fabs(cross) < bend * 0.5 * lesser(in, out)
+        && (!outside || bend >= pen->miter)) {
+        line_to(r, x + radius * (ax + bx) / bend, y + radius * (ay + by) / bend);
+        return;
+    }
+    line_to(r, x + radius * ax, y + radius * ay);
+    if (outside)
+        pen_arc(r, pen, x, y, ax, ay, bx, by);
+    else
+        line_to(r, x, y);
+    line_to(r, x + radius * bx, y + radius * by);
+}
+
+/* The outline of the stroke along joints[0..pieces] at the pen's radius, scan-converted. */
+static void outline(Raster *r, const Joint *j, int64_t pieces, const Pen *pen)
+{
+    double radius = pen->radius;
+    if (!pieces) {  /* a single point: the disc, two caps */
+        move_to(r, j->x + radius, j->y);
+        cap(r, pen, j->x, j->y, 1, 0);
+        cap(r, pen, j->x, j->y, -1, 0);
+        return;
+    }
+    move_to(r, j->x - radius * j->uy, j->y + radius * j->ux);
+    for (int64_t i = 0; i + 1 < pieces; i++) {  /* the left side, forth */
+        const Joint *a = j + i, *b = a + 1;
+        join(r, pen, b->x, b->y, a->ux, a->uy, b->ux, b->uy, a->length, b->length, 1);
+    }
+    const Joint *end = j + pieces, *last = end - 1;
+    line_to(r, end->x - radius * last->uy, end->y + radius * last->ux);
+    cap(r, pen, end->x, end->y, -last->uy, last->ux);
+    for (int64_t i = pieces - 1; i > 0; i--) {  /* the right side, back */
+        const Joint *a = j + i;
+        join(r, pen, a->x, a->y, -a->ux, -a->uy, -a[-1].ux, -a[-1].uy, a->length,
+             a[-1].length, 0);
+    }
+    line_to(r, j->x + radius * j->uy, j->y - radius * j->ux);
+    cap(r, pen, j->x, j->y, j->uy, -j->ux);
+    edge(r, r->x, r->y, r->start_x, r->start_y);
+}
+
+/* The pen of a disc with the area of the circle of `disc_radius`: the stroke's pen (cairo's
+ * of `radius`), whose polygon's area is its circle's times sin(t) / t, t = 2 pi / n. */
+static Pen disc_pen(Pen pen, double disc_radius)
+{
+    double angle = 4 * QUARTER_TURN / pen.n;
+    pen.radius = disc_radius * sqrt(angle / pen.sin[1]);
+    return pen;
 }
 
 /* a b / 255 rounded to the nearest, exactly, for a and b of 0..255 (pixman's way). */
@@ -350,39 +492,45 @@ static uint32_t times(uint32_t a, uint32_t b)
     return (t + (t >> 8)) >> 8;
 }
 
-/* The covered pixels of rows y0.. blended over the image as cairo's OVER blends 8-bit
+/* The rows held summed into coverage and blended over the image as cairo's OVER blends 8-bit
  * pixels: `color` is premultiplied by `alpha`; at coverage m the source is color x m and
  * alpha x m, and the pixel becomes source + pixel x (1 - alpha x m), each product rounded.
- * The coverage read is cleared: `cover` is all 0 again for the next stroke. */
-static void blend(uint8_t *rgb, int width, uint8_t *cover, int stride, int x0, int y0,
-                  int rows, const int *lo, const int *hi, const uint8_t *color, int alpha)
+ * The cells read are cleared: all 0 again for the next stroke. */
+static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *color, int alpha)
 {
     uint8_t pattern[3 * 8];  /* eight pixels of the colour, for runs covered wholly */
     for (int i = 0; i < 8; i++)
         memcpy(pattern + 3 * i, color, 3);
     const uint64_t whole = ~(uint64_t)0;
-    for (int j = 0; j < rows; j++) {
-        uint8_t *row = cover + (size_t)j * stride - x0;
-        uint8_t *out = rgb + ((size_t)(y0 + j) * width) * 3;
-        for (int x = lo[j]; x < hi[j]; x++) {
-            uint32_t m = row[x];
+    uint8_t *cover = r->cover - r->x0;
+    for (int j = 0; j < r->rows; j++) {
+        int first = r->lo[j], end = r->hi[j], last = end < r->x1 ? end : r->x1;
+        Cell *cell = r->cells + (size_t)j * (size_t)r->stride - r->x0, sum = 0;
+        for (int x = first; x < last; x++) {  /* the coverage, |winding| at most 1 */
+            sum += cell[x];
+            cell[x] = 0;
+            Cell area = sum < 0 ? -sum : sum;
+            area = area < ONE ? area : ONE;
+            cover[x] = (uint8_t)((area * 255 + ONE / 2) / ONE);
+        }
+        for (int x = last > first ? last : first; x < end; x++)
+            cell[x] = 0;
+        uint8_t *out = rgb + (size_t)(r->y0 + j) * (size_t)width * 3;
+        for (int x = first; x < last; x++) {
+            uint32_t m = cover[x];
             uint8_t *px = out + 3 * (size_t)x;
             if (!m)
                 continue;
             if (m == 255 && alpha == 255) {
                 uint64_t eight;
-                if (x + 8 <= hi[j] && (memcpy(&eight, row + x, 8), eight == whole)) {
+                if (x + 8 <= last && (memcpy(&eight, cover + x, 8), eight == whole)) {
                     memcpy(px, pattern, sizeof pattern);
-                    memset(row + x, 0, 8);
                     x += 7;
-                } else {
+                } else
                     px[0] = color[0], px[1] = color[1], px[2] = color[2];
-                    row[x] = 0;
-                }
                 continue;
             }
             uint32_t a = alpha == 255 ? m : times(m, (uint32_t)alpha);
-            row[x] = 0;
             for (int c = 0; c < 3; c++) {
                 uint32_t v = times(color[c], m) + times(px[c], 255 - a);
                 px[c] = (uint8_t)(v < 255 ? v : 255);
@@ -391,47 +539,41 @@ static void blend(uint8_t *rgb, int width, uint8_t *cover, int stride, int x0, i
     }
 }
 
-/* One stroke's polyline drawn onto rows 0..rows of the image, in chunks of rows whose
- * coverage fits `cover` (CHUNK_ROWS x width bytes; lo and hi hold `rows` columns each). */
-static void draw_line(uint8_t *rgb, int width, int rows, const Polyline *line, double radius,
-                      const uint8_t *color, int alpha, uint8_t *cover, int *lo, int *hi)
+/* One stroke drawn onto rows 0..rows of the image, in chunks of rows whose cells fit
+ * `cells` (CHUNK_ROWS x (width + 2)); lo and hi hold `rows` columns each. */
+static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, const Pen *pen,
+                        const uint8_t *color, int alpha, Cell *cells, uint8_t *cover, int *lo,
+                        int *hi)
 {
+    const Joint *j = spine->joints;
     double left = INFINITY, right = -INFINITY, top = INFINITY, bottom = -INFINITY;
-    for (int64_t i = 0; i < line->count; i++) {
-        left = lesser(left, line->xy[2 * i]), right = greater(right, line->xy[2 * i]);
-        top = lesser(top, line->xy[2 * i + 1]), bottom = greater(bottom, line->xy[2 * i + 1]);
+    for (int64_t i = 0; i <= spine->pieces; i++) {
+        left = lesser(left, j[i].x), right = greater(right, j[i].x);
+        top = lesser(top, j[i].y), bottom = greater(bottom, j[i].y);
     }
-    double reach = radius + 1;
-    int x0 = floor_within(left - reach, 0, width);
-    int x1 = ceil_within(right + reach, 0, width);
-    int y0 = floor_within(top - reach, 0, rows);
-    int y1 = ceil_within(bottom + reach, 0, rows);
-    int stride = x1 - x0;
+    double reach = pen->radius + 1;
+    Raster r = {cells, 0, floor_within(left - reach, 0, width),
+                ceil_within(right + reach, 0, width), 0, 0, lo, hi, cover, 0, 0, 0, 0};
+    int y0 = floor_within(top - reach, 0, rows), y1 = ceil_within(bottom + reach, 0, rows);
+    if (r.x0 >= r.x1)
+        return;
+    r.stride = r.x1 - r.x0 + 2;
     /* A stroke narrower than the image takes more rows a chunk: most take one. */
-    int most = stride > 0 ? (int)((int64_t)CHUNK_ROWS * width / stride) : 0;
-    for (int first = y0; first < y1 && stride > 0; first += most) {
-        int chunk = y1 - first < most ? y1 - first : most;
-        for (int j = 0; j < chunk; j++)
-            lo[j] = x1, hi[j] = x0;
-        Piece p, before = {0};
-        for (int64_t i = 0; i + 1 < line->count; i++) {
-            p = piece(line->xy + 2 * i, line->xy + 2 * i + 2, i ? &before : NULL,
-                      i + 2 == line->count);
-            capsule(cover, stride, x0, first, chunk, stride, &p, radius, lo, hi);
-            before = p;
-        }
-        blend(rgb, width, cover, stride, x0, first, chunk, lo, hi, color, alpha);
+    int most = (int)((int64_t)CHUNK_ROWS * (width + 2) / r.stride);
+    for (int first = y0; first < y1; first += most) {
+        r.y0 = first, r.rows = y1 - first < most ? y1 - first : most;
+        for (int k = 0; k < r.rows; k++)
+            lo[k] = r.x1 + 1, hi[k] = 0;
+        outline(&r, j, spine->pieces, pen);
+        blend(rgb, width, &r, color, alpha);
     }
 }
 
 /* Draw `count` strokes onto `rgb` (rows x width x 3), in their order. Stroke i's control
  * points are rows starts[i]..ends[i] of `points` (x, y pairs, source pixels), made
  * Beziers by `blocks` (11 x 3 x 4) and drawn at device x = transform[0] x + transform[2],
- * y = transform[1] y + transform[3], at `radius` device pixels (a disc at `disc_radius`),
- * in colors[i] (RGB, premultiplied by alpha) at `alpha` of 255. A ramp measured from the
- * true edge adds about pi / 12 to a disc's area (pi (r^2 + 1/12) for the linear ramp) and so
- * to every stroke's two caps: drawn at the edge sqrt(r^2 - 1/12), a stroke covers its true
- * area, and a straight side moves in by under 0.05 pixels for radii of 1 or more.
+ * y = transform[1] y + transform[3], at `radius` device pixels (a disc with the area of the
+ * circle of `disc_radius`), in colors[i] (RGB, premultiplied by alpha) at `alpha` of 255.
  * Returns 0, or -1 when memory ran out. */
 int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
                     const int64_t *starts, const int64_t *ends, int64_t count,
@@ -440,20 +582,29 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
                     double disc_radius, double dot, int alpha, double tolerance)
 {
     Polyline line = {NULL, 0, 0};
-    uint8_t *cover = calloc((size_t)CHUNK_ROWS, (size_t)width);  /* kept 0 by blend */
+    Spine spine = {NULL, 0, 0};
+    Cell *cells = calloc((size_t)CHUNK_ROWS * ((size_t)width + 2), sizeof(Cell));
+    uint8_t *cover = malloc((size_t)width);
     int *lo = malloc(sizeof(int) * (size_t)rows), *hi = malloc(sizeof(int) * (size_t)rows);
-    int status = cover && lo && hi ? 0 : -1;
-    double edge = sqrt(greater(radius * radius - EDGE_SHIFT, radius * radius / 2));
-    double disc_edge = sqrt(greater(disc_radius * disc_radius - EDGE_SHIFT,
-                                    disc_radius * disc_radius / 2));
+    double *table = malloc(3 * MAX_PEN * sizeof(double));
+    int status = cells && cover && lo && hi && table ? 0 : -1;
+    Pen stroke_pen, dot_pen;
+    if (!status) {
+        stroke_pen = make_pen(radius, table);
+        dot_pen = disc_pen(stroke_pen, disc_radius);
+    }
     for (int64_t i = 0; i < count && !status; i++) {
         int64_t n = ends[i] - starts[i];
-        status = flatten(&line, points + 2 * starts[i], n, blocks, transform, dot, tolerance);
+        status = flatten(&line, points + 2 * starts[i], n, blocks, transform, dot, tolerance)
+                 || make_spine(&spine, &line);
         if (!status)
-            draw_line(rgb, width, rows, &line, n == 1 ? disc_edge : edge, colors + 3 * i,
-                      alpha, cover, lo, hi);
+            draw_stroke(rgb, width, rows, &spine, n == 1 ? &dot_pen : &stroke_pen,
+                        colors + 3 * i, alpha, cells, cover, lo, hi);
     }
     free(line.xy);
+    free(spine.joints);
+    free(table);
+    free(cells);
     free(cover);
     free(lo);
     free(hi);

@@ -30,9 +30,9 @@ if TYPE_CHECKING:
 MAX_SIDE = 32767  # pixels a side the core draws: its coordinates are C ints with room to spare
 MAX_COORDINATE = 1e9  # source pixels from the origin: scaled, still far inside a double's range
 DOT_LENGTH = 0.01  # a one-point stroke's line, as the SVG writes it (M x y h0.01)
-# Device pixels a flattened curve may stray: a union of round-ended pieces has no joins to
-# approximate, and at 0.25 the render keeps within the tests' bounds of cairo's at 0.1
-# (astronaut's 0.26 grey levels apart on average) with 0.7 of the pieces 0.1 would make.
+# Device pixels a flattened curve may stray: at 0.25 the render keeps within the tests' bounds
+# of cairo's at 0.1 (astronaut's 0.18 grey levels apart on average) with 0.7 of the pieces 0.1
+# would make.
 TOLERANCE = 0.25
 
 
