@@ -197,52 +197,46 @@ typedef struct {
     int x0, x1;      /* the image's columns held, [x0, x1): cell 0 is column x0 */
     int y0, rows;    /* the image's rows held */
     int *lo, *hi;    /* each row's cells written, [lo, hi) (empty: lo >= hi) */
-    uint8_t *cover;  /* a row's coverage, 0..255, as it is blended */
+    uint8_t *cover;  /* a row's coverage, 0..255, three times a pixel, as it is blended */
     double x, y;     /* where the outline is */
     double start_x, start_y;  /* where it began */
 } Raster;
 
-static void written(Raster *r, int row, int first, int end)
+/* Add the part of an edge within one row (its cells `cell`, indexed by column, and its
+ * written span *lo..*hi), from x `from` to `to` over `height` of the row (signed by the edge's
+ * way up or down): each pixel's area right of it, as changes along the row. Outside the
+ * columns x0..x1 held, what lies left of them covers them all and what lies right of them
+ * none. */
+static inline void span(Cell *cell, int *lo, int *hi, int x0, int x1, double from, double to,
+                        double height)
 {
-    if (first < r->lo[row])
-        r->lo[row] = first;
-    if (end > r->hi[row])
-        r->hi[row] = end;
-}
-
-/* Add the part of an edge within one row, from x `from` to `to` over `height` of the row
- * (signed by the edge's way up or down): each pixel's area right of it, as changes along the
- * row. Outside the columns held, what lies left of them covers them all and what lies right
- * of them none. */
-static void cells(Raster *r, int row, double from, double to, double height)
-{
-    Cell *cell = r->cells + (size_t)row * (size_t)r->stride - r->x0;
     double left = lesser(from, to), right = greater(from, to);
-    double first = r->x0, last = r->x1;
     Cell total = (Cell)(height * ONE);
-    if (left < first || right > last) {
-        if (right <= first) {
-            cell[r->x0] += total;
-            written(r, row, r->x0, r->x0 + 1);
-            return;
+    if (left < x0 || right > x1) {
+        int meets = right > x0 && left < x1, first_written = x1, end_written = x0;
+        if (right > x1)  /* the row's sum runs on to the last column held */
+            first_written = end_written = x1;
+        if (right <= x0) {  /* wholly left of the columns: it covers them all */
+            cell[x0] += total;
+            first_written = x0, end_written = x0 + 1;
+        } else if (meets) {
+            double per_column = height * ONE / (right - left);  /* right > left here */
+            if (left < x0) {
+                Cell before = (Cell)(per_column * (x0 - left));
+                cell[x0] += before, total -= before;
+                first_written = x0, end_written = end_written > x0 + 1 ? end_written : x0 + 1;
+                left = x0;
+            }
+            if (right > x1)
+                total = (Cell)(per_column * (x1 - left)), right = x1;
         }
-        if (right > last)  /* the row's sum runs on to the last column held */
-            written(r, row, r->x1, r->x1);
-        if (left >= last)
+        *lo = first_written < *lo ? first_written : *lo;
+        *hi = end_written > *hi ? end_written : *hi;
+        if (!meets)
             return;
-        double per_column = height * ONE / (right - left);  /* right > left: it meets the box */
-        if (left < first) {
-            Cell before = (Cell)(per_column * (first - left));
-            cell[r->x0] += before;
-            written(r, row, r->x0, r->x0 + 1);
-            total -= before;
-            left = first;
-        }
-        if (right > last)
-            total = (Cell)(per_column * (last - left)), right = last;
     }
     double units = (double)total;
-    int i = (int)left;  /* left >= x0 >= 0 */
+    int i = (int)left, end;  /* left >= x0 >= 0 */
     if (right <= i + 2) {  /* within pixels i and i + 1, the most: without branches */
         double split = lesser(right, i + 1);
         double share = 1 - (right - split) / greater(right - left, 1e-300);  /* in pixel i */
@@ -252,55 +246,54 @@ static void cells(Raster *r, int row, double from, double to, double height)
         cell[i] += in_first;
         cell[i + 1] += in_second - in_first;
         cell[i + 2] += total - in_second;
-        written(r, row, i, i + 3);
-        return;
+        end = i + 3;
+    } else {
+        /* Across pixels i..end - 1 (three or more): the triangles in the first and the
+         * last, slices between, each pixel's coverage after it cumulated so that the shares
+         * sum to the total. */
+        int last = ceil_within(right, x0, x1);
+        double slope = 1 / (right - left), head = left - i, tail = right - (last - 1);
+        Cell before = (Cell)(units * (0.5 * slope * (1 - head) * (1 - head)));
+        cell[i] += before;
+        for (int x = i + 1; x < last - 1; x++) {
+            Cell after = (Cell)(units * (slope * (x - i + 0.5 - head)));
+            cell[x] += after - before;
+            before = after;
+        }
+        Cell after = (Cell)(units * (1 - 0.5 * slope * tail * tail));
+        cell[last - 1] += after - before;
+        cell[last] += total - after;
+        end = last + 1;
     }
-    /* Across pixels i..end - 1 (three or more): the triangles in the first and the last,
-     * slices between, each pixel's coverage after it cumulated so that the shares sum to
-     * the total. */
-    int end = ceil_within(right, r->x0, r->x1);
-    double slope = 1 / (right - left), head = left - i, tail = right - (end - 1);
-    Cell before = (Cell)(units * (0.5 * slope * (1 - head) * (1 - head)));
-    cell[i] += before;
-    for (int x = i + 1; x < end - 1; x++) {
-        Cell after = (Cell)(units * (slope * (x - i + 0.5 - head)));
-        cell[x] += after - before;
-        before = after;
-    }
-    Cell after = (Cell)(units * (1 - 0.5 * slope * tail * tail));
-    cell[end - 1] += after - before;
-    cell[end] += total - after;
-    written(r, row, i, end + 1);
+    *lo = i < *lo ? i : *lo;
+    *hi = end > *hi ? end : *hi;
 }
 
-/* Scan-convert the edge from (xa, ya) to (xb, yb) in the rows held. Each row's part is
- * worked out from the edge's ends (not stepped from the row before), so a band's rows get
- * the same numbers. */
+/* Scan-convert the edge from (xa, ya) to (xb, yb) in the rows held. */
 static void edge(Raster *r, double xa, double ya, double xb, double yb)
 {
-    double sign = 1;
     if (ya == yb)
         return;
-    if (ya > yb) {
-        double t = xa;
-        xa = xb, xb = t, t = ya, ya = yb, yb = t, sign = -1;
-    }
-    int top = floor_within(ya, r->y0, r->y0 + r->rows);
-    int bottom = ceil_within(yb, r->y0, r->y0 + r->rows);
+    int up = ya > yb;  /* taken from its top down, without a branch */
+    double xs[2] = {xa, xb}, ys[2] = {ya, yb};
+    double x_top = xs[up], y_top = ys[up], x_bottom = xs[!up], y_bottom = ys[!up];
+    double sign = up ? -1 : 1;
+    int top = floor_within(y_top, r->y0, r->y0 + r->rows);
+    int bottom = ceil_within(y_bottom, r->y0, r->y0 + r->rows);
     if (top >= bottom)
         return;
-    if (ya >= top && yb <= top + 1) {  /* within one row, as most short edges are */
-        cells(r, top - r->y0, xa, xb, sign * (yb - ya));
-        return;
-    }
+    size_t first = (size_t)(top - r->y0);
+    Cell *cell = r->cells + first * (size_t)r->stride - r->x0;
+    int *lo = r->lo + first, *hi = r->hi + first;
     /* Where it crosses each row's top, worked out from its ends (not stepped from the row
      * before), so that a band's rows get the same numbers. */
-    double slope = (xb - xa) / (yb - ya), y = greater(ya, top);
-    double x = ya < top ? xa + (top - ya) * slope : xa;
+    double slope = (x_bottom - x_top) / (y_bottom - y_top), y = greater(y_top, top);
+    double x = y_top < top ? x_top + (top - y_top) * slope : x_top;
     for (int row = top; row < bottom; row++) {
-        double y_next = lesser(yb, row + 1);
-        double x_next = yb <= row + 1 ? xb : xa + (row + 1 - ya) * slope;
-        cells(r, row - r->y0, x, x_next, sign * (y_next - y));
+        double y_next = lesser(y_bottom, row + 1);
+        double x_next = y_bottom <= row + 1 ? x_bottom : x_top + (row + 1 - y_top) * slope;
+        span(cell, lo++, hi++, r->x0, r->x1, x, x_next, sign * (y_next - y));
+        cell += r->stride;
         x = x_next, y = y_next;
     }
 }
@@ -492,58 +485,79 @@ static uint32_t times(uint32_t a, uint32_t b)
     return (t + (t >> 8)) >> 8;
 }
 
-/* The rows held summed into coverage and blended over the image as cairo's OVER blends 8-bit
- * pixels: `color` is premultiplied by `alpha`; at coverage m the source is color x m and
- * alpha x m, and the pixel becomes source + pixel x (1 - alpha x m), each product rounded.
- * The cells read are cleared: all 0 again for the next stroke. */
-static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *color, int alpha)
+/* A pixel's coverage of 255 from its cells' sum: its area times its winding, at most 1. */
+static uint8_t coverage(Cell sum)
 {
-    uint8_t pattern[3 * 8];  /* eight pixels of the colour, for runs covered wholly */
-    for (int i = 0; i < 8; i++)
-        memcpy(pattern + 3 * i, color, 3);
-    const uint64_t whole = ~(uint64_t)0;
-    uint8_t *cover = r->cover - r->x0;
+    Cell area = sum < 0 ? -sum : sum;
+    area = area < ONE ? area : ONE;
+    return (uint8_t)((area * 255 + ONE / 2) >> 16);
+}
+
+/* The pixels out[0..n) (bytes) blended with the colour's bytes `source` at coverage
+ * `weight` (a byte a channel) as cairo's OVER blends 8-bit pixels: `source` is premultiplied
+ * by `alpha`; at coverage m the source is source x m and alpha x m, and the pixel becomes
+ * source + pixel x (1 - alpha x m), each product rounded. At coverage 0 a pixel keeps its
+ * value and at 255 (opaque) takes the colour's, so the loop needs no branch (and vectorizes). */
+static void over(uint8_t *restrict out, const uint8_t *restrict source,
+                 const uint8_t *restrict weight, int n, int alpha)
+{
+    if (alpha == 255) {
+        for (int k = 0; k < n; k++) {
+            uint32_t v = times(source[k], weight[k]) + times(out[k], 255 - weight[k]);
+            out[k] = (uint8_t)(v < 255 ? v : 255);
+        }
+    } else {
+        for (int k = 0; k < n; k++) {
+            uint32_t v = times(source[k], weight[k])
+                         + times(out[k], 255 - times(weight[k], (uint32_t)alpha));
+            out[k] = (uint8_t)(v < 255 ? v : 255);
+        }
+    }
+}
+
+/* The rows held summed into coverage and blended over the image; the cells read are
+ * cleared (all 0 again for the next stroke). `source` is the colour over the columns held. */
+static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *source, int alpha)
+{
+    uint8_t *weight = r->cover - 3 * (size_t)r->x0;  /* a pixel's coverage, a byte a channel */
+    source -= 3 * (size_t)r->x0;
     for (int j = 0; j < r->rows; j++) {
         int first = r->lo[j], end = r->hi[j], last = end < r->x1 ? end : r->x1;
         Cell *cell = r->cells + (size_t)j * (size_t)r->stride - r->x0, sum = 0;
-        for (int x = first; x < last; x++) {  /* the coverage, |winding| at most 1 */
-            sum += cell[x];
-            cell[x] = 0;
-            Cell area = sum < 0 ? -sum : sum;
-            area = area < ONE ? area : ONE;
-            cover[x] = (uint8_t)((area * 255 + ONE / 2) / ONE);
+        for (int x = first; x < last;) {
+            if (x + 8 <= last && !(cell[x] | cell[x + 1] | cell[x + 2] | cell[x + 3]
+                                   | cell[x + 4] | cell[x + 5] | cell[x + 6] | cell[x + 7])) {
+                memset(weight + 3 * (size_t)x, coverage(sum), 24);  /* no edge in these 8 */
+                x += 8;
+                continue;
+            }
+            for (int stop = x + 8 < last ? x + 8 : last; x < stop; x++) {
+                sum += cell[x];
+                cell[x] = 0;
+                uint8_t m = coverage(sum);
+                weight[3 * (size_t)x] = weight[3 * (size_t)x + 1] = weight[3 * (size_t)x + 2] = m;
+            }
         }
         for (int x = last > first ? last : first; x < end; x++)
             cell[x] = 0;
-        uint8_t *out = rgb + (size_t)(r->y0 + j) * (size_t)width * 3;
-        for (int x = first; x < last; x++) {
-            uint32_t m = cover[x];
-            uint8_t *px = out + 3 * (size_t)x;
-            if (!m)
-                continue;
-            if (m == 255 && alpha == 255) {
-                uint64_t eight;
-                if (x + 8 <= last && (memcpy(&eight, cover + x, 8), eight == whole)) {
-                    memcpy(px, pattern, sizeof pattern);
-                    x += 7;
-                } else
-                    px[0] = color[0], px[1] = color[1], px[2] = color[2];
-                continue;
-            }
-            uint32_t a = alpha == 255 ? m : times(m, (uint32_t)alpha);
-            for (int c = 0; c < 3; c++) {
-                uint32_t v = times(color[c], m) + times(px[c], 255 - a);
-                px[c] = (uint8_t)(v < 255 ? v : 255);
-            }
-        }
+        if (first >= last)
+            continue;
+        /* Blended in whole blocks of 16 bytes where the row has room, the bytes past `last`
+         * at coverage 0 (kept as they are): the loop then runs vectorized to its end. */
+        int bytes = 3 * (last - first), room = 3 * (width - first);
+        int blocks = (bytes + 15) & ~15;
+        memset(weight + 3 * (size_t)last, 0, 16);
+        over(rgb + ((size_t)(r->y0 + j) * (size_t)width + (size_t)first) * 3,
+             source + 3 * (size_t)first, weight + 3 * (size_t)first,
+             blocks < room ? blocks : room, alpha);
     }
 }
 
 /* One stroke drawn onto rows 0..rows of the image, in chunks of rows whose cells fit
  * `cells` (CHUNK_ROWS x (width + 2)); lo and hi hold `rows` columns each. */
 static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, const Pen *pen,
-                        const uint8_t *color, int alpha, Cell *cells, uint8_t *cover, int *lo,
-                        int *hi)
+                        const uint8_t *color, int alpha, Cell *cells, uint8_t *cover,
+                        uint8_t *source, int *lo, int *hi)
 {
     const Joint *j = spine->joints;
     double left = INFINITY, right = -INFINITY, top = INFINITY, bottom = -INFINITY;
@@ -558,6 +572,8 @@ static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, c
     if (r.x0 >= r.x1)
         return;
     r.stride = r.x1 - r.x0 + 2;
+    for (int x = 0; x < r.x1 - r.x0 + 5; x++)  /* the colour over the columns held, and 15 bytes */
+        memcpy(source + 3 * (size_t)x, color, 3);
     /* A stroke narrower than the image takes more rows a chunk: most take one. */
     int most = (int)((int64_t)CHUNK_ROWS * (width + 2) / r.stride);
     for (int first = y0; first < y1; first += most) {
@@ -565,7 +581,7 @@ static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, c
         for (int k = 0; k < r.rows; k++)
             lo[k] = r.x1 + 1, hi[k] = 0;
         outline(&r, j, spine->pieces, pen);
-        blend(rgb, width, &r, color, alpha);
+        blend(rgb, width, &r, source, alpha);
     }
 }
 
@@ -584,10 +600,10 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
     Polyline line = {NULL, 0, 0};
     Spine spine = {NULL, 0, 0};
     Cell *cells = calloc((size_t)CHUNK_ROWS * ((size_t)width + 2), sizeof(Cell));
-    uint8_t *cover = malloc((size_t)width);
+    uint8_t *cover = malloc(3 * (size_t)width + 16), *source = malloc(3 * (size_t)width + 16);
     int *lo = malloc(sizeof(int) * (size_t)rows), *hi = malloc(sizeof(int) * (size_t)rows);
     double *table = malloc(3 * MAX_PEN * sizeof(double));
-    int status = cells && cover && lo && hi && table ? 0 : -1;
+    int status = cells && cover && source && lo && hi && table ? 0 : -1;
     Pen stroke_pen, dot_pen;
     if (!status) {
         stroke_pen = make_pen(radius, table);
@@ -599,13 +615,15 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
                  || make_spine(&spine, &line);
         if (!status)
             draw_stroke(rgb, width, rows, &spine, n == 1 ? &dot_pen : &stroke_pen,
-                        colors + 3 * i, alpha, cells, cover, lo, hi);
+                        colors + 3 * i, alpha, cells, cover, source, lo,
+                        hi);
     }
     free(line.xy);
     free(spine.joints);
     free(table);
     free(cells);
     free(cover);
+    free(source);
     free(lo);
     free(hi);
     return status;
