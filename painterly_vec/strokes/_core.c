@@ -277,7 +277,7 @@ static void edge(Raster *r, double xa, double ya, double xb, double yb)
     int up = ya > yb;  /* taken from its top down, without a branch */
     double xs[2] = {xa, xb}, ys[2] = {ya, yb};
     double x_top = xs[up], y_top = ys[up], x_bottom = xs[!up], y_bottom = ys[!up];
-    double sign = up ? -1 : 1;
+    double sign = 1 - 2 * up;
     int top = floor_within(y_top, r->y0, r->y0 + r->rows);
     int bottom = ceil_within(y_bottom, r->y0, r->y0 + r->rows);
     if (top >= bottom)
@@ -289,13 +289,15 @@ static void edge(Raster *r, double xa, double ya, double xb, double yb)
      * before), so that a band's rows get the same numbers. */
     double slope = (x_bottom - x_top) / (y_bottom - y_top), y = greater(y_top, top);
     double x = y_top < top ? x_top + (top - y_top) * slope : x_top;
-    for (int row = top; row < bottom; row++) {
-        double y_next = lesser(y_bottom, row + 1);
-        double x_next = y_bottom <= row + 1 ? x_bottom : x_top + (row + 1 - y_top) * slope;
-        span(cell, lo++, hi++, r->x0, r->x1, x, x_next, sign * (y_next - y));
+    for (int row = top; row < bottom - 1; row++) {  /* the rows it crosses whole */
+        double x_next = x_top + (row + 1 - y_top) * slope;
+        span(cell, lo++, hi++, r->x0, r->x1, x, x_next, sign * (row + 1 - y));
         cell += r->stride;
-        x = x_next, y = y_next;
+        x = x_next, y = row + 1;
     }
+    double y_end = lesser(y_bottom, bottom);  /* its last row, where it ends or is cut */
+    double x_end = y_bottom <= bottom ? x_bottom : x_top + (bottom - y_top) * slope;
+    span(cell, lo, hi, r->x0, r->x1, x, x_end, sign * (y_end - y));
 }
 
 static void move_to(Raster *r, double x, double y)
@@ -318,6 +320,7 @@ typedef struct {
     int n;
     const double *cos, *sin;  /* vertex k's direction */
     const double *order;      /* its diamond angle (see diamond), rising with k */
+    int top;                  /* the largest power of 2 below n */
     double miter;             /* the least 1 + cos(turn) of a join whose outside is a corner */
 } Pen;
 
@@ -362,7 +365,7 @@ static Pen make_pen(double radius, double *table)
                 low = half + 1;
         }
     }
-    Pen pen = {radius, 2 * low, table, table + MAX_PEN, table + 2 * MAX_PEN, 0};
+    Pen pen = {radius, 2 * low, table, table + MAX_PEN, table + 2 * MAX_PEN, 0, 0};
     double *cos = table, *sin = table + MAX_PEN, *order = table + 2 * MAX_PEN;
     for (int k = 0; k <= low; k++) {  /* half a turn, each from the nearer axis; the rest by symmetry */
         double c, s;
@@ -376,6 +379,8 @@ static Pen make_pen(double radius, double *table)
     }
     for (int k = 0; k < pen.n; k++)
         order[k] = diamond(cos[k], sin[k]);
+    for (pen.top = 1; 2 * pen.top < pen.n; pen.top *= 2)
+        continue;
     double reach = 1 + MITER_TOLERANCE / radius;
     pen.miter = 2 / (reach * reach);
     return pen;
@@ -387,15 +392,9 @@ static void pen_arc(Raster *r, const Pen *pen, double x, double y, double ax, do
                     double bx, double by)
 {
     double at = diamond(ax, ay);
-    int low = 0, high = pen->n - 1;  /* the last vertex at or before a */
-    while (low < high) {
-        int k = (low + high + 1) / 2;
-        if (pen->order[k] <= at)
-            low = k;
-        else
-            high = k - 1;
-    }
-    int k = low;
+    int k = 0;  /* the last vertex at or before a: halving steps, without branches */
+    for (int step = pen->top; step > 0; step /= 2)
+        k = k + step < pen->n && pen->order[k + step] <= at ? k + step : k;
     if (!(pen->cos[k] * ay - pen->sin[k] * ax > 0))  /* not strictly past a */
         k = k ? k - 1 : pen->n - 1;
     for (int i = 0; i < pen->n; i++) {
@@ -427,9 +426,9 @@ static void join(Raster *r, const Pen *pen, double x, double y, double ux, doubl
 {
     double radius = pen->radius, cross = ux * vy - uy * vx, bend = 1 + ux * vx + uy * vy;
     double ax = -uy, ay = ux, bx = -vy, by = vx;
-    int outside = cross < 0 || (cross == 0 && (bend > 1 || reversal_outside));
+    int outside = (cross < 0) | ((cross == 0) & ((bend > 1) | reversal_outside));
     if (bend > 0 && radius * fabs(cross) < bend * 0.5 * lesser(in, out)
-        && (!outside || bend >= pen->miter)) {
+        && (bend >= pen->miter || !outside)) {
         line_to(r, x + radius * (ax + bx) / bend, y + radius * (ay + by) / bend);
         return;
     }
@@ -524,22 +523,14 @@ static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *sourc
     for (int j = 0; j < r->rows; j++) {
         int first = r->lo[j], end = r->hi[j], last = end < r->x1 ? end : r->x1;
         Cell *cell = r->cells + (size_t)j * (size_t)r->stride - r->x0, sum = 0;
-        for (int x = first; x < last;) {
-            if (x + 8 <= last && !(cell[x] | cell[x + 1] | cell[x + 2] | cell[x + 3]
-                                   | cell[x + 4] | cell[x + 5] | cell[x + 6] | cell[x + 7])) {
-                memset(weight + 3 * (size_t)x, coverage(sum), 24);  /* no edge in these 8 */
-                x += 8;
-                continue;
-            }
-            for (int stop = x + 8 < last ? x + 8 : last; x < stop; x++) {
-                sum += cell[x];
-                cell[x] = 0;
-                uint8_t m = coverage(sum);
-                weight[3 * (size_t)x] = weight[3 * (size_t)x + 1] = weight[3 * (size_t)x + 2] = m;
-            }
-        }
-        for (int x = last > first ? last : first; x < end; x++)
+        for (int x = first; x < last; x++) {
+            sum += cell[x];
             cell[x] = 0;
+            uint32_t three = coverage(sum) * 0x010101u;  /* its 4th byte is the next pixel's */
+            memcpy(weight + 3 * (size_t)x, &three, 4);
+        }
+        if (end > r->x1)  /* the two cells past the columns (hi is at most x1 + 2) */
+            cell[r->x1] = cell[r->x1 + 1] = 0;
         if (first >= last)
             continue;
         /* Blended in whole blocks of 16 bytes where the row has room, the bytes past `last`
