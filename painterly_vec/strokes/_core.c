@@ -500,11 +500,9 @@ static uint8_t coverage(Cell sum)
 static void over(uint8_t *restrict out, const uint8_t *restrict source,
                  const uint8_t *restrict weight, int n, int alpha)
 {
-    if (alpha == 255) {
-        for (int k = 0; k < n; k++) {
-            uint32_t v = times(source[k], weight[k]) + times(out[k], 255 - weight[k]);
-            out[k] = (uint8_t)(v < 255 ? v : 255);
-        }
+    if (alpha == 255) {  /* no clamp: times(s, w) <= times(255, w) = w, so the sum <= 255 */
+        for (int k = 0; k < n; k++)
+            out[k] = (uint8_t)(times(source[k], weight[k]) + times(out[k], 255 - weight[k]));
     } else {
         for (int k = 0; k < n; k++) {
             uint32_t v = times(source[k], weight[k])
@@ -514,33 +512,70 @@ static void over(uint8_t *restrict out, const uint8_t *restrict source,
     }
 }
 
+/* over() on a row's pixels first..last, in whole blocks of 16 bytes where the row has room
+ * (so the loop runs vectorized to its end): the pixels past `last` must be at their values'
+ * coverage or at 0 (kept as they are). */
+static void over_pixels(uint8_t *row, const uint8_t *source, const uint8_t *weight, int first,
+                        int last, int width, int alpha)
+{
+    int bytes = 3 * (last - first), room = 3 * (width - first), blocks = (bytes + 15) & ~15;
+    over(row + 3 * (size_t)first, source + 3 * (size_t)first, weight + 3 * (size_t)first,
+         blocks < room ? blocks : room, alpha);
+}
+
 /* The rows held summed into coverage and blended over the image; the cells read are
- * cleared (all 0 again for the next stroke). `source` is the colour over the columns held. */
-static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *source, int alpha)
+ * cleared (all 0 again for the next stroke). `source` is the colour over the columns held.
+ * With `runs` (opaque strokes wide enough to have them), a row's first run covered wholly
+ * takes the colour without a sum or a blend a pixel: from its first pixel, the cells with no
+ * edge are skipped eight at a time. */
+static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *source, int alpha,
+                  int runs)
 {
     uint8_t *weight = r->cover - 3 * (size_t)r->x0;  /* a pixel's coverage, a byte a channel */
     source -= 3 * (size_t)r->x0;
     for (int j = 0; j < r->rows; j++) {
         int first = r->lo[j], end = r->hi[j], last = end < r->x1 ? end : r->x1;
+        int x = first, run_first = last, run_end = last;  /* the run that takes the colour */
         Cell *cell = r->cells + (size_t)j * (size_t)r->stride - r->x0, sum = 0;
-        for (int x = first; x < last; x++) {
+        for (int whole = 0; runs && x < last && !whole; x++) {  /* up to a whole pixel */
             sum += cell[x];
             cell[x] = 0;
-            uint32_t three = coverage(sum) * 0x010101u;  /* its 4th byte is the next pixel's */
+            uint32_t m = coverage(sum), three = m * 0x010101u;
+            memcpy(weight + 3 * (size_t)x, &three, 4);  /* its 4th byte is the next pixel's */
+            whole = m == 255;
+        }
+        if (runs && x < last && x > first && weight[3 * (size_t)(x - 1)] == 255) {
+            int after = x;  /* the whole pixel is x - 1; the run goes on while no edge */
+            while (after + 8 <= last && !(cell[after] | cell[after + 1] | cell[after + 2]
+                                          | cell[after + 3] | cell[after + 4] | cell[after + 5]
+                                          | cell[after + 6] | cell[after + 7]))
+                after += 8;
+            while (after < last && !cell[after])
+                after++;
+            if (after - (x - 1) >= 8)  /* at least 8: the blocks blended before reach in 5 */
+                run_first = x - 1, run_end = after;
+            else
+                memset(weight + 3 * (size_t)x, 255, 3 * (size_t)(after - x));
+            x = after;
+        }
+        for (; x < last; x++) {
+            sum += cell[x];
+            cell[x] = 0;
+            uint32_t three = coverage(sum) * 0x010101u;
             memcpy(weight + 3 * (size_t)x, &three, 4);
         }
         if (end > r->x1)  /* the two cells past the columns (hi is at most x1 + 2) */
             cell[r->x1] = cell[r->x1 + 1] = 0;
         if (first >= last)
             continue;
-        /* Blended in whole blocks of 16 bytes where the row has room, the bytes past `last`
-         * at coverage 0 (kept as they are): the loop then runs vectorized to its end. */
-        int bytes = 3 * (last - first), room = 3 * (width - first);
-        int blocks = (bytes + 15) & ~15;
         memset(weight + 3 * (size_t)last, 0, 16);
-        over(rgb + ((size_t)(r->y0 + j) * (size_t)width + (size_t)first) * 3,
-             source + 3 * (size_t)first, weight + 3 * (size_t)first,
-             blocks < room ? blocks : room, alpha);
+        uint8_t *row = rgb + (size_t)(r->y0 + j) * (size_t)width * 3;
+        over_pixels(row, source, weight, first, run_first, width, alpha);
+        if (run_first < run_end) {
+            memcpy(row + 3 * (size_t)run_first, source + 3 * (size_t)run_first,
+                   3 * (size_t)(run_end - run_first));
+            over_pixels(row, source, weight, run_end, last, width, alpha);
+        }
     }
 }
 
@@ -572,7 +607,7 @@ static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, c
         for (int k = 0; k < r.rows; k++)
             lo[k] = r.x1 + 1, hi[k] = 0;
         outline(&r, j, spine->pieces, pen);
-        blend(rgb, width, &r, source, alpha);
+        blend(rgb, width, &r, source, alpha, alpha == 255 && pen->radius >= 6);
     }
 }
 
