@@ -114,7 +114,7 @@ def small_painting() -> Painting:
 
 # The bytes of small_painting()'s render at scale 1 and 1.5 (SHA-256): the same on every
 # platform and compiler (IEEE doubles without contraction, integers after the coverage).
-PINNED = {1.0: "2e62dbaf281915f7", 1.5: "611538bbdd58e314"}
+PINNED = {1.0: "d93a311dd3f82415", 1.5: "44e970cff6f5c1b1"}
 
 
 @pytest.mark.parametrize("scale", sorted(PINNED))

@@ -189,7 +189,7 @@ static int make_spine(Spine *spine, const Polyline *line)
  * adds its height exactly (whole 1/SNAP of ONE), shared out so that its shares sum to it, so
  * a row's sum comes back to 0 exactly past the outline. */
 typedef int64_t Cell;
-#define ONE 65536  /* a pixel's whole coverage */
+#define ONE 65280  /* a pixel's whole coverage: 255 x 256, so a coverage of 255 is a shift */
 
 typedef struct {
     Cell *cells;     /* rows x stride */
@@ -429,7 +429,8 @@ static void join(Raster *r, const Pen *pen, double x, double y, double ux, doubl
     int outside = (cross < 0) | ((cross == 0) & ((bend > 1) | reversal_outside));
     if (bend > 0 && radius * fabs(cross) < bend * 0.5 * lesser(in, out)
         && (bend >= pen->miter || !outside)) {
-        line_to(r, x + radius * (ax + bx) / bend, y + radius * (ay + by) / bend);
+        double reach = radius / bend;
+        line_to(r, x + reach * (ax + bx), y + reach * (ay + by));
         return;
     }
     line_to(r, x + radius * ax, y + radius * ay);
@@ -489,7 +490,7 @@ static uint8_t coverage(Cell sum)
 {
     Cell area = sum < 0 ? -sum : sum;
     area = area < ONE ? area : ONE;
-    return (uint8_t)((area * 255 + ONE / 2) >> 16);
+    return (uint8_t)((area + 128) >> 8);
 }
 
 /* The pixels out[0..n) (bytes) blended with the colour's bytes `source` at coverage
