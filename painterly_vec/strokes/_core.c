@@ -4,35 +4,41 @@
  * long) stroked at radius r with round caps and joins, as cairo strokes it. Each Bezier is
  * flattened into as few straight pieces as the tolerance allows, and the stroke's outline is
  * walked once: the side at +r along the pieces, the round cap at the end, the side at -r
- * back, the cap at the start. On the outside of a turn the join is an arc; on the inside the
- * two sides are joined by a chord where their pieces are long enough for the sides to cross
- * before either ends, else through the piece's end (so the inside of a tight curl keeps its
- * winding). Arcs are polygons as fine as cairo's pen. The outline is scan-converted by the
- * signed area of each of its edges in each pixel (accumulated, then summed along the row):
- * a pixel's coverage is the exact area of it inside the outline, its winding clamped to 1,
- * so the interior of a run costs one addition a pixel and the overlaps of a stroke with
- * itself count once. The stroke is blended over the image once, in integers as cairo blends.
+ * back, the cap at the start. Caps and the outsides of joins are cairo's pen (its polygon,
+ * its count of vertices at its angles); where a join's two sides cross within both pieces,
+ * they meet at that corner inside the turn (exact) and outside it while the corner keeps
+ * within MITER_TOLERANCE of the arc; round a tight curl the inside goes through the join's
+ * point, so that it keeps its winding. The outline is scan-converted by the signed area of
+ * each of its edges in each pixel, accumulated in integer cells and summed along the row: a
+ * pixel's coverage is the exact area of it inside the outline, its winding clamped to 1, so
+ * the overlaps of a stroke with itself count once, and the inside of a run costs an addition
+ * a pixel (a wide opaque stroke's run covered wholly is copied). The stroke is blended over
+ * the image once, in integers as cairo blends, a row's bytes in a loop without branches.
  *
  * The same bytes on every platform and compiler: the geometry is IEEE double arithmetic in a
  * fixed order, built without -ffast-math and with -ffp-contract=off (no fused multiply-adds),
- * sqrt is correctly rounded, and everything after the coverage is integer. The outline's
- * points are snapped to 1/256 of a pixel (as cairo's fixed point), so a band of rows, whose
- * points differ by a whole number of rows, scan-converts them in the same arithmetic; a
- * pixel's coverage sums only its own row's cells, so rows drawn in bands give the bytes of
- * rows drawn whole. The caller (painterly_vec/strokes/core.py) checks every shape and size
- * first.
+ * sqrt is correctly rounded, the pen's cos and sin are series of IEEE operations (not libm),
+ * and everything after the coverage is integer. The outline's points are snapped to 1/256 of
+ * a pixel (as cairo's fixed point), so a band of rows, whose points differ by a whole number
+ * of rows, scan-converts them in the same arithmetic; a pixel's coverage sums only its own
+ * row's cells, so rows drawn in bands give the bytes of rows drawn whole. The caller
+ * (painterly_vec/strokes/core.py) checks every shape and size first.
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define CHUNK_ROWS 32    /* rows of the image's width of cells held at once: 8 bytes a pixel */
-#define MAX_PIECES 1024  /* straight pieces a Bezier is flattened into, at most */
+#if defined(_MSC_VER) && !defined(__STDC_VERSION__)
+#define restrict __restrict  /* MSVC's C before /std:c11 spells C99's restrict so */
+#endif
+
+#define CHUNK_ROWS 32         /* rows of the image's width of cells held at once */
+#define MAX_PIECES 1024       /* straight pieces a Bezier is flattened into, at most */
 #define PEN_TOLERANCE 0.1     /* cairo's (the cairo canvas's), by which its pen is made */
 #define MITER_TOLERANCE 0.05  /* pixels a join's outer corner may stand outside its arc */
 #define MAX_PEN 16384         /* vertices of a pen, at most (huge brushes) */
-#define SNAP 256.0         /* the outline's points are kept at 1/SNAP pixel */
+#define SNAP 256.0            /* the outline's points are kept at 1/SNAP pixel */
 
 typedef struct {
     double *xy;
@@ -156,7 +162,8 @@ typedef struct {
     int64_t pieces, capacity;  /* joints[0..pieces] are the stroke's */
 } Spine;
 
-/* The polyline's points without its pieces of no length (their direction is none). */
+/* The polyline's points without its pieces shorter than 1e-9 pixels (their direction is
+ * noise). */
 static int make_spine(Spine *spine, const Polyline *line)
 {
     if (spine->capacity < line->count) {
@@ -193,7 +200,7 @@ typedef int64_t Cell;
 
 typedef struct {
     Cell *cells;     /* rows x stride */
-    int stride;      /* cells a row: x1 - x0 + 2, the last two taking what passes column x1 - 1 */
+    int stride;      /* cells a row, x1 - x0 + 2: the last two take what passes column x1 - 1 */
     int x0, x1;      /* the image's columns held, [x0, x1): cell 0 is column x0 */
     int y0, rows;    /* the image's rows held */
     int *lo, *hi;    /* each row's cells written, [lo, hi) (empty: lo >= hi) */
@@ -367,7 +374,7 @@ static Pen make_pen(double radius, double *table)
     }
     Pen pen = {radius, 2 * low, table, table + MAX_PEN, table + 2 * MAX_PEN, 0, 0};
     double *cos = table, *sin = table + MAX_PEN, *order = table + 2 * MAX_PEN;
-    for (int k = 0; k <= low; k++) {  /* half a turn, each from the nearer axis; the rest by symmetry */
+    for (int k = 0; k <= low; k++) {  /* half a turn, each from its nearer axis, then mirrored */
         double c, s;
         if (4 * k <= pen.n)
             cos_sin(QUARTER_TURN * 4 * k / pen.n, &c, &s);
@@ -497,7 +504,7 @@ static uint8_t coverage(Cell sum)
  * `weight` (a byte a channel) as cairo's OVER blends 8-bit pixels: `source` is premultiplied
  * by `alpha`; at coverage m the source is source x m and alpha x m, and the pixel becomes
  * source + pixel x (1 - alpha x m), each product rounded. At coverage 0 a pixel keeps its
- * value and at 255 (opaque) takes the colour's, so the loop needs no branch (and vectorizes). */
+ * value and at 255 (opaque) takes the colour's: the loop needs no branch (and vectorizes). */
 static void over(uint8_t *restrict out, const uint8_t *restrict source,
                  const uint8_t *restrict weight, int n, int alpha)
 {
@@ -599,7 +606,7 @@ static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, c
     if (r.x0 >= r.x1)
         return;
     r.stride = r.x1 - r.x0 + 2;
-    for (int x = 0; x < r.x1 - r.x0 + 5; x++)  /* the colour over the columns held, and 15 bytes */
+    for (int x = 0; x < r.x1 - r.x0 + 5; x++)  /* the colour over the columns held, 15 bytes on */
         memcpy(source + 3 * (size_t)x, color, 3);
     /* A stroke narrower than the image takes more rows a chunk: most take one. */
     int most = (int)((int64_t)CHUNK_ROWS * (width + 2) / r.stride);
