@@ -14,6 +14,9 @@ otherwise, for counting its instructions, which a loaded machine leaves repeatab
 
     valgrind --tool=callgrind --toggle-collect=pv_draw_strokes \
         python bench/bench_core.py --core-only --only astronaut
+
+With ``--lines`` it compares thin lines instead, as a plot's pens draw them: 300 black random
+strokes of radius 0.5, 0.75 and 1 pixel on white, the core's render against cairo's.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from skimage import data, transform
 
 import painterly_vec as pv
 from painterly_vec.strokes.core import TOLERANCE, CoreCanvas
+from painterly_vec.strokes.model import Layer, Painting
 from painterly_vec.strokes.raster import CairoCanvas
 
 
@@ -56,7 +60,12 @@ def main() -> None:
     parser.add_argument("--core-only", action="store_true",
                         help="draw with the core alone (cairo is not run)")
     parser.add_argument("--only", help="the painting whose name starts so (astronaut, coffee)")
+    parser.add_argument("--lines", action="store_true",
+                        help="compare thin lines with cairo's (no timing)")
     args = parser.parse_args()
+    if args.lines:
+        lines(args.tolerance)
+        return
     if args.core_only:
         core_only(args)
         return
@@ -92,6 +101,31 @@ def core_only(args: argparse.Namespace) -> None:
         seconds = min(render(CoreCanvas, painting, tolerance=args.tolerance)[0]
                       for _ in range(args.repeat or 1))
         print(f"{name:18} {painting.stroke_count:8,} strokes, core {seconds:6.3f} s")
+
+
+def pen_lines(radius: float, count: int = 300, seed: int = 3) -> Painting:
+    """Black random strokes of 2 to 11 control points (steps of 15 pixels) on white, 400 x 400."""
+    rng = np.random.default_rng(seed)
+    strokes = [rng.uniform(0, 400, 2) + np.cumsum(rng.normal(0, 15, (rng.integers(2, 12), 2)),
+                                                  axis=0) for _ in range(count)]
+    layer = Layer(radius=radius, opacity=1.0, points=np.concatenate(strokes),
+                  offsets=np.concatenate([[0], np.cumsum([len(s) for s in strokes])]),
+                  colors=np.zeros((count, 3), np.uint8))
+    return Painting(width=400, height=400, canvas=(255, 255, 255), layers=(layer,))
+
+
+def lines(tolerance: float) -> None:
+    """How far the core's thin lines are from cairo's: grey levels on average and on the drawn
+    pixels, the share of pixels over 10, and the ink (255 - level, summed), core / cairo."""
+    print(f"{'radius':>6} {'mean diff':>9} {'on ink':>7} {'over 10':>8} {'ink':>7}")
+    for radius in (0.5, 0.75, 1.0):
+        painting = pen_lines(radius)
+        core = render(CoreCanvas, painting, tolerance=tolerance)[1].astype(np.int16)
+        cairo = render(CairoCanvas, painting)[1].astype(np.int16)
+        off, ink = np.abs(core - cairo), (cairo < 255).any(axis=-1)
+        share = (255 - core).sum() / (255 - cairo).sum()
+        print(f"{radius:6} {off.mean():9.3f} {off[ink].mean():7.2f} "
+              f"{(off.max(axis=-1) > 10).mean():8.3%} {share:7.4f}")
 
 
 if __name__ == "__main__":
