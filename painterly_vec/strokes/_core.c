@@ -18,9 +18,10 @@
  * The same bytes on every platform and compiler: the geometry is IEEE double arithmetic in a
  * fixed order, built without -ffast-math and with -ffp-contract=off (no fused multiply-adds),
  * sqrt is correctly rounded, the pen's cos and sin are series of IEEE operations (not libm),
- * and everything after the coverage is integer. The outline's points are snapped to 1/256 of
- * a pixel (as cairo's fixed point), so a band of rows, whose points differ by a whole number
- * of rows, scan-converts them in the same arithmetic; a pixel's coverage sums only its own
+ * and everything after the coverage is integer. The geometry is worked out at the scale
+ * alone; the outline's points are snapped to 1/256 of a pixel (as cairo's fixed point) and
+ * only then moved by the image's offset, exactly for a band's whole rows, so a band
+ * scan-converts the very numbers of the whole image; a pixel's coverage sums only its own
  * row's cells, so rows drawn in bands give the bytes of rows drawn whole. The caller
  * (painterly_vec/strokes/core.py) checks every shape and size first.
  */
@@ -207,6 +208,7 @@ typedef struct {
     uint8_t *cover;  /* a row's coverage, 0..255, three times a pixel, as it is blended */
     double x, y;     /* where the outline is */
     double start_x, start_y;  /* where it began */
+    double dx, dy;   /* the image's offset, added to the outline's points once snapped */
 } Raster;
 
 /* Add the part of an edge within one row (its cells `cell`, indexed by column, and its
@@ -309,13 +311,13 @@ static void edge(Raster *r, double xa, double ya, double xb, double yb)
 
 static void move_to(Raster *r, double x, double y)
 {
-    r->x = r->start_x = snap(x);
-    r->y = r->start_y = snap(y);
+    r->x = r->start_x = snap(x) + r->dx;
+    r->y = r->start_y = snap(y) + r->dy;
 }
 
 static void line_to(Raster *r, double x, double y)
 {
-    x = snap(x), y = snap(y);
+    x = snap(x) + r->dx, y = snap(y) + r->dy;
     edge(r, r->x, r->y, x, y);
     r->x = x, r->y = y;
 }
@@ -590,8 +592,8 @@ static void blend(uint8_t *rgb, int width, const Raster *r, const uint8_t *sourc
 /* One stroke drawn onto rows 0..rows of the image, in chunks of rows whose cells fit
  * `cells` (CHUNK_ROWS x (width + 2)); lo and hi hold `rows` columns each. */
 static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, const Pen *pen,
-                        const uint8_t *color, int alpha, Cell *cells, uint8_t *cover,
-                        uint8_t *source, int *lo, int *hi)
+                        const double *offset, const uint8_t *color, int alpha, Cell *cells,
+                        uint8_t *cover, uint8_t *source, int *lo, int *hi)
 {
     const Joint *j = spine->joints;
     double left = INFINITY, right = -INFINITY, top = INFINITY, bottom = -INFINITY;
@@ -600,8 +602,10 @@ static void draw_stroke(uint8_t *rgb, int width, int rows, const Spine *spine, c
         top = lesser(top, j[i].y), bottom = greater(bottom, j[i].y);
     }
     double reach = pen->radius + 1;
+    left += offset[0], right += offset[0], top += offset[1], bottom += offset[1];
     Raster r = {cells, 0, floor_within(left - reach, 0, width),
-                ceil_within(right + reach, 0, width), 0, 0, lo, hi, cover, 0, 0, 0, 0};
+                ceil_within(right + reach, 0, width), 0, 0, lo, hi, cover, 0, 0, 0, 0,
+                offset[0], offset[1]};
     int y0 = floor_within(top - reach, 0, rows), y1 = ceil_within(bottom + reach, 0, rows);
     if (r.x0 >= r.x1)
         return;
@@ -639,18 +643,21 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
     double *table = malloc(3 * MAX_PEN * sizeof(double));
     int status = cells && cover && source && lo && hi && table ? 0 : -1;
     Pen stroke_pen, dot_pen;
+    /* The strokes are flattened and outlined at the scale alone, and the offset added to the
+     * outline's snapped points: exactly, for a band's whole rows, so a band's geometry is
+     * the whole image's to the bit. */
+    const double scale[4] = {transform[0], transform[1], 0, 0}, *offset = transform + 2;
     if (!status) {
         stroke_pen = make_pen(radius, table);
         dot_pen = disc_pen(stroke_pen, disc_radius);
     }
     for (int64_t i = 0; i < count && !status; i++) {
         int64_t n = ends[i] - starts[i];
-        status = flatten(&line, points + 2 * starts[i], n, blocks, transform, dot, tolerance)
+        status = flatten(&line, points + 2 * starts[i], n, blocks, scale, dot, tolerance)
                  || make_spine(&spine, &line);
         if (!status)
-            draw_stroke(rgb, width, rows, &spine, n == 1 ? &dot_pen : &stroke_pen,
-                        colors + 3 * i, alpha, cells, cover, source, lo,
-                        hi);
+            draw_stroke(rgb, width, rows, &spine, n == 1 ? &dot_pen : &stroke_pen, offset,
+                        colors + 3 * i, alpha, cells, cover, source, lo, hi);
     }
     free(line.xy);
     free(spine.joints);
