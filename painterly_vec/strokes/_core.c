@@ -653,6 +653,8 @@ int pv_draw_strokes(uint8_t *rgb, int width, int rows, const double *points,
     }
     for (int64_t i = 0; i < count && !status; i++) {
         int64_t n = ends[i] - starts[i];
+        if (n < 1)  /* a stroke of no points is nothing (the caller never gives one) */
+            continue;
         status = flatten(&line, points + 2 * starts[i], n, blocks, scale, dot, tolerance)
                  || make_spine(&spine, &line);
         if (!status)
