@@ -28,14 +28,13 @@ import numpy as np
 from ...strokes.shape import StrokeShape
 from ...style import Style
 from ..reference import Reference
-from .colors import Shown, drop_hidden, shown, squared_error
+from .colors import Shown, shown, squared_error
 from .replan import difference, traced
 from .strokes import Strokes
 
 ROUND_MOVES = 250  # moves a round: the new strokes' places are drawn as it starts
-# Moves between readings of what shows: new strokes hide old ones, which are dropped then,
-# and the least shown become the next victims (an id buffer and a render: about 0.2 s at
-# 1200 x 800, a tenth of the moves' time).
+# Moves between readings of what shows: new strokes hide old ones, which become the next
+# victims (an id buffer and a render: about 0.2 s at 1200 x 800, a tenth of the moves' time).
 REFRESH_MOVES = 4000
 # The moves' shares: replacing pays most (docs/benchmarks.md#refining: 20,000 moves on
 # astronaut gained 1.75 dB replacing alone, 1.35 dB at 0.45 / 0.25 / 0.15 / 0.15).
@@ -54,18 +53,17 @@ class Relaxation:
         self.strokes, self.target, self.budget = strokes, target, budget
         self.references, self.style = references, style
         self.kept = dict.fromkeys((name for name, _ in KINDS), 0)
-        self.dropped = 0  # strokes the moves left hidden, dropped at a refresh
         self._traced: dict[int, list[np.ndarray]] = {}  # this round's new strokes, by layer
         # Lines and dots have their shape from the style: they are only moved.
         self._kinds = ("shift",) if style.stroke is not StrokeShape.SPLINE else None
         self._refresh(seen)
 
     def _refresh(self, seen: Shown | None = None) -> None:
-        """Read which strokes show (dropping those hidden), and draw the working image anew:
-        the victims are chosen, and the new strokes placed, from what shows now."""
+        """Read which strokes show, and draw the working image anew: the victims are chosen
+        (the hidden first, so that a judged move puts each to use again), and the new strokes
+        placed, from what shows now."""
         strokes = self.strokes
         self.seen = seen = shown(strokes) if seen is None else seen
-        self.dropped += drop_hidden(strokes, seen)
         self.count = strokes.count  # the strokes kept
         # Per layer, the working image as the layers before it draw it: a move in a layer is
         # drawn from there, and a kept one passes its box on to the layers after.
