@@ -264,3 +264,10 @@ def test_a_painting_too_large_to_refine_is_refused_before_it_is_refined():
     photo = np.zeros((1000, 1000, 3), np.uint8)
     with pytest.raises(pv.InputError, match="refining 256 layers at 1000 x 1000 would hold"):
         refine(painting, photo, 1.0)
+
+
+def test_the_summary_says_how_many_moves_refined_it(photo, tmp_path, capsys):
+    source = tmp_path / "photo.png"
+    cv2.imwrite(str(source), photo[..., ::-1])
+    assert main(["paint", str(source), "--refine", "0.05", "-o", str(tmp_path / "a.svg")]) == 0
+    assert "(refined with 100 moves)" in capsys.readouterr().err

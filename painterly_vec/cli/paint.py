@@ -181,6 +181,10 @@ def _scale_note(photo, settings, budget) -> str:
     notes = []
     if budget is not None:
         notes.append(f"budget: threshold {budget.threshold:.4g}")
+    if settings.refine:
+        from ..algorithm.refine import refine_moves
+
+        notes.append(f"refined with {refine_moves(settings.refine):,} moves")
     painted = settings.work_shape(photo.height, photo.width, budget)
     if painted is not None:
         notes.append(f"painted at a working size of {painted[1]} x {painted[0]}")
