@@ -328,7 +328,10 @@ def test_interpolate_writes_the_halfway_style(capsys, tmp_path):
 
 def test_interpolated_style_file_paints(capsys, tmp_path, photo_file):
     target = tmp_path / "mid.toml"
-    assert run(capsys, "interpolate", "impressionist", "expressionist", "-o", target)[0] == 0
+    code, _, err = run(capsys, "interpolate", "impressionist", "expressionist", "-o", target)
+    assert code == 0 and err.count("\n") == 1 and str(target) in err and "t = 0.5" in err
+    assert run(capsys, "interpolate", "impressionist", "expressionist", "-o", target,
+               "-q")[2] == ""
     assert run(capsys, "paint", photo_file, "-o", "-", "--style", target)[0] == 0
 
 

@@ -57,6 +57,7 @@ def _build_parser() -> argparse.ArgumentParser:
     mix.add_argument("second", help="the style at t = 1")
     mix.add_argument("--t", type=float, default=0.5, help="where between them (default 0.5)")
     mix.add_argument("-o", "--output", default="-", help="the TOML file to write (default: -)")
+    mix.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     add_batch_parser(commands)
     add_video_parser(commands)
     add_studio_parser(commands)
@@ -106,7 +107,11 @@ def _cmd_interpolate(args: argparse.Namespace) -> int:
         stdout().write(text)
     else:
         styles = [Path(name) for name in (args.first, args.second) if Path(name).is_file()]
-        write_text_atomic(check_output(Path(args.output), ".toml", "-o", styles), text)
+        target = check_output(Path(args.output), ".toml", "-o", styles)
+        write_text_atomic(target, text)
+        if not args.quiet:
+            print(f"{PROG}: wrote the style at t = {args.t:g} between {args.first} and "
+                  f"{args.second} -> {target}", file=sys.stderr)
     return 0
 
 
