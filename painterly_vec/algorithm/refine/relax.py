@@ -14,9 +14,11 @@ worth earned in trials:
   ``min_length``);
 * **bend**: one control point moved by up to the radius.
 
-A changed stroke's colour is fitted to the photo under its coverage where its layer shows.
-Strokes stay their layer's brush, and the layers keep their counts. The moves come from the
-seed in a fixed count; which are kept depends on that count alone, never on the clock.
+Lines and dots (styles whose strokes are not curves) are only shifted: their shape is the
+style's. A changed stroke's colour is fitted to the photo under its coverage where its layer
+shows. Strokes stay their layer's brush, and a replacement keeps its layer's count. The moves
+come from the seed in a fixed count; which are kept depends on that count alone, never on
+the clock.
 """
 
 from __future__ import annotations
