@@ -3,9 +3,10 @@ any box of the working image from the strokes that reach it.
 
 Every stroke keeps its place in its layer's drawing order; a changed stroke's new control
 points are added to one pool of points, which the core reads by span, so that a change costs
-no copy of the others. Because the core's pixel depends on its own coordinates only, a box
-drawn from the strokes that reach it has the bytes of the whole image drawn at once: the
-working canvas stays the painting's render, move after move.
+no copy of the others. A box drawn from the strokes that reach it has the whole image's
+pixels but where an edge crosses the box's left or right side, which the core clips there
+(a grey level at a few pixels of some boxes): the working canvas stays the painting's render
+to within that, move after move, and each refresh draws it whole again.
 """
 
 from __future__ import annotations
