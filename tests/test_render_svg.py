@@ -157,18 +157,20 @@ def test_a_paintings_svg_reads_back_as_its_strokes_and_draws_as_its_stroke_data(
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked drawing")
-def test_render_takes_sigterm_at_once_while_cairo_draws_a_long_stroke(tmp_path):
-    """Strokes of 10,001 points that cross the page take cairo seconds a call: the parent
-    waits on the child that draws, so SIGTERM ends it within a second."""
+def test_render_takes_sigterm_at_once_while_the_core_draws_long_strokes(tmp_path):
+    """Strokes of 10,001 points that cross the page, drawn at 600 dpi, take the raster
+    core seconds a call (about 12 s for the eight): the parent waits on the child that
+    draws, so SIGTERM ends it within a second."""
     if not can_fork():
         pytest.skip("this process cannot fork here (one core, or other threads)")
-    _, text = painting_svg([MAX_STROKE_POINTS] * 2, spread=400.0)
+    _, text = painting_svg([MAX_STROKE_POINTS] * 8, spread=400.0)
     (tmp_path / "long.svg").write_text(text)
     run = subprocess.Popen([sys.executable, "-m", "painterly_vec.cli.main", "render",
-                            str(tmp_path / "long.svg"), "-o", str(tmp_path / "a.png")],
+                            str(tmp_path / "long.svg"), "-o", str(tmp_path / "a.png"),
+                            "--dpi", "600"],
                            stderr=subprocess.PIPE, text=True)
     try:
-        time.sleep(4)  # started, read, drawing (on the code before, 9 s more)
+        time.sleep(4)  # started, read, drawing (about 8 s more)
         assert run.poll() is None, run.stderr.read()
         run.send_signal(signal.SIGTERM)
         with within(1):
