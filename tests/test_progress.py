@@ -168,3 +168,17 @@ def test_a_batch_on_a_terminal_counts_its_images(small, tmp_path):
     drawn = re.findall(r"\rpainterly-vec: batch: (\d)/2 images, (\S+) images/s", shown)
     assert drawn[0] == ("0", "?") and drawn == sorted(drawn), shown
     assert "batch: 2 painted, 0 skipped" in shown.splitlines()[-1]
+
+
+@pytest.mark.slow
+def test_refining_on_a_terminal_counts_its_moves_at_their_own_rate(tmp_path):
+    code, shown = on_terminal("paint", "--example", "astronaut", "-o", tmp_path / "a.svg",
+                              "--refine", 2)
+    assert code == 0, shown
+    assert "\rpainterly-vec: refining: 0/4000 moves" in shown
+    lines = [(int(done), float(rate)) for done, rate in
+             re.findall(r"refining: (\d+)/4000 moves, ([\d.]+) moves/s", shown)]
+    assert len(lines) >= 2 and [done for done, _ in lines] == sorted(done for done, _ in lines)
+    # The clock starts with the moves: the steps before them do not slow the first rate.
+    assert lines[0][1] > 0.3 * lines[-1][1], lines
+    assert "(refined with 4,000 moves)" in shown

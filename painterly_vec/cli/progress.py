@@ -158,6 +158,13 @@ class Progress:
             if not self.reporter.terminal and time.monotonic() - self.last_line >= LINE_SECONDS:
                 self._line()
 
+    def restart(self) -> None:
+        """Nothing is counted yet: the clock starts again, so that the rate and the time
+        left are the count's own, not the steps' before it."""
+        with self.lock:
+            if self.bar is not None and self.bar.n == 0:
+                self.bar.reset()
+
     def milestone(self, what: str = "") -> None:
         """A step within the count is done (a segment): off a terminal, a line saying so."""
         with self.lock:
@@ -202,7 +209,10 @@ class Steps:
                           if total
                           else self.reporter.step(words))
         if isinstance(self.shown, Progress):
-            self.shown.update(done)
+            if done:
+                self.shown.update(done)
+            else:  # a step before the count's first (refining's preparations)
+                self.shown.restart()
 
     def close(self) -> None:
         if self.shown is not None:

@@ -174,6 +174,7 @@ def refine(painting: Painting, image: np.ndarray, seconds: float, *,
         told("re-planned", render)
     if strokes.count:
         relaxation = Relaxation(strokes, target, references, style, budget, seen)
+        tick()
         relaxation.run(moves, seed,
                        None if on_moves is None else lambda done: on_moves(done, moves))
         told("relaxed", relaxation.render)
