@@ -246,6 +246,12 @@ class Engine:
             # A local pool's processes (a private attribute: there is no public way to end
             # them before Python 3.14), taken before shutdown forgets them.
             processes = list((getattr(self.executor, "_processes", None) or {}).values())
+            # Tasks still queued for the workers: once they are ended nobody reads the queue,
+            # and its feeding thread, joined at exit, would wait on a full pipe for ever (a
+            # Ctrl-C'd batch was seen to hang so).
+            queued = getattr(self.executor, "_call_queue", None)
+            if queued is not None:
+                queued.cancel_join_thread()
             self.executor.shutdown(wait=False, cancel_futures=True)
             for process in processes:
                 process.terminate()
