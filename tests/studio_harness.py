@@ -99,7 +99,8 @@ def wait_until(condition, timeout: float = 20.0, step: float = 0.05):
 # pixel with 225 brushes from radius 8 to 5.7 (about 9 s), of which only the first paints
 # (4,225 strokes); its grids' cells (1.6 million) stay within the stroke bound.
 BRUSHES = 225
-LONG = {"radii": ", ".join(f"{8 - i / 96:g}" for i in range(BRUSHES)), "threshold": "100000"}
+# The threshold first: the brushes alone, at the style's threshold, would be a long painting.
+LONG = {"threshold": "100000", "radii": ", ".join(f"{8 - i / 96:g}" for i in range(BRUSHES))}
 
 
 def set_field(page, name: str, value: str) -> None:
@@ -111,10 +112,15 @@ def set_field(page, name: str, value: str) -> None:
 
 
 def start_a_long_painting(page, timeout: float = 20.0) -> None:
-    """The full-size astronaut with the slow settings, its first layer arrived."""
+    """The full-size astronaut with the slow settings, its first layer arrived. The fields
+    are set in one script, so that no painting starts with some of them only (the brushes
+    without the threshold would paint for minutes, and a cancel waits for a layer's end)."""
     page.select_option("#example", "astronaut")
-    page.fill("#work-size", "full")
-    for name, value in LONG.items():
-        set_field(page, name, value)
+    page.evaluate("(fields) => { for (const [id, value] of fields) { "
+                  "const input = document.getElementById(id); input.value = value; } "
+                  "for (const [id] of fields) document.getElementById(id).dispatchEvent("
+                  "new Event('change', {bubbles: true})); }",
+                  [["work-size", "full"], *([f"field-{name}", value]
+                                            for name, value in LONG.items())])
     page.click("#open-example")
     wait_until(lambda: page.evaluate("studio.arrived.length") >= 1, timeout=timeout)
